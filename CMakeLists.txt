@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed by VTK's MPI target.
+project(MCVolume VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# vtk_module_build needs shared libraries for Python wrapping and the object factories.
+set(BUILD_SHARED_LIBS ON)
+include(GNUInstallDirs)
+
+option(MCV_WRAP_PYTHON "Build the mcvolume Python package" ON)
+set(MCV_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Real CT scans and light probes used by tests and benchmarks")
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
+  IOImage IOXML ImagingCore RenderingCore)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(Rendering/Shading)
+
+vtk_module_find_modules(mcv_module_files ${CMAKE_CURRENT_SOURCE_DIR})
+vtk_module_scan(
+  MODULE_FILES ${mcv_module_files}
+  WANT_BY_DEFAULT ON
+  PROVIDES_MODULES mcv_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${mcv_modules}
+  INSTALL_HEADERS OFF
+  LIBRARY_DESTINATION lib
+  RUNTIME_DESTINATION bin
+  VERSION ${PROJECT_VERSION}
+  SOVERSION 0)
+
+if(MCV_WRAP_PYTHON)
+  # Debian's VTK Python is built for the system interpreter, which may not be first on PATH.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's VTK")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  find_package(VTK REQUIRED COMPONENTS WrappingPythonCore Python)
+  set(MCV_PYTHON_SITE lib/python3/site-packages)
+  vtk_module_wrap_python(
+    MODULES ${mcv_modules}
+    TARGET MCVolume::Python
+    PYTHON_PACKAGE mcvolume
+    MODULE_DESTINATION ${MCV_PYTHON_SITE}
+    LIBRARY_DESTINATION lib
+    INSTALL_HEADERS OFF
+    BUILD_STATIC OFF)
+  # VTK 9.1 does not write the package's __init__.py: gather every wrapped module in one namespace.
+  set(mcv_python_imports "")
+  foreach(mod IN LISTS mcv_modules)
+    get_property(lib TARGET ${mod} PROPERTY OUTPUT_NAME)
+    if(NOT lib)
+      string(REPLACE "MCVolume::" "MCVolume" lib "${mod}")
+    endif()
+    string(APPEND mcv_python_imports "from .${lib} import *\n")
+  endforeach()
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
+    CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\n${mcv_python_imports}")
+  set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
+endif()
+
+add_subdirectory(Examples)
+enable_testing()
+add_subdirectory(Testing)

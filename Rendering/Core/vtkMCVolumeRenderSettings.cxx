@@ -1,0 +1,105 @@
+#include "vtkMCVolumeRenderSettings.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+
+#include <algorithm>
+#include <cmath>
+
+vtkStandardNewMacro(vtkMCVolumeRenderSettings);
+
+vtkMCVolumeRenderSettings::vtkMCVolumeRenderSettings() = default;
+vtkMCVolumeRenderSettings::~vtkMCVolumeRenderSettings() = default;
+
+void vtkMCVolumeRenderSettings::ApplyPreset(int preset)
+{
+  const bool final = preset == PRESET_FINAL;
+  this->SetSpecularSamples(final ? 128 : 16);
+  this->SetDiffuseSamples(final ? 64 : 8);
+  this->SetAmbientOcclusionRays(final ? 128 : 32);
+  this->SetAmbientOcclusionSteps(final ? 20 : 10);
+  this->SetSubsurfacePrimarySamples(final ? 64 : 4);
+  this->SetSubsurfaceSecondarySamples(final ? 16 : 4);
+}
+
+void vtkMCVolumeRenderSettings::SetScalarOpacity(vtkPiecewiseFunction* function)
+{
+  if (this->ScalarOpacity != function)
+  {
+    this->ScalarOpacity = function;
+    this->Modified();
+  }
+}
+
+vtkPiecewiseFunction* vtkMCVolumeRenderSettings::GetScalarOpacity()
+{
+  return this->ScalarOpacity;
+}
+
+double vtkMCVolumeRenderSettings::Extinction(double scalar)
+{
+  if (this->AttenuationMode == ATTENUATION_CONSTANT)
+  {
+    return -std::log(this->Transmittance) / this->AttenuationUnitDistance;
+  }
+  // Clamped below 1 so that an opacity of 1 is a very dense medium, never an infinity.
+  const double alpha = std::clamp(this->ScalarOpacity->GetValue(scalar), 0.0, 1.0 - 1e-7);
+  return -std::log1p(-alpha) / this->AttenuationUnitDistance;
+}
+
+bool vtkMCVolumeRenderSettings::Validate(std::string& why)
+{
+  if (this->AttenuationMode == ATTENUATION_TRANSFER_FUNCTION &&
+    (!this->ScalarOpacity || this->ScalarOpacity->GetSize() == 0))
+  {
+    why = "attenuation: the transfer-function mode needs a scalar opacity function with points";
+    return false;
+  }
+  if (!(this->Transmittance > 0.0))
+  {
+    why = "attenuation.tau must be in (0, 1]";
+    return false;
+  }
+  return true;
+}
+
+vtkMTimeType vtkMCVolumeRenderSettings::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->ScalarOpacity)
+  {
+    t = std::max(t, this->ScalarOpacity->GetMTime());
+  }
+  return t;
+}
+
+void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Estimator: " << (this->Estimator == PAPER ? "paper" : "unbiased") << "\n";
+  os << indent << "LobeThreshold: " << this->LobeThreshold << "\n";
+  os << indent << "StepFactor: " << this->StepFactor << "\n";
+  os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
+  os << indent << "Seed: " << this->Seed << "\n";
+  os << indent << "DiffuseSamples: " << this->DiffuseSamples << "\n";
+  os << indent << "SpecularSamples: " << this->SpecularSamples << "\n";
+  os << indent << "AmbientOcclusionRays: " << this->AmbientOcclusionRays << "\n";
+  os << indent << "AmbientOcclusionSteps: " << this->AmbientOcclusionSteps << "\n";
+  os << indent << "AmbientOcclusionStepSize: " << this->AmbientOcclusionStepSize << "\n";
+  os << indent << "SubsurfaceMode: "
+     << (this->SubsurfaceMode == SUBSURFACE_FAST ? "fast" : "accurate") << "\n";
+  os << indent << "SubsurfacePrimarySamples: " << this->SubsurfacePrimarySamples << "\n";
+  os << indent << "SubsurfaceSecondarySamples: " << this->SubsurfaceSecondarySamples << "\n";
+  os << indent << "CompositeWeight: "
+     << (this->CompositeWeight == WEIGHT_OPACITY ? "opacity" : "fresnel") << "\n";
+  os << indent << "ShowBackground: " << this->ShowBackground << "\n";
+  os << indent << "AttenuationMode: "
+     << (this->AttenuationMode == ATTENUATION_CONSTANT ? "constant" : "transfer function")
+     << "\n";
+  os << indent << "Transmittance: " << this->Transmittance << "\n";
+  os << indent << "AttenuationUnitDistance: " << this->AttenuationUnitDistance << "\n";
+  os << indent << "ScalarOpacity: " << this->ScalarOpacity.GetPointer() << "\n";
+  os << indent << "Iterations: " << this->Iterations << "\n";
+  os << indent << "TimeBudget: " << this->TimeBudget << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+}

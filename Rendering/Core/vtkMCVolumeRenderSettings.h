@@ -1,0 +1,206 @@
+/**
+ * @class vtkMCVolumeRenderSettings
+ * @brief Everything a render of the MCVolume model needs besides data, camera, surfaces and
+ * environment; one object drives the GPU mapper and the CPU reference alike.
+ *
+ * Sample counts are per progressive iteration: each iteration adds that many samples of each
+ * pass to every pixel, and a render runs `Iterations` of them (or until `TimeBudget`). The
+ * paper's Table 1 presets set the counts (ApplyPreset).
+ */
+#ifndef vtkMCVolumeRenderSettings_h
+#define vtkMCVolumeRenderSettings_h
+
+#include "MCVolumeRenderingCoreModule.h"
+#include "vtkObject.h"
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkPiecewiseFunction;
+
+class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeRenderSettings : public vtkObject
+{
+public:
+  static vtkMCVolumeRenderSettings* New();
+  vtkTypeMacro(vtkMCVolumeRenderSettings, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum EstimatorType
+  {
+    PAPER = 0,    ///< the paper's plain average of unnormalised lobes (its look; biased)
+    UNBIASED = 1, ///< pdf-weighted: converges to the normalised model of DESIGN 1.6
+  };
+  enum SubsurfaceModeType
+  {
+    SUBSURFACE_ACCURATE = 0, ///< trace to the second hit, bounce, trace out (paper Fig. 6 D)
+    SUBSURFACE_FAST = 1,     ///< square the attenuation to the second hit (paper Fig. 6 E)
+  };
+  enum CompositeWeightType
+  {
+    WEIGHT_FRESNEL = 0, ///< w = Schlick Fresnel of the first surface
+    WEIGHT_OPACITY = 1, ///< w = the first surface's opacity
+  };
+  enum AttenuationModeType
+  {
+    ATTENUATION_CONSTANT = 0,          ///< tau per unit distance (the paper's 0.99)
+    ATTENUATION_TRANSFER_FUNCTION = 1, ///< sigma(s) from ScalarOpacity and its unit distance
+  };
+  enum PresetType
+  {
+    PRESET_PREVIEW = 0, ///< 16 spec + 8 diff, AO 32 x 10, SSS 4 x 4 (paper Table 1)
+    PRESET_FINAL = 1,   ///< 128 spec + 64 diff, AO 128 x 20, SSS 64 x 16
+  };
+
+  /// Sets the sample counts of a preset of the paper's Table 1.
+  void ApplyPreset(int preset);
+
+  ///@{
+  /// Estimator, PAPER or UNBIASED. Default UNBIASED.
+  vtkSetClampMacro(Estimator, int, PAPER, UNBIASED);
+  vtkGetMacro(Estimator, int);
+  ///@}
+
+  ///@{
+  /// Lobe threshold T of eq 4: Phong lobes are truncated where they fall below T. Range [0, 1].
+  /// Default 0.1.
+  vtkSetClampMacro(LobeThreshold, double, 0.0, 1.0);
+  vtkGetMacro(LobeThreshold, double);
+  ///@}
+
+  ///@{
+  /// GPU march step as a fraction of the smallest spacing. Range [1e-3, 4]. Default 0.5.
+  vtkSetClampMacro(StepFactor, double, 1e-3, 4.0);
+  vtkGetMacro(StepFactor, double);
+  ///@}
+
+  ///@{
+  /// GPU bisection refinement steps after a sign change. Range [0, 32]. Default 6.
+  vtkSetClampMacro(BisectionSteps, int, 0, 32);
+  vtkGetMacro(BisectionSteps, int);
+  ///@}
+
+  ///@{
+  /// Seed of the counter-based random numbers. Default 0.
+  vtkSetMacro(Seed, unsigned int);
+  vtkGetMacro(Seed, unsigned int);
+  ///@}
+
+  ///@{
+  /// Beauty-pass samples per iteration. Range [0, 65536]. Defaults 8 diffuse, 16 specular.
+  vtkSetClampMacro(DiffuseSamples, int, 0, 65536);
+  vtkGetMacro(DiffuseSamples, int);
+  vtkSetClampMacro(SpecularSamples, int, 0, 65536);
+  vtkGetMacro(SpecularSamples, int);
+  ///@}
+
+  ///@{
+  /// Ambient occlusion: rays per iteration (0 leaves the pass out), march steps, and step length
+  /// in multiples of the smallest spacing. The occlusion radius is R = steps * step * spacing.
+  /// Defaults 32 rays, 10 steps, 2 voxels.
+  vtkSetClampMacro(AmbientOcclusionRays, int, 0, 65536);
+  vtkGetMacro(AmbientOcclusionRays, int);
+  vtkSetClampMacro(AmbientOcclusionSteps, int, 1, 4096);
+  vtkGetMacro(AmbientOcclusionSteps, int);
+  vtkSetClampMacro(AmbientOcclusionStepSize, double, 1e-3, 1e3);
+  vtkGetMacro(AmbientOcclusionStepSize, double);
+  ///@}
+
+  ///@{
+  /// Subsurface scattering: mode, primary (transmitted) rays per iteration (0 leaves the pass
+  /// out) and secondary rays per primary at the second hit. Defaults ACCURATE, 4, 4.
+  vtkSetClampMacro(SubsurfaceMode, int, SUBSURFACE_ACCURATE, SUBSURFACE_FAST);
+  vtkGetMacro(SubsurfaceMode, int);
+  vtkSetClampMacro(SubsurfacePrimarySamples, int, 0, 65536);
+  vtkGetMacro(SubsurfacePrimarySamples, int);
+  vtkSetClampMacro(SubsurfaceSecondarySamples, int, 1, 65536);
+  vtkGetMacro(SubsurfaceSecondarySamples, int);
+  ///@}
+
+  ///@{
+  /// Compositing weight, WEIGHT_FRESNEL or WEIGHT_OPACITY. Default WEIGHT_FRESNEL.
+  vtkSetClampMacro(CompositeWeight, int, WEIGHT_FRESNEL, WEIGHT_OPACITY);
+  vtkGetMacro(CompositeWeight, int);
+  ///@}
+
+  ///@{
+  /// Whether pixels that hit no surface show the environment (alpha 1) or are transparent
+  /// black (alpha 0), for compositing over other plates. Default on.
+  vtkSetMacro(ShowBackground, bool);
+  vtkGetMacro(ShowBackground, bool);
+  vtkBooleanMacro(ShowBackground, bool);
+  ///@}
+
+  ///@{
+  /// Attenuation between surfaces (eq 7). Constant: transmittance tau per unit distance, range
+  /// (0, 1], default 0.99. Transfer function: sigma(s) = -ln(1 - min(alpha(s), 1 - 1e-7)) / d_u
+  /// with alpha from ScalarOpacity and d_u = AttenuationUnitDistance (world units, default 1).
+  vtkSetClampMacro(AttenuationMode, int, ATTENUATION_CONSTANT, ATTENUATION_TRANSFER_FUNCTION);
+  vtkGetMacro(AttenuationMode, int);
+  vtkSetClampMacro(Transmittance, double, 1e-300, 1.0);
+  vtkGetMacro(Transmittance, double);
+  vtkSetClampMacro(AttenuationUnitDistance, double, 1e-12, 1e12);
+  vtkGetMacro(AttenuationUnitDistance, double);
+  void SetScalarOpacity(vtkPiecewiseFunction* function);
+  vtkPiecewiseFunction* GetScalarOpacity();
+  ///@}
+
+  ///@{
+  /// Progressive iterations of a render, at least 1. Default 1.
+  vtkSetClampMacro(Iterations, int, 1, 1 << 24);
+  vtkGetMacro(Iterations, int);
+  ///@}
+
+  ///@{
+  /// Wall-clock budget in seconds; when > 0 iterations continue until it is spent (at least one
+  /// runs), and Iterations is then ignored. Default 0 (off).
+  vtkSetClampMacro(TimeBudget, double, 0.0, 1e9);
+  vtkGetMacro(TimeBudget, double);
+  ///@}
+
+  ///@{
+  /// Worker threads of the CPU reference; 0 uses every core. Results do not depend on it.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 4096);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  /// Extinction sigma(s) per unit world length for a data value, by the attenuation mode.
+  double Extinction(double scalar);
+
+  /// Checks every parameter; on failure names it in `why` and returns false.
+  bool Validate(std::string& why);
+
+  vtkMTimeType GetMTime() override;
+
+protected:
+  vtkMCVolumeRenderSettings();
+  ~vtkMCVolumeRenderSettings() override;
+
+  int Estimator = UNBIASED;
+  double LobeThreshold = 0.1;
+  double StepFactor = 0.5;
+  int BisectionSteps = 6;
+  unsigned int Seed = 0;
+  int DiffuseSamples = 8;
+  int SpecularSamples = 16;
+  int AmbientOcclusionRays = 32;
+  int AmbientOcclusionSteps = 10;
+  double AmbientOcclusionStepSize = 2.0;
+  int SubsurfaceMode = SUBSURFACE_ACCURATE;
+  int SubsurfacePrimarySamples = 4;
+  int SubsurfaceSecondarySamples = 4;
+  int CompositeWeight = WEIGHT_FRESNEL;
+  bool ShowBackground = true;
+  int AttenuationMode = ATTENUATION_CONSTANT;
+  double Transmittance = 0.99;
+  double AttenuationUnitDistance = 1.0;
+  vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacity;
+  int Iterations = 1;
+  double TimeBudget = 0.0;
+  int NumberOfThreads = 0;
+
+private:
+  vtkMCVolumeRenderSettings(const vtkMCVolumeRenderSettings&) = delete;
+  void operator=(const vtkMCVolumeRenderSettings&) = delete;
+};
+
+#endif

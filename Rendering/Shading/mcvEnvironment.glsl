@@ -1,0 +1,82 @@
+// mcvEnvironment.glsl -- environment parameterisations and the built-in analytic sky. World +Z is
+// up for every environment.
+#ifndef MCV_ENVIRONMENT_GLSL
+#define MCV_ENVIRONMENT_GLSL
+
+// Equirectangular (latitude-longitude) coordinates of direction w: u = 1/2 + phi / 2pi with phi
+// measured from +X towards +Y and reduced by the map's rotation about +Z (radians); v = theta / pi
+// from the zenith, so v = 0 is the top row of the image.
+MCV_FN vec2 mcvDirectionToEquirect(vec3 w, float rotation)
+{
+  float phi = atan(w.y, w.x) - rotation;
+  float u = fract(0.5f + phi * MCV_INV_TWO_PI);
+  float v = acos(clamp(w.z, -1.0f, 1.0f)) * MCV_INV_PI;
+  return vec2(u, v);
+}
+
+// Inverse of mcvDirectionToEquirect.
+MCV_FN vec3 mcvEquirectToDirection(vec2 uv, float rotation)
+{
+  float phi = (uv.x - 0.5f) * MCV_TWO_PI + rotation;
+  float theta = uv.y * MCV_PI;
+  float st = sin(theta);
+  return vec3(st * cos(phi), st * sin(phi), cos(theta));
+}
+
+// Cube-map face (0..5 = +X, -X, +Y, -Y, +Z, -Z) and face coordinates st in [0, 1]^2, t growing
+// downwards, as OpenGL selects them. The faces are taken in the cube map's own frame, whose +Y is
+// world +Z (cube maps such as the usual px/nx/py/ny/pz/nz sets are Y-up): (x, y, z)_cube =
+// (x, z, -y)_world.
+MCV_FN int mcvCubeFace(vec3 worldDir, MCV_OUT(vec2) st)
+{
+  vec3 d = vec3(worldDir.x, worldDir.z, -worldDir.y);
+  vec3 a = abs(d);
+  int face;
+  float sc;
+  float tc;
+  float ma;
+  if (a.x >= a.y && a.x >= a.z)
+  {
+    face = d.x >= 0.0f ? 0 : 1;
+    ma = a.x;
+    sc = d.x >= 0.0f ? -d.z : d.z;
+    tc = -d.y;
+  }
+  else if (a.y >= a.z)
+  {
+    face = d.y >= 0.0f ? 2 : 3;
+    ma = a.y;
+    sc = d.x;
+    tc = d.y >= 0.0f ? d.z : -d.z;
+  }
+  else
+  {
+    face = d.z >= 0.0f ? 4 : 5;
+    ma = a.z;
+    sc = d.z >= 0.0f ? d.x : -d.x;
+    tc = -d.y;
+  }
+  st = vec2(0.5f * (sc / ma + 1.0f), 0.5f * (tc / ma + 1.0f));
+  return face;
+}
+
+// The built-in sky: a horizon-to-zenith gradient, a darker ground below the horizon, and a soft
+// sun, in linear radiance of order 1, so that the default scene needs no files.
+MCV_FN vec3 mcvSkySunDirection()
+{
+  return normalize(vec3(0.48f, -0.36f, 0.8f));
+}
+
+MCV_FN vec3 mcvSkyRadiance(vec3 w)
+{
+  vec3 zenith = vec3(0.22f, 0.42f, 0.95f);
+  vec3 horizon = vec3(0.9f, 0.93f, 1.0f);
+  vec3 ground = vec3(0.3f, 0.27f, 0.24f);
+  float z = clamp(w.z, -1.0f, 1.0f);
+  vec3 sky = mix(horizon, zenith, sqrt(max(z, 0.0f)));
+  vec3 base = z >= 0.0f ? sky : mix(0.6f * horizon, ground, min(-8.0f * z, 1.0f));
+  float sun = mcvPowCos(w, mcvSkySunDirection(), 48.0f);
+  return base + vec3(6.0f, 5.4f, 4.5f) * sun;
+}
+
+#endif

@@ -1,0 +1,144 @@
+// mcvLobes.glsl -- the phenomenological BSDF of section 5 (eqs 9-13) and its two estimators.
+//
+// Integrands over omega (DESIGN 1.6):
+//   f_d = (kd / pi)(n . omega),  f_s = ks C_s (r . omega)^s,  f_t = kt C_q (t . omega)^q,
+// reflection lobes zero where n . omega <= 0, Phong lobes truncated to the cone where the lobe is
+// >= T (the support of the focused sampler) and normalised over it:
+//   C_s = (s + 1) / (2 pi (1 - T^((s + 1) / s))).
+// Estimators: MCV_ESTIMATOR_PAPER averages the unnormalised lobes kd (n.w), ks (r.w)^s,
+// kt (t.w)^q with no pdf (the paper's look); MCV_ESTIMATOR_UNBIASED weights by the exact pdf so
+// the mean converges to the integrals above (a white furnace returns kd, ks, kt).
+#ifndef MCV_LOBES_GLSL
+#define MCV_LOBES_GLSL
+
+#define MCV_ESTIMATOR_PAPER 0
+#define MCV_ESTIMATOR_UNBIASED 1
+
+// Below this focus weight the cone is narrower than about 1e-5 rad, finer than float directions
+// resolve: the lobe is sampled as a mirror (delta) lobe with weight k, never dividing by alpha^2.
+#define MCV_DELTA_ALPHA 1.0e-5f
+
+// eq 12: r = 2 n (n . v) - v.
+MCV_FN vec3 mcvReflect(vec3 n, vec3 v)
+{
+  return 2.0f * dot(n, v) * n - v;
+}
+
+// Snell refraction of the view ray -v through a surface whose unit normal n faces the viewer.
+// etaRatio = eta_incident / eta_transmitted. On total internal reflection t = r and it returns
+// false (the caller counts it); never NaN.
+MCV_FN bool mcvRefract(vec3 v, vec3 n, float etaRatio, MCV_OUT(vec3) t)
+{
+  float cosI = clamp(dot(n, v), 0.0f, 1.0f);
+  float k = 1.0f - etaRatio * etaRatio * (1.0f - cosI * cosI);
+  if (k < 0.0f)
+  {
+    t = mcvReflect(n, v);
+    return false;
+  }
+  t = normalize(-etaRatio * v + (etaRatio * cosI - sqrt(k)) * n);
+  return true;
+}
+
+// Schlick's Fresnel approximation F = F0 + (1 - F0)(1 - cos)^5.
+MCV_FN float mcvFresnelSchlick(float cosTheta, float f0)
+{
+  float m = 1.0f - clamp(cosTheta, 0.0f, 1.0f);
+  float m2 = m * m;
+  return f0 + (1.0f - f0) * m2 * m2 * m;
+}
+
+// F0 = ((eta - 1) / (eta + 1))^2, or the material's own F0 when eta = 1 (no refraction).
+MCV_FN float mcvFresnelF0(float ior, float materialF0)
+{
+  if (ior == 1.0f)
+  {
+    return materialF0;
+  }
+  float r = (ior - 1.0f) / (ior + 1.0f);
+  return r * r;
+}
+
+// 2 pi alpha^2 C_s = (s + 1) alpha^2 / (1 - T^((s + 1) / s)): the O(1) factor of the focused
+// lobe's weight f / pdf (alpha^2 ~ -2 ln T / s cancels C_s ~ s for huge s).
+MCV_FN float mcvFocusedLobeScale(float s, float T, float alpha)
+{
+  if (s <= 0.0f || T <= 0.0f)
+  {
+    return (s + 1.0f) * alpha * alpha;
+  }
+  float oneMinusTPow = -mcvExpm1(mcvLogThreshold(T) * (1.0f + 1.0f / s));
+  return (s + 1.0f) * alpha * alpha / oneMinusTPow;
+}
+
+// Samples the truncated Phong lobe k C (h . omega)^s around h with the focus warp (eqs 3-6) and
+// returns the estimator's weight; the direction goes to dir. For the unbiased estimator
+//   f / pdf = k (2 pi alpha^2 C) (h . omega)^s (r_H . omega) / d^2,  d = |alpha r_H + (1-alpha) h|.
+MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, float u1, float u2, int estimator,
+  MCV_OUT(vec3) dir)
+{
+  float alpha = mcvFocusAlpha(mcvLobeHalfAngle(s, T));
+  if (alpha < MCV_DELTA_ALPHA)
+  {
+    dir = h;
+    return k;
+  }
+  vec3 rH;
+  dir = mcvSampleFocus(u1, u2, h, alpha, rH);
+  float lobe = mcvPowCos(h, dir, s);
+  if (estimator == MCV_ESTIMATOR_PAPER)
+  {
+    return k * lobe;
+  }
+  vec3 m = alpha * rH + (1.0f - alpha) * h;
+  return k * (mcvFocusedLobeScale(s, T, alpha) * lobe * max(dot(rH, dir), 0.0f) / dot(m, m));
+}
+
+// Diffuse lobe (eq 10) sampled by the hemisphere flip (eq 2). Unbiased weight:
+// (kd / pi)(n . w) / (1 / 2pi) = 2 kd (n . w); paper: kd (n . w).
+MCV_FN vec3 mcvSampleDiffuse(vec3 n, vec3 kd, float u1, float u2, int estimator, MCV_OUT(vec3) dir)
+{
+  dir = mcvFlipToHemisphere(mcvSampleUniformSphere(u1, u2), n);
+  float c = max(dot(n, dir), 0.0f);
+  return estimator == MCV_ESTIMATOR_PAPER ? kd * c : kd * (2.0f * c);
+}
+
+// Specular lobe (eq 11) around r = reflect(v) (eq 12); zero below the horizon of n.
+MCV_FN vec3 mcvSampleSpecular(vec3 n, vec3 v, vec3 ks, float s, float T, float u1, float u2,
+  int estimator, MCV_OUT(vec3) dir)
+{
+  vec3 weight = mcvSamplePhongLobe(mcvReflect(n, v), ks, s, T, u1, u2, estimator, dir);
+  return dot(n, dir) > 0.0f ? weight : vec3(0.0f);
+}
+
+// Transmission lobe (eq 13) around t (-v, or the refracted direction).
+MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, float u1, float u2,
+  int estimator, MCV_OUT(vec3) dir)
+{
+  return mcvSamplePhongLobe(t, kt, q, T, u1, u2, estimator, dir);
+}
+
+// eq 8: n = g / |g| turned towards the viewer (v points to the eye); signedMagnitude = -|g| when
+// turned. Scaled by the largest component so neither 1e-30 nor 1e30 data under- or overflows.
+// |g| <= minGradient: n = v and signedMagnitude = 0, which flags the pixel.
+MCV_FN vec3 mcvShadingNormal(vec3 g, vec3 v, float minGradient, MCV_OUT(float) signedMagnitude)
+{
+  float m = max(abs(g.x), max(abs(g.y), abs(g.z)));
+  if (!(m > minGradient) || isinf(m))
+  {
+    signedMagnitude = 0.0f;
+    return v;
+  }
+  vec3 gs = g / m;
+  float len = length(gs);
+  vec3 n = gs / len;
+  signedMagnitude = m * len;
+  if (dot(n, v) < 0.0f)
+  {
+    n = -n;
+    signedMagnitude = -signedMagnitude;
+  }
+  return n;
+}
+
+#endif

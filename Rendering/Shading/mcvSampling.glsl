@@ -1,0 +1,114 @@
+// mcvSampling.glsl -- the paper's direction samplers (section 4) with their exact pdfs.
+#ifndef MCV_SAMPLING_GLSL
+#define MCV_SAMPLING_GLSL
+
+// Uniform direction on the unit sphere by the exact area-preserving warp (the paper's rejection
+// sampler has the same distribution but a random number of draws): z = 1 - 2 u1, phi = 2 pi u2.
+MCV_FN vec3 mcvSampleUniformSphere(float u1, float u2)
+{
+  float z = 1.0f - 2.0f * u1;
+  float r = sqrt(max(0.0f, 1.0f - z * z));
+  float phi = MCV_TWO_PI * u2;
+  return vec3(r * cos(phi), r * sin(phi), z);
+}
+
+MCV_FN float mcvUniformSpherePdf()
+{
+  return MCV_INV_FOUR_PI;
+}
+
+// eq 2: r_H(n) = sgn(n . r_S) r_S, uniform on the hemisphere around n (pdf 1 / 2pi).
+MCV_FN vec3 mcvFlipToHemisphere(vec3 rS, vec3 n)
+{
+  return dot(n, rS) < 0.0f ? -rS : rS;
+}
+
+MCV_FN float mcvHemispherePdf(vec3 w, vec3 n)
+{
+  return dot(w, n) >= 0.0f ? MCV_INV_TWO_PI : 0.0f;
+}
+
+// ln T, accurate both for tiny T and for T close to 1 (where 1 - T carries the information).
+MCV_FN float mcvLogThreshold(float T)
+{
+  return T < 0.5f ? log(T) : mcvLog1p(T - 1.0f);
+}
+
+// eq 4-5: gamma_max = arccos(T^(1/s)), the half-angle of the cone where cos^s(gamma) >= T.
+// Written as 2 asin(sqrt((1 - T^(1/s)) / 2)) with 1 - T^(1/s) = -expm1(ln T / s) so that it does
+// not cancel for huge s. Limits: s <= 0 or T <= 0 give the hemisphere (pi/2); s = inf or T >= 1
+// give the mirror direction (0).
+MCV_FN float mcvLobeHalfAngle(float s, float T)
+{
+  if (s <= 0.0f || T <= 0.0f)
+  {
+    return MCV_HALF_PI;
+  }
+  if (isinf(s) || T >= 1.0f)
+  {
+    return 0.0f;
+  }
+  float oneMinusCos = min(-mcvExpm1(mcvLogThreshold(T) / s), 1.0f);
+  return 2.0f * asin(sqrt(0.5f * oneMinusCos));
+}
+
+// eq 6: alpha = (1 + tan(gamma - pi/4)) / 2, rewritten as tan(g) / (1 + tan(g)) =
+// sin(g) / (sin(g) + cos(g)) so that small cones do not cancel. gamma = atan(alpha / (1 - alpha))
+// is the cone's half-angle: the warp maps the hemisphere's rim to it.
+MCV_FN float mcvFocusAlpha(float gammaMax)
+{
+  float s = sin(gammaMax);
+  float c = cos(gammaMax);
+  return s / (s + c);
+}
+
+// eq 3: r_P(h) = normalize(alpha r_H(h) + (1 - alpha) h).
+MCV_FN vec3 mcvFocusWarp(vec3 rH, vec3 h, float alpha)
+{
+  return normalize(alpha * rH + (1.0f - alpha) * h);
+}
+
+// One focused sample from two uniforms; rH (the hemisphere point) is returned for the weight.
+MCV_FN vec3 mcvSampleFocus(float u1, float u2, vec3 h, float alpha, MCV_OUT(vec3) rH)
+{
+  rH = mcvFlipToHemisphere(mcvSampleUniformSphere(u1, u2), h);
+  return mcvFocusWarp(rH, h, alpha);
+}
+
+// pdf of the focus warp in solid angle. The warp is the central projection, seen from the origin,
+// of the hemisphere {r_H : r_H . h >= 0} of the unit sphere centred at c = D h, D = (1 - alpha) /
+// alpha: omega = (r_H + c) / r with r = |r_H + c| = d / alpha, d = |alpha r_H + (1 - alpha) h|.
+// Projecting area to solid angle, d(omega) = (r_H . omega) dA / r^2, so
+//   pdf(omega) = (1 / 2pi) r^2 / (r_H . omega) = d^2 / (2 pi alpha^2 (r_H . omega)).
+// Given omega at angle theta from h, r is the far root of |r omega - c| = 1:
+//   r_H . omega = sqrt(1 - D^2 sin^2 theta),  r = D cos theta + r_H . omega,
+// and the support (r_H . h = r cos theta - D >= 0) is the cone theta <= atan(1 / D) = gamma_max.
+MCV_FN float mcvFocusPdf(vec3 w, vec3 h, float alpha)
+{
+  float cosTheta = dot(w, h);
+  if (cosTheta <= 0.0f || alpha <= 0.0f)
+  {
+    return 0.0f; // alpha = 0 is a delta lobe: no density
+  }
+  if (alpha >= 1.0f)
+  {
+    return MCV_INV_TWO_PI;
+  }
+  float D = (1.0f - alpha) / alpha;
+  vec3 crossWH = cross(w, h);
+  float sin2Theta = dot(crossWH, crossWH);
+  float disc = 1.0f - D * D * sin2Theta;
+  if (disc <= 0.0f)
+  {
+    return 0.0f;
+  }
+  float rHDotW = sqrt(disc);
+  float r = D * cosTheta + rHDotW;
+  if (r * cosTheta < D)
+  {
+    return 0.0f;
+  }
+  return r * r / (MCV_TWO_PI * rHDotW);
+}
+
+#endif

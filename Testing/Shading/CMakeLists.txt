@@ -1,0 +1,16 @@
+add_executable(TestShading TestShadingSamplers.cxx TestShadingLobes.cxx)
+target_include_directories(TestShading PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)
+target_link_libraries(TestShading PRIVATE MCVolume::Shading GTest::gtest GTest::gtest_main)
+gtest_discover_tests(TestShading TEST_PREFIX "Shading." PROPERTIES LABELS shading)
+
+# The shared model must also be valid GLSL: concatenate it behind a small fragment shader and let
+# glslangValidator compile it.
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+add_test(NAME Shading.CompilesAsGLSL
+  COMMAND ${CMAKE_COMMAND}
+    -DVALIDATOR=${GLSLANG_VALIDATOR}
+    "-DSOURCES=${MCV_SHADING_GLSL}"
+    -DMAIN=${CMAKE_CURRENT_SOURCE_DIR}/TestShadingGLSL.frag
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/TestShadingGLSL.frag
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/CompileGLSL.cmake)
+set_tests_properties(Shading.CompilesAsGLSL PROPERTIES LABELS shading)

@@ -1,0 +1,36 @@
+// Calls every shared function once so that the GLSL compiler type-checks all of them.
+layout(location = 0) out vec4 fragColor;
+uniform vec3 uDir;
+uniform float uS;
+uniform int uEstimator;
+void main()
+{
+  uint pixel = uint(gl_FragCoord.x) + 4096u * uint(gl_FragCoord.y);
+  float u1 = mcvRandom(pixel, 0u, 0u, 1u);
+  float u2 = mcvRandom(pixel, 0u, 1u, 1u);
+  vec3 n = normalize(uDir);
+  float gmag;
+  vec3 sn = mcvShadingNormal(uDir, vec3(0.0f, 0.0f, 1.0f), 1e-20f, gmag);
+  vec3 d1;
+  vec3 d2;
+  vec3 d3;
+  vec3 wd = mcvSampleDiffuse(sn, vec3(0.8f), u1, u2, uEstimator, d1);
+  vec3 ws = mcvSampleSpecular(sn, n, vec3(0.2f), uS, 0.1f, u1, u2, uEstimator, d2);
+  vec3 t;
+  bool refracted = mcvRefract(n, sn, 1.0f / 1.5f, t);
+  vec3 wt = mcvSampleTransmission(t, vec3(0.5f), uS, 0.1f, u1, u2, uEstimator, d3);
+  float pdf = mcvFocusPdf(d2, n, 0.3f) + mcvHemispherePdf(d1, sn) + mcvUniformSpherePdf();
+  vec2 uv = mcvDirectionToEquirect(d1, 0.5f);
+  vec3 back = mcvEquirectToDirection(uv, 0.5f);
+  vec2 st;
+  int face = mcvCubeFace(back, st);
+  float f = mcvFresnelSchlick(dot(sn, n), mcvFresnelF0(1.5f, 0.04f));
+  vec3 sky = mcvSkyRadiance(d2);
+  vec3 c = mcvComposite(wd + ws, f, wt * sky, 0.5f);
+  vec3 b1;
+  vec3 b2;
+  mcvOrthonormalBasis(n, b1, b2);
+  float e = mcvExpm1(u1) + mcvLog1p(u2) + mcvPowCos(n, d2, uS) + gmag + pdf + float(face) +
+    st.x + (refracted ? 1.0f : 0.0f) + (mcvIsFiniteFloat(u1) ? 0.0f : 1.0f) + b1.x + b2.y;
+  fragColor = vec4(c, e);
+}

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every Debian package MCVolume's build, tests and benchmarks need (Debian 12).
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ git pkg-config
+  libvtk9-dev python3-vtk9 python3-numpy python3-matplotlib
+  libembree-dev libtbb-dev libopenexr-dev libglm-dev
+  nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
+  glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends "${missing[@]}"
+fi
