@@ -75,8 +75,8 @@ MCV_FN vec3 mcvSkyRadiance(vec3 w)
   float z = clamp(w.z, -1.0f, 1.0f);
   vec3 sky = mix(horizon, zenith, sqrt(max(z, 0.0f)));
   vec3 base = z >= 0.0f ? sky : mix(0.6f * horizon, ground, min(-8.0f * z, 1.0f));
-  float sun = mcvPowCos(w, mcvSkySunDirection(), 48.0f);
-  return base + vec3(6.0f, 5.4f, 4.5f) * sun;
+  float sun = mcvPowCos(w, mcvSkySunDirection(), 16.0f);
+  return base + vec3(2.0f, 1.8f, 1.5f) * sun;
 }
 
 #endif

@@ -1,0 +1,4 @@
+add_executable(mcvolume-render mcvolume-render.cxx mcvScene.cxx)
+target_link_libraries(mcvolume-render PRIVATE
+  MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore
+  VTK::IOImage VTK::RenderingCore nlohmann_json::nlohmann_json CLI11::CLI11)

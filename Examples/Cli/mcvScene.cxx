@@ -1,0 +1,456 @@
+#include "mcvScene.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+namespace mcvcli
+{
+namespace
+{
+using nlohmann::json;
+const double kInf = std::numeric_limits<double>::infinity();
+
+struct SceneError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] void Fail(const std::string& key, const std::string& what)
+{
+  throw SceneError("scene key '" + key + "': " + what);
+}
+
+void Keys(const json& j, const std::string& path, const std::set<std::string>& allowed)
+{
+  if (!j.is_object())
+  {
+    Fail(path, "must be an object");
+  }
+  for (auto it = j.begin(); it != j.end(); ++it)
+  {
+    if (!allowed.count(it.key()))
+    {
+      Fail(path.empty() ? it.key() : path + "." + it.key(), "unknown key");
+    }
+  }
+}
+
+std::string Join(const std::string& path, const std::string& key)
+{
+  return path.empty() ? key : path + "." + key;
+}
+
+void Number(const json& j, const std::string& path, const std::string& key, double lo, double hi,
+  double& out)
+{
+  if (!j.contains(key))
+  {
+    return;
+  }
+  const json& v = j[key];
+  if (!v.is_number())
+  {
+    Fail(Join(path, key), "must be a number");
+  }
+  const double x = v.get<double>();
+  if (!(x >= lo && x <= hi))
+  {
+    Fail(Join(path, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+        "], got " + std::to_string(x));
+  }
+  out = x;
+}
+
+void Integer(const json& j, const std::string& path, const std::string& key, int lo, int hi, int& out)
+{
+  if (!j.contains(key))
+  {
+    return;
+  }
+  if (!j[key].is_number_integer())
+  {
+    Fail(Join(path, key), "must be an integer");
+  }
+  const long long x = j[key].get<long long>();
+  if (x < lo || x > hi)
+  {
+    Fail(Join(path, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+        "], got " + std::to_string(x));
+  }
+  out = static_cast<int>(x);
+}
+
+void Text(const json& j, const std::string& path, const std::string& key,
+  const std::set<std::string>& choices, std::string& out)
+{
+  if (!j.contains(key))
+  {
+    return;
+  }
+  if (!j[key].is_string())
+  {
+    Fail(Join(path, key), "must be a string");
+  }
+  const std::string s = j[key].get<std::string>();
+  if (!choices.empty() && !choices.count(s))
+  {
+    std::string list;
+    for (const auto& c : choices)
+    {
+      list += (list.empty() ? "" : ", ") + c;
+    }
+    Fail(Join(path, key), "must be one of " + list + ", got '" + s + "'");
+  }
+  out = s;
+}
+
+void Vector(const json& j, const std::string& path, const std::string& key, double lo, double hi,
+  Vec3& out, bool& given)
+{
+  if (!j.contains(key))
+  {
+    return;
+  }
+  const json& v = j[key];
+  if (v.is_number())
+  {
+    // A single number means a grey colour.
+    double x = 0;
+    Number(j, path, key, lo, hi, x);
+    out = { x, x, x };
+    given = true;
+    return;
+  }
+  if (!v.is_array() || v.size() != 3)
+  {
+    Fail(Join(path, key), "must be a number or an array of 3 numbers");
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    if (!v[i].is_number() || !(v[i].get<double>() >= lo && v[i].get<double>() <= hi))
+    {
+      Fail(Join(path, key) + "[" + std::to_string(i) + "]",
+        "must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    out[i] = v[i].get<double>();
+  }
+  given = true;
+}
+
+void Vector(const json& j, const std::string& path, const std::string& key, double lo, double hi, Vec3& out)
+{
+  bool given = false;
+  Vector(j, path, key, lo, hi, out, given);
+}
+
+void Boolean(const json& j, const std::string& path, const std::string& key, bool& out)
+{
+  if (!j.contains(key))
+  {
+    return;
+  }
+  if (!j[key].is_boolean())
+  {
+    Fail(Join(path, key), "must be true or false");
+  }
+  out = j[key].get<bool>();
+}
+
+void ParseVolume(const json& j, Scene& scene)
+{
+  Keys(j, "volume", { "path", "phantom", "dimensions", "spacing" });
+  if (j.contains("path") && j.contains("phantom"))
+  {
+    Fail("volume", "give either 'path' or 'phantom', not both");
+  }
+  Text(j, "volume", "path", {}, scene.VolumePath);
+  Text(j, "volume", "phantom",
+    { "sphere", "skin-and-bone", "trilinear", "plane", "corner" }, scene.Phantom);
+  if (j.contains("dimensions"))
+  {
+    const json& d = j["dimensions"];
+    if (!d.is_array() || d.size() != 3)
+    {
+      Fail("volume.dimensions", "must be an array of 3 integers");
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      if (!d[i].is_number_integer() || d[i].get<int>() < 2 || d[i].get<int>() > 2048)
+      {
+        Fail("volume.dimensions[" + std::to_string(i) + "]", "must be an integer in [2, 2048]");
+      }
+      scene.PhantomDimensions[i] = d[i].get<int>();
+    }
+  }
+  Vector(j, "volume", "spacing", 1e-9, 1e9, scene.PhantomSpacing);
+}
+
+void ParseSurfaces(const json& j, Scene& scene)
+{
+  if (!j.is_array() || j.empty() || j.size() > 4)
+  {
+    Fail("isosurfaces", "must be an array of 1 to 4 surfaces");
+  }
+  scene.Surfaces.clear();
+  for (size_t i = 0; i < j.size(); ++i)
+  {
+    const std::string path = "isosurfaces[" + std::to_string(i) + "]";
+    Keys(j[i], path, { "value", "kd", "ks", "kt", "s", "q", "ior", "f0", "opacity", "s_gradient_scale" });
+    if (!j[i].contains("value"))
+    {
+      Fail(path + ".value", "is required");
+    }
+    SurfaceSpec s;
+    Number(j[i], path, "value", -std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), s.Value);
+    Vector(j[i], path, "kd", 0.0, 1e3, s.Kd);
+    Vector(j[i], path, "ks", 0.0, 1e3, s.Ks);
+    Vector(j[i], path, "kt", 0.0, 1e3, s.Kt);
+    Number(j[i], path, "s", 0.0, kInf, s.S);
+    Number(j[i], path, "q", 0.0, kInf, s.Q);
+    Number(j[i], path, "ior", 1e-3, 1e3, s.Ior);
+    Number(j[i], path, "f0", 0.0, 1.0, s.F0);
+    Number(j[i], path, "opacity", 0.0, 1.0, s.Opacity);
+    Number(j[i], path, "s_gradient_scale", 0.0, 1e12, s.SGradientScale);
+    scene.Surfaces.push_back(s);
+  }
+  scene.SurfacesGiven = true;
+}
+
+void ParseAttenuation(const json& j, Scene& scene)
+{
+  Keys(j, "attenuation", { "tau", "opacity", "unit_distance" });
+  if (j.contains("tau") && j.contains("opacity"))
+  {
+    Fail("attenuation", "give either 'tau' or 'opacity', not both");
+  }
+  Number(j, "attenuation", "tau", 1e-300, 1.0, scene.Tau);
+  if (!(scene.Tau > 0.0))
+  {
+    Fail("attenuation.tau", "must be in (0, 1]");
+  }
+  Number(j, "attenuation", "unit_distance", 1e-12, 1e12, scene.UnitDistance);
+  if (j.contains("opacity"))
+  {
+    const json& o = j["opacity"];
+    if (!o.is_array() || o.empty())
+    {
+      Fail("attenuation.opacity", "must be a non-empty array of [scalar, opacity] points");
+    }
+    for (size_t i = 0; i < o.size(); ++i)
+    {
+      const std::string path = "attenuation.opacity[" + std::to_string(i) + "]";
+      if (!o[i].is_array() || o[i].size() != 2 || !o[i][0].is_number() || !o[i][1].is_number())
+      {
+        Fail(path, "must be a [scalar, opacity] pair of numbers");
+      }
+      const double a = o[i][1].get<double>();
+      if (!(a >= 0.0 && a <= 1.0))
+      {
+        Fail(path, "opacity must be in [0, 1]");
+      }
+      scene.OpacityPoints.emplace_back(o[i][0].get<double>(), a);
+    }
+    scene.AttenuationFromOpacity = true;
+  }
+}
+
+void ParseEnvironment(const json& j, Scene& scene)
+{
+  if (j.is_string())
+  {
+    const std::string s = j.get<std::string>();
+    if (s != "sky")
+    {
+      Fail("environment", "a string environment must be \"sky\"; use {\"path\": ...} for files");
+    }
+    scene.EnvironmentKind = "sky";
+    return;
+  }
+  Keys(j, "environment", { "path", "cube", "sky", "color", "rotation", "intensity" });
+  int sources = j.contains("path") + j.contains("cube") + j.contains("sky") + j.contains("color");
+  if (sources > 1)
+  {
+    Fail("environment", "give one of 'path', 'cube', 'sky' or 'color'");
+  }
+  if (j.contains("path"))
+  {
+    Text(j, "environment", "path", {}, scene.EnvironmentPath);
+    scene.EnvironmentKind = "file";
+  }
+  if (j.contains("cube"))
+  {
+    Text(j, "environment", "cube", {}, scene.EnvironmentPath);
+    scene.EnvironmentKind = "file";
+  }
+  if (j.contains("sky"))
+  {
+    bool sky = true;
+    Boolean(j, "environment", "sky", sky);
+    if (!sky)
+    {
+      Fail("environment.sky", "must be true when given");
+    }
+    scene.EnvironmentKind = "sky";
+  }
+  if (j.contains("color"))
+  {
+    Vector(j, "environment", "color", 0.0, 1e30, scene.EnvironmentColor);
+    scene.EnvironmentKind = "color";
+  }
+  Number(j, "environment", "rotation", -1e6, 1e6, scene.EnvironmentRotation);
+  Number(j, "environment", "intensity", 0.0, 1e30, scene.EnvironmentIntensity);
+}
+
+void ParseCamera(const json& j, Scene& scene)
+{
+  Keys(j, "camera", { "position", "focal_point", "view_up", "view_angle", "parallel_scale" });
+  const double big = 1e30;
+  Vector(j, "camera", "position", -big, big, scene.Position, scene.HasPosition);
+  Vector(j, "camera", "focal_point", -big, big, scene.FocalPoint, scene.HasFocalPoint);
+  Vector(j, "camera", "view_up", -big, big, scene.ViewUp);
+  Number(j, "camera", "view_angle", 1e-6, 179.0, scene.ViewAngle);
+  Number(j, "camera", "parallel_scale", 1e-12, big, scene.ParallelScale);
+  if (j.contains("view_angle") && j.contains("parallel_scale"))
+  {
+    Fail("camera", "give either 'view_angle' (perspective) or 'parallel_scale' (parallel)");
+  }
+  if (scene.ViewUp[0] == 0 && scene.ViewUp[1] == 0 && scene.ViewUp[2] == 0)
+  {
+    Fail("camera.view_up", "must not be zero");
+  }
+}
+
+void ParsePasses(const json& j, Scene& scene)
+{
+  Keys(j, "passes", { "beauty", "ao", "sss", "composite" });
+  if (j.contains("beauty"))
+  {
+    Keys(j["beauty"], "passes.beauty", { "diffuse", "specular" });
+    Integer(j["beauty"], "passes.beauty", "diffuse", 0, 65536, scene.Diffuse);
+    Integer(j["beauty"], "passes.beauty", "specular", 0, 65536, scene.Specular);
+  }
+  if (j.contains("ao"))
+  {
+    Keys(j["ao"], "passes.ao", { "rays", "steps", "step" });
+    Integer(j["ao"], "passes.ao", "rays", 0, 65536, scene.AORays);
+    Integer(j["ao"], "passes.ao", "steps", 1, 4096, scene.AOSteps);
+    Number(j["ao"], "passes.ao", "step", 1e-3, 1e3, scene.AOStep);
+  }
+  if (j.contains("sss"))
+  {
+    Keys(j["sss"], "passes.sss", { "mode", "primary", "secondary" });
+    Text(j["sss"], "passes.sss", "mode", { "accurate", "fast" }, scene.SSSMode);
+    Integer(j["sss"], "passes.sss", "primary", 0, 65536, scene.SSSPrimary);
+    Integer(j["sss"], "passes.sss", "secondary", 1, 65536, scene.SSSSecondary);
+  }
+  if (j.contains("composite"))
+  {
+    Keys(j["composite"], "passes.composite", { "weight", "background" });
+    Text(j["composite"], "passes.composite", "weight", { "fresnel", "opacity" }, scene.CompositeWeight);
+    Boolean(j["composite"], "passes.composite", "background", scene.Background);
+  }
+}
+
+void ParseSampling(const json& j, Scene& scene)
+{
+  Keys(j, "sampling", { "estimator", "lobe_threshold", "step_factor", "bisection", "seed", "iterations" });
+  Text(j, "sampling", "estimator", { "paper", "unbiased" }, scene.Estimator);
+  Number(j, "sampling", "lobe_threshold", 0.0, 1.0, scene.LobeThreshold);
+  Number(j, "sampling", "step_factor", 1e-3, 4.0, scene.StepFactor);
+  Integer(j, "sampling", "bisection", 0, 32, scene.Bisection);
+  int seed = 0;
+  Integer(j, "sampling", "seed", 0, std::numeric_limits<int>::max(), seed);
+  scene.Seed = static_cast<unsigned>(seed);
+  Integer(j, "sampling", "iterations", 1, 1 << 24, scene.Iterations);
+}
+} // namespace
+
+bool ParseScene(const json& document, Scene& scene, std::string& error)
+{
+  try
+  {
+    Keys(document, "", { "volume", "isosurfaces", "attenuation", "environment", "camera", "image",
+                         "passes", "sampling", "preset" });
+    if (document.contains("volume"))
+    {
+      ParseVolume(document["volume"], scene);
+    }
+    if (document.contains("isosurfaces"))
+    {
+      ParseSurfaces(document["isosurfaces"], scene);
+    }
+    if (document.contains("attenuation"))
+    {
+      ParseAttenuation(document["attenuation"], scene);
+    }
+    if (document.contains("environment"))
+    {
+      ParseEnvironment(document["environment"], scene);
+    }
+    if (document.contains("camera"))
+    {
+      ParseCamera(document["camera"], scene);
+    }
+    if (document.contains("image"))
+    {
+      Keys(document["image"], "image", { "width", "height" });
+      Integer(document["image"], "image", "width", 1, 16384, scene.Width);
+      Integer(document["image"], "image", "height", 1, 16384, scene.Height);
+    }
+    if (document.contains("passes"))
+    {
+      ParsePasses(document["passes"], scene);
+    }
+    if (document.contains("sampling"))
+    {
+      ParseSampling(document["sampling"], scene);
+    }
+    Text(document, "", "preset", { "preview", "final" }, scene.Preset);
+  }
+  catch (const SceneError& e)
+  {
+    error = e.what();
+    return false;
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    error = std::string("scene: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool ParseSize(const std::string& text, int& width, int& height)
+{
+  const size_t x = text.find_first_of("xX");
+  if (x == std::string::npos)
+  {
+    return false;
+  }
+  try
+  {
+    size_t used = 0;
+    const int w = std::stoi(text.substr(0, x), &used);
+    if (used != x)
+    {
+      return false;
+    }
+    const std::string rest = text.substr(x + 1);
+    const int h = std::stoi(rest, &used);
+    if (used != rest.size() || w < 1 || h < 1 || w > 16384 || h > 16384)
+    {
+      return false;
+    }
+    width = w;
+    height = h;
+    return true;
+  }
+  catch (const std::exception&)
+  {
+    return false;
+  }
+}
+
+} // namespace mcvcli

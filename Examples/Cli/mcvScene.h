@@ -1,0 +1,77 @@
+// mcvScene.h -- the command-line renderer's scene description (JSON, every key documented in the
+// README) and its validation. Unknown keys and out-of-range values are errors naming the key.
+#ifndef mcvScene_h
+#define mcvScene_h
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mcvcli
+{
+using Vec3 = std::array<double, 3>;
+
+struct SurfaceSpec
+{
+  double Value = 0.0;
+  Vec3 Kd{ 0.8, 0.8, 0.8 };
+  Vec3 Ks{ 0.2, 0.2, 0.2 };
+  Vec3 Kt{ 0.0, 0.0, 0.0 };
+  double S = 32.0, Q = 8.0, Ior = 1.0, F0 = 0.04, Opacity = 1.0, SGradientScale = 0.0;
+};
+
+struct Scene
+{
+  // volume
+  std::string VolumePath;              // a file, or empty for a phantom
+  std::string Phantom = "skin-and-bone";
+  std::array<int, 3> PhantomDimensions{ 96, 96, 96 };
+  Vec3 PhantomSpacing{ 1.0, 1.0, 1.0 };
+  // surfaces (empty: defaults for the volume)
+  std::vector<SurfaceSpec> Surfaces;
+  bool SurfacesGiven = false;
+  // attenuation
+  bool AttenuationFromOpacity = false;
+  double Tau = 0.99;
+  double UnitDistance = 1.0;
+  std::vector<std::pair<double, double>> OpacityPoints;
+  // environment: "sky", "color", "file" (equirectangular or cube folder)
+  std::string EnvironmentKind = "sky";
+  std::string EnvironmentPath;
+  Vec3 EnvironmentColor{ 1.0, 1.0, 1.0 };
+  double EnvironmentRotation = 0.0;
+  double EnvironmentIntensity = 1.0;
+  // camera (unset parts are framed automatically)
+  bool HasPosition = false, HasFocalPoint = false;
+  Vec3 Position{ 0, 0, 0 }, FocalPoint{ 0, 0, 0 }, ViewUp{ 0, 0, 1 };
+  double ViewAngle = 30.0;
+  double ParallelScale = 0.0; // > 0: parallel projection
+  // image
+  int Width = 512, Height = 512;
+  // passes: -1 keeps the preset's count
+  int Diffuse = -1, Specular = -1, AORays = -1, AOSteps = -1, SSSPrimary = -1, SSSSecondary = -1;
+  double AOStep = 2.0;
+  std::string SSSMode = "accurate";
+  std::string CompositeWeight = "fresnel";
+  bool Background = true;
+  // sampling
+  std::string Estimator = "unbiased";
+  double LobeThreshold = 0.1, StepFactor = 0.5;
+  int Bisection = 6;
+  unsigned Seed = 0;
+  int Iterations = 1;
+  std::string Preset = "preview";
+};
+
+// Fills `scene` from a JSON document; false with a message naming the offending key.
+bool ParseScene(const nlohmann::json& document, Scene& scene, std::string& error);
+
+// Parses "WxH".
+bool ParseSize(const std::string& text, int& width, int& height);
+
+} // namespace mcvcli
+
+#endif

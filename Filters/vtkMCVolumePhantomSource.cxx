@@ -1,0 +1,156 @@
+#include "vtkMCVolumePhantomSource.h"
+
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+vtkStandardNewMacro(vtkMCVolumePhantomSource);
+
+namespace
+{
+const char* const kNames[] = { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform" };
+
+double Logistic(double x)
+{
+  return 1.0 / (1.0 + std::exp(-x));
+}
+} // namespace
+
+vtkMCVolumePhantomSource::vtkMCVolumePhantomSource()
+{
+  this->SetNumberOfInputPorts(0);
+}
+
+bool vtkMCVolumePhantomSource::SetPhantomByName(const char* name)
+{
+  for (int i = SPHERE; i <= UNIFORM; ++i)
+  {
+    if (name && std::strcmp(name, kNames[i]) == 0)
+    {
+      this->SetPhantom(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* vtkMCVolumePhantomSource::GetPhantomName(int phantom)
+{
+  return phantom >= SPHERE && phantom <= UNIFORM ? kNames[phantom] : "unknown";
+}
+
+double vtkMCVolumePhantomSource::GetRadius()
+{
+  double extent = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent = std::min(extent, (this->Dimensions[a] - 1) * this->Spacing[a]);
+  }
+  return 0.4 * extent;
+}
+
+double vtkMCVolumePhantomSource::Evaluate(double x, double y, double z)
+{
+  const double R = this->GetRadius();
+  switch (this->Phantom)
+  {
+    case SPHERE:
+      return 1000.0 * (1.0 - (x * x + y * y + z * z) / (R * R));
+    case TRILINEAR:
+      return x * y / R + z;
+    case PLANE:
+      return -z;
+    case CORNER:
+      return std::max(-x, -z);
+    case UNIFORM:
+      return 1.0;
+    default:
+    {
+      // A head-like ellipsoid whose radius wobbles by a few percent: skin at rho = 0.9, a bone
+      // shell between rho = 0.5 and 0.62, soft tissue elsewhere inside.
+      const double u = x / R, v = y / (0.86 * R), w = z / (1.1 * R);
+      const double noise = std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1) +
+        0.5 * std::sin(7.3 * u) * std::sin(6.1 * v + 1.0) * std::sin(5.9 * w + 0.3);
+      const double rho = std::sqrt(u * u + v * v + w * w) * (1.0 + 0.04 * noise);
+      const double skin = Logistic((0.9 - rho) / 0.02);
+      const double bone = Logistic((0.62 - rho) / 0.015) - Logistic((0.5 - rho) / 0.015);
+      return 1000.0 * skin + 1000.0 * bone;
+    }
+  }
+}
+
+int vtkMCVolumePhantomSource::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (this->Dimensions[a] < 2 || !(this->Spacing[a] > 0.0))
+    {
+      vtkErrorMacro("Phantom dimensions must be >= 2 and spacing > 0 along every axis.");
+      return 0;
+    }
+  }
+  vtkInformation* info = outputVector->GetInformationObject(0);
+  int extent[6] = { 0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0,
+    this->Dimensions[2] - 1 };
+  double origin[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    origin[a] = -0.5 * (this->Dimensions[a] - 1) * this->Spacing[a];
+  }
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  info->Set(vtkDataObject::SPACING(), this->Spacing, 3);
+  info->Set(vtkDataObject::ORIGIN(), origin, 3);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+  return 1;
+}
+
+int vtkMCVolumePhantomSource::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  const int* d = this->Dimensions;
+  output->SetDimensions(d[0], d[1], d[2]);
+  output->SetSpacing(this->Spacing);
+  double origin[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    origin[a] = -0.5 * (d[a] - 1) * this->Spacing[a];
+  }
+  output->SetOrigin(origin);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("density");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(d[0]) * d[1] * d[2]);
+  float* out = values->GetPointer(0);
+  for (int k = 0; k < d[2]; ++k)
+  {
+    for (int j = 0; j < d[1]; ++j)
+    {
+      for (int i = 0; i < d[0]; ++i)
+      {
+        *out++ = static_cast<float>(this->Evaluate(origin[0] + i * this->Spacing[0],
+          origin[1] + j * this->Spacing[1], origin[2] + k * this->Spacing[2]));
+      }
+    }
+  }
+  output->GetPointData()->SetScalars(values);
+  return 1;
+}
+
+void vtkMCVolumePhantomSource::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Phantom: " << GetPhantomName(this->Phantom) << "\n";
+  os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
+     << this->Dimensions[2] << "\n";
+  os << indent << "Spacing: " << this->Spacing[0] << " " << this->Spacing[1] << " "
+     << this->Spacing[2] << "\n";
+}

@@ -1,0 +1,536 @@
+#include "mcvReferenceVolume.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkPointData.h"
+#include "vtkType.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mcvref
+{
+namespace
+{
+const double kInfinity = std::numeric_limits<double>::infinity();
+
+// The cubic f(tau) = A tau^3 + B tau^2 + C tau + D that the trilinear interpolant of the cell
+// corners c[i + 2j + 4k] takes along p(tau) = p0 + tau d (cell-local p0). Each corner weight is a
+// product of three linear factors (1 - x or x), expanded here term by term.
+struct CellCubic
+{
+  double A = 0, B = 0, C = 0, D = 0;
+  CellCubic(const double c[8], const dvec3& p0, const dvec3& d)
+  {
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const bool i = corner & 1, j = corner & 2, k = corner & 4;
+      const double ax = i ? p0.x : 1.0 - p0.x, bx = i ? d.x : -d.x;
+      const double ay = j ? p0.y : 1.0 - p0.y, by = j ? d.y : -d.y;
+      const double az = k ? p0.z : 1.0 - p0.z, bz = k ? d.z : -d.z;
+      D += c[corner] * ax * ay * az;
+      C += c[corner] * (bx * ay * az + ax * by * az + ax * ay * bz);
+      B += c[corner] * (bx * by * az + bx * ay * bz + ax * by * bz);
+      A += c[corner] * bx * by * bz;
+    }
+  }
+  double operator()(double tau) const { return D + tau * (C + tau * (B + tau * A)); }
+};
+
+// Real roots of a x^2 + b x + c = 0 without cancellation (Numerical Recipes' q form).
+int SolveQuadratic(double a, double b, double c, double roots[2])
+{
+  if (a == 0.0)
+  {
+    if (b == 0.0)
+    {
+      return 0;
+    }
+    roots[0] = -c / b;
+    return 1;
+  }
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0)
+  {
+    return 0;
+  }
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  if (q == 0.0)
+  {
+    roots[0] = 0.0;
+    return 1;
+  }
+  roots[0] = q / a;
+  roots[1] = c / q;
+  if (roots[0] > roots[1])
+  {
+    std::swap(roots[0], roots[1]);
+  }
+  return 2;
+}
+
+// First tau in (0, length] where (f(tau) >= iso) differs from its value at 0, or -1. The cubic is
+// split at its critical points into monotone pieces; each piece changes state at most once, and
+// bisection brackets that change to double precision.
+double FirstStateChange(const CellCubic& f, double iso, double length)
+{
+  double breaks[3];
+  int count = 0;
+  double roots[2];
+  const int n = SolveQuadratic(3.0 * f.A, 2.0 * f.B, f.C, roots);
+  for (int r = 0; r < n; ++r)
+  {
+    if (roots[r] > 0.0 && roots[r] < length)
+    {
+      breaks[count++] = roots[r];
+    }
+  }
+  breaks[count++] = length;
+  double a = 0.0;
+  const bool inside = f(0.0) >= iso;
+  for (int b = 0; b < count; ++b)
+  {
+    if ((f(breaks[b]) >= iso) != inside)
+    {
+      double lo = a, hi = breaks[b];
+      for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        ((f(mid) >= iso) == inside ? lo : hi) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    a = breaks[b];
+  }
+  return -1.0;
+}
+
+bool SupportedType(int type)
+{
+  switch (type)
+  {
+    case VTK_UNSIGNED_CHAR:
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_SHORT:
+    case VTK_SHORT:
+    case VTK_INT:
+    case VTK_FLOAT:
+    case VTK_DOUBLE:
+      return true;
+    default:
+      return false;
+  }
+}
+} // namespace
+
+bool ReferenceVolume::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why)
+{
+  if (!image)
+  {
+    why = "no input volume";
+    return false;
+  }
+  vtkDataArray* scalars = image->GetPointData() ? image->GetPointData()->GetScalars() : nullptr;
+  if (!scalars)
+  {
+    why = "the volume has no point scalars";
+    return false;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    why = "the volume's scalars have " + std::to_string(scalars->GetNumberOfComponents()) +
+      " components; one is needed";
+    return false;
+  }
+  if (!SupportedType(scalars->GetDataType()))
+  {
+    why = std::string("unsupported scalar type ") + scalars->GetDataTypeAsString() +
+      " (uint8, int8, uint16, int16, int32, float or double)";
+    return false;
+  }
+  image->GetDimensions(this->Dims);
+  if (this->Dims[0] < 2 || this->Dims[1] < 2 || this->Dims[2] < 2)
+  {
+    why = "the volume is " + std::to_string(this->Dims[0]) + "x" + std::to_string(this->Dims[1]) +
+      "x" + std::to_string(this->Dims[2]) + " voxels; at least 2 along each axis are needed";
+    return false;
+  }
+  const vtkIdType count = static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
+  if (scalars->GetNumberOfTuples() != count)
+  {
+    why = "the volume's scalar array does not match its extent";
+    return false;
+  }
+  double spacing[3], origin[3];
+  image->GetSpacing(spacing);
+  image->GetOrigin(origin);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a]))
+    {
+      why = "the volume's spacing must be positive and finite (axis " + std::to_string(a) +
+        " is " + std::to_string(spacing[a]) + ")";
+      return false;
+    }
+    if (!std::isfinite(origin[a]))
+    {
+      why = "the volume's origin is not finite";
+      return false;
+    }
+  }
+  this->Values.resize(static_cast<size_t>(count));
+  this->Range[0] = kInfinity;
+  this->Range[1] = -kInfinity;
+  for (vtkIdType i = 0; i < count; ++i)
+  {
+    const double v = scalars->GetComponent(i, 0);
+    if (!std::isfinite(v))
+    {
+      const int x = static_cast<int>(i % this->Dims[0]);
+      const int y = static_cast<int>((i / this->Dims[0]) % this->Dims[1]);
+      const int z = static_cast<int>(i / (static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1]));
+      why = "the volume has a NaN or infinite voxel at (" + std::to_string(x) + ", " +
+        std::to_string(y) + ", " + std::to_string(z) + ")";
+      return false;
+    }
+    this->Values[static_cast<size_t>(i)] = static_cast<float>(v);
+    this->Range[0] = std::min(this->Range[0], v);
+    this->Range[1] = std::max(this->Range[1], v);
+  }
+  // Index to world: world = U (origin + D diag(spacing) i), U the optional user matrix.
+  dmat3 direction(1.0);
+  const vtkMatrix3x3* dm = image->GetDirectionMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[c][r] = dm->GetElement(r, c);
+    }
+  }
+  dmat3 scale(1.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    scale[a][a] = spacing[a];
+  }
+  dmat3 user(1.0);
+  dvec3 translation(0.0);
+  if (userMatrix)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        user[c][r] = userMatrix->GetElement(r, c);
+      }
+      translation[r] = userMatrix->GetElement(r, 3);
+    }
+  }
+  this->Linear = user * direction * scale;
+  this->Offset = user * dvec3(origin[0], origin[1], origin[2]) + translation;
+  const double det = glm::determinant(this->Linear);
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+  {
+    why = "the volume's direction or user matrix is singular";
+    return false;
+  }
+  this->InverseLinear = glm::inverse(this->Linear);
+  this->GradientToWorld = glm::transpose(this->InverseLinear);
+  this->MinSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
+  return true;
+}
+
+Ray ReferenceVolume::WorldToIndexRay(const dvec3& origin, const dvec3& direction) const
+{
+  return Ray{ this->InverseLinear * (origin - this->Offset), this->InverseLinear * direction };
+}
+
+double ReferenceVolume::Sample(const dvec3& p) const
+{
+  double f[3];
+  int i0[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double x = std::clamp(p[a], 0.0, this->Dims[a] - 1.0);
+    i0[a] = std::min(static_cast<int>(x), this->Dims[a] - 2);
+    f[a] = x - i0[a];
+  }
+  double result = 0.0;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
+    const double w = (dx ? f[0] : 1 - f[0]) * (dy ? f[1] : 1 - f[1]) * (dz ? f[2] : 1 - f[2]);
+    result += w * this->Voxel(i0[0] + dx, i0[1] + dy, i0[2] + dz);
+  }
+  return result;
+}
+
+dvec3 ReferenceVolume::WorldGradient(const dvec3& p) const
+{
+  dvec3 g;
+  for (int a = 0; a < 3; ++a)
+  {
+    dvec3 e(0.0);
+    e[a] = 1.0;
+    g[a] = 0.5 * (this->Sample(p + e) - this->Sample(p - e));
+  }
+  return this->GradientToWorld * g;
+}
+
+bool ReferenceVolume::ClipToBox(const Ray& ray, double& t0, double& t1) const
+{
+  t0 = -kInfinity;
+  t1 = kInfinity;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double hi = this->Dims[a] - 1.0;
+    if (ray.Direction[a] == 0.0)
+    {
+      if (ray.Origin[a] < 0.0 || ray.Origin[a] > hi)
+      {
+        return false;
+      }
+      continue;
+    }
+    double ta = (0.0 - ray.Origin[a]) / ray.Direction[a];
+    double tb = (hi - ray.Origin[a]) / ray.Direction[a];
+    if (ta > tb)
+    {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
+bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1, const int lo[3],
+  const int hi[3], const Isovalues& isovalues, Crossing& crossing) const
+{
+  if (!(t0 < t1))
+  {
+    return false;
+  }
+  int cell[3], step[3];
+  double next[3], delta[3];
+  const dvec3 start = ray.Origin + t0 * ray.Direction;
+  for (int a = 0; a < 3; ++a)
+  {
+    cell[a] = std::clamp(static_cast<int>(std::floor(start[a])), lo[a], hi[a] - 1);
+    const double d = ray.Direction[a];
+    if (d > 0.0)
+    {
+      step[a] = 1;
+      next[a] = (cell[a] + 1 - ray.Origin[a]) / d;
+      delta[a] = 1.0 / d;
+    }
+    else if (d < 0.0)
+    {
+      step[a] = -1;
+      next[a] = (cell[a] - ray.Origin[a]) / d;
+      delta[a] = -1.0 / d;
+    }
+    else
+    {
+      step[a] = 0;
+      next[a] = kInfinity;
+      delta[a] = kInfinity;
+    }
+  }
+  double t = t0;
+  while (t < t1)
+  {
+    const int axis = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    const double tExit = std::min(std::max(next[axis], t), t1);
+    double c[8];
+    double cmin = kInfinity, cmax = -kInfinity;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      c[corner] = this->Voxel(cell[0] + (corner & 1), cell[1] + ((corner >> 1) & 1),
+        cell[2] + ((corner >> 2) & 1));
+      cmin = std::min(cmin, c[corner]);
+      cmax = std::max(cmax, c[corner]);
+    }
+    bool candidate = false;
+    for (int k = 0; k < isovalues.Count; ++k)
+    {
+      candidate |= cmin < isovalues.Values[k] && cmax >= isovalues.Values[k];
+    }
+    if (candidate && tExit > t)
+    {
+      const dvec3 p0 = ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]);
+      const CellCubic f(c, p0, ray.Direction);
+      double best = kInfinity;
+      int surface = -1;
+      for (int k = 0; k < isovalues.Count; ++k)
+      {
+        const double iso = isovalues.Values[k];
+        if (!(cmin < iso && cmax >= iso))
+        {
+          continue;
+        }
+        const double tau = FirstStateChange(f, iso, tExit - t);
+        if (tau >= 0.0 && tau < best)
+        {
+          best = tau;
+          surface = k;
+        }
+      }
+      if (surface >= 0)
+      {
+        crossing.T = t + best;
+        crossing.Surface = surface;
+        return true;
+      }
+    }
+    if (tExit >= t1)
+    {
+      break;
+    }
+    cell[axis] += step[axis];
+    if (cell[axis] < lo[axis] || cell[axis] >= hi[axis])
+    {
+      break;
+    }
+    next[axis] += delta[axis];
+    t = tExit;
+  }
+  return false;
+}
+
+bool ReferenceVolume::FirstCrossing(const Ray& ray, double t0, double t1,
+  const Isovalues& isovalues, Crossing& crossing) const
+{
+  double b0, b1;
+  if (!this->ClipToBox(ray, b0, b1))
+  {
+    return false;
+  }
+  const int lo[3] = { 0, 0, 0 };
+  const int hi[3] = { this->Dims[0] - 1, this->Dims[1] - 1, this->Dims[2] - 1 };
+  return this->FirstCrossingInCells(
+    ray, std::max(t0, b0), std::min(t1, b1), lo, hi, isovalues, crossing);
+}
+
+void ReferenceVolume::CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const
+{
+  minimum = std::numeric_limits<float>::infinity();
+  maximum = -minimum;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (int j = lo[1]; j <= hi[1]; ++j)
+    {
+      for (int i = lo[0]; i <= hi[0]; ++i)
+      {
+        const float v = this->Voxel(i, j, k);
+        minimum = std::min(minimum, v);
+        maximum = std::max(maximum, v);
+      }
+    }
+  }
+}
+
+void ReferenceVolume::SetConstantExtinction(double sigma)
+{
+  this->ConstantSigma = true;
+  this->Sigma = sigma;
+}
+
+void ReferenceVolume::SetExtinctionTable(
+  const std::vector<double>& table, double scalarMin, double scalarMax)
+{
+  this->ConstantSigma = false;
+  this->SigmaTable = table;
+  this->SigmaMin = scalarMin;
+  this->SigmaScale = scalarMax > scalarMin ? (table.size() - 1) / (scalarMax - scalarMin) : 0.0;
+}
+
+double ReferenceVolume::Extinction(double s) const
+{
+  const double x = std::clamp((s - this->SigmaMin) * this->SigmaScale, 0.0,
+    static_cast<double>(this->SigmaTable.size() - 1));
+  const size_t i = std::min(static_cast<size_t>(x), this->SigmaTable.size() - 2);
+  const double f = x - i;
+  return (1.0 - f) * this->SigmaTable[i] + f * this->SigmaTable[i + 1];
+}
+
+double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
+{
+  double b0, b1;
+  if (!this->ClipToBox(ray, b0, b1))
+  {
+    return 0.0;
+  }
+  t0 = std::max(t0, b0);
+  t1 = std::min(t1, b1);
+  if (!(t0 < t1))
+  {
+    return 0.0;
+  }
+  if (this->ConstantSigma)
+  {
+    return this->Sigma * (t1 - t0);
+  }
+  // Walk the cells as FirstCrossingInCells does; integrate each cell segment.
+  static const double nodes[3] = { -0.7745966692414834, 0.0, 0.7745966692414834 };
+  static const double weights[3] = { 5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0 };
+  const double indexLength = glm::length(ray.Direction);
+  int cell[3], step[3];
+  double next[3], delta[3];
+  const dvec3 start = ray.Origin + t0 * ray.Direction;
+  for (int a = 0; a < 3; ++a)
+  {
+    cell[a] = std::clamp(static_cast<int>(std::floor(start[a])), 0, this->Dims[a] - 2);
+    const double d = ray.Direction[a];
+    step[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+    next[a] = d > 0.0 ? (cell[a] + 1 - ray.Origin[a]) / d
+                      : (d < 0.0 ? (cell[a] - ray.Origin[a]) / d : kInfinity);
+    delta[a] = d != 0.0 ? std::abs(1.0 / d) : kInfinity;
+  }
+  double depth = 0.0;
+  double t = t0;
+  while (t < t1)
+  {
+    const int axis = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    const double tExit = std::min(std::max(next[axis], t), t1);
+    if (tExit > t)
+    {
+      double c[8];
+      for (int corner = 0; corner < 8; ++corner)
+      {
+        c[corner] = this->Voxel(cell[0] + (corner & 1), cell[1] + ((corner >> 1) & 1),
+          cell[2] + ((corner >> 2) & 1));
+      }
+      const dvec3 p0 = ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]);
+      const CellCubic f(c, p0, ray.Direction);
+      const double length = tExit - t;
+      const int pieces = std::max(1, static_cast<int>(std::ceil(length * indexLength / 0.25)));
+      const double h = length / pieces;
+      for (int piece = 0; piece < pieces; ++piece)
+      {
+        const double mid = (piece + 0.5) * h;
+        for (int q = 0; q < 3; ++q)
+        {
+          depth += 0.5 * h * weights[q] * this->Extinction(f(mid + 0.5 * h * nodes[q]));
+        }
+      }
+    }
+    if (tExit >= t1)
+    {
+      break;
+    }
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] > this->Dims[axis] - 2)
+    {
+      break;
+    }
+    next[axis] += delta[axis];
+    t = tExit;
+  }
+  return depth;
+}
+
+} // namespace mcvref

@@ -1,0 +1,114 @@
+// mcvReferenceVolume.h -- the reference renderer's exact geometry of the scalar field: trilinear
+// sampling, world gradients, the exact first crossing of an isovalue along a ray (cell-wise
+// cubic roots), and accurate optical depth. Everything here is double precision and independent
+// of Embree; the Embree adapter only decides which cells to visit.
+#ifndef mcvReferenceVolume_h
+#define mcvReferenceVolume_h
+
+#include <glm/glm.hpp>
+
+#include <string>
+#include <vector>
+
+class vtkImageData;
+class vtkMatrix4x4;
+class vtkMCVolumeRenderSettings;
+
+namespace mcvref
+{
+using glm::dmat3;
+using glm::dvec3;
+
+constexpr int kMaxSurfaces = 4;
+
+// A ray in the volume's continuous index space (voxel i at coordinate i). The direction is the
+// world direction mapped by the inverse index-to-world map, so t is world distance.
+struct Ray
+{
+  dvec3 Origin;
+  dvec3 Direction;
+};
+
+// The isovalues in ascending order of their surface index k.
+struct Isovalues
+{
+  int Count = 0;
+  double Values[kMaxSurfaces] = { 0, 0, 0, 0 };
+};
+
+// One crossing: ray parameter and the surface index.
+struct Crossing
+{
+  double T = 0.0;
+  int Surface = -1;
+};
+
+class ReferenceVolume
+{
+public:
+  // Copies the scalars to floats and the index-to-world map (origin, spacing, direction matrix,
+  // then the optional user matrix). Fails, naming the problem, on anything DESIGN 1.1 rejects.
+  bool Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
+
+  const int* Dimensions() const { return this->Dims; }
+  const double* DataRange() const { return this->Range; }
+  double MinimumSpacing() const { return this->MinSpacing; }
+
+  Ray WorldToIndexRay(const dvec3& origin, const dvec3& direction) const;
+  dvec3 IndexToWorld(const dvec3& p) const { return this->Linear * p + this->Offset; }
+
+  float Voxel(int i, int j, int k) const
+  {
+    return this->Values[(static_cast<size_t>(k) * this->Dims[1] + j) * this->Dims[0] + i];
+  }
+  // Trilinear interpolation between voxel centres, clamped to the border (DESIGN 1.1).
+  double Sample(const dvec3& p) const;
+  // Central differences of the trilinear field with offsets of one voxel (h_i = spacing_i) along
+  // each axis, mapped to world units (DESIGN 1.3).
+  dvec3 WorldGradient(const dvec3& p) const;
+
+  // The ray's parameter interval inside the box of voxel centres; false if it misses.
+  bool ClipToBox(const Ray& ray, double& t0, double& t1) const;
+
+  // The first change of inside-ness (s >= c_k) of any surface along the ray in [t0, t1],
+  // visiting only cells with lower corner in [lo, hi): the exact root of the cubic the trilinear
+  // interpolant makes along the ray in each cell, found on monotone pieces so that a cubic that
+  // touches c_k twice inside one cell is never missed.
+  bool FirstCrossingInCells(const Ray& ray, double t0, double t1, const int lo[3], const int hi[3],
+    const Isovalues& isovalues, Crossing& crossing) const;
+
+  // The same over the whole volume: plain marching through every cell (no acceleration).
+  bool FirstCrossing(const Ray& ray, double t0, double t1, const Isovalues& isovalues,
+    Crossing& crossing) const;
+
+  // Optical depth integral of sigma(s(x(t))) dt over [t0, t1] clipped to the box: exact for a
+  // constant sigma; otherwise 3-point Gauss-Legendre on every cell segment (cut into pieces of at
+  // most a quarter voxel), on the exact cubic s(t) of the cell.
+  void SetExtinctionTable(const std::vector<double>& table, double scalarMin, double scalarMax);
+  void SetConstantExtinction(double sigma);
+  double OpticalDepth(const Ray& ray, double t0, double t1) const;
+
+  // Lower and upper value over the voxels of a block of cells [lo, hi) (its corners included).
+  void CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const;
+
+private:
+  double Extinction(double s) const;
+
+  int Dims[3] = { 0, 0, 0 };
+  std::vector<float> Values;
+  double Range[2] = { 0.0, 0.0 };
+  double MinSpacing = 1.0;
+  dmat3 Linear{ 1.0 };
+  dmat3 InverseLinear{ 1.0 };
+  dmat3 GradientToWorld{ 1.0 };
+  dvec3 Offset{ 0.0 };
+  bool ConstantSigma = true;
+  double Sigma = 0.0;
+  std::vector<double> SigmaTable;
+  double SigmaMin = 0.0;
+  double SigmaScale = 0.0;
+};
+
+} // namespace mcvref
+
+#endif

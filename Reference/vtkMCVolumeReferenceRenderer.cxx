@@ -1,0 +1,1083 @@
+#include "vtkMCVolumeReferenceRenderer.h"
+
+#include "mcvEmbreeBrickScene.h"
+#include "mcvReferenceVolume.h"
+#include "mcvShading.h"
+
+#include "vtkCamera.h"
+#include "vtkDataObject.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkMCVolumeEnvironment.h"
+#include "vtkMCVolumeIsosurface.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+vtkStandardNewMacro(vtkMCVolumeReferenceRenderer);
+
+namespace
+{
+using mcvref::dvec3;
+using Clock = std::chrono::steady_clock;
+
+// Depth written where a pixel hits nothing (finite, as compositors expect; Blender's convention).
+constexpr double kMissDepth = 1e10;
+// Secondary rays start this far (in units of the smallest spacing) from the point they leave, so
+// that the root they start on is not found again.
+constexpr double kRayOffsetVoxels = 1e-3;
+// A subsurface exit path that crosses more surfaces than this is taken as absorbed.
+constexpr int kMaxExitCrossings = 64;
+
+// Random dimensions of each pass (DESIGN 1.7: one key (pixel, sample, dimension, seed)).
+enum Dimension : unsigned
+{
+  DIM_DIFFUSE = 0,
+  DIM_SPECULAR = 2,
+  DIM_AO = 4,
+  DIM_SSS_LOBE = 6,
+  DIM_SSS_DIFFUSE = 8,
+  DIM_SSS_SPECULAR = 10,
+};
+
+mcv::vec3 ToFloat(const dvec3& v)
+{
+  return mcv::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+}
+dvec3 ToDouble(const mcv::vec3& v)
+{
+  return dvec3(v.x, v.y, v.z);
+}
+
+// Running mean and M2 of an RGB estimate (Welford), in double so that long accumulations do not
+// drift.
+struct Accumulator
+{
+  double Count = 0.0;
+  dvec3 Mean{ 0.0 };
+  dvec3 M2{ 0.0 };
+  void Add(const dvec3& x)
+  {
+    this->Count += 1.0;
+    const dvec3 d = x - this->Mean;
+    this->Mean += d / this->Count;
+    this->M2 += d * (x - this->Mean);
+  }
+  // Variance of the mean, per channel.
+  dvec3 VarianceOfMean() const
+  {
+    return this->Count > 1.0 ? this->M2 / (this->Count * (this->Count - 1.0)) : dvec3(0.0);
+  }
+};
+
+struct SurfaceModel
+{
+  mcv::vec3 Kd, Ks, Kt;
+  float S, Q, Ior, F0, Opacity, GradientScale;
+  bool Transmissive;
+};
+
+struct PixelHit
+{
+  bool Hit = false;
+  int Surface = -1;
+  dvec3 Position{ 0.0 };
+  dvec3 RayDirection{ 0.0 };
+  mcv::vec3 Normal{ 0.0f };
+  mcv::vec3 View{ 0.0f };
+  float Gradient = 0.0f;
+  double Depth = kMissDepth;
+};
+} // namespace
+
+struct vtkMCVolumeReferenceRenderer::Internals
+{
+  mcvref::ReferenceVolume Volume;
+  mcvref::EmbreeBrickScene Embree;
+  mcvref::Isovalues Isovalues;
+  std::vector<SurfaceModel> Surfaces;
+  vtkMTimeType VolumeTime = 0;
+  vtkImageData* VolumeData = nullptr;
+  std::string SceneKey;
+  bool SceneValid = false;
+
+  std::vector<PixelHit> Hits;
+  std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
+  std::vector<dvec3> BentSum;
+  std::map<std::string, double> PassTimes;
+  std::map<std::string, double> Errors;
+
+  int Width = 0, Height = 0;
+  unsigned Seed = 0;
+  int Estimator = MCV_ESTIMATOR_UNBIASED;
+  float LobeThreshold = 0.1f;
+  double RayOffset = 1e-3;
+  bool UseEmbree = true;
+  bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
+  std::atomic<long> Reflections{ 0 };
+
+  bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
+  {
+    return this->UseEmbree ? this->Embree.Intersect(ray, tNear, tFar, c)
+                           : this->Volume.FirstCrossing(ray, tNear, tFar, this->Isovalues, c);
+  }
+  bool Occluded(const mcvref::Ray& ray, double tNear, double tFar) const
+  {
+    mcvref::Crossing c;
+    return this->UseEmbree ? this->Embree.Occluded(ray, tNear, tFar)
+                           : this->Volume.FirstCrossing(ray, tNear, tFar, this->Isovalues, c);
+  }
+  double Transmittance(const mcvref::Ray& ray, double t0, double t1) const
+  {
+    return std::exp(-this->Volume.OpticalDepth(ray, t0, t1));
+  }
+  float Random(int pixel, unsigned sample, unsigned dim) const
+  {
+    return mcv::mcvRandom(static_cast<unsigned>(pixel), sample, dim, this->Seed);
+  }
+  // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
+  mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
+  {
+    const mcvref::Ray r = this->Volume.WorldToIndexRay(world, dvec3(0.0));
+    const dvec3 g = this->Volume.WorldGradient(r.Origin);
+    // Threshold relative to the data: a gradient 1e-9 of the range per voxel is numerically flat.
+    const double range = this->Volume.DataRange()[1] - this->Volume.DataRange()[0];
+    const float minGradient =
+      static_cast<float>(1e-9 * range / this->Volume.MinimumSpacing());
+    return mcv::mcvShadingNormal(ToFloat(g), towards, minGradient, signedGradient);
+  }
+};
+
+vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
+  : Settings(vtkSmartPointer<vtkMCVolumeRenderSettings>::New())
+  , Environment(vtkSmartPointer<vtkMCVolumeEnvironment>::New())
+  , Impl(new Internals)
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(1);
+}
+
+vtkMCVolumeReferenceRenderer::~vtkMCVolumeReferenceRenderer() = default;
+
+void vtkMCVolumeReferenceRenderer::SetCamera(vtkCamera* camera)
+{
+  if (this->Camera != camera)
+  {
+    this->Camera = camera;
+    this->Modified();
+  }
+}
+vtkCamera* vtkMCVolumeReferenceRenderer::GetCamera()
+{
+  return this->Camera;
+}
+void vtkMCVolumeReferenceRenderer::SetSettings(vtkMCVolumeRenderSettings* settings)
+{
+  if (this->Settings != settings)
+  {
+    this->Settings = settings;
+    this->Modified();
+  }
+}
+vtkMCVolumeRenderSettings* vtkMCVolumeReferenceRenderer::GetSettings()
+{
+  return this->Settings;
+}
+void vtkMCVolumeReferenceRenderer::SetEnvironment(vtkMCVolumeEnvironment* environment)
+{
+  if (this->Environment != environment)
+  {
+    this->Environment = environment;
+    this->Modified();
+  }
+}
+vtkMCVolumeEnvironment* vtkMCVolumeReferenceRenderer::GetEnvironment()
+{
+  return this->Environment;
+}
+void vtkMCVolumeReferenceRenderer::AddIsosurface(vtkMCVolumeIsosurface* surface)
+{
+  if (surface)
+  {
+    this->Isosurfaces.emplace_back(surface);
+    this->Modified();
+  }
+}
+void vtkMCVolumeReferenceRenderer::RemoveAllIsosurfaces()
+{
+  this->Isosurfaces.clear();
+  this->Modified();
+}
+int vtkMCVolumeReferenceRenderer::GetNumberOfIsosurfaces()
+{
+  return static_cast<int>(this->Isosurfaces.size());
+}
+vtkMCVolumeIsosurface* vtkMCVolumeReferenceRenderer::GetIsosurface(int k)
+{
+  return k >= 0 && k < this->GetNumberOfIsosurfaces() ? this->Isosurfaces[k].GetPointer() : nullptr;
+}
+void vtkMCVolumeReferenceRenderer::SetVolumeMatrix(vtkMatrix4x4* matrix)
+{
+  if (this->VolumeMatrix != matrix)
+  {
+    this->VolumeMatrix = matrix;
+    this->Modified();
+  }
+}
+vtkMatrix4x4* vtkMCVolumeReferenceRenderer::GetVolumeMatrix()
+{
+  return this->VolumeMatrix;
+}
+
+vtkMTimeType vtkMCVolumeReferenceRenderer::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  for (vtkObject* o : std::initializer_list<vtkObject*>{ this->Camera, this->Settings,
+         this->Environment, this->VolumeMatrix })
+  {
+    if (o)
+    {
+      t = std::max(t, o->GetMTime());
+    }
+  }
+  for (auto& s : this->Isosurfaces)
+  {
+    t = std::max(t, s->GetMTime());
+  }
+  return t;
+}
+
+double vtkMCVolumeReferenceRenderer::GetPassTime(const char* pass)
+{
+  auto it = this->Impl->PassTimes.find(pass ? pass : "");
+  return it == this->Impl->PassTimes.end() ? 0.0 : it->second;
+}
+
+double vtkMCVolumeReferenceRenderer::GetEstimatedRMSError(const char* layer)
+{
+  auto it = this->Impl->Errors.find(layer ? layer : "");
+  return it == this->Impl->Errors.end() ? -1.0 : it->second;
+}
+
+int vtkMCVolumeReferenceRenderer::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+int vtkMCVolumeReferenceRenderer::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  const int w = std::clamp(this->ImageSize[0], 1, 16384);
+  const int h = std::clamp(this->ImageSize[1], 1, 16384);
+  int extent[6] = { 0, w - 1, 0, h - 1, 0, 0 };
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, 4);
+  return 1;
+}
+
+// The output is an image of the camera, unrelated to the input's extent: ask for the whole volume.
+int vtkMCVolumeReferenceRenderer::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo)
+  {
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  }
+  return 1;
+}
+
+double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], const double b[3])
+{
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
+  std::string why;
+  if (!this->Impl->Volume.Prepare(input, this->VolumeMatrix, why))
+  {
+    vtkErrorMacro("Cannot compute optical depth: " << why);
+    return -1.0;
+  }
+  this->Impl->VolumeData = nullptr; // prepared outside a render: force a rebuild next time
+  vtkMCVolumeRenderSettings* s = this->Settings;
+  if (!s->Validate(why))
+  {
+    vtkErrorMacro(<< why);
+    return -1.0;
+  }
+  auto& volume = this->Impl->Volume;
+  if (s->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)
+  {
+    volume.SetConstantExtinction(s->Extinction(0.0));
+  }
+  else
+  {
+    const double* range = volume.DataRange();
+    std::vector<double> table(16385);
+    for (size_t i = 0; i < table.size(); ++i)
+    {
+      table[i] = s->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0));
+    }
+    volume.SetExtinctionTable(table, range[0], range[1]);
+  }
+  const dvec3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]);
+  const double length = glm::length(pb - pa);
+  if (!(length > 0.0))
+  {
+    return 0.0;
+  }
+  const mcvref::Ray ray = volume.WorldToIndexRay(pa, (pb - pa) / length);
+  return volume.OpticalDepth(ray, 0.0, length);
+}
+
+bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
+{
+  Internals& I = *this->Impl;
+  vtkMCVolumeRenderSettings* settings = this->Settings;
+  // ---- validate everything before any work -------------------------------------------------
+  std::string why;
+  if (!this->Camera)
+  {
+    vtkErrorMacro("No camera: call SetCamera() before rendering.");
+    return false;
+  }
+  if (this->Isosurfaces.empty() || this->Isosurfaces.size() > mcvref::kMaxSurfaces)
+  {
+    vtkErrorMacro("The model needs 1 to " << mcvref::kMaxSurfaces << " isosurfaces; "
+                                          << this->Isosurfaces.size() << " were given.");
+    return false;
+  }
+  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
+  {
+    if (!this->Isosurfaces[k]->Validate(why))
+    {
+      vtkErrorMacro("Isosurface " << k << ": " << why);
+      return false;
+    }
+  }
+  if (!settings || !settings->Validate(why))
+  {
+    vtkErrorMacro("Render settings: " << (settings ? why : "none"));
+    return false;
+  }
+  if (this->Camera->GetParallelProjection() != 0 ? !(this->Camera->GetParallelScale() > 0.0)
+                                               : !(this->Camera->GetViewAngle() > 0.0 &&
+                                                   this->Camera->GetViewAngle() < 180.0))
+  {
+    vtkErrorMacro("Camera: the view angle must be in (0, 180) degrees and the parallel scale > 0.");
+    return false;
+  }
+  const vtkMTimeType inputTime = input ? input->GetMTime() : 0;
+  if (input != I.VolumeData || inputTime != I.VolumeTime ||
+    (this->VolumeMatrix && this->VolumeMatrix->GetMTime() > I.VolumeTime))
+  {
+    I.VolumeData = nullptr;
+    I.SceneValid = false;
+    if (!I.Volume.Prepare(input, this->VolumeMatrix, why))
+    {
+      vtkErrorMacro("Input volume: " << why);
+      return false;
+    }
+    I.VolumeData = input;
+    I.VolumeTime = std::max(inputTime, this->VolumeMatrix ? this->VolumeMatrix->GetMTime() : 0);
+  }
+  const double* range = I.Volume.DataRange();
+  I.Surfaces.clear();
+  I.Isovalues.Count = static_cast<int>(this->Isosurfaces.size());
+  std::ostringstream key;
+  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
+  {
+    vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
+    const double c = s->GetValue();
+    if (c < range[0] || c > range[1])
+    {
+      vtkErrorMacro("Isosurface " << k << ": isovalue " << c << " is outside the data range ["
+                                  << range[0] << ", " << range[1] << "].");
+      return false;
+    }
+    I.Isovalues.Values[k] = c;
+    key << c << ";";
+    const double* kd = s->GetDiffuse();
+    const double* ks = s->GetSpecular();
+    const double* kt = s->GetTransmission();
+    I.Surfaces.push_back({ mcv::vec3(kd[0], kd[1], kd[2]), mcv::vec3(ks[0], ks[1], ks[2]),
+      mcv::vec3(kt[0], kt[1], kt[2]), static_cast<float>(s->GetSpecularExponent()),
+      static_cast<float>(s->GetTransmissionExponent()), static_cast<float>(s->GetIndexOfRefraction()),
+      static_cast<float>(s->GetFresnelF0()), static_cast<float>(s->GetOpacity()),
+      static_cast<float>(s->GetSpecularExponentGradientScale()), s->IsTransmissive() });
+  }
+  if (!I.SceneValid || key.str() != I.SceneKey)
+  {
+    if (!I.Embree.Build(I.Volume, I.Isovalues, why))
+    {
+      vtkErrorMacro(<< why);
+      return false;
+    }
+    I.SceneKey = key.str();
+    I.SceneValid = true;
+  }
+  this->ActiveBricks = I.Embree.GetActiveBrickCount();
+  this->TotalBricks = I.Embree.GetBrickCount();
+  if (settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)
+  {
+    I.Volume.SetConstantExtinction(settings->Extinction(0.0));
+  }
+  else
+  {
+    std::vector<double> table(16385);
+    for (size_t i = 0; i < table.size(); ++i)
+    {
+      table[i] = settings->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0));
+    }
+    I.Volume.SetExtinctionTable(table, range[0], range[1]);
+  }
+
+  I.Seed = settings->GetSeed();
+  I.Estimator = settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER
+    ? MCV_ESTIMATOR_PAPER
+    : MCV_ESTIMATOR_UNBIASED;
+  I.LobeThreshold = static_cast<float>(settings->GetLobeThreshold());
+  I.RayOffset = kRayOffsetVoxels * I.Volume.MinimumSpacing();
+  I.UseEmbree = this->UseEmbree;
+  I.Reflections = 0;
+
+  // ---- the plan (DESIGN 1.9) ----------------------------------------------------------------
+  bool anyKd = false, anyKs = false, anyKt = false;
+  for (const SurfaceModel& s : I.Surfaces)
+  {
+    anyKd |= s.Kd.x > 0 || s.Kd.y > 0 || s.Kd.z > 0;
+    anyKs |= s.Ks.x > 0 || s.Ks.y > 0 || s.Ks.z > 0;
+    anyKt |= s.Transmissive;
+  }
+  struct Step
+  {
+    std::string Pass;
+    bool Runs;
+    std::string Reason;
+  };
+  std::vector<Step> plan;
+  auto decide = [&](const std::string& pass, bool wanted, bool needed, const std::string& off,
+                  const std::string& noNeed, const std::string& on) {
+    const bool runs = !this->FirstHitOnly && wanted && needed;
+    plan.push_back({ pass, runs,
+      this->FirstHitOnly ? "first-hit only render" : (!wanted ? off : (!needed ? noNeed : on)) });
+    return runs;
+  };
+  plan.push_back({ "first-hit", true,
+    std::to_string(I.Isovalues.Count) + " surface(s), " +
+      (this->UseEmbree ? "Embree brick grid (" + std::to_string(this->ActiveBricks) + " of " +
+            std::to_string(this->TotalBricks) + " bricks active)"
+                       : std::string("plain cell marching")) });
+  I.RunDiffuse = decide("beauty.diffuse", settings->GetDiffuseSamples() > 0, anyKd,
+    "0 diffuse samples", "kd = 0 on every surface",
+    std::to_string(settings->GetDiffuseSamples()) + " samples per iteration");
+  I.RunSpecular = decide("beauty.specular", settings->GetSpecularSamples() > 0, anyKs,
+    "0 specular samples", "ks = 0 on every surface",
+    std::to_string(settings->GetSpecularSamples()) + " samples per iteration");
+  I.RunAO = decide("ao", settings->GetAmbientOcclusionRays() > 0, true, "0 AO rays", "",
+    std::to_string(settings->GetAmbientOcclusionRays()) + " rays, radius " +
+      std::to_string(settings->GetAmbientOcclusionSteps()) + " x " +
+      std::to_string(settings->GetAmbientOcclusionStepSize()) + " voxels");
+  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
+  I.RunSSS = decide("sss", settings->GetSubsurfacePrimarySamples() > 0, anyKt,
+    "0 subsurface samples", "kt = 0 on every surface",
+    std::string(fastSSS ? "fast" : "accurate") + ", " +
+      std::to_string(settings->GetSubsurfacePrimarySamples()) + " x " +
+      std::to_string(settings->GetSubsurfaceSecondarySamples()) + " samples per iteration");
+  plan.push_back({ "composite", true,
+    settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY
+      ? "w = opacity of transmissive first surfaces, 1 on opaque ones"
+      : "w = Fresnel of transmissive first surfaces, 1 on opaque ones" });
+  {
+    std::ostringstream text, json;
+    json << "[";
+    for (size_t i = 0; i < plan.size(); ++i)
+    {
+      text << plan[i].Pass << ": " << (plan[i].Runs ? "runs" : "left out") << " ("
+           << plan[i].Reason << ")\n";
+      json << (i ? ", " : "") << "{\"pass\": \"" << plan[i].Pass
+           << "\", \"runs\": " << (plan[i].Runs ? "true" : "false") << ", \"reason\": \""
+           << plan[i].Reason << "\"}";
+    }
+    json << "]";
+    this->PlanDescription = text.str();
+    this->PlanJSON = json.str();
+  }
+
+  return true;
+}
+
+const char* vtkMCVolumeReferenceRenderer::ExplainPlan()
+{
+  this->PlanDescription.clear();
+  if (this->GetNumberOfInputConnections(0) == 0)
+  {
+    vtkErrorMacro("No input volume.");
+    return this->PlanDescription.c_str();
+  }
+  this->GetInputAlgorithm(0, 0)->Update();
+  if (!this->Prepare(vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0))))
+  {
+    this->PlanDescription.clear();
+  }
+  return this->PlanDescription.c_str();
+}
+
+int vtkMCVolumeReferenceRenderer::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  const auto renderStart = Clock::now();
+  Internals& I = *this->Impl;
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  vtkMCVolumeRenderSettings* settings = this->Settings;
+  I.PassTimes.clear();
+  I.Errors.clear();
+  this->IterationsRendered = 0;
+
+  if (!this->Prepare(input))
+  {
+    return 0;
+  }
+  const int W = std::clamp(this->ImageSize[0], 1, 16384);
+  const int H = std::clamp(this->ImageSize[1], 1, 16384);
+  const int pixels = W * H;
+  I.Width = W;
+  I.Height = H;
+  const bool runDiffuse = I.RunDiffuse, runSpecular = I.RunSpecular, runAO = I.RunAO,
+             runSSS = I.RunSSS;
+  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
+  const double viewAngle = this->Camera->GetViewAngle();
+  const bool parallel = this->Camera->GetParallelProjection() != 0;
+
+  // ---- passes --------------------------------------------------------------------------------
+  const int threads = settings->GetNumberOfThreads();
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  // Rows in chunks so that progress can be reported from this thread; pixels are independent,
+  // so the result does not depend on how the work is split.
+  const int chunkRows = std::max(1, 8192 / W);
+  auto forPixels = [&](const char* pass, double progressBase, double progressSpan, auto&& body) {
+    const auto start = Clock::now();
+    for (int y0 = 0; y0 < H; y0 += chunkRows)
+    {
+      const int y1 = std::min(H, y0 + chunkRows);
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(y0 * W, y1 * W, 64),
+          [&](const tbb::blocked_range<int>& r) {
+            for (int p = r.begin(); p != r.end(); ++p)
+            {
+              body(p);
+            }
+          });
+      });
+      this->UpdateProgress(progressBase + progressSpan * y1 / H);
+    }
+    I.PassTimes[pass] += std::chrono::duration<double>(Clock::now() - start).count();
+  };
+
+  // First hit: exact crossing along the pixel-centre ray.
+  this->UpdateProgress(0.0);
+  I.Hits.assign(pixels, PixelHit());
+  {
+    double pos[3], focal[3], up[3];
+    this->Camera->GetPosition(pos);
+    this->Camera->GetFocalPoint(focal);
+    this->Camera->GetViewUp(up);
+    const dvec3 eye(pos[0], pos[1], pos[2]);
+    const dvec3 forward = glm::normalize(dvec3(focal[0], focal[1], focal[2]) - eye);
+    dvec3 right = glm::cross(forward, dvec3(up[0], up[1], up[2]));
+    if (!(glm::length(right) > 1e-12))
+    {
+      vtkErrorMacro("Camera: the view-up vector is parallel to the view direction.");
+      return 0;
+    }
+    right = glm::normalize(right);
+    const dvec3 trueUp = glm::cross(right, forward);
+    const double aspect = static_cast<double>(W) / H;
+    const double halfHeight = parallel ? this->Camera->GetParallelScale()
+                                       : std::tan(0.5 * viewAngle * 3.14159265358979323846 / 180.0);
+    forPixels("first-hit", 0.0, 0.1, [&](int p) {
+      const int x = p % W, y = p / W;
+      const double sx = (2.0 * (x + 0.5) / W - 1.0) * halfHeight * aspect;
+      const double sy = (2.0 * (y + 0.5) / H - 1.0) * halfHeight;
+      dvec3 origin = eye, dir = forward;
+      if (parallel)
+      {
+        origin = eye + sx * right + sy * trueUp;
+      }
+      else
+      {
+        dir = glm::normalize(forward + sx * right + sy * trueUp);
+      }
+      PixelHit& hit = I.Hits[p];
+      hit.RayDirection = dir;
+      const mcvref::Ray ray = I.Volume.WorldToIndexRay(origin, dir);
+      double b0, b1;
+      if (!I.Volume.ClipToBox(ray, b0, b1) || b1 < 0.0)
+      {
+        return;
+      }
+      mcvref::Crossing c;
+      bool found = false;
+      if (b0 > 0.0)
+      {
+        // Entering the box from the empty exterior: inside a surface already means a cap there
+        // (the lowest such isovalue is the outermost surface).
+        const double s = I.Volume.Sample(ray.Origin + b0 * ray.Direction);
+        for (int k = 0; k < I.Isovalues.Count; ++k)
+        {
+          if (s >= I.Isovalues.Values[k] && (!found || I.Isovalues.Values[k] < I.Isovalues.Values[c.Surface]))
+          {
+            c.T = b0;
+            c.Surface = k;
+            found = true;
+          }
+        }
+      }
+      if (!found)
+      {
+        found = I.Nearest(ray, std::max(b0, 0.0), b1, c);
+      }
+      if (!found)
+      {
+        return;
+      }
+      hit.Hit = true;
+      hit.Surface = c.Surface;
+      hit.Position = origin + c.T * dir;
+      hit.Depth = c.T * glm::dot(dir, forward);
+      hit.View = ToFloat(-dir);
+      hit.Normal = I.NormalAt(hit.Position, hit.View, hit.Gradient);
+    });
+  }
+  this->HitPixels = 0;
+  this->FlaggedPixels = 0;
+  for (const PixelHit& h : I.Hits)
+  {
+    this->HitPixels += h.Hit;
+    this->FlaggedPixels += h.Hit && h.Gradient == 0.0f;
+  }
+
+  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) {
+    acc.assign(on ? pixels : 0, Accumulator());
+  };
+  resetIf(runDiffuse, I.Diffuse);
+  resetIf(runSpecular, I.Specular);
+  resetIf(runAO, I.Occlusion);
+  resetIf(runSSS, I.Subsurface);
+  I.BentSum.assign(runAO ? pixels : 0, dvec3(0.0));
+
+  const int nd = settings->GetDiffuseSamples(), ns = settings->GetSpecularSamples();
+  const int nao = settings->GetAmbientOcclusionRays();
+  const int np = settings->GetSubsurfacePrimarySamples();
+  const int nsec = settings->GetSubsurfaceSecondarySamples();
+  const double aoRadius = settings->GetAmbientOcclusionSteps() *
+    settings->GetAmbientOcclusionStepSize() * I.Volume.MinimumSpacing();
+  vtkMCVolumeEnvironment* env = this->Environment;
+  auto radiance = [env](const mcv::vec3& d) {
+    double dir[3] = { d.x, d.y, d.z }, rgb[3];
+    env->Radiance(dir, rgb);
+    return dvec3(rgb[0], rgb[1], rgb[2]);
+  };
+
+  // Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
+  auto beautyPass = [&](int it, double base, double span) {
+    forPixels("beauty", base, span, [&](int p) {
+      const PixelHit& hit = I.Hits[p];
+      if (!hit.Hit)
+      {
+        return;
+      }
+      const SurfaceModel& m = I.Surfaces[hit.Surface];
+      for (int j = 0; runDiffuse && j < nd; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * nd + j);
+        mcv::vec3 dir;
+        const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, I.Random(p, index, DIM_DIFFUSE),
+          I.Random(p, index, DIM_DIFFUSE + 1), I.Estimator, dir);
+        I.Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * radiance(dir) : dvec3(0.0));
+      }
+      const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
+      for (int j = 0; runSpecular && j < ns; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * ns + j);
+        mcv::vec3 dir;
+        const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, I.LobeThreshold,
+          I.Random(p, index, DIM_SPECULAR), I.Random(p, index, DIM_SPECULAR + 1), I.Estimator, dir);
+        I.Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * radiance(dir) : dvec3(0.0));
+      }
+    });
+  };
+
+  // Ambient occlusion: uniform hemisphere rays that cross no surface within the radius.
+  auto aoPass = [&](int it, double base, double span) {
+    forPixels("ao", base, span, [&](int p) {
+      const PixelHit& hit = I.Hits[p];
+      if (!hit.Hit)
+      {
+        return;
+      }
+      for (int j = 0; j < nao; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * nao + j);
+        const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
+          mcv::mcvSampleUniformSphere(I.Random(p, index, DIM_AO), I.Random(p, index, DIM_AO + 1)),
+          hit.Normal);
+        const mcvref::Ray ray = I.Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+        const bool open = !I.Occluded(ray, I.RayOffset, aoRadius);
+        I.Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
+        if (open)
+        {
+          I.BentSum[p] += ToDouble(dir);
+        }
+      }
+    });
+  };
+
+  // Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
+  // bounce diffusely there, and leave the volume (accurate), or square the attenuation to the
+  // second hit and light it from the environment directly (fast).
+  auto sssPass = [&](int it, double base, double span) {
+    forPixels("sss", base, span, [&](int p) {
+      const PixelHit& hit = I.Hits[p];
+      if (!hit.Hit || !I.Surfaces[hit.Surface].Transmissive)
+      {
+        return;
+      }
+      const SurfaceModel& m = I.Surfaces[hit.Surface];
+      // Transmission axis: -v, or Snell's refraction (entering when the gradient was turned).
+      mcv::vec3 axis = -hit.View;
+      if (m.Ior != 1.0f && hit.Gradient != 0.0f)
+      {
+        const float etaRatio = hit.Gradient < 0.0f ? 1.0f / m.Ior : m.Ior;
+        if (!mcv::mcvRefract(hit.View, hit.Normal, etaRatio, axis))
+        {
+          ++I.Reflections;
+        }
+      }
+      for (int j = 0; j < np; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * np + j);
+        mcv::vec3 dir;
+        const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, I.LobeThreshold,
+          I.Random(p, index, DIM_SSS_LOBE), I.Random(p, index, DIM_SSS_LOBE + 1), I.Estimator, dir);
+        dvec3 value(0.0);
+        if (lobe.x + lobe.y + lobe.z > 0.0f)
+        {
+          const mcvref::Ray ray = I.Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+          mcvref::Crossing second;
+          if (!I.Nearest(ray, I.RayOffset, std::numeric_limits<double>::infinity(), second))
+          {
+            // Nothing more to scatter from: the light shines straight through.
+            value = ToDouble(lobe) * I.Transmittance(ray, 0.0, std::numeric_limits<double>::infinity()) *
+              radiance(dir);
+          }
+          else
+          {
+            const double t1 = I.Transmittance(ray, 0.0, second.T);
+            const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
+            const SurfaceModel& m2 = I.Surfaces[second.Surface];
+            float g2;
+            const mcv::vec3 n2 = I.NormalAt(x2, -dir, g2);
+            dvec3 sum(0.0);
+            for (int k = 0; k < nsec; ++k)
+            {
+              const unsigned sub = index * static_cast<unsigned>(nsec) + static_cast<unsigned>(k);
+              mcv::vec3 out;
+              const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, I.Random(p, sub, DIM_SSS_DIFFUSE),
+                I.Random(p, sub, DIM_SSS_DIFFUSE + 1), I.Estimator, out);
+              if (fastSSS)
+              {
+                sum += ToDouble(wd) * radiance(out);
+                mcv::vec3 spec;
+                const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, I.LobeThreshold,
+                  I.Random(p, sub, DIM_SSS_SPECULAR), I.Random(p, sub, DIM_SSS_SPECULAR + 1),
+                  I.Estimator, spec);
+                if (ws.x + ws.y + ws.z > 0.0f)
+                {
+                  sum += ToDouble(ws) * radiance(spec);
+                }
+                continue;
+              }
+              if (wd.x + wd.y + wd.z <= 0.0f)
+              {
+                continue;
+              }
+              // Leave the volume without turning; crossed surfaces filter by their kt.
+              const mcvref::Ray exitRay = I.Volume.WorldToIndexRay(x2, ToDouble(out));
+              dvec3 throughput = ToDouble(wd);
+              double t = 0.0;
+              int crossings = 0;
+              for (;; ++crossings)
+              {
+                mcvref::Crossing c;
+                if (crossings >= kMaxExitCrossings)
+                {
+                  throughput = dvec3(0.0);
+                  break;
+                }
+                if (!I.Nearest(exitRay, t + I.RayOffset, std::numeric_limits<double>::infinity(), c))
+                {
+                  throughput *= I.Transmittance(exitRay, t, std::numeric_limits<double>::infinity());
+                  break;
+                }
+                throughput *= I.Transmittance(exitRay, t, c.T) * ToDouble(I.Surfaces[c.Surface].Kt);
+                t = c.T;
+                if (throughput.x + throughput.y + throughput.z <= 0.0)
+                {
+                  break;
+                }
+              }
+              if (throughput.x + throughput.y + throughput.z > 0.0)
+              {
+                sum += throughput * radiance(out);
+              }
+            }
+            // Fast: the way back is taken to cost what the way in did, the medium's attenuation
+            // and the first surface's kt once more (the paper squares the accumulated attenuation).
+            const dvec3 back = fastSSS ? t1 * ToDouble(m.Kt) : dvec3(1.0);
+            value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(nsec);
+          }
+        }
+        I.Subsurface[p].Add(value);
+      }
+    });
+  };
+
+  // ---- progressive iterations ----------------------------------------------------------------
+  const double budget = settings->GetTimeBudget();
+  const int iterations = budget > 0.0 ? (1 << 24) : settings->GetIterations();
+  const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
+  const auto mcStart = Clock::now();
+  for (int it = 0; anyMC && it < iterations; ++it)
+  {
+    const double base = budget > 0.0 ? 0.1 : 0.1 + 0.85 * it / iterations;
+    const double span = budget > 0.0 ? 0.0 : 0.85 / iterations;
+    if (runDiffuse || runSpecular)
+    {
+      beautyPass(it, base, span / 3);
+    }
+    if (runAO)
+    {
+      aoPass(it, base + span / 3, span / 3);
+    }
+    if (runSSS)
+    {
+      sssPass(it, base + 2 * span / 3, span / 3);
+    }
+    this->IterationsRendered = it + 1;
+    if (budget > 0.0)
+    {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
+      const double perIteration =
+        std::chrono::duration<double>(Clock::now() - mcStart).count() / (it + 1);
+      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
+      if (elapsed + perIteration > budget)
+      {
+        break;
+      }
+    }
+  }
+  this->TotalInternalReflections = I.Reflections;
+
+  // ---- layers and composite ------------------------------------------------------------------
+  const auto compositeStart = Clock::now();
+  output->SetExtent(0, W - 1, 0, H - 1, 0, 0);
+  output->SetOrigin(0, 0, 0);
+  output->SetSpacing(1, 1, 1);
+  vtkPointData* pd = output->GetPointData();
+  pd->Initialize();
+  output->GetFieldData()->Initialize();
+  auto addArray = [&](const char* name, int components) {
+    vtkNew<vtkFloatArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(pixels);
+    a->Fill(0.0);
+    pd->AddArray(a);
+    return a.GetPointer();
+  };
+  auto addCount = [&](const char* name, int perIteration) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name);
+    a->InsertNextValue(perIteration * this->IterationsRendered);
+    output->GetFieldData()->AddArray(a);
+  };
+  vtkFloatArray* position = addArray("hit.position", 3);
+  vtkFloatArray* normal = addArray("hit.normal", 3);
+  vtkFloatArray* gradient = addArray("hit.gradient", 1);
+  vtkFloatArray* depth = addArray("hit.depth", 1);
+  vtkFloatArray* surface = addArray("hit.surface", 1);
+  vtkFloatArray *diffuse = nullptr, *diffuseVar = nullptr, *specular = nullptr,
+                *specularVar = nullptr, *fresnel = nullptr, *ao = nullptr, *aoVar = nullptr,
+                *bent = nullptr, *sss = nullptr, *sssVar = nullptr;
+  if (runDiffuse)
+  {
+    diffuse = addArray("beauty.diffuse", 3);
+    diffuseVar = addArray("beauty.diffuse.var", 3);
+    addCount("beauty.diffuse.samples", nd);
+  }
+  if (runSpecular)
+  {
+    specular = addArray("beauty.specular", 3);
+    specularVar = addArray("beauty.specular.var", 3);
+    addCount("beauty.specular.samples", ns);
+  }
+  if (!this->FirstHitOnly)
+  {
+    fresnel = addArray("beauty.fresnel", 1);
+  }
+  if (runAO)
+  {
+    ao = addArray("ao", 1);
+    aoVar = addArray("ao.var", 1);
+    bent = addArray("ao.bent", 3);
+    addCount("ao.samples", nao);
+  }
+  if (runSSS)
+  {
+    sss = addArray("sss", 3);
+    sssVar = addArray("sss.var", 3);
+    addCount("sss.samples", np);
+  }
+  vtkFloatArray* composite = addArray("composite", 4);
+  vtkFloatArray* compositeVar = anyMC ? addArray("composite.var", 3) : nullptr;
+  pd->SetActiveScalars("composite");
+
+  std::map<std::string, double> sumVar;
+  const bool opacityWeight =
+    settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
+  const bool showBackground = settings->GetShowBackground();
+  auto put3 = [](vtkFloatArray* a, int p, const dvec3& v) {
+    if (a)
+    {
+      a->SetTypedTuple(p, std::array<float, 3>{ static_cast<float>(v.x), static_cast<float>(v.y),
+                            static_cast<float>(v.z) }.data());
+    }
+  };
+  auto mean3 = [](const dvec3& v) { return (v.x + v.y + v.z) / 3.0; };
+  for (int p = 0; p < pixels; ++p)
+  {
+    const PixelHit& hit = I.Hits[p];
+    if (!hit.Hit)
+    {
+      depth->SetValue(p, static_cast<float>(kMissDepth));
+      surface->SetValue(p, -1.0f);
+      dvec3 background(0.0);
+      if (showBackground)
+      {
+        background = radiance(ToFloat(hit.RayDirection));
+      }
+      const float rgba[4] = { static_cast<float>(background.x), static_cast<float>(background.y),
+        static_cast<float>(background.z), showBackground ? 1.0f : 0.0f };
+      composite->SetTypedTuple(p, rgba);
+      if (ao)
+      {
+        ao->SetValue(p, 1.0f);
+      }
+      continue;
+    }
+    const SurfaceModel& m = I.Surfaces[hit.Surface];
+    put3(position, p, hit.Position);
+    put3(normal, p, ToDouble(hit.Normal));
+    gradient->SetValue(p, hit.Gradient);
+    depth->SetValue(p, static_cast<float>(hit.Depth));
+    surface->SetValue(p, static_cast<float>(hit.Surface));
+    const float F = mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
+    if (fresnel)
+    {
+      fresnel->SetValue(p, F);
+    }
+    dvec3 beauty(0.0), beautyVar(0.0), sssMean(0.0), sssV(0.0);
+    double aoMean = 1.0, aoV = 0.0;
+    if (runDiffuse)
+    {
+      beauty += I.Diffuse[p].Mean;
+      beautyVar += I.Diffuse[p].VarianceOfMean();
+      put3(diffuse, p, I.Diffuse[p].Mean);
+      put3(diffuseVar, p, I.Diffuse[p].VarianceOfMean());
+      sumVar["beauty.diffuse"] += mean3(I.Diffuse[p].VarianceOfMean());
+    }
+    if (runSpecular)
+    {
+      beauty += I.Specular[p].Mean;
+      beautyVar += I.Specular[p].VarianceOfMean();
+      put3(specular, p, I.Specular[p].Mean);
+      put3(specularVar, p, I.Specular[p].VarianceOfMean());
+      sumVar["beauty.specular"] += mean3(I.Specular[p].VarianceOfMean());
+    }
+    if (runAO)
+    {
+      aoMean = I.Occlusion[p].Mean.x;
+      aoV = I.Occlusion[p].VarianceOfMean().x;
+      ao->SetValue(p, static_cast<float>(aoMean));
+      aoVar->SetValue(p, static_cast<float>(aoV));
+      const double len = glm::length(I.BentSum[p]);
+      put3(bent, p, len > 0.0 ? I.BentSum[p] / len : ToDouble(hit.Normal));
+      sumVar["ao"] += aoV;
+    }
+    if (runSSS)
+    {
+      sssMean = I.Subsurface[p].Mean;
+      sssV = I.Subsurface[p].VarianceOfMean();
+      put3(sss, p, sssMean);
+      put3(sssVar, p, sssV);
+      sumVar["sss"] += mean3(sssV);
+    }
+    const double w = m.Transmissive ? (opacityWeight ? m.Opacity : F) : 1.0;
+    const mcv::vec3 c = mcv::mcvComposite(ToFloat(beauty), static_cast<float>(aoMean), ToFloat(sssMean),
+      static_cast<float>(w));
+    const float rgba[4] = { c.x, c.y, c.z, 1.0f };
+    composite->SetTypedTuple(p, rgba);
+    // Delta-method variance of w (beauty ao) + (1 - w) sss for independent passes.
+    const dvec3 cv = w * w * (aoMean * aoMean * beautyVar + beauty * beauty * aoV) +
+      (1.0 - w) * (1.0 - w) * sssV;
+    put3(compositeVar, p, cv);
+    sumVar["composite"] += mean3(cv);
+  }
+  if (this->HitPixels > 0)
+  {
+    for (const auto& kv : sumVar)
+    {
+      I.Errors[kv.first] = std::sqrt(kv.second / static_cast<double>(this->HitPixels));
+    }
+  }
+  I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - compositeStart).count();
+  this->RenderTime = std::chrono::duration<double>(Clock::now() - renderStart).count();
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkMCVolumeReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Camera: " << this->Camera.GetPointer() << "\n";
+  os << indent << "Settings: " << this->Settings.GetPointer() << "\n";
+  os << indent << "Environment: " << this->Environment.GetPointer() << "\n";
+  os << indent << "Isosurfaces: " << this->Isosurfaces.size() << "\n";
+  os << indent << "VolumeMatrix: " << this->VolumeMatrix.GetPointer() << "\n";
+  os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
+  os << indent << "UseEmbree: " << this->UseEmbree << "\n";
+  os << indent << "FirstHitOnly: " << this->FirstHitOnly << "\n";
+  os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";
+  os << indent << "RenderTime: " << this->RenderTime << "\n";
+}

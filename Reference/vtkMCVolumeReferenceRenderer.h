@@ -1,0 +1,180 @@
+/**
+ * @class vtkMCVolumeReferenceRenderer
+ * @brief CPU reference renderer of the MCVolume model (DESIGN.md 1, 2.4) on Embree.
+ *
+ * Input: a vtkImageData volume (one scalar component). Output: a vtkImageData of ImageSize
+ * pixels whose point-data arrays are the named layers of DESIGN 1.8:
+ *
+ * | array | components | meaning |
+ * |---|---|---|
+ * | hit.position | 3 | world position of the first hit (0 on a miss) |
+ * | hit.normal | 3 | shading normal, turned to the viewer (eq 8) |
+ * | hit.gradient | 1 | signed gradient magnitude, negative when turned, 0 when flagged |
+ * | hit.depth | 1 | camera-space depth of the hit; 1e10 on a miss |
+ * | hit.surface | 1 | index k of the surface hit, -1 on a miss |
+ * | beauty.diffuse, beauty.specular | 3 | unshadowed environment lighting |
+ * | beauty.fresnel | 1 | Schlick Fresnel of the first hit |
+ * | ao, ao.bent | 1, 3 | ambient occlusion and bent normal |
+ * | sss | 3 | subsurface scattering (accurate or fast) |
+ * | composite | 4 | w (beauty ao) + (1 - w) sss, alpha |
+ *
+ * Each Monte-Carlo layer X also has `X.var`, the per-pixel variance of its mean (Welford), and
+ * its sample count per pixel in the output's field data (`X.samples`). Layers of passes that the
+ * plan leaves out (DESIGN 1.9) are not produced; GetPlanDescription() says why.
+ *
+ * First hits are exact crossings of the trilinear interpolant (cell-wise cubic roots in double);
+ * Embree visits only bricks of cells that can hold an isovalue. Random numbers are the shared
+ * counter-based ones, so results are bit-identical for any thread count.
+ *
+ * Decisions where the paper is silent, all documented in Documentation/Model.md: attenuation
+ * acts on transmitted (subsurface) paths only, from the first hit on, inside the volume's box;
+ * the box's exterior is below every isovalue, so a primary ray that enters the box where
+ * s >= c_k hits a cap there; the composite weight is 1 on an opaque first surface (kt = 0).
+ */
+#ifndef vtkMCVolumeReferenceRenderer_h
+#define vtkMCVolumeReferenceRenderer_h
+
+#include "MCVolumeReferenceModule.h"
+#include "vtkImageAlgorithm.h"
+#include "vtkSmartPointer.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+class vtkCamera;
+class vtkMatrix4x4;
+class vtkMCVolumeEnvironment;
+class vtkMCVolumeIsosurface;
+class vtkMCVolumeRenderSettings;
+
+class MCVOLUMEREFERENCE_EXPORT vtkMCVolumeReferenceRenderer : public vtkImageAlgorithm
+{
+public:
+  static vtkMCVolumeReferenceRenderer* New();
+  vtkTypeMacro(vtkMCVolumeReferenceRenderer, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Camera (position, focal point, view up, view angle or parallel scale). Required.
+  void SetCamera(vtkCamera* camera);
+  vtkCamera* GetCamera();
+  ///@}
+
+  ///@{
+  /// Render settings; a default vtkMCVolumeRenderSettings is created on construction.
+  void SetSettings(vtkMCVolumeRenderSettings* settings);
+  vtkMCVolumeRenderSettings* GetSettings();
+  ///@}
+
+  ///@{
+  /// Environment; the built-in sky by default.
+  void SetEnvironment(vtkMCVolumeEnvironment* environment);
+  vtkMCVolumeEnvironment* GetEnvironment();
+  ///@}
+
+  ///@{
+  /// Isosurfaces, 1 to 4, in the order that gives them their index k.
+  void AddIsosurface(vtkMCVolumeIsosurface* surface);
+  void RemoveAllIsosurfaces();
+  int GetNumberOfIsosurfaces();
+  vtkMCVolumeIsosurface* GetIsosurface(int k);
+  ///@}
+
+  ///@{
+  /// Optional matrix applied on top of the volume's own index-to-world map (as a vtkVolume's
+  /// user matrix). Default none.
+  void SetVolumeMatrix(vtkMatrix4x4* matrix);
+  vtkMatrix4x4* GetVolumeMatrix();
+  ///@}
+
+  ///@{
+  /// Output size in pixels, each in [1, 16384]. Default 512 x 512.
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  ///@}
+
+  ///@{
+  /// Whether Embree's brick grid accelerates traversal (default on); off marches every cell with
+  /// the same exact intersector (the benchmark's baseline). Results are identical.
+  vtkSetMacro(UseEmbree, bool);
+  vtkGetMacro(UseEmbree, bool);
+  vtkBooleanMacro(UseEmbree, bool);
+  ///@}
+
+  ///@{
+  /// Render only the first-hit pass (benchmarks, depth/normal plates). Default off.
+  vtkSetMacro(FirstHitOnly, bool);
+  vtkGetMacro(FirstHitOnly, bool);
+  vtkBooleanMacro(FirstHitOnly, bool);
+  ///@}
+
+  /// Validates the scene and returns the plan (DESIGN 1.9) a render would follow, one line per
+  /// pass, without rendering; empty (and a VTK error) when the scene is invalid.
+  const char* ExplainPlan();
+
+  /// Optical depth (integral of sigma) along the world segment a -> b under the current settings
+  /// and input, as the subsurface pass computes it. Negative on error. For tests and tools.
+  double ComputeOpticalDepth(const double a[3], const double b[3]);
+
+  ///@{
+  /// Figures of the last render.
+  int GetIterationsRendered() { return this->IterationsRendered; }
+  double GetRenderTime() { return this->RenderTime; }
+  /// Seconds spent in a pass: "first-hit", "beauty", "ao", "sss", "composite".
+  double GetPassTime(const char* pass);
+  /// One line per pass: "<pass>: run (...)" or "<pass>: left out (reason)".
+  const char* GetPlanDescription() { return this->PlanDescription.c_str(); }
+  /// Plan as JSON array of {"pass", "runs", "reason"} objects.
+  const char* GetPlanJSON() { return this->PlanJSON.c_str(); }
+  /// Estimated RMS error of a Monte-Carlo layer's pixels, sqrt(mean of X.var), over hit pixels.
+  double GetEstimatedRMSError(const char* layer);
+  vtkIdType GetHitPixelCount() { return this->HitPixels; }
+  vtkIdType GetFlaggedPixelCount() { return this->FlaggedPixels; }
+  vtkIdType GetTotalInternalReflectionCount() { return this->TotalInternalReflections; }
+  long GetActiveBrickCount() { return this->ActiveBricks; }
+  long GetBrickCount() { return this->TotalBricks; }
+  ///@}
+
+  vtkMTimeType GetMTime() override;
+
+protected:
+  vtkMCVolumeReferenceRenderer();
+  ~vtkMCVolumeReferenceRenderer() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  // Checks inputs, prepares the volume and the Embree scene, and computes the plan.
+  bool Prepare(vtkImageData* input);
+
+  vtkSmartPointer<vtkCamera> Camera;
+  vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;
+  vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
+  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
+  vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
+  int ImageSize[2] = { 512, 512 };
+  bool UseEmbree = true;
+  bool FirstHitOnly = false;
+
+  int IterationsRendered = 0;
+  double RenderTime = 0.0;
+  std::string PlanDescription;
+  std::string PlanJSON;
+  vtkIdType HitPixels = 0;
+  vtkIdType FlaggedPixels = 0;
+  vtkIdType TotalInternalReflections = 0;
+  long ActiveBricks = 0;
+  long TotalBricks = 0;
+
+private:
+  vtkMCVolumeReferenceRenderer(const vtkMCVolumeReferenceRenderer&) = delete;
+  void operator=(const vtkMCVolumeReferenceRenderer&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
+};
+
+#endif
