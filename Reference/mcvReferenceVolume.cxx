@@ -23,6 +23,7 @@ const double kInfinity = std::numeric_limits<double>::infinity();
 struct CellCubic
 {
   double A = 0, B = 0, C = 0, D = 0;
+  CellCubic() = default;
   CellCubic(const double c[8], const dvec3& p0, const dvec3& d)
   {
     for (int corner = 0; corner < 8; ++corner)
@@ -72,11 +73,19 @@ int SolveQuadratic(double a, double b, double c, double roots[2])
   return 2;
 }
 
-// First tau in (0, length] where (f(tau) >= iso) differs from its value at 0, or -1. The cubic is
-// split at its critical points into monotone pieces; each piece changes state at most once, and
-// bisection brackets that change to double precision.
-double FirstStateChange(const CellCubic& f, double iso, double length)
+// First tau in [0, length] where inside-ness, (f(tau) >= iso - eps), differs from `inside`, the
+// state the ray carries into the cell, or -1. The cubic is split at its critical points into
+// monotone pieces; each piece changes state at most once, and bisection brackets that change to
+// double precision. eps (1e-12 of the values' scale) absorbs the rounding of the cubic's
+// coefficients, so that a surface lying exactly on a cell face (voxels equal to the isovalue) is
+// found in the cell the ray leaves, whatever side of zero the rounding falls on.
+double FirstStateChange(const CellCubic& f, double iso, double scale, double length, bool inside)
 {
+  const double threshold = iso - 1e-12 * scale;
+  if ((f(0.0) >= threshold) != inside)
+  {
+    return 0.0;
+  }
   double breaks[3];
   int count = 0;
   double roots[2];
@@ -88,18 +97,18 @@ double FirstStateChange(const CellCubic& f, double iso, double length)
       breaks[count++] = roots[r];
     }
   }
+  std::sort(breaks, breaks + count);
   breaks[count++] = length;
   double a = 0.0;
-  const bool inside = f(0.0) >= iso;
   for (int b = 0; b < count; ++b)
   {
-    if ((f(breaks[b]) >= iso) != inside)
+    if ((f(breaks[b]) >= threshold) != inside)
     {
       double lo = a, hi = breaks[b];
       for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it)
       {
         const double mid = 0.5 * (lo + hi);
-        ((f(mid) >= iso) == inside ? lo : hi) = mid;
+        ((f(mid) >= threshold) == inside ? lo : hi) = mid;
       }
       return 0.5 * (lo + hi);
     }
@@ -340,6 +349,13 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
       delta[a] = kInfinity;
     }
   }
+  // The state (inside-ness of each surface) the ray carries from cell to cell, from the start.
+  bool inside[kMaxSurfaces];
+  const double s0 = this->Sample(start);
+  for (int k = 0; k < isovalues.Count; ++k)
+  {
+    inside[k] = s0 >= isovalues.Values[k];
+  }
   double t = t0;
   while (t < t1)
   {
@@ -354,37 +370,43 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
       cmin = std::min(cmin, c[corner]);
       cmax = std::max(cmax, c[corner]);
     }
-    bool candidate = false;
+    double best = kInfinity;
+    int surface = -1;
+    bool cubicReady = false;
+    CellCubic f;
     for (int k = 0; k < isovalues.Count; ++k)
     {
-      candidate |= cmin < isovalues.Values[k] && cmax >= isovalues.Values[k];
+      const double iso = isovalues.Values[k];
+      double tau = -1.0;
+      if (cmin >= iso || cmax < iso)
+      {
+        // No crossing inside a cell entirely on one side; a carried state that disagrees
+        // changes right at the entry.
+        tau = (cmin >= iso) != inside[k] ? 0.0 : -1.0;
+      }
+      else if (tExit > t)
+      {
+        if (!cubicReady)
+        {
+          f = CellCubic(c, ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]),
+            ray.Direction);
+          cubicReady = true;
+        }
+        const double scale = std::max({ std::abs(cmin), std::abs(cmax), std::abs(iso) });
+        tau = FirstStateChange(f, iso, scale, tExit - t, inside[k]);
+        inside[k] = f(tExit - t) >= iso - 1e-12 * scale;
+      }
+      if (tau >= 0.0 && tau < best)
+      {
+        best = tau;
+        surface = k;
+      }
     }
-    if (candidate && tExit > t)
+    if (surface >= 0)
     {
-      const dvec3 p0 = ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]);
-      const CellCubic f(c, p0, ray.Direction);
-      double best = kInfinity;
-      int surface = -1;
-      for (int k = 0; k < isovalues.Count; ++k)
-      {
-        const double iso = isovalues.Values[k];
-        if (!(cmin < iso && cmax >= iso))
-        {
-          continue;
-        }
-        const double tau = FirstStateChange(f, iso, tExit - t);
-        if (tau >= 0.0 && tau < best)
-        {
-          best = tau;
-          surface = k;
-        }
-      }
-      if (surface >= 0)
-      {
-        crossing.T = t + best;
-        crossing.Surface = surface;
-        return true;
-      }
+      crossing.T = t + best;
+      crossing.Surface = surface;
+      return true;
     }
     if (tExit >= t1)
     {

@@ -1,0 +1,107 @@
+// mcvTestScene.h -- small builders shared by the reference tests: phantoms, cameras, a renderer
+// set up with a few lines, and typed access to output layers.
+#ifndef mcvTestScene_h
+#define mcvTestScene_h
+
+#include "vtkCamera.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkMCVolumeEnvironment.h"
+#include "vtkMCVolumeIsosurface.h"
+#include "vtkMCVolumePhantomSource.h"
+#include "vtkMCVolumeReferenceRenderer.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace mcvtest
+{
+inline vtkSmartPointer<vtkMCVolumePhantomSource> Phantom(int type, int n, double spacing = 1.0)
+{
+  auto p = vtkSmartPointer<vtkMCVolumePhantomSource>::New();
+  p->SetPhantom(type);
+  p->SetDimensions(n, n, n);
+  p->SetSpacing(spacing, spacing, spacing);
+  p->Update();
+  return p;
+}
+
+inline vtkSmartPointer<vtkCamera> Camera(std::array<double, 3> position, std::array<double, 3> focal,
+  std::array<double, 3> up, double viewAngle = 30.0, double parallelScale = 0.0)
+{
+  auto c = vtkSmartPointer<vtkCamera>::New();
+  c->SetPosition(position.data());
+  c->SetFocalPoint(focal.data());
+  c->SetViewUp(up.data());
+  c->SetViewAngle(viewAngle);
+  if (parallelScale > 0.0)
+  {
+    c->ParallelProjectionOn();
+    c->SetParallelScale(parallelScale);
+  }
+  return c;
+}
+
+inline vtkSmartPointer<vtkMCVolumeIsosurface> Surface(double value, double kd = 0.8, double ks = 0.0,
+  double kt = 0.0, double s = 32.0, double q = 8.0)
+{
+  auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
+  iso->SetValue(value);
+  iso->SetDiffuse(kd, kd, kd);
+  iso->SetSpecular(ks, ks, ks);
+  iso->SetTransmission(kt, kt, kt);
+  iso->SetSpecularExponent(s);
+  iso->SetTransmissionExponent(q);
+  return iso;
+}
+
+// A renderer with every Monte-Carlo pass off; tests turn on what they measure.
+inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> Renderer(
+  vtkAlgorithm* volume, vtkCamera* camera, int size)
+{
+  auto r = vtkSmartPointer<vtkMCVolumeReferenceRenderer>::New();
+  r->SetInputConnection(volume->GetOutputPort());
+  r->SetCamera(camera);
+  r->SetImageSize(size, size);
+  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  s->SetDiffuseSamples(0);
+  s->SetSpecularSamples(0);
+  s->SetAmbientOcclusionRays(0);
+  s->SetSubsurfacePrimarySamples(0);
+  return r;
+}
+
+inline vtkDataArray* Layer(vtkImageData* image, const char* name)
+{
+  return image->GetPointData()->GetArray(name);
+}
+
+// Every value of every point-data array is finite.
+inline std::string FirstNonFinite(vtkImageData* image)
+{
+  vtkPointData* pd = image->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* arr = pd->GetArray(a);
+    for (vtkIdType i = 0; i < arr->GetNumberOfTuples(); ++i)
+    {
+      for (int c = 0; c < arr->GetNumberOfComponents(); ++c)
+      {
+        if (!std::isfinite(arr->GetComponent(i, c)))
+        {
+          return std::string(arr->GetName()) + " at pixel " + std::to_string(i);
+        }
+      }
+    }
+  }
+  return "";
+}
+} // namespace mcvtest
+
+#endif

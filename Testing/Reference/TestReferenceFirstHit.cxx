@@ -1,0 +1,258 @@
+// First-hit pass of the reference: exact roots of the trilinear interpolant, sphere hits within
+// their interpolation error, normals against the closed form, a cubic with two roots inside one
+// cell, and results independent of Embree and of the thread count.
+#include "mcvTestScene.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkTrivialProducer.h"
+#include "vtkImageData.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using namespace mcvtest;
+
+namespace
+{
+// Percentile of a sample (nearest rank).
+double Percentile(std::vector<double> v, double q)
+{
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+}
+} // namespace
+
+TEST(ReferenceFirstHit, ExactRootsOfTheTrilinearPhantom)
+{
+  // 41^3 voxels, spacing 1, origin -20: R = 16, s = x y / 16 + z takes exactly representable
+  // float values at the voxels and trilinear interpolation reproduces it exactly, so the only
+  // error left is the root finder's. Along a ray s(t) - c is a quadratic with closed-form roots.
+  auto phantom = Phantom(vtkMCVolumePhantomSource::TRILINEAR, 41);
+  ASSERT_DOUBLE_EQ(phantom->GetRadius(), 16.0);
+  const double eye[3] = { 37.0, -61.0, 29.0 };
+  auto camera = Camera({ eye[0], eye[1], eye[2] }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0);
+  const double c = 3.0;
+  auto r = Renderer(phantom, camera, 96);
+  r->AddIsosurface(Surface(c));
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  vtkDataArray* position = Layer(out, "hit.position");
+  vtkDataArray* surface = Layer(out, "hit.surface");
+  std::vector<double> errors;
+  int hits = 0, misses = 0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    if (surface->GetTuple1(p) < 0)
+    {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    double x[3];
+    position->GetTuple(p, x);
+    // The pixel's ray, recovered from its hit; its first root in the box by the closed form.
+    double d[3], len = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      d[a] = x[a] - eye[a];
+      len += d[a] * d[a];
+    }
+    len = std::sqrt(len);
+    for (double& v : d)
+    {
+      v /= len;
+    }
+    // (ex + t dx)(ey + t dy) / 16 + ez + t dz - c = A t^2 + B t + C
+    const double A = d[0] * d[1] / 16.0;
+    const double B = (eye[0] * d[1] + eye[1] * d[0]) / 16.0 + d[2];
+    const double C = eye[0] * eye[1] / 16.0 + eye[2] - c;
+    double t0 = -1e300, t1 = 1e300;
+    for (int a = 0; a < 3; ++a)
+    {
+      double ta = (-20.0 - eye[a]) / d[a], tb = (20.0 - eye[a]) / d[a];
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+    }
+    double best = 1e300;
+    const double disc = B * B - 4 * A * C;
+    ASSERT_GE(disc, 0.0);
+    for (double sign : { -1.0, 1.0 })
+    {
+      const double t = (-B + sign * std::sqrt(disc)) / (2 * A);
+      if (t >= t0 - 1e-9 && t <= t1 + 1e-9)
+      {
+        best = std::min(best, t);
+      }
+    }
+    // The box entry itself counts when the field is already >= c there (a cap).
+    if (A * t0 * t0 + B * t0 + C >= 0)
+    {
+      best = t0;
+    }
+    ASSERT_LT(best, 1e300) << "pixel " << p << " hit where the closed form has no root";
+    errors.push_back(std::abs(best - len));
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 100);
+  // Voxel units (spacing 1). Positions come back as float32, whose spacing near |x| = 20 is
+  // 1.9e-6: that bounds what the layer can show.
+  EXPECT_LT(Percentile(errors, 0.5), 1e-5) << "median depth error";
+  EXPECT_LT(Percentile(errors, 0.99), 1e-5) << "99th percentile depth error";
+  RecordProperty("median_depth_error_voxels", std::to_string(Percentile(errors, 0.5)));
+}
+
+TEST(ReferenceFirstHit, SphereWithinInterpolationErrorAndNormals)
+{
+  // s = 1000 (1 - r^2 / R^2): trilinear interpolation of r^2 errs by at most 3 h^2 / 4 (a quarter
+  // voxel^2 per axis), so the radius of the iso-sphere errs by at most 3 h^2 / (8 r).
+  const int n = 64;
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, n);
+  const double R = phantom->GetRadius();
+  const double c = 500.0;
+  const double radius = R * std::sqrt(1.0 - c / 1000.0);
+  auto camera = Camera({ 30.0, -140.0, 45.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 25.0);
+  auto r = Renderer(phantom, camera, 80);
+  r->AddIsosurface(Surface(c));
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  vtkDataArray* position = Layer(out, "hit.position");
+  vtkDataArray* normal = Layer(out, "hit.normal");
+  vtkDataArray* gradient = Layer(out, "hit.gradient");
+  vtkDataArray* surface = Layer(out, "hit.surface");
+  const double bound = 3.0 / (8.0 * radius);
+  double worstRadius = 0, worstAngle = 0;
+  int hits = 0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    if (surface->GetTuple1(p) < 0)
+    {
+      continue;
+    }
+    ++hits;
+    double x[3], nn[3];
+    position->GetTuple(p, x);
+    normal->GetTuple(p, nn);
+    const double rr = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    worstRadius = std::max(worstRadius, std::abs(rr - radius));
+    // The gradient points inwards; turned to the viewer it is the outward normal, negative sign.
+    const double cosAngle = (nn[0] * x[0] + nn[1] * x[1] + nn[2] * x[2]) / rr;
+    worstAngle = std::max(worstAngle, std::acos(std::min(1.0, cosAngle)));
+    EXPECT_LT(gradient->GetTuple1(p), 0.0);
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_LT(worstRadius, bound) << "radius error against the interpolation bound " << bound;
+  // Central differences of the interpolant differ from the true gradient by the same O(h^2 / r)
+  // interpolation error relative to |g| ~ 2000 r / R^2; 0.5 degree is ample at r ~ 18 voxels.
+  EXPECT_LT(worstAngle * 180.0 / M_PI, 0.5) << "normal angle error (degrees)";
+  RecordProperty("max_radius_error_voxels", std::to_string(worstRadius));
+  RecordProperty("max_normal_error_degrees", std::to_string(worstAngle * 180.0 / M_PI));
+}
+
+TEST(ReferenceFirstHit, TwoRootsInsideOneCellAreNotMissed)
+{
+  // One cell, corner values f(x, y) = 2x + 2y - 4xy (independent of z). Along the diagonal
+  // x = y = t, f = 4 t (1 - t): both cell faces see 0 < c = 0.5, yet the ray crosses c twice
+  // inside, first at t = (1 - sqrt(1/2)) / 2.
+  vtkNew<vtkImageData> cell;
+  cell->SetDimensions(2, 2, 2);
+  vtkNew<vtkDoubleArray> values;
+  values->SetNumberOfTuples(8);
+  for (int k = 0; k < 2; ++k)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      for (int i = 0; i < 2; ++i)
+      {
+        values->SetValue(i + 2 * j + 4 * k, 2.0 * i + 2.0 * j - 4.0 * i * j);
+      }
+    }
+  }
+  cell->GetPointData()->SetScalars(values);
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(cell);
+  // A parallel camera looking along +x+y through the cell's centre line at z = 0.5.
+  auto camera = Camera({ -5.0, -5.0, 0.5 }, { 0.5, 0.5, 0.5 }, { 0, 0, 1 }, 30.0, 0.01);
+  auto r = Renderer(producer, camera, 3);
+  r->AddIsosurface(Surface(0.5));
+  r->Update();
+  double x[3];
+  Layer(r->GetOutput(), "hit.position")->GetTuple(4, x); // the centre pixel
+  ASSERT_EQ(Layer(r->GetOutput(), "hit.surface")->GetTuple1(4), 0.0);
+  const double t = 0.5 * (1.0 - std::sqrt(0.5));
+  EXPECT_NEAR(x[0], t, 1e-6);
+  EXPECT_NEAR(x[1], t, 1e-6);
+  EXPECT_NEAR(x[2], 0.5, 1e-6);
+}
+
+TEST(ReferenceFirstHit, EmbreeAndPlainMarchingAgreeExactly)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 48);
+  auto camera = Camera({ 20.0, -90.0, 25.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
+  std::vector<vtkSmartPointer<vtkImageData>> images;
+  for (bool embree : { true, false })
+  {
+    auto r = Renderer(phantom, camera, 64);
+    r->AddIsosurface(Surface(500.0));
+    r->AddIsosurface(Surface(1500.0));
+    r->SetUseEmbree(embree);
+    r->GetSettings()->SetAmbientOcclusionRays(4);
+    r->Update();
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->DeepCopy(r->GetOutput());
+    images.push_back(copy);
+  }
+  for (const char* layer : { "hit.depth", "hit.surface", "hit.normal", "ao" })
+  {
+    vtkDataArray* a = Layer(images[0], layer);
+    vtkDataArray* b = Layer(images[1], layer);
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    {
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        ASSERT_EQ(a->GetComponent(i, c), b->GetComponent(i, c)) << layer << " pixel " << i;
+      }
+    }
+  }
+}
+
+TEST(ReferenceFirstHit, BitIdenticalForAnyThreadCount)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  auto camera = Camera({ 20.0, -80.0, 25.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
+  std::vector<vtkSmartPointer<vtkImageData>> images;
+  for (int threads : { 1, 2, 3 })
+  {
+    auto r = Renderer(phantom, camera, 40);
+    r->AddIsosurface(Surface(500.0, 0.8, 0.2, 0.5));
+    r->AddIsosurface(Surface(1500.0, 0.9, 0.3));
+    vtkMCVolumeRenderSettings* s = r->GetSettings();
+    s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+    s->SetNumberOfThreads(threads);
+    s->SetSeed(7);
+    r->Update();
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->DeepCopy(r->GetOutput());
+    images.push_back(copy);
+  }
+  vtkPointData* ref = images[0]->GetPointData();
+  ASSERT_GE(ref->GetNumberOfArrays(), 15);
+  for (size_t k = 1; k < images.size(); ++k)
+  {
+    for (int a = 0; a < ref->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* x = ref->GetArray(a);
+      vtkDataArray* y = images[k]->GetPointData()->GetArray(x->GetName());
+      ASSERT_NE(y, nullptr) << x->GetName();
+      for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+      {
+        for (int c = 0; c < x->GetNumberOfComponents(); ++c)
+        {
+          ASSERT_EQ(x->GetComponent(i, c), y->GetComponent(i, c)) << x->GetName() << " pixel " << i;
+        }
+      }
+    }
+  }
+}

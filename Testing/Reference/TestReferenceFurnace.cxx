@@ -1,0 +1,89 @@
+// White furnace of the beauty pass (L_env = 1): the unbiased estimator returns kd and ks at every
+// pixel whose specular cone lies above the horizon; the paper's returns kd / 2. The Fresnel layer
+// is Schlick's formula of n . v.
+#include "mcvTestScene.h"
+
+#include "mcvShading.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mcvtest;
+
+namespace
+{
+struct Pooled
+{
+  double Sum = 0, Var = 0;
+  int N = 0;
+  double Mean() const { return Sum / N; }
+  double StandardError() const { return std::sqrt(Var) / N; }
+};
+} // namespace
+
+TEST(ReferenceFurnace, BeautyReturnsKdAndKs)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 48);
+  auto camera = Camera({ 0.0, -120.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 20.0);
+  const double kd = 0.6, ks = 0.3, s = 20.0;
+  for (int estimator : { vtkMCVolumeRenderSettings::UNBIASED, vtkMCVolumeRenderSettings::PAPER })
+  {
+    auto r = Renderer(sphere, camera, 48);
+    auto iso = Surface(500.0, kd, ks, 0.0, s);
+    iso->SetFresnelF0(0.05);
+    r->AddIsosurface(iso);
+    r->GetEnvironment()->SetConstantColor(1, 1, 1);
+    vtkMCVolumeRenderSettings* st = r->GetSettings();
+    st->SetEstimator(estimator);
+    st->SetDiffuseSamples(64);
+    st->SetSpecularSamples(64);
+    st->SetIterations(2);
+    r->Update();
+    vtkImageData* out = r->GetOutput();
+    // The lobe's half-angle for s = 20, T = 0.1 is 27 degrees: keep pixels whose reflected
+    // direction is at least that far above the horizon, i.e. n . v >= sin(27 deg + margin).
+    const double gamma = std::acos(std::pow(0.1, 1.0 / s));
+    Pooled diffuse, specular;
+    double worstFresnel = 0;
+    vtkDataArray* normal = Layer(out, "hit.normal");
+    vtkDataArray* surface = Layer(out, "hit.surface");
+    for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+    {
+      if (surface->GetTuple1(p) < 0)
+      {
+        continue;
+      }
+      double n[3], x[3];
+      normal->GetTuple(p, n);
+      Layer(out, "hit.position")->GetTuple(p, x);
+      double v[3] = { -x[0], -120.0 - x[1], -x[2] };
+      const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      const double cosView = -(n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) / len;
+      const double nv = std::abs(cosView);
+      const float expectedF = mcv::mcvFresnelSchlick(static_cast<float>(nv), 0.05f);
+      worstFresnel = std::max(worstFresnel, std::abs(Layer(out, "beauty.fresnel")->GetTuple1(p) - expectedF));
+      diffuse.Sum += Layer(out, "beauty.diffuse")->GetComponent(p, 0);
+      diffuse.Var += Layer(out, "beauty.diffuse.var")->GetComponent(p, 0);
+      ++diffuse.N;
+      if (nv >= std::sin(gamma + 0.05))
+      {
+        specular.Sum += Layer(out, "beauty.specular")->GetComponent(p, 0);
+        specular.Var += Layer(out, "beauty.specular.var")->GetComponent(p, 0);
+        ++specular.N;
+      }
+    }
+    ASSERT_GT(specular.N, 200);
+    EXPECT_LT(worstFresnel, 1e-3);
+    if (estimator == vtkMCVolumeRenderSettings::UNBIASED)
+    {
+      EXPECT_NEAR(diffuse.Mean(), kd, 4.5 * diffuse.StandardError() + 1e-6);
+      EXPECT_NEAR(specular.Mean(), ks, 4.5 * specular.StandardError() + 1e-6);
+    }
+    else
+    {
+      EXPECT_NEAR(diffuse.Mean(), kd / 2, 4.5 * diffuse.StandardError() + 1e-6);
+      EXPECT_LT(specular.Mean(), ks) << "the paper's specular lobe is unnormalised";
+    }
+  }
+}

@@ -1,0 +1,82 @@
+// Subsurface scattering on concentric shells (onion-like, where the paper finds the fast variant
+// close to the accurate one), attenuating inside the outer shell only: the two agree near the
+// centre of the view, where the diffuse way out mirrors the way in; the difference in the band
+// where the transmitted rays meet the inner shell obliquely is measured and reported.
+#include "mcvTestScene.h"
+
+#include "vtkPiecewiseFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mcvtest;
+
+TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 64);
+  auto camera = Camera({ 0.0, -150.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 22.0);
+  double centre[2] = { 0, 0 }, rim[2] = { 0, 0 }, centreErr[2] = { 0, 0 };
+  int centreN = 0, rimN = 0;
+  for (int mode : { vtkMCVolumeRenderSettings::SUBSURFACE_ACCURATE,
+         vtkMCVolumeRenderSettings::SUBSURFACE_FAST })
+  {
+    auto r = Renderer(sphere, camera, 48);
+    r->AddIsosurface(Surface(200.0, 0.0, 0.0, 0.8, 32.0, 20.0)); // outer, transmissive
+    r->AddIsosurface(Surface(800.0, 0.9, 0.0));                   // inner, diffuse
+    r->GetEnvironment()->SetConstantColor(1, 1, 1);
+    vtkMCVolumeRenderSettings* s = r->GetSettings();
+    s->SetSubsurfaceMode(mode);
+    s->SetSubsurfacePrimarySamples(32);
+    s->SetSubsurfaceSecondarySamples(8);
+    // sigma = 0.01 per unit inside the outer surface (s >= 200), none in the air around it.
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(199.0, 0.0);
+    opacity->AddPoint(200.0, 1.0 - std::exp(-0.01));
+    opacity->AddPoint(1000.0, 1.0 - std::exp(-0.01));
+    s->SetScalarOpacity(opacity);
+    s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+    r->Update();
+    vtkImageData* out = r->GetOutput();
+    ASSERT_EQ(FirstNonFinite(out), "");
+    vtkDataArray* sss = Layer(out, "sss");
+    vtkDataArray* var = Layer(out, "sss.var");
+    vtkDataArray* pos = Layer(out, "hit.position");
+    centreN = rimN = 0;
+    for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+    {
+      if (Layer(out, "hit.surface")->GetTuple1(p) != 0)
+      {
+        continue;
+      }
+      double x[3];
+      pos->GetTuple(p, x);
+      const double lateral = std::sqrt(x[0] * x[0] + x[2] * x[2]) / (sphere->GetRadius() * std::sqrt(0.8));
+      if (lateral < 0.3)
+      {
+        centre[mode] += sss->GetComponent(p, 0);
+        centreErr[mode] += var->GetComponent(p, 0);
+        ++centreN;
+      }
+      else if (lateral > 0.35 && lateral < 0.5)
+      {
+        rim[mode] += sss->GetComponent(p, 0);
+        ++rimN;
+      }
+    }
+    ASSERT_GT(centreN, 30);
+    ASSERT_GT(rimN, 30);
+    centre[mode] /= centreN;
+    rim[mode] /= rimN;
+    centreErr[mode] = std::sqrt(centreErr[mode]) / centreN;
+  }
+  const double centreDiff = centre[1] / centre[0] - 1.0;
+  const double rimDiff = rim[1] / rim[0] - 1.0;
+  RecordProperty("centre_relative_difference_fast_vs_accurate", std::to_string(centreDiff));
+  RecordProperty("oblique_relative_difference_fast_vs_accurate", std::to_string(rimDiff));
+  std::cout << "sss fast vs accurate: centre " << 100 * centreDiff << " %, oblique band "
+            << 100 * rimDiff << " %\n";
+  // Near the centre the way out mirrors the way in: agreement within 5 % plus the noise.
+  EXPECT_LT(std::abs(centreDiff), 0.05 + 4.5 * (centreErr[0] + centreErr[1]) / centre[0]);
+  EXPECT_GT(centre[0], 0.05);
+}
