@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <sstream>
 
 vtkStandardNewMacro(vtkMCVolumeScanReader);
 
@@ -44,6 +45,10 @@ bool vtkMCVolumeScanReader::Read()
   std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   vtkSmartPointer<vtkAlgorithm> reader;
+  if ((ext == ".mhd" || ext == ".mha") && !this->CheckMetaImageHeader(path))
+  {
+    return false;
+  }
   if (ext == ".mhd" || ext == ".mha")
   {
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
@@ -80,6 +85,55 @@ bool vtkMCVolumeScanReader::Read()
   }
   this->Output = vtkSmartPointer<vtkImageData>::New();
   this->Output->ShallowCopy(image);
+  return true;
+}
+
+// VTK's MetaImage reader accepts element types the model does not (and crashes on some, such as
+// MET_LONG_LONG, in VTK 9.1): check the header's type and spacing before handing the file over.
+bool vtkMCVolumeScanReader::CheckMetaImageHeader(const std::string& path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string line;
+  static const char* supported[] = { "MET_UCHAR", "MET_CHAR", "MET_USHORT", "MET_SHORT", "MET_INT",
+    "MET_FLOAT", "MET_DOUBLE" };
+  for (int lines = 0; lines < 200 && std::getline(file, line); ++lines)
+  {
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    auto trim = [](std::string s) {
+      const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+    };
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    if (key == "ElementType" &&
+      std::none_of(std::begin(supported), std::end(supported), [&](const char* t) { return value == t; }))
+    {
+      this->ErrorMessage = "cannot read volume '" + path + "': unsupported scalar type " + value +
+        " (uint8, int8, uint16, int16, int32, float or double)";
+      return false;
+    }
+    if (key == "ElementSpacing" || key == "ElementSize")
+    {
+      std::istringstream values(value);
+      double s;
+      while (values >> s)
+      {
+        if (!(s > 0.0))
+        {
+          this->ErrorMessage = "cannot read volume '" + path + "': the volume's spacing must be "
+            "positive and finite (" + key + " = " + value + ")";
+          return false;
+        }
+      }
+    }
+    if (key == "ElementDataFile")
+    {
+      break;
+    }
+  }
   return true;
 }
 

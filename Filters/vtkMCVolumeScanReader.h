@@ -40,6 +40,8 @@ protected:
   vtkMCVolumeScanReader() = default;
   ~vtkMCVolumeScanReader() override;
 
+  bool CheckMetaImageHeader(const std::string& path);
+
   char* FileName = nullptr;
   vtkSmartPointer<vtkImageData> Output;
   std::string ErrorMessage;

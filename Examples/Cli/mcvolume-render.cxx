@@ -230,6 +230,12 @@ int main(int argc, char** argv)
   app.add_flag("--explain", explain, "Print the render plan (what runs, what is left out, why) and exit");
   app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 4096));
   app.add_flag("--quiet", quiet, "No progress bar or summary");
+  // A flag given twice takes its last value, so a wrapper's defaults can be overridden.
+  for (CLI::Option* option : app.get_options())
+  {
+    option->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  }
+  app.get_option("--iso")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   try
   {
     app.parse(argc, argv);

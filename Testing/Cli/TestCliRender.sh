@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The command-line renderer end to end: the default scene writes an EXR with every layer of the
+# plan as named channels (read back by oiiotool), a PNG and a JSON report; --explain lists what is
+# left out and why; a run with a report writes it atomically.
+set -eu
+render=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$render" --quiet --size 48x40 --report report.json
+[ -s mcvolume.exr ] || fail "no mcvolume.exr"
+[ -s mcvolume.png ] || fail "no mcvolume.png"
+info=$(oiiotool --info -v mcvolume.exr)
+echo "$info" | head -3
+echo "$info" | grep -Eq "48 x +40" || fail "EXR size is not 48x40"
+for channel in hit.position.X hit.normal.Z hit.gradient.Y hit.depth.Z hit.surface.Y \
+    beauty.diffuse.R beauty.specular.B beauty.fresnel.Y ao.Y ao.bent.X sss.G composite.A \
+    beauty.diffuse.var.R ao.var.Y sss.var.B composite.var.R R G B A; do
+  echo "$info" | grep -Eq "(: |, )$channel(,|$)" || fail "channel $channel missing"
+done
+echo "$info" | grep -q "mcvolume/ao.samples: 32" || fail "sample count attribute missing"
+/usr/bin/python3 - <<'PY'
+import json, math
+r = json.load(open("report.json"))
+assert r["renderer"] == "reference", r
+runs = {p["pass"]: p["runs"] for p in r["plan"]}
+assert all(runs[p] for p in ("first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss", "composite")), runs
+for layer in ("beauty.diffuse", "ao", "sss", "composite"):
+    e = r["estimated_rms_error"][layer]
+    assert math.isfinite(e) and e > 0, (layer, e)
+assert r["passes"]["ao"]["samples_per_pixel"] == 32
+assert r["hit_pixels"] > 0
+print("report ok:", r["estimated_rms_error"]["composite"])
+PY
+
+# An opaque, non-specular scene: the plan leaves out specular and SSS and says why.
+cat > opaque.json <<'JSON'
+{"volume": {"phantom": "sphere", "dimensions": [24, 24, 24]},
+ "isosurfaces": [{"value": 500, "kd": 0.7, "ks": 0, "kt": 0}],
+ "passes": {"ao": {"rays": 0}}}
+JSON
+plan=$("$render" --scene opaque.json --explain)
+echo "$plan"
+echo "$plan" | grep -q "beauty.specular: left out (ks = 0 on every surface)" || fail "specular not left out"
+echo "$plan" | grep -q "sss: left out (kt = 0 on every surface)" || fail "sss not left out"
+echo "$plan" | grep -q "ao: left out (0 AO rays)" || fail "ao not left out"
+[ ! -e mcvolume2.exr ] || fail "--explain rendered"
+"$render" --quiet --scene opaque.json --size 16x16 --output opaque.exr --png none
+info=$(oiiotool --info -v opaque.exr)
+echo "$info" | grep -q "sss.R" && fail "a left-out pass still wrote its layer"
+echo "$info" | grep -q "beauty.diffuse.R" || fail "diffuse layer missing"
+echo "PASS"

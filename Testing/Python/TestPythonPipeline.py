@@ -1,0 +1,110 @@
+"""Python: the package imports, a pipeline renders a phantom with the reference, the layers are
+the documented ones and agree with the closed form, bad input gives a VTK error, and the example
+script runs."""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import mcvolume
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkRenderingCore import vtkCamera
+
+
+def camera(position, focal=(0, 0, 0), up=(0, 0, 1), angle=25.0):
+    c = vtkCamera()
+    c.SetPosition(position)
+    c.SetFocalPoint(focal)
+    c.SetViewUp(up)
+    c.SetViewAngle(angle)
+    return c
+
+
+class PythonPipeline(unittest.TestCase):
+    def test_classes_are_wrapped(self):
+        for name in ("vtkMCVolumeReferenceRenderer", "vtkMCVolumeIsosurface",
+                     "vtkMCVolumeRenderSettings", "vtkMCVolumeEnvironment",
+                     "vtkMCVolumePhantomSource", "vtkMCVolumeEXRWriter",
+                     "vtkMCVolumeScanReader", "vtkMCVolumeEnvironmentReader"):
+            self.assertTrue(hasattr(mcvolume, name), name)
+
+    def test_phantom_pipeline_layers(self):
+        phantom = mcvolume.vtkMCVolumePhantomSource()
+        phantom.SetPhantom(mcvolume.vtkMCVolumePhantomSource.SPHERE)
+        phantom.SetDimensions(40, 40, 40)
+        renderer = mcvolume.vtkMCVolumeReferenceRenderer()
+        renderer.SetInputConnection(phantom.GetOutputPort())
+        surface = mcvolume.vtkMCVolumeIsosurface()
+        surface.SetValue(500.0)
+        renderer.AddIsosurface(surface)
+        renderer.SetCamera(camera((0, -100, 0)))
+        renderer.SetImageSize(48, 48)
+        renderer.GetEnvironment().SetConstantColor(1.0, 1.0, 1.0)
+        renderer.Update()
+        pd = renderer.GetOutput().GetPointData()
+        names = {pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())}
+        for layer in ("hit.position", "hit.normal", "hit.gradient", "hit.depth", "hit.surface",
+                      "beauty.diffuse", "beauty.specular", "beauty.fresnel", "ao", "ao.bent",
+                      "composite", "beauty.diffuse.var", "ao.var", "composite.var"):
+            self.assertIn(layer, names)
+        self.assertNotIn("sss", names, "kt = 0: the SSS pass is left out")
+        surface_id = vtk_to_numpy(pd.GetArray("hit.surface"))
+        position = vtk_to_numpy(pd.GetArray("hit.position"))
+        hit = surface_id == 0
+        self.assertGreater(hit.sum(), 400)
+        # The sphere s = 1000 (1 - r^2 / R^2) at 500 has radius R / sqrt(2).
+        radius = phantom.GetRadius() / math.sqrt(2.0)
+        r = np.linalg.norm(position[hit], axis=1)
+        self.assertLess(np.abs(r - radius).max(), 0.05)
+        # A convex sphere in a white furnace: AO is 1 but for grazing rays (a few percent) that clip the
+        # interpolant's voxel-scale bumps (its normal is a central difference, not exact);
+        # the diffuse layer is kd = 0.8 within noise.
+        ao = vtk_to_numpy(pd.GetArray("ao"))
+        print("sphere AO: mean %.5f min %.4f" % (ao[hit].mean(), ao[hit].min()))
+        self.assertGreater(ao[hit].mean(), 0.98)
+        diffuse = vtk_to_numpy(pd.GetArray("beauty.diffuse"))[hit, 0]
+        se = math.sqrt(vtk_to_numpy(pd.GetArray("beauty.diffuse.var"))[hit, 0].sum()) / hit.sum()
+        self.assertAlmostEqual(diffuse.mean(), 0.8, delta=4.5 * se)
+        composite = vtk_to_numpy(pd.GetArray("composite"))
+        self.assertTrue(np.all(np.isfinite(composite)))
+        self.assertGreater(renderer.GetEstimatedRMSError("composite"), 0.0)
+        self.assertIn("sss: left out (kt = 0 on every surface)", renderer.GetPlanDescription())
+
+    def test_bad_volume_is_a_vtk_error(self):
+        image = vtkImageData()
+        image.SetDimensions(4, 4, 4)
+        image.SetSpacing(1.0, -1.0, 1.0)
+        image.AllocateScalars(10, 1)  # VTK_FLOAT
+        renderer = mcvolume.vtkMCVolumeReferenceRenderer()
+        errors = []
+        renderer.AddObserver(vtkCommand.ErrorEvent, lambda obj, event, *a: errors.append(event))
+        renderer.GetExecutive().AddObserver(vtkCommand.ErrorEvent, lambda *a: None)
+        # Observers of ErrorEvent with call data need the decorator; record through the plan.
+        renderer.SetInputData(image)
+        surface = mcvolume.vtkMCVolumeIsosurface()
+        renderer.AddIsosurface(surface)
+        renderer.SetCamera(camera((0, -10, 0)))
+        renderer.SetImageSize(8, 8)
+        renderer.Update()
+        self.assertTrue(errors, "a negative spacing must be reported")
+        self.assertEqual(renderer.GetOutput().GetNumberOfPoints(), 0)
+
+    def test_example_script(self):
+        example = os.environ["MCV_PYTHON_EXAMPLE"]
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "ref.exr")
+            result = subprocess.run([sys.executable, example, "--size", "48", "--out", out],
+                                    capture_output=True, text=True, check=False)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            self.assertIn("wrote", result.stdout)
+            self.assertGreater(os.path.getsize(out), 1000)
+
+
+if __name__ == "__main__":
+    unittest.main()
