@@ -74,14 +74,24 @@ double vtkMCVolumePhantomSource::Evaluate(double x, double y, double z)
       return 1.0;
     default:
     {
-      // A head-like ellipsoid whose radius wobbles by a few percent: skin at rho = 0.9, a bone
-      // shell between rho = 0.5 and 0.62, soft tissue elsewhere inside.
-      const double u = x / R, v = y / (0.86 * R), w = z / (1.1 * R);
-      const double noise = std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1) +
-        0.5 * std::sin(7.3 * u) * std::sin(6.1 * v + 1.0) * std::sin(5.9 * w + 0.3);
-      const double rho = std::sqrt(u * u + v * v + w * w) * (1.0 + 0.04 * noise);
-      const double skin = Logistic((0.9 - rho) / 0.02);
-      const double bone = Logistic((0.62 - rho) / 0.015) - Logistic((0.5 - rho) / 0.015);
+      // A head-like scan (face towards -y, top +z): an ellipsoidal skin with a nose and a few
+      // percent of lumpy noise at rho = 0.9, a skull shell between rho = 0.7 and 0.8 with two eye
+      // sockets cut through it, soft tissue (1000) inside, bone 2000, air 0.
+      const double u = x / R, v = y / R, w = z / R;
+      const double lumps = std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1) +
+        0.35 * std::sin(11.3 * u + 0.5) * std::sin(9.1 * v + 1.0) * std::sin(10.7 * w + 0.3);
+      const double nose = 0.09 * std::exp(-(u * u / 0.006 + (w + 0.05) * (w + 0.05) / 0.02)) *
+        Logistic(-v / 0.05);
+      const double rhoSkin =
+        std::sqrt(u * u + v * v / 0.85 + w * w / 1.25) * (1.0 + 0.025 * lumps) - nose;
+      const double skin = Logistic((0.9 - rhoSkin) / 0.012);
+      const double rhoBone = std::sqrt(u * u + v * v / 0.81 + w * w / 1.21) * (1.0 + 0.01 * lumps);
+      double bone = Logistic((0.8 - rhoBone) / 0.012) - Logistic((0.7 - rhoBone) / 0.012);
+      for (double side : { -1.0, 1.0 })
+      {
+        const double du = u - side * 0.27, dv = v + 0.66, dw = w - 0.1;
+        bone *= Logistic((std::sqrt(du * du + dv * dv + dw * dw) / 0.17 - 1.0) / 0.08);
+      }
       return 1000.0 * skin + 1000.0 * bone;
     }
   }

@@ -35,7 +35,8 @@ TEST(ReferenceRealData, CTheadUnderGraceRendersEveryLayerFinite)
   reader->GetOutput()->GetBounds(bounds);
   const std::array<double, 3> centre = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
     0.5 * (bounds[4] + bounds[5]) };
-  auto camera = Camera({ centre[0] + 150, centre[1] - 520, centre[2] + 120 }, centre, { 0, 0, 1 }, 35.0);
+  // CThead's slice 0 is the top of the head: anatomical up is -z.
+  auto camera = Camera({ centre[0] + 150, centre[1] - 520, centre[2] - 80 }, centre, { 0, 0, -1 }, 35.0);
   auto r = Renderer(volume, camera, 64);
   r->AddIsosurface(Surface(700.0, 0.8, 0.05, 0.6, 12.0, 3.0));
   r->AddIsosurface(Surface(1700.0, 0.9, 0.3, 0.0, 48.0));
