@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -419,9 +420,14 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     const double* kd = s->GetDiffuse();
     const double* ks = s->GetSpecular();
     const double* kt = s->GetTransmission();
+    // Exponents beyond float range are mirror (delta) lobes in the float model.
+    auto exponent = [](double e) {
+      return e > std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity()
+                                                   : static_cast<float>(e);
+    };
     I.Surfaces.push_back({ mcv::vec3(kd[0], kd[1], kd[2]), mcv::vec3(ks[0], ks[1], ks[2]),
-      mcv::vec3(kt[0], kt[1], kt[2]), static_cast<float>(s->GetSpecularExponent()),
-      static_cast<float>(s->GetTransmissionExponent()), static_cast<float>(s->GetIndexOfRefraction()),
+      mcv::vec3(kt[0], kt[1], kt[2]), exponent(s->GetSpecularExponent()),
+      exponent(s->GetTransmissionExponent()), static_cast<float>(s->GetIndexOfRefraction()),
       static_cast<float>(s->GetFresnelF0()), static_cast<float>(s->GetOpacity()),
       static_cast<float>(s->GetSpecularExponentGradientScale()), s->IsTransmissive() });
   }
