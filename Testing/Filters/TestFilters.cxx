@@ -1,0 +1,244 @@
+// Filters: the EXR layer writer (channel names, row order, header, no partial file), the
+// environment's parameterisations (equirectangular orientation and rotation, cube faces), the
+// environment reader's errors, and the phantoms' fields.
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkMCVolumeEXRWriter.h"
+#include "vtkMCVolumeEnvironment.h"
+#include "vtkMCVolumeEnvironmentReader.h"
+#include "vtkMCVolumePhantomSource.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfStringAttribute.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <set>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace
+{
+vtkSmartPointer<vtkFloatArray> Array(const char* name, int components, vtkIdType n, float base)
+{
+  auto a = vtkSmartPointer<vtkFloatArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(components);
+  a->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      a->SetComponent(i, c, base + 10.0f * i + c);
+    }
+  }
+  return a;
+}
+
+std::string TempPath(const char* name)
+{
+  return "/tmp/mcv-test-" + std::to_string(::getpid()) + "-" + name;
+}
+
+// An equirectangular image whose rows (top to bottom) have the values 0, 1, 2, ... in red and
+// whose columns have their index in green.
+vtkSmartPointer<vtkImageData> Equirect(int w, int h)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(w, h, 1);
+  auto rgb = vtkSmartPointer<vtkFloatArray>::New();
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(w * h);
+  for (int y = 0; y < h; ++y)
+  {
+    for (int x = 0; x < w; ++x)
+    {
+      const float v[3] = { static_cast<float>(h - 1 - y), static_cast<float>(x), 1.0f };
+      rgb->SetTypedTuple(y * w + x, v); // VTK row 0 is the bottom
+    }
+  }
+  image->GetPointData()->SetScalars(rgb);
+  return image;
+}
+} // namespace
+
+TEST(FiltersEXRWriter, ChannelsRowOrderAndHeader)
+{
+  const int W = 3, H = 2;
+  vtkNew<vtkImageData> layers;
+  layers->SetDimensions(W, H, 1);
+  layers->GetPointData()->AddArray(Array("hit.depth", 1, W * H, 0.0f));
+  layers->GetPointData()->AddArray(Array("hit.normal", 3, W * H, 100.0f));
+  layers->GetPointData()->AddArray(Array("beauty.diffuse.var", 3, W * H, 200.0f));
+  layers->GetPointData()->AddArray(Array("composite", 4, W * H, 300.0f));
+  vtkNew<vtkIntArray> samples;
+  samples->SetName("ao.samples");
+  samples->InsertNextValue(32);
+  layers->GetFieldData()->AddArray(samples);
+  const std::string path = TempPath("layers.exr");
+  vtkNew<vtkMCVolumeEXRWriter> writer;
+  writer->SetFileName(path.c_str());
+  writer->SetInputData(layers);
+  writer->AddHeaderString("renderer", "reference");
+  writer->Write();
+  ASSERT_EQ(writer->GetErrorCode(), 0u);
+
+  Imf::InputFile file(path.c_str());
+  std::set<std::string> names;
+  for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+  {
+    names.insert(it.name());
+  }
+  const std::set<std::string> expected = { "hit.depth.Z", "hit.normal.X", "hit.normal.Y",
+    "hit.normal.Z", "beauty.diffuse.var.R", "beauty.diffuse.var.G", "beauty.diffuse.var.B",
+    "composite.R", "composite.G", "composite.B", "composite.A", "R", "G", "B", "A" };
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(file.header().typedAttribute<Imf::IntAttribute>("mcvolume/ao.samples").value(), 32);
+  EXPECT_EQ(file.header().typedAttribute<Imf::StringAttribute>("mcvolume/renderer").value(), "reference");
+  std::vector<float> depth(W * H), normalY(W * H);
+  Imf::FrameBuffer fb;
+  fb.insert("hit.depth.Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(depth.data()), 4, 4 * W));
+  fb.insert("hit.normal.Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(normalY.data()), 4, 4 * W));
+  file.setFrameBuffer(fb);
+  file.readPixels(0, H - 1);
+  // EXR row 0 is the top: VTK's row H - 1.
+  for (int y = 0; y < H; ++y)
+  {
+    for (int x = 0; x < W; ++x)
+    {
+      const int vtkIndex = (H - 1 - y) * W + x;
+      EXPECT_FLOAT_EQ(depth[y * W + x], 10.0f * vtkIndex);
+      EXPECT_FLOAT_EQ(normalY[y * W + x], 100.0f + 10.0f * vtkIndex + 1);
+    }
+  }
+  std::remove(path.c_str());
+}
+
+TEST(FiltersEXRWriter, UnwritablePathIsAnErrorWithoutPartialFile)
+{
+  vtkNew<vtkImageData> layers;
+  layers->SetDimensions(2, 2, 1);
+  layers->GetPointData()->AddArray(Array("composite", 4, 4, 0.0f));
+  vtkNew<vtkMCVolumeEXRWriter> writer;
+  writer->SetFileName("/nonexistent-mcv-dir/out.exr");
+  writer->SetInputData(layers);
+  writer->GlobalWarningDisplayOff();
+  writer->Write();
+  writer->GlobalWarningDisplayOn();
+  EXPECT_NE(writer->GetErrorCode(), 0u);
+  EXPECT_NE(::access("/nonexistent-mcv-dir", F_OK), 0);
+  EXPECT_EQ(vtkMCVolumeEXRWriter::ChannelSuffixes("ao", 1), "Y");
+  EXPECT_EQ(vtkMCVolumeEXRWriter::ChannelSuffixes("ao.bent", 3), "XYZ");
+  EXPECT_EQ(vtkMCVolumeEXRWriter::ChannelSuffixes("sss.var", 3), "RGB");
+}
+
+TEST(FiltersEnvironment, EquirectangularOrientationRotationAndBilinear)
+{
+  vtkNew<vtkMCVolumeEnvironment> env;
+  ASSERT_TRUE(env->SetEquirectangularMap(Equirect(16, 8)));
+  double rgb[3];
+  const double up[3] = { 0, 0, 1 }, down[3] = { 0, 0, -1 }, horizon[3] = { 1, 0, 0 };
+  env->Radiance(up, rgb);
+  EXPECT_DOUBLE_EQ(rgb[0], 0.0) << "the zenith is the top row";
+  env->Radiance(down, rgb);
+  EXPECT_DOUBLE_EQ(rgb[0], 7.0) << "the nadir is the bottom row";
+  env->Radiance(horizon, rgb);
+  EXPECT_NEAR(rgb[0], 3.5, 1e-9) << "the horizon lies between rows 3 and 4";
+  // +X is u = 1/2: between columns 7 and 8.
+  EXPECT_NEAR(rgb[1], 7.5, 1e-6);
+  // Rotating the map by 90 degrees about +Z brings u = 1/2 to +Y.
+  env->SetRotation(90.0);
+  const double y[3] = { 0, 1, 0 };
+  env->Radiance(y, rgb);
+  EXPECT_NEAR(rgb[1], 7.5, 1e-6);
+  env->SetIntensity(2.0);
+  env->Radiance(y, rgb);
+  EXPECT_NEAR(rgb[2], 2.0, 1e-12);
+}
+
+TEST(FiltersEnvironment, CubeFacesInTheirYUpFrame)
+{
+  vtkSmartPointer<vtkImageData> faces[6];
+  vtkImageData* raw[6];
+  for (int f = 0; f < 6; ++f)
+  {
+    faces[f] = vtkSmartPointer<vtkImageData>::New();
+    faces[f]->SetDimensions(4, 4, 1);
+    faces[f]->AllocateScalars(VTK_FLOAT, 3);
+    auto* a = vtkFloatArray::SafeDownCast(faces[f]->GetPointData()->GetScalars());
+    a->FillValue(static_cast<float>(f + 1));
+    raw[f] = faces[f];
+  }
+  vtkNew<vtkMCVolumeEnvironment> env;
+  ASSERT_TRUE(env->SetCubeMap(raw));
+  // (x, y, z)_cube = (x, z, -y)_world: world +Z is the cube's +Y face (index 2), world -Y its +Z.
+  const double dirs[6][3] = { { 1, 0, 0 }, { -1, 0, 0 }, { 0, 0, 1 }, { 0, 0, -1 }, { 0, -1, 0 },
+    { 0, 1, 0 } };
+  for (int f = 0; f < 6; ++f)
+  {
+    double rgb[3];
+    env->Radiance(dirs[f], rgb);
+    EXPECT_DOUBLE_EQ(rgb[0], f + 1.0) << "face " << f;
+  }
+  // A face of another size is refused with an error naming it.
+  faces[3]->SetDimensions(2, 2, 1);
+  faces[3]->AllocateScalars(VTK_FLOAT, 3);
+  env->GlobalWarningDisplayOff();
+  EXPECT_FALSE(env->SetCubeMap(raw));
+  env->GlobalWarningDisplayOn();
+}
+
+TEST(FiltersEnvironment, ReaderErrorsNameTheProblem)
+{
+  vtkNew<vtkMCVolumeEnvironment> env;
+  vtkNew<vtkMCVolumeEnvironmentReader> reader;
+  reader->SetFileName("/nonexistent/probe.hdr");
+  EXPECT_FALSE(reader->Load(env));
+  EXPECT_NE(std::string(reader->GetErrorMessage()).find("cannot open environment file"), std::string::npos);
+  reader->SetFileName("/tmp");
+  EXPECT_FALSE(reader->Load(env));
+  EXPECT_NE(std::string(reader->GetErrorMessage()).find("has no face px"), std::string::npos);
+  const std::string bogus = TempPath("bogus.hdr");
+  FILE* f = std::fopen(bogus.c_str(), "w");
+  std::fputs("not an image", f);
+  std::fclose(f);
+  reader->SetFileName(bogus.c_str());
+  EXPECT_FALSE(reader->Load(env));
+  EXPECT_NE(std::string(reader->GetErrorMessage()).find("cannot read"), std::string::npos)
+    << reader->GetErrorMessage();
+  std::remove(bogus.c_str());
+  EXPECT_EQ(env->GetMode(), vtkMCVolumeEnvironment::SKY) << "a failed load leaves the environment";
+}
+
+TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  for (const char* name : { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform" })
+  {
+    ASSERT_TRUE(phantom->SetPhantomByName(name)) << name;
+    EXPECT_STREQ(vtkMCVolumePhantomSource::GetPhantomName(phantom->GetPhantom()), name);
+    phantom->SetDimensions(9, 7, 5);
+    phantom->SetSpacing(1.0, 2.0, 0.5);
+    phantom->Update();
+    vtkImageData* out = phantom->GetOutput();
+    double origin[3];
+    out->GetOrigin(origin);
+    EXPECT_DOUBLE_EQ(origin[1], -6.0);
+    vtkDataArray* s = out->GetPointData()->GetScalars();
+    ASSERT_EQ(s->GetNumberOfTuples(), 9 * 7 * 5);
+    const vtkIdType i = 3 + 9 * (2 + 7 * 4);
+    EXPECT_FLOAT_EQ(s->GetTuple1(i), static_cast<float>(phantom->Evaluate(-1.0, -2.0, 1.0))) << name;
+  }
+  EXPECT_FALSE(phantom->SetPhantomByName("teapot"));
+}
