@@ -133,7 +133,22 @@ struct vtkMCVolumeReferenceRenderer::Internals
   double RayOffset = 1e-3;
   bool UseEmbree = true;
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
+  int Nd = 0, Ns = 0, Nao = 0, Np = 0, Nsec = 1;
+  double AORadius = 0.0;
+  bool FastSSS = false;
   std::atomic<long> Reflections{ 0 };
+  vtkMCVolumeReferenceRenderer* Self = nullptr;
+  vtkMCVolumeEnvironment* Environment = nullptr;
+  tbb::task_arena* Arena = nullptr;
+
+  // One method per pass (DESIGN 2.4), each looping over the pixels in parallel.
+  template <typename Body>
+  void ForPixels(const char* pass, double progressBase, double progressSpan, Body&& body);
+  bool RenderFirstHit(vtkCamera* camera, std::string& why);
+  void RenderBeauty(int iteration, double progressBase, double progressSpan);
+  void RenderAmbientOcclusion(int iteration, double progressBase, double progressSpan);
+  void RenderSubsurface(int iteration, double progressBase, double progressSpan);
+  dvec3 Radiance(const mcv::vec3& direction) const;
 
   bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
   {
@@ -166,6 +181,286 @@ struct vtkMCVolumeReferenceRenderer::Internals
     return mcv::mcvShadingNormal(ToFloat(g), towards, minGradient, signedGradient);
   }
 };
+
+template <typename Body>
+void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
+  const char* pass, double progressBase, double progressSpan, Body&& body)
+{
+  // Rows in chunks so that progress can be reported from this thread; pixels are independent,
+  // so the result does not depend on how the work is split.
+  const auto start = Clock::now();
+  const int W = this->Width, H = this->Height;
+  const int chunkRows = std::max(1, 8192 / W);
+  for (int y0 = 0; y0 < H; y0 += chunkRows)
+  {
+    const int y1 = std::min(H, y0 + chunkRows);
+    this->Arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(y0 * W, y1 * W, 64),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int p = r.begin(); p != r.end(); ++p)
+          {
+            body(p);
+          }
+        });
+    });
+    this->Self->UpdateProgress(progressBase + progressSpan * y1 / H);
+  }
+  this->PassTimes[pass] += std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) const
+{
+  double dir[3] = { d.x, d.y, d.z }, rgb[3];
+  this->Environment->Radiance(dir, rgb);
+  return dvec3(rgb[0], rgb[1], rgb[2]);
+}
+
+// First hit: the exact crossing along each pixel-centre ray.
+bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, std::string& why)
+{
+  const int W = this->Width, H = this->Height;
+  const bool parallel = camera->GetParallelProjection() != 0;
+  const double viewAngle = camera->GetViewAngle();
+  this->Hits.assign(static_cast<size_t>(W) * H, PixelHit());
+  double pos[3], focal[3], up[3];
+  camera->GetPosition(pos);
+  camera->GetFocalPoint(focal);
+  camera->GetViewUp(up);
+  const dvec3 eye(pos[0], pos[1], pos[2]);
+  const dvec3 forward = glm::normalize(dvec3(focal[0], focal[1], focal[2]) - eye);
+  dvec3 right = glm::cross(forward, dvec3(up[0], up[1], up[2]));
+  if (!(glm::length(right) > 1e-12))
+  {
+    why = "Camera: the view-up vector is parallel to the view direction.";
+    return false;
+  }
+  right = glm::normalize(right);
+  const dvec3 trueUp = glm::cross(right, forward);
+  const double aspect = static_cast<double>(W) / H;
+  const double halfHeight = parallel ? camera->GetParallelScale()
+                                     : std::tan(0.5 * viewAngle * 3.14159265358979323846 / 180.0);
+  this->ForPixels("first-hit", 0.0, 0.1, [&](int p) {
+    const int x = p % W, y = p / W;
+    const double sx = (2.0 * (x + 0.5) / W - 1.0) * halfHeight * aspect;
+    const double sy = (2.0 * (y + 0.5) / H - 1.0) * halfHeight;
+    dvec3 origin = eye, dir = forward;
+    if (parallel)
+    {
+      origin = eye + sx * right + sy * trueUp;
+    }
+    else
+    {
+      dir = glm::normalize(forward + sx * right + sy * trueUp);
+    }
+    PixelHit& hit = this->Hits[p];
+    hit.RayDirection = dir;
+    const mcvref::Ray ray = this->Volume.WorldToIndexRay(origin, dir);
+    double b0, b1;
+    if (!this->Volume.ClipToBox(ray, b0, b1) || b1 < 0.0)
+    {
+      return;
+    }
+    mcvref::Crossing c;
+    bool found = false;
+    if (b0 > 0.0)
+    {
+      // Entering the box from the empty exterior: inside a surface already means a cap there
+      // (the lowest such isovalue is the outermost surface).
+      const double s = this->Volume.Sample(ray.Origin + b0 * ray.Direction);
+      for (int k = 0; k < this->Isovalues.Count; ++k)
+      {
+        if (s >= this->Isovalues.Values[k] && (!found || this->Isovalues.Values[k] < this->Isovalues.Values[c.Surface]))
+        {
+          c.T = b0;
+          c.Surface = k;
+          found = true;
+        }
+      }
+    }
+    if (!found)
+    {
+      found = this->Nearest(ray, std::max(b0, 0.0), b1, c);
+    }
+    if (!found)
+    {
+      return;
+    }
+    hit.Hit = true;
+    hit.Surface = c.Surface;
+    hit.Position = origin + c.T * dir;
+    hit.Depth = c.T * glm::dot(dir, forward);
+    hit.View = ToFloat(-dir);
+    hit.Normal = this->NormalAt(hit.Position, hit.View, hit.Gradient);
+  });
+  return true;
+}
+
+// Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
+void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, double span)
+{
+  this->ForPixels("beauty", base, span, [&](int p) {
+    const PixelHit& hit = this->Hits[p];
+    if (!hit.Hit)
+    {
+      return;
+    }
+    const SurfaceModel& m = this->Surfaces[hit.Surface];
+    for (int j = 0; this->RunDiffuse && j < this->Nd; ++j)
+    {
+      const unsigned index = static_cast<unsigned>(it * this->Nd + j);
+      mcv::vec3 dir;
+      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Random(p, index, DIM_DIFFUSE),
+        this->Random(p, index, DIM_DIFFUSE + 1), this->Estimator, dir);
+      this->Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+    }
+    const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
+    for (int j = 0; this->RunSpecular && j < this->Ns; ++j)
+    {
+      const unsigned index = static_cast<unsigned>(it * this->Ns + j);
+      mcv::vec3 dir;
+      const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->LobeThreshold,
+        this->Random(p, index, DIM_SPECULAR), this->Random(p, index, DIM_SPECULAR + 1), this->Estimator, dir);
+      this->Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+    }
+  });
+}
+
+// Ambient occlusion: uniform hemisphere rays that cross no surface within the radius.
+void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, double base, double span)
+{
+  this->ForPixels("ao", base, span, [&](int p) {
+    const PixelHit& hit = this->Hits[p];
+    if (!hit.Hit)
+    {
+      return;
+    }
+    for (int j = 0; j < this->Nao; ++j)
+    {
+      const unsigned index = static_cast<unsigned>(it * this->Nao + j);
+      const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
+        mcv::mcvSampleUniformSphere(this->Random(p, index, DIM_AO), this->Random(p, index, DIM_AO + 1)),
+        hit.Normal);
+      const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+      const bool open = !this->Occluded(ray, this->RayOffset, this->AORadius);
+      this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
+      if (open)
+      {
+        this->BentSum[p] += ToDouble(dir);
+      }
+    }
+  });
+}
+
+// Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
+// bounce diffusely there, and leave the volume (accurate), or square the attenuation to the
+// second hit and light it from the environment directly (fast).
+void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double base, double span)
+{
+  this->ForPixels("sss", base, span, [&](int p) {
+    const PixelHit& hit = this->Hits[p];
+    if (!hit.Hit || !this->Surfaces[hit.Surface].Transmissive)
+    {
+      return;
+    }
+    const SurfaceModel& m = this->Surfaces[hit.Surface];
+    // Transmission axis: -v, or Snell's refraction (entering when the gradient was turned).
+    mcv::vec3 axis = -hit.View;
+    if (m.Ior != 1.0f && hit.Gradient != 0.0f)
+    {
+      const float etaRatio = hit.Gradient < 0.0f ? 1.0f / m.Ior : m.Ior;
+      if (!mcv::mcvRefract(hit.View, hit.Normal, etaRatio, axis))
+      {
+        ++this->Reflections;
+      }
+    }
+    for (int j = 0; j < this->Np; ++j)
+    {
+      const unsigned index = static_cast<unsigned>(it * this->Np + j);
+      mcv::vec3 dir;
+      const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->LobeThreshold,
+        this->Random(p, index, DIM_SSS_LOBE), this->Random(p, index, DIM_SSS_LOBE + 1), this->Estimator, dir);
+      dvec3 value(0.0);
+      if (lobe.x + lobe.y + lobe.z > 0.0f)
+      {
+        const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+        mcvref::Crossing second;
+        if (!this->Nearest(ray, this->RayOffset, std::numeric_limits<double>::infinity(), second))
+        {
+          // Nothing more to scatter from: the light shines straight through.
+          value = ToDouble(lobe) * this->Transmittance(ray, 0.0, std::numeric_limits<double>::infinity()) *
+            this->Radiance(dir);
+        }
+        else
+        {
+          const double t1 = this->Transmittance(ray, 0.0, second.T);
+          const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
+          const SurfaceModel& m2 = this->Surfaces[second.Surface];
+          float g2;
+          const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
+          dvec3 sum(0.0);
+          for (int k = 0; k < this->Nsec; ++k)
+          {
+            const unsigned sub = index * static_cast<unsigned>(this->Nsec) + static_cast<unsigned>(k);
+            mcv::vec3 out;
+            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Random(p, sub, DIM_SSS_DIFFUSE),
+              this->Random(p, sub, DIM_SSS_DIFFUSE + 1), this->Estimator, out);
+            if (this->FastSSS)
+            {
+              sum += ToDouble(wd) * this->Radiance(out);
+              mcv::vec3 spec;
+              const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->LobeThreshold,
+                this->Random(p, sub, DIM_SSS_SPECULAR), this->Random(p, sub, DIM_SSS_SPECULAR + 1),
+                this->Estimator, spec);
+              if (ws.x + ws.y + ws.z > 0.0f)
+              {
+                sum += ToDouble(ws) * this->Radiance(spec);
+              }
+              continue;
+            }
+            if (wd.x + wd.y + wd.z <= 0.0f)
+            {
+              continue;
+            }
+            // Leave the volume without turning; crossed surfaces filter by their kt.
+            const mcvref::Ray exitRay = this->Volume.WorldToIndexRay(x2, ToDouble(out));
+            dvec3 throughput = ToDouble(wd);
+            double t = 0.0;
+            int crossings = 0;
+            for (;; ++crossings)
+            {
+              mcvref::Crossing c;
+              if (crossings >= kMaxExitCrossings)
+              {
+                throughput = dvec3(0.0);
+                break;
+              }
+              if (!this->Nearest(exitRay, t + this->RayOffset, std::numeric_limits<double>::infinity(), c))
+              {
+                throughput *= this->Transmittance(exitRay, t, std::numeric_limits<double>::infinity());
+                break;
+              }
+              throughput *= this->Transmittance(exitRay, t, c.T) * ToDouble(this->Surfaces[c.Surface].Kt);
+              t = c.T;
+              if (throughput.x + throughput.y + throughput.z <= 0.0)
+              {
+                break;
+              }
+            }
+            if (throughput.x + throughput.y + throughput.z > 0.0)
+            {
+              sum += throughput * this->Radiance(out);
+            }
+          }
+          // Fast: the way back is taken to cost what the way in did, the medium's attenuation
+          // and the first surface's kt once more (the paper squares the accumulated attenuation).
+          const dvec3 back = this->FastSSS ? t1 * ToDouble(m.Kt) : dvec3(1.0);
+          value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(this->Nsec);
+        }
+      }
+      this->Subsurface[p].Add(value);
+    }
+  });
+}
 
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
   : Settings(vtkSmartPointer<vtkMCVolumeRenderSettings>::New())
@@ -548,364 +843,17 @@ const char* vtkMCVolumeReferenceRenderer::ExplainPlan()
   return this->PlanDescription.c_str();
 }
 
-int vtkMCVolumeReferenceRenderer::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+// Composite (paper 6.4) and every layer of the plan written to the output image.
+void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
 {
-  const auto renderStart = Clock::now();
   Internals& I = *this->Impl;
-  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkImageData* output = vtkImageData::GetData(outputVector);
   vtkMCVolumeRenderSettings* settings = this->Settings;
-  I.PassTimes.clear();
-  I.Errors.clear();
-  this->IterationsRendered = 0;
-
-  if (!this->Prepare(input))
-  {
-    return 0;
-  }
-  const int W = std::clamp(this->ImageSize[0], 1, 16384);
-  const int H = std::clamp(this->ImageSize[1], 1, 16384);
-  const int pixels = W * H;
-  I.Width = W;
-  I.Height = H;
+  const int W = I.Width, H = I.Height, pixels = W * H;
   const bool runDiffuse = I.RunDiffuse, runSpecular = I.RunSpecular, runAO = I.RunAO,
              runSSS = I.RunSSS;
-  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
-  const double viewAngle = this->Camera->GetViewAngle();
-  const bool parallel = this->Camera->GetParallelProjection() != 0;
-
-  // ---- passes --------------------------------------------------------------------------------
-  const int threads = settings->GetNumberOfThreads();
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  // Rows in chunks so that progress can be reported from this thread; pixels are independent,
-  // so the result does not depend on how the work is split.
-  const int chunkRows = std::max(1, 8192 / W);
-  auto forPixels = [&](const char* pass, double progressBase, double progressSpan, auto&& body) {
-    const auto start = Clock::now();
-    for (int y0 = 0; y0 < H; y0 += chunkRows)
-    {
-      const int y1 = std::min(H, y0 + chunkRows);
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(y0 * W, y1 * W, 64),
-          [&](const tbb::blocked_range<int>& r) {
-            for (int p = r.begin(); p != r.end(); ++p)
-            {
-              body(p);
-            }
-          });
-      });
-      this->UpdateProgress(progressBase + progressSpan * y1 / H);
-    }
-    I.PassTimes[pass] += std::chrono::duration<double>(Clock::now() - start).count();
-  };
-
-  // First hit: exact crossing along the pixel-centre ray.
-  this->UpdateProgress(0.0);
-  I.Hits.assign(pixels, PixelHit());
-  {
-    double pos[3], focal[3], up[3];
-    this->Camera->GetPosition(pos);
-    this->Camera->GetFocalPoint(focal);
-    this->Camera->GetViewUp(up);
-    const dvec3 eye(pos[0], pos[1], pos[2]);
-    const dvec3 forward = glm::normalize(dvec3(focal[0], focal[1], focal[2]) - eye);
-    dvec3 right = glm::cross(forward, dvec3(up[0], up[1], up[2]));
-    if (!(glm::length(right) > 1e-12))
-    {
-      vtkErrorMacro("Camera: the view-up vector is parallel to the view direction.");
-      return 0;
-    }
-    right = glm::normalize(right);
-    const dvec3 trueUp = glm::cross(right, forward);
-    const double aspect = static_cast<double>(W) / H;
-    const double halfHeight = parallel ? this->Camera->GetParallelScale()
-                                       : std::tan(0.5 * viewAngle * 3.14159265358979323846 / 180.0);
-    forPixels("first-hit", 0.0, 0.1, [&](int p) {
-      const int x = p % W, y = p / W;
-      const double sx = (2.0 * (x + 0.5) / W - 1.0) * halfHeight * aspect;
-      const double sy = (2.0 * (y + 0.5) / H - 1.0) * halfHeight;
-      dvec3 origin = eye, dir = forward;
-      if (parallel)
-      {
-        origin = eye + sx * right + sy * trueUp;
-      }
-      else
-      {
-        dir = glm::normalize(forward + sx * right + sy * trueUp);
-      }
-      PixelHit& hit = I.Hits[p];
-      hit.RayDirection = dir;
-      const mcvref::Ray ray = I.Volume.WorldToIndexRay(origin, dir);
-      double b0, b1;
-      if (!I.Volume.ClipToBox(ray, b0, b1) || b1 < 0.0)
-      {
-        return;
-      }
-      mcvref::Crossing c;
-      bool found = false;
-      if (b0 > 0.0)
-      {
-        // Entering the box from the empty exterior: inside a surface already means a cap there
-        // (the lowest such isovalue is the outermost surface).
-        const double s = I.Volume.Sample(ray.Origin + b0 * ray.Direction);
-        for (int k = 0; k < I.Isovalues.Count; ++k)
-        {
-          if (s >= I.Isovalues.Values[k] && (!found || I.Isovalues.Values[k] < I.Isovalues.Values[c.Surface]))
-          {
-            c.T = b0;
-            c.Surface = k;
-            found = true;
-          }
-        }
-      }
-      if (!found)
-      {
-        found = I.Nearest(ray, std::max(b0, 0.0), b1, c);
-      }
-      if (!found)
-      {
-        return;
-      }
-      hit.Hit = true;
-      hit.Surface = c.Surface;
-      hit.Position = origin + c.T * dir;
-      hit.Depth = c.T * glm::dot(dir, forward);
-      hit.View = ToFloat(-dir);
-      hit.Normal = I.NormalAt(hit.Position, hit.View, hit.Gradient);
-    });
-  }
-  this->HitPixels = 0;
-  this->FlaggedPixels = 0;
-  for (const PixelHit& h : I.Hits)
-  {
-    this->HitPixels += h.Hit;
-    this->FlaggedPixels += h.Hit && h.Gradient == 0.0f;
-  }
-
-  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) {
-    acc.assign(on ? pixels : 0, Accumulator());
-  };
-  resetIf(runDiffuse, I.Diffuse);
-  resetIf(runSpecular, I.Specular);
-  resetIf(runAO, I.Occlusion);
-  resetIf(runSSS, I.Subsurface);
-  I.BentSum.assign(runAO ? pixels : 0, dvec3(0.0));
-
-  const int nd = settings->GetDiffuseSamples(), ns = settings->GetSpecularSamples();
-  const int nao = settings->GetAmbientOcclusionRays();
-  const int np = settings->GetSubsurfacePrimarySamples();
-  const int nsec = settings->GetSubsurfaceSecondarySamples();
-  const double aoRadius = settings->GetAmbientOcclusionSteps() *
-    settings->GetAmbientOcclusionStepSize() * I.Volume.MinimumSpacing();
-  vtkMCVolumeEnvironment* env = this->Environment;
-  auto radiance = [env](const mcv::vec3& d) {
-    double dir[3] = { d.x, d.y, d.z }, rgb[3];
-    env->Radiance(dir, rgb);
-    return dvec3(rgb[0], rgb[1], rgb[2]);
-  };
-
-  // Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
-  auto beautyPass = [&](int it, double base, double span) {
-    forPixels("beauty", base, span, [&](int p) {
-      const PixelHit& hit = I.Hits[p];
-      if (!hit.Hit)
-      {
-        return;
-      }
-      const SurfaceModel& m = I.Surfaces[hit.Surface];
-      for (int j = 0; runDiffuse && j < nd; ++j)
-      {
-        const unsigned index = static_cast<unsigned>(it * nd + j);
-        mcv::vec3 dir;
-        const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, I.Random(p, index, DIM_DIFFUSE),
-          I.Random(p, index, DIM_DIFFUSE + 1), I.Estimator, dir);
-        I.Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * radiance(dir) : dvec3(0.0));
-      }
-      const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
-      for (int j = 0; runSpecular && j < ns; ++j)
-      {
-        const unsigned index = static_cast<unsigned>(it * ns + j);
-        mcv::vec3 dir;
-        const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, I.LobeThreshold,
-          I.Random(p, index, DIM_SPECULAR), I.Random(p, index, DIM_SPECULAR + 1), I.Estimator, dir);
-        I.Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * radiance(dir) : dvec3(0.0));
-      }
-    });
-  };
-
-  // Ambient occlusion: uniform hemisphere rays that cross no surface within the radius.
-  auto aoPass = [&](int it, double base, double span) {
-    forPixels("ao", base, span, [&](int p) {
-      const PixelHit& hit = I.Hits[p];
-      if (!hit.Hit)
-      {
-        return;
-      }
-      for (int j = 0; j < nao; ++j)
-      {
-        const unsigned index = static_cast<unsigned>(it * nao + j);
-        const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
-          mcv::mcvSampleUniformSphere(I.Random(p, index, DIM_AO), I.Random(p, index, DIM_AO + 1)),
-          hit.Normal);
-        const mcvref::Ray ray = I.Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
-        const bool open = !I.Occluded(ray, I.RayOffset, aoRadius);
-        I.Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
-        if (open)
-        {
-          I.BentSum[p] += ToDouble(dir);
-        }
-      }
-    });
-  };
-
-  // Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
-  // bounce diffusely there, and leave the volume (accurate), or square the attenuation to the
-  // second hit and light it from the environment directly (fast).
-  auto sssPass = [&](int it, double base, double span) {
-    forPixels("sss", base, span, [&](int p) {
-      const PixelHit& hit = I.Hits[p];
-      if (!hit.Hit || !I.Surfaces[hit.Surface].Transmissive)
-      {
-        return;
-      }
-      const SurfaceModel& m = I.Surfaces[hit.Surface];
-      // Transmission axis: -v, or Snell's refraction (entering when the gradient was turned).
-      mcv::vec3 axis = -hit.View;
-      if (m.Ior != 1.0f && hit.Gradient != 0.0f)
-      {
-        const float etaRatio = hit.Gradient < 0.0f ? 1.0f / m.Ior : m.Ior;
-        if (!mcv::mcvRefract(hit.View, hit.Normal, etaRatio, axis))
-        {
-          ++I.Reflections;
-        }
-      }
-      for (int j = 0; j < np; ++j)
-      {
-        const unsigned index = static_cast<unsigned>(it * np + j);
-        mcv::vec3 dir;
-        const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, I.LobeThreshold,
-          I.Random(p, index, DIM_SSS_LOBE), I.Random(p, index, DIM_SSS_LOBE + 1), I.Estimator, dir);
-        dvec3 value(0.0);
-        if (lobe.x + lobe.y + lobe.z > 0.0f)
-        {
-          const mcvref::Ray ray = I.Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
-          mcvref::Crossing second;
-          if (!I.Nearest(ray, I.RayOffset, std::numeric_limits<double>::infinity(), second))
-          {
-            // Nothing more to scatter from: the light shines straight through.
-            value = ToDouble(lobe) * I.Transmittance(ray, 0.0, std::numeric_limits<double>::infinity()) *
-              radiance(dir);
-          }
-          else
-          {
-            const double t1 = I.Transmittance(ray, 0.0, second.T);
-            const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
-            const SurfaceModel& m2 = I.Surfaces[second.Surface];
-            float g2;
-            const mcv::vec3 n2 = I.NormalAt(x2, -dir, g2);
-            dvec3 sum(0.0);
-            for (int k = 0; k < nsec; ++k)
-            {
-              const unsigned sub = index * static_cast<unsigned>(nsec) + static_cast<unsigned>(k);
-              mcv::vec3 out;
-              const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, I.Random(p, sub, DIM_SSS_DIFFUSE),
-                I.Random(p, sub, DIM_SSS_DIFFUSE + 1), I.Estimator, out);
-              if (fastSSS)
-              {
-                sum += ToDouble(wd) * radiance(out);
-                mcv::vec3 spec;
-                const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, I.LobeThreshold,
-                  I.Random(p, sub, DIM_SSS_SPECULAR), I.Random(p, sub, DIM_SSS_SPECULAR + 1),
-                  I.Estimator, spec);
-                if (ws.x + ws.y + ws.z > 0.0f)
-                {
-                  sum += ToDouble(ws) * radiance(spec);
-                }
-                continue;
-              }
-              if (wd.x + wd.y + wd.z <= 0.0f)
-              {
-                continue;
-              }
-              // Leave the volume without turning; crossed surfaces filter by their kt.
-              const mcvref::Ray exitRay = I.Volume.WorldToIndexRay(x2, ToDouble(out));
-              dvec3 throughput = ToDouble(wd);
-              double t = 0.0;
-              int crossings = 0;
-              for (;; ++crossings)
-              {
-                mcvref::Crossing c;
-                if (crossings >= kMaxExitCrossings)
-                {
-                  throughput = dvec3(0.0);
-                  break;
-                }
-                if (!I.Nearest(exitRay, t + I.RayOffset, std::numeric_limits<double>::infinity(), c))
-                {
-                  throughput *= I.Transmittance(exitRay, t, std::numeric_limits<double>::infinity());
-                  break;
-                }
-                throughput *= I.Transmittance(exitRay, t, c.T) * ToDouble(I.Surfaces[c.Surface].Kt);
-                t = c.T;
-                if (throughput.x + throughput.y + throughput.z <= 0.0)
-                {
-                  break;
-                }
-              }
-              if (throughput.x + throughput.y + throughput.z > 0.0)
-              {
-                sum += throughput * radiance(out);
-              }
-            }
-            // Fast: the way back is taken to cost what the way in did, the medium's attenuation
-            // and the first surface's kt once more (the paper squares the accumulated attenuation).
-            const dvec3 back = fastSSS ? t1 * ToDouble(m.Kt) : dvec3(1.0);
-            value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(nsec);
-          }
-        }
-        I.Subsurface[p].Add(value);
-      }
-    });
-  };
-
-  // ---- progressive iterations ----------------------------------------------------------------
-  const double budget = settings->GetTimeBudget();
-  const int iterations = budget > 0.0 ? (1 << 24) : settings->GetIterations();
+  const int nd = I.Nd, ns = I.Ns, nao = I.Nao, np = I.Np;
   const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
-  const auto mcStart = Clock::now();
-  for (int it = 0; anyMC && it < iterations; ++it)
-  {
-    const double base = budget > 0.0 ? 0.1 : 0.1 + 0.85 * it / iterations;
-    const double span = budget > 0.0 ? 0.0 : 0.85 / iterations;
-    if (runDiffuse || runSpecular)
-    {
-      beautyPass(it, base, span / 3);
-    }
-    if (runAO)
-    {
-      aoPass(it, base + span / 3, span / 3);
-    }
-    if (runSSS)
-    {
-      sssPass(it, base + 2 * span / 3, span / 3);
-    }
-    this->IterationsRendered = it + 1;
-    if (budget > 0.0)
-    {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
-      const double perIteration =
-        std::chrono::duration<double>(Clock::now() - mcStart).count() / (it + 1);
-      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
-      if (elapsed + perIteration > budget)
-      {
-        break;
-      }
-    }
-  }
-  this->TotalInternalReflections = I.Reflections;
-
-  // ---- layers and composite ------------------------------------------------------------------
+  auto radiance = [&I](const mcv::vec3& d) { return I.Radiance(d); };
   const auto compositeStart = Clock::now();
   output->SetExtent(0, W - 1, 0, H - 1, 0, 0);
   output->SetOrigin(0, 0, 0);
@@ -1068,6 +1016,109 @@ int vtkMCVolumeReferenceRenderer::RequestData(
     }
   }
   I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - compositeStart).count();
+}
+
+int vtkMCVolumeReferenceRenderer::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  const auto renderStart = Clock::now();
+  Internals& I = *this->Impl;
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  vtkMCVolumeRenderSettings* settings = this->Settings;
+  I.PassTimes.clear();
+  I.Errors.clear();
+  this->IterationsRendered = 0;
+
+  if (!this->Prepare(input))
+  {
+    return 0;
+  }
+  const int W = std::clamp(this->ImageSize[0], 1, 16384);
+  const int H = std::clamp(this->ImageSize[1], 1, 16384);
+  const int pixels = W * H;
+  I.Width = W;
+  I.Height = H;
+  const bool runDiffuse = I.RunDiffuse, runSpecular = I.RunSpecular, runAO = I.RunAO,
+             runSSS = I.RunSSS;
+  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
+
+  // ---- passes --------------------------------------------------------------------------------
+  this->UpdateProgress(0.0);
+  I.Self = this;
+  I.Environment = this->Environment;
+  const int threads = settings->GetNumberOfThreads();
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  I.Arena = &arena;
+  std::string why;
+  if (!I.RenderFirstHit(this->Camera, why))
+  {
+    vtkErrorMacro(<< why);
+    return 0;
+  }
+  this->HitPixels = 0;
+  this->FlaggedPixels = 0;
+  for (const PixelHit& h : I.Hits)
+  {
+    this->HitPixels += h.Hit;
+    this->FlaggedPixels += h.Hit && h.Gradient == 0.0f;
+  }
+
+  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) {
+    acc.assign(on ? pixels : 0, Accumulator());
+  };
+  resetIf(runDiffuse, I.Diffuse);
+  resetIf(runSpecular, I.Specular);
+  resetIf(runAO, I.Occlusion);
+  resetIf(runSSS, I.Subsurface);
+  I.BentSum.assign(runAO ? pixels : 0, dvec3(0.0));
+
+  I.Nd = settings->GetDiffuseSamples();
+  I.Ns = settings->GetSpecularSamples();
+  I.Nao = settings->GetAmbientOcclusionRays();
+  I.Np = settings->GetSubsurfacePrimarySamples();
+  I.Nsec = settings->GetSubsurfaceSecondarySamples();
+  I.AORadius = settings->GetAmbientOcclusionSteps() * settings->GetAmbientOcclusionStepSize() *
+    I.Volume.MinimumSpacing();
+  I.FastSSS = fastSSS;
+
+  // ---- progressive iterations ----------------------------------------------------------------
+  const double budget = settings->GetTimeBudget();
+  const int iterations = budget > 0.0 ? (1 << 24) : settings->GetIterations();
+  const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
+  const auto mcStart = Clock::now();
+  for (int it = 0; anyMC && it < iterations; ++it)
+  {
+    const double base = budget > 0.0 ? 0.1 : 0.1 + 0.85 * it / iterations;
+    const double span = budget > 0.0 ? 0.0 : 0.85 / iterations;
+    if (runDiffuse || runSpecular)
+    {
+      I.RenderBeauty(it, base, span / 3);
+    }
+    if (runAO)
+    {
+      I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
+    }
+    if (runSSS)
+    {
+      I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+    }
+    this->IterationsRendered = it + 1;
+    if (budget > 0.0)
+    {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
+      const double perIteration =
+        std::chrono::duration<double>(Clock::now() - mcStart).count() / (it + 1);
+      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
+      if (elapsed + perIteration > budget)
+      {
+        break;
+      }
+    }
+  }
+  this->TotalInternalReflections = I.Reflections;
+
+  this->RenderComposite(output);
   this->RenderTime = std::chrono::duration<double>(Clock::now() - renderStart).count();
   this->UpdateProgress(1.0);
   return 1;

@@ -149,6 +149,8 @@ protected:
 
   // Checks inputs, prepares the volume and the Embree scene, and computes the plan.
   bool Prepare(vtkImageData* input);
+  // The composite pass, and every layer of the plan into the output.
+  void RenderComposite(vtkImageData* output);
 
   vtkSmartPointer<vtkCamera> Camera;
   vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;

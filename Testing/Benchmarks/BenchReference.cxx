@@ -152,7 +152,8 @@ int main(int argc, char** argv)
       double PerPixel;
     };
     const Row rows[] = { { "first-hit", nullptr, 1 },
-      { "beauty", "beauty.diffuse.samples", s->GetDiffuseSamples() + s->GetSpecularSamples() },
+      { "beauty", "beauty.diffuse.samples",
+        static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
       { "ao", "ao.samples", static_cast<double>(s->GetAmbientOcclusionRays()) },
       { "sss", "sss.samples",
         static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },

@@ -2,7 +2,8 @@ set(reference_tests
   TestReferenceFirstHit
   TestReferenceTransmittance
   TestReferenceAmbientOcclusion
-  TestReferenceFurnace
+  TestReferenceBeauty
+  TestReferenceComposite
   TestReferenceSubsurface)
 foreach(test IN LISTS reference_tests)
   add_executable(${test} ${test}.cxx)

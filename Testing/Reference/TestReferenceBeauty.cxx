@@ -22,7 +22,7 @@ struct Pooled
 };
 } // namespace
 
-TEST(ReferenceFurnace, BeautyReturnsKdAndKs)
+TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 48);
   auto camera = Camera({ 0.0, -120.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 20.0);

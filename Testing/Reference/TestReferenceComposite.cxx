@@ -1,0 +1,97 @@
+// Composite pass (paper 6.4, DESIGN 1.8): w (beauty ao) + (1 - w) sss per pixel from the other
+// layers, with w the Fresnel term or the opacity of a transmissive first surface and 1 on an
+// opaque one; misses show the environment, or transparent black without background; the
+// composite's variance is the delta-method combination of the passes' variances.
+#include "mcvTestScene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mcvtest;
+
+namespace
+{
+struct Case
+{
+  int Weight;
+  double Kt;
+  bool Background;
+};
+
+void Check(const Case& c)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
+  auto camera = Camera({ 0.0, -90.0, 10.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 25.0);
+  auto r = Renderer(sphere, camera, 24);
+  auto outer = Surface(300.0, 0.7, 0.2, c.Kt, 16.0, 4.0);
+  outer->SetOpacity(0.3);
+  r->AddIsosurface(outer);
+  r->AddIsosurface(Surface(800.0, 0.9, 0.1));
+  r->GetEnvironment()->SetConstantColor(0.2, 0.3, 0.4);
+  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  s->SetDiffuseSamples(4);
+  s->SetSpecularSamples(4);
+  s->SetAmbientOcclusionRays(8);
+  s->SetSubsurfacePrimarySamples(4);
+  s->SetSubsurfaceSecondarySamples(2);
+  s->SetCompositeWeight(c.Weight);
+  s->SetShowBackground(c.Background);
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  const bool sss = c.Kt > 0.0;
+  ASSERT_EQ(Layer(out, "sss") != nullptr, sss);
+  int hits = 0, misses = 0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    double rgba[4];
+    Layer(out, "composite")->GetTuple(p, rgba);
+    if (Layer(out, "hit.surface")->GetTuple1(p) < 0)
+    {
+      ++misses;
+      const double expected[4] = { 0.2, 0.3, 0.4, 1.0 };
+      for (int k = 0; k < 4; ++k)
+      {
+        ASSERT_NEAR(rgba[k], c.Background ? expected[k] : 0.0, 1e-6) << "miss pixel " << p;
+      }
+      continue;
+    }
+    ++hits;
+    ASSERT_EQ(rgba[3], 1.0);
+    const double F = Layer(out, "beauty.fresnel")->GetTuple1(p);
+    const double w = !sss ? 1.0 : (c.Weight == vtkMCVolumeRenderSettings::WEIGHT_OPACITY ? 0.3 : F);
+    const double ao = Layer(out, "ao")->GetTuple1(p);
+    const double aoVar = Layer(out, "ao.var")->GetTuple1(p);
+    for (int k = 0; k < 3; ++k)
+    {
+      const double beauty = Layer(out, "beauty.diffuse")->GetComponent(p, k) +
+        Layer(out, "beauty.specular")->GetComponent(p, k);
+      const double beautyVar = Layer(out, "beauty.diffuse.var")->GetComponent(p, k) +
+        Layer(out, "beauty.specular.var")->GetComponent(p, k);
+      const double scattered = sss ? Layer(out, "sss")->GetComponent(p, k) : 0.0;
+      const double scatteredVar = sss ? Layer(out, "sss.var")->GetComponent(p, k) : 0.0;
+      ASSERT_NEAR(rgba[k], w * beauty * ao + (1 - w) * scattered, 1e-5) << "pixel " << p;
+      const double var = w * w * (ao * ao * beautyVar + beauty * beauty * aoVar) +
+        (1 - w) * (1 - w) * scatteredVar;
+      ASSERT_NEAR(Layer(out, "composite.var")->GetComponent(p, k), var, 1e-5 * var + 1e-9);
+    }
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100);
+}
+} // namespace
+
+TEST(ReferenceComposite, FresnelWeightOnATransmissiveSurface)
+{
+  Check({ vtkMCVolumeRenderSettings::WEIGHT_FRESNEL, 0.6, true });
+}
+
+TEST(ReferenceComposite, OpacityWeightWithoutBackground)
+{
+  Check({ vtkMCVolumeRenderSettings::WEIGHT_OPACITY, 0.6, false });
+}
+
+TEST(ReferenceComposite, OpaqueFirstSurfaceHasWeightOne)
+{
+  Check({ vtkMCVolumeRenderSettings::WEIGHT_FRESNEL, 0.0, true });
+}
