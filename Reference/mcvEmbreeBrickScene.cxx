@@ -26,6 +26,13 @@ struct QueryContext
   double TNear;
   double TBest;
   Crossing Best;
+  QueryContext(const Ray& ray, double tNear, double tFar)
+    : IndexRay(ray)
+    , TNear(tNear)
+    , TBest(tFar)
+  {
+    rtcInitIntersectContext(&this->Context);
+  }
 };
 } // namespace
 
@@ -253,11 +260,7 @@ bool EmbreeBrickScene::Intersect(const Ray& ray, double tNear, double tFar, Cros
   {
     return false;
   }
-  QueryContext q;
-  rtcInitIntersectContext(&q.Context);
-  q.IndexRay = ray;
-  q.TNear = tNear;
-  q.TBest = tFar;
+  QueryContext q(ray, tNear, tFar);
   RTCRayHit rayhit;
   FillRay(rayhit.ray, ray, tNear, tFar);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -277,11 +280,7 @@ bool EmbreeBrickScene::Occluded(const Ray& ray, double tNear, double tFar) const
   {
     return false;
   }
-  QueryContext q;
-  rtcInitIntersectContext(&q.Context);
-  q.IndexRay = ray;
-  q.TNear = tNear;
-  q.TBest = tFar;
+  QueryContext q(ray, tNear, tFar);
   RTCRay r;
   FillRay(r, ray, tNear, tFar);
   rtcOccluded1(this->Impl->Scene, &q.Context, &r);

@@ -3,6 +3,7 @@
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMCVolumeRenderSettings.h"
 #include "vtkMatrix4x4.h"
 #include "vtkPointData.h"
 #include "vtkType.h"
@@ -116,6 +117,57 @@ double FirstStateChange(const CellCubic& f, double iso, double scale, double len
   }
   return -1.0;
 }
+
+// Amanatides-Woo traversal of the unit cells [lo, hi) that a ray crosses from parameter t0 to t1:
+// each Next() gives one cell and the parameter interval the ray spends in it.
+class CellWalk
+{
+public:
+  CellWalk(const Ray& ray, double t0, double t1, const int lo[3], const int hi[3])
+    : T(t0)
+    , TEnd(t1)
+  {
+    const dvec3 start = ray.Origin + t0 * ray.Direction;
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Lo[a] = lo[a];
+      this->Hi[a] = hi[a];
+      this->Cell[a] = std::clamp(static_cast<int>(std::floor(start[a])), lo[a], hi[a] - 1);
+      const double d = ray.Direction[a];
+      this->Step[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+      this->NextT[a] = d > 0.0 ? (this->Cell[a] + 1 - ray.Origin[a]) / d
+                               : (d < 0.0 ? (this->Cell[a] - ray.Origin[a]) / d : kInfinity);
+      this->Delta[a] = d != 0.0 ? std::abs(1.0 / d) : kInfinity;
+    }
+  }
+
+  // The next cell and its interval [tEnter, tExit]; false once the ray has left [lo, hi) or
+  // reached t1.
+  bool Next(int cell[3], double& tEnter, double& tExit)
+  {
+    if (this->Done || !(this->T < this->TEnd))
+    {
+      return false;
+    }
+    const int axis = this->NextT[0] < this->NextT[1] ? (this->NextT[0] < this->NextT[2] ? 0 : 2)
+                                                     : (this->NextT[1] < this->NextT[2] ? 1 : 2);
+    tEnter = this->T;
+    tExit = std::min(std::max(this->NextT[axis], this->T), this->TEnd);
+    std::copy(this->Cell, this->Cell + 3, cell);
+    this->T = tExit;
+    this->Cell[axis] += this->Step[axis];
+    this->NextT[axis] += this->Delta[axis];
+    this->Done = tExit >= this->TEnd || this->Cell[axis] < this->Lo[axis] ||
+      this->Cell[axis] >= this->Hi[axis];
+    return true;
+  }
+
+private:
+  int Cell[3], Step[3], Lo[3], Hi[3];
+  double NextT[3], Delta[3];
+  double T, TEnd;
+  bool Done = false;
+};
 
 bool SupportedType(int type)
 {
@@ -257,6 +309,15 @@ Ray ReferenceVolume::WorldToIndexRay(const dvec3& origin, const dvec3& direction
   return Ray{ this->InverseLinear * (origin - this->Offset), this->InverseLinear * direction };
 }
 
+void ReferenceVolume::Corners(const int cell[3], double c[8]) const
+{
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    c[corner] = this->Voxel(
+      cell[0] + (corner & 1), cell[1] + ((corner >> 1) & 1), cell[2] + ((corner >> 2) & 1));
+  }
+}
+
 double ReferenceVolume::Sample(const dvec3& p) const
 {
   double f[3];
@@ -323,53 +384,21 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
   {
     return false;
   }
-  int cell[3], step[3];
-  double next[3], delta[3];
-  const dvec3 start = ray.Origin + t0 * ray.Direction;
-  for (int a = 0; a < 3; ++a)
-  {
-    cell[a] = std::clamp(static_cast<int>(std::floor(start[a])), lo[a], hi[a] - 1);
-    const double d = ray.Direction[a];
-    if (d > 0.0)
-    {
-      step[a] = 1;
-      next[a] = (cell[a] + 1 - ray.Origin[a]) / d;
-      delta[a] = 1.0 / d;
-    }
-    else if (d < 0.0)
-    {
-      step[a] = -1;
-      next[a] = (cell[a] - ray.Origin[a]) / d;
-      delta[a] = -1.0 / d;
-    }
-    else
-    {
-      step[a] = 0;
-      next[a] = kInfinity;
-      delta[a] = kInfinity;
-    }
-  }
   // The state (inside-ness of each surface) the ray carries from cell to cell, from the start.
   bool inside[kMaxSurfaces];
-  const double s0 = this->Sample(start);
+  const double s0 = this->Sample(ray.Origin + t0 * ray.Direction);
   for (int k = 0; k < isovalues.Count; ++k)
   {
     inside[k] = s0 >= isovalues.Values[k];
   }
-  double t = t0;
-  while (t < t1)
+  CellWalk walk(ray, t0, t1, lo, hi);
+  int cell[3];
+  double t, tExit;
+  while (walk.Next(cell, t, tExit))
   {
-    const int axis = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
-    const double tExit = std::min(std::max(next[axis], t), t1);
     double c[8];
-    double cmin = kInfinity, cmax = -kInfinity;
-    for (int corner = 0; corner < 8; ++corner)
-    {
-      c[corner] = this->Voxel(cell[0] + (corner & 1), cell[1] + ((corner >> 1) & 1),
-        cell[2] + ((corner >> 2) & 1));
-      cmin = std::min(cmin, c[corner]);
-      cmax = std::max(cmax, c[corner]);
-    }
+    this->Corners(cell, c);
+    const double cmin = *std::min_element(c, c + 8), cmax = *std::max_element(c, c + 8);
     double best = kInfinity;
     int surface = -1;
     bool cubicReady = false;
@@ -408,17 +437,6 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
       crossing.Surface = surface;
       return true;
     }
-    if (tExit >= t1)
-    {
-      break;
-    }
-    cell[axis] += step[axis];
-    if (cell[axis] < lo[axis] || cell[axis] >= hi[axis])
-    {
-      break;
-    }
-    next[axis] += delta[axis];
-    t = tExit;
   }
   return false;
 }
@@ -453,6 +471,23 @@ void ReferenceVolume::CellRange(const int lo[3], const int hi[3], float& minimum
       }
     }
   }
+}
+
+void ReferenceVolume::SetExtinction(vtkMCVolumeRenderSettings* settings)
+{
+  if (settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)
+  {
+    this->SetConstantExtinction(settings->Extinction(0.0));
+    return;
+  }
+  // sigma(s) tabulated over the data range: fine enough for 16-bit data, and the table makes
+  // the transfer function's lookups thread-safe and cheap.
+  std::vector<double> table(16385);
+  for (size_t i = 0; i < table.size(); ++i)
+  {
+    table[i] = settings->Extinction(this->Range[0] + (this->Range[1] - this->Range[0]) * i / (table.size() - 1.0));
+  }
+  this->SetExtinctionTable(table, this->Range[0], this->Range[1]);
 }
 
 void ReferenceVolume::SetConstantExtinction(double sigma)
@@ -496,61 +531,37 @@ double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
   {
     return this->Sigma * (t1 - t0);
   }
-  // Walk the cells as FirstCrossingInCells does; integrate each cell segment.
+  // Integrate each cell segment on its exact cubic.
   static const double nodes[3] = { -0.7745966692414834, 0.0, 0.7745966692414834 };
   static const double weights[3] = { 5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0 };
   const double indexLength = glm::length(ray.Direction);
-  int cell[3], step[3];
-  double next[3], delta[3];
-  const dvec3 start = ray.Origin + t0 * ray.Direction;
-  for (int a = 0; a < 3; ++a)
-  {
-    cell[a] = std::clamp(static_cast<int>(std::floor(start[a])), 0, this->Dims[a] - 2);
-    const double d = ray.Direction[a];
-    step[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
-    next[a] = d > 0.0 ? (cell[a] + 1 - ray.Origin[a]) / d
-                      : (d < 0.0 ? (cell[a] - ray.Origin[a]) / d : kInfinity);
-    delta[a] = d != 0.0 ? std::abs(1.0 / d) : kInfinity;
-  }
+  const int lo[3] = { 0, 0, 0 };
+  const int hi[3] = { this->Dims[0] - 1, this->Dims[1] - 1, this->Dims[2] - 1 };
+  CellWalk walk(ray, t0, t1, lo, hi);
+  int cell[3];
+  double t, tExit;
   double depth = 0.0;
-  double t = t0;
-  while (t < t1)
+  while (walk.Next(cell, t, tExit))
   {
-    const int axis = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
-    const double tExit = std::min(std::max(next[axis], t), t1);
-    if (tExit > t)
+    if (!(tExit > t))
     {
-      double c[8];
-      for (int corner = 0; corner < 8; ++corner)
+      continue;
+    }
+    double c[8];
+    this->Corners(cell, c);
+    const dvec3 p0 = ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]);
+    const CellCubic f(c, p0, ray.Direction);
+    const double length = tExit - t;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length * indexLength / 0.25)));
+    const double h = length / pieces;
+    for (int piece = 0; piece < pieces; ++piece)
+    {
+      const double mid = (piece + 0.5) * h;
+      for (int q = 0; q < 3; ++q)
       {
-        c[corner] = this->Voxel(cell[0] + (corner & 1), cell[1] + ((corner >> 1) & 1),
-          cell[2] + ((corner >> 2) & 1));
-      }
-      const dvec3 p0 = ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]);
-      const CellCubic f(c, p0, ray.Direction);
-      const double length = tExit - t;
-      const int pieces = std::max(1, static_cast<int>(std::ceil(length * indexLength / 0.25)));
-      const double h = length / pieces;
-      for (int piece = 0; piece < pieces; ++piece)
-      {
-        const double mid = (piece + 0.5) * h;
-        for (int q = 0; q < 3; ++q)
-        {
-          depth += 0.5 * h * weights[q] * this->Extinction(f(mid + 0.5 * h * nodes[q]));
-        }
+        depth += 0.5 * h * weights[q] * this->Extinction(f(mid + 0.5 * h * nodes[q]));
       }
     }
-    if (tExit >= t1)
-    {
-      break;
-    }
-    cell[axis] += step[axis];
-    if (cell[axis] < 0 || cell[axis] > this->Dims[axis] - 2)
-    {
-      break;
-    }
-    next[axis] += delta[axis];
-    t = tExit;
   }
   return depth;
 }

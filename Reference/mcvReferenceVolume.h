@@ -61,6 +61,8 @@ public:
   {
     return this->Values[(static_cast<size_t>(k) * this->Dims[1] + j) * this->Dims[0] + i];
   }
+  // The values at the 8 corners of a cell, index i + 2 j + 4 k.
+  void Corners(const int cell[3], double c[8]) const;
   // Trilinear interpolation between voxel centres, clamped to the border (DESIGN 1.1).
   double Sample(const dvec3& p) const;
   // Central differences of the trilinear field with offsets of one voxel (h_i = spacing_i) along
@@ -86,6 +88,8 @@ public:
   // most a quarter voxel), on the exact cubic s(t) of the cell.
   void SetExtinctionTable(const std::vector<double>& table, double scalarMin, double scalarMax);
   void SetConstantExtinction(double sigma);
+  // Either of the above from the settings' attenuation mode.
+  void SetExtinction(vtkMCVolumeRenderSettings* settings);
   double OpticalDepth(const Ray& ray, double t0, double t1) const;
 
   // Lower and upper value over the voxels of a block of cells [lo, hi) (its corners included).

@@ -621,20 +621,7 @@ double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], cons
     return -1.0;
   }
   auto& volume = this->Impl->Volume;
-  if (s->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)
-  {
-    volume.SetConstantExtinction(s->Extinction(0.0));
-  }
-  else
-  {
-    const double* range = volume.DataRange();
-    std::vector<double> table(16385);
-    for (size_t i = 0; i < table.size(); ++i)
-    {
-      table[i] = s->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0));
-    }
-    volume.SetExtinctionTable(table, range[0], range[1]);
-  }
+  volume.SetExtinction(s);
   const dvec3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]);
   const double length = glm::length(pb - pa);
   if (!(length > 0.0))
@@ -738,19 +725,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   }
   this->ActiveBricks = I.Embree.GetActiveBrickCount();
   this->TotalBricks = I.Embree.GetBrickCount();
-  if (settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)
-  {
-    I.Volume.SetConstantExtinction(settings->Extinction(0.0));
-  }
-  else
-  {
-    std::vector<double> table(16385);
-    for (size_t i = 0; i < table.size(); ++i)
-    {
-      table[i] = settings->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0));
-    }
-    I.Volume.SetExtinctionTable(table, range[0], range[1]);
-  }
+  I.Volume.SetExtinction(settings);
 
   I.Seed = settings->GetSeed();
   I.Estimator = settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER
