@@ -35,6 +35,13 @@ assert r["hit_pixels"] > 0
 print("report ok:", r["estimated_rms_error"]["composite"])
 PY
 
+# A time budget renders whole iterations until it is spent (at least one) and reports them.
+"$render" --quiet --size 24x24 --time-budget 0.3 --report budget.json --output budget.exr --png none
+/usr/bin/python3 -c "
+import json; r = json.load(open('budget.json'))
+assert r['iterations'] >= 1, r['iterations']
+print('time budget: %d iterations in %.2f s' % (r['iterations'], r['seconds']))"
+
 # An opaque, non-specular scene: the plan leaves out specular and SSS and says why.
 cat > opaque.json <<'JSON'
 {"volume": {"phantom": "sphere", "dimensions": [24, 24, 24]},

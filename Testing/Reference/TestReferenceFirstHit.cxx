@@ -4,6 +4,7 @@
 #include "mcvTestScene.h"
 
 #include "vtkDoubleArray.h"
+#include "vtkMatrix4x4.h"
 #include "vtkTrivialProducer.h"
 #include "vtkImageData.h"
 
@@ -255,4 +256,130 @@ TEST(ReferenceFirstHit, BitIdenticalForAnyThreadCount)
       }
     }
   }
+}
+
+TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
+{
+  // A world-space sphere sampled on a rotated, anisotropic, offset grid, then moved by a volume
+  // (user) matrix: hits must lie on the moved sphere, normals radial. Radius 12, centre c.
+  const double R = 12.0, c[3] = { 4.0, -3.0, 2.0 };
+  vtkNew<vtkImageData> image;
+  const int n[3] = { 44, 36, 26 };
+  image->SetDimensions(n[0], n[1], n[2]);
+  const double spacing[3] = { 0.8, 1.0, 1.3 };
+  image->SetSpacing(spacing);
+  const double angle = 30.0 * M_PI / 180.0;
+  const double dir[9] = { std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1 };
+  image->SetDirectionMatrix(dir);
+  double origin[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    origin[a] = 0.0;
+  }
+  // Centre the grid on c: origin = c - D S (n - 1) / 2.
+  double half[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    half[a] = 0.5 * (n[a] - 1) * spacing[a];
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    origin[r] = c[r] - (dir[3 * r] * half[0] + dir[3 * r + 1] * half[1] + dir[3 * r + 2] * half[2]);
+  }
+  image->SetOrigin(origin);
+  vtkNew<vtkDoubleArray> values;
+  values->SetNumberOfTuples(static_cast<vtkIdType>(n[0]) * n[1] * n[2]);
+  for (int k = 0; k < n[2]; ++k)
+  {
+    for (int j = 0; j < n[1]; ++j)
+    {
+      for (int i = 0; i < n[0]; ++i)
+      {
+        double x[3];
+        const double ijk[3] = { i * spacing[0], j * spacing[1], k * spacing[2] };
+        double r2 = 0;
+        for (int r = 0; r < 3; ++r)
+        {
+          x[r] = origin[r] + dir[3 * r] * ijk[0] + dir[3 * r + 1] * ijk[1] + dir[3 * r + 2] * ijk[2];
+          r2 += (x[r] - c[r]) * (x[r] - c[r]);
+        }
+        values->SetValue(i + n[0] * (j + n[1] * k), 1000.0 * (1.0 - r2 / (R * R)));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(values);
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(image);
+  // Volume matrix: a rotation of 90 degrees about x and a translation.
+  vtkNew<vtkMatrix4x4> user;
+  user->Zero();
+  user->SetElement(0, 0, 1);
+  user->SetElement(1, 2, -1);
+  user->SetElement(2, 1, 1);
+  user->SetElement(0, 3, 10);
+  user->SetElement(3, 3, 1);
+  const double moved[3] = { c[0] + 10.0, -c[2], c[1] };
+  auto camera = Camera({ moved[0] + 30, moved[1] - 80, moved[2] + 20 },
+    { moved[0], moved[1], moved[2] }, { 0, 0, 1 }, 30.0);
+  auto r = Renderer(producer, camera, 48);
+  r->SetVolumeMatrix(user);
+  r->AddIsosurface(Surface(0.0));
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  int hits = 0;
+  double worst = 0, worstAngle = 0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    if (Layer(out, "hit.surface")->GetTuple1(p) < 0)
+    {
+      continue;
+    }
+    ++hits;
+    double x[3], nn[3], d[3];
+    Layer(out, "hit.position")->GetTuple(p, x);
+    Layer(out, "hit.normal")->GetTuple(p, nn);
+    double len = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      d[a] = x[a] - moved[a];
+      len += d[a] * d[a];
+    }
+    len = std::sqrt(len);
+    worst = std::max(worst, std::abs(len - R));
+    worstAngle = std::max(worstAngle, std::acos(std::min(1.0, (nn[0] * d[0] + nn[1] * d[1] + nn[2] * d[2]) / len)));
+  }
+  EXPECT_GT(hits, 400);
+  // Interpolation bound 3 h^2 / (8 r) with the largest spacing h = 1.3.
+  EXPECT_LT(worst, 3.0 * 1.3 * 1.3 / (8.0 * R));
+  EXPECT_LT(worstAngle * 180.0 / M_PI, 1.0);
+}
+
+TEST(ReferenceFirstHit, PrimaryRaysEnteringInsideASurfaceHitACap)
+{
+  // The uniform box (s = 1 everywhere) at isovalue 1 is all inside: the exterior counts as below
+  // every isovalue, so primary rays hit the box face where they enter.
+  auto box = Phantom(vtkMCVolumePhantomSource::UNIFORM, 17); // [-8, 8]^3
+  auto camera = Camera({ 0.0, -40.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0, 12.0);
+  auto r = Renderer(box, camera, 24);
+  r->AddIsosurface(Surface(1.0));
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  int hits = 0, misses = 0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    Layer(out, "hit.position")->GetTuple(p, x);
+    if (Layer(out, "hit.surface")->GetTuple1(p) < 0)
+    {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    EXPECT_NEAR(x[1], -8.0, 1e-9);
+    EXPECT_NEAR(Layer(out, "hit.depth")->GetTuple1(p), 32.0, 1e-6);
+    EXPECT_EQ(Layer(out, "hit.gradient")->GetTuple1(p), 0.0) << "flat field: flagged";
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100);
+  EXPECT_EQ(r->GetFlaggedPixelCount(), hits);
 }
