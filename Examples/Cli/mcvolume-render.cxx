@@ -92,6 +92,7 @@ struct ErrorCatcher
 struct ProgressBar
 {
   std::chrono::steady_clock::time_point Start = std::chrono::steady_clock::now();
+  double LastDrawn = -1.0;
   bool Shown = false;
   bool Enabled = ::isatty(2) != 0;
   static void Update(vtkObject*, unsigned long, void* client, void* call)
@@ -100,11 +101,14 @@ struct ProgressBar
     const double fraction = *static_cast<double*>(call);
     const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - self->Start).count();
-    if (!self->Enabled || (elapsed < 1.0 && !self->Shown))
+    // Shown from one second on, redrawn at most ten times a second and at the end.
+    if (!self->Enabled || (elapsed < 1.0 && !self->Shown) ||
+      (elapsed - self->LastDrawn < 0.1 && fraction < 1.0))
     {
       return;
     }
     self->Shown = true;
+    self->LastDrawn = elapsed;
     const int width = 40, filled = static_cast<int>(fraction * width);
     std::fprintf(stderr, "\r[%s%s] %3d%% %6.1f s", std::string(filled, '#').c_str(),
       std::string(width - filled, ' ').c_str(), static_cast<int>(100 * fraction), elapsed);
