@@ -159,7 +159,9 @@ bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& iso
   Internals& s = *this->Impl;
   if (!s.Device)
   {
-    s.Device = rtcNewDevice(nullptr);
+    // Embree's threads only build the BVH, which over bricks is small; one thread keeps it out
+    // of the render's own TBB arena.
+    s.Device = rtcNewDevice("threads=1");
     if (!s.Device)
     {
       why = "Embree could not create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")";

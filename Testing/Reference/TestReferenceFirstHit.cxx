@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
+#include <sstream>
 #include <cmath>
 #include <vector>
 
@@ -102,7 +104,10 @@ TEST(ReferenceFirstHit, ExactRootsOfTheTrilinearPhantom)
   // 1.9e-6: that bounds what the layer can show.
   EXPECT_LT(Percentile(errors, 0.5), 1e-5) << "median depth error";
   EXPECT_LT(Percentile(errors, 0.99), 1e-5) << "99th percentile depth error";
-  RecordProperty("median_depth_error_voxels", std::to_string(Percentile(errors, 0.5)));
+  std::ostringstream figures;
+  figures << std::scientific << Percentile(errors, 0.5) << " / " << Percentile(errors, 0.99);
+  RecordProperty("median_and_p99_depth_error_voxels", figures.str());
+  std::cout << "depth error (voxels): median / p99 = " << figures.str() << "\n";
 }
 
 TEST(ReferenceFirstHit, SphereWithinInterpolationErrorAndNormals)
