@@ -1,5 +1,7 @@
 set(classes
+  vtkMCVolumeEXRReader
   vtkMCVolumeEXRWriter
+  vtkMCVolumeLayerComparison
   vtkMCVolumeEnvironmentReader
   vtkMCVolumePhantomSource
   vtkMCVolumeScanReader)

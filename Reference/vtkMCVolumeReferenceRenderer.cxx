@@ -122,7 +122,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   std::vector<PixelHit> Hits;
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
-  std::vector<dvec3> BentSum;
+  std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
   std::map<std::string, double> PassTimes;
   std::map<std::string, double> Errors;
 
@@ -343,10 +343,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, dou
       const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
       const bool open = !this->Occluded(ray, this->RayOffset, this->AORadius);
       this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
-      if (open)
-      {
-        this->BentSum[p] += ToDouble(dir);
-      }
+      this->Bent[p].Add(open ? ToDouble(dir) : dvec3(0.0));
     }
   });
 }
@@ -858,7 +855,7 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
   vtkFloatArray* surface = addArray("hit.surface", 1);
   vtkFloatArray *diffuse = nullptr, *diffuseVar = nullptr, *specular = nullptr,
                 *specularVar = nullptr, *fresnel = nullptr, *ao = nullptr, *aoVar = nullptr,
-                *bent = nullptr, *sss = nullptr, *sssVar = nullptr;
+                *bent = nullptr, *bentVar = nullptr, *sss = nullptr, *sssVar = nullptr;
   if (runDiffuse)
   {
     diffuse = addArray("beauty.diffuse", 3);
@@ -880,6 +877,7 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
     ao = addArray("ao", 1);
     aoVar = addArray("ao.var", 1);
     bent = addArray("ao.bent", 3);
+    bentVar = addArray("ao.bent.var", 3);
     addCount("ao.samples", nao);
   }
   if (runSSS)
@@ -960,8 +958,11 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       aoV = I.Occlusion[p].VarianceOfMean().x;
       ao->SetValue(p, static_cast<float>(aoMean));
       aoVar->SetValue(p, static_cast<float>(aoV));
-      const double len = glm::length(I.BentSum[p]);
-      put3(bent, p, len > 0.0 ? I.BentSum[p] / len : ToDouble(hit.Normal));
+      // The bent normal is the normalised mean; its variance, to first order, the mean's over
+      // its squared length.
+      const double len = glm::length(I.Bent[p].Mean);
+      put3(bent, p, len > 0.0 ? I.Bent[p].Mean / len : ToDouble(hit.Normal));
+      put3(bentVar, p, len > 0.0 ? I.Bent[p].VarianceOfMean() / (len * len) : dvec3(0.0));
       sumVar["ao"] += aoV;
     }
     if (runSSS)
@@ -1046,7 +1047,7 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(runSpecular, I.Specular);
   resetIf(runAO, I.Occlusion);
   resetIf(runSSS, I.Subsurface);
-  I.BentSum.assign(runAO ? pixels : 0, dvec3(0.0));
+  resetIf(runAO, I.Bent);
 
   I.Nd = settings->GetDiffuseSamples();
   I.Ns = settings->GetSpecularSamples();

@@ -58,4 +58,13 @@ echo "$plan" | grep -q "ao: left out (0 AO rays)" || fail "ao not left out"
 info=$(oiiotool --info -v opaque.exr)
 echo "$info" | grep -q "sss.R" && fail "a left-out pass still wrote its layer"
 echo "$info" | grep -q "beauty.diffuse.R" || fail "diffuse layer missing"
+# mcvolume-compare: another seed agrees within the noise, another environment does not.
+compare=$(dirname "$render")/mcvolume-compare
+"$render" --quiet --size 32x32 --seed 1 --output s1.exr --png none
+"$render" --quiet --size 32x32 --seed 2 --output s2.exr --png none
+"$render" --quiet --size 32x32 --seed 2 --env color:1.2,1,1 --output s3.exr --png none
+"$compare" s1.exr s2.exr || fail "another seed should agree"
+if "$compare" s1.exr s3.exr > /dev/null; then fail "another environment should differ"; fi
+set +e; "$compare" s1.exr nope.exr > /dev/null 2>&1; status=$?; set -e
+[ $status -eq 2 ] || fail "an unreadable baseline should exit 2, not $status"
 echo "PASS"

@@ -5,7 +5,9 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkIntArray.h"
+#include "vtkMCVolumeEXRReader.h"
 #include "vtkMCVolumeEXRWriter.h"
+#include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumePhantomSource.h"
@@ -22,6 +24,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -241,4 +244,106 @@ TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
     EXPECT_FLOAT_EQ(s->GetTuple1(i), static_cast<float>(phantom->Evaluate(-1.0, -2.0, 1.0))) << name;
   }
   EXPECT_FALSE(phantom->SetPhantomByName("teapot"));
+}
+
+TEST(FiltersEXRReader, RoundTripsTheWriter)
+{
+  const int W = 4, H = 3;
+  vtkNew<vtkImageData> layers;
+  layers->SetDimensions(W, H, 1);
+  layers->GetPointData()->AddArray(Array("hit.depth", 1, W * H, 1.0f));
+  layers->GetPointData()->AddArray(Array("ao.bent", 3, W * H, 5.0f));
+  layers->GetPointData()->AddArray(Array("composite", 4, W * H, 9.0f));
+  vtkNew<vtkIntArray> samples;
+  samples->SetName("ao.samples");
+  samples->InsertNextValue(17);
+  layers->GetFieldData()->AddArray(samples);
+  const std::string path = TempPath("roundtrip.exr");
+  vtkNew<vtkMCVolumeEXRWriter> writer;
+  writer->SetFileName(path.c_str());
+  writer->SetInputData(layers);
+  writer->Write();
+  vtkNew<vtkMCVolumeEXRReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  ASSERT_STREQ(reader->GetErrorMessage(), "");
+  vtkImageData* back = reader->GetOutput();
+  EXPECT_EQ(back->GetPointData()->GetNumberOfArrays(), 3) << "plain R G B A fold into composite";
+  for (const char* name : { "hit.depth", "ao.bent", "composite" })
+  {
+    vtkDataArray* a = layers->GetPointData()->GetArray(name);
+    vtkDataArray* b = back->GetPointData()->GetArray(name);
+    ASSERT_NE(b, nullptr) << name;
+    ASSERT_EQ(a->GetNumberOfComponents(), b->GetNumberOfComponents()) << name;
+    for (vtkIdType i = 0; i < W * H; ++i)
+    {
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        EXPECT_EQ(a->GetComponent(i, c), b->GetComponent(i, c)) << name;
+      }
+    }
+  }
+  EXPECT_EQ(back->GetFieldData()->GetArray("ao.samples")->GetTuple1(0), 17.0);
+  std::remove(path.c_str());
+  reader->SetFileName("/nonexistent.exr");
+  reader->GlobalWarningDisplayOff();
+  reader->Update();
+  reader->GlobalWarningDisplayOn();
+  EXPECT_NE(std::string(reader->GetErrorMessage()).find("cannot read EXR"), std::string::npos);
+}
+
+TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
+{
+  // A Monte-Carlo layer: baseline and test are independent noisy estimates of the same image,
+  // each with its variance; then the test is shifted by half a sigma everywhere (bias), then one
+  // pixel is moved by 50 sigma (outlier), then a layer goes missing.
+  const int W = 64, H = 64, N = W * H;
+  const double sigma = 0.1;
+  auto make = [&](unsigned seed, double shift) {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->SetDimensions(W, H, 1);
+    auto value = Array("sss", 3, N, 0.0f);
+    auto var = Array("sss.var", 3, N, 0.0f);
+    auto depth = Array("hit.depth", 1, N, 0.0f);
+    unsigned state = seed;
+    auto gauss = [&]() {
+      // Box-Muller from an LCG: enough for a test of a test.
+      state = state * 1664525u + 1013904223u;
+      const double u1 = (state >> 8) / 16777216.0 + 1e-9;
+      state = state * 1664525u + 1013904223u;
+      const double u2 = (state >> 8) / 16777216.0;
+      return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    };
+    for (int i = 0; i < N; ++i)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        value->SetComponent(i, c, 1.0 + shift + sigma * gauss());
+        var->SetComponent(i, c, sigma * sigma);
+      }
+    }
+    image->GetPointData()->AddArray(value);
+    image->GetPointData()->AddArray(var);
+    image->GetPointData()->AddArray(depth);
+    return image;
+  };
+  auto baseline = make(1, 0.0);
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetBaselineData(baseline);
+  compare->SetTestData(make(2, 0.0));
+  EXPECT_TRUE(compare->Compare()) << compare->GetReport();
+  compare->SetTestData(make(2, 0.5 * sigma));
+  EXPECT_FALSE(compare->Compare()) << "a shift of half a sigma on every pixel is a bias";
+  auto outlier = make(2, 0.0);
+  outlier->GetPointData()->GetArray("sss")->SetComponent(100, 1, 1.0 + 50 * sigma);
+  compare->SetOutlierFraction(0.0);
+  compare->SetTestData(outlier);
+  EXPECT_FALSE(compare->Compare()) << compare->GetReport();
+  compare->SetOutlierFraction(0.002);
+  EXPECT_TRUE(compare->Compare()) << compare->GetReport();
+  auto missing = make(2, 0.0);
+  missing->GetPointData()->RemoveArray("hit.depth");
+  compare->SetTestData(missing);
+  EXPECT_FALSE(compare->Compare());
+  EXPECT_NE(std::string(compare->GetReport()).find("hit.depth: missing"), std::string::npos);
 }
