@@ -77,7 +77,7 @@ MCV_FN float mcvFocusedLobeScale(float s, float T, float alpha)
 MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, float u1, float u2, int estimator,
   MCV_OUT(vec3) dir)
 {
-  float alpha = mcvFocusAlpha(mcvLobeHalfAngle(s, T));
+  float alpha = mcvLobeFocusAlpha(s, T);
   if (alpha < MCV_DELTA_ALPHA)
   {
     dir = h;

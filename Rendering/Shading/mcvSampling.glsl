@@ -34,22 +34,26 @@ MCV_FN float mcvLogThreshold(float T)
   return T < 0.5f ? log(T) : mcvLog1p(T - 1.0f);
 }
 
-// eq 4-5: gamma_max = arccos(T^(1/s)), the half-angle of the cone where cos^s(gamma) >= T.
-// Written as 2 asin(sqrt((1 - T^(1/s)) / 2)) with 1 - T^(1/s) = -expm1(ln T / s) so that it does
-// not cancel for huge s. Limits: s <= 0 or T <= 0 give the hemisphere (pi/2); s = inf or T >= 1
-// give the mirror direction (0).
-MCV_FN float mcvLobeHalfAngle(float s, float T)
+// eq 4-5: the cone where cos^s(gamma) >= T has cos(gamma_max) = T^(1/s). Returned as
+// 1 - cos(gamma_max) = -expm1(ln T / s), which does not cancel for huge s. Limits: s <= 0 or
+// T <= 0 give the hemisphere (1); s = inf or T >= 1 the mirror direction (0).
+MCV_FN float mcvLobeOneMinusCos(float s, float T)
 {
   if (s <= 0.0f || T <= 0.0f)
   {
-    return MCV_HALF_PI;
+    return 1.0f;
   }
   if (isinf(s) || T >= 1.0f)
   {
     return 0.0f;
   }
-  float oneMinusCos = min(-mcvExpm1(mcvLogThreshold(T) / s), 1.0f);
-  return 2.0f * asin(sqrt(0.5f * oneMinusCos));
+  return min(-mcvExpm1(mcvLogThreshold(T) / s), 1.0f);
+}
+
+// eq 5: gamma_max = arccos(T^(1/s)) = 2 asin(sqrt((1 - T^(1/s)) / 2)).
+MCV_FN float mcvLobeHalfAngle(float s, float T)
+{
+  return 2.0f * asin(sqrt(0.5f * mcvLobeOneMinusCos(s, T)));
 }
 
 // eq 6: alpha = (1 + tan(gamma - pi/4)) / 2, rewritten as tan(g) / (1 + tan(g)) =
@@ -60,6 +64,16 @@ MCV_FN float mcvFocusAlpha(float gammaMax)
   float s = sin(gammaMax);
   float c = cos(gammaMax);
   return s / (s + c);
+}
+
+// eq 5-6 without any trigonometry: with x = 1 - cos(gamma_max), sin = sqrt(x (2 - x)) and
+// cos = 1 - x. The sampler uses this form: GPUs implement asin and atan by short polynomials
+// (Mesa's to about 1e-4), which would put the cone of a lobe elsewhere than its normalisation.
+MCV_FN float mcvLobeFocusAlpha(float s, float T)
+{
+  float x = mcvLobeOneMinusCos(s, T);
+  float sine = sqrt(x * (2.0f - x));
+  return sine / (sine + (1.0f - x));
 }
 
 // eq 3: r_P(h) = normalize(alpha r_H(h) + (1 - alpha) h).

@@ -107,7 +107,7 @@ TEST(ShadingFurnace, PaperSpecularIsTheLobeMeanUnderTheFocusPdf)
   for (float s : { 4.0f, 32.0f, 500.0f })
   {
     const float T = 0.1f;
-    const float alpha = mcv::mcvFocusAlpha(mcv::mcvLobeHalfAngle(s, T));
+    const float alpha = mcv::mcvLobeFocusAlpha(s, T);
     const mcv::vec3 n(0, 0, 1);
     const double cone = std::atan(alpha / (1.0 - alpha));
     double expected = 0.0;
@@ -146,6 +146,11 @@ TEST(ShadingCorners, LobeHalfAngleLimitsAndStability)
       EXPECT_NEAR(got, ref, tol * ref + 1e-7) << "s=" << s << " T=" << T;
       const float alpha = mcv::mcvFocusAlpha(got);
       EXPECT_TRUE(std::isfinite(alpha) && alpha >= 0.0f && alpha <= 1.0f);
+      // The sampler's trigonometry-free alpha agrees with eq 6 at the double-precision angle.
+      const double alphaRef = std::sin(ref) / (std::sin(ref) + std::cos(ref));
+      EXPECT_NEAR(mcv::mcvLobeFocusAlpha(static_cast<float>(s), static_cast<float>(T)), alphaRef,
+        (T > 0.99 ? 0.04 : 2e-5) * alphaRef + 1e-7)
+        << "s=" << s << " T=" << T;
       // eq 6 as printed, in double, agrees with the rewritten form.
       EXPECT_NEAR(alpha, (1.0 + std::tan(static_cast<double>(got) - M_PI / 4)) / 2.0,
         1e-6 + 1e-5 * alpha);

@@ -134,7 +134,7 @@ TEST(ShadingSamplers, PhongLobeConeMatchesThreshold)
   for (float s : { 1.0f, 8.0f, 64.0f, 1000.0f })
   {
     const float T = 0.1f;
-    const float alpha = mcv::mcvFocusAlpha(mcv::mcvLobeHalfAngle(s, T));
+    const float alpha = mcv::mcvLobeFocusAlpha(s, T);
     const mcv::vec3 h(0, 0, 1);
     float minCos = 1.0f;
     for (mcv::uint i = 0; i < 20000u; ++i)

@@ -1,0 +1,183 @@
+// Parity of the shared model on a real OpenGL driver: the Rendering/Shading functions, compiled
+// by the driver as GLSL (the version VTK's shader cache gives them), evaluated in a fragment
+// shader for 4096 inputs, against the same functions compiled as C++. The counter-based random
+// numbers must agree bit for bit (integer arithmetic), refraction and TIR be decided identically,
+// directions and weights to float rounding, except where a driver's built-ins are coarser (the
+// tolerances below say where and why).
+//
+// Needs an OpenGL 3.2 context: under X run it through xvfb-run (the README's test command does);
+// without a display it exits 125 (skipped) and says so.
+#include "mcvShading.h"
+
+#include "vtkNew.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkRenderWindow.h"
+#include "vtkShaderProgram.h"
+#include "vtk_glew.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+namespace
+{
+constexpr int kSize = 64;          // kSize^2 test cases
+constexpr int kTargets = 4;        // RGBA32F render targets
+constexpr unsigned kSeed = 2024u;
+const float kExponents[8] = { 0.0f, 1e-3f, 1.0f, 8.0f, 64.0f, 1e3f, 1e6f, 1e12f };
+
+std::string ReadFile(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+} // namespace
+
+// The same case function, compiled here as C++.
+namespace mcv
+{
+#define MCV_FN inline
+#define MCV_OUT(T) T&
+#include "TestShadingParityCase.glsl"
+#undef MCV_FN
+#undef MCV_OUT
+}
+
+TEST(ShadingParity, GLSLMatchesCxx)
+{
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(kSize, kSize);
+  window->Render();
+  auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+  ASSERT_NE(gl, nullptr);
+  gl->MakeCurrent();
+
+  // The shader: VTK's version line, the shared model, the case function, a main writing MRTs.
+  std::string fs = "//VTK::System::Dec\n//VTK::Output::Dec\n";
+  for (const char* file : { "mcvPrelude.glsl", "mcvMath.glsl", "mcvRandom.glsl", "mcvSampling.glsl",
+         "mcvLobes.glsl", "mcvEnvironment.glsl", "mcvComposite.glsl" })
+  {
+    fs += ReadFile(std::string(MCV_SHADING_DIR) + "/" + file) + "\n";
+  }
+  fs += ReadFile(std::string(MCV_TEST_DIR) + "/TestShadingParityCase.glsl");
+  fs += R"GLSL(
+uniform float uExponents[8];
+void main()
+{
+  uint pixel = uint(gl_FragCoord.x) + 64u * uint(gl_FragCoord.y);
+  vec4 o0; vec4 o1; vec4 o2; vec4 o3;
+  mcvParityCase(pixel, uExponents[pixel % 8u], o0, o1, o2, o3);
+  gl_FragData[0] = o0;
+  gl_FragData[1] = o1;
+  gl_FragData[2] = o2;
+  gl_FragData[3] = o3;
+}
+)GLSL";
+  vtkOpenGLQuadHelper quad(gl, nullptr, fs.c_str(), "");
+  ASSERT_NE(quad.Program, nullptr) << "the shared model does not compile on this driver";
+  ASSERT_TRUE(quad.Program->GetCompiled());
+  gl->GetShaderCache()->ReadyShaderProgram(quad.Program);
+  quad.Program->SetUniform1fv("uExponents", 8, kExponents);
+
+  vtkNew<vtkOpenGLFramebufferObject> fbo;
+  fbo->SetContext(gl);
+  gl->GetState()->PushFramebufferBindings();
+  ASSERT_TRUE(fbo->PopulateFramebuffer(kSize, kSize, true, kTargets, VTK_FLOAT, false, 0, 0));
+  fbo->Bind();
+  fbo->ActivateDrawBuffers(kTargets);
+  vtkOpenGLState* state = gl->GetState();
+  state->vtkglViewport(0, 0, kSize, kSize);
+  state->vtkglDisable(GL_SCISSOR_TEST); // VTK leaves it on
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  quad.Render();
+  std::array<std::vector<float>, kTargets> gpu;
+  for (int t = 0; t < kTargets; ++t)
+  {
+    gpu[t].resize(4 * kSize * kSize);
+    glReadBuffer(GL_COLOR_ATTACHMENT0 + t);
+    glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, gpu[t].data());
+  }
+  ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+  state->PopFramebufferBindings();
+  quad.ReleaseGraphicsResources(gl);
+
+  // Worst relative difference per output value and per exponent, then the verdicts.
+  double worst[kTargets][4] = {};
+  unsigned worstPixel[kTargets][4] = {};
+  for (unsigned p = 0; p < kSize * kSize; ++p)
+  {
+    mcv::vec4 o[4];
+    mcv::mcvParityCase(p, kExponents[p % 8u], o[0], o[1], o[2], o[3]);
+    for (int t = 0; t < kTargets; ++t)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        const float g = gpu[t][4 * p + c];
+        const float x = o[t][c];
+        ASSERT_TRUE(std::isfinite(g)) << "target " << t << " channel " << c << " pixel " << p;
+        // The focus pdf is ill-conditioned near the rim of a narrow cone (it grows like
+        // 1 / sqrt(1 - D^2 sin^2)); compare it where the lobe is wide.
+        if (t == 1 && c == 3 && kExponents[p % 8u] > 64.0f)
+        {
+          continue;
+        }
+        const double e = std::abs(g - x) / std::max(1.0, std::abs(static_cast<double>(x)));
+        if (e > worst[t][c])
+        {
+          worst[t][c] = e;
+          worstPixel[t][c] = p;
+        }
+      }
+    }
+  }
+  static const char* names[kTargets][4] = { { "random u1", "random u2", "diffuse weight",
+                                              "specular weight" },
+    { "specular dir x", "specular dir y", "specular dir z", "focus pdf" },
+    { "1 - cos gamma_max", "alpha", "refracted", "fresnel" }, { "sky", "equirect u", "equirect v", "signed |g|" } };
+  for (int t = 0; t < kTargets; ++t)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      const unsigned p = worstPixel[t][c];
+      std::cout << names[t][c] << ": worst relative difference " << worst[t][c] << " (pixel " << p
+                << ", s = " << kExponents[p % 8u] << ")\n";
+    }
+  }
+  // Tolerances, relative: float rounding (a few ulp) for the algebra; the steep specular weight
+  // amplifies direction rounding; Mesa evaluates acos by a short polynomial (about 5e-5).
+  const double tolerance[kTargets][4] = { { 0.0, 0.0, 2e-6, 2e-4 }, { 2e-6, 2e-6, 2e-6, 2e-4 },
+    { 2e-6, 2e-6, 0.0, 2e-6 }, { 2e-6, 2e-6, 2e-4, 2e-6 } };
+  for (int t = 0; t < kTargets; ++t)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      EXPECT_LE(worst[t][c], tolerance[t][c]) << names[t][c];
+    }
+  }
+}
+
+int main(int argc, char** argv)
+{
+  if (!std::getenv("DISPLAY"))
+  {
+    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
+    return 125;
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
