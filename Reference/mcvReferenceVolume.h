@@ -5,6 +5,8 @@
 #ifndef mcvReferenceVolume_h
 #define mcvReferenceVolume_h
 
+#include "mcvVolumeGrid.h"
+
 #include <glm/glm.hpp>
 
 #include <string>
@@ -43,12 +45,9 @@ struct Crossing
   int Surface = -1;
 };
 
-class ReferenceVolume
+class ReferenceVolume : public mcv::VolumeGrid
 {
 public:
-  // Copies the scalars to floats and the index-to-world map (origin, spacing, direction matrix,
-  // then the optional user matrix). Fails, naming the problem, on anything DESIGN 1.1 rejects.
-  bool Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
 
   const int* Dimensions() const { return this->Dims; }
   const double* DataRange() const { return this->Range; }
@@ -98,14 +97,6 @@ public:
 private:
   double Extinction(double s) const;
 
-  int Dims[3] = { 0, 0, 0 };
-  std::vector<float> Values;
-  double Range[2] = { 0.0, 0.0 };
-  double MinSpacing = 1.0;
-  dmat3 Linear{ 1.0 };
-  dmat3 InverseLinear{ 1.0 };
-  dmat3 GradientToWorld{ 1.0 };
-  dvec3 Offset{ 0.0 };
   bool ConstantSigma = true;
   double Sigma = 0.0;
   std::vector<double> SigmaTable;

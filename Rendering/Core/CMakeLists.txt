@@ -2,5 +2,9 @@ set(classes
   vtkMCVolumeEnvironment
   vtkMCVolumeIsosurface
   vtkMCVolumeRenderSettings)
-vtk_module_add_module(MCVolume::RenderingCore CLASSES ${classes})
+vtk_module_add_module(MCVolume::RenderingCore
+  CLASSES ${classes}
+  SOURCES mcvVolumeGrid.cxx
+  HEADERS mcvVolumeGrid.h)
 vtk_module_link(MCVolume::RenderingCore PRIVATE MCVolume::Shading)
+vtk_module_link(MCVolume::RenderingCore PUBLIC glm::glm)
