@@ -22,7 +22,8 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
-  IOImage IOXML ImagingCore RenderingCore RenderingOpenGL2 RenderingUI opengl)
+  IOImage IOXML ImagingCore RenderingCore RenderingOpenGL2 RenderingUI RenderingVolume
+  RenderingVolumeOpenGL2 opengl)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
@@ -32,6 +33,8 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(Rendering/Shading)
 
+# Our IMPLEMENTABLE module (the mapper's object factory) needs VTK's autoinit macro in its header.
+set_property(GLOBAL PROPERTY _vtk_module_autoinit_include "\"vtkAutoInit.h\"")
 vtk_module_find_modules(mcv_module_files ${CMAKE_CURRENT_SOURCE_DIR})
 vtk_module_scan(
   MODULE_FILES ${mcv_module_files}

@@ -48,16 +48,6 @@ constexpr double kRayOffsetVoxels = 1e-3;
 // A subsurface exit path that crosses more surfaces than this is taken as absorbed.
 constexpr int kMaxExitCrossings = 64;
 
-// Random dimensions of each pass (DESIGN 1.7: one key (pixel, sample, dimension, seed)).
-enum Dimension : unsigned
-{
-  DIM_DIFFUSE = 0,
-  DIM_SPECULAR = 2,
-  DIM_AO = 4,
-  DIM_SSS_LOBE = 6,
-  DIM_SSS_DIFFUSE = 8,
-  DIM_SSS_SPECULAR = 10,
-};
 
 mcv::vec3 ToFloat(const dvec3& v)
 {
@@ -309,8 +299,8 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
     {
       const unsigned index = static_cast<unsigned>(it * this->Nd + j);
       mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Random(p, index, DIM_DIFFUSE),
-        this->Random(p, index, DIM_DIFFUSE + 1), this->Estimator, dir);
+      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Random(p, index, MCV_DIM_DIFFUSE),
+        this->Random(p, index, MCV_DIM_DIFFUSE + 1), this->Estimator, dir);
       this->Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
     const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
@@ -319,7 +309,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
       const unsigned index = static_cast<unsigned>(it * this->Ns + j);
       mcv::vec3 dir;
       const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->LobeThreshold,
-        this->Random(p, index, DIM_SPECULAR), this->Random(p, index, DIM_SPECULAR + 1), this->Estimator, dir);
+        this->Random(p, index, MCV_DIM_SPECULAR), this->Random(p, index, MCV_DIM_SPECULAR + 1), this->Estimator, dir);
       this->Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
   });
@@ -338,7 +328,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, dou
     {
       const unsigned index = static_cast<unsigned>(it * this->Nao + j);
       const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
-        mcv::mcvSampleUniformSphere(this->Random(p, index, DIM_AO), this->Random(p, index, DIM_AO + 1)),
+        mcv::mcvSampleUniformSphere(this->Random(p, index, MCV_DIM_AO), this->Random(p, index, MCV_DIM_AO + 1)),
         hit.Normal);
       const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
       const bool open = !this->Occluded(ray, this->RayOffset, this->AORadius);
@@ -375,7 +365,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
       const unsigned index = static_cast<unsigned>(it * this->Np + j);
       mcv::vec3 dir;
       const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->LobeThreshold,
-        this->Random(p, index, DIM_SSS_LOBE), this->Random(p, index, DIM_SSS_LOBE + 1), this->Estimator, dir);
+        this->Random(p, index, MCV_DIM_SSS_LOBE), this->Random(p, index, MCV_DIM_SSS_LOBE + 1), this->Estimator, dir);
       dvec3 value(0.0);
       if (lobe.x + lobe.y + lobe.z > 0.0f)
       {
@@ -399,14 +389,14 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
           {
             const unsigned sub = index * static_cast<unsigned>(this->Nsec) + static_cast<unsigned>(k);
             mcv::vec3 out;
-            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Random(p, sub, DIM_SSS_DIFFUSE),
-              this->Random(p, sub, DIM_SSS_DIFFUSE + 1), this->Estimator, out);
+            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Random(p, sub, MCV_DIM_SSS_DIFFUSE),
+              this->Random(p, sub, MCV_DIM_SSS_DIFFUSE + 1), this->Estimator, out);
             if (this->FastSSS)
             {
               sum += ToDouble(wd) * this->Radiance(out);
               mcv::vec3 spec;
               const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->LobeThreshold,
-                this->Random(p, sub, DIM_SSS_SPECULAR), this->Random(p, sub, DIM_SSS_SPECULAR + 1),
+                this->Random(p, sub, MCV_DIM_SSS_SPECULAR), this->Random(p, sub, MCV_DIM_SSS_SPECULAR + 1),
                 this->Estimator, spec);
               if (ws.x + ws.y + ws.z > 0.0f)
               {

@@ -1,6 +1,7 @@
 set(classes
   vtkMCVolumeEnvironment
   vtkMCVolumeIsosurface
+  vtkMCVolumeMapper
   vtkMCVolumeRenderSettings)
 vtk_module_add_module(MCVolume::RenderingCore
   CLASSES ${classes}

@@ -191,6 +191,40 @@ void vtkMCVolumeEnvironment::Radiance(const double direction[3], double rgb[3]) 
   }
 }
 
+bool vtkMCVolumeEnvironment::GetEquirectangularTexels(int size[2], std::vector<float>& rgb) const
+{
+  if (this->Mode == EQUIRECTANGULAR)
+  {
+    size[0] = this->Equirect.Width;
+    size[1] = this->Equirect.Height;
+    rgb = this->Equirect.Rgb;
+    return true;
+  }
+  if (this->Mode != CUBE_MAP)
+  {
+    return false;
+  }
+  size[0] = 4 * this->Faces[0].Width;
+  size[1] = 2 * this->Faces[0].Width;
+  rgb.resize(static_cast<size_t>(size[0]) * size[1] * 3);
+  for (int y = 0; y < size[1]; ++y)
+  {
+    for (int x = 0; x < size[0]; ++x)
+    {
+      const mcv::vec2 uv((x + 0.5f) / size[0], (y + 0.5f) / size[1]);
+      mcv::vec2 st;
+      const int face = mcv::mcvCubeFace(mcv::mcvEquirectToDirection(uv, 0.0f), st);
+      double texel[3];
+      this->Faces[face].Bilinear(st.x, st.y, false, texel);
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[(static_cast<size_t>(y) * size[0] + x) * 3 + c] = static_cast<float>(texel[c]);
+      }
+    }
+  }
+  return true;
+}
+
 double vtkMCVolumeEnvironment::GetMaximumRadiance() const
 {
   auto maxOf = [](const Texture& t) {

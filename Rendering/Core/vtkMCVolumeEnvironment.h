@@ -67,6 +67,12 @@ public:
   /// Radiance arriving from world direction `direction` (unit), linear RGB.
   void Radiance(const double direction[3], double rgb[3]) const;
 
+  /// The environment as an equirectangular image in the parameterisation of
+  /// mcvDirectionToEquirect, before rotation and intensity: rows top to bottom, RGB floats. An
+  /// equirectangular map is returned as it is, a cube map resampled at 4 x 2 face sizes; false
+  /// for the sky and a constant, which need no image. For the GPU mapper's texture.
+  bool GetEquirectangularTexels(int size[2], std::vector<float>& rgb) const;
+
   /// Largest radiance value of the environment (for reports; the sky's peak is its sun).
   double GetMaximumRadiance() const;
 

@@ -21,4 +21,13 @@ MCV_FN float mcvRandom(uint pixel, uint sampleIndex, uint dimension, uint seed)
   return float(h >> 8u) * (1.0f / 16777216.0f);
 }
 
+// The random dimensions of each pass: both renderers draw a pass's numbers from the same
+// (pixel, sample index, dimension) keys.
+#define MCV_DIM_DIFFUSE 0u
+#define MCV_DIM_SPECULAR 2u
+#define MCV_DIM_AO 4u
+#define MCV_DIM_SSS_LOBE 6u
+#define MCV_DIM_SSS_DIFFUSE 8u
+#define MCV_DIM_SSS_SPECULAR 10u
+
 #endif

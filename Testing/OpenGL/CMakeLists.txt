@@ -8,3 +8,11 @@ target_link_libraries(TestShadingParity PRIVATE MCVolume::Shading VTK::Rendering
 vtk_module_autoinit(TARGETS TestShadingParity MODULES VTK::RenderingOpenGL2)
 add_test(NAME OpenGL.ShadingParity COMMAND TestShadingParity)
 set_tests_properties(OpenGL.ShadingParity PROPERTIES LABELS "opengl;shading" SKIP_RETURN_CODE 125)
+
+add_executable(TestGPUMapper TestGPUMapper.cxx)
+target_include_directories(TestGPUMapper PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(TestGPUMapper PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
+  VTK::RenderingOpenGL2 VTK::CommonExecutionModel GTest::gtest)
+vtk_module_autoinit(TARGETS TestGPUMapper MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
+add_test(NAME OpenGL.GPUMapper COMMAND TestGPUMapper)
+set_tests_properties(OpenGL.GPUMapper PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)

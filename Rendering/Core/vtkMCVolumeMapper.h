@@ -1,0 +1,97 @@
+/**
+ * @class vtkMCVolumeMapper
+ * @brief GPU Monte-Carlo volume mapper of the MCVolume model (DESIGN.md 2.3), GL-free base.
+ *
+ * A vtkVolumeMapper that renders the paper's passes of isosurfaces of its input: first hit,
+ * beauty (diffuse, specular, Fresnel), ambient occlusion, subsurface scattering and composite,
+ * with the same settings, isosurface materials, environment and layer names as
+ * vtkMCVolumeReferenceRenderer. New() returns the OpenGL implementation
+ * (vtkOpenGLMCVolumeMapper) when MCVolume::RenderingOpenGL2 is linked and initialised, as VTK
+ * splits vtkGPUVolumeRayCastMapper; this base class renders nothing and says so.
+ *
+ * In a render window each Render() adds one progressive iteration and shows the running
+ * composite; a change of camera, data, transfer function, material, environment, settings or
+ * size restarts the accumulation. RenderLayers() renders a number of iterations offline and
+ * returns every layer as a vtkImageData (GetLayers()), which vtkMCVolumeEXRWriter writes.
+ */
+#ifndef vtkMCVolumeMapper_h
+#define vtkMCVolumeMapper_h
+
+#include "MCVolumeRenderingCoreModule.h"
+#include "vtkSmartPointer.h"
+#include "vtkVolumeMapper.h"
+
+#include <string>
+#include <vector>
+
+class vtkImageData;
+class vtkMCVolumeEnvironment;
+class vtkMCVolumeIsosurface;
+class vtkMCVolumeRenderSettings;
+
+class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkMCVolumeMapper* New();
+  vtkTypeMacro(vtkMCVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Render settings; a default vtkMCVolumeRenderSettings is created on construction.
+  void SetSettings(vtkMCVolumeRenderSettings* settings);
+  vtkMCVolumeRenderSettings* GetSettings();
+  ///@}
+
+  ///@{
+  /// Environment; the built-in sky by default.
+  void SetEnvironment(vtkMCVolumeEnvironment* environment);
+  vtkMCVolumeEnvironment* GetEnvironment();
+  ///@}
+
+  ///@{
+  /// Isosurfaces, 1 to 4, in the order that gives them their index k.
+  void AddIsosurface(vtkMCVolumeIsosurface* surface);
+  void RemoveAllIsosurfaces();
+  int GetNumberOfIsosurfaces();
+  vtkMCVolumeIsosurface* GetIsosurface(int k);
+  ///@}
+
+  /// Renders `iterations` progressive iterations of every pass of the plan for the renderer's
+  /// camera and size, from scratch, and keeps every layer for GetLayers(). Returns false (and
+  /// reports a VTK error) when it cannot. The base class has no GPU and always fails.
+  virtual bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations);
+
+  /// The layers of the last RenderLayers(), named as the reference's (see the README).
+  vtkImageData* GetLayers();
+
+  /// Progressive iterations accumulated so far.
+  vtkGetMacro(IterationsRendered, int);
+
+  /// One line per pass: "<pass>: runs (...)" or "<pass>: left out (reason)", after a render.
+  const char* GetPlanDescription() { return this->PlanDescription.c_str(); }
+
+  /// Seconds of the last RenderLayers() (GPU work included: it reads the layers back).
+  vtkGetMacro(RenderTime, double);
+
+  void Render(vtkRenderer* renderer, vtkVolume* volume) override;
+
+  vtkMTimeType GetMTime() override;
+
+protected:
+  vtkMCVolumeMapper();
+  ~vtkMCVolumeMapper() override;
+
+  vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;
+  vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
+  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
+  vtkSmartPointer<vtkImageData> Layers;
+  int IterationsRendered = 0;
+  double RenderTime = 0.0;
+  std::string PlanDescription;
+
+private:
+  vtkMCVolumeMapper(const vtkMCVolumeMapper&) = delete;
+  void operator=(const vtkMCVolumeMapper&) = delete;
+};
+
+#endif

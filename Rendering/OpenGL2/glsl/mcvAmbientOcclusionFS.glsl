@@ -1,0 +1,66 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// Ambient occlusion pass (paper 6.2): uniform hemisphere rays around the normal, traced a few
+// large steps (uAOStep up to the radius uAORadius); a ray is open when no surface is crossed.
+// The bent normal is the mean of (direction if open, else 0).
+//MCV::Shading::Dec
+//MCV::Volume::Dec
+uniform sampler2D uHitPosition;
+uniform sampler2D uHitNormal;
+uniform sampler2D uPrevAOMean;
+uniform sampler2D uPrevAOM2;
+uniform sampler2D uPrevBentMean;
+uniform sampler2D uPrevBentM2;
+uniform int uIteration;
+uniform int uRays;
+uniform float uAOStep;
+uniform float uAORadius;
+
+void main()
+{
+  MCV_KEEP_QUAD_ATTRIBUTE
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 hitP = texelFetch(uHitPosition, px, 0);
+  vec4 aoMean = texelFetch(uPrevAOMean, px, 0);
+  vec4 aoM2 = texelFetch(uPrevAOM2, px, 0);
+  vec4 bentMean = texelFetch(uPrevBentMean, px, 0);
+  vec4 bentM2 = texelFetch(uPrevBentM2, px, 0);
+  gl_FragData[0] = aoMean;
+  gl_FragData[1] = aoM2;
+  gl_FragData[2] = bentMean;
+  gl_FragData[3] = bentM2;
+  if (int(hitP.w) < 0)
+  {
+    return;
+  }
+  vec3 n = texelFetch(uHitNormal, px, 0).xyz;
+  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  vec3 o = mcvToIndex(hitP.xyz);
+  float count = 0.0f;
+  vec3 openMean = vec3(0.0f);
+  vec3 openM2 = vec3(0.0f);
+  float bentCount = 0.0f;
+  vec3 bMean = vec3(0.0f);
+  vec3 bM2 = vec3(0.0f);
+  for (int j = 0; j < uRays; ++j)
+  {
+    uint index = uint(uIteration * uRays + j);
+    vec3 dir = mcvFlipToHemisphere(mcvSampleUniformSphere(mcvRandom(pixel, index, MCV_DIM_AO, uSeed),
+      mcvRandom(pixel, index, MCV_DIM_AO + 1u, uSeed)), n);
+    vec3 d = uWorldToIndex * dir;
+    float tHit;
+    float depth = 0.0f;
+    int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
+    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uAOStep, mask, tHit, depth) < 0;
+    mcvWelford(vec3(open ? 1.0f : 0.0f), count, openMean, openM2);
+    mcvWelford(open ? dir : vec3(0.0f), bentCount, bMean, bM2);
+  }
+  vec4 outMean;
+  vec3 outM2;
+  mcvMergeMoments(aoMean, aoM2.xyz, openMean, openM2, count, outMean, outM2);
+  gl_FragData[0] = outMean;
+  gl_FragData[1] = vec4(outM2, 0.0f);
+  mcvMergeMoments(bentMean, bentM2.xyz, bMean, bM2, bentCount, outMean, outM2);
+  gl_FragData[2] = outMean;
+  gl_FragData[3] = vec4(outM2, 0.0f);
+}

@@ -1,0 +1,92 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// Beauty pass (paper 6.1): unshadowed environment lighting of the first hit, diffuse samples by
+// the hemisphere flip and specular samples by the focus warp, merged into running moments.
+//MCV::Shading::Dec
+//MCV::Volume::Dec
+uniform sampler2D uHitPosition;
+uniform sampler2D uHitNormal;
+uniform sampler2D uPrevDiffuseMean;
+uniform sampler2D uPrevDiffuseM2;
+uniform sampler2D uPrevSpecularMean;
+uniform sampler2D uPrevSpecularM2;
+uniform int uIteration;
+uniform int uDiffuseSamples;
+uniform int uSpecularSamples;
+uniform int uEstimator;
+uniform float uLobeThreshold;
+uniform vec3 uKd[4];
+uniform vec3 uKs[4];
+uniform float uExponent[4];
+uniform float uExponentGradientScale[4];
+
+void main()
+{
+  MCV_KEEP_QUAD_ATTRIBUTE
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 hitP = texelFetch(uHitPosition, px, 0);
+  vec4 hitN = texelFetch(uHitNormal, px, 0);
+  vec4 dMean = texelFetch(uPrevDiffuseMean, px, 0);
+  vec4 dM2 = texelFetch(uPrevDiffuseM2, px, 0);
+  vec4 sMean = texelFetch(uPrevSpecularMean, px, 0);
+  vec4 sM2 = texelFetch(uPrevSpecularM2, px, 0);
+  gl_FragData[0] = dMean;
+  gl_FragData[1] = dM2;
+  gl_FragData[2] = sMean;
+  gl_FragData[3] = sM2;
+  int k = int(hitP.w);
+  if (k < 0)
+  {
+    return;
+  }
+  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  vec3 n = hitN.xyz;
+  vec3 v = normalize(uEye - hitP.xyz);
+  if (uParallel != 0)
+  {
+    v = -uForward;
+  }
+#if MCV_RUN_DIFFUSE
+  {
+    float count = 0.0f;
+    vec3 mean = vec3(0.0f);
+    vec3 m2 = vec3(0.0f);
+    for (int j = 0; j < uDiffuseSamples; ++j)
+    {
+      uint index = uint(uIteration * uDiffuseSamples + j);
+      vec3 dir;
+      vec3 w = mcvSampleDiffuse(n, uKd[k], mcvRandom(pixel, index, MCV_DIM_DIFFUSE, uSeed),
+        mcvRandom(pixel, index, MCV_DIM_DIFFUSE + 1u, uSeed), uEstimator, dir);
+      mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
+    }
+    vec4 outMean;
+    vec3 outM2;
+    mcvMergeMoments(dMean, dM2.xyz, mean, m2, count, outMean, outM2);
+    gl_FragData[0] = outMean;
+    gl_FragData[1] = vec4(outM2, 0.0f);
+  }
+#endif
+#if MCV_RUN_SPECULAR
+  {
+    float s = uExponentGradientScale[k] > 0.0f ? uExponent[k] * abs(hitN.w) * uExponentGradientScale[k]
+                                               : uExponent[k];
+    float count = 0.0f;
+    vec3 mean = vec3(0.0f);
+    vec3 m2 = vec3(0.0f);
+    for (int j = 0; j < uSpecularSamples; ++j)
+    {
+      uint index = uint(uIteration * uSpecularSamples + j);
+      vec3 dir;
+      vec3 w = mcvSampleSpecular(n, v, uKs[k], s, uLobeThreshold,
+        mcvRandom(pixel, index, MCV_DIM_SPECULAR, uSeed),
+        mcvRandom(pixel, index, MCV_DIM_SPECULAR + 1u, uSeed), uEstimator, dir);
+      mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
+    }
+    vec4 outMean;
+    vec3 outM2;
+    mcvMergeMoments(sMean, sM2.xyz, mean, m2, count, outMean, outM2);
+    gl_FragData[2] = outMean;
+    gl_FragData[3] = vec4(outM2, 0.0f);
+  }
+#endif
+}

@@ -1,0 +1,80 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// Composite pass (paper 6.4): w (beauty ao) + (1 - w) sss, w the Fresnel term or the opacity of a
+// transmissive first surface and 1 on an opaque one; misses show the environment (or alpha 0).
+// Also writes the composite's delta-method variance and the Fresnel layer.
+//MCV::Shading::Dec
+//MCV::Volume::Dec
+uniform sampler2D uHitPosition;
+uniform sampler2D uHitNormal;
+uniform sampler2D uDiffuseMean;
+uniform sampler2D uDiffuseM2;
+uniform sampler2D uSpecularMean;
+uniform sampler2D uSpecularM2;
+uniform sampler2D uAOMean;
+uniform sampler2D uAOM2;
+uniform sampler2D uSSSMean;
+uniform sampler2D uSSSM2;
+uniform vec2 uImageSize;
+uniform int uShowBackground;
+uniform int uOpacityWeight;
+uniform float uIor[4];
+uniform float uF0[4];
+uniform float uOpacity[4];
+uniform vec3 uKt[4];
+
+vec3 mcvVarianceOfMean(vec4 mean, vec4 m2)
+{
+  return mean.w > 1.0f ? m2.xyz / (mean.w * (mean.w - 1.0f)) : vec3(0.0f);
+}
+
+void main()
+{
+  MCV_KEEP_QUAD_ATTRIBUTE
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 hitP = texelFetch(uHitPosition, px, 0);
+  int k = int(hitP.w);
+  if (k < 0)
+  {
+    vec3 origin;
+    vec3 dir;
+    mcvCameraRay(gl_FragCoord.xy, uImageSize, origin, dir);
+    gl_FragData[0] = uShowBackground != 0 ? vec4(mcvEnvironment(dir), 1.0f) : vec4(0.0f);
+    gl_FragData[1] = vec4(0.0f);
+    return;
+  }
+  vec3 n = texelFetch(uHitNormal, px, 0).xyz;
+  vec3 v = uParallel != 0 ? -uForward : normalize(uEye - hitP.xyz);
+  float F = mcvFresnelSchlick(dot(n, v), mcvFresnelF0(uIor[k], uF0[k]));
+  vec3 beauty = vec3(0.0f);
+  vec3 beautyVar = vec3(0.0f);
+  float ao = 1.0f;
+  float aoVar = 0.0f;
+  vec3 sss = vec3(0.0f);
+  vec3 sssVar = vec3(0.0f);
+#if MCV_RUN_DIFFUSE
+  vec4 dm = texelFetch(uDiffuseMean, px, 0);
+  beauty += dm.xyz;
+  beautyVar += mcvVarianceOfMean(dm, texelFetch(uDiffuseM2, px, 0));
+#endif
+#if MCV_RUN_SPECULAR
+  vec4 sm = texelFetch(uSpecularMean, px, 0);
+  beauty += sm.xyz;
+  beautyVar += mcvVarianceOfMean(sm, texelFetch(uSpecularM2, px, 0));
+#endif
+#if MCV_RUN_AO
+  vec4 am = texelFetch(uAOMean, px, 0);
+  ao = am.x;
+  aoVar = mcvVarianceOfMean(am, texelFetch(uAOM2, px, 0)).x;
+#endif
+#if MCV_RUN_SSS
+  vec4 ssm = texelFetch(uSSSMean, px, 0);
+  sss = ssm.xyz;
+  sssVar = mcvVarianceOfMean(ssm, texelFetch(uSSSM2, px, 0));
+#endif
+  bool transmissive = uKt[k].x + uKt[k].y + uKt[k].z > 0.0f;
+  float w = transmissive ? (uOpacityWeight != 0 ? uOpacity[k] : F) : 1.0f;
+  gl_FragData[0] = vec4(mcvComposite(beauty, ao, sss, w), 1.0f);
+  vec3 var = w * w * (ao * ao * beautyVar + beauty * beauty * aoVar) + (1.0f - w) * (1.0f - w) * sssVar;
+  gl_FragData[1] = vec4(var, F);
+}

@@ -1,0 +1,58 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// First-hit pass (paper sec. 3): march each pixel-centre ray with step uStep from where it enters
+// the volume, detect the first change of inside-ness of any surface, refine it by bisection, and
+// store position and surface, the turned normal and signed gradient magnitude, and depth.
+//MCV::Shading::Dec
+//MCV::Volume::Dec
+uniform vec2 uImageSize;
+
+void main()
+{
+  MCV_KEEP_QUAD_ATTRIBUTE
+  vec3 origin;
+  vec3 dir;
+  mcvCameraRay(gl_FragCoord.xy, uImageSize, origin, dir);
+  vec3 o = mcvToIndex(origin);
+  vec3 d = uWorldToIndex * dir;
+  float t0;
+  float t1;
+  gl_FragData[0] = vec4(0.0f, 0.0f, 0.0f, -1.0f);
+  gl_FragData[1] = vec4(0.0f);
+  gl_FragData[2] = vec4(1e10f, 0.0f, 0.0f, 0.0f);
+  if (!mcvClipBox(o, d, t0, t1) || t1 < 0.0f)
+  {
+    return;
+  }
+  float tHit = 0.0f;
+  int surface = -1;
+  float depth = 0.0f;
+  if (t0 > 0.0f)
+  {
+    // Entering from the empty exterior inside a surface: a cap (the lowest such isovalue).
+    float s = mcvSampleField(o + t0 * d);
+    for (int k = 0; k < MCV_SURFACES; ++k)
+    {
+      if (s >= uIsovalues[k] && (surface < 0 || uIsovalues[k] < uIsovalues[surface]))
+      {
+        surface = k;
+        tHit = t0;
+      }
+    }
+  }
+  if (surface < 0)
+  {
+    float start = max(t0, 0.0f);
+    surface = mcvMarch(o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), tHit, depth);
+  }
+  if (surface < 0)
+  {
+    return;
+  }
+  vec3 position = origin + tHit * dir;
+  float signedGradient;
+  vec3 n = mcvShadingNormal(mcvWorldGradient(o + tHit * d), -dir, uMinGradient, signedGradient);
+  gl_FragData[0] = vec4(position, float(surface));
+  gl_FragData[1] = vec4(n, signedGradient);
+  gl_FragData[2] = vec4(tHit * dot(dir, uForward), 0.0f, 0.0f, 1.0f);
+}

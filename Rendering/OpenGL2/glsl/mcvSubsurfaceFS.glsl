@@ -1,0 +1,157 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// Subsurface scattering pass (paper 6.3). Accurate: transmit in the f_t lobe, march with
+// attenuation to the next crossing, bounce diffusely there and march out without turning, each
+// crossed surface filtering by its kt. Fast (MCV_SSS_FAST): light the second hit directly, the
+// way back costing what the way in did.
+//MCV::Shading::Dec
+//MCV::Volume::Dec
+uniform sampler2D uHitPosition;
+uniform sampler2D uHitNormal;
+uniform sampler2D uPrevMean;
+uniform sampler2D uPrevM2;
+uniform int uIteration;
+uniform int uPrimary;
+uniform int uSecondary;
+uniform int uEstimator;
+uniform float uLobeThreshold;
+uniform vec3 uKd[4];
+uniform vec3 uKs[4];
+uniform vec3 uKt[4];
+uniform float uExponent[4];
+uniform float uTransmissionExponent[4];
+uniform float uIor[4];
+
+#define MCV_MAX_EXIT_CROSSINGS 64
+
+void main()
+{
+  MCV_KEEP_QUAD_ATTRIBUTE
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 hitP = texelFetch(uHitPosition, px, 0);
+  vec4 hitN = texelFetch(uHitNormal, px, 0);
+  vec4 prevMean = texelFetch(uPrevMean, px, 0);
+  vec4 prevM2 = texelFetch(uPrevM2, px, 0);
+  gl_FragData[0] = prevMean;
+  gl_FragData[1] = prevM2;
+  int k = int(hitP.w);
+  if (k < 0 || uKt[k].x + uKt[k].y + uKt[k].z <= 0.0f)
+  {
+    return;
+  }
+  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  vec3 n = hitN.xyz;
+  vec3 v = uParallel != 0 ? -uForward : normalize(uEye - hitP.xyz);
+  vec3 axis = -v;
+  if (uIor[k] != 1.0f && hitN.w != 0.0f)
+  {
+    float etaRatio = hitN.w < 0.0f ? 1.0f / uIor[k] : uIor[k];
+    mcvRefract(v, n, etaRatio, axis); // total internal reflection takes t = r
+  }
+  vec3 o = mcvToIndex(hitP.xyz);
+  float count = 0.0f;
+  vec3 mean = vec3(0.0f);
+  vec3 m2 = vec3(0.0f);
+  for (int j = 0; j < uPrimary; ++j)
+  {
+    uint index = uint(uIteration * uPrimary + j);
+    vec3 dir;
+    vec3 lobe = mcvSampleTransmission(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold,
+      mcvRandom(pixel, index, MCV_DIM_SSS_LOBE, uSeed),
+      mcvRandom(pixel, index, MCV_DIM_SSS_LOBE + 1u, uSeed), uEstimator, dir);
+    vec3 value = vec3(0.0f);
+    if (lobe.x + lobe.y + lobe.z > 0.0f)
+    {
+      vec3 d = uWorldToIndex * dir;
+      float t0;
+      float t1;
+      bool inBox = mcvClipBox(o, d, t0, t1);
+      float depth = 0.0f;
+      float tSecond;
+      int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep,
+                             mcvInsideMask(mcvSampleField(o + uRayOffset * d)), tSecond, depth)
+                         : -1;
+      if (second < 0)
+      {
+        // Nothing more to scatter from: the light shines straight through.
+        value = lobe * exp(-depth) * mcvEnvironment(dir);
+      }
+      else
+      {
+        float t1In = exp(-depth);
+        vec3 x2 = o + tSecond * d;
+        float g2;
+        vec3 n2 = mcvShadingNormal(mcvWorldGradient(x2), -dir, uMinGradient, g2);
+        vec3 sum = vec3(0.0f);
+        for (int m = 0; m < uSecondary; ++m)
+        {
+          uint sub = index * uint(uSecondary) + uint(m);
+          vec3 outDir;
+          vec3 wd = mcvSampleDiffuse(n2, uKd[second], mcvRandom(pixel, sub, MCV_DIM_SSS_DIFFUSE, uSeed),
+            mcvRandom(pixel, sub, MCV_DIM_SSS_DIFFUSE + 1u, uSeed), uEstimator, outDir);
+#if MCV_SSS_FAST
+          sum += wd * mcvEnvironment(outDir);
+          vec3 specDir;
+          vec3 ws = mcvSampleSpecular(n2, -dir, uKs[second], uExponent[second], uLobeThreshold,
+            mcvRandom(pixel, sub, MCV_DIM_SSS_SPECULAR, uSeed),
+            mcvRandom(pixel, sub, MCV_DIM_SSS_SPECULAR + 1u, uSeed), uEstimator, specDir);
+          if (ws.x + ws.y + ws.z > 0.0f)
+          {
+            sum += ws * mcvEnvironment(specDir);
+          }
+#else
+          if (wd.x + wd.y + wd.z <= 0.0f)
+          {
+            continue;
+          }
+          // Leave the volume without turning; crossed surfaces filter by their kt.
+          vec3 e = uWorldToIndex * outDir;
+          float e0;
+          float e1;
+          vec3 throughput = wd;
+          if (mcvClipBox(x2, e, e0, e1))
+          {
+            float t = 0.0f;
+            float exitDepth = 0.0f;
+            for (int c = 0; c <= MCV_MAX_EXIT_CROSSINGS; ++c)
+            {
+              if (c == MCV_MAX_EXIT_CROSSINGS)
+              {
+                throughput = vec3(0.0f);
+                break;
+              }
+              float tc;
+              int crossed = mcvMarch(x2, e, t + uRayOffset, e1, uStep,
+                mcvInsideMask(mcvSampleField(x2 + (t + uRayOffset) * e)), tc, exitDepth);
+              if (crossed < 0)
+              {
+                break;
+              }
+              throughput *= uKt[crossed];
+              t = tc;
+              if (throughput.x + throughput.y + throughput.z <= 0.0f)
+              {
+                break;
+              }
+            }
+            throughput *= exp(-exitDepth);
+          }
+          sum += throughput * mcvEnvironment(outDir);
+#endif
+        }
+#if MCV_SSS_FAST
+        vec3 back = t1In * uKt[k];
+#else
+        vec3 back = vec3(1.0f);
+#endif
+        value = lobe * t1In * back * sum / float(uSecondary);
+      }
+    }
+    mcvWelford(value, count, mean, m2);
+  }
+  vec4 outMean;
+  vec3 outM2;
+  mcvMergeMoments(prevMean, prevM2.xyz, mean, m2, count, outMean, outM2);
+  gl_FragData[0] = outMean;
+  gl_FragData[1] = vec4(outM2, 0.0f);
+}

@@ -1,0 +1,256 @@
+// mcvVolumeFS.glsl -- GLSL side of volume access shared by every pass of the GPU mapper:
+// trilinear sampling (texelFetch, exact float weights, as the reference), central-difference
+// gradients, the camera ray, marching to the next change of inside-ness with bisection,
+// attenuation, the environment, and the merge of Monte-Carlo moments. The reference's twins are
+// in Reference/mcvReferenceVolume.cxx (exact roots instead of marching).
+#ifndef MCV_VOLUME_FS_GLSL
+#define MCV_VOLUME_FS_GLSL
+
+uniform sampler3D uVolume;
+uniform vec3 uDimensions;
+#define uDims ivec3(uDimensions)
+uniform mat3 uWorldToIndex;
+uniform vec3 uWorldOffset;
+uniform mat3 uGradientToWorld;
+uniform float uIsovalues[4];
+uniform float uMinGradient;
+uniform float uStep;
+uniform int uBisection;
+uniform int uMaxSteps;
+uniform float uRayOffset;
+uniform int uSeedValue;
+#define uSeed uint(uSeedValue)
+uniform int uWidth;
+
+uniform vec3 uEye;
+uniform vec3 uForward;
+uniform vec3 uRight;
+uniform vec3 uUp;
+uniform float uHalfHeight;
+uniform float uAspect;
+uniform int uParallel;
+
+uniform float uEnvIntensity;
+uniform float uEnvRotation;
+uniform vec3 uEnvColor;
+uniform sampler2D uEnvMap;
+uniform ivec2 uEnvSize;
+
+uniform float uSigma;
+uniform sampler2D uSigmaTable;
+uniform int uSigmaSize;
+uniform float uSigmaMin;
+uniform float uSigmaScale;
+
+// VTK's full-screen quad feeds texCoord; a pass that never reads it would let the linker drop
+// the attribute, which VTK reports as an error. Every pass reads it in a branch no pixel takes.
+in vec2 texCoord;
+#define MCV_KEEP_QUAD_ATTRIBUTE                                                                    \
+  if (uWidth < 0)                                                                                  \
+  {                                                                                                \
+    gl_FragData[0] = vec4(texCoord, 0.0f, 0.0f);                                                   \
+    return;                                                                                        \
+  }
+
+float mcvVoxel(ivec3 i)
+{
+  return texelFetch(uVolume, clamp(i, ivec3(0), uDims - ivec3(1)), 0).r;
+}
+
+// Trilinear interpolation between voxel centres, clamped to the border (DESIGN 1.1).
+float mcvSampleField(vec3 p)
+{
+  vec3 x = clamp(p, vec3(0.0f), vec3(uDims - ivec3(1)));
+  ivec3 i = min(ivec3(floor(x)), uDims - ivec3(2));
+  vec3 f = x - vec3(i);
+  float c00 = mix(mcvVoxel(i), mcvVoxel(i + ivec3(1, 0, 0)), f.x);
+  float c10 = mix(mcvVoxel(i + ivec3(0, 1, 0)), mcvVoxel(i + ivec3(1, 1, 0)), f.x);
+  float c01 = mix(mcvVoxel(i + ivec3(0, 0, 1)), mcvVoxel(i + ivec3(1, 0, 1)), f.x);
+  float c11 = mix(mcvVoxel(i + ivec3(0, 1, 1)), mcvVoxel(i + ivec3(1, 1, 1)), f.x);
+  return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
+}
+
+vec3 mcvToIndex(vec3 world)
+{
+  return uWorldToIndex * (world - uWorldOffset);
+}
+
+// Central differences with one-voxel offsets, mapped to world units (DESIGN 1.3).
+vec3 mcvWorldGradient(vec3 p)
+{
+  vec3 g = 0.5f * vec3(mcvSampleField(p + vec3(1.0f, 0.0f, 0.0f)) - mcvSampleField(p - vec3(1.0f, 0.0f, 0.0f)),
+    mcvSampleField(p + vec3(0.0f, 1.0f, 0.0f)) - mcvSampleField(p - vec3(0.0f, 1.0f, 0.0f)),
+    mcvSampleField(p + vec3(0.0f, 0.0f, 1.0f)) - mcvSampleField(p - vec3(0.0f, 0.0f, 1.0f)));
+  return uGradientToWorld * g;
+}
+
+// The parameter interval of an index-space ray inside the box of voxel centres.
+bool mcvClipBox(vec3 o, vec3 d, out float t0, out float t1)
+{
+  vec3 hi = vec3(uDims - ivec3(1));
+  t0 = -MCV_FLOAT_MAX;
+  t1 = MCV_FLOAT_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (d[a] == 0.0f)
+    {
+      if (o[a] < 0.0f || o[a] > hi[a])
+      {
+        return false;
+      }
+      continue;
+    }
+    float ta = (0.0f - o[a]) / d[a];
+    float tb = (hi[a] - o[a]) / d[a];
+    t0 = max(t0, min(ta, tb));
+    t1 = min(t1, max(ta, tb));
+  }
+  return t0 <= t1;
+}
+
+// Bit k set where s >= c_k (inside surface k).
+int mcvInsideMask(float s)
+{
+  int mask = 0;
+  for (int k = 0; k < MCV_SURFACES; ++k)
+  {
+    if (s >= uIsovalues[k])
+    {
+      mask |= (1 << k);
+    }
+  }
+  return mask;
+}
+
+float mcvExtinction(float s)
+{
+#if MCV_ATTENUATION_TF
+  float x = clamp((s - uSigmaMin) * uSigmaScale, 0.0f, float(uSigmaSize - 1));
+  int i = min(int(x), uSigmaSize - 2);
+  float f = x - float(i);
+  return mix(texelFetch(uSigmaTable, ivec2(i, 0), 0).r, texelFetch(uSigmaTable, ivec2(i + 1, 0), 0).r, f);
+#else
+  return uSigma;
+#endif
+}
+
+// Marches the index ray from tStart to tEnd with the given step until inside-ness differs from
+// `mask`, refines the step by uBisection bisections, and returns the surface whose state changed
+// first (or -1) with the crossing's parameter. Accumulates the optical depth of the path
+// (midpoint rule in log space, DESIGN 1.4) into `depth`.
+int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV_OUT(float) tHit,
+  MCV_INOUT(float) depth)
+{
+  float t = tStart;
+  for (int i = 0; i < uMaxSteps && t < tEnd; ++i)
+  {
+    float tn = min(t + step, tEnd);
+    int m = mcvInsideMask(mcvSampleField(o + tn * d));
+    if (m != mask)
+    {
+      int changed = m ^ mask;
+      float lo = t;
+      float hi = tn;
+      for (int b = 0; b < uBisection; ++b)
+      {
+        float mid = 0.5f * (lo + hi);
+        if (((mcvInsideMask(mcvSampleField(o + mid * d)) ^ mask) & changed) != 0)
+        {
+          hi = mid;
+        }
+        else
+        {
+          lo = mid;
+        }
+      }
+      int atHi = (mcvInsideMask(mcvSampleField(o + hi * d)) ^ mask) & changed;
+      atHi = atHi != 0 ? atHi : changed;
+      int surface = 0;
+      for (int k = MCV_SURFACES - 1; k >= 0; --k)
+      {
+        if ((atHi & (1 << k)) != 0)
+        {
+          surface = k;
+        }
+      }
+      tHit = 0.5f * (lo + hi);
+      depth += mcvExtinction(mcvSampleField(o + 0.5f * (t + tHit) * d)) * (tHit - t);
+      return surface;
+    }
+    depth += mcvExtinction(mcvSampleField(o + 0.5f * (t + tn) * d)) * (tn - t);
+    t = tn;
+  }
+  tHit = tEnd;
+  return -1;
+}
+
+// The pixel-centre camera ray, as the reference casts it.
+void mcvCameraRay(vec2 fragCoord, vec2 size, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
+{
+  float sx = (2.0f * fragCoord.x / size.x - 1.0f) * uHalfHeight * uAspect;
+  float sy = (2.0f * fragCoord.y / size.y - 1.0f) * uHalfHeight;
+  origin = uEye;
+  dir = uForward;
+  if (uParallel != 0)
+  {
+    origin = uEye + sx * uRight + sy * uUp;
+  }
+  else
+  {
+    dir = normalize(uForward + sx * uRight + sy * uUp);
+  }
+}
+
+// L_env(w): the analytic sky, a constant, or an equirectangular map with the reference's
+// bilinear lookup between texel centres (wrapping in u).
+vec3 mcvEnvironment(vec3 w)
+{
+#if MCV_ENVIRONMENT == 0
+  float c = cos(uEnvRotation);
+  float s = sin(uEnvRotation);
+  return uEnvIntensity * mcvSkyRadiance(vec3(c * w.x + s * w.y, -s * w.x + c * w.y, w.z));
+#elif MCV_ENVIRONMENT == 1
+  return uEnvIntensity * uEnvColor;
+#else
+  vec2 uv = mcvDirectionToEquirect(w, uEnvRotation);
+  float x = uv.x * float(uEnvSize.x) - 0.5f;
+  float y = clamp(uv.y * float(uEnvSize.y) - 0.5f, 0.0f, float(uEnvSize.y - 1));
+  float x0f = floor(x);
+  float y0f = floor(y);
+  float fx = x - x0f;
+  float fy = y - y0f;
+  int x0 = int(x0f);
+  int x1 = x0 + 1;
+  // Wrap in u (GLSL leaves % of negative integers undefined).
+  x0 -= uEnvSize.x * int(floor(float(x0) / float(uEnvSize.x)));
+  x1 -= uEnvSize.x * int(floor(float(x1) / float(uEnvSize.x)));
+  int y0 = int(y0f);
+  int y1 = min(y0 + 1, uEnvSize.y - 1);
+  vec3 a = mix(texelFetch(uEnvMap, ivec2(x0, y0), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y0), 0).rgb, fx);
+  vec3 b = mix(texelFetch(uEnvMap, ivec2(x0, y1), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y1), 0).rgb, fx);
+  return uEnvIntensity * mix(a, b, fy);
+#endif
+}
+
+// Chan et al.'s merge of a batch's mean and M2 (nb samples) into running moments whose mean and
+// count are in prevMean (xyz, w) and whose M2 is prevM2.
+void mcvMergeMoments(vec4 prevMean, vec3 prevM2, vec3 batchMean, vec3 batchM2, float nb,
+  MCV_OUT(vec4) mean, MCV_OUT(vec3) m2)
+{
+  float na = prevMean.w;
+  float n = na + nb;
+  vec3 delta = batchMean - prevMean.xyz;
+  mean = vec4(prevMean.xyz + delta * (nb / n), n);
+  m2 = prevM2 + batchM2 + delta * delta * (na * nb / n);
+}
+
+// Welford update of a batch.
+void mcvWelford(vec3 x, MCV_INOUT(float) count, MCV_INOUT(vec3) mean, MCV_INOUT(vec3) m2)
+{
+  count += 1.0f;
+  vec3 d = x - mean;
+  mean += d / count;
+  m2 += d * (x - mean);
+}
+
+#endif

@@ -1,0 +1,946 @@
+#include "vtkOpenGLMCVolumeMapper.h"
+
+#include "mcvShaderSources.h"
+#include "mcvShading.h"
+#include "mcvVolumeGrid.h"
+
+#include "vtkCamera.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkMCVolumeEnvironment.h"
+#include "vtkMCVolumeIsosurface.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtkVolume.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+vtkStandardNewMacro(vtkOpenGLMCVolumeMapper);
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+// A framebuffer with `count` RGBA32F texture attachments.
+struct Targets
+{
+  vtkSmartPointer<vtkOpenGLFramebufferObject> Fbo;
+  int Count = 0;
+  int Width = 0;
+  int Height = 0;
+
+  bool Make(vtkOpenGLRenderWindow* window, int width, int height, int count)
+  {
+    if (this->Fbo && this->Width == width && this->Height == height && this->Count == count)
+    {
+      return true;
+    }
+    this->Release(window);
+    this->Fbo = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
+    this->Fbo->SetContext(window);
+    window->GetState()->PushFramebufferBindings();
+    const bool ok = this->Fbo->PopulateFramebuffer(width, height, true, count, VTK_FLOAT, false, 0, 0);
+    window->GetState()->PopFramebufferBindings();
+    this->Count = ok ? count : 0;
+    this->Width = width;
+    this->Height = height;
+    return ok;
+  }
+  vtkTextureObject* Texture(int i) { return this->Fbo->GetColorAttachmentAsTextureObject(i); }
+  // Binds the framebuffer with all its attachments as draw buffers. glDrawBuffers is called
+  // directly: VTK 9.1's state cache can skip ActivateDrawBuffers' call when another framebuffer
+  // had the same count, leaving only attachment 0 written.
+  void Bind()
+  {
+    this->Fbo->Bind();
+    this->Fbo->ActivateDrawBuffers(this->Count);
+    GLenum buffers[8];
+    for (int i = 0; i < this->Count; ++i)
+    {
+      buffers[i] = GL_COLOR_ATTACHMENT0 + i;
+    }
+    glDrawBuffers(this->Count, buffers);
+  }
+  void Clear(vtkOpenGLState* state)
+  {
+    this->Bind();
+    state->vtkglViewport(0, 0, this->Width, this->Height);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+  }
+  // All attachments as float RGBA planes, rows bottom to top (VTK's order).
+  std::vector<float> Read(int i)
+  {
+    std::vector<float> pixels(static_cast<size_t>(this->Width) * this->Height * 4);
+    this->Fbo->Bind();
+    glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
+    glReadPixels(0, 0, this->Width, this->Height, GL_RGBA, GL_FLOAT, pixels.data());
+    return pixels;
+  }
+  void Release(vtkWindow* window)
+  {
+    if (this->Fbo)
+    {
+      this->Fbo->ReleaseGraphicsResources(window);
+      this->Fbo = nullptr;
+    }
+    this->Count = 0;
+  }
+};
+
+struct SurfaceUniforms
+{
+  float Value[4] = { 0, 0, 0, 0 };
+  float Kd[4][3] = {}, Ks[4][3] = {}, Kt[4][3] = {};
+  float S[4] = {}, Q[4] = {}, Ior[4] = { 1, 1, 1, 1 }, F0[4] = {}, Opacity[4] = { 1, 1, 1, 1 };
+  float GradientScale[4] = {};
+};
+} // namespace
+
+struct vtkOpenGLMCVolumeMapper::Internals
+{
+  vtkOpenGLRenderWindow* Window = nullptr;
+  mcv::VolumeGrid Grid;
+  vtkImageData* GridInput = nullptr;
+  vtkMTimeType GridTime = 0;
+  vtkSmartPointer<vtkTextureObject> VolumeTexture, EnvTexture, SigmaTexture;
+  vtkMTimeType EnvTime = 0;
+  int EnvSize[2] = { 1, 1 };
+  Targets FirstHit, Beauty[2], Occlusion[2], Subsurface[2], Composite;
+  int Current = 0;
+  int Width = 0, Height = 0;
+  std::string SceneKey;
+  std::string ShaderKey;
+  std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
+
+  bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false, FastSSS = false;
+  int EnvMode = 0;
+  bool AttenuationTF = false;
+  SurfaceUniforms Surfaces;
+  int SurfaceCount = 0;
+  vtkMCVolumeRenderSettings* Settings = nullptr;
+  vtkMCVolumeEnvironment* Environment = nullptr;
+  float Eye[3], Forward[3], Right[3], Up[3];
+  float HalfHeight = 1, Aspect = 1;
+  int Parallel = 0;
+  float Step = 0.5f, RayOffset = 1e-3f, MinGradient = 0.0f, Sigma = 0.0f;
+  float SigmaMin = 0.0f, SigmaScale = 0.0f;
+  int SigmaSize = 2;
+  int MaxSteps = 1;
+  int Iteration = 0;
+
+  // The pass's program for the current shader key: the template with the shared model and the
+  // volume helpers substituted and the key's #defines in front of them.
+  vtkShaderProgram* Program(const char* pass, const char* source)
+  {
+    const std::string key = std::string(pass) + "|" + this->ShaderKey;
+    auto it = this->Quads.find(key);
+    if (it == this->Quads.end())
+    {
+      std::string fs = source;
+      const std::string shading = this->ShaderKey + mcvglsl::SharedModel;
+      vtkShaderProgram::Substitute(fs, "//MCV::Shading::Dec", shading);
+      vtkShaderProgram::Substitute(fs, "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS);
+      it = this->Quads.emplace(key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), "")).first;
+    }
+    vtkShaderProgram* program = it->second->Program;
+    if (!program || !program->GetCompiled())
+    {
+      return nullptr;
+    }
+    this->Window->GetShaderCache()->ReadyShaderProgram(program);
+    return program;
+  }
+
+  void SetCommon(vtkShaderProgram* p)
+  {
+    const float dims[3] = { static_cast<float>(this->Grid.Dims[0]), static_cast<float>(this->Grid.Dims[1]),
+      static_cast<float>(this->Grid.Dims[2]) };
+    p->SetUniform3f("uDimensions", dims);
+    vtkNew<vtkMatrix3x3> w2i, g2w;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        w2i->SetElement(r, c, this->Grid.InverseLinear[c][r]);
+        g2w->SetElement(r, c, this->Grid.GradientToWorld[c][r]);
+      }
+    }
+    p->SetUniformMatrix("uWorldToIndex", w2i);
+    p->SetUniformMatrix("uGradientToWorld", g2w);
+    const float offset[3] = { static_cast<float>(this->Grid.Offset.x), static_cast<float>(this->Grid.Offset.y),
+      static_cast<float>(this->Grid.Offset.z) };
+    p->SetUniform3f("uWorldOffset", offset);
+    p->SetUniform1fv("uIsovalues", 4, this->Surfaces.Value);
+    p->SetUniformf("uMinGradient", this->MinGradient);
+    p->SetUniformf("uStep", this->Step);
+    p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
+    p->SetUniformi("uMaxSteps", this->MaxSteps);
+    p->SetUniformf("uRayOffset", this->RayOffset);
+    p->SetUniformi("uSeedValue", static_cast<int>(this->Settings->GetSeed()));
+    p->SetUniformi("uWidth", this->Width);
+    p->SetUniform3f("uEye", this->Eye);
+    p->SetUniform3f("uForward", this->Forward);
+    p->SetUniform3f("uRight", this->Right);
+    p->SetUniform3f("uUp", this->Up);
+    p->SetUniformf("uHalfHeight", this->HalfHeight);
+    p->SetUniformf("uAspect", this->Aspect);
+    p->SetUniformi("uParallel", this->Parallel);
+    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+    p->SetUniform2f("uImageSize", size);
+    p->SetUniformf("uEnvIntensity", static_cast<float>(this->Environment->GetIntensity()));
+    p->SetUniformf("uEnvRotation", static_cast<float>(this->Environment->GetRotation() * M_PI / 180.0));
+    const double* color = this->Environment->GetConstantColor();
+    p->SetUniform3f("uEnvColor", color);
+    p->SetUniform2i("uEnvSize", this->EnvSize);
+    p->SetUniformf("uSigma", this->Sigma);
+    p->SetUniformi("uSigmaSize", this->SigmaSize);
+    p->SetUniformf("uSigmaMin", this->SigmaMin);
+    p->SetUniformf("uSigmaScale", this->SigmaScale);
+    p->SetUniformi("uIteration", this->Iteration);
+    p->SetUniformi("uEstimator",
+      this->Settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER ? MCV_ESTIMATOR_PAPER
+                                                                         : MCV_ESTIMATOR_UNBIASED);
+    p->SetUniformf("uLobeThreshold", static_cast<float>(this->Settings->GetLobeThreshold()));
+    p->SetUniform3fv("uKd", 4, this->Surfaces.Kd);
+    p->SetUniform3fv("uKs", 4, this->Surfaces.Ks);
+    p->SetUniform3fv("uKt", 4, this->Surfaces.Kt);
+    p->SetUniform1fv("uExponent", 4, this->Surfaces.S);
+    p->SetUniform1fv("uTransmissionExponent", 4, this->Surfaces.Q);
+    p->SetUniform1fv("uExponentGradientScale", 4, this->Surfaces.GradientScale);
+    p->SetUniform1fv("uIor", 4, this->Surfaces.Ior);
+    p->SetUniform1fv("uF0", 4, this->Surfaces.F0);
+    p->SetUniform1fv("uOpacity", 4, this->Surfaces.Opacity);
+  }
+
+  // Binds textures to named samplers for one draw; unbinds them on destruction.
+  struct Bindings
+  {
+    std::vector<vtkTextureObject*> Bound;
+    void Add(vtkShaderProgram* p, const char* name, vtkTextureObject* texture)
+    {
+      if (texture)
+      {
+        texture->Activate();
+        p->SetUniformi(name, texture->GetTextureUnit());
+        this->Bound.push_back(texture);
+      }
+    }
+    ~Bindings()
+    {
+      for (vtkTextureObject* t : this->Bound)
+      {
+        t->Deactivate();
+      }
+    }
+  };
+
+  void BindVolume(vtkShaderProgram* p, Bindings& b)
+  {
+    b.Add(p, "uVolume", this->VolumeTexture);
+    if (this->EnvTexture)
+    {
+      b.Add(p, "uEnvMap", this->EnvTexture);
+    }
+    if (this->SigmaTexture)
+    {
+      b.Add(p, "uSigmaTable", this->SigmaTexture);
+    }
+  }
+
+  void Draw(Targets& out, const std::string& pass)
+  {
+    out.Bind();
+    vtkOpenGLState* state = this->Window->GetState();
+    state->vtkglViewport(0, 0, out.Width, out.Height);
+    this->Quads[pass + "|" + this->ShaderKey]->Render();
+  }
+};
+
+vtkOpenGLMCVolumeMapper::vtkOpenGLMCVolumeMapper()
+  : Impl(new Internals)
+{
+}
+
+vtkOpenGLMCVolumeMapper::~vtkOpenGLMCVolumeMapper() = default;
+
+void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  Internals& I = *this->Impl;
+  for (auto& q : I.Quads)
+  {
+    q.second->ReleaseGraphicsResources(window);
+  }
+  I.Quads.clear();
+  for (Targets* t : { &I.FirstHit, &I.Beauty[0], &I.Beauty[1], &I.Occlusion[0], &I.Occlusion[1],
+         &I.Subsurface[0], &I.Subsurface[1], &I.Composite })
+  {
+    t->Release(window);
+  }
+  for (auto* tex : { &I.VolumeTexture, &I.EnvTexture, &I.SigmaTexture })
+  {
+    if (*tex)
+    {
+      (*tex)->ReleaseGraphicsResources(window);
+      *tex = nullptr;
+    }
+  }
+  I.GridInput = nullptr;
+  I.EnvTime = 0;
+  I.SceneKey.clear();
+  I.Window = nullptr;
+}
+
+bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height)
+{
+  Internals& I = *this->Impl;
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer ? renderer->GetRenderWindow() : nullptr);
+  if (!window)
+  {
+    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL render window.");
+    return false;
+  }
+  if (I.Window && I.Window != window)
+  {
+    this->ReleaseGraphicsResources(I.Window);
+  }
+  I.Window = window;
+  window->MakeCurrent();
+  int major = 0, minor = 0;
+  window->GetOpenGLVersion(major, minor);
+  if (major * 10 + minor < 32)
+  {
+    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context.");
+    return false;
+  }
+  vtkMCVolumeRenderSettings* settings = this->Settings;
+  I.Settings = settings;
+  std::string why;
+  if (this->Isosurfaces.empty() || this->Isosurfaces.size() > 4)
+  {
+    vtkErrorMacro("The model needs 1 to 4 isosurfaces; " << this->Isosurfaces.size() << " were given.");
+    return false;
+  }
+  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
+  {
+    if (!this->Isosurfaces[k]->Validate(why))
+    {
+      vtkErrorMacro("Isosurface " << k << ": " << why);
+      return false;
+    }
+  }
+  if (!settings || !settings->Validate(why))
+  {
+    vtkErrorMacro("Render settings: " << (settings ? why : "none"));
+    return false;
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkMatrix4x4* matrix = volume ? volume->GetMatrix() : nullptr;
+  const vtkMTimeType inputTime = std::max(input ? input->GetMTime() : 0, matrix ? matrix->GetMTime() : 0);
+  if (input != I.GridInput || inputTime != I.GridTime || !I.VolumeTexture)
+  {
+    I.GridInput = nullptr;
+    if (!I.Grid.Prepare(input, matrix, why))
+    {
+      vtkErrorMacro("Input volume: " << why);
+      return false;
+    }
+    GLint max3D = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+    if (std::max({ I.Grid.Dims[0], I.Grid.Dims[1], I.Grid.Dims[2] }) > max3D)
+    {
+      vtkErrorMacro("Input volume: " << I.Grid.Dims[0] << "x" << I.Grid.Dims[1] << "x" << I.Grid.Dims[2]
+                                     << " exceeds this GPU's 3D texture size of " << max3D << ".");
+      return false;
+    }
+    I.VolumeTexture = vtkSmartPointer<vtkTextureObject>::New();
+    I.VolumeTexture->SetContext(window);
+    if (!I.VolumeTexture->Create3DFromRaw(I.Grid.Dims[0], I.Grid.Dims[1], I.Grid.Dims[2], 1, VTK_FLOAT,
+          I.Grid.Values.data()))
+    {
+      vtkErrorMacro("Input volume: the 3D texture could not be created (out of GPU memory?).");
+      I.VolumeTexture = nullptr;
+      return false;
+    }
+    I.GridInput = input;
+    I.GridTime = inputTime;
+  }
+  const double* range = I.Grid.Range;
+  I.SurfaceCount = static_cast<int>(this->Isosurfaces.size());
+  I.Surfaces = SurfaceUniforms();
+  bool anyKd = false, anyKs = false, anyKt = false;
+  for (int k = 0; k < I.SurfaceCount; ++k)
+  {
+    vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
+    if (s->GetValue() < range[0] || s->GetValue() > range[1])
+    {
+      vtkErrorMacro("Isosurface " << k << ": isovalue " << s->GetValue() << " is outside the data range ["
+                                  << range[0] << ", " << range[1] << "].");
+      return false;
+    }
+    I.Surfaces.Value[k] = static_cast<float>(s->GetValue());
+    for (int c = 0; c < 3; ++c)
+    {
+      I.Surfaces.Kd[k][c] = static_cast<float>(s->GetDiffuse()[c]);
+      I.Surfaces.Ks[k][c] = static_cast<float>(s->GetSpecular()[c]);
+      I.Surfaces.Kt[k][c] = static_cast<float>(s->GetTransmission()[c]);
+      anyKd |= s->GetDiffuse()[c] > 0;
+      anyKs |= s->GetSpecular()[c] > 0;
+    }
+    anyKt |= s->IsTransmissive();
+    auto exponent = [](double e) { return e > 3.0e38 ? 3.0e38f : static_cast<float>(e); };
+    I.Surfaces.S[k] = exponent(s->GetSpecularExponent());
+    I.Surfaces.Q[k] = exponent(s->GetTransmissionExponent());
+    I.Surfaces.Ior[k] = static_cast<float>(s->GetIndexOfRefraction());
+    I.Surfaces.F0[k] = static_cast<float>(s->GetFresnelF0());
+    I.Surfaces.Opacity[k] = static_cast<float>(s->GetOpacity());
+    I.Surfaces.GradientScale[k] = static_cast<float>(s->GetSpecularExponentGradientScale());
+  }
+  // The plan (DESIGN 1.9), as the reference makes it.
+  I.RunDiffuse = settings->GetDiffuseSamples() > 0 && anyKd;
+  I.RunSpecular = settings->GetSpecularSamples() > 0 && anyKs;
+  I.RunAO = settings->GetAmbientOcclusionRays() > 0;
+  I.RunSSS = settings->GetSubsurfacePrimarySamples() > 0 && anyKt;
+  I.FastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
+  {
+    std::ostringstream plan;
+    plan << "first-hit: runs (" << I.SurfaceCount << " surface(s), march step "
+         << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections)\n";
+    plan << "beauty.diffuse: " << (I.RunDiffuse ? "runs" : "left out") << " ("
+         << (I.RunDiffuse ? std::to_string(settings->GetDiffuseSamples()) + " samples per iteration"
+                          : std::string(anyKd ? "0 diffuse samples" : "kd = 0 on every surface"))
+         << ")\n";
+    plan << "beauty.specular: " << (I.RunSpecular ? "runs" : "left out") << " ("
+         << (I.RunSpecular ? std::to_string(settings->GetSpecularSamples()) + " samples per iteration"
+                           : std::string(anyKs ? "0 specular samples" : "ks = 0 on every surface"))
+         << ")\n";
+    plan << "ao: " << (I.RunAO ? "runs" : "left out (0 AO rays)") << "\n";
+    plan << "sss: " << (I.RunSSS ? std::string("runs (") + (I.FastSSS ? "fast" : "accurate") + ")"
+                                 : std::string("left out (") + (anyKt ? "0 subsurface samples" : "kt = 0 on every surface") + ")")
+         << "\ncomposite: runs\n";
+    this->PlanDescription = plan.str();
+  }
+
+  // Environment.
+  vtkMCVolumeEnvironment* env = this->Environment;
+  I.Environment = env;
+  I.EnvMode = env->GetMode() == vtkMCVolumeEnvironment::SKY ? 0 : (env->GetMode() == vtkMCVolumeEnvironment::CONSTANT ? 1 : 2);
+  if (I.EnvMode == 2 && (env->GetMTime() != I.EnvTime || !I.EnvTexture))
+  {
+    std::vector<float> rgb;
+    env->GetEquirectangularTexels(I.EnvSize, rgb);
+    I.EnvTexture = vtkSmartPointer<vtkTextureObject>::New();
+    I.EnvTexture->SetContext(window);
+    if (!I.EnvTexture->Create2DFromRaw(I.EnvSize[0], I.EnvSize[1], 3, VTK_FLOAT, rgb.data()))
+    {
+      vtkErrorMacro("Environment: the texture could not be created.");
+      I.EnvTexture = nullptr;
+      return false;
+    }
+    I.EnvTime = env->GetMTime();
+  }
+  else if (I.EnvMode != 2)
+  {
+    I.EnvTexture = nullptr;
+  }
+  // Attenuation: a constant, or sigma(s) tabulated over the data range.
+  I.AttenuationTF = settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
+  I.Sigma = static_cast<float>(settings->Extinction(0.0));
+  if (I.AttenuationTF)
+  {
+    std::vector<float> table(4096);
+    for (size_t i = 0; i < table.size(); ++i)
+    {
+      table[i] = static_cast<float>(settings->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0)));
+    }
+    I.SigmaTexture = vtkSmartPointer<vtkTextureObject>::New();
+    I.SigmaTexture->SetContext(window);
+    I.SigmaTexture->Create2DFromRaw(static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data());
+    I.SigmaSize = static_cast<int>(table.size());
+    I.SigmaMin = static_cast<float>(range[0]);
+    I.SigmaScale = range[1] > range[0] ? static_cast<float>((table.size() - 1) / (range[1] - range[0])) : 0.0f;
+  }
+  else
+  {
+    I.SigmaTexture = nullptr;
+  }
+
+  // Camera, as the reference builds its rays.
+  vtkCamera* camera = renderer->GetActiveCamera();
+  double pos[3], focal[3], up[3];
+  camera->GetPosition(pos);
+  camera->GetFocalPoint(focal);
+  camera->GetViewUp(up);
+  const glm::dvec3 eye(pos[0], pos[1], pos[2]);
+  const glm::dvec3 forward = glm::normalize(glm::dvec3(focal[0], focal[1], focal[2]) - eye);
+  glm::dvec3 right = glm::cross(forward, glm::dvec3(up[0], up[1], up[2]));
+  if (!(glm::length(right) > 1e-12))
+  {
+    vtkErrorMacro("Camera: the view-up vector is parallel to the view direction.");
+    return false;
+  }
+  right = glm::normalize(right);
+  const glm::dvec3 trueUp = glm::cross(right, forward);
+  for (int a = 0; a < 3; ++a)
+  {
+    I.Eye[a] = static_cast<float>(eye[a]);
+    I.Forward[a] = static_cast<float>(forward[a]);
+    I.Right[a] = static_cast<float>(right[a]);
+    I.Up[a] = static_cast<float>(trueUp[a]);
+  }
+  I.Parallel = camera->GetParallelProjection();
+  I.HalfHeight = static_cast<float>(I.Parallel ? camera->GetParallelScale()
+                                               : std::tan(0.5 * camera->GetViewAngle() * M_PI / 180.0));
+  I.Aspect = static_cast<float>(width) / height;
+
+  // March: step, bisections, the offset of secondary rays beyond the bisection's resolution.
+  const double minSpacing = I.Grid.MinSpacing;
+  I.Step = static_cast<float>(settings->GetStepFactor() * minSpacing);
+  const double diagonal = glm::length(I.Grid.Linear * glm::dvec3(I.Grid.Dims[0] - 1, I.Grid.Dims[1] - 1, I.Grid.Dims[2] - 1));
+  I.MaxSteps = static_cast<int>(std::ceil(diagonal / std::min(I.Step, static_cast<float>(
+    settings->GetAmbientOcclusionStepSize() * minSpacing)))) + 4;
+  I.RayOffset = static_cast<float>(std::max(1e-3 * minSpacing, 4.0 * I.Step / std::pow(2.0, settings->GetBisectionSteps())));
+  I.MinGradient = static_cast<float>(1e-9 * (range[1] - range[0]) / minSpacing);
+
+  // Shader key: booleans and small enums only; continuous values are uniforms.
+  std::ostringstream key;
+  key << "#define MCV_SURFACES " << I.SurfaceCount << "\n#define MCV_ENVIRONMENT " << I.EnvMode
+      << "\n#define MCV_ATTENUATION_TF " << (I.AttenuationTF ? 1 : 0) << "\n#define MCV_SSS_FAST "
+      << (I.FastSSS ? 1 : 0) << "\n#define MCV_RUN_DIFFUSE " << (I.RunDiffuse ? 1 : 0)
+      << "\n#define MCV_RUN_SPECULAR " << (I.RunSpecular ? 1 : 0) << "\n#define MCV_RUN_AO "
+      << (I.RunAO ? 1 : 0) << "\n#define MCV_RUN_SSS " << (I.RunSSS ? 1 : 0) << "\n";
+  I.ShaderKey = key.str();
+
+  // Targets; unused ones are not allocated.
+  I.Width = width;
+  I.Height = height;
+  bool ok = I.FirstHit.Make(window, width, height, 3) && I.Composite.Make(window, width, height, 2);
+  for (int b = 0; b < 2; ++b)
+  {
+    if (I.RunDiffuse || I.RunSpecular)
+    {
+      ok = ok && I.Beauty[b].Make(window, width, height, 4);
+    }
+    if (I.RunAO)
+    {
+      ok = ok && I.Occlusion[b].Make(window, width, height, 4);
+    }
+    if (I.RunSSS)
+    {
+      ok = ok && I.Subsurface[b].Make(window, width, height, 2);
+    }
+  }
+  if (!ok)
+  {
+    vtkErrorMacro("Could not create the float framebuffers of " << width << "x" << height << " pixels.");
+    return false;
+  }
+
+  // Everything that restarts the accumulation.
+  std::ostringstream scene;
+  scene << this->GetMTime() << "|" << inputTime << "|" << camera->GetMTime() << "|" << width << "x"
+        << height << "|" << (volume ? volume->GetMTime() : 0);
+  if (scene.str() != I.SceneKey)
+  {
+    I.SceneKey = scene.str();
+    this->IterationsRendered = 0;
+  }
+  return true;
+}
+
+void vtkOpenGLMCVolumeMapper::RenderFirstHit()
+{
+  Internals& I = *this->Impl;
+  vtkShaderProgram* p = I.Program("first-hit", mcvglsl::mcvFirstHitFS);
+  if (!p)
+  {
+    return;
+  }
+  I.SetCommon(p);
+  Internals::Bindings b;
+  I.BindVolume(p, b);
+  I.Draw(I.FirstHit, "first-hit");
+}
+
+void vtkOpenGLMCVolumeMapper::RenderBeauty()
+{
+  Internals& I = *this->Impl;
+  vtkShaderProgram* p = I.Program("beauty", mcvglsl::mcvBeautyFS);
+  if (!p)
+  {
+    return;
+  }
+  I.SetCommon(p);
+  p->SetUniformi("uDiffuseSamples", this->Settings->GetDiffuseSamples());
+  p->SetUniformi("uSpecularSamples", this->Settings->GetSpecularSamples());
+  Internals::Bindings b;
+  I.BindVolume(p, b);
+  Targets& prev = I.Beauty[I.Current];
+  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
+  b.Add(p, "uPrevDiffuseMean", prev.Texture(0));
+  b.Add(p, "uPrevDiffuseM2", prev.Texture(1));
+  b.Add(p, "uPrevSpecularMean", prev.Texture(2));
+  b.Add(p, "uPrevSpecularM2", prev.Texture(3));
+  I.Draw(I.Beauty[1 - I.Current], "beauty");
+}
+
+void vtkOpenGLMCVolumeMapper::RenderAmbientOcclusion()
+{
+  Internals& I = *this->Impl;
+  vtkShaderProgram* p = I.Program("ao", mcvglsl::mcvAmbientOcclusionFS);
+  if (!p)
+  {
+    return;
+  }
+  I.SetCommon(p);
+  vtkMCVolumeRenderSettings* s = this->Settings;
+  const float step = static_cast<float>(s->GetAmbientOcclusionStepSize() * I.Grid.MinSpacing);
+  p->SetUniformi("uRays", s->GetAmbientOcclusionRays());
+  p->SetUniformf("uAOStep", step);
+  p->SetUniformf("uAORadius", step * s->GetAmbientOcclusionSteps());
+  Internals::Bindings b;
+  I.BindVolume(p, b);
+  Targets& prev = I.Occlusion[I.Current];
+  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
+  b.Add(p, "uPrevAOMean", prev.Texture(0));
+  b.Add(p, "uPrevAOM2", prev.Texture(1));
+  b.Add(p, "uPrevBentMean", prev.Texture(2));
+  b.Add(p, "uPrevBentM2", prev.Texture(3));
+  I.Draw(I.Occlusion[1 - I.Current], "ao");
+}
+
+void vtkOpenGLMCVolumeMapper::RenderSubsurface()
+{
+  Internals& I = *this->Impl;
+  vtkShaderProgram* p = I.Program("sss", mcvglsl::mcvSubsurfaceFS);
+  if (!p)
+  {
+    return;
+  }
+  I.SetCommon(p);
+  p->SetUniformi("uPrimary", this->Settings->GetSubsurfacePrimarySamples());
+  p->SetUniformi("uSecondary", this->Settings->GetSubsurfaceSecondarySamples());
+  Internals::Bindings b;
+  I.BindVolume(p, b);
+  Targets& prev = I.Subsurface[I.Current];
+  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
+  b.Add(p, "uPrevMean", prev.Texture(0));
+  b.Add(p, "uPrevM2", prev.Texture(1));
+  I.Draw(I.Subsurface[1 - I.Current], "sss");
+}
+
+void vtkOpenGLMCVolumeMapper::RenderComposite()
+{
+  Internals& I = *this->Impl;
+  vtkShaderProgram* p = I.Program("composite", mcvglsl::mcvCompositeFS);
+  if (!p)
+  {
+    return;
+  }
+  I.SetCommon(p);
+  p->SetUniformi("uShowBackground", this->Settings->GetShowBackground() ? 1 : 0);
+  p->SetUniformi("uOpacityWeight",
+    this->Settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY ? 1 : 0);
+  Internals::Bindings b;
+  I.BindVolume(p, b);
+  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
+  if (I.RunDiffuse || I.RunSpecular)
+  {
+    b.Add(p, "uDiffuseMean", I.Beauty[I.Current].Texture(0));
+    b.Add(p, "uDiffuseM2", I.Beauty[I.Current].Texture(1));
+    b.Add(p, "uSpecularMean", I.Beauty[I.Current].Texture(2));
+    b.Add(p, "uSpecularM2", I.Beauty[I.Current].Texture(3));
+  }
+  if (I.RunAO)
+  {
+    b.Add(p, "uAOMean", I.Occlusion[I.Current].Texture(0));
+    b.Add(p, "uAOM2", I.Occlusion[I.Current].Texture(1));
+  }
+  if (I.RunSSS)
+  {
+    b.Add(p, "uSSSMean", I.Subsurface[I.Current].Texture(0));
+    b.Add(p, "uSSSM2", I.Subsurface[I.Current].Texture(1));
+  }
+  I.Draw(I.Composite, "composite");
+}
+
+namespace
+{
+// Scoped GL state for the mapper's passes: VTK leaves the scissor test on, and blending and
+// depth testing must not touch float accumulation.
+struct PassState
+{
+  vtkOpenGLState* State;
+  vtkOpenGLState::ScopedglEnableDisable Scissor, Blend, Depth;
+  vtkOpenGLState::ScopedglViewport Viewport;
+  explicit PassState(vtkOpenGLState* state)
+    : State(state)
+    , Scissor(state, GL_SCISSOR_TEST)
+    , Blend(state, GL_BLEND)
+    , Depth(state, GL_DEPTH_TEST)
+    , Viewport(state)
+  {
+    state->PushFramebufferBindings();
+    state->vtkglDisable(GL_SCISSOR_TEST);
+    state->vtkglDisable(GL_BLEND);
+    state->vtkglDisable(GL_DEPTH_TEST);
+  }
+  ~PassState() { this->State->PopFramebufferBindings(); }
+};
+} // namespace
+
+bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)
+{
+  const auto start = Clock::now();
+  int* size = renderer ? renderer->GetSize() : nullptr;
+  if (!size || size[0] < 1 || size[1] < 1)
+  {
+    vtkErrorMacro("RenderLayers needs a renderer in a render window of non-zero size.");
+    return false;
+  }
+  if (!this->Prepare(renderer, volume, size[0], size[1]))
+  {
+    return false;
+  }
+  Internals& I = *this->Impl;
+  {
+    PassState state(I.Window->GetState());
+    this->IterationsRendered = 0;
+    this->RenderFirstHit();
+    I.Current = 0;
+    for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
+    {
+      if (t->Fbo)
+      {
+        t->Clear(I.Window->GetState());
+      }
+    }
+    for (int it = 0; it < std::max(1, iterations); ++it)
+    {
+      I.Iteration = it;
+      if (I.RunDiffuse || I.RunSpecular)
+      {
+        this->RenderBeauty();
+      }
+      if (I.RunAO)
+      {
+        this->RenderAmbientOcclusion();
+      }
+      if (I.RunSSS)
+      {
+        this->RenderSubsurface();
+      }
+      I.Current = 1 - I.Current;
+      this->IterationsRendered = it + 1;
+    }
+    this->RenderComposite();
+    this->ReadLayers();
+  }
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR)
+  {
+    vtkErrorMacro("OpenGL error " << error << " while rendering the layers.");
+    return false;
+  }
+  this->RenderTime = std::chrono::duration<double>(Clock::now() - start).count();
+  return true;
+}
+
+void vtkOpenGLMCVolumeMapper::ReadLayers()
+{
+  Internals& I = *this->Impl;
+  const int W = I.Width, H = I.Height;
+  const vtkIdType n = static_cast<vtkIdType>(W) * H;
+  vtkNew<vtkImageData> layers;
+  layers->SetDimensions(W, H, 1);
+  vtkPointData* pd = layers->GetPointData();
+  auto add = [&](const char* name, int components) {
+    vtkNew<vtkFloatArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(n);
+    pd->AddArray(a);
+    return a.GetPointer();
+  };
+  auto count = [&](const char* name, int perIteration) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name);
+    a->InsertNextValue(perIteration * this->IterationsRendered);
+    layers->GetFieldData()->AddArray(a);
+  };
+  const std::vector<float> p0 = I.FirstHit.Read(0), p1 = I.FirstHit.Read(1), p2 = I.FirstHit.Read(2);
+  vtkFloatArray* position = add("hit.position", 3);
+  vtkFloatArray* normal = add("hit.normal", 3);
+  vtkFloatArray* gradient = add("hit.gradient", 1);
+  vtkFloatArray* depth = add("hit.depth", 1);
+  vtkFloatArray* surface = add("hit.surface", 1);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    position->SetTypedTuple(i, &p0[4 * i]);
+    normal->SetTypedTuple(i, &p1[4 * i]);
+    gradient->SetValue(i, p1[4 * i + 3]);
+    depth->SetValue(i, p2[4 * i]);
+    surface->SetValue(i, p0[4 * i + 3]);
+  }
+  // A Monte-Carlo layer from its moments: the mean, and the variance of the mean M2 / (n (n - 1)).
+  auto moments = [&](Targets& t, int meanIndex, const char* name, const char* varName, int components) {
+    const std::vector<float> mean = t.Read(meanIndex), m2 = t.Read(meanIndex + 1);
+    vtkFloatArray* value = add(name, components);
+    vtkFloatArray* var = varName ? add(varName, components) : nullptr;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const float samples = mean[4 * i + 3];
+      for (int c = 0; c < components; ++c)
+      {
+        const bool hit = p0[4 * i + 3] >= 0.0f;
+        value->SetComponent(i, c, hit || components != 1 ? mean[4 * i + c] : 1.0f);
+        if (var)
+        {
+          var->SetComponent(i, c, samples > 1.0f ? m2[4 * i + c] / (samples * (samples - 1.0f)) : 0.0f);
+        }
+      }
+    }
+    return value;
+  };
+  if (I.RunDiffuse)
+  {
+    moments(I.Beauty[I.Current], 0, "beauty.diffuse", "beauty.diffuse.var", 3);
+    count("beauty.diffuse.samples", this->Settings->GetDiffuseSamples());
+  }
+  if (I.RunSpecular)
+  {
+    moments(I.Beauty[I.Current], 2, "beauty.specular", "beauty.specular.var", 3);
+    count("beauty.specular.samples", this->Settings->GetSpecularSamples());
+  }
+  const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
+  vtkFloatArray* fresnel = add("beauty.fresnel", 1);
+  if (I.RunAO)
+  {
+    moments(I.Occlusion[I.Current], 0, "ao", "ao.var", 1);
+    // The bent normal: the normalised mean, its variance over the squared length (first order).
+    const std::vector<float> bm = I.Occlusion[I.Current].Read(2), bv = I.Occlusion[I.Current].Read(3);
+    vtkFloatArray* bent = add("ao.bent", 3);
+    vtkFloatArray* bentVar = add("ao.bent.var", 3);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const float len = std::sqrt(bm[4 * i] * bm[4 * i] + bm[4 * i + 1] * bm[4 * i + 1] + bm[4 * i + 2] * bm[4 * i + 2]);
+      const float samples = bm[4 * i + 3];
+      for (int c = 0; c < 3; ++c)
+      {
+        const bool hit = p0[4 * i + 3] >= 0.0f;
+        bent->SetComponent(i, c, !hit ? 0.0f : (len > 0.0f ? bm[4 * i + c] / len : p1[4 * i + c]));
+        bentVar->SetComponent(i, c,
+          len > 0.0f && samples > 1.0f ? bv[4 * i + c] / (samples * (samples - 1.0f)) / (len * len) : 0.0f);
+      }
+    }
+    count("ao.samples", this->Settings->GetAmbientOcclusionRays());
+  }
+  if (I.RunSSS)
+  {
+    moments(I.Subsurface[I.Current], 0, "sss", "sss.var", 3);
+    count("sss.samples", this->Settings->GetSubsurfacePrimarySamples());
+  }
+  vtkFloatArray* composite = add("composite", 4);
+  const bool anyMC = I.RunDiffuse || I.RunSpecular || I.RunAO || I.RunSSS;
+  vtkFloatArray* compositeVar = anyMC ? add("composite.var", 3) : nullptr;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    composite->SetTypedTuple(i, &c0[4 * i]);
+    fresnel->SetValue(i, p0[4 * i + 3] >= 0.0f ? c1[4 * i + 3] : 0.0f);
+    if (compositeVar)
+    {
+      compositeVar->SetTypedTuple(i, &c1[4 * i]);
+    }
+  }
+  pd->SetActiveScalars("composite");
+  this->Layers = layers;
+}
+
+void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
+{
+  int* size = renderer->GetSize();
+  int* origin = renderer->GetOrigin();
+  if (!size || size[0] < 1 || size[1] < 1 || !this->Prepare(renderer, volume, size[0], size[1]))
+  {
+    return;
+  }
+  Internals& I = *this->Impl;
+  {
+    PassState state(I.Window->GetState());
+    if (this->IterationsRendered == 0)
+    {
+      this->RenderFirstHit();
+      I.Current = 0;
+      for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
+      {
+        if (t->Fbo)
+        {
+          t->Clear(I.Window->GetState());
+        }
+      }
+    }
+    I.Iteration = this->IterationsRendered;
+    if (I.RunDiffuse || I.RunSpecular)
+    {
+      this->RenderBeauty();
+    }
+    if (I.RunAO)
+    {
+      this->RenderAmbientOcclusion();
+    }
+    if (I.RunSSS)
+    {
+      this->RenderSubsurface();
+    }
+    I.Current = 1 - I.Current;
+    ++this->IterationsRendered;
+    this->RenderComposite();
+  }
+  // Show the running composite in the viewport, over whatever the renderer drew before.
+  vtkShaderProgram* p = I.Program("display", mcvglsl::mcvDisplayFS);
+  if (!p)
+  {
+    return;
+  }
+  vtkOpenGLState* state = I.Window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable depth(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  Internals::Bindings b;
+  b.Add(p, "uComposite", I.Composite.Texture(0));
+  state->vtkglViewport(origin[0], origin[1], size[0], size[1]);
+  I.Quads["display|" + I.ShaderKey]->Render();
+}
+
+void vtkOpenGLMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Plan:\n" << this->PlanDescription;
+}

@@ -1,0 +1,61 @@
+/**
+ * @class vtkOpenGLMCVolumeMapper
+ * @brief OpenGL implementation of vtkMCVolumeMapper: one GLSL template and one method per pass.
+ *
+ * Full-screen passes through vtkOpenGLQuadHelper into float framebuffers: first hit (three
+ * targets: position and surface, turned normal and signed |g|, depth), then per progressive
+ * iteration beauty, ambient occlusion and subsurface scattering, each merging its batch into
+ * running moments (mean and M2, ping-pong), and the composite. The volume is a 3D texture read
+ * by texelFetch with exact trilinear weights, the environment the analytic sky, a constant, or an
+ * equirectangular float texture (cube maps are resampled to one). Shader features are compiled
+ * out by #defines from a key of booleans and small enums (surface count, environment kind,
+ * attenuation kind, SSS variant, which passes run); continuous values are uniforms.
+ *
+ * The GPU marches with step StepFactor * (smallest spacing) and refines each sign change by
+ * BisectionSteps bisections: its hit error is at most step / 2^(B+1) for crossings the step does
+ * not skip; the reference's hits are exact. AO marches its few large steps as the paper does.
+ */
+#ifndef vtkOpenGLMCVolumeMapper_h
+#define vtkOpenGLMCVolumeMapper_h
+
+#include "MCVolumeRenderingOpenGL2Module.h"
+#include "vtkMCVolumeMapper.h"
+
+#include <memory>
+
+class vtkOpenGLRenderWindow;
+
+class MCVOLUMERENDERINGOPENGL2_EXPORT vtkOpenGLMCVolumeMapper : public vtkMCVolumeMapper
+{
+public:
+  static vtkOpenGLMCVolumeMapper* New();
+  vtkTypeMacro(vtkOpenGLMCVolumeMapper, vtkMCVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations) override;
+  void Render(vtkRenderer* renderer, vtkVolume* volume) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkOpenGLMCVolumeMapper();
+  ~vtkOpenGLMCVolumeMapper() override;
+
+  // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
+  // key changed; false with a VTK error when the scene cannot be rendered.
+  bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
+  void RenderFirstHit();
+  void RenderBeauty();
+  void RenderAmbientOcclusion();
+  void RenderSubsurface();
+  void RenderComposite();
+  void ReadLayers();
+
+private:
+  vtkOpenGLMCVolumeMapper(const vtkOpenGLMCVolumeMapper&) = delete;
+  void operator=(const vtkOpenGLMCVolumeMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
+};
+
+#endif

@@ -1,0 +1,135 @@
+// The GPU mapper against the CPU reference, layer by layer (issue 3's validation): hit depth
+// error in voxels against the exact roots, normal angle error, and every Monte-Carlo layer within
+// the noise predicted by the two variances (vtkMCVolumeLayerComparison: per-pixel z-test and
+// bias test), with independent seeds. Needs an OpenGL 3.2 context (xvfb-run); exits 125 without
+// a display.
+#include "mcvGPUTestScene.h"
+
+#include "vtkMCVolumeLayerComparison.h"
+#include "vtkMath.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <vector>
+
+using namespace mcvtest;
+
+namespace
+{
+double Percentile(std::vector<double> v, double q)
+{
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+}
+
+struct HitErrors
+{
+  std::vector<double> Depth, Angle;
+  int Mismatched = 0, Compared = 0;
+};
+
+// Per-pixel depth (in voxels) and normal errors where both renderers hit the same surface.
+HitErrors CompareHits(vtkImageData* gpu, vtkImageData* ref, double voxel)
+{
+  HitErrors e;
+  for (vtkIdType p = 0; p < ref->GetNumberOfPoints(); ++p)
+  {
+    const double sr = Layer(ref, "hit.surface")->GetTuple1(p), sg = Layer(gpu, "hit.surface")->GetTuple1(p);
+    if (sr != sg)
+    {
+      ++e.Mismatched;
+      continue;
+    }
+    if (sr < 0)
+    {
+      continue;
+    }
+    ++e.Compared;
+    double a[3], b[3], na[3], nb[3];
+    Layer(ref, "hit.position")->GetTuple(p, a);
+    Layer(gpu, "hit.position")->GetTuple(p, b);
+    Layer(ref, "hit.normal")->GetTuple(p, na);
+    Layer(gpu, "hit.normal")->GetTuple(p, nb);
+    e.Depth.push_back(std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) / voxel);
+    e.Angle.push_back(std::acos(std::clamp(vtkMath::Dot(na, nb), -1.0, 1.0)) * 180.0 / M_PI);
+  }
+  return e;
+}
+} // namespace
+
+TEST(GPUMapper, FirstHitAgainstExactRoots)
+{
+  // Step 0.5 voxel and 6 bisections bound the GPU's hit error by 0.5 / 2^7 = 0.004 voxel where
+  // the step does not skip a crossing; float positions add ~1e-5.
+  for (int phantom : { vtkMCVolumePhantomSource::SPHERE, vtkMCVolumePhantomSource::TRILINEAR,
+         vtkMCVolumePhantomSource::SKIN_AND_BONE })
+  {
+    auto volume = Phantom(phantom, 41);
+    auto camera = Camera({ 25.0, -70.0, 20.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 35.0);
+    auto ref = Renderer(volume, camera, 48);
+    ref->AddIsosurface(Surface(phantom == vtkMCVolumePhantomSource::TRILINEAR ? 3.0 : 500.0));
+    if (phantom == vtkMCVolumePhantomSource::SKIN_AND_BONE)
+    {
+      ref->AddIsosurface(Surface(1500.0));
+    }
+    ref->Update();
+    std::string error;
+    auto gpu = RenderOnGPU(ref, 1, 0, error);
+    ASSERT_TRUE(gpu) << error;
+    HitErrors e = CompareHits(gpu, ref->GetOutput(), 1.0);
+    std::cout << vtkMCVolumePhantomSource::GetPhantomName(phantom) << ": depth error median "
+              << Percentile(e.Depth, 0.5) << " p99 " << Percentile(e.Depth, 0.99) << " voxel; normal "
+              << "median " << Percentile(e.Angle, 0.5) << " p99 " << Percentile(e.Angle, 0.99)
+              << " deg; " << e.Mismatched << " silhouette pixels of " << e.Compared << "\n";
+    ASSERT_GT(e.Compared, 300);
+    EXPECT_LT(Percentile(e.Depth, 0.5), 0.004);
+    EXPECT_LT(Percentile(e.Depth, 0.99), 0.006);
+    EXPECT_LT(Percentile(e.Angle, 0.99), 0.5);
+    EXPECT_LE(e.Mismatched, e.Compared / 100);
+  }
+}
+
+TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
+{
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
+  auto ref = Renderer(volume, camera, 40);
+  ref->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+  ref->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+  vtkMCVolumeRenderSettings* s = ref->GetSettings();
+  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
+  s->SetAmbientOcclusionSteps(40);
+  s->SetAmbientOcclusionStepSize(0.5);
+  s->SetIterations(3);
+  s->SetSeed(1);
+  ref->Update();
+  std::string error;
+  auto gpu = RenderOnGPU(ref, 3, 2, error);
+  ASSERT_TRUE(gpu) << error;
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(gpu);
+  compare->SetBaselineData(ref->GetOutput());
+  // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
+  // bound relative to the scene's scale, normals and gradients by the hit error's effect.
+  compare->SetAbsoluteTolerance(2e-3);
+  compare->SetMismatchFraction(0.03);
+  const bool same = compare->Compare();
+  std::cout << compare->GetReport();
+  EXPECT_TRUE(same) << compare->GetReport();
+}
+
+int main(int argc, char** argv)
+{
+  if (!std::getenv("DISPLAY"))
+  {
+    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
+    return 125;
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,76 @@
+// mcvGPUTestScene.h -- renders a scene with the GPU mapper offline in an offscreen window, with
+// the same camera, surfaces and settings a reference render gets, for layer-by-layer comparisons.
+#ifndef mcvGPUTestScene_h
+#define mcvGPUTestScene_h
+
+#include "mcvTestScene.h"
+
+#include "vtkMCVolumeMapper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+
+namespace mcvtest
+{
+// The GPU mapper's layers for the reference renderer `ref`'s scene (input, camera, surfaces,
+// settings and environment shared), rendered in a window of the reference's image size.
+inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* ref, int iterations,
+  unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr)
+{
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  int* size = ref->GetImageSize();
+  window->SetSize(size[0], size[1]);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  renderer->SetActiveCamera(ref->GetCamera());
+  window->Render();
+  auto mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
+  ref->GetInputAlgorithm(0, 0)->Update();
+  mapper->SetInputData(vtkImageData::SafeDownCast(ref->GetInputDataObject(0, 0)));
+  for (int k = 0; k < ref->GetNumberOfIsosurfaces(); ++k)
+  {
+    mapper->AddIsosurface(ref->GetIsosurface(k));
+  }
+  vtkNew<vtkMCVolumeRenderSettings> settings;
+  vtkMCVolumeRenderSettings* s = ref->GetSettings();
+  settings->SetDiffuseSamples(s->GetDiffuseSamples());
+  settings->SetSpecularSamples(s->GetSpecularSamples());
+  settings->SetAmbientOcclusionRays(s->GetAmbientOcclusionRays());
+  settings->SetAmbientOcclusionSteps(s->GetAmbientOcclusionSteps());
+  settings->SetAmbientOcclusionStepSize(s->GetAmbientOcclusionStepSize());
+  settings->SetSubsurfacePrimarySamples(s->GetSubsurfacePrimarySamples());
+  settings->SetSubsurfaceSecondarySamples(s->GetSubsurfaceSecondarySamples());
+  settings->SetSubsurfaceMode(s->GetSubsurfaceMode());
+  settings->SetCompositeWeight(s->GetCompositeWeight());
+  settings->SetShowBackground(s->GetShowBackground());
+  settings->SetEstimator(s->GetEstimator());
+  settings->SetLobeThreshold(s->GetLobeThreshold());
+  settings->SetStepFactor(s->GetStepFactor());
+  settings->SetBisectionSteps(s->GetBisectionSteps());
+  settings->SetAttenuationMode(s->GetAttenuationMode());
+  settings->SetTransmittance(s->GetTransmittance());
+  settings->SetAttenuationUnitDistance(s->GetAttenuationUnitDistance());
+  settings->SetScalarOpacity(s->GetScalarOpacity());
+  settings->SetSeed(seed);
+  mapper->SetSettings(settings);
+  mapper->SetEnvironment(ref->GetEnvironment());
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  if (!mapper->RenderLayers(renderer, volume, iterations))
+  {
+    error = "RenderLayers failed";
+    return nullptr;
+  }
+  if (mapperOut)
+  {
+    *mapperOut = mapper;
+    mapper->Register(nullptr);
+  }
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->DeepCopy(mapper->GetLayers());
+  return copy;
+}
+} // namespace mcvtest
+
+#endif
