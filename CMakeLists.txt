@@ -73,7 +73,7 @@ if(MCV_WRAP_PYTHON)
     string(APPEND mcv_python_imports "from .${lib} import *\n")
   endforeach()
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
-    CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\n${mcv_python_imports}")
+    CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\nimport vtkmodules.vtkRenderingOpenGL2\n${mcv_python_imports}")
   set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
 endif()
 

@@ -1,7 +1,8 @@
 add_executable(mcvolume-render mcvolume-render.cxx mcvScene.cxx)
 target_link_libraries(mcvolume-render PRIVATE
-  MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore
-  VTK::IOImage VTK::RenderingCore nlohmann_json::nlohmann_json CLI11::CLI11)
+  MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore MCVolume::RenderingOpenGL2
+  VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 nlohmann_json::nlohmann_json CLI11::CLI11)
+vtk_module_autoinit(TARGETS mcvolume-render MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
 
 add_executable(mcvolume-compare mcvolume-compare.cxx)
 target_link_libraries(mcvolume-compare PRIVATE MCVolume::Filters VTK::CommonExecutionModel CLI11::CLI11)

@@ -15,6 +15,7 @@
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumeIsosurface.h"
+#include "vtkMCVolumeMapper.h"
 #include "vtkMCVolumePhantomSource.h"
 #include "vtkMCVolumeReferenceRenderer.h"
 #include "vtkMCVolumeRenderSettings.h"
@@ -23,8 +24,11 @@
 #include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkTrivialProducer.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtkVolume.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -35,6 +39,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <sstream>
 #include <unistd.h>
 
 namespace
@@ -122,6 +128,76 @@ struct ProgressBar
     }
   }
 };
+
+// Whether an OpenGL 3.2 context can be made here; why not otherwise. With an X-only VTK a
+// missing DISPLAY is checked first, since opening it would abort.
+bool GPUAvailable(std::string& why)
+{
+  vtkNew<vtkRenderWindow> probe;
+  if (std::string(probe->GetClassName()) == "vtkXOpenGLRenderWindow" && !std::getenv("DISPLAY"))
+  {
+    why = "no X display (DISPLAY is unset)";
+    return false;
+  }
+  if (!probe->SupportsOpenGL())
+  {
+    why = "no OpenGL 3.2 context could be created";
+    return false;
+  }
+  return true;
+}
+
+// Figures of a layer set that both renderers' reports share: the estimated RMS error of each
+// Monte-Carlo layer, sqrt(mean over hit pixels of its variance, averaged over channels), and the
+// hit and flagged (zero-gradient) pixel counts.
+struct LayerFigures
+{
+  std::map<std::string, double> RMSError;
+  long HitPixels = 0;
+  long FlaggedPixels = 0;
+};
+
+LayerFigures MeasureLayers(vtkImageData* layers)
+{
+  LayerFigures f;
+  vtkPointData* pd = layers->GetPointData();
+  vtkDataArray* surface = pd->GetArray("hit.surface");
+  vtkDataArray* gradient = pd->GetArray("hit.gradient");
+  for (vtkIdType i = 0; surface && i < surface->GetNumberOfTuples(); ++i)
+  {
+    const bool hit = surface->GetTuple1(i) >= 0;
+    f.HitPixels += hit;
+    f.FlaggedPixels += hit && gradient && gradient->GetTuple1(i) == 0.0;
+  }
+  for (const char* layer : { "beauty.diffuse", "beauty.specular", "ao", "sss", "composite" })
+  {
+    vtkDataArray* var = pd->GetArray((std::string(layer) + ".var").c_str());
+    if (!var || !surface || f.HitPixels == 0)
+    {
+      continue;
+    }
+    double sum = 0.0;
+    for (vtkIdType i = 0; i < var->GetNumberOfTuples(); ++i)
+    {
+      if (surface->GetTuple1(i) < 0)
+      {
+        continue;
+      }
+      double channels = 0.0;
+      for (int c = 0; c < var->GetNumberOfComponents(); ++c)
+      {
+        channels += var->GetComponent(i, c);
+      }
+      sum += channels / var->GetNumberOfComponents();
+    }
+    f.RMSError[layer] = std::sqrt(sum / f.HitPixels);
+  }
+  if (!f.RMSError.count("composite"))
+  {
+    f.RMSError["composite"] = 0.0;
+  }
+  return f;
+}
 
 SurfaceSpec SkinMaterial(double value)
 {
@@ -333,11 +409,6 @@ int main(int argc, char** argv)
       scene.EnvironmentPath = env;
     }
   }
-  if (renderer == "gpu")
-  {
-    return Fail(2, "--renderer gpu: the GPU mapper is not part of this build yet; use "
-                   "--renderer reference");
-  }
   std::string why;
   if (!Writable(output, why) || (png != "none" && !Writable(png, why)) ||
     (!reportPath.empty() && !Writable(reportPath, why)))
@@ -500,22 +571,21 @@ int main(int argc, char** argv)
   }
 
   // ---- render --------------------------------------------------------------------------------
-  if (renderer == "auto" && !quiet)
+  std::string noGPU;
+  const bool useGPU = renderer != "reference" && GPUAvailable(noGPU);
+  if (renderer == "gpu" && !useGPU)
   {
-    std::cerr << "mcvolume-render: the GPU mapper is not part of this build; using the reference renderer\n";
+    return Fail(2, "--renderer gpu: " + noGPU);
   }
-  vtkNew<vtkMCVolumeReferenceRenderer> render;
-  ErrorCatcher errors;
-  errors.Watch(render);
-  errors.Ignore(render->GetExecutive());
-  render->SetInputData(volume);
-  render->SetCamera(camera);
-  render->SetSettings(settings);
-  render->SetEnvironment(environment);
-  render->SetImageSize(scene.Width, scene.Height);
+  if (renderer == "auto" && !useGPU && !quiet)
+  {
+    std::cerr << "mcvolume-render: no GPU (" << noGPU << "); using the reference renderer\n";
+  }
+  const std::string rendererName = useGPU ? "gpu" : "reference";
+  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> isosurfaces;
   for (const SurfaceSpec& s : surfaces)
   {
-    vtkNew<vtkMCVolumeIsosurface> iso;
+    auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
     iso->SetValue(s.Value);
     iso->SetDiffuse(s.Kd.data());
     iso->SetSpecular(s.Ks.data());
@@ -526,33 +596,112 @@ int main(int argc, char** argv)
     iso->SetFresnelF0(s.F0);
     iso->SetOpacity(s.Opacity);
     iso->SetSpecularExponentGradientScale(s.SGradientScale);
+    isosurfaces.push_back(iso);
+  }
+  vtkNew<vtkMCVolumeReferenceRenderer> render;
+  ErrorCatcher errors;
+  errors.Watch(render);
+  errors.Ignore(render->GetExecutive());
+  render->SetInputData(volume);
+  render->SetCamera(camera);
+  render->SetSettings(settings);
+  render->SetEnvironment(environment);
+  render->SetImageSize(scene.Width, scene.Height);
+  for (auto& iso : isosurfaces)
+  {
     render->AddIsosurface(iso);
   }
   if (explain)
   {
+    // Both renderers plan from the same rules; the reference also validates the whole scene.
     const std::string plan = render->ExplainPlan();
     if (plan.empty())
     {
       return Fail(2, errors.Message.empty() ? "the scene is invalid" : errors.Message);
     }
-    std::cout << "renderer: reference (CPU, Embree)\nvolume: " << volumeName << "\nplan:\n" << plan;
+    std::cout << "renderer: " << (useGPU ? "gpu (OpenGL)" : "reference (CPU, Embree)")
+              << "\nvolume: " << volumeName << "\nplan:\n" << plan;
     return 0;
   }
-  ProgressBar progress;
-  vtkNew<vtkCallbackCommand> progressCallback;
-  progressCallback->SetCallback(&ProgressBar::Update);
-  progressCallback->SetClientData(&progress);
-  if (!quiet)
+  vtkSmartPointer<vtkImageData> layers;
+  double seconds = 0.0;
+  int iterationsDone = 0;
+  std::string planText;
+  nlohmann::json planJson;
+  if (useGPU)
   {
-    render->AddObserver(vtkCommand::ProgressEvent, progressCallback);
+    vtkNew<vtkRenderWindow> window;
+    window->SetOffScreenRendering(1);
+    window->SetSize(scene.Width, scene.Height);
+    vtkNew<vtkRenderer> viewport;
+    window->AddRenderer(viewport);
+    viewport->SetActiveCamera(camera);
+    window->Render();
+    vtkSmartPointer<vtkMCVolumeMapper> mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
+    errors.Watch(mapper);
+    mapper->SetInputData(volume);
+    mapper->SetSettings(settings);
+    mapper->SetEnvironment(environment);
+    for (auto& iso : isosurfaces)
+    {
+      mapper->AddIsosurface(iso);
+    }
+    vtkNew<vtkVolume> actor;
+    actor->SetMapper(mapper);
+    int iterations = settings->GetIterations();
+    if (timeBudget > 0.0)
+    {
+      // One iteration measures the cost; the budget then buys whole iterations.
+      if (!mapper->RenderLayers(viewport, actor, 1))
+      {
+        return Fail(1, errors.Message.empty() ? "the GPU render failed" : errors.Message);
+      }
+      iterations = std::max(1, static_cast<int>(timeBudget / std::max(mapper->GetRenderTime(), 1e-6)));
+    }
+    if (!mapper->RenderLayers(viewport, actor, iterations))
+    {
+      return Fail(1, errors.Message.empty() ? "the GPU render failed" : errors.Message);
+    }
+    layers = mapper->GetLayers();
+    seconds = mapper->GetRenderTime();
+    iterationsDone = mapper->GetIterationsRendered();
+    planText = mapper->GetPlanDescription();
+    std::istringstream lines(planText);
+    std::string line;
+    planJson = nlohmann::json::array();
+    while (std::getline(lines, line))
+    {
+      const size_t colon = line.find(": ");
+      if (colon != std::string::npos)
+      {
+        const std::string rest = line.substr(colon + 2);
+        planJson.push_back({ { "pass", line.substr(0, colon) }, { "runs", rest.rfind("runs", 0) == 0 },
+          { "reason", rest } });
+      }
+    }
   }
-  render->Update();
-  progress.Finish();
-  if (!errors.Message.empty())
+  else
   {
-    return Fail(2, errors.Message);
+    ProgressBar progress;
+    vtkNew<vtkCallbackCommand> progressCallback;
+    progressCallback->SetCallback(&ProgressBar::Update);
+    progressCallback->SetClientData(&progress);
+    if (!quiet)
+    {
+      render->AddObserver(vtkCommand::ProgressEvent, progressCallback);
+    }
+    render->Update();
+    progress.Finish();
+    if (!errors.Message.empty())
+    {
+      return Fail(2, errors.Message);
+    }
+    layers = render->GetOutput();
+    seconds = render->GetRenderTime();
+    iterationsDone = render->GetIterationsRendered();
+    planText = render->GetPlanDescription();
+    planJson = nlohmann::json::parse(render->GetPlanJSON());
   }
-  vtkImageData* layers = render->GetOutput();
 
   // ---- outputs -------------------------------------------------------------------------------
   vtkNew<vtkMCVolumeEXRWriter> exr;
@@ -560,10 +709,10 @@ int main(int argc, char** argv)
   exrErrors.Watch(exr);
   exr->SetFileName(output.c_str());
   exr->SetInputData(layers);
-  exr->AddHeaderString("renderer", "reference");
+  exr->AddHeaderString("renderer", rendererName.c_str());
   exr->AddHeaderString("volume", volumeName.c_str());
   exr->AddHeaderString("estimator", scene.Estimator.c_str());
-  exr->AddHeaderString("plan", render->GetPlanDescription());
+  exr->AddHeaderString("plan", planText.c_str());
   exr->Write();
   if (!exrErrors.Message.empty() || exr->GetErrorCode() != 0)
   {
@@ -575,51 +724,47 @@ int main(int argc, char** argv)
     return Fail(1, why);
   }
   nlohmann::json report;
-  report["renderer"] = "reference";
+  report["renderer"] = rendererName;
   report["volume"] = volumeName;
   report["image"] = { { "width", scene.Width }, { "height", scene.Height } };
   report["estimator"] = scene.Estimator;
   report["preset"] = scene.Preset;
-  report["iterations"] = render->GetIterationsRendered();
-  report["seconds"] = render->GetRenderTime();
-  report["plan"] = nlohmann::json::parse(render->GetPlanJSON());
+  report["iterations"] = iterationsDone;
+  report["seconds"] = seconds;
+  report["plan"] = planJson;
   nlohmann::json passes;
-  const std::pair<const char*, const char*> layerOfPass[] = { { "first-hit", nullptr },
-    { "beauty", nullptr }, { "ao", "ao.samples" }, { "sss", "sss.samples" }, { "composite", nullptr } };
-  for (const auto& [pass, samples] : layerOfPass)
+  for (const char* pass : { "first-hit", "beauty", "ao", "sss", "composite" })
   {
-    nlohmann::json p;
-    p["seconds"] = render->GetPassTime(pass);
-    vtkDataArray* count = samples ? layers->GetFieldData()->GetArray(samples) : nullptr;
-    if (count)
+    nlohmann::json entry = nlohmann::json::object();
+    if (!useGPU)
     {
-      p["samples_per_pixel"] = count->GetTuple1(0);
+      entry["seconds"] = render->GetPassTime(pass); // the GPU's passes are timed only together
     }
-    passes[pass] = p;
+    passes[pass] = entry;
   }
-  for (const char* beauty : { "beauty.diffuse.samples", "beauty.specular.samples" })
-  {
-    if (vtkDataArray* count = layers->GetFieldData()->GetArray(beauty))
-    {
-      passes["beauty"][std::string(beauty).substr(7, std::string(beauty).size() - 15) +
-        "_samples_per_pixel"] = count->GetTuple1(0);
-    }
-  }
+  auto samples = [&](const char* name) {
+    vtkDataArray* count = layers->GetFieldData()->GetArray(name);
+    return count ? count->GetTuple1(0) : 0.0;
+  };
+  passes["beauty"]["diffuse_samples_per_pixel"] = samples("beauty.diffuse.samples");
+  passes["beauty"]["specular_samples_per_pixel"] = samples("beauty.specular.samples");
+  passes["ao"]["samples_per_pixel"] = samples("ao.samples");
+  passes["sss"]["samples_per_pixel"] = samples("sss.samples");
   report["passes"] = passes;
+  const LayerFigures figures = MeasureLayers(layers);
   nlohmann::json errorsByLayer;
-  for (const char* layer : { "beauty.diffuse", "beauty.specular", "ao", "sss", "composite" })
+  for (const auto& kv : figures.RMSError)
   {
-    const double e = render->GetEstimatedRMSError(layer);
-    if (e >= 0.0)
-    {
-      errorsByLayer[layer] = e;
-    }
+    errorsByLayer[kv.first] = kv.second;
   }
   report["estimated_rms_error"] = errorsByLayer;
-  report["hit_pixels"] = render->GetHitPixelCount();
-  report["flagged_pixels"] = render->GetFlaggedPixelCount();
-  report["total_internal_reflections"] = render->GetTotalInternalReflectionCount();
-  report["bricks"] = { { "active", render->GetActiveBrickCount() }, { "total", render->GetBrickCount() } };
+  report["hit_pixels"] = figures.HitPixels;
+  report["flagged_pixels"] = figures.FlaggedPixels;
+  if (!useGPU)
+  {
+    report["total_internal_reflections"] = render->GetTotalInternalReflectionCount();
+    report["bricks"] = { { "active", render->GetActiveBrickCount() }, { "total", render->GetBrickCount() } };
+  }
   if (!reportPath.empty() &&
     !WriteAtomically(reportPath,
       [&](const std::string& file) {
@@ -633,9 +778,10 @@ int main(int argc, char** argv)
   }
   if (!quiet)
   {
-    std::cout << "rendered " << scene.Width << "x" << scene.Height << " in " << render->GetRenderTime()
-              << " s (" << render->GetIterationsRendered() << " iteration(s)); composite RMS error ~ "
-              << render->GetEstimatedRMSError("composite") << "\nwrote " << output
+    std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the " << rendererName
+              << " renderer in " << seconds << " s (" << iterationsDone
+              << " iteration(s)); composite RMS error ~ " << figures.RMSError.at("composite")
+              << "\nwrote " << output
               << (png != "none" ? " and " + png : std::string()) << "\n";
   }
   return 0;

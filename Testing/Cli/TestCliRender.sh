@@ -9,7 +9,7 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-"$render" --quiet --size 48x40 --report report.json
+"$render" --quiet --renderer reference --size 48x40 --report report.json
 [ -s mcvolume.exr ] || fail "no mcvolume.exr"
 [ -s mcvolume.png ] || fail "no mcvolume.png"
 info=$(oiiotool --info -v mcvolume.exr)
@@ -48,7 +48,7 @@ cat > opaque.json <<'JSON'
  "isosurfaces": [{"value": 500, "kd": 0.7, "ks": 0, "kt": 0}],
  "passes": {"ao": {"rays": 0}}}
 JSON
-plan=$("$render" --scene opaque.json --explain)
+plan=$("$render" --renderer reference --scene opaque.json --explain)
 echo "$plan"
 echo "$plan" | grep -q "beauty.specular: left out (ks = 0 on every surface)" || fail "specular not left out"
 echo "$plan" | grep -q "sss: left out (kt = 0 on every surface)" || fail "sss not left out"
@@ -67,4 +67,22 @@ compare=$(dirname "$render")/mcvolume-compare
 if "$compare" s1.exr s3.exr > /dev/null; then fail "another environment should differ"; fi
 set +e; "$compare" s1.exr nope.exr > /dev/null 2>&1; status=$?; set -e
 [ $status -eq 2 ] || fail "an unreadable baseline should exit 2, not $status"
+# The GPU mapper, where an OpenGL context can be made: the same layers, and its report.
+if [ -n "${DISPLAY:-}" ]; then
+  "$render" --quiet --renderer gpu --size 40x32 --report gpu.json --output gpu.exr --png gpu.png
+  info=$(oiiotool --info -v gpu.exr)
+  for channel in hit.depth.Z hit.normal.X beauty.diffuse.R beauty.fresnel.Y ao.Y ao.bent.var.X sss.B \
+      composite.A composite.var.G; do
+    echo "$info" | grep -Eq "(: |, )$channel(,|$)" || fail "GPU channel $channel missing"
+  done
+  /usr/bin/python3 -c "
+import json; r = json.load(open('gpu.json'))
+assert r['renderer'] == 'gpu', r['renderer']
+assert r['estimated_rms_error']['composite'] > 0
+print('gpu report ok')"
+else
+  echo "no DISPLAY: the GPU part of this test is skipped"
+  set +e; "$render" --quiet --renderer gpu --size 8x8 --output none.exr --png none 2> gpu.err; status=$?; set -e
+  [ $status -ne 0 ] && grep -q "no X display" gpu.err || fail "--renderer gpu without a display must fail clearly"
+fi
 echo "PASS"
