@@ -6,7 +6,9 @@
 #include "mcvGPUTestScene.h"
 
 #include "vtkMCVolumeLayerComparison.h"
+#include "vtkCamera.h"
 #include "vtkMath.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <gtest/gtest.h>
 
@@ -121,6 +123,69 @@ TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
   const bool same = compare->Compare();
   std::cout << compare->GetReport();
   EXPECT_TRUE(same) << compare->GetReport();
+}
+
+TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
+{
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(40, 40);
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(0, 0, 0);
+  window->AddRenderer(renderer);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetPosition(20, -60, 15);
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetViewUp(0, 0, 1);
+  vtkNew<vtkMCVolumeMapper> mapper;
+  mapper->SetInputConnection(volume->GetOutputPort());
+  mapper->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5));
+  mapper->GetSettings()->SetDiffuseSamples(2);
+  mapper->GetSettings()->SetSpecularSamples(2);
+  mapper->GetSettings()->SetAmbientOcclusionRays(2);
+  mapper->GetSettings()->SetSubsurfacePrimarySamples(1);
+  vtkNew<vtkVolume> actor;
+  actor->SetMapper(mapper);
+  renderer->AddVolume(actor);
+  for (int i = 0; i < 3; ++i)
+  {
+    window->Render();
+  }
+  EXPECT_EQ(mapper->GetIterationsRendered(), 3) << "each Render() adds one iteration";
+  // The window shows the running composite: the sky behind, the phantom in the middle.
+  vtkNew<vtkUnsignedCharArray> pixels;
+  window->GetPixelData(0, 0, 39, 39, 0, pixels);
+  int lit = 0;
+  for (vtkIdType i = 0; i < pixels->GetNumberOfValues(); ++i)
+  {
+    lit += pixels->GetValue(i) > 10;
+  }
+  EXPECT_GT(lit, 40 * 40 * 3 / 2);
+  // A change of camera or material restarts the accumulation.
+  camera->Azimuth(10);
+  window->Render();
+  EXPECT_EQ(mapper->GetIterationsRendered(), 1);
+  window->Render();
+  mapper->GetIsosurface(0)->SetDiffuse(0.5, 0.5, 0.5);
+  window->Render();
+  EXPECT_EQ(mapper->GetIterationsRendered(), 1);
+
+  // Bad input, in the same window (a second X connection right after a window closes has been
+  // seen to fail under Xvfb): a clear error, no crash, and the mapper recovers.
+  vtkNew<vtkMCVolumeMapper> bad;
+  vtkNew<vtkVolume> badActor;
+  badActor->SetMapper(bad);
+  bad->GlobalWarningDisplayOff();
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no isosurface";
+  bad->AddIsosurface(Surface(500.0));
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no input";
+  bad->SetInputConnection(volume->GetOutputPort());
+  bad->GetIsosurface(0)->SetValue(5000.0);
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "isovalue outside the data";
+  bad->GetIsosurface(0)->SetValue(500.0);
+  EXPECT_TRUE(bad->RenderLayers(renderer, badActor, 1));
+  bad->GlobalWarningDisplayOn();
 }
 
 int main(int argc, char** argv)
