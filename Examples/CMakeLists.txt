@@ -1,1 +1,2 @@
 add_subdirectory(Cli)
+add_subdirectory(Cxx)

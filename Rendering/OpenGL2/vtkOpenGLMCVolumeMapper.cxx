@@ -557,9 +557,15 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   }
 
   // Everything that restarts the accumulation.
+  // The camera by value, to 7 digits: VTK moves its clipping range every frame, and restores a
+  // view angle it changed (vtkWindowToImageFilter) only to the last bits; neither restarts.
   std::ostringstream scene;
-  scene << this->GetMTime() << "|" << inputTime << "|" << camera->GetMTime() << "|" << width << "x"
-        << height << "|" << (volume ? volume->GetMTime() : 0);
+  scene.precision(7);
+  scene << this->GetMTime() << "|" << inputTime << "|" << pos[0] << "," << pos[1] << "," << pos[2]
+        << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << "," << up[1]
+        << "," << up[2] << "|" << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"
+        << I.Parallel << "|" << width << "x" << height << "|" << (volume ? volume->GetMTime() : 0);
+
   if (scene.str() != I.SceneKey)
   {
     I.SceneKey = scene.str();

@@ -95,6 +95,40 @@ class PythonPipeline(unittest.TestCase):
         self.assertTrue(errors, "a negative spacing must be reported")
         self.assertEqual(renderer.GetOutput().GetNumberOfPoints(), 0)
 
+    @unittest.skipUnless(os.environ.get("DISPLAY"), "the GPU mapper needs an OpenGL context (xvfb-run)")
+    def test_gpu_pipeline(self):
+        from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderer, vtkVolume
+        phantom = mcvolume.vtkMCVolumePhantomSource()
+        phantom.SetPhantom(mcvolume.vtkMCVolumePhantomSource.SPHERE)
+        phantom.SetDimensions(32, 32, 32)
+        mapper = mcvolume.vtkMCVolumeMapper()
+        self.assertEqual(mapper.GetClassName(), "vtkOpenGLMCVolumeMapper")
+        mapper.SetInputConnection(phantom.GetOutputPort())
+        surface = mcvolume.vtkMCVolumeIsosurface()
+        surface.SetValue(500.0)
+        mapper.AddIsosurface(surface)
+        actor = vtkVolume()
+        actor.SetMapper(mapper)
+        renderer = vtkRenderer()
+        renderer.AddVolume(actor)
+        window = vtkRenderWindow()
+        window.SetOffScreenRendering(1)
+        window.SetSize(32, 32)
+        window.AddRenderer(renderer)
+        renderer.GetActiveCamera().SetPosition(0, -90, 0)
+        renderer.GetActiveCamera().SetViewUp(0, 0, 1)
+        window.Render()
+        window.Render()
+        self.assertEqual(mapper.GetIterationsRendered(), 2)
+        self.assertTrue(mapper.RenderLayers(renderer, actor, 2))
+        pd = mapper.GetLayers().GetPointData()
+        hit = vtk_to_numpy(pd.GetArray("hit.surface")) == 0
+        self.assertGreater(hit.sum(), 100)
+        radius = phantom.GetRadius() / math.sqrt(2.0)
+        r = np.linalg.norm(vtk_to_numpy(pd.GetArray("hit.position"))[hit], axis=1)
+        self.assertLess(np.abs(r - radius).max(), 0.05)
+        self.assertTrue(np.all(np.isfinite(vtk_to_numpy(pd.GetArray("composite")))))
+
     def test_example_script(self):
         example = os.environ["MCV_PYTHON_EXAMPLE"]
         with tempfile.TemporaryDirectory() as tmp:

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""A VTK pipeline with the GPU mapper: reader -> vtkMCVolumeMapper -> vtkVolume -> render window.
+
+    xvfb-run -a /usr/bin/python3 gpu_pipeline.py [VOLUME.mhd ISO [ISO ...]] [--frames N] [--out F.exr]
+                                                  [--interactive]
+
+Each render adds one progressive iteration of every pass to the window's image; after --frames
+renders the layers are written to an EXR (the same layers the reference renderer writes).
+--interactive opens an interactor instead (on a real display). Without a volume it renders the
+built-in skin-and-bone phantom. Needs the build's lib/python3/site-packages on PYTHONPATH.
+"""
+import argparse
+import sys
+
+import mcvolume
+from vtkmodules.vtkRenderingCore import (vtkRenderWindow, vtkRenderWindowInteractor,
+                                         vtkRenderer, vtkVolume)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("volume", nargs="?")
+    parser.add_argument("iso", nargs="*", type=float)
+    parser.add_argument("--frames", type=int, default=8)
+    parser.add_argument("--size", type=int, default=256)
+    parser.add_argument("--out", default="gpu.exr")
+    parser.add_argument("--interactive", action="store_true")
+    args = parser.parse_args(argv)
+
+    if args.volume:
+        reader = mcvolume.vtkMCVolumeScanReader()
+        reader.SetFileName(args.volume)
+        if not reader.Read():
+            sys.exit("error: " + reader.GetErrorMessage())
+        volume = reader.GetOutput()
+        isovalues = args.iso or sys.exit("error: give at least one isovalue")
+    else:
+        phantom = mcvolume.vtkMCVolumePhantomSource()
+        phantom.SetDimensions(64, 64, 64)
+        phantom.Update()
+        volume = phantom.GetOutput()
+        isovalues = [500.0, 1500.0]
+
+    mapper = mcvolume.vtkMCVolumeMapper()  # the OpenGL implementation, by VTK's object factory
+    mapper.SetInputData(volume)
+    for k, value in enumerate(isovalues):
+        surface = mcvolume.vtkMCVolumeIsosurface()
+        surface.SetValue(value)
+        if k == 0 and len(isovalues) > 1:
+            surface.SetDiffuse(0.85, 0.62, 0.52)
+            surface.SetTransmission(0.9, 0.6, 0.5)
+            surface.SetTransmissionExponent(3.0)
+        mapper.AddIsosurface(surface)
+    mapper.GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+
+    actor = vtkVolume()
+    actor.SetMapper(mapper)
+    renderer = vtkRenderer()
+    renderer.AddVolume(actor)
+    window = vtkRenderWindow()
+    window.SetSize(args.size, args.size)
+    window.AddRenderer(renderer)
+    x0, x1, y0, y1, z0, z1 = volume.GetBounds()
+    centre = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
+    size = max(x1 - x0, y1 - y0, z1 - z0)
+    camera = renderer.GetActiveCamera()
+    camera.SetFocalPoint(centre)
+    camera.SetPosition(centre[0] + 0.8 * size, centre[1] - 2.2 * size, centre[2] + 0.6 * size)
+    camera.SetViewUp(0, 0, 1)
+
+    if args.interactive:
+        interactor = vtkRenderWindowInteractor()
+        interactor.SetRenderWindow(window)
+        # Keep refining while idle: each render adds an iteration; moving the camera restarts.
+        interactor.AddObserver("TimerEvent", lambda *a: window.Render())
+        interactor.Initialize()
+        interactor.CreateRepeatingTimer(30)
+        interactor.Start()
+        return
+
+    window.SetOffScreenRendering(1)
+    for _ in range(args.frames):
+        window.Render()
+    print("%d progressive iterations shown" % mapper.GetIterationsRendered())
+    if not mapper.RenderLayers(renderer, actor, args.frames):
+        sys.exit("error: the GPU render failed")
+    print(mapper.GetPlanDescription(), end="")
+    writer = mcvolume.vtkMCVolumeEXRWriter()
+    writer.SetFileName(args.out)
+    writer.SetInputData(mapper.GetLayers())
+    writer.Write()
+    if writer.GetErrorCode():
+        sys.exit("error: cannot write " + args.out)
+    print("rendered %d iterations in %.2f s; wrote %s" % (mapper.GetIterationsRendered(),
+                                                          mapper.GetRenderTime(), args.out))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
