@@ -17,9 +17,23 @@
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkNew.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageData.h"
+#include "vtkMCVolumeMapper.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkTrivialProducer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <functional>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -32,6 +46,84 @@ double Median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+// Seconds of one window->Render(), median of `repeat`, after a warm-up render.
+double TimeRenders(vtkRenderWindow* window, int repeat, const std::function<void()>& beforeEach)
+{
+  window->Render();
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r)
+  {
+    beforeEach();
+    const auto start = std::chrono::steady_clock::now();
+    window->Render();
+    glFinish();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return Median(t);
+}
+
+// 3. On the same OpenGL context and data: our first-hit pass (every Monte-Carlo pass off, so a
+// frame is the first hit and the composite) against VTK's vtkGPUVolumeRayCastMapper in
+// isosurface blend mode with shading, the peer a VTK user would pick; then our preview preset.
+void BenchGPU(vtkImageData* data, vtkCamera* camera, int size, int repeat)
+{
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(size, size);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  renderer->SetActiveCamera(camera);
+
+  vtkNew<vtkGPUVolumeRayCastMapper> peer;
+  peer->SetInputData(data);
+  peer->SetBlendModeToIsoSurface();
+  vtkNew<vtkVolumeProperty> property;
+  property->ShadeOn();
+  property->GetIsoSurfaceValues()->SetValue(0, 700);
+  property->GetIsoSurfaceValues()->SetValue(1, 1700);
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0, 0.8, 0.6, 0.5);
+  color->AddRGBPoint(3272, 0.9, 0.9, 0.8);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0, 1.0);
+  opacity->AddPoint(3272, 1.0);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  vtkNew<vtkVolume> peerActor;
+  peerActor->SetMapper(peer);
+  peerActor->SetProperty(property);
+  renderer->AddVolume(peerActor);
+  const double peerTime = TimeRenders(window, repeat, [] {});
+  renderer->RemoveVolume(peerActor);
+
+  vtkNew<vtkMCVolumeMapper> ours;
+  ours->SetInputData(data);
+  vtkNew<vtkMCVolumeIsosurface> skin, bone;
+  skin->SetValue(700);
+  bone->SetValue(1700);
+  ours->AddIsosurface(skin);
+  ours->AddIsosurface(bone);
+  vtkMCVolumeRenderSettings* s = ours->GetSettings();
+  s->SetDiffuseSamples(0);
+  s->SetSpecularSamples(0);
+  s->SetAmbientOcclusionRays(0);
+  s->SetSubsurfacePrimarySamples(0);
+  vtkNew<vtkVolume> ourActor;
+  ourActor->SetMapper(ours);
+  renderer->AddVolume(ourActor);
+  // Each frame starts over (a modified camera), so that every frame runs the first-hit pass.
+  const double ourTime = TimeRenders(window, repeat, [&] { ours->Modified(); });
+  std::printf("GPU first hit, %dx%d (median of %d frames, %s)\n", size, size, repeat,
+    reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  std::printf("  %-52s %8.3f s\n", "vtkGPUVolumeRayCastMapper, isosurface blend, shaded (peer)", peerTime);
+  std::printf("  %-52s %8.3f s  (%.2fx the peer's time)\n", "vtkMCVolumeMapper first hit + composite", ourTime,
+    ourTime / peerTime);
+  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  skin->SetTransmission(0.9, 0.6, 0.5);
+  const double previewTime = TimeRenders(window, std::max(1, repeat / 2), [] {});
+  std::printf("  %-52s %8.3f s per progressive iteration\n\n", "vtkMCVolumeMapper preview preset", previewTime);
 }
 } // namespace
 
@@ -173,6 +265,14 @@ int main(int argc, char** argv)
     std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n",
       "total", renderer->GetRenderTime(), renderer->GetEstimatedRMSError("composite"));
     (void)out;
+  }
+  if (std::getenv("DISPLAY"))
+  {
+    BenchGPU(reader->GetOutput(), camera, size, repeat);
+  }
+  else
+  {
+    std::printf("GPU: skipped (no DISPLAY; run under xvfb-run -a or on a display)\n");
   }
   return 0;
 }
