@@ -16,3 +16,11 @@ target_link_libraries(TestGPUMapper PRIVATE MCVolume::RenderingOpenGL2 MCVolume:
 vtk_module_autoinit(TARGETS TestGPUMapper MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
 add_test(NAME OpenGL.GPUMapper COMMAND TestGPUMapper)
 set_tests_properties(OpenGL.GPUMapper PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)
+
+# Every specialisation of the GPU passes compiles (glslangValidator; no display needed).
+add_executable(TestShaderVariants TestShaderVariants.cxx)
+target_include_directories(TestShaderVariants PRIVATE ${PROJECT_BINARY_DIR}/Rendering/OpenGL2)
+target_compile_definitions(TestShaderVariants PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
+target_link_libraries(TestShaderVariants PRIVATE GTest::gtest GTest::gtest_main)
+add_test(NAME OpenGL.ShaderVariants COMMAND TestShaderVariants)
+set_tests_properties(OpenGL.ShaderVariants PROPERTIES LABELS "opengl;shading")

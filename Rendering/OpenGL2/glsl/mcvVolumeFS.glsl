@@ -45,12 +45,8 @@ uniform float uSigmaScale;
 // VTK's full-screen quad feeds texCoord; a pass that never reads it would let the linker drop
 // the attribute, which VTK reports as an error. Every pass reads it in a branch no pixel takes.
 in vec2 texCoord;
-#define MCV_KEEP_QUAD_ATTRIBUTE                                                                    \
-  if (uWidth < 0)                                                                                  \
-  {                                                                                                \
-    gl_FragData[0] = vec4(texCoord, 0.0f, 0.0f);                                                   \
-    return;                                                                                        \
-  }
+// (One line: GLSL before 4.20 has no line continuation.)
+#define MCV_KEEP_QUAD_ATTRIBUTE if (uWidth < 0) { gl_FragData[0] = vec4(texCoord, 0.0f, 0.0f); return; }
 
 float mcvVoxel(ivec3 i)
 {

@@ -1,0 +1,108 @@
+// Every GLSL specialisation the GPU mapper's shader key can produce compiles: each pass template,
+// with the shared model and the volume helpers substituted as the mapper does, for every surface
+// count, environment kind, attenuation kind and SSS variant, with each pass's switches on and off,
+// is handed to glslangValidator (the version line and outputs written as VTK's shader cache
+// writes them). The real driver compiles the variants the other OpenGL tests use.
+#include "mcvShaderSources.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace
+{
+void Replace(std::string& text, const std::string& from, const std::string& to)
+{
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+  {
+    text.replace(at, from.size(), to);
+  }
+}
+
+// What vtkOpenGLShaderCache does with a fragment shader, for GLSL 1.50 core.
+std::string AsVTKWould(std::string fs)
+{
+  std::string outputs;
+  for (int i = 0; i < 8; ++i)
+  {
+    const std::string from = "gl_FragData[" + std::to_string(i) + "]";
+    if (fs.find(from) == std::string::npos)
+    {
+      break;
+    }
+    Replace(fs, from, "fragOutput" + std::to_string(i));
+    outputs += "out vec4 fragOutput" + std::to_string(i) + ";\n";
+  }
+  Replace(fs, "//VTK::System::Dec", "#version 150");
+  Replace(fs, "//VTK::Output::Dec", outputs);
+  return fs;
+}
+} // namespace
+
+TEST(ShaderVariants, EveryKeyCompiles)
+{
+  const char* passes[][2] = { { "first-hit", mcvglsl::mcvFirstHitFS }, { "beauty", mcvglsl::mcvBeautyFS },
+    { "ao", mcvglsl::mcvAmbientOcclusionFS }, { "sss", mcvglsl::mcvSubsurfaceFS },
+    { "composite", mcvglsl::mcvCompositeFS }, { "display", mcvglsl::mcvDisplayFS } };
+  const std::string dir = "/tmp/mcv-variants-" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  // The key's parts and which passes read them: the surface count (loop bounds; 1 and 4 cover
+  // 2 and 3), environment and attenuation kinds (every pass), the SSS variant (sss), and the run
+  // switches (beauty and composite).
+  int compiled = 0;
+  auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
+                   int runs) {
+    std::ostringstream key;
+    key << "#define MCV_SURFACES " << surfaces << "\n#define MCV_ENVIRONMENT " << env
+        << "\n#define MCV_ATTENUATION_TF " << tf << "\n#define MCV_SSS_FAST " << fast
+        << "\n#define MCV_RUN_DIFFUSE " << (runs & 1) << "\n#define MCV_RUN_SPECULAR "
+        << ((runs >> 1) & 1) << "\n#define MCV_RUN_AO " << ((runs >> 2) & 1)
+        << "\n#define MCV_RUN_SSS " << ((runs >> 3) & 1) << "\n";
+    std::string fs = source;
+    Replace(fs, "//MCV::Shading::Dec", key.str() + mcvglsl::SharedModel);
+    Replace(fs, "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS);
+    const std::string file = dir + "/variant.frag";
+    std::ofstream(file) << AsVTKWould(fs);
+    const std::string command =
+      std::string(GLSLANG_VALIDATOR) + " -S frag " + file + " > " + dir + "/log 2>&1";
+    ++compiled;
+    if (std::system(command.c_str()) == 0)
+    {
+      return true;
+    }
+    std::ifstream log(dir + "/log");
+    std::stringstream text;
+    text << log.rdbuf();
+    ADD_FAILURE() << name << " does not compile with\n" << key.str() << text.str();
+    return false;
+  };
+  for (int surfaces : { 1, 4 })
+  {
+    for (int env = 0; env < 3; ++env)
+    {
+      for (int tf = 0; tf < 2; ++tf)
+      {
+        bool ok = compile("first-hit", mcvglsl::mcvFirstHitFS, surfaces, env, tf, 0, 0xF) &&
+          compile("ao", mcvglsl::mcvAmbientOcclusionFS, surfaces, env, tf, 0, 0xF);
+        for (int fast = 0; ok && fast < 2; ++fast)
+        {
+          ok = compile("sss", mcvglsl::mcvSubsurfaceFS, surfaces, env, tf, fast, 0xF);
+        }
+        for (int runs : { 0xF, 0x1, 0x2, 0x0, 0x5, 0xA })
+        {
+          ok = ok && compile("beauty", mcvglsl::mcvBeautyFS, surfaces, env, tf, 0, runs) &&
+            compile("composite", mcvglsl::mcvCompositeFS, surfaces, env, tf, 0, runs);
+        }
+        ASSERT_TRUE(ok);
+      }
+    }
+  }
+  ASSERT_TRUE(compile("display", mcvglsl::mcvDisplayFS, 1, 0, 0, 0, 0xF));
+  std::system(("rm -rf " + dir).c_str());
+  std::cout << compiled << " shader variants compiled\n";
+}
