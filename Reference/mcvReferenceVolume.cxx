@@ -1,12 +1,6 @@
 #include "mcvReferenceVolume.h"
 
-#include "vtkDataArray.h"
-#include "vtkImageData.h"
-#include "vtkMatrix3x3.h"
 #include "vtkMCVolumeRenderSettings.h"
-#include "vtkMatrix4x4.h"
-#include "vtkPointData.h"
-#include "vtkType.h"
 
 #include <algorithm>
 #include <cmath>

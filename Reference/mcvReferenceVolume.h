@@ -5,6 +5,7 @@
 #ifndef mcvReferenceVolume_h
 #define mcvReferenceVolume_h
 
+#include "mcvSceneCheck.h"
 #include "mcvVolumeGrid.h"
 
 #include <glm/glm.hpp>
@@ -21,7 +22,7 @@ namespace mcvref
 using glm::dmat3;
 using glm::dvec3;
 
-constexpr int kMaxSurfaces = 4;
+constexpr int kMaxSurfaces = mcv::kMaxSurfaces;
 
 // A ray in the volume's continuous index space (voxel i at coordinate i). The direction is the
 // world direction mapped by the inverse index-to-world map, so t is world distance.

@@ -2,6 +2,7 @@
 
 #include "mcvEmbreeBrickScene.h"
 #include "mcvReferenceVolume.h"
+#include "mcvSceneCheck.h"
 #include "mcvShading.h"
 
 #include "vtkCamera.h"
@@ -630,23 +631,9 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     vtkErrorMacro("No camera: call SetCamera() before rendering.");
     return false;
   }
-  if (this->Isosurfaces.empty() || this->Isosurfaces.size() > mcvref::kMaxSurfaces)
+  if (!mcv::CheckScene(this->Isosurfaces, settings, nullptr, why))
   {
-    vtkErrorMacro("The model needs 1 to " << mcvref::kMaxSurfaces << " isosurfaces; "
-                                          << this->Isosurfaces.size() << " were given.");
-    return false;
-  }
-  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
-  {
-    if (!this->Isosurfaces[k]->Validate(why))
-    {
-      vtkErrorMacro("Isosurface " << k << ": " << why);
-      return false;
-    }
-  }
-  if (!settings || !settings->Validate(why))
-  {
-    vtkErrorMacro("Render settings: " << (settings ? why : "none"));
+    vtkErrorMacro(<< why);
     return false;
   }
   if (this->Camera->GetParallelProjection() != 0 ? !(this->Camera->GetParallelScale() > 0.0)
@@ -671,6 +658,11 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     I.VolumeTime = std::max(inputTime, this->VolumeMatrix ? this->VolumeMatrix->GetMTime() : 0);
   }
   const double* range = I.Volume.DataRange();
+  if (!mcv::CheckScene(this->Isosurfaces, settings, range, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
   I.Surfaces.clear();
   I.Isovalues.Count = static_cast<int>(this->Isosurfaces.size());
   std::ostringstream key;
@@ -678,12 +670,6 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   {
     vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
     const double c = s->GetValue();
-    if (c < range[0] || c > range[1])
-    {
-      vtkErrorMacro("Isosurface " << k << ": isovalue " << c << " is outside the data range ["
-                                  << range[0] << ", " << range[1] << "].");
-      return false;
-    }
     I.Isovalues.Values[k] = c;
     key << c << ";";
     const double* kd = s->GetDiffuse();

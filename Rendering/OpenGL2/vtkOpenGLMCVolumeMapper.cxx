@@ -1,6 +1,7 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
 #include "mcvShaderSources.h"
+#include "mcvSceneCheck.h"
 #include "mcvShading.h"
 #include "mcvVolumeGrid.h"
 
@@ -336,22 +337,9 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   vtkMCVolumeRenderSettings* settings = this->Settings;
   I.Settings = settings;
   std::string why;
-  if (this->Isosurfaces.empty() || this->Isosurfaces.size() > 4)
+  if (!mcv::CheckScene(this->Isosurfaces, settings, nullptr, why))
   {
-    vtkErrorMacro("The model needs 1 to 4 isosurfaces; " << this->Isosurfaces.size() << " were given.");
-    return false;
-  }
-  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
-  {
-    if (!this->Isosurfaces[k]->Validate(why))
-    {
-      vtkErrorMacro("Isosurface " << k << ": " << why);
-      return false;
-    }
-  }
-  if (!settings || !settings->Validate(why))
-  {
-    vtkErrorMacro("Render settings: " << (settings ? why : "none"));
+    vtkErrorMacro(<< why);
     return false;
   }
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
@@ -386,18 +374,17 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.GridTime = inputTime;
   }
   const double* range = I.Grid.Range;
+  if (!mcv::CheckScene(this->Isosurfaces, settings, range, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
   I.SurfaceCount = static_cast<int>(this->Isosurfaces.size());
   I.Surfaces = SurfaceUniforms();
   bool anyKd = false, anyKs = false, anyKt = false;
   for (int k = 0; k < I.SurfaceCount; ++k)
   {
     vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
-    if (s->GetValue() < range[0] || s->GetValue() > range[1])
-    {
-      vtkErrorMacro("Isosurface " << k << ": isovalue " << s->GetValue() << " is outside the data range ["
-                                  << range[0] << ", " << range[1] << "].");
-      return false;
-    }
     I.Surfaces.Value[k] = static_cast<float>(s->GetValue());
     for (int c = 0; c < 3; ++c)
     {
@@ -719,6 +706,43 @@ struct PassState
 };
 } // namespace
 
+// The first hit again, and empty accumulators.
+void vtkOpenGLMCVolumeMapper::RestartAccumulation()
+{
+  Internals& I = *this->Impl;
+  this->IterationsRendered = 0;
+  this->RenderFirstHit();
+  I.Current = 0;
+  for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
+  {
+    if (t->Fbo)
+    {
+      t->Clear(I.Window->GetState());
+    }
+  }
+}
+
+// One progressive iteration of every Monte-Carlo pass of the plan.
+void vtkOpenGLMCVolumeMapper::RenderIteration()
+{
+  Internals& I = *this->Impl;
+  I.Iteration = this->IterationsRendered;
+  if (I.RunDiffuse || I.RunSpecular)
+  {
+    this->RenderBeauty();
+  }
+  if (I.RunAO)
+  {
+    this->RenderAmbientOcclusion();
+  }
+  if (I.RunSSS)
+  {
+    this->RenderSubsurface();
+  }
+  I.Current = 1 - I.Current;
+  ++this->IterationsRendered;
+}
+
 bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)
 {
   const auto start = Clock::now();
@@ -735,33 +759,10 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   Internals& I = *this->Impl;
   {
     PassState state(I.Window->GetState());
-    this->IterationsRendered = 0;
-    this->RenderFirstHit();
-    I.Current = 0;
-    for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
-    {
-      if (t->Fbo)
-      {
-        t->Clear(I.Window->GetState());
-      }
-    }
+    this->RestartAccumulation();
     for (int it = 0; it < std::max(1, iterations); ++it)
     {
-      I.Iteration = it;
-      if (I.RunDiffuse || I.RunSpecular)
-      {
-        this->RenderBeauty();
-      }
-      if (I.RunAO)
-      {
-        this->RenderAmbientOcclusion();
-      }
-      if (I.RunSSS)
-      {
-        this->RenderSubsurface();
-      }
-      I.Current = 1 - I.Current;
-      this->IterationsRendered = it + 1;
+      this->RenderIteration();
     }
     this->RenderComposite();
     this->ReadLayers();
@@ -899,31 +900,9 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     PassState state(I.Window->GetState());
     if (this->IterationsRendered == 0)
     {
-      this->RenderFirstHit();
-      I.Current = 0;
-      for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
-      {
-        if (t->Fbo)
-        {
-          t->Clear(I.Window->GetState());
-        }
-      }
+      this->RestartAccumulation();
     }
-    I.Iteration = this->IterationsRendered;
-    if (I.RunDiffuse || I.RunSpecular)
-    {
-      this->RenderBeauty();
-    }
-    if (I.RunAO)
-    {
-      this->RenderAmbientOcclusion();
-    }
-    if (I.RunSSS)
-    {
-      this->RenderSubsurface();
-    }
-    I.Current = 1 - I.Current;
-    ++this->IterationsRendered;
+    this->RenderIteration();
     this->RenderComposite();
   }
   // Show the running composite in the viewport, over whatever the renderer drew before.

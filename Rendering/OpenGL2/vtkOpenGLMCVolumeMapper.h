@@ -43,6 +43,8 @@ protected:
   // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
   // key changed; false with a VTK error when the scene cannot be rendered.
   bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
+  void RestartAccumulation();
+  void RenderIteration();
   void RenderFirstHit();
   void RenderBeauty();
   void RenderAmbientOcclusion();
