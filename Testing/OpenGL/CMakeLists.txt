@@ -10,6 +10,7 @@ add_test(NAME OpenGL.ShadingParity COMMAND TestShadingParity)
 set_tests_properties(OpenGL.ShadingParity PROPERTIES LABELS "opengl;shading" SKIP_RETURN_CODE 125)
 
 add_executable(TestGPUMapper TestGPUMapper.cxx)
+target_compile_definitions(TestGPUMapper PRIVATE MCV_DATA_DIR="${MCV_DATA_DIR}")
 target_include_directories(TestGPUMapper PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(TestGPUMapper PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
   VTK::RenderingOpenGL2 VTK::CommonExecutionModel GTest::gtest)

@@ -6,6 +6,8 @@
 #include "mcvGPUTestScene.h"
 
 #include "vtkMCVolumeLayerComparison.h"
+#include "vtkMCVolumeScanReader.h"
+#include "vtkTrivialProducer.h"
 #include "vtkCamera.h"
 #include "vtkMath.h"
 #include "vtkUnsignedCharArray.h"
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -123,6 +126,66 @@ TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
   const bool same = compare->Compare();
   std::cout << compare->GetReport();
   EXPECT_TRUE(same) << compare->GetReport();
+}
+
+// Real scans from ../shared/data: hit depths against the exact roots and the beauty and AO layers
+// within their noise, on CThead (skin 700, bone 1700) and engine (80, 190).
+TEST(GPUMapper, RealScansAgainstTheReference)
+{
+  const char* env = std::getenv("MCV_DATA_DIR");
+  const std::string data = env ? env : MCV_DATA_DIR;
+  struct Scan
+  {
+    const char* File;
+    double Iso[2];
+    double Up;
+  };
+  for (const Scan& scan : { Scan{ "CThead.mhd", { 700.0, 1700.0 }, -1.0 }, Scan{ "engine.mhd", { 80.0, 190.0 }, 1.0 } })
+  {
+    vtkNew<vtkMCVolumeScanReader> reader;
+    reader->SetFileName((data + "/volumes/" + scan.File).c_str());
+    if (!reader->Read())
+    {
+      GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
+    }
+    vtkNew<vtkTrivialProducer> producer;
+    producer->SetOutput(reader->GetOutput());
+    double b[6];
+    reader->GetOutput()->GetBounds(b);
+    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+    auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * scan.Up }, c, { 0, 0, scan.Up }, 35.0);
+    auto ref = Renderer(producer, camera, 40);
+    ref->AddIsosurface(Surface(scan.Iso[0], 0.8, 0.1));
+    ref->AddIsosurface(Surface(scan.Iso[1], 0.9, 0.3));
+    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    s->SetDiffuseSamples(8);
+    s->SetSpecularSamples(8);
+    s->SetAmbientOcclusionRays(8);
+    s->SetAmbientOcclusionSteps(16);
+    s->SetAmbientOcclusionStepSize(0.5);
+    s->SetIterations(2);
+    s->SetSeed(3);
+    ref->Update();
+    std::string error;
+    auto gpu = RenderOnGPU(ref, 2, 4, error);
+    ASSERT_TRUE(gpu) << error;
+    HitErrors e = CompareHits(gpu, ref->GetOutput(), 1.0);
+    std::cout << scan.File << ": depth error median " << Percentile(e.Depth, 0.5) << " p99 "
+              << Percentile(e.Depth, 0.99) << " voxel; " << e.Mismatched << " silhouette pixels of "
+              << e.Compared << "\n";
+    ASSERT_GT(e.Compared, 200);
+    // Real scans are noisy: thin features that a 0.5-voxel step skips show as a small tail.
+    EXPECT_LT(Percentile(e.Depth, 0.5), 0.004) << scan.File;
+    EXPECT_LT(Percentile(e.Depth, 0.95), 0.01) << scan.File;
+    vtkNew<vtkMCVolumeLayerComparison> compare;
+    compare->SetTestData(gpu);
+    compare->SetBaselineData(ref->GetOutput());
+    compare->SetAbsoluteTolerance(5e-3);
+    compare->SetMismatchFraction(0.05);
+    const bool same = compare->Compare();
+    std::cout << compare->GetReport();
+    EXPECT_TRUE(same) << scan.File << "\n" << compare->GetReport();
+  }
 }
 
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
