@@ -710,67 +710,18 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   I.Reflections = 0;
 
   // ---- the plan (DESIGN 1.9) ----------------------------------------------------------------
-  bool anyKd = false, anyKs = false, anyKt = false;
-  for (const SurfaceModel& s : I.Surfaces)
-  {
-    anyKd |= s.Kd.x > 0 || s.Kd.y > 0 || s.Kd.z > 0;
-    anyKs |= s.Ks.x > 0 || s.Ks.y > 0 || s.Ks.z > 0;
-    anyKt |= s.Transmissive;
-  }
-  struct Step
-  {
-    std::string Pass;
-    bool Runs;
-    std::string Reason;
-  };
-  std::vector<Step> plan;
-  auto decide = [&](const std::string& pass, bool wanted, bool needed, const std::string& off,
-                  const std::string& noNeed, const std::string& on) {
-    const bool runs = !this->FirstHitOnly && wanted && needed;
-    plan.push_back({ pass, runs,
-      this->FirstHitOnly ? "first-hit only render" : (!wanted ? off : (!needed ? noNeed : on)) });
-    return runs;
-  };
-  plan.push_back({ "first-hit", true,
+  const mcv::PassPlan plan = mcv::PlanPasses(this->Isosurfaces, settings,
     std::to_string(I.Isovalues.Count) + " surface(s), " +
       (this->UseEmbree ? "Embree brick grid (" + std::to_string(this->ActiveBricks) + " of " +
             std::to_string(this->TotalBricks) + " bricks active)"
-                       : std::string("plain cell marching")) });
-  I.RunDiffuse = decide("beauty.diffuse", settings->GetDiffuseSamples() > 0, anyKd,
-    "0 diffuse samples", "kd = 0 on every surface",
-    std::to_string(settings->GetDiffuseSamples()) + " samples per iteration");
-  I.RunSpecular = decide("beauty.specular", settings->GetSpecularSamples() > 0, anyKs,
-    "0 specular samples", "ks = 0 on every surface",
-    std::to_string(settings->GetSpecularSamples()) + " samples per iteration");
-  I.RunAO = decide("ao", settings->GetAmbientOcclusionRays() > 0, true, "0 AO rays", "",
-    std::to_string(settings->GetAmbientOcclusionRays()) + " rays, radius " +
-      std::to_string(settings->GetAmbientOcclusionSteps()) + " x " +
-      std::to_string(settings->GetAmbientOcclusionStepSize()) + " voxels");
-  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
-  I.RunSSS = decide("sss", settings->GetSubsurfacePrimarySamples() > 0, anyKt,
-    "0 subsurface samples", "kt = 0 on every surface",
-    std::string(fastSSS ? "fast" : "accurate") + ", " +
-      std::to_string(settings->GetSubsurfacePrimarySamples()) + " x " +
-      std::to_string(settings->GetSubsurfaceSecondarySamples()) + " samples per iteration");
-  plan.push_back({ "composite", true,
-    settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY
-      ? "w = opacity of transmissive first surfaces, 1 on opaque ones"
-      : "w = Fresnel of transmissive first surfaces, 1 on opaque ones" });
-  {
-    std::ostringstream text, json;
-    json << "[";
-    for (size_t i = 0; i < plan.size(); ++i)
-    {
-      text << plan[i].Pass << ": " << (plan[i].Runs ? "runs" : "left out") << " ("
-           << plan[i].Reason << ")\n";
-      json << (i ? ", " : "") << "{\"pass\": \"" << plan[i].Pass
-           << "\", \"runs\": " << (plan[i].Runs ? "true" : "false") << ", \"reason\": \""
-           << plan[i].Reason << "\"}";
-    }
-    json << "]";
-    this->PlanDescription = text.str();
-    this->PlanJSON = json.str();
-  }
+                       : std::string("plain cell marching")),
+    this->FirstHitOnly);
+  I.RunDiffuse = plan.Diffuse;
+  I.RunSpecular = plan.Specular;
+  I.RunAO = plan.AO;
+  I.RunSSS = plan.SSS;
+  this->PlanDescription = plan.Text();
+  this->PlanJSON = plan.JSON();
 
   return true;
 }

@@ -40,7 +40,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <unistd.h>
 
 namespace
@@ -666,19 +665,7 @@ int main(int argc, char** argv)
     seconds = mapper->GetRenderTime();
     iterationsDone = mapper->GetIterationsRendered();
     planText = mapper->GetPlanDescription();
-    std::istringstream lines(planText);
-    std::string line;
-    planJson = nlohmann::json::array();
-    while (std::getline(lines, line))
-    {
-      const size_t colon = line.find(": ");
-      if (colon != std::string::npos)
-      {
-        const std::string rest = line.substr(colon + 2);
-        planJson.push_back({ { "pass", line.substr(0, colon) }, { "runs", rest.rfind("runs", 0) == 0 },
-          { "reason", rest } });
-      }
-    }
+    planJson = nlohmann::json::parse(mapper->GetPlanJSON());
   }
   else
   {

@@ -42,4 +42,72 @@ bool CheckScene(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfa
   }
   return true;
 }
+PassPlan PlanPasses(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
+  vtkMCVolumeRenderSettings* settings, const std::string& firstHit, bool firstHitOnly)
+{
+  bool anyKd = false, anyKs = false, anyKt = false;
+  for (const auto& s : surfaces)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      anyKd |= s->GetDiffuse()[c] > 0.0;
+      anyKs |= s->GetSpecular()[c] > 0.0;
+    }
+    anyKt |= s->IsTransmissive();
+  }
+  PassPlan plan;
+  auto decide = [&](const std::string& pass, bool wanted, bool needed, const std::string& off,
+                  const std::string& noNeed, const std::string& on) {
+    const bool runs = !firstHitOnly && wanted && needed;
+    plan.Steps.push_back({ pass, runs,
+      firstHitOnly ? "first-hit only render" : (!wanted ? off : (!needed ? noNeed : on)) });
+    return runs;
+  };
+  plan.Steps.push_back({ "first-hit", true, firstHit });
+  plan.Diffuse = decide("beauty.diffuse", settings->GetDiffuseSamples() > 0, anyKd,
+    "0 diffuse samples", "kd = 0 on every surface",
+    std::to_string(settings->GetDiffuseSamples()) + " samples per iteration");
+  plan.Specular = decide("beauty.specular", settings->GetSpecularSamples() > 0, anyKs,
+    "0 specular samples", "ks = 0 on every surface",
+    std::to_string(settings->GetSpecularSamples()) + " samples per iteration");
+  std::ostringstream ao;
+  ao << settings->GetAmbientOcclusionRays() << " rays, radius " << settings->GetAmbientOcclusionSteps()
+     << " x " << settings->GetAmbientOcclusionStepSize() << " voxels";
+  plan.AO = decide("ao", settings->GetAmbientOcclusionRays() > 0, true, "0 AO rays", "", ao.str());
+  const bool fast = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
+  plan.SSS = decide("sss", settings->GetSubsurfacePrimarySamples() > 0, anyKt,
+    "0 subsurface samples", "kt = 0 on every surface",
+    std::string(fast ? "fast" : "accurate") + ", " +
+      std::to_string(settings->GetSubsurfacePrimarySamples()) + " x " +
+      std::to_string(settings->GetSubsurfaceSecondarySamples()) + " samples per iteration");
+  plan.Steps.push_back({ "composite", true,
+    settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY
+      ? "w = opacity of transmissive first surfaces, 1 on opaque ones"
+      : "w = Fresnel of transmissive first surfaces, 1 on opaque ones" });
+  return plan;
+}
+
+std::string PassPlan::Text() const
+{
+  std::ostringstream text;
+  for (const Step& s : this->Steps)
+  {
+    text << s.Pass << ": " << (s.Runs ? "runs" : "left out") << " (" << s.Reason << ")\n";
+  }
+  return text.str();
+}
+
+std::string PassPlan::JSON() const
+{
+  std::ostringstream json;
+  json << "[";
+  for (size_t i = 0; i < this->Steps.size(); ++i)
+  {
+    json << (i ? ", " : "") << "{\"pass\": \"" << this->Steps[i].Pass
+         << "\", \"runs\": " << (this->Steps[i].Runs ? "true" : "false") << ", \"reason\": \""
+         << this->Steps[i].Reason << "\"}";
+  }
+  json << "]";
+  return json.str();
+}
 } // namespace mcv

@@ -1,5 +1,6 @@
-// mcvSceneCheck.h -- the scene checks both renderers make before any work (DESIGN 1.1-1.2): 1 to
-// 4 valid isosurfaces with isovalues inside the data range, valid settings. Internal; not wrapped.
+// mcvSceneCheck.h -- what both renderers decide before any work: the scene checks (DESIGN 1.1-1.2:
+// 1 to 4 valid isosurfaces with isovalues inside the data range, valid settings) and the plan of
+// passes (DESIGN 1.9). Internal; not wrapped.
 #ifndef mcvSceneCheck_h
 #define mcvSceneCheck_h
 
@@ -21,6 +22,26 @@ constexpr int kMaxSurfaces = 4;
 MCVOLUMERENDERINGCORE_EXPORT bool CheckScene(
   const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
   vtkMCVolumeRenderSettings* settings, const double* range, std::string& why);
+// The plan: which passes run and why each one runs or is left out (DESIGN 1.9).
+struct PassPlan
+{
+  struct Step
+  {
+    std::string Pass;
+    bool Runs;
+    std::string Reason;
+  };
+  std::vector<Step> Steps;
+  bool Diffuse = false, Specular = false, AO = false, SSS = false;
+  std::string Text() const; // "<pass>: runs (reason)" or "<pass>: left out (reason)" lines
+  std::string JSON() const; // [{"pass", "runs", "reason"}, ...]
+};
+
+// Plans from the materials and sample counts; `firstHit` describes the renderer's first-hit
+// method, and `firstHitOnly` leaves every Monte-Carlo pass out.
+MCVOLUMERENDERINGCORE_EXPORT PassPlan PlanPasses(
+  const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
+  vtkMCVolumeRenderSettings* settings, const std::string& firstHit, bool firstHitOnly);
 } // namespace mcv
 
 #endif

@@ -69,6 +69,8 @@ public:
 
   /// One line per pass: "<pass>: runs (...)" or "<pass>: left out (reason)", after a render.
   const char* GetPlanDescription() { return this->PlanDescription.c_str(); }
+  /// The plan as a JSON array of {"pass", "runs", "reason"} objects.
+  const char* GetPlanJSON() { return this->PlanJSON.c_str(); }
 
   /// Seconds of the last RenderLayers() (GPU work included: it reads the layers back).
   vtkGetMacro(RenderTime, double);
@@ -88,6 +90,7 @@ protected:
   int IterationsRendered = 0;
   double RenderTime = 0.0;
   std::string PlanDescription;
+  std::string PlanJSON;
 
 private:
   vtkMCVolumeMapper(const vtkMCVolumeMapper&) = delete;

@@ -126,6 +126,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   vtkMTimeType GridTime = 0;
   vtkSmartPointer<vtkTextureObject> VolumeTexture, EnvTexture, SigmaTexture;
   vtkMTimeType EnvTime = 0;
+  vtkMTimeType SigmaTime = 0;
+  double SigmaRange[2] = { 0.0, 0.0 };
   int EnvSize[2] = { 1, 1 };
   Targets FirstHit, Beauty[2], Occlusion[2], Subsurface[2], Composite;
   int Current = 0;
@@ -381,7 +383,6 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   }
   I.SurfaceCount = static_cast<int>(this->Isosurfaces.size());
   I.Surfaces = SurfaceUniforms();
-  bool anyKd = false, anyKs = false, anyKt = false;
   for (int k = 0; k < I.SurfaceCount; ++k)
   {
     vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
@@ -391,10 +392,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
       I.Surfaces.Kd[k][c] = static_cast<float>(s->GetDiffuse()[c]);
       I.Surfaces.Ks[k][c] = static_cast<float>(s->GetSpecular()[c]);
       I.Surfaces.Kt[k][c] = static_cast<float>(s->GetTransmission()[c]);
-      anyKd |= s->GetDiffuse()[c] > 0;
-      anyKs |= s->GetSpecular()[c] > 0;
     }
-    anyKt |= s->IsTransmissive();
     auto exponent = [](double e) { return e > 3.0e38 ? 3.0e38f : static_cast<float>(e); };
     I.Surfaces.S[k] = exponent(s->GetSpecularExponent());
     I.Surfaces.Q[k] = exponent(s->GetTransmissionExponent());
@@ -403,30 +401,18 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.Surfaces.Opacity[k] = static_cast<float>(s->GetOpacity());
     I.Surfaces.GradientScale[k] = static_cast<float>(s->GetSpecularExponentGradientScale());
   }
-  // The plan (DESIGN 1.9), as the reference makes it.
-  I.RunDiffuse = settings->GetDiffuseSamples() > 0 && anyKd;
-  I.RunSpecular = settings->GetSpecularSamples() > 0 && anyKs;
-  I.RunAO = settings->GetAmbientOcclusionRays() > 0;
-  I.RunSSS = settings->GetSubsurfacePrimarySamples() > 0 && anyKt;
+  // The plan (DESIGN 1.9), the reference's.
+  std::ostringstream firstHit;
+  firstHit << I.SurfaceCount << " surface(s), march step " << settings->GetStepFactor() << " voxel, "
+           << settings->GetBisectionSteps() << " bisections";
+  const mcv::PassPlan plan = mcv::PlanPasses(this->Isosurfaces, settings, firstHit.str(), false);
+  I.RunDiffuse = plan.Diffuse;
+  I.RunSpecular = plan.Specular;
+  I.RunAO = plan.AO;
+  I.RunSSS = plan.SSS;
   I.FastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
-  {
-    std::ostringstream plan;
-    plan << "first-hit: runs (" << I.SurfaceCount << " surface(s), march step "
-         << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections)\n";
-    plan << "beauty.diffuse: " << (I.RunDiffuse ? "runs" : "left out") << " ("
-         << (I.RunDiffuse ? std::to_string(settings->GetDiffuseSamples()) + " samples per iteration"
-                          : std::string(anyKd ? "0 diffuse samples" : "kd = 0 on every surface"))
-         << ")\n";
-    plan << "beauty.specular: " << (I.RunSpecular ? "runs" : "left out") << " ("
-         << (I.RunSpecular ? std::to_string(settings->GetSpecularSamples()) + " samples per iteration"
-                           : std::string(anyKs ? "0 specular samples" : "ks = 0 on every surface"))
-         << ")\n";
-    plan << "ao: " << (I.RunAO ? "runs" : "left out (0 AO rays)") << "\n";
-    plan << "sss: " << (I.RunSSS ? std::string("runs (") + (I.FastSSS ? "fast" : "accurate") + ")"
-                                 : std::string("left out (") + (anyKt ? "0 subsurface samples" : "kt = 0 on every surface") + ")")
-         << "\ncomposite: runs\n";
-    this->PlanDescription = plan.str();
-  }
+  this->PlanDescription = plan.Text();
+  this->PlanJSON = plan.JSON();
 
   // Environment.
   vtkMCVolumeEnvironment* env = this->Environment;
@@ -453,8 +439,10 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   // Attenuation: a constant, or sigma(s) tabulated over the data range.
   I.AttenuationTF = settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
   I.Sigma = static_cast<float>(settings->Extinction(0.0));
-  if (I.AttenuationTF)
+  if (I.AttenuationTF && (!I.SigmaTexture || settings->GetMTime() != I.SigmaTime ||
+                           I.Grid.Range[0] != I.SigmaRange[0] || I.Grid.Range[1] != I.SigmaRange[1]))
   {
+    // Uploaded when the transfer function or the data range changes, not every frame.
     std::vector<float> table(4096);
     for (size_t i = 0; i < table.size(); ++i)
     {
@@ -466,8 +454,11 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.SigmaSize = static_cast<int>(table.size());
     I.SigmaMin = static_cast<float>(range[0]);
     I.SigmaScale = range[1] > range[0] ? static_cast<float>((table.size() - 1) / (range[1] - range[0])) : 0.0f;
+    I.SigmaTime = settings->GetMTime();
+    I.SigmaRange[0] = range[0];
+    I.SigmaRange[1] = range[1];
   }
-  else
+  else if (!I.AttenuationTF)
   {
     I.SigmaTexture = nullptr;
   }
