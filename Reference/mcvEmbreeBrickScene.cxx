@@ -84,6 +84,15 @@ struct EmbreeBrickScene::Internals
     return t0 < t1;
   }
 
+  // The first crossing inside brick `primID` within the query's interval.
+  bool CrossBrick(unsigned int primID, const QueryContext& q, Crossing& c) const
+  {
+    const Brick& brick = this->Bricks[primID];
+    double t0, t1;
+    return this->Clip(brick, q, t0, t1) &&
+      this->Volume->FirstCrossingInCells(q.IndexRay, t0, t1, brick.Lo, brick.Hi, this->Surfaces, c);
+  }
+
   static void Bounds(const RTCBoundsFunctionArguments* args)
   {
     const auto* self = static_cast<const Internals*>(args->geometryUserPtr);
@@ -105,12 +114,8 @@ struct EmbreeBrickScene::Internals
     }
     const auto* self = static_cast<const Internals*>(args->geometryUserPtr);
     auto* q = reinterpret_cast<QueryContext*>(args->context);
-    double t0, t1;
     Crossing c;
-    if (!self->Clip(self->Bricks[args->primID], *q, t0, t1) ||
-      !self->Volume->FirstCrossingInCells(q->IndexRay, t0, t1, self->Bricks[args->primID].Lo,
-        self->Bricks[args->primID].Hi, self->Surfaces, c) ||
-      !(c.T < q->TBest))
+    if (!self->CrossBrick(args->primID, *q, c) || !(c.T < q->TBest))
     {
       return;
     }
@@ -135,11 +140,8 @@ struct EmbreeBrickScene::Internals
     }
     const auto* self = static_cast<const Internals*>(args->geometryUserPtr);
     auto* q = reinterpret_cast<QueryContext*>(args->context);
-    double t0, t1;
     Crossing c;
-    if (self->Clip(self->Bricks[args->primID], *q, t0, t1) &&
-      self->Volume->FirstCrossingInCells(q->IndexRay, t0, t1, self->Bricks[args->primID].Lo,
-        self->Bricks[args->primID].Hi, self->Surfaces, c))
+    if (self->CrossBrick(args->primID, *q, c))
     {
       q->Best = c;
       reinterpret_cast<RTCRay*>(args->ray)->tfar = -std::numeric_limits<float>::infinity();
