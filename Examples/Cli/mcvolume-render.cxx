@@ -24,6 +24,7 @@
 #include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkOpenGLRenderWindow.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTrivialProducer.h"
@@ -128,22 +129,33 @@ struct ProgressBar
   }
 };
 
-// Whether an OpenGL 3.2 context can be made here; why not otherwise. With an X-only VTK a
-// missing DISPLAY is checked first, since opening it would abort.
-bool GPUAvailable(std::string& why)
+// Opens the offscreen window the GPU mapper renders in, or says why there is none. The same
+// window then serves the render: a second X connection right after closing one has failed under
+// Xvfb, and VTK aborts the process when a connection fails. With an X-only VTK a missing DISPLAY
+// is checked first for the same reason.
+vtkSmartPointer<vtkRenderWindow> OpenGPUWindow(int width, int height, std::string& why)
 {
-  vtkNew<vtkRenderWindow> probe;
-  if (std::string(probe->GetClassName()) == "vtkXOpenGLRenderWindow" && !std::getenv("DISPLAY"))
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  if (std::string(window->GetClassName()) == "vtkXOpenGLRenderWindow" && !std::getenv("DISPLAY"))
   {
     why = "no X display (DISPLAY is unset)";
-    return false;
+    return nullptr;
   }
-  if (!probe->SupportsOpenGL())
+  window->SetOffScreenRendering(1);
+  window->SetSize(width, height);
+  window->Render();
+  int major = 0, minor = 0;
+  auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+  if (gl)
+  {
+    gl->GetOpenGLVersion(major, minor);
+  }
+  if (major * 10 + minor < 32)
   {
     why = "no OpenGL 3.2 context could be created";
-    return false;
+    return nullptr;
   }
-  return true;
+  return window;
 }
 
 // Figures of a layer set that both renderers' reports share: the estimated RMS error of each
@@ -571,7 +583,9 @@ int main(int argc, char** argv)
 
   // ---- render --------------------------------------------------------------------------------
   std::string noGPU;
-  const bool useGPU = renderer != "reference" && GPUAvailable(noGPU);
+  vtkSmartPointer<vtkRenderWindow> window =
+    renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
+  const bool useGPU = window != nullptr;
   if (renderer == "gpu" && !useGPU)
   {
     return Fail(2, "--renderer gpu: " + noGPU);
@@ -629,9 +643,6 @@ int main(int argc, char** argv)
   nlohmann::json planJson;
   if (useGPU)
   {
-    vtkNew<vtkRenderWindow> window;
-    window->SetOffScreenRendering(1);
-    window->SetSize(scene.Width, scene.Height);
     vtkNew<vtkRenderer> viewport;
     window->AddRenderer(viewport);
     viewport->SetActiveCamera(camera);

@@ -191,9 +191,7 @@ TEST(GPUMapper, RealScansAgainstTheReference)
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
 {
   auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(40, 40);
+  vtkRenderWindow* window = SharedWindow(40, 40);
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(0, 0, 0);
   window->AddRenderer(renderer);
@@ -234,8 +232,7 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   window->Render();
   EXPECT_EQ(mapper->GetIterationsRendered(), 1);
 
-  // Bad input, in the same window (a second X connection right after a window closes has been
-  // seen to fail under Xvfb): a clear error, no crash, and the mapper recovers.
+  // Bad input: a clear error, no crash, and the mapper recovers.
   vtkNew<vtkMCVolumeMapper> bad;
   vtkNew<vtkVolume> badActor;
   badActor->SetMapper(bad);

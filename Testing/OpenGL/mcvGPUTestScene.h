@@ -7,20 +7,34 @@
 
 #include "vtkMCVolumeMapper.h"
 #include "vtkRenderWindow.h"
+#include "vtkRendererCollection.h"
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
 
 namespace mcvtest
 {
+// One offscreen window for the whole test process, resized per use: opening a second X
+// connection right after closing one has failed under Xvfb, and VTK aborts when it does.
+inline vtkRenderWindow* SharedWindow(int width, int height)
+{
+  static vtkSmartPointer<vtkRenderWindow> window;
+  if (!window)
+  {
+    window = vtkSmartPointer<vtkRenderWindow>::New();
+    window->SetOffScreenRendering(1);
+  }
+  window->GetRenderers()->RemoveAllItems();
+  window->SetSize(width, height);
+  return window;
+}
+
 // The GPU mapper's layers for the reference renderer `ref`'s scene (input, camera, surfaces,
 // settings and environment shared), rendered in a window of the reference's image size.
 inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* ref, int iterations,
   unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr)
 {
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
   int* size = ref->GetImageSize();
-  window->SetSize(size[0], size[1]);
+  vtkRenderWindow* window = SharedWindow(size[0], size[1]);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
   renderer->SetActiveCamera(ref->GetCamera());
