@@ -180,17 +180,25 @@ bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& iso
   s.Bricks.clear();
   const int* dims = volume.Dimensions();
   int bricks[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    bricks[a] = (dims[a] - 1 + kBrickCells - 1) / kBrickCells;
-  }
+  std::vector<float> ranges;
+  volume.BrickRanges(kBrickCells, bricks, ranges);
   s.TotalBricks = static_cast<long>(bricks[0]) * bricks[1] * bricks[2];
+  size_t n = 0;
   for (int bz = 0; bz < bricks[2]; ++bz)
   {
     for (int by = 0; by < bricks[1]; ++by)
     {
-      for (int bx = 0; bx < bricks[0]; ++bx)
+      for (int bx = 0; bx < bricks[0]; ++bx, n += 2)
       {
+        bool active = false;
+        for (int k = 0; k < isovalues.Count; ++k)
+        {
+          active |= ranges[n] < isovalues.Values[k] && ranges[n + 1] >= isovalues.Values[k];
+        }
+        if (!active)
+        {
+          continue;
+        }
         Brick b;
         const int index[3] = { bx, by, bz };
         for (int a = 0; a < 3; ++a)
@@ -198,17 +206,7 @@ bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& iso
           b.Lo[a] = index[a] * kBrickCells;
           b.Hi[a] = std::min(b.Lo[a] + kBrickCells, dims[a] - 1);
         }
-        float lo, hi;
-        volume.CellRange(b.Lo, b.Hi, lo, hi);
-        bool active = false;
-        for (int k = 0; k < isovalues.Count; ++k)
-        {
-          active |= lo < isovalues.Values[k] && hi >= isovalues.Values[k];
-        }
-        if (active)
-        {
-          s.Bricks.push_back(b);
-        }
+        s.Bricks.push_back(b);
       }
     }
   }

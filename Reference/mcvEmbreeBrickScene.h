@@ -17,7 +17,7 @@ namespace mcvref
 class EmbreeBrickScene
 {
 public:
-  static constexpr int kBrickCells = 8;
+  static constexpr int kBrickCells = mcv::kBrickCells;
 
   EmbreeBrickScene();
   ~EmbreeBrickScene();

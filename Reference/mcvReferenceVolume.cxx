@@ -316,24 +316,6 @@ bool ReferenceVolume::FirstCrossing(const Ray& ray, double t0, double t1,
     ray, std::max(t0, b0), std::min(t1, b1), lo, hi, isovalues, crossing);
 }
 
-void ReferenceVolume::CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const
-{
-  minimum = std::numeric_limits<float>::infinity();
-  maximum = -minimum;
-  for (int k = lo[2]; k <= hi[2]; ++k)
-  {
-    for (int j = lo[1]; j <= hi[1]; ++j)
-    {
-      for (int i = lo[0]; i <= hi[0]; ++i)
-      {
-        const float v = this->Voxel(i, j, k);
-        minimum = std::min(minimum, v);
-        maximum = std::max(maximum, v);
-      }
-    }
-  }
-}
-
 void ReferenceVolume::SetExtinction(vtkMCVolumeRenderSettings* settings)
 {
   if (settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT)

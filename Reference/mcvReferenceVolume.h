@@ -92,9 +92,6 @@ public:
   void SetExtinction(vtkMCVolumeRenderSettings* settings);
   double OpticalDepth(const Ray& ray, double t0, double t1) const;
 
-  // Lower and upper value over the voxels of a block of cells [lo, hi) (its corners included).
-  void CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const;
-
 private:
   double Extinction(double s) const;
 

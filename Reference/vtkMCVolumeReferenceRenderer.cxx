@@ -1,6 +1,7 @@
 #include "vtkMCVolumeReferenceRenderer.h"
 
 #include "mcvEmbreeBrickScene.h"
+#include "mcvLayerStatistics.h"
 #include "mcvReferenceVolume.h"
 #include "mcvSceneCheck.h"
 #include "mcvShading.h"
@@ -115,7 +116,6 @@ struct vtkMCVolumeReferenceRenderer::Internals
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
   std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
   std::map<std::string, double> PassTimes;
-  std::map<std::string, double> Errors;
 
   int Width = 0, Height = 0;
   unsigned Seed = 0;
@@ -557,8 +557,7 @@ double vtkMCVolumeReferenceRenderer::GetPassTime(const char* pass)
 
 double vtkMCVolumeReferenceRenderer::GetEstimatedRMSError(const char* layer)
 {
-  auto it = this->Impl->Errors.find(layer ? layer : "");
-  return it == this->Impl->Errors.end() ? -1.0 : it->second;
+  return mcv::EstimatedRMSError(this->GetOutput(), layer);
 }
 
 int vtkMCVolumeReferenceRenderer::FillInputPortInformation(int, vtkInformation* info)
@@ -817,7 +816,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
   vtkFloatArray* compositeVar = anyMC ? addArray("composite.var", 3) : nullptr;
   pd->SetActiveScalars("composite");
 
-  std::map<std::string, double> sumVar;
   const bool opacityWeight =
     settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
   const bool showBackground = settings->GetShowBackground();
@@ -828,7 +826,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
                             static_cast<float>(v.z) }.data());
     }
   };
-  auto mean3 = [](const dvec3& v) { return (v.x + v.y + v.z) / 3.0; };
   for (int p = 0; p < pixels; ++p)
   {
     const PixelHit& hit = I.Hits[p];
@@ -869,7 +866,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       beautyVar += I.Diffuse[p].VarianceOfMean();
       put3(diffuse, p, I.Diffuse[p].Mean);
       put3(diffuseVar, p, I.Diffuse[p].VarianceOfMean());
-      sumVar["beauty.diffuse"] += mean3(I.Diffuse[p].VarianceOfMean());
     }
     if (runSpecular)
     {
@@ -877,7 +873,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       beautyVar += I.Specular[p].VarianceOfMean();
       put3(specular, p, I.Specular[p].Mean);
       put3(specularVar, p, I.Specular[p].VarianceOfMean());
-      sumVar["beauty.specular"] += mean3(I.Specular[p].VarianceOfMean());
     }
     if (runAO)
     {
@@ -890,7 +885,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       const double len = glm::length(I.Bent[p].Mean);
       put3(bent, p, len > 0.0 ? I.Bent[p].Mean / len : ToDouble(hit.Normal));
       put3(bentVar, p, len > 0.0 ? I.Bent[p].VarianceOfMean() / (len * len) : dvec3(0.0));
-      sumVar["ao"] += aoV;
     }
     if (runSSS)
     {
@@ -898,7 +892,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       sssV = I.Subsurface[p].VarianceOfMean();
       put3(sss, p, sssMean);
       put3(sssVar, p, sssV);
-      sumVar["sss"] += mean3(sssV);
     }
     const double w = m.Transmissive ? (opacityWeight ? m.Opacity : F) : 1.0;
     const mcv::vec3 c = mcv::mcvComposite(ToFloat(beauty), static_cast<float>(aoMean), ToFloat(sssMean),
@@ -909,14 +902,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
     const dvec3 cv = w * w * (aoMean * aoMean * beautyVar + beauty * beauty * aoV) +
       (1.0 - w) * (1.0 - w) * sssV;
     put3(compositeVar, p, cv);
-    sumVar["composite"] += mean3(cv);
-  }
-  if (this->HitPixels > 0)
-  {
-    for (const auto& kv : sumVar)
-    {
-      I.Errors[kv.first] = std::sqrt(kv.second / static_cast<double>(this->HitPixels));
-    }
   }
   I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - compositeStart).count();
 }
@@ -930,7 +915,6 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   vtkImageData* output = vtkImageData::GetData(outputVector);
   vtkMCVolumeRenderSettings* settings = this->Settings;
   I.PassTimes.clear();
-  I.Errors.clear();
   this->IterationsRendered = 0;
 
   if (!this->Prepare(input))

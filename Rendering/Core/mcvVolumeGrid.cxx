@@ -64,6 +64,7 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
       " (uint8, int8, uint16, int16, int32, float or double)";
     return false;
   }
+  this->ScalarType = scalars->GetDataType();
   image->GetDimensions(this->Dims);
   if (this->Dims[0] < 2 || this->Dims[1] < 2 || this->Dims[2] < 2)
   {
@@ -153,6 +154,51 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
   this->GradientToWorld = glm::transpose(this->InverseLinear);
   this->MinSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
   return true;
+}
+
+void VolumeGrid::CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const
+{
+  minimum = std::numeric_limits<float>::infinity();
+  maximum = -minimum;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (int j = lo[1]; j <= hi[1]; ++j)
+    {
+      const float* row = this->Values.data() + (static_cast<size_t>(k) * this->Dims[1] + j) * this->Dims[0];
+      for (int i = lo[0]; i <= hi[0]; ++i)
+      {
+        minimum = std::min(minimum, row[i]);
+        maximum = std::max(maximum, row[i]);
+      }
+    }
+  }
+}
+
+void VolumeGrid::BrickRanges(int cells, int counts[3], std::vector<float>& minmax) const
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    counts[a] = (this->Dims[a] - 1 + cells - 1) / cells;
+  }
+  minmax.resize(2 * static_cast<size_t>(counts[0]) * counts[1] * counts[2]);
+  size_t n = 0;
+  for (int bz = 0; bz < counts[2]; ++bz)
+  {
+    for (int by = 0; by < counts[1]; ++by)
+    {
+      for (int bx = 0; bx < counts[0]; ++bx, n += 2)
+      {
+        const int index[3] = { bx, by, bz };
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = index[a] * cells;
+          hi[a] = std::min(lo[a] + cells, this->Dims[a] - 1);
+        }
+        this->CellRange(lo, hi, minmax[n], minmax[n + 1]);
+      }
+    }
+  }
 }
 
 } // namespace mcv

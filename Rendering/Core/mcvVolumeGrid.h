@@ -16,6 +16,10 @@ class vtkMatrix4x4;
 
 namespace mcv
 {
+// Cells per brick edge of the empty-space grids (the reference's Embree bricks, the GPU's
+// min/max texture): small enough to hug a skull, large enough that a ray crosses few bricks.
+constexpr int kBrickCells = 8;
+
 struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
 {
   // Copies the scalars to floats and computes the maps. Fails, naming the problem, on anything
@@ -23,7 +27,17 @@ struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
   // along an axis, non-positive spacing, NaN or infinite voxels, a singular matrix.
   bool Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
 
+  // The minimum and maximum voxel over the cells with lower corners lo..hi (inclusive voxel
+  // range [lo, hi]): every point of the trilinear field in those cells lies between them.
+  void CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const;
+
+  // Value ranges of bricks of `cells`^3 cells (the last brick along an axis may be smaller):
+  // counts[a] bricks per axis, two floats (min, max) per brick, x fastest. Both renderers skip a
+  // brick whose range cannot contain a change of inside-ness.
+  void BrickRanges(int cells, int counts[3], std::vector<float>& minmax) const;
+
   int Dims[3] = { 0, 0, 0 };
+  int ScalarType = 0;         // the input's VTK scalar type; Values hold it exactly up to 16 bits
   std::vector<float> Values; // x fastest
   double Range[2] = { 0.0, 0.0 };
   double MinSpacing = 1.0;

@@ -1,5 +1,7 @@
 #include "vtkMCVolumeMapper.h"
 
+#include "mcvLayerStatistics.h"
+
 #include "vtkImageData.h"
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeIsosurface.h"
@@ -101,11 +103,23 @@ void vtkMCVolumeMapper::Render(vtkRenderer*, vtkVolume*)
                 "and initialise it (vtk_module_autoinit, or import mcvolume in Python).");
 }
 
+double vtkMCVolumeMapper::GetPassTime(const char* pass)
+{
+  auto it = this->PassTimes.find(pass ? pass : "");
+  return it == this->PassTimes.end() ? 0.0 : it->second;
+}
+
+double vtkMCVolumeMapper::GetEstimatedRMSError(const char* layer)
+{
+  return mcv::EstimatedRMSError(this->Layers, layer);
+}
+
 void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Settings: " << this->Settings.GetPointer() << "\n";
   os << indent << "Environment: " << this->Environment.GetPointer() << "\n";
   os << indent << "Isosurfaces: " << this->Isosurfaces.size() << "\n";
+  os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";
 }

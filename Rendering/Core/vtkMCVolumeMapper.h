@@ -21,6 +21,7 @@
 #include "vtkSmartPointer.h"
 #include "vtkVolumeMapper.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,14 @@ public:
   vtkMCVolumeIsosurface* GetIsosurface(int k);
   ///@}
 
+  ///@{
+  /// Jump over bricks of 8^3 cells whose value range holds no change of inside-ness (default on).
+  /// The hits are those of the plain march; off only to measure what skipping saves.
+  vtkSetMacro(EmptySpaceSkipping, bool);
+  vtkGetMacro(EmptySpaceSkipping, bool);
+  vtkBooleanMacro(EmptySpaceSkipping, bool);
+  ///@}
+
   /// Renders `iterations` progressive iterations of every pass of the plan for the renderer's
   /// camera and size, from scratch, and keeps every layer for GetLayers(). Returns false (and
   /// reports a VTK error) when it cannot. The base class has no GPU and always fails.
@@ -74,6 +83,12 @@ public:
 
   /// Seconds of the last RenderLayers() (GPU work included: it reads the layers back).
   vtkGetMacro(RenderTime, double);
+  /// Seconds a pass took in the last RenderLayers(), summed over its iterations: "first-hit",
+  /// "beauty", "ao", "sss", "composite" (the reference's names); 0 for a pass that did not run.
+  double GetPassTime(const char* pass);
+  /// Estimated RMS error of a Monte-Carlo layer of GetLayers() ("beauty.diffuse", "ao",
+  /// "composite", ...): sqrt(mean over hit pixels of its variance of the mean); -1 if absent.
+  double GetEstimatedRMSError(const char* layer);
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
 
@@ -87,8 +102,10 @@ protected:
   vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
   std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
   vtkSmartPointer<vtkImageData> Layers;
+  bool EmptySpaceSkipping = true;
   int IterationsRendered = 0;
   double RenderTime = 0.0;
+  std::map<std::string, double> PassTimes;
   std::string PlanDescription;
   std::string PlanJSON;
 

@@ -47,6 +47,42 @@ double vtkMCVolumeRenderSettings::Extinction(double scalar)
   return -std::log1p(-alpha) / this->AttenuationUnitDistance;
 }
 
+void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
+{
+  if (!source || source == this)
+  {
+    return;
+  }
+  this->Estimator = source->Estimator;
+  this->LobeThreshold = source->LobeThreshold;
+  this->StepFactor = source->StepFactor;
+  this->BisectionSteps = source->BisectionSteps;
+  this->Seed = source->Seed;
+  this->DiffuseSamples = source->DiffuseSamples;
+  this->SpecularSamples = source->SpecularSamples;
+  this->AmbientOcclusionRays = source->AmbientOcclusionRays;
+  this->AmbientOcclusionSteps = source->AmbientOcclusionSteps;
+  this->AmbientOcclusionStepSize = source->AmbientOcclusionStepSize;
+  this->SubsurfaceMode = source->SubsurfaceMode;
+  this->SubsurfacePrimarySamples = source->SubsurfacePrimarySamples;
+  this->SubsurfaceSecondarySamples = source->SubsurfaceSecondarySamples;
+  this->CompositeWeight = source->CompositeWeight;
+  this->ShowBackground = source->ShowBackground;
+  this->AttenuationMode = source->AttenuationMode;
+  this->Transmittance = source->Transmittance;
+  this->AttenuationUnitDistance = source->AttenuationUnitDistance;
+  this->ScalarOpacity = nullptr;
+  if (source->ScalarOpacity)
+  {
+    this->ScalarOpacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
+    this->ScalarOpacity->DeepCopy(source->ScalarOpacity);
+  }
+  this->Iterations = source->Iterations;
+  this->TimeBudget = source->TimeBudget;
+  this->NumberOfThreads = source->NumberOfThreads;
+  this->Modified();
+}
+
 bool vtkMCVolumeRenderSettings::Validate(std::string& why)
 {
   if (this->AttenuationMode == ATTENUATION_TRANSFER_FUNCTION &&

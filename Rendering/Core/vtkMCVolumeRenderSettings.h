@@ -163,6 +163,10 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  /// Copies every setting; the scalar opacity function is deep-copied, so the two objects can
+  /// then be changed independently (e.g. the reference's settings handed to a GPU mapper).
+  void DeepCopy(vtkMCVolumeRenderSettings* source);
+
   /// Extinction sigma(s) per unit world length for a data value, by the attenuation mode.
   double Extinction(double scalar);
 

@@ -28,6 +28,6 @@ vtk_object_factory_configure(
 vtk_module_add_module(MCVolume::RenderingOpenGL2
   CLASSES vtkOpenGLMCVolumeMapper
   SOURCES ${mcv_factory_source}
-  PRIVATE_HEADERS ${mcv_factory_header} ${mcv_shader_header})
+  PRIVATE_HEADERS ${mcv_factory_header} ${mcv_shader_header} mcvShaderKey.h)
 vtk_module_include(MCVolume::RenderingOpenGL2 PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 vtk_module_link(MCVolume::RenderingOpenGL2 PRIVATE MCVolume::Shading)

@@ -2,6 +2,7 @@
 
 #include "mcvShaderSources.h"
 #include "mcvSceneCheck.h"
+#include "mcvShaderKey.h"
 #include "mcvShading.h"
 #include "mcvVolumeGrid.h"
 
@@ -124,7 +125,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::VolumeGrid Grid;
   vtkImageData* GridInput = nullptr;
   vtkMTimeType GridTime = 0;
-  vtkSmartPointer<vtkTextureObject> VolumeTexture, EnvTexture, SigmaTexture;
+  vtkSmartPointer<vtkTextureObject> VolumeTexture, BrickTexture, EnvTexture, SigmaTexture;
+  int Texel = mcv::ShaderKey::TEXEL_FLOAT;
   vtkMTimeType EnvTime = 0;
   vtkMTimeType SigmaTime = 0;
   double SigmaRange[2] = { 0.0, 0.0 };
@@ -135,6 +137,22 @@ struct vtkOpenGLMCVolumeMapper::Internals
   std::string SceneKey;
   std::string ShaderKey;
   std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
+  std::map<std::string, double>* PassTimes = nullptr; // set while RenderLayers times its passes
+
+  template <typename Pass>
+  void Timed(const char* name, Pass&& pass)
+  {
+    if (!this->PassTimes)
+    {
+      pass();
+      return;
+    }
+    glFinish();
+    const auto start = std::chrono::steady_clock::now();
+    pass();
+    glFinish();
+    (*this->PassTimes)[name] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
 
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false, FastSSS = false;
   int EnvMode = 0;
@@ -175,11 +193,69 @@ struct vtkOpenGLMCVolumeMapper::Internals
     return program;
   }
 
+  // The volume as a 3D texture of its native precision: 8/16-bit integers as integer texels
+  // (exact, half or a quarter of float's memory), everything else as float; and the bricks'
+  // value ranges for empty-space skipping.
+  bool UploadVolume(std::string& why)
+  {
+    this->VolumeTexture = vtkSmartPointer<vtkTextureObject>::New();
+    this->VolumeTexture->SetContext(this->Window);
+    const int* dims = this->Grid.Dims;
+    const size_t count = this->Grid.Values.size();
+    bool ok = false;
+    auto upload = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType) {
+      std::vector<decltype(typed)> texels(count);
+      std::transform(this->Grid.Values.begin(), this->Grid.Values.end(), texels.begin(),
+        [](float v) { return static_cast<decltype(typed)>(v); });
+      this->VolumeTexture->SetInternalFormat(internalFormat);
+      this->VolumeTexture->SetFormat(GL_RED_INTEGER);
+      this->VolumeTexture->SetDataType(glType);
+      ok = this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, vtkType, texels.data());
+    };
+    switch (this->Grid.ScalarType)
+    {
+      case VTK_UNSIGNED_CHAR:
+        this->Texel = mcv::ShaderKey::TEXEL_UNSIGNED;
+        upload(std::uint8_t(), VTK_UNSIGNED_CHAR, GL_R8UI, GL_UNSIGNED_BYTE);
+        break;
+      case VTK_SIGNED_CHAR:
+      case VTK_CHAR:
+        this->Texel = mcv::ShaderKey::TEXEL_SIGNED;
+        upload(std::int8_t(), VTK_SIGNED_CHAR, GL_R8I, GL_BYTE);
+        break;
+      case VTK_UNSIGNED_SHORT:
+        this->Texel = mcv::ShaderKey::TEXEL_UNSIGNED;
+        upload(std::uint16_t(), VTK_UNSIGNED_SHORT, GL_R16UI, GL_UNSIGNED_SHORT);
+        break;
+      case VTK_SHORT:
+        this->Texel = mcv::ShaderKey::TEXEL_SIGNED;
+        upload(std::int16_t(), VTK_SHORT, GL_R16I, GL_SHORT);
+        break;
+      default:
+        this->Texel = mcv::ShaderKey::TEXEL_FLOAT;
+        ok = this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, this->Grid.Values.data());
+    }
+    int bricks[3];
+    std::vector<float> ranges;
+    this->Grid.BrickRanges(mcv::kBrickCells, bricks, ranges);
+    this->BrickTexture = vtkSmartPointer<vtkTextureObject>::New();
+    this->BrickTexture->SetContext(this->Window);
+    ok = ok && this->BrickTexture->Create3DFromRaw(bricks[0], bricks[1], bricks[2], 2, VTK_FLOAT, ranges.data());
+    if (!ok)
+    {
+      why = "the 3D textures could not be created (out of GPU memory?)";
+      this->VolumeTexture = nullptr;
+      this->BrickTexture = nullptr;
+    }
+    return ok;
+  }
+
   void SetCommon(vtkShaderProgram* p)
   {
     const float dims[3] = { static_cast<float>(this->Grid.Dims[0]), static_cast<float>(this->Grid.Dims[1]),
       static_cast<float>(this->Grid.Dims[2]) };
     p->SetUniform3f("uDimensions", dims);
+    p->SetUniformi("uBrickCells", mcv::kBrickCells);
     vtkNew<vtkMatrix3x3> w2i, g2w;
     for (int r = 0; r < 3; ++r)
     {
@@ -261,6 +337,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   void BindVolume(vtkShaderProgram* p, Bindings& b)
   {
     b.Add(p, "uVolume", this->VolumeTexture);
+    b.Add(p, "uBrickRange", this->BrickTexture);
     if (this->EnvTexture)
     {
       b.Add(p, "uEnvMap", this->EnvTexture);
@@ -300,7 +377,7 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   {
     t->Release(window);
   }
-  for (auto* tex : { &I.VolumeTexture, &I.EnvTexture, &I.SigmaTexture })
+  for (auto* tex : { &I.VolumeTexture, &I.BrickTexture, &I.EnvTexture, &I.SigmaTexture })
   {
     if (*tex)
     {
@@ -363,13 +440,9 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
                                      << " exceeds this GPU's 3D texture size of " << max3D << ".");
       return false;
     }
-    I.VolumeTexture = vtkSmartPointer<vtkTextureObject>::New();
-    I.VolumeTexture->SetContext(window);
-    if (!I.VolumeTexture->Create3DFromRaw(I.Grid.Dims[0], I.Grid.Dims[1], I.Grid.Dims[2], 1, VTK_FLOAT,
-          I.Grid.Values.data()))
+    if (!I.UploadVolume(why))
     {
-      vtkErrorMacro("Input volume: the 3D texture could not be created (out of GPU memory?).");
-      I.VolumeTexture = nullptr;
+      vtkErrorMacro("Input volume: " << why);
       return false;
     }
     I.GridInput = input;
@@ -501,13 +574,18 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   I.MinGradient = static_cast<float>(1e-9 * (range[1] - range[0]) / minSpacing);
 
   // Shader key: booleans and small enums only; continuous values are uniforms.
-  std::ostringstream key;
-  key << "#define MCV_SURFACES " << I.SurfaceCount << "\n#define MCV_ENVIRONMENT " << I.EnvMode
-      << "\n#define MCV_ATTENUATION_TF " << (I.AttenuationTF ? 1 : 0) << "\n#define MCV_SSS_FAST "
-      << (I.FastSSS ? 1 : 0) << "\n#define MCV_RUN_DIFFUSE " << (I.RunDiffuse ? 1 : 0)
-      << "\n#define MCV_RUN_SPECULAR " << (I.RunSpecular ? 1 : 0) << "\n#define MCV_RUN_AO "
-      << (I.RunAO ? 1 : 0) << "\n#define MCV_RUN_SSS " << (I.RunSSS ? 1 : 0) << "\n";
-  I.ShaderKey = key.str();
+  mcv::ShaderKey key;
+  key.Surfaces = I.SurfaceCount;
+  key.Environment = I.EnvMode;
+  key.AttenuationTF = I.AttenuationTF;
+  key.FastSSS = I.FastSSS;
+  key.RunDiffuse = I.RunDiffuse;
+  key.RunSpecular = I.RunSpecular;
+  key.RunAO = I.RunAO;
+  key.RunSSS = I.RunSSS;
+  key.Texel = I.Texel;
+  key.SkipEmpty = this->EmptySpaceSkipping;
+  I.ShaderKey = key.Defines();
 
   // Targets; unused ones are not allocated.
   I.Width = width;
@@ -702,7 +780,7 @@ void vtkOpenGLMCVolumeMapper::RestartAccumulation()
 {
   Internals& I = *this->Impl;
   this->IterationsRendered = 0;
-  this->RenderFirstHit();
+  I.Timed("first-hit", [&] { this->RenderFirstHit(); });
   I.Current = 0;
   for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
   {
@@ -720,15 +798,15 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
   I.Iteration = this->IterationsRendered;
   if (I.RunDiffuse || I.RunSpecular)
   {
-    this->RenderBeauty();
+    I.Timed("beauty", [&] { this->RenderBeauty(); });
   }
   if (I.RunAO)
   {
-    this->RenderAmbientOcclusion();
+    I.Timed("ao", [&] { this->RenderAmbientOcclusion(); });
   }
   if (I.RunSSS)
   {
-    this->RenderSubsurface();
+    I.Timed("sss", [&] { this->RenderSubsurface(); });
   }
   I.Current = 1 - I.Current;
   ++this->IterationsRendered;
@@ -750,12 +828,16 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   Internals& I = *this->Impl;
   {
     PassState state(I.Window->GetState());
+    // Offline, each pass is timed to its end (glFinish), which costs little next to the readback.
+    this->PassTimes.clear();
+    I.PassTimes = &this->PassTimes;
     this->RestartAccumulation();
     for (int it = 0; it < std::max(1, iterations); ++it)
     {
       this->RenderIteration();
     }
-    this->RenderComposite();
+    I.Timed("composite", [&] { this->RenderComposite(); });
+    I.PassTimes = nullptr;
     this->ReadLayers();
   }
   const GLenum error = glGetError();

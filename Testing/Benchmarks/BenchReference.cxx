@@ -1,10 +1,13 @@
-// mcvolume-bench -- speed of the CPU reference on a real scan, printed with ratios against a
-// peer measured in the same run (never asserted: machines are noisy).
+// mcvolume-bench -- speed of both renderers on a real scan, printed with ratios against a peer
+// measured in the same run (never asserted: machines are noisy).
 //
 //   1. First-hit pass of CThead (skin 700, bone 1700) at 512 x 512: Embree's brick grid against
 //      plain marching through every cell with the same exact intersector.
 //   2. The paper's preview and final presets (Table 1) on CThead under grace.hdr at 512 x 512:
 //      seconds per pass, samples per second, and the composite's estimated RMS error.
+//   3. With a display: the GPU mapper's first hit against vtkGPUVolumeRayCastMapper (isosurface,
+//      shaded) on the same context, with and without empty-space skipping, and the same presets
+//      pass by pass.
 //
 // Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final]
 #include "vtkCamera.h"
@@ -19,10 +22,11 @@
 #include "vtkNew.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkContourValues.h"
+#include "vtkDataArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
-#include "vtkImageData.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTrivialProducer.h"
@@ -32,9 +36,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <cstdio>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -64,25 +68,57 @@ double TimeRenders(vtkRenderWindow* window, int repeat, const std::function<void
   return Median(t);
 }
 
+// One preset's passes: seconds and samples per second, for either renderer.
+void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
+  const std::function<double(const char*)>& passTime, double total, double rms)
+{
+  std::printf("%s, one iteration, %.0f hit pixels\n", title, hits);
+  struct Row
+  {
+    const char* Pass;
+    double PerPixel;
+  };
+  const Row rows[] = { { "first-hit", 1 },
+    { "beauty", static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
+    { "ao", static_cast<double>(s->GetAmbientOcclusionRays()) },
+    { "sss", static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
+    { "composite", 0 } };
+  for (const Row& row : rows)
+  {
+    const double t = passTime(row.Pass);
+    if (row.PerPixel > 0 && t > 0)
+    {
+      std::printf("  %-10s %8.3f s  %8.2f M samples/s\n", row.Pass, t, hits * row.PerPixel / t / 1e6);
+    }
+    else
+    {
+      std::printf("  %-10s %8.3f s\n", row.Pass, t);
+    }
+  }
+  std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n", "total",
+    total, rms);
+}
+
 // 3. On the same OpenGL context and data: our first-hit pass (every Monte-Carlo pass off, so a
 // frame is the first hit and the composite) against VTK's vtkGPUVolumeRayCastMapper in
 // isosurface blend mode with shading, the peer a VTK user would pick; then our preview preset.
-void BenchGPU(vtkImageData* data, vtkCamera* camera, int size, int repeat)
+void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size, int repeat)
 {
+  vtkImageData* data = vtkImageData::SafeDownCast(scene->GetInputDataObject(0, 0));
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   window->SetSize(size, size);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
-  renderer->SetActiveCamera(camera);
+  renderer->SetActiveCamera(scene->GetCamera());
 
   vtkNew<vtkGPUVolumeRayCastMapper> peer;
   peer->SetInputData(data);
   peer->SetBlendModeToIsoSurface();
   vtkNew<vtkVolumeProperty> property;
   property->ShadeOn();
-  property->GetIsoSurfaceValues()->SetValue(0, 700);
-  property->GetIsoSurfaceValues()->SetValue(1, 1700);
+  property->GetIsoSurfaceValues()->SetValue(0, scene->GetIsosurface(0)->GetValue());
+  property->GetIsoSurfaceValues()->SetValue(1, scene->GetIsosurface(1)->GetValue());
   vtkNew<vtkColorTransferFunction> color;
   color->AddRGBPoint(0, 0.8, 0.6, 0.5);
   color->AddRGBPoint(3272, 0.9, 0.9, 0.8);
@@ -98,13 +134,14 @@ void BenchGPU(vtkImageData* data, vtkCamera* camera, int size, int repeat)
   const double peerTime = TimeRenders(window, repeat, [] {});
   renderer->RemoveVolume(peerActor);
 
+  // The reference's scene: surfaces, environment; first every Monte-Carlo pass off.
   vtkNew<vtkMCVolumeMapper> ours;
   ours->SetInputData(data);
-  vtkNew<vtkMCVolumeIsosurface> skin, bone;
-  skin->SetValue(700);
-  bone->SetValue(1700);
-  ours->AddIsosurface(skin);
-  ours->AddIsosurface(bone);
+  for (int k = 0; k < scene->GetNumberOfIsosurfaces(); ++k)
+  {
+    ours->AddIsosurface(scene->GetIsosurface(k));
+  }
+  ours->SetEnvironment(scene->GetEnvironment());
   vtkMCVolumeRenderSettings* s = ours->GetSettings();
   s->SetDiffuseSamples(0);
   s->SetSpecularSamples(0);
@@ -113,17 +150,39 @@ void BenchGPU(vtkImageData* data, vtkCamera* camera, int size, int repeat)
   vtkNew<vtkVolume> ourActor;
   ourActor->SetMapper(ours);
   renderer->AddVolume(ourActor);
-  // Each frame starts over (a modified camera), so that every frame runs the first-hit pass.
+  // Each frame starts over (a modified mapper), so that every frame runs the first-hit pass.
   const double ourTime = TimeRenders(window, repeat, [&] { ours->Modified(); });
+  ours->EmptySpaceSkippingOff();
+  const double marchTime = TimeRenders(window, repeat, [&] { ours->Modified(); });
+  ours->EmptySpaceSkippingOn();
   std::printf("GPU first hit, %dx%d (median of %d frames, %s)\n", size, size, repeat,
     reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
-  std::printf("  %-52s %8.3f s\n", "vtkGPUVolumeRayCastMapper, isosurface blend, shaded (peer)", peerTime);
-  std::printf("  %-52s %8.3f s  (%.2fx the peer's time)\n", "vtkMCVolumeMapper first hit + composite", ourTime,
+  std::printf("  %-58s %8.3f s\n", "vtkGPUVolumeRayCastMapper, isosurface blend, shaded (peer)", peerTime);
+  std::printf("  %-58s %8.3f s  (%.2fx the peer's time)\n", "vtkMCVolumeMapper first hit + composite", ourTime,
     ourTime / peerTime);
-  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
-  skin->SetTransmission(0.9, 0.6, 0.5);
-  const double previewTime = TimeRenders(window, std::max(1, repeat / 2), [] {});
-  std::printf("  %-52s %8.3f s per progressive iteration\n\n", "vtkMCVolumeMapper preview preset", previewTime);
+  std::printf("  %-58s %8.3f s  (skipping saves %.2fx)\n\n", "  the same without empty-space skipping", marchTime,
+    marchTime / ourTime);
+
+  for (int preset : presets)
+  {
+    s->ApplyPreset(preset);
+    // The first render of a preset compiles its shader variants; time the second.
+    if (!ours->RenderLayers(renderer, ourActor, 1) || !ours->RenderLayers(renderer, ourActor, 1))
+    {
+      std::printf("GPU preset: RenderLayers failed\n");
+      return;
+    }
+    vtkDataArray* surface = ours->GetLayers()->GetPointData()->GetArray("hit.surface");
+    double hits = 0;
+    for (vtkIdType p = 0; p < surface->GetNumberOfTuples(); ++p)
+    {
+      hits += surface->GetComponent(p, 0) >= 0;
+    }
+    PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "GPU final preset (paper Table 1)"
+                                                                  : "GPU preview preset (paper Table 1)",
+      s, hits, [&](const char* pass) { return ours->GetPassTime(pass); }, ours->GetRenderTime(),
+      ours->GetEstimatedRMSError("composite"));
+  }
 }
 } // namespace
 
@@ -233,42 +292,15 @@ int main(int argc, char** argv)
     s->ApplyPreset(preset);
     renderer->Modified();
     renderer->Update();
-    vtkImageData* out = renderer->GetOutput();
-    const double hits = static_cast<double>(renderer->GetHitPixelCount());
-    std::printf("%s preset (paper Table 1), one iteration, %.0f hit pixels\n",
-      preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "final" : "preview", hits);
-    struct Row
-    {
-      const char* Pass;
-      const char* Samples;
-      double PerPixel;
-    };
-    const Row rows[] = { { "first-hit", nullptr, 1 },
-      { "beauty", "beauty.diffuse.samples",
-        static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
-      { "ao", "ao.samples", static_cast<double>(s->GetAmbientOcclusionRays()) },
-      { "sss", "sss.samples",
-        static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
-      { "composite", nullptr, 0 } };
-    for (const Row& row : rows)
-    {
-      const double t = renderer->GetPassTime(row.Pass);
-      if (row.PerPixel > 0 && t > 0)
-      {
-        std::printf("  %-10s %8.3f s  %8.2f M samples/s\n", row.Pass, t, hits * row.PerPixel / t / 1e6);
-      }
-      else
-      {
-        std::printf("  %-10s %8.3f s\n", row.Pass, t);
-      }
-    }
-    std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n",
-      "total", renderer->GetRenderTime(), renderer->GetEstimatedRMSError("composite"));
-    (void)out;
+    PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "reference final preset (paper Table 1)"
+                                                                  : "reference preview preset (paper Table 1)",
+      s, static_cast<double>(renderer->GetHitPixelCount()),
+      [&](const char* pass) { return renderer->GetPassTime(pass); }, renderer->GetRenderTime(),
+      renderer->GetEstimatedRMSError("composite"));
   }
   if (std::getenv("DISPLAY"))
   {
-    BenchGPU(reader->GetOutput(), camera, size, repeat);
+    BenchGPU(renderer, presets, size, repeat);
   }
   else
   {

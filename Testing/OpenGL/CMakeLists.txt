@@ -20,7 +20,8 @@ set_tests_properties(OpenGL.GPUMapper PROPERTIES LABELS opengl SKIP_RETURN_CODE 
 
 # Every specialisation of the GPU passes compiles (glslangValidator; no display needed).
 add_executable(TestShaderVariants TestShaderVariants.cxx)
-target_include_directories(TestShaderVariants PRIVATE ${PROJECT_BINARY_DIR}/Rendering/OpenGL2)
+target_include_directories(TestShaderVariants PRIVATE ${PROJECT_BINARY_DIR}/Rendering/OpenGL2
+  ${PROJECT_SOURCE_DIR}/Rendering/OpenGL2)
 target_compile_definitions(TestShaderVariants PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
 target_link_libraries(TestShaderVariants PRIVATE GTest::gtest GTest::gtest_main)
 add_test(NAME OpenGL.ShaderVariants COMMAND TestShaderVariants)

@@ -8,7 +8,11 @@
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkTrivialProducer.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
+#include "vtkCommand.h"
+#include "vtkFloatArray.h"
+#include "vtkPointData.h"
 #include "vtkMath.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -186,6 +190,122 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     std::cout << compare->GetReport();
     EXPECT_TRUE(same) << scan.File << "\n" << compare->GetReport();
   }
+}
+
+// Largest difference of a deterministic layer between two renders, and how many values differ.
+std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, const char* name)
+{
+  vtkDataArray* x = Layer(a, name);
+  vtkDataArray* y = Layer(b, name);
+  double worst = 0.0;
+  vtkIdType differing = 0;
+  for (vtkIdType i = 0; i < x->GetNumberOfValues(); ++i)
+  {
+    const double d = std::abs(x->GetVariantValue(i).ToDouble() - y->GetVariantValue(i).ToDouble());
+    worst = std::max(worst, d);
+    differing += d != 0.0;
+  }
+  return { worst, differing };
+}
+
+// Empty-space skipping jumps only over samples that could not see a change, and integer texels
+// hold 16-bit data exactly: on CThead (uint16) the first-hit layers with skipping on, off, and
+// from a float copy of the scan must be the same hits. They are compared to 1e-5 voxel, not
+// bit for bit, because the three are different shader variants the driver may schedule
+// differently.
+TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
+{
+  const char* env = std::getenv("MCV_DATA_DIR");
+  const std::string data = env ? env : MCV_DATA_DIR;
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName((data + "/volumes/CThead.mhd").c_str());
+  if (!reader->Read())
+  {
+    GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
+  }
+  ASSERT_EQ(reader->GetOutput()->GetScalarType(), VTK_UNSIGNED_SHORT);
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(reader->GetOutput());
+  double b[6];
+  reader->GetOutput()->GetBounds(b);
+  const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] - 90 }, c, { 0, 0, -1 }, 35.0);
+  auto ref = Renderer(producer, camera, 96);
+  ref->AddIsosurface(Surface(700.0, 0.8, 0.1));
+  ref->AddIsosurface(Surface(1700.0, 0.9, 0.3));
+  ref->GetSettings()->SetDiffuseSamples(0);
+  ref->GetSettings()->SetSpecularSamples(0);
+  ref->GetSettings()->SetAmbientOcclusionRays(0);
+  std::string error;
+  auto skipping = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(skipping) << error;
+  auto marching = RenderOnGPU(ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->EmptySpaceSkippingOff(); });
+  ASSERT_TRUE(marching) << error;
+  vtkNew<vtkImageData> asFloat;
+  asFloat->DeepCopy(reader->GetOutput());
+  vtkNew<vtkFloatArray> floats;
+  floats->DeepCopy(reader->GetOutput()->GetPointData()->GetScalars());
+  floats->SetName("scalars");
+  asFloat->GetPointData()->SetScalars(floats);
+  vtkNew<vtkTrivialProducer> floatProducer;
+  floatProducer->SetOutput(asFloat);
+  ref->SetInputConnection(floatProducer->GetOutputPort());
+  auto fromFloat = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(fromFloat) << error;
+  int hits = 0;
+  for (vtkIdType p = 0; p < skipping->GetNumberOfPoints(); ++p)
+  {
+    hits += Layer(skipping, "hit.surface")->GetTuple1(p) >= 0;
+  }
+  ASSERT_GT(hits, 2000);
+  for (auto* other : { marching.GetPointer(), fromFloat.GetPointer() })
+  {
+    EXPECT_EQ(LayerDifference(skipping, other, "hit.surface").second, 0);
+    for (const char* name : { "hit.position", "hit.normal" })
+    {
+      const auto d = LayerDifference(skipping, other, name);
+      std::cout << (other == marching ? "skipping on/off" : "uint16/float texels") << ", " << name
+                << ": max difference " << d.first << ", " << d.second << " values differ\n";
+      EXPECT_LT(d.first, 1e-5) << name;
+    }
+  }
+}
+
+// A volume longer than any GPU's 3D texture (16384 texels on current hardware): a VTK error that
+// names the limit, no crash, and a failed render.
+TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(16385, 2, 2);
+  image->AllocateScalars(VTK_FLOAT, 1);
+  auto* values = static_cast<float*>(image->GetScalarPointer());
+  for (vtkIdType i = 0; i < 16385 * 4; ++i)
+  {
+    values[i] = static_cast<float>(i % 7);
+  }
+  vtkRenderWindow* window = SharedWindow(16, 16);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  vtkNew<vtkMCVolumeMapper> mapper;
+  mapper->SetInputData(image);
+  mapper->AddIsosurface(Surface(3.0));
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  std::string message;
+  vtkNew<vtkCallbackCommand> onError;
+  onError->SetClientData(&message);
+  onError->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
+    *static_cast<std::string*>(client) += static_cast<const char*>(call);
+  });
+  mapper->AddObserver(vtkCommand::ErrorEvent, onError);
+  EXPECT_FALSE(mapper->RenderLayers(renderer, volume, 1));
+  EXPECT_NE(message.find("3D texture size"), std::string::npos) << message;
+  // The mapper recovers once the input fits.
+  image->SetDimensions(64, 2, 2);
+  image->AllocateScalars(VTK_FLOAT, 1);
+  std::fill_n(static_cast<float*>(image->GetScalarPointer()), 256, 1.0f);
+  static_cast<float*>(image->GetScalarPointer())[0] = 5.0f;
+  EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
 }
 
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)

@@ -3,6 +3,7 @@
 // count, environment kind, attenuation kind and SSS variant, with each pass's switches on and off,
 // is handed to glslangValidator (the version line and outputs written as VTK's shader cache
 // writes them). The real driver compiles the variants the other OpenGL tests use.
+#include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
 
 #include <gtest/gtest.h>
@@ -56,15 +57,20 @@ TEST(ShaderVariants, EveryKeyCompiles)
   // switches (beauty and composite).
   int compiled = 0;
   auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
-                   int runs) {
-    std::ostringstream key;
-    key << "#define MCV_SURFACES " << surfaces << "\n#define MCV_ENVIRONMENT " << env
-        << "\n#define MCV_ATTENUATION_TF " << tf << "\n#define MCV_SSS_FAST " << fast
-        << "\n#define MCV_RUN_DIFFUSE " << (runs & 1) << "\n#define MCV_RUN_SPECULAR "
-        << ((runs >> 1) & 1) << "\n#define MCV_RUN_AO " << ((runs >> 2) & 1)
-        << "\n#define MCV_RUN_SSS " << ((runs >> 3) & 1) << "\n";
+                   int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false) {
+    mcv::ShaderKey key;
+    key.Surfaces = surfaces;
+    key.Environment = env;
+    key.AttenuationTF = tf != 0;
+    key.FastSSS = fast != 0;
+    key.RunDiffuse = (runs & 1) != 0;
+    key.RunSpecular = (runs & 2) != 0;
+    key.RunAO = (runs & 4) != 0;
+    key.RunSSS = (runs & 8) != 0;
+    key.Texel = texel;
+    key.DirectionTexture = directions;
     std::string fs = source;
-    Replace(fs, "//MCV::Shading::Dec", key.str() + mcvglsl::SharedModel);
+    Replace(fs, "//MCV::Shading::Dec", key.Defines() + mcvglsl::SharedModel);
     Replace(fs, "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS);
     const std::string file = dir + "/variant.frag";
     std::ofstream(file) << AsVTKWould(fs);
@@ -78,7 +84,7 @@ TEST(ShaderVariants, EveryKeyCompiles)
     std::ifstream log(dir + "/log");
     std::stringstream text;
     text << log.rdbuf();
-    ADD_FAILURE() << name << " does not compile with\n" << key.str() << text.str();
+    ADD_FAILURE() << name << " does not compile with\n" << key.Defines() << text.str();
     return false;
   };
   for (int surfaces : { 1, 4 })
@@ -101,6 +107,17 @@ TEST(ShaderVariants, EveryKeyCompiles)
         ASSERT_TRUE(ok);
       }
     }
+  }
+  // The volume's texel kinds and the random-direction texture, on every pass that reads them.
+  for (int texel : { mcv::ShaderKey::TEXEL_UNSIGNED, mcv::ShaderKey::TEXEL_SIGNED })
+  {
+    ASSERT_TRUE(compile("first-hit", mcvglsl::mcvFirstHitFS, 2, 0, 0, 0, 0xF, texel));
+    ASSERT_TRUE(compile("sss", mcvglsl::mcvSubsurfaceFS, 2, 2, 1, 0, 0xF, texel));
+  }
+  for (const auto& pass : { std::make_pair("beauty", mcvglsl::mcvBeautyFS), std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),
+         std::make_pair("sss", mcvglsl::mcvSubsurfaceFS) })
+  {
+    ASSERT_TRUE(compile(pass.first, pass.second, 2, 2, 0, 0, 0xF, mcv::ShaderKey::TEXEL_FLOAT, true));
   }
   ASSERT_TRUE(compile("display", mcvglsl::mcvDisplayFS, 1, 0, 0, 0, 0xF));
   std::system(("rm -rf " + dir).c_str());

@@ -11,6 +11,8 @@
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
 
+#include <functional>
+
 namespace mcvtest
 {
 // One offscreen window for the whole test process, resized per use: opening a second X
@@ -31,7 +33,8 @@ inline vtkRenderWindow* SharedWindow(int width, int height)
 // The GPU mapper's layers for the reference renderer `ref`'s scene (input, camera, surfaces,
 // settings and environment shared), rendered in a window of the reference's image size.
 inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* ref, int iterations,
-  unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr)
+  unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr,
+  const std::function<void(vtkMCVolumeMapper*)>& configure = {})
 {
   int* size = ref->GetImageSize();
   vtkRenderWindow* window = SharedWindow(size[0], size[1]);
@@ -47,28 +50,14 @@ inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* r
     mapper->AddIsosurface(ref->GetIsosurface(k));
   }
   vtkNew<vtkMCVolumeRenderSettings> settings;
-  vtkMCVolumeRenderSettings* s = ref->GetSettings();
-  settings->SetDiffuseSamples(s->GetDiffuseSamples());
-  settings->SetSpecularSamples(s->GetSpecularSamples());
-  settings->SetAmbientOcclusionRays(s->GetAmbientOcclusionRays());
-  settings->SetAmbientOcclusionSteps(s->GetAmbientOcclusionSteps());
-  settings->SetAmbientOcclusionStepSize(s->GetAmbientOcclusionStepSize());
-  settings->SetSubsurfacePrimarySamples(s->GetSubsurfacePrimarySamples());
-  settings->SetSubsurfaceSecondarySamples(s->GetSubsurfaceSecondarySamples());
-  settings->SetSubsurfaceMode(s->GetSubsurfaceMode());
-  settings->SetCompositeWeight(s->GetCompositeWeight());
-  settings->SetShowBackground(s->GetShowBackground());
-  settings->SetEstimator(s->GetEstimator());
-  settings->SetLobeThreshold(s->GetLobeThreshold());
-  settings->SetStepFactor(s->GetStepFactor());
-  settings->SetBisectionSteps(s->GetBisectionSteps());
-  settings->SetAttenuationMode(s->GetAttenuationMode());
-  settings->SetTransmittance(s->GetTransmittance());
-  settings->SetAttenuationUnitDistance(s->GetAttenuationUnitDistance());
-  settings->SetScalarOpacity(s->GetScalarOpacity());
+  settings->DeepCopy(ref->GetSettings());
   settings->SetSeed(seed);
   mapper->SetSettings(settings);
   mapper->SetEnvironment(ref->GetEnvironment());
+  if (configure)
+  {
+    configure(mapper);
+  }
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   if (!mapper->RenderLayers(renderer, volume, iterations))

@@ -4,6 +4,8 @@
 // large steps (uAOStep up to the radius uAORadius); a ray is open when no surface is crossed.
 // The bent normal is the mean of (direction if open, else 0).
 //MCV::Shading::Dec
+// The march depth is not used here, so bricks may be skipped under any attenuation.
+#define MCV_MARCH_IGNORES_DEPTH 1
 //MCV::Volume::Dec
 uniform sampler2D uHitPosition;
 uniform sampler2D uHitNormal;

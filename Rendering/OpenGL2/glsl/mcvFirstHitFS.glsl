@@ -4,6 +4,8 @@
 // the volume, detect the first change of inside-ness of any surface, refine it by bisection, and
 // store position and surface, the turned normal and signed gradient magnitude, and depth.
 //MCV::Shading::Dec
+// The march depth is not used here, so bricks may be skipped under any attenuation.
+#define MCV_MARCH_IGNORES_DEPTH 1
 //MCV::Volume::Dec
 uniform vec2 uImageSize;
 

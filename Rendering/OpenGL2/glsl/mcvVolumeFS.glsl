@@ -6,8 +6,12 @@
 #ifndef MCV_VOLUME_FS_GLSL
 #define MCV_VOLUME_FS_GLSL
 
-uniform sampler3D uVolume;
+// The volume in its native precision: float, or 8/16-bit integer texels read exactly.
+uniform MCV_VOLUME_SAMPLER uVolume;
 uniform vec3 uDimensions;
+// Brick value ranges (min, max) for empty-space skipping, uBrickCells cells per brick edge.
+uniform sampler3D uBrickRange;
+uniform int uBrickCells;
 #define uDims ivec3(uDimensions)
 uniform mat3 uWorldToIndex;
 uniform vec3 uWorldOffset;
@@ -50,7 +54,7 @@ in vec2 texCoord;
 
 float mcvVoxel(ivec3 i)
 {
-  return texelFetch(uVolume, clamp(i, ivec3(0), uDims - ivec3(1)), 0).r;
+  return float(texelFetch(uVolume, clamp(i, ivec3(0), uDims - ivec3(1)), 0).r);
 }
 
 // Trilinear interpolation between voxel centres, clamped to the border (DESIGN 1.1).
@@ -130,16 +134,67 @@ float mcvExtinction(float s)
 #endif
 }
 
+// Where the ray o + t d leaves the brick holding o + t d if no point of that brick can have an
+// inside mask other than `mask` (the mask is monotone in s, so checking the brick's minimum and
+// maximum suffices); t itself otherwise.
+float mcvUniformBrickExit(vec3 o, vec3 d, float t, int mask)
+{
+  vec3 p = o + t * d;
+  ivec3 count = textureSize(uBrickRange, 0);
+  ivec3 b = clamp(ivec3(floor(p / float(uBrickCells))), ivec3(0), count - ivec3(1));
+  vec2 range = texelFetch(uBrickRange, b, 0).rg;
+  if (mcvInsideMask(range.x) != mask || mcvInsideMask(range.y) != mask)
+  {
+    return t;
+  }
+  vec3 lo = vec3(b * uBrickCells);
+  vec3 hi = min(lo + vec3(uBrickCells), vec3(uDims - ivec3(1)));
+  float exit = MCV_FLOAT_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (d[a] != 0.0f)
+    {
+      exit = min(exit, max((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]));
+    }
+  }
+  return max(exit, t);
+}
+
 // Marches the index ray from tStart to tEnd with the given step until inside-ness differs from
 // `mask`, refines the step by uBisection bisections, and returns the surface whose state changed
 // first (or -1) with the crossing's parameter. Accumulates the optical depth of the path
 // (midpoint rule in log space, DESIGN 1.4) into `depth`.
+//
+// Samples lie on the lattice tStart + i step. Bricks whose range admits no change of state are
+// jumped over to the last lattice point inside them: the samples skipped could not have seen a
+// change, so the hits are those of the plain march. The constant extinction of a skipped span is
+// added exactly; a tabulated sigma(s) cannot be, so with it only passes that ignore the depth
+// (they define MCV_MARCH_IGNORES_DEPTH) skip.
+#if !defined(MCV_MARCH_IGNORES_DEPTH)
+#define MCV_MARCH_IGNORES_DEPTH 0
+#endif
+#define MCV_MARCH_SKIPS (MCV_SKIP_EMPTY && (MCV_MARCH_IGNORES_DEPTH || !MCV_ATTENUATION_TF))
 int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV_OUT(float) tHit,
   MCV_INOUT(float) depth)
 {
-  float t = tStart;
-  for (int i = 0; i < uMaxSteps && t < tEnd; ++i)
+  int i = 0;
+  for (int n = 0; n < uMaxSteps && i < uMaxSteps; ++n)
   {
+    float t = tStart + float(i) * step;
+    if (t >= tEnd)
+    {
+      break;
+    }
+#if MCV_MARCH_SKIPS
+    // The 1e-4 step margin keeps the landing point inside the brick despite rounding.
+    int last = int(floor((min(mcvUniformBrickExit(o, d, t, mask), tEnd) - tStart) / step - 1e-4f));
+    if (last > i)
+    {
+      depth += uSigma * float(last - i) * step;
+      i = last;
+      continue;
+    }
+#endif
     float tn = min(t + step, tEnd);
     int m = mcvInsideMask(mcvSampleField(o + tn * d));
     if (m != mask)
@@ -174,7 +229,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
       return surface;
     }
     depth += mcvExtinction(mcvSampleField(o + 0.5f * (t + tn) * d)) * (tn - t);
-    t = tn;
+    ++i;
   }
   tHit = tEnd;
   return -1;

@@ -1,0 +1,46 @@
+// mcvShaderKey.h -- the GPU mapper's shader key: the booleans and small enums that specialise the
+// pass templates by #define (DESIGN 1.9). Continuous values are uniforms, so a slider never
+// recompiles. The mapper and the variant test build their keys here. Internal; not wrapped.
+#ifndef mcvShaderKey_h
+#define mcvShaderKey_h
+
+#include <sstream>
+#include <string>
+
+namespace mcv
+{
+struct ShaderKey
+{
+  // How the volume texture is read: float, unsigned or signed integer texels (native precision).
+  enum VolumeTexel
+  {
+    TEXEL_FLOAT = 0,
+    TEXEL_UNSIGNED = 1,
+    TEXEL_SIGNED = 2
+  };
+
+  int Surfaces = 1;        // 1..4
+  int Environment = 0;     // 0 sky, 1 constant, 2 equirectangular map
+  bool AttenuationTF = false;
+  bool FastSSS = false;
+  bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
+  int Texel = TEXEL_FLOAT;
+  bool SkipEmpty = true;
+  bool DirectionTexture = false; // the paper's pre-computed random directions
+
+  std::string Defines() const
+  {
+    static const char* const samplers[] = { "sampler3D", "usampler3D", "isampler3D" };
+    std::ostringstream key;
+    key << "#define MCV_SURFACES " << this->Surfaces << "\n#define MCV_ENVIRONMENT " << this->Environment
+        << "\n#define MCV_ATTENUATION_TF " << this->AttenuationTF << "\n#define MCV_SSS_FAST " << this->FastSSS
+        << "\n#define MCV_RUN_DIFFUSE " << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
+        << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
+        << "\n#define MCV_VOLUME_SAMPLER " << samplers[this->Texel] << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE "
+        << this->DirectionTexture << "\n";
+    return key.str();
+  }
+};
+} // namespace mcv
+
+#endif
