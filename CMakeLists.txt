@@ -23,7 +23,7 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
   IOImage IOXML ImagingCore RenderingCore RenderingOpenGL2 RenderingUI RenderingVolume
-  RenderingVolumeOpenGL2 InteractionStyle opengl)
+  RenderingVolumeOpenGL2 InteractionStyle opengl TestingRendering)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3 REQUIRED)

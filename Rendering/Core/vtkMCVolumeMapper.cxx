@@ -120,6 +120,7 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Settings: " << this->Settings.GetPointer() << "\n";
   os << indent << "Environment: " << this->Environment.GetPointer() << "\n";
   os << indent << "Isosurfaces: " << this->Isosurfaces.size() << "\n";
+  os << indent << "DisplayLayer: " << this->DisplayLayer << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";
 }

@@ -65,6 +65,23 @@ public:
   vtkBooleanMacro(EmptySpaceSkipping, bool);
   ///@}
 
+  /// What Render() shows in the viewport.
+  enum DisplayLayers
+  {
+    DISPLAY_COMPOSITE = 0,         ///< the running composite (sRGB), the default
+    DISPLAY_BEAUTY = 1,            ///< beauty.diffuse + beauty.specular (sRGB)
+    DISPLAY_AMBIENT_OCCLUSION = 2, ///< ao, grey
+    DISPLAY_SUBSURFACE = 3,        ///< sss (sRGB)
+    DISPLAY_NORMAL = 4             ///< hit.normal mapped from [-1, 1] to [0, 1], linear
+  };
+  ///@{
+  /// Layer shown by Render(), DISPLAY_COMPOSITE by default. A layer the plan leaves out (e.g. AO
+  /// with no rays) shows the composite instead. Like every setting, a change restarts the
+  /// accumulation.
+  vtkSetClampMacro(DisplayLayer, int, DISPLAY_COMPOSITE, DISPLAY_NORMAL);
+  vtkGetMacro(DisplayLayer, int);
+  ///@}
+
   /// Renders `iterations` progressive iterations of every pass of the plan for the renderer's
   /// camera and size, from scratch, and keeps every layer for GetLayers(). Returns false (and
   /// reports a VTK error) when it cannot. The base class has no GPU and always fails.
@@ -103,6 +120,7 @@ protected:
   std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
   vtkSmartPointer<vtkImageData> Layers;
   bool EmptySpaceSkipping = true;
+  int DisplayLayer = DISPLAY_COMPOSITE;
   int IterationsRendered = 0;
   double RenderTime = 0.0;
   std::map<std::string, double> PassTimes;

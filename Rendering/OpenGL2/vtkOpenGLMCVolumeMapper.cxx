@@ -587,24 +587,23 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   key.SkipEmpty = this->EmptySpaceSkipping;
   I.ShaderKey = key.Defines();
 
-  // Targets; unused ones are not allocated.
+  // Targets; those of passes the plan leaves out are not allocated (or released).
   I.Width = width;
   I.Height = height;
   bool ok = I.FirstHit.Make(window, width, height, 3) && I.Composite.Make(window, width, height, 2);
+  auto need = [&](Targets& t, bool run, int count) {
+    if (!run)
+    {
+      t.Release(window);
+      return true;
+    }
+    return t.Make(window, width, height, count);
+  };
   for (int b = 0; b < 2; ++b)
   {
-    if (I.RunDiffuse || I.RunSpecular)
-    {
-      ok = ok && I.Beauty[b].Make(window, width, height, 4);
-    }
-    if (I.RunAO)
-    {
-      ok = ok && I.Occlusion[b].Make(window, width, height, 4);
-    }
-    if (I.RunSSS)
-    {
-      ok = ok && I.Subsurface[b].Make(window, width, height, 2);
-    }
+    ok = need(I.Beauty[b], I.RunDiffuse || I.RunSpecular, 4) && ok;
+    ok = need(I.Occlusion[b], I.RunAO, 4) && ok;
+    ok = need(I.Subsurface[b], I.RunSSS, 2) && ok;
   }
   if (!ok)
   {
@@ -992,7 +991,34 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   Internals::Bindings b;
-  b.Add(p, "uComposite", I.Composite.Texture(0));
+  vtkTextureObject* layer = I.Composite.Texture(0);
+  vtkTextureObject* second = nullptr;
+  const int shown = this->DisplayLayer;
+  if (shown == DISPLAY_BEAUTY && I.Beauty[I.Current].Fbo)
+  {
+    layer = I.Beauty[I.Current].Texture(0);
+    second = I.Beauty[I.Current].Texture(2);
+  }
+  else if (shown == DISPLAY_AMBIENT_OCCLUSION && I.Occlusion[I.Current].Fbo)
+  {
+    layer = I.Occlusion[I.Current].Texture(0);
+  }
+  else if (shown == DISPLAY_SUBSURFACE && I.Subsurface[I.Current].Fbo)
+  {
+    layer = I.Subsurface[I.Current].Texture(0);
+  }
+  else if (shown == DISPLAY_NORMAL)
+  {
+    layer = I.FirstHit.Texture(1);
+  }
+  const bool composite = layer == I.Composite.Texture(0);
+  b.Add(p, "uLayer", layer);
+  b.Add(p, "uSecondLayer", second ? second : layer);
+  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  p->SetUniformi("uAddSecond", second != nullptr);
+  p->SetUniformi("uGrey", !composite && shown == DISPLAY_AMBIENT_OCCLUSION);
+  p->SetUniformi("uNormal", !composite && shown == DISPLAY_NORMAL);
+  p->SetUniformi("uComposite", composite);
   state->vtkglViewport(origin[0], origin[1], size[0], size[1]);
   I.Quads["display|" + I.ShaderKey]->Render();
 }

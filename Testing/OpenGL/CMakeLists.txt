@@ -26,3 +26,15 @@ target_compile_definitions(TestShaderVariants PRIVATE GLSLANG_VALIDATOR="${GLSLA
 target_link_libraries(TestShaderVariants PRIVATE GTest::gtest GTest::gtest_main)
 add_test(NAME OpenGL.ShaderVariants COMMAND TestShaderVariants)
 set_tests_properties(OpenGL.ShaderVariants PROPERTIES LABELS "opengl;shading")
+
+# One regression image per pass (vtkRegressionTestImage against Testing/Data/Baseline).
+add_executable(TestRegressionImages TestRegressionImages.cxx)
+target_include_directories(TestRegressionImages PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)
+target_link_libraries(TestRegressionImages PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Filters MCVolume::Reference
+  VTK::RenderingOpenGL2 VTK::TestingRendering)
+vtk_module_autoinit(TARGETS TestRegressionImages MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
+foreach(pass IN ITEMS first-hit beauty ao sss composite)
+  add_test(NAME OpenGL.Regression.${pass} COMMAND TestRegressionImages ${pass}
+    -V ${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/gpu-${pass}.png -T ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  set_tests_properties(OpenGL.Regression.${pass} PROPERTIES LABELS "opengl;regression" SKIP_RETURN_CODE 125)
+endforeach()
