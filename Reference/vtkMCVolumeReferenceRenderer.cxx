@@ -1,5 +1,6 @@
 #include "vtkMCVolumeReferenceRenderer.h"
 
+#include "mcvDirectionTable.h"
 #include "mcvEmbreeBrickScene.h"
 #include "mcvLayerStatistics.h"
 #include "mcvReferenceVolume.h"
@@ -119,6 +120,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   int Width = 0, Height = 0;
   unsigned Seed = 0;
+  const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
   int Estimator = MCV_ESTIMATOR_UNBIASED;
   float LobeThreshold = 0.1f;
   double RayOffset = 1e-3;
@@ -156,9 +158,12 @@ struct vtkMCVolumeReferenceRenderer::Internals
   {
     return std::exp(-this->Volume.OpticalDepth(ray, t0, t1));
   }
-  float Random(int pixel, unsigned sample, unsigned dim) const
+  // The uniform direction r_S every sampler starts from: hashed, or from the paper's table.
+  mcv::vec3 Direction(int pixel, unsigned sample, unsigned dim) const
   {
-    return mcv::mcvRandom(static_cast<unsigned>(pixel), sample, dim, this->Seed);
+    const auto key = static_cast<unsigned>(pixel);
+    return this->DirectionTable ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, this->Seed)]
+                                : mcv::mcvRandomDirection(key, sample, dim, this->Seed);
   }
   // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
   mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
@@ -300,8 +305,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
     {
       const unsigned index = static_cast<unsigned>(it * this->Nd + j);
       mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Random(p, index, MCV_DIM_DIFFUSE),
-        this->Random(p, index, MCV_DIM_DIFFUSE + 1), this->Estimator, dir);
+      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Estimator, dir);
       this->Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
     const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
@@ -310,7 +314,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
       const unsigned index = static_cast<unsigned>(it * this->Ns + j);
       mcv::vec3 dir;
       const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->LobeThreshold,
-        this->Random(p, index, MCV_DIM_SPECULAR), this->Random(p, index, MCV_DIM_SPECULAR + 1), this->Estimator, dir);
+        this->Direction(p, index, MCV_DIM_SPECULAR), this->Estimator, dir);
       this->Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
   });
@@ -329,7 +333,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, dou
     {
       const unsigned index = static_cast<unsigned>(it * this->Nao + j);
       const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
-        mcv::mcvSampleUniformSphere(this->Random(p, index, MCV_DIM_AO), this->Random(p, index, MCV_DIM_AO + 1)),
+        this->Direction(p, index, MCV_DIM_AO),
         hit.Normal);
       const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
       const bool open = !this->Occluded(ray, this->RayOffset, this->AORadius);
@@ -366,7 +370,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
       const unsigned index = static_cast<unsigned>(it * this->Np + j);
       mcv::vec3 dir;
       const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->LobeThreshold,
-        this->Random(p, index, MCV_DIM_SSS_LOBE), this->Random(p, index, MCV_DIM_SSS_LOBE + 1), this->Estimator, dir);
+        this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Estimator, dir);
       dvec3 value(0.0);
       if (lobe.x + lobe.y + lobe.z > 0.0f)
       {
@@ -390,14 +394,13 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
           {
             const unsigned sub = index * static_cast<unsigned>(this->Nsec) + static_cast<unsigned>(k);
             mcv::vec3 out;
-            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Random(p, sub, MCV_DIM_SSS_DIFFUSE),
-              this->Random(p, sub, MCV_DIM_SSS_DIFFUSE + 1), this->Estimator, out);
+            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Estimator, out);
             if (this->FastSSS)
             {
               sum += ToDouble(wd) * this->Radiance(out);
               mcv::vec3 spec;
               const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->LobeThreshold,
-                this->Random(p, sub, MCV_DIM_SSS_SPECULAR), this->Random(p, sub, MCV_DIM_SSS_SPECULAR + 1),
+                this->Direction(p, sub, MCV_DIM_SSS_SPECULAR),
                 this->Estimator, spec);
               if (ws.x + ws.y + ws.z > 0.0f)
               {
@@ -700,6 +703,9 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   I.Volume.SetExtinction(settings);
 
   I.Seed = settings->GetSeed();
+  I.DirectionTable = settings->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE
+    ? &mcv::DirectionTable()
+    : nullptr;
   I.Estimator = settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER
     ? MCV_ESTIMATOR_PAPER
     : MCV_ESTIMATOR_UNBIASED;

@@ -355,8 +355,9 @@ void ParsePasses(const json& j, Scene& scene)
 
 void ParseSampling(const json& j, Scene& scene)
 {
-  Keys(j, "sampling", { "estimator", "lobe_threshold", "step_factor", "bisection", "seed", "iterations" });
+  Keys(j, "sampling", { "estimator", "directions", "lobe_threshold", "step_factor", "bisection", "seed", "iterations" });
   Text(j, "sampling", "estimator", { "paper", "unbiased" }, scene.Estimator);
+  Text(j, "sampling", "directions", { "hashed", "table" }, scene.Directions);
   Number(j, "sampling", "lobe_threshold", 0.0, 1.0, scene.LobeThreshold);
   Number(j, "sampling", "step_factor", 1e-3, 4.0, scene.StepFactor);
   Integer(j, "sampling", "bisection", 0, 32, scene.Bisection);

@@ -59,6 +59,7 @@ struct Scene
   bool Background = true;
   // sampling
   std::string Estimator = "unbiased";
+  std::string Directions = "hashed";
   double LobeThreshold = 0.1, StepFactor = 0.5;
   int Bisection = 6;
   unsigned Seed = 0;

@@ -507,6 +507,8 @@ int main(int argc, char** argv)
       ? vtkMCVolumeRenderSettings::WEIGHT_OPACITY
       : vtkMCVolumeRenderSettings::WEIGHT_FRESNEL);
   settings->SetShowBackground(scene.Background);
+  settings->SetRandomDirections(scene.Directions == "table" ? vtkMCVolumeRenderSettings::DIRECTIONS_TABLE
+                                                            : vtkMCVolumeRenderSettings::DIRECTIONS_HASHED);
   settings->SetEstimator(scene.Estimator == "paper" ? vtkMCVolumeRenderSettings::PAPER
                                                     : vtkMCVolumeRenderSettings::UNBIASED);
   settings->SetLobeThreshold(scene.LobeThreshold);

@@ -54,6 +54,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
     return;
   }
   this->Estimator = source->Estimator;
+  this->RandomDirections = source->RandomDirections;
   this->LobeThreshold = source->LobeThreshold;
   this->StepFactor = source->StepFactor;
   this->BisectionSteps = source->BisectionSteps;
@@ -113,6 +114,7 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Estimator: " << (this->Estimator == PAPER ? "paper" : "unbiased") << "\n";
+  os << indent << "RandomDirections: " << (this->RandomDirections == DIRECTIONS_TABLE ? "table" : "hashed") << "\n";
   os << indent << "LobeThreshold: " << this->LobeThreshold << "\n";
   os << indent << "StepFactor: " << this->StepFactor << "\n";
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";

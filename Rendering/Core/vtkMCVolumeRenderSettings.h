@@ -45,6 +45,11 @@ public:
     ATTENUATION_CONSTANT = 0,          ///< tau per unit distance (the paper's 0.99)
     ATTENUATION_TRANSFER_FUNCTION = 1, ///< sigma(s) from ScalarOpacity and its unit distance
   };
+  enum RandomDirectionsType
+  {
+    DIRECTIONS_HASHED = 0, ///< each direction from its own hashed key through the exact warp
+    DIRECTIONS_TABLE = 1,  ///< the paper's table of 64^3 pre-computed directions (a 3D texture)
+  };
   enum PresetType
   {
     PRESET_PREVIEW = 0, ///< 16 spec + 8 diff, AO 32 x 10, SSS 4 x 4 (paper Table 1)
@@ -53,6 +58,16 @@ public:
 
   /// Sets the sample counts of a preset of the paper's Table 1.
   void ApplyPreset(int preset);
+
+  ///@{
+  /// Where the uniform directions every sampler starts from come from: DIRECTIONS_HASHED
+  /// (default; exactly uniform, no memory) or DIRECTIONS_TABLE (the paper's pre-computed table
+  /// read at hashed coordinates: 262144 distinct directions, so estimates converge to a
+  /// quadrature of the integral on that set, not to the integral; the difference is far below
+  /// the noise of any practical render). Both renderers use the same table.
+  vtkSetClampMacro(RandomDirections, int, DIRECTIONS_HASHED, DIRECTIONS_TABLE);
+  vtkGetMacro(RandomDirections, int);
+  ///@}
 
   ///@{
   /// Estimator, PAPER or UNBIASED. Default UNBIASED.
@@ -180,6 +195,7 @@ protected:
   ~vtkMCVolumeRenderSettings() override;
 
   int Estimator = UNBIASED;
+  int RandomDirections = DIRECTIONS_HASHED;
   double LobeThreshold = 0.1;
   double StepFactor = 0.5;
   int BisectionSteps = 6;

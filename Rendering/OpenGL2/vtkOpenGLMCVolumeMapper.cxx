@@ -1,8 +1,9 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
-#include "mcvShaderSources.h"
+#include "mcvDirectionTable.h"
 #include "mcvSceneCheck.h"
 #include "mcvShaderKey.h"
+#include "mcvShaderSources.h"
 #include "mcvShading.h"
 #include "mcvVolumeGrid.h"
 
@@ -125,7 +126,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::VolumeGrid Grid;
   vtkImageData* GridInput = nullptr;
   vtkMTimeType GridTime = 0;
-  vtkSmartPointer<vtkTextureObject> VolumeTexture, BrickTexture, EnvTexture, SigmaTexture;
+  vtkSmartPointer<vtkTextureObject> VolumeTexture, BrickTexture, EnvTexture, SigmaTexture, DirectionTexture;
   int Texel = mcv::ShaderKey::TEXEL_FLOAT;
   vtkMTimeType EnvTime = 0;
   vtkMTimeType SigmaTime = 0;
@@ -346,6 +347,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
     {
       b.Add(p, "uSigmaTable", this->SigmaTexture);
     }
+    if (this->DirectionTexture)
+    {
+      b.Add(p, "uDirections", this->DirectionTexture);
+    }
   }
 
   void Draw(Targets& out, const std::string& pass)
@@ -377,7 +382,7 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   {
     t->Release(window);
   }
-  for (auto* tex : { &I.VolumeTexture, &I.BrickTexture, &I.EnvTexture, &I.SigmaTexture })
+  for (auto* tex : { &I.VolumeTexture, &I.BrickTexture, &I.EnvTexture, &I.SigmaTexture, &I.DirectionTexture })
   {
     if (*tex)
     {
@@ -536,6 +541,26 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.SigmaTexture = nullptr;
   }
 
+  // The paper's random-direction table, uploaded once and kept while it is chosen.
+  const bool directionTable = settings->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE;
+  if (directionTable && !I.DirectionTexture)
+  {
+    const std::vector<glm::vec3>& table = mcv::DirectionTable();
+    const unsigned edge = MCV_DIRECTION_TABLE_EDGE;
+    I.DirectionTexture = vtkSmartPointer<vtkTextureObject>::New();
+    I.DirectionTexture->SetContext(window);
+    if (!I.DirectionTexture->Create3DFromRaw(edge, edge, edge, 3, VTK_FLOAT, const_cast<glm::vec3*>(table.data())))
+    {
+      vtkErrorMacro("Random directions: the 3D texture could not be created.");
+      I.DirectionTexture = nullptr;
+      return false;
+    }
+  }
+  else if (!directionTable)
+  {
+    I.DirectionTexture = nullptr;
+  }
+
   // Camera, as the reference builds its rays.
   vtkCamera* camera = renderer->GetActiveCamera();
   double pos[3], focal[3], up[3];
@@ -585,6 +610,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   key.RunSSS = I.RunSSS;
   key.Texel = I.Texel;
   key.SkipEmpty = this->EmptySpaceSkipping;
+  key.DirectionTexture = directionTable;
   I.ShaderKey = key.Defines();
 
   // Targets; those of passes the plan leaves out are not allocated (or released).

@@ -74,7 +74,7 @@ MCV_FN float mcvFocusedLobeScale(float s, float T, float alpha)
 // Samples the truncated Phong lobe k C (h . omega)^s around h with the focus warp (eqs 3-6) and
 // returns the estimator's weight; the direction goes to dir. For the unbiased estimator
 //   f / pdf = k (2 pi alpha^2 C) (h . omega)^s (r_H . omega) / d^2,  d = |alpha r_H + (1-alpha) h|.
-MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, float u1, float u2, int estimator,
+MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, vec3 rS, int estimator,
   MCV_OUT(vec3) dir)
 {
   float alpha = mcvLobeFocusAlpha(s, T);
@@ -84,7 +84,7 @@ MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, float u1, float
     return k;
   }
   vec3 rH;
-  dir = mcvSampleFocus(u1, u2, h, alpha, rH);
+  dir = mcvSampleFocus(rS, h, alpha, rH);
   float lobe = mcvPowCos(h, dir, s);
   if (estimator == MCV_ESTIMATOR_PAPER)
   {
@@ -96,26 +96,26 @@ MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, float u1, float
 
 // Diffuse lobe (eq 10) sampled by the hemisphere flip (eq 2). Unbiased weight:
 // (kd / pi)(n . w) / (1 / 2pi) = 2 kd (n . w); paper: kd (n . w).
-MCV_FN vec3 mcvSampleDiffuse(vec3 n, vec3 kd, float u1, float u2, int estimator, MCV_OUT(vec3) dir)
+MCV_FN vec3 mcvSampleDiffuse(vec3 n, vec3 kd, vec3 rS, int estimator, MCV_OUT(vec3) dir)
 {
-  dir = mcvFlipToHemisphere(mcvSampleUniformSphere(u1, u2), n);
+  dir = mcvFlipToHemisphere(rS, n);
   float c = max(dot(n, dir), 0.0f);
   return estimator == MCV_ESTIMATOR_PAPER ? kd * c : kd * (2.0f * c);
 }
 
 // Specular lobe (eq 11) around r = reflect(v) (eq 12); zero below the horizon of n.
-MCV_FN vec3 mcvSampleSpecular(vec3 n, vec3 v, vec3 ks, float s, float T, float u1, float u2,
-  int estimator, MCV_OUT(vec3) dir)
+MCV_FN vec3 mcvSampleSpecular(vec3 n, vec3 v, vec3 ks, float s, float T, vec3 rS, int estimator,
+  MCV_OUT(vec3) dir)
 {
-  vec3 weight = mcvSamplePhongLobe(mcvReflect(n, v), ks, s, T, u1, u2, estimator, dir);
+  vec3 weight = mcvSamplePhongLobe(mcvReflect(n, v), ks, s, T, rS, estimator, dir);
   return dot(n, dir) > 0.0f ? weight : vec3(0.0f);
 }
 
 // Transmission lobe (eq 13) around t (-v, or the refracted direction).
-MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, float u1, float u2,
-  int estimator, MCV_OUT(vec3) dir)
+MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, vec3 rS, int estimator,
+  MCV_OUT(vec3) dir)
 {
-  return mcvSamplePhongLobe(t, kt, q, T, u1, u2, estimator, dir);
+  return mcvSamplePhongLobe(t, kt, q, T, rS, estimator, dir);
 }
 
 // eq 8: n = g / |g| turned towards the viewer (v points to the eye); signedMagnitude = -|g| when

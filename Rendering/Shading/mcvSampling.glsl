@@ -17,6 +17,45 @@ MCV_FN float mcvUniformSpherePdf()
   return MCV_INV_FOUR_PI;
 }
 
+// The samplers below start from one direction r_S uniform on the sphere (the paper's basis,
+// sec. 4). It comes from the hash of its key through the warp above, or from the paper's
+// pre-computed table of directions.
+MCV_FN vec3 mcvRandomDirection(uint pixel, uint sampleIndex, uint dimension, uint seed)
+{
+  return mcvSampleUniformSphere(mcvRandom(pixel, sampleIndex, dimension, seed),
+    mcvRandom(pixel, sampleIndex, dimension + 1u, seed));
+}
+
+// The paper's table: MCV_DIRECTION_TABLE_EDGE^3 directions, stored in a 3D texture on the GPU and
+// read at "randomised texture coordinates": the key's hash picks the entry.
+#define MCV_DIRECTION_TABLE_EDGE 64u
+#define MCV_DIRECTION_TABLE_SIZE (MCV_DIRECTION_TABLE_EDGE * MCV_DIRECTION_TABLE_EDGE * MCV_DIRECTION_TABLE_EDGE)
+
+MCV_FN uint mcvDirectionTableIndex(uint pixel, uint sampleIndex, uint dimension, uint seed)
+{
+  return mcvHash(seed ^ mcvHash(dimension ^ mcvHash(sampleIndex ^ mcvHash(pixel)))) % MCV_DIRECTION_TABLE_SIZE;
+}
+
+// Entry i of the table by the paper's rejection sampling: triplets uniform in [-1, 1]^3 are drawn
+// until one falls inside the unit ball (and not within 1e-3 of its centre, where normalising
+// would lose precision), then normalised. The draws are the shared hash keyed by the entry and
+// the attempt, so both renderers build the same table. Each attempt succeeds with probability
+// pi/6; 64 failures (probability 1e-18) give +z.
+MCV_FN vec3 mcvDirectionTableEntry(uint i)
+{
+  for (uint attempt = 0u; attempt < 64u; ++attempt)
+  {
+    vec3 r = vec3(2.0f * mcvRandom(i, attempt, 0u, 0x7AB1Eu) - 1.0f, 2.0f * mcvRandom(i, attempt, 1u, 0x7AB1Eu) - 1.0f,
+      2.0f * mcvRandom(i, attempt, 2u, 0x7AB1Eu) - 1.0f);
+    float r2 = dot(r, r);
+    if (r2 <= 1.0f && r2 > 1e-6f)
+    {
+      return r / sqrt(r2);
+    }
+  }
+  return vec3(0.0f, 0.0f, 1.0f);
+}
+
 // eq 2: r_H(n) = sgn(n . r_S) r_S, uniform on the hemisphere around n (pdf 1 / 2pi).
 MCV_FN vec3 mcvFlipToHemisphere(vec3 rS, vec3 n)
 {
@@ -82,10 +121,11 @@ MCV_FN vec3 mcvFocusWarp(vec3 rH, vec3 h, float alpha)
   return normalize(alpha * rH + (1.0f - alpha) * h);
 }
 
-// One focused sample from two uniforms; rH (the hemisphere point) is returned for the weight.
-MCV_FN vec3 mcvSampleFocus(float u1, float u2, vec3 h, float alpha, MCV_OUT(vec3) rH)
+// One focused sample from a uniform direction rS; rH (the hemisphere point) is returned for the
+// weight.
+MCV_FN vec3 mcvSampleFocus(vec3 rS, vec3 h, float alpha, MCV_OUT(vec3) rH)
 {
-  rH = mcvFlipToHemisphere(mcvSampleUniformSphere(u1, u2), h);
+  rH = mcvFlipToHemisphere(rS, h);
   return mcvFocusWarp(rH, h, alpha);
 }
 

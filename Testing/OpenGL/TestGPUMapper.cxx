@@ -102,34 +102,41 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
   }
 }
 
+// Every Monte-Carlo layer within the noise of the reference's, with independent seeds, for both
+// sources of directions (hashed, and the paper's table that both renderers share).
 TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
 {
-  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
-  auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
-  auto ref = Renderer(volume, camera, 40);
-  ref->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
-  ref->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
-  vtkMCVolumeRenderSettings* s = ref->GetSettings();
-  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
-  // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
-  s->SetAmbientOcclusionSteps(40);
-  s->SetAmbientOcclusionStepSize(0.5);
-  s->SetIterations(3);
-  s->SetSeed(1);
-  ref->Update();
-  std::string error;
-  auto gpu = RenderOnGPU(ref, 3, 2, error);
-  ASSERT_TRUE(gpu) << error;
-  vtkNew<vtkMCVolumeLayerComparison> compare;
-  compare->SetTestData(gpu);
-  compare->SetBaselineData(ref->GetOutput());
-  // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
-  // bound relative to the scene's scale, normals and gradients by the hit error's effect.
-  compare->SetAbsoluteTolerance(2e-3);
-  compare->SetMismatchFraction(0.03);
-  const bool same = compare->Compare();
-  std::cout << compare->GetReport();
-  EXPECT_TRUE(same) << compare->GetReport();
+  for (int directions : { vtkMCVolumeRenderSettings::DIRECTIONS_HASHED, vtkMCVolumeRenderSettings::DIRECTIONS_TABLE })
+  {
+    auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+    auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
+    auto ref = Renderer(volume, camera, 40);
+    ref->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+    ref->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+    // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
+    s->SetAmbientOcclusionSteps(40);
+    s->SetAmbientOcclusionStepSize(0.5);
+    s->SetIterations(3);
+    s->SetSeed(1);
+    s->SetRandomDirections(directions);
+    ref->Update();
+    std::string error;
+    auto gpu = RenderOnGPU(ref, 3, 2, error);
+    ASSERT_TRUE(gpu) << error;
+    vtkNew<vtkMCVolumeLayerComparison> compare;
+    compare->SetTestData(gpu);
+    compare->SetBaselineData(ref->GetOutput());
+    // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
+    // bound relative to the scene's scale, normals and gradients by the hit error's effect.
+    compare->SetAbsoluteTolerance(2e-3);
+    compare->SetMismatchFraction(0.03);
+    const bool same = compare->Compare();
+    std::cout << (directions == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE ? "table" : "hashed")
+              << " directions:\n" << compare->GetReport();
+    EXPECT_TRUE(same) << compare->GetReport();
+  }
 }
 
 // Real scans from ../shared/data: hit depths against the exact roots and the beauty and AO layers

@@ -52,11 +52,11 @@ TEST(ShadingFurnace, DiffuseBothEstimators)
   const mcv::vec3 n = mcv::normalize(mcv::vec3(0.1f, 0.2f, 0.9f));
   const mcv::vec3 kd(0.7f);
   auto unbiased = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleDiffuse(n, kd, U(i, 0), U(i, 1), MCV_ESTIMATOR_UNBIASED, d);
+    return mcv::mcvSampleDiffuse(n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
   });
   ExpectWithinNoise(unbiased, 0.7, "unbiased diffuse returns kd");
   auto paper = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleDiffuse(n, kd, U(i, 0), U(i, 1), MCV_ESTIMATOR_PAPER, d);
+    return mcv::mcvSampleDiffuse(n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_PAPER, d);
   });
   ExpectWithinNoise(paper, 0.35, "paper diffuse returns kd / 2");
 }
@@ -77,7 +77,7 @@ TEST_P(SpecularFurnace, UnbiasedReturnsKs)
   // must stay above it for the furnace identity to hold.
   ASSERT_LE(gamma, MCV_HALF_PI);
   auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T, U(i, 0), U(i, 1),
+    return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
       MCV_ESTIMATOR_UNBIASED, d);
   });
   ExpectWithinNoise(m, 0.5, "s=" + std::to_string(s) + " T=" + std::to_string(T));
@@ -93,7 +93,7 @@ TEST(ShadingFurnace, TransmissionReturnsKtForAnyDirection)
   for (float q : { 0.0f, 2.0f, 50.0f, 1e5f })
   {
     auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-      return mcv::mcvSampleTransmission(t, mcv::vec3(0.25f), q, 0.1f, U(i, 0), U(i, 1),
+      return mcv::mcvSampleTransmission(t, mcv::vec3(0.25f), q, 0.1f, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
         MCV_ESTIMATOR_UNBIASED, d);
     });
     ExpectWithinNoise(m, 0.25, "q=" + std::to_string(q));
@@ -120,7 +120,7 @@ TEST(ShadingFurnace, PaperSpecularIsTheLobeMeanUnderTheFocusPdf)
         std::sin(theta) * cone / steps;
     }
     auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-      return mcv::mcvSampleSpecular(n, n, mcv::vec3(1.0f), s, T, U(i, 0), U(i, 1),
+      return mcv::mcvSampleSpecular(n, n, mcv::vec3(1.0f), s, T, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
         MCV_ESTIMATOR_PAPER, d);
     });
     EXPECT_NEAR(m.Mean, expected, 4.5 * m.StandardError() + 1e-3) << "s=" << s;
@@ -169,7 +169,7 @@ TEST(ShadingCorners, DeltaLobeTakesTheMirrorDirection)
     {
       mcv::vec3 d;
       const mcv::vec3 w =
-        mcv::mcvSampleSpecular(n, v, mcv::vec3(0.6f), s, 0.1f, 0.3f, 0.8f, est, d);
+        mcv::mcvSampleSpecular(n, v, mcv::vec3(0.6f), s, 0.1f, mcv::mcvSampleUniformSphere(0.3f, 0.8f), est, d);
       EXPECT_FLOAT_EQ(w.x, 0.6f);
       EXPECT_NEAR(mcv::dot(d, r), 1.0f, 1e-6f);
     }
@@ -187,8 +187,7 @@ TEST(ShadingCorners, GrazingViewsStayFinite)
       for (mcv::uint i = 0; i < 2000u; ++i)
       {
         mcv::vec3 d;
-        const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, mcv::vec3(1.0f), s, 0.1f, U(i, 0),
-          U(i, 1), MCV_ESTIMATOR_UNBIASED, d);
+        const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, mcv::vec3(1.0f), s, 0.1f, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
         ASSERT_TRUE(std::isfinite(w.x) && w.x >= 0.0f) << "s=" << s << " cos=" << cosView;
         if (mcv::dot(d, n) <= 0.0f)
         {

@@ -27,11 +27,11 @@ struct Frame
 // Draws directions with `sampler(i)`, expresses them in the frame of `axis`, and runs the test.
 template <typename Sampler, typename Pdf>
 mcvtest::ChiSquareResult RunChiSquare(Sampler sampler, Pdf pdfOfDirection, mcv::vec3 axis,
-  double thetaMax, int thetaBins = 20, int phiBins = 12)
+  double thetaMax, int thetaBins = 20, int phiBins = 12, int samples = kSamples)
 {
   Frame frame(axis);
-  std::vector<double> cosTheta(kSamples), phi(kSamples);
-  for (int i = 0; i < kSamples; ++i)
+  std::vector<double> cosTheta(samples), phi(samples);
+  for (int i = 0; i < samples; ++i)
   {
     const mcv::vec3 w = sampler(static_cast<mcv::uint>(i));
     // cos(theta) from atan2 of the double-precision components keeps small angles exact.
@@ -91,6 +91,35 @@ TEST(ShadingSamplers, UniformSphere)
   EXPECT_GT(r.PValue, kAlpha) << r.Describe();
 }
 
+// The paper's table of pre-computed directions (rejection sampling in the cube) as both renderers
+// read it. Its entries, each once, are uniform on the sphere and unit vectors; the hashed entry
+// index is uniform over the table. (Draws with replacement are not tested against the sphere:
+// with more draws than entries the table's own sampling noise would dominate the statistic.)
+TEST(ShadingSamplers, DirectionTableIsUniform)
+{
+  auto r = RunChiSquare([](mcv::uint i) { return mcv::mcvDirectionTableEntry(i); },
+    [](mcv::vec3) { return mcv::mcvUniformSpherePdf(); }, mcv::normalize(mcv::vec3(0.2f, 0.7f, -0.4f)), M_PI,
+    20, 12, MCV_DIRECTION_TABLE_SIZE);
+  EXPECT_GT(r.PValue, kAlpha) << r.Describe();
+  for (mcv::uint i = 0; i < 4096; ++i)
+  {
+    EXPECT_NEAR(mcv::length(mcv::mcvDirectionTableEntry(i * 64u + 5u)), 1.0f, 1e-6f);
+  }
+  // The entry index: 1024 buckets of 256 entries, 200 draws each.
+  std::vector<double> counts(1024, 0.0);
+  const mcv::uint draws = 1024 * 200;
+  for (mcv::uint i = 0; i < draws; ++i)
+  {
+    counts[mcv::mcvDirectionTableIndex(i % 4096u, i / 4096u, 4u, 99u) / 256u] += 1.0;
+  }
+  double x2 = 0.0;
+  for (double c : counts)
+  {
+    x2 += (c - 200.0) * (c - 200.0) / 200.0;
+  }
+  EXPECT_GT(mcvtest::RegularizedGammaQ(0.5 * 1023, 0.5 * x2), kAlpha) << "index chi2 " << x2;
+}
+
 TEST(ShadingSamplers, HemisphereFlip)
 {
   const mcv::vec3 n = mcv::normalize(mcv::vec3(0.3f, -0.5f, 0.8f));
@@ -117,7 +146,7 @@ TEST_P(FocusWarp, MatchesClosedFormPdf)
   auto r = RunChiSquare(
     [&](mcv::uint i) {
       mcv::vec3 rH;
-      return mcv::mcvSampleFocus(U(i, 0), U(i, 1), h, alpha, rH);
+      return mcv::mcvSampleFocus(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), h, alpha, rH);
     },
     [&](mcv::vec3 w) { return mcv::mcvFocusPdf(w, h, alpha); }, h, cone);
   EXPECT_NEAR(r.PdfIntegral, 1.0, 2e-3) << r.Describe();
@@ -140,7 +169,7 @@ TEST(ShadingSamplers, PhongLobeConeMatchesThreshold)
     for (mcv::uint i = 0; i < 20000u; ++i)
     {
       mcv::vec3 rH;
-      minCos = std::min(minCos, mcv::dot(h, mcv::mcvSampleFocus(U(i, 0), U(i, 1), h, alpha, rH)));
+      minCos = std::min(minCos, mcv::dot(h, mcv::mcvSampleFocus(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), h, alpha, rH)));
     }
     const double expectedCos = std::pow(0.1, 1.0 / s);
     EXPECT_GE(minCos, expectedCos - 1e-5) << "s=" << s;

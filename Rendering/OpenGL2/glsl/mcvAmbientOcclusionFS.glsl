@@ -47,8 +47,7 @@ void main()
   for (int j = 0; j < uRays; ++j)
   {
     uint index = uint(uIteration * uRays + j);
-    vec3 dir = mcvFlipToHemisphere(mcvSampleUniformSphere(mcvRandom(pixel, index, MCV_DIM_AO, uSeed),
-      mcvRandom(pixel, index, MCV_DIM_AO + 1u, uSeed)), n);
+    vec3 dir = mcvFlipToHemisphere(mcvUniformDirection(pixel, index, MCV_DIM_AO), n);
     vec3 d = uWorldToIndex * dir;
     float tHit;
     float depth = 0.0f;

@@ -55,8 +55,7 @@ void main()
     {
       uint index = uint(uIteration * uDiffuseSamples + j);
       vec3 dir;
-      vec3 w = mcvSampleDiffuse(n, uKd[k], mcvRandom(pixel, index, MCV_DIM_DIFFUSE, uSeed),
-        mcvRandom(pixel, index, MCV_DIM_DIFFUSE + 1u, uSeed), uEstimator, dir);
+      vec3 w = mcvSampleDiffuse(n, uKd[k], mcvUniformDirection(pixel, index, MCV_DIM_DIFFUSE), uEstimator, dir);
       mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
     }
     vec4 outMean;
@@ -78,8 +77,7 @@ void main()
       uint index = uint(uIteration * uSpecularSamples + j);
       vec3 dir;
       vec3 w = mcvSampleSpecular(n, v, uKs[k], s, uLobeThreshold,
-        mcvRandom(pixel, index, MCV_DIM_SPECULAR, uSeed),
-        mcvRandom(pixel, index, MCV_DIM_SPECULAR + 1u, uSeed), uEstimator, dir);
+        mcvUniformDirection(pixel, index, MCV_DIM_SPECULAR), uEstimator, dir);
       mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
     }
     vec4 outMean;

@@ -57,8 +57,7 @@ void main()
     uint index = uint(uIteration * uPrimary + j);
     vec3 dir;
     vec3 lobe = mcvSampleTransmission(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold,
-      mcvRandom(pixel, index, MCV_DIM_SSS_LOBE, uSeed),
-      mcvRandom(pixel, index, MCV_DIM_SSS_LOBE + 1u, uSeed), uEstimator, dir);
+      mcvUniformDirection(pixel, index, MCV_DIM_SSS_LOBE), uEstimator, dir);
     vec3 value = vec3(0.0f);
     if (lobe.x + lobe.y + lobe.z > 0.0f)
     {
@@ -87,14 +86,12 @@ void main()
         {
           uint sub = index * uint(uSecondary) + uint(m);
           vec3 outDir;
-          vec3 wd = mcvSampleDiffuse(n2, uKd[second], mcvRandom(pixel, sub, MCV_DIM_SSS_DIFFUSE, uSeed),
-            mcvRandom(pixel, sub, MCV_DIM_SSS_DIFFUSE + 1u, uSeed), uEstimator, outDir);
+          vec3 wd = mcvSampleDiffuse(n2, uKd[second], mcvUniformDirection(pixel, sub, MCV_DIM_SSS_DIFFUSE), uEstimator, outDir);
 #if MCV_SSS_FAST
           sum += wd * mcvEnvironment(outDir);
           vec3 specDir;
           vec3 ws = mcvSampleSpecular(n2, -dir, uKs[second], uExponent[second], uLobeThreshold,
-            mcvRandom(pixel, sub, MCV_DIM_SSS_SPECULAR, uSeed),
-            mcvRandom(pixel, sub, MCV_DIM_SSS_SPECULAR + 1u, uSeed), uEstimator, specDir);
+            mcvUniformDirection(pixel, sub, MCV_DIM_SSS_SPECULAR), uEstimator, specDir);
           if (ws.x + ws.y + ws.z > 0.0f)
           {
             sum += ws * mcvEnvironment(specDir);

@@ -34,6 +34,9 @@ uniform float uHalfHeight;
 uniform float uAspect;
 uniform int uParallel;
 
+// The paper's pre-computed random directions (MCV_DIRECTION_TABLE_EDGE^3 texels, x fastest).
+uniform sampler3D uDirections;
+
 uniform float uEnvIntensity;
 uniform float uEnvRotation;
 uniform vec3 uEnvColor;
@@ -233,6 +236,19 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
   }
   tHit = tEnd;
   return -1;
+}
+
+// The uniform direction r_S a sampler starts from, for key (pixel, sample, dimension): hashed, or
+// read from the paper's table at the hashed entry, as the reference's Direction().
+vec3 mcvUniformDirection(uint pixel, uint sampleIndex, uint dimension)
+{
+#if MCV_DIRECTION_TEXTURE
+  uint i = mcvDirectionTableIndex(pixel, sampleIndex, dimension, uSeed);
+  uint edge = MCV_DIRECTION_TABLE_EDGE;
+  return texelFetch(uDirections, ivec3(int(i % edge), int((i / edge) % edge), int(i / (edge * edge))), 0).xyz;
+#else
+  return mcvRandomDirection(pixel, sampleIndex, dimension, uSeed);
+#endif
 }
 
 // The pixel-centre camera ray, as the reference casts it.
