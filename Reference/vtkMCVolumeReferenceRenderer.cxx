@@ -3,6 +3,7 @@
 #include "mcvDirectionTable.h"
 #include "mcvEmbreeBrickScene.h"
 #include "mcvLayerStatistics.h"
+#include "mcvProgressiveSchedule.h"
 #include "mcvReferenceVolume.h"
 #include "mcvSceneCheck.h"
 #include "mcvShading.h"
@@ -142,6 +143,22 @@ struct vtkMCVolumeReferenceRenderer::Internals
   void RenderAmbientOcclusion(int iteration, double progressBase, double progressSpan);
   void RenderSubsurface(int iteration, double progressBase, double progressSpan);
   dvec3 Radiance(const mcv::vec3& direction) const;
+
+  // One hit pixel of the composite (DESIGN 1.8) from the running means, with the delta-method
+  // variance of w (beauty ao) + (1 - w) sss for independent passes.
+  struct ComposedPixel
+  {
+    dvec3 Beauty{ 0.0 }, BeautyVariance{ 0.0 }, Subsurface{ 0.0 }, SubsurfaceVariance{ 0.0 };
+    double Occlusion = 1.0, OcclusionVariance = 0.0;
+    float Fresnel = 0.0f;
+    mcv::vec3 Value{ 0.0f };
+    dvec3 Variance{ 0.0 };
+  };
+  ComposedPixel Compose(int p) const;
+  // sqrt(mean over hit pixels of the composite's variance of the mean), as EstimatedRMSError
+  // computes it from the layers; cheap enough to call after every iteration.
+  double EstimatedCompositeError() const;
+  bool OpacityWeight = false;
 
   bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
   {
@@ -747,6 +764,57 @@ const char* vtkMCVolumeReferenceRenderer::ExplainPlan()
   return this->PlanDescription.c_str();
 }
 
+vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRenderer::Internals::Compose(
+  int p) const
+{
+  ComposedPixel c;
+  const PixelHit& hit = this->Hits[p];
+  const SurfaceModel& m = this->Surfaces[hit.Surface];
+  c.Fresnel = mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
+  if (this->RunDiffuse)
+  {
+    c.Beauty += this->Diffuse[p].Mean;
+    c.BeautyVariance += this->Diffuse[p].VarianceOfMean();
+  }
+  if (this->RunSpecular)
+  {
+    c.Beauty += this->Specular[p].Mean;
+    c.BeautyVariance += this->Specular[p].VarianceOfMean();
+  }
+  if (this->RunAO)
+  {
+    c.Occlusion = this->Occlusion[p].Mean.x;
+    c.OcclusionVariance = this->Occlusion[p].VarianceOfMean().x;
+  }
+  if (this->RunSSS)
+  {
+    c.Subsurface = this->Subsurface[p].Mean;
+    c.SubsurfaceVariance = this->Subsurface[p].VarianceOfMean();
+  }
+  const double w = m.Transmissive ? (this->OpacityWeight ? m.Opacity : c.Fresnel) : 1.0;
+  c.Value = mcv::mcvComposite(ToFloat(c.Beauty), static_cast<float>(c.Occlusion), ToFloat(c.Subsurface),
+    static_cast<float>(w));
+  c.Variance = w * w * (c.Occlusion * c.Occlusion * c.BeautyVariance + c.Beauty * c.Beauty * c.OcclusionVariance) +
+    (1.0 - w) * (1.0 - w) * c.SubsurfaceVariance;
+  return c;
+}
+
+double vtkMCVolumeReferenceRenderer::Internals::EstimatedCompositeError() const
+{
+  double sum = 0.0;
+  long hits = 0;
+  for (int p = 0; p < this->Width * this->Height; ++p)
+  {
+    if (this->Hits[p].Hit)
+    {
+      const dvec3 v = this->Compose(p).Variance;
+      sum += static_cast<double>(static_cast<float>((v.x + v.y + v.z) / 3.0));
+      ++hits;
+    }
+  }
+  return hits > 0 ? std::sqrt(sum / hits) : -1.0;
+}
+
 // Composite (paper 6.4) and every layer of the plan written to the output image.
 void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
 {
@@ -822,8 +890,6 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
   vtkFloatArray* compositeVar = anyMC ? addArray("composite.var", 3) : nullptr;
   pd->SetActiveScalars("composite");
 
-  const bool opacityWeight =
-    settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
   const bool showBackground = settings->GetShowBackground();
   auto put3 = [](vtkFloatArray* a, int p, const dvec3& v) {
     if (a)
@@ -853,39 +919,30 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
       }
       continue;
     }
-    const SurfaceModel& m = I.Surfaces[hit.Surface];
     put3(position, p, hit.Position);
     put3(normal, p, ToDouble(hit.Normal));
     gradient->SetValue(p, hit.Gradient);
     depth->SetValue(p, static_cast<float>(hit.Depth));
     surface->SetValue(p, static_cast<float>(hit.Surface));
-    const float F = mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
+    const Internals::ComposedPixel c = I.Compose(p);
     if (fresnel)
     {
-      fresnel->SetValue(p, F);
+      fresnel->SetValue(p, c.Fresnel);
     }
-    dvec3 beauty(0.0), beautyVar(0.0), sssMean(0.0), sssV(0.0);
-    double aoMean = 1.0, aoV = 0.0;
     if (runDiffuse)
     {
-      beauty += I.Diffuse[p].Mean;
-      beautyVar += I.Diffuse[p].VarianceOfMean();
       put3(diffuse, p, I.Diffuse[p].Mean);
       put3(diffuseVar, p, I.Diffuse[p].VarianceOfMean());
     }
     if (runSpecular)
     {
-      beauty += I.Specular[p].Mean;
-      beautyVar += I.Specular[p].VarianceOfMean();
       put3(specular, p, I.Specular[p].Mean);
       put3(specularVar, p, I.Specular[p].VarianceOfMean());
     }
     if (runAO)
     {
-      aoMean = I.Occlusion[p].Mean.x;
-      aoV = I.Occlusion[p].VarianceOfMean().x;
-      ao->SetValue(p, static_cast<float>(aoMean));
-      aoVar->SetValue(p, static_cast<float>(aoV));
+      ao->SetValue(p, static_cast<float>(c.Occlusion));
+      aoVar->SetValue(p, static_cast<float>(c.OcclusionVariance));
       // The bent normal is the normalised mean; its variance, to first order, the mean's over
       // its squared length.
       const double len = glm::length(I.Bent[p].Mean);
@@ -894,20 +951,12 @@ void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
     }
     if (runSSS)
     {
-      sssMean = I.Subsurface[p].Mean;
-      sssV = I.Subsurface[p].VarianceOfMean();
-      put3(sss, p, sssMean);
-      put3(sssVar, p, sssV);
+      put3(sss, p, c.Subsurface);
+      put3(sssVar, p, c.SubsurfaceVariance);
     }
-    const double w = m.Transmissive ? (opacityWeight ? m.Opacity : F) : 1.0;
-    const mcv::vec3 c = mcv::mcvComposite(ToFloat(beauty), static_cast<float>(aoMean), ToFloat(sssMean),
-      static_cast<float>(w));
-    const float rgba[4] = { c.x, c.y, c.z, 1.0f };
+    const float rgba[4] = { c.Value.x, c.Value.y, c.Value.z, 1.0f };
     composite->SetTypedTuple(p, rgba);
-    // Delta-method variance of w (beauty ao) + (1 - w) sss for independent passes.
-    const dvec3 cv = w * w * (aoMean * aoMean * beautyVar + beauty * beauty * aoV) +
-      (1.0 - w) * (1.0 - w) * sssV;
-    put3(compositeVar, p, cv);
+    put3(compositeVar, p, c.Variance);
   }
   I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - compositeStart).count();
 }
@@ -976,39 +1025,45 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   I.FastSSS = fastSSS;
 
   // ---- progressive iterations ----------------------------------------------------------------
-  const double budget = settings->GetTimeBudget();
-  const int iterations = budget > 0.0 ? (1 << 24) : settings->GetIterations();
+  I.OpacityWeight = settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
   const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
+  mcv::ProgressiveSchedule schedule(settings);
+  const double budget = settings->GetTimeBudget();
+  const int planned = budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
   const auto mcStart = Clock::now();
-  for (int it = 0; anyMC && it < iterations; ++it)
+  double estimate = -1.0;
+  int it = 0;
+  for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); anyMC && batch > 0;)
   {
-    const double base = budget > 0.0 ? 0.1 : 0.1 + 0.85 * it / iterations;
-    const double span = budget > 0.0 ? 0.0 : 0.85 / iterations;
-    if (runDiffuse || runSpecular)
+    for (const int end = it + batch; it < end; ++it)
     {
-      I.RenderBeauty(it, base, span / 3);
+      // Progress runs by iteration when their number is known, by time under a budget.
+      const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
+      const double span = planned > 0 ? 0.85 / planned : 0.0;
+      if (runDiffuse || runSpecular)
+      {
+        I.RenderBeauty(it, base, span / 3);
+      }
+      if (runAO)
+      {
+        I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
+      }
+      if (runSSS)
+      {
+        I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+      }
+      this->IterationsRendered = it + 1;
     }
-    if (runAO)
-    {
-      I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
-    }
-    if (runSSS)
-    {
-      I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
-    }
-    this->IterationsRendered = it + 1;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
+    const double perIteration = std::chrono::duration<double>(Clock::now() - mcStart).count() / it;
     if (budget > 0.0)
     {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
-      const double perIteration =
-        std::chrono::duration<double>(Clock::now() - mcStart).count() / (it + 1);
       this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
-      if (elapsed + perIteration > budget)
-      {
-        break;
-      }
     }
+    estimate = schedule.WantsError() ? I.EstimatedCompositeError() : -1.0;
+    batch = schedule.NextBatch(it, elapsed, perIteration, estimate);
   }
+  this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
   this->TotalInternalReflections = I.Reflections;
 
   this->RenderComposite(output);

@@ -120,6 +120,8 @@ public:
   ///@{
   /// Figures of the last render.
   int GetIterationsRendered() { return this->IterationsRendered; }
+  /// Why the progressive iterations stopped: "iterations", "time budget", "target error".
+  const char* GetStopReason() { return this->StopReason.c_str(); }
   double GetRenderTime() { return this->RenderTime; }
   /// Seconds spent in a pass: "first-hit", "beauty", "ao", "sss", "composite".
   double GetPassTime(const char* pass);
@@ -162,6 +164,7 @@ protected:
   bool FirstHitOnly = false;
 
   int IterationsRendered = 0;
+  std::string StopReason;
   double RenderTime = 0.0;
   std::string PlanDescription;
   std::string PlanJSON;

@@ -3,6 +3,7 @@
 // mcvolume.exr (every layer) and mcvolume.png (the tone-mapped composite).
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
+#include "mcvLayerStatistics.h"
 #include "mcvScene.h"
 
 #include "vtkCallbackCommand.h"
@@ -39,6 +40,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <unistd.h>
@@ -182,26 +184,11 @@ LayerFigures MeasureLayers(vtkImageData* layers)
   }
   for (const char* layer : { "beauty.diffuse", "beauty.specular", "ao", "sss", "composite" })
   {
-    vtkDataArray* var = pd->GetArray((std::string(layer) + ".var").c_str());
-    if (!var || !surface || f.HitPixels == 0)
+    const double e = mcv::EstimatedRMSError(layers, layer);
+    if (e >= 0.0)
     {
-      continue;
+      f.RMSError[layer] = e;
     }
-    double sum = 0.0;
-    for (vtkIdType i = 0; i < var->GetNumberOfTuples(); ++i)
-    {
-      if (surface->GetTuple1(i) < 0)
-      {
-        continue;
-      }
-      double channels = 0.0;
-      for (int c = 0; c < var->GetNumberOfComponents(); ++c)
-      {
-        channels += var->GetComponent(i, c);
-      }
-      sum += channels / var->GetNumberOfComponents();
-    }
-    f.RMSError[layer] = std::sqrt(sum / f.HitPixels);
   }
   if (!f.RMSError.count("composite"))
   {
@@ -296,7 +283,7 @@ int main(int argc, char** argv)
   std::vector<double> isovalues;
   int spp = 0, threads = 0;
   long long seed = -1;
-  double timeBudget = 0.0, exposure = 1.0;
+  double timeBudget = 0.0, targetError = 0.0, exposure = 1.0;
   bool explain = false, quiet = false;
   app.add_option("--scene", scenePath, "Scene description (JSON; keys in the README)");
   app.add_option("--input", input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
@@ -310,6 +297,10 @@ int main(int argc, char** argv)
     ->check(CLI::Range(1, 1 << 24));
   app.add_option("--time-budget", timeBudget, "Render until this many seconds are spent")
     ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--target-error", targetError,
+       "Stop once the composite's estimated RMS error (from the variance) reaches this; "
+       "needs --time-budget or --spp as the bound")
+    ->check(CLI::Range(0.0, 1e30));
   app.add_option("--size", size, "Image size WxH");
   app.add_option("--seed", seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", estimator, "paper or unbiased")
@@ -393,6 +384,10 @@ int main(int argc, char** argv)
   if (spp > 0)
   {
     scene.Iterations = spp;
+  }
+  if (targetError > 0.0 && timeBudget <= 0.0 && spp <= 0)
+  {
+    return Fail(2, "--target-error needs a bound: give --time-budget S or --spp N as well");
   }
   if (!size.empty() && !mcvcli::ParseSize(size, scene.Width, scene.Height))
   {
@@ -517,6 +512,7 @@ int main(int argc, char** argv)
   settings->SetSeed(scene.Seed);
   settings->SetIterations(scene.Iterations);
   settings->SetTimeBudget(timeBudget);
+  settings->SetTargetError(targetError);
   settings->SetNumberOfThreads(threads);
   settings->SetTransmittance(scene.Tau);
   settings->SetAttenuationUnitDistance(scene.UnitDistance);
@@ -641,7 +637,8 @@ int main(int argc, char** argv)
   vtkSmartPointer<vtkImageData> layers;
   double seconds = 0.0;
   int iterationsDone = 0;
-  std::string planText;
+  std::string planText, stopReason;
+  std::function<double(const char*)> passTime;
   nlohmann::json planJson;
   if (useGPU)
   {
@@ -660,22 +657,15 @@ int main(int argc, char** argv)
     }
     vtkNew<vtkVolume> actor;
     actor->SetMapper(mapper);
-    int iterations = settings->GetIterations();
-    if (timeBudget > 0.0)
-    {
-      // One iteration measures the cost; the budget then buys whole iterations.
-      if (!mapper->RenderLayers(viewport, actor, 1))
-      {
-        return Fail(1, errors.Message.empty() ? "the GPU render failed" : errors.Message);
-      }
-      iterations = std::max(1, static_cast<int>(timeBudget / std::max(mapper->GetRenderTime(), 1e-6)));
-    }
-    if (!mapper->RenderLayers(viewport, actor, iterations))
+    // 0: the settings' iterations, time budget and target error decide, as for the reference.
+    if (!mapper->RenderLayers(viewport, actor, 0))
     {
       return Fail(1, errors.Message.empty() ? "the GPU render failed" : errors.Message);
     }
     layers = mapper->GetLayers();
     seconds = mapper->GetRenderTime();
+    stopReason = mapper->GetStopReason();
+    passTime = [mapper](const char* pass) { return mapper->GetPassTime(pass); };
     iterationsDone = mapper->GetIterationsRendered();
     planText = mapper->GetPlanDescription();
     planJson = nlohmann::json::parse(mapper->GetPlanJSON());
@@ -698,6 +688,8 @@ int main(int argc, char** argv)
     }
     layers = render->GetOutput();
     seconds = render->GetRenderTime();
+    stopReason = render->GetStopReason();
+    passTime = [&render](const char* pass) { return render->GetPassTime(pass); };
     iterationsDone = render->GetIterationsRendered();
     planText = render->GetPlanDescription();
     planJson = nlohmann::json::parse(render->GetPlanJSON());
@@ -730,17 +722,17 @@ int main(int argc, char** argv)
   report["estimator"] = scene.Estimator;
   report["preset"] = scene.Preset;
   report["iterations"] = iterationsDone;
+  report["stopped_by"] = stopReason;
+  if (targetError > 0.0)
+  {
+    report["target_error"] = targetError;
+  }
   report["seconds"] = seconds;
   report["plan"] = planJson;
   nlohmann::json passes;
   for (const char* pass : { "first-hit", "beauty", "ao", "sss", "composite" })
   {
-    nlohmann::json entry = nlohmann::json::object();
-    if (!useGPU)
-    {
-      entry["seconds"] = render->GetPassTime(pass); // the GPU's passes are timed only together
-    }
-    passes[pass] = entry;
+    passes[pass] = { { "seconds", passTime(pass) } };
   }
   auto samples = [&](const char* name) {
     vtkDataArray* count = layers->GetFieldData()->GetArray(name);

@@ -83,9 +83,14 @@ public:
   ///@}
 
   /// Renders `iterations` progressive iterations of every pass of the plan for the renderer's
-  /// camera and size, from scratch, and keeps every layer for GetLayers(). Returns false (and
-  /// reports a VTK error) when it cannot. The base class has no GPU and always fails.
+  /// camera and size, from scratch, and keeps every layer for GetLayers(). With `iterations` 0
+  /// the settings decide when to stop, as for the reference: Iterations, TimeBudget,
+  /// TargetError. Returns false (and reports a VTK error) when it cannot. The base class has no
+  /// GPU and always fails.
   virtual bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations);
+
+  /// Why the last RenderLayers() stopped: "iterations", "time budget", "target error".
+  const char* GetStopReason() { return this->StopReason.c_str(); }
 
   /// The layers of the last RenderLayers(), named as the reference's (see the README).
   vtkImageData* GetLayers();
@@ -124,6 +129,7 @@ protected:
   int IterationsRendered = 0;
   double RenderTime = 0.0;
   std::map<std::string, double> PassTimes;
+  std::string StopReason;
   std::string PlanDescription;
   std::string PlanJSON;
 

@@ -80,6 +80,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   }
   this->Iterations = source->Iterations;
   this->TimeBudget = source->TimeBudget;
+  this->TargetError = source->TargetError;
   this->NumberOfThreads = source->NumberOfThreads;
   this->Modified();
 }
@@ -139,5 +140,6 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ScalarOpacity: " << this->ScalarOpacity.GetPointer() << "\n";
   os << indent << "Iterations: " << this->Iterations << "\n";
   os << indent << "TimeBudget: " << this->TimeBudget << "\n";
+  os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -173,6 +173,17 @@ public:
   ///@}
 
   ///@{
+  /// Target for the composite's estimated RMS error (its per-pixel standard error, RMS over hit
+  /// pixels, in radiance units): when > 0 a render stops as soon as the estimate reaches it,
+  /// still bounded by Iterations or TimeBudget. The estimate is the variance's: it measures the
+  /// noise, not the `paper` estimator's bias, and with a handful of samples per pixel it is low
+  /// (pixels whose few samples agree show no variance), so set targets that need several
+  /// iterations. Default 0 (off).
+  vtkSetClampMacro(TargetError, double, 0.0, 1e30);
+  vtkGetMacro(TargetError, double);
+  ///@}
+
+  ///@{
   /// Worker threads of the CPU reference; 0 uses every core. Results do not depend on it.
   vtkSetClampMacro(NumberOfThreads, int, 0, 4096);
   vtkGetMacro(NumberOfThreads, int);
@@ -216,6 +227,7 @@ protected:
   vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacity;
   int Iterations = 1;
   double TimeBudget = 0.0;
+  double TargetError = 0.0;
   int NumberOfThreads = 0;
 
 private:

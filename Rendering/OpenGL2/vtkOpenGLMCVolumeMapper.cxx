@@ -1,6 +1,7 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
 #include "mcvDirectionTable.h"
+#include "mcvProgressiveSchedule.h"
 #include "mcvSceneCheck.h"
 #include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
@@ -249,6 +250,25 @@ struct vtkOpenGLMCVolumeMapper::Internals
       this->BrickTexture = nullptr;
     }
     return ok;
+  }
+
+  // sqrt(mean over hit pixels of the composite's variance of the mean), from the composite
+  // pass's second target: what mcv::EstimatedRMSError computes from the layers.
+  double EstimatedCompositeError()
+  {
+    const std::vector<float> hits = this->FirstHit.Read(0);
+    const std::vector<float> variance = this->Composite.Read(1);
+    double sum = 0.0;
+    long count = 0;
+    for (size_t i = 0; i < hits.size(); i += 4)
+    {
+      if (hits[i + 3] >= 0.0f)
+      {
+        sum += (static_cast<double>(variance[i]) + variance[i + 1] + variance[i + 2]) / 3.0;
+        ++count;
+      }
+    }
+    return count > 0 ? std::sqrt(sum / count) : -1.0;
   }
 
   void SetCommon(vtkShaderProgram* p)
@@ -857,9 +877,39 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     this->PassTimes.clear();
     I.PassTimes = &this->PassTimes;
     this->RestartAccumulation();
-    for (int it = 0; it < std::max(1, iterations); ++it)
+    const bool anyMC = I.RunDiffuse || I.RunSpecular || I.RunAO || I.RunSSS;
+    if (iterations > 0)
     {
-      this->RenderIteration();
+      for (int it = 0; it < iterations; ++it)
+      {
+        this->RenderIteration();
+      }
+      this->StopReason = "iterations";
+    }
+    else
+    {
+      // The reference's schedule; the error estimate reads back the composite's variance.
+      mcv::ProgressiveSchedule schedule(this->Settings);
+      const auto mcStart = Clock::now();
+      for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); batch > 0;)
+      {
+        for (int b = 0; b < batch; ++b)
+        {
+          this->RenderIteration();
+        }
+        double estimate = -1.0;
+        if (schedule.WantsError() && anyMC)
+        {
+          this->RenderComposite();
+          estimate = I.EstimatedCompositeError();
+        }
+        glFinish();
+        const int done = this->IterationsRendered;
+        batch = anyMC ? schedule.NextBatch(done, std::chrono::duration<double>(Clock::now() - start).count(),
+                          std::chrono::duration<double>(Clock::now() - mcStart).count() / done, estimate)
+                      : 0;
+      }
+      this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
     }
     I.Timed("composite", [&] { this->RenderComposite(); });
     I.PassTimes = nullptr;

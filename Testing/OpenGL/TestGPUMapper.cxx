@@ -278,6 +278,40 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   }
 }
 
+// RenderLayers(..., 0) follows the settings' stopping rules as the reference does: a target error
+// stops it once the composite's estimate (read back from the GPU) reaches the target.
+TEST(GPUMapper, RenderLayersStopsAtTheTargetError)
+{
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
+  auto camera = Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
+  auto ref = Renderer(volume, camera, 32);
+  ref->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  vtkMCVolumeRenderSettings* s = ref->GetSettings();
+  s->SetDiffuseSamples(2);
+  s->SetSpecularSamples(2);
+  s->SetAmbientOcclusionRays(2);
+  s->SetSubsurfacePrimarySamples(1);
+  s->SetSubsurfaceSecondarySamples(1);
+  std::string error;
+  vtkMCVolumeMapper* mapper = nullptr;
+  auto once = RenderOnGPU(ref, 8, 0, error, &mapper);
+  ASSERT_TRUE(once) << error;
+  const double first = mapper->GetEstimatedRMSError("composite");
+  mapper->Delete();
+  ASSERT_GT(first, 0.0);
+  s->SetTargetError(first / 2.0);
+  s->SetIterations(200);
+  auto layers = RenderOnGPU(ref, 0, 0, error, &mapper);
+  ASSERT_TRUE(layers) << error;
+  EXPECT_STREQ(mapper->GetStopReason(), "target error");
+  const double reached = mapper->GetEstimatedRMSError("composite");
+  EXPECT_LE(reached, first / 2.0);
+  EXPECT_GT(reached, 0.75 * first / 2.0);
+  EXPECT_GE(mapper->GetIterationsRendered(), 20);
+  EXPECT_LE(mapper->GetIterationsRendered(), 48);
+  mapper->Delete();
+}
+
 // A volume longer than any GPU's 3D texture (16384 texels on current hardware): a VTK error that
 // names the limit, no crash, and a failed render.
 TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)

@@ -95,3 +95,49 @@ TEST(ReferenceComposite, OpaqueFirstSurfaceHasWeightOne)
 {
   Check({ vtkMCVolumeRenderSettings::WEIGHT_FRESNEL, 0.0, true });
 }
+
+// The composite's estimated error drives the progressive stopping rules (shared with the GPU):
+// a target error stops the render as soon as the estimate reaches it, without overshooting by
+// much (the next batch is what 1/sqrt(n) predicts, 5 % over); an unreachable target stops at the
+// iteration cap; a time budget stops by itself.
+TEST(ReferenceComposite, StopsAtTheTargetError)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
+  auto camera = Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
+  auto r = Renderer(sphere, camera, 24);
+  r->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  s->SetDiffuseSamples(2);
+  s->SetSpecularSamples(2);
+  s->SetAmbientOcclusionRays(2);
+  s->SetSubsurfacePrimarySamples(1);
+  s->SetSubsurfaceSecondarySamples(1);
+  // 8 iterations make a variance estimate good enough to predict with (with fewer, many pixels
+  // still show no variance at all); halving the error then takes about 32.
+  s->SetIterations(8);
+  r->Update();
+  const double first = r->GetEstimatedRMSError("composite");
+  ASSERT_GT(first, 0.0);
+  const double target = first / 2.0;
+  s->SetTargetError(target);
+  s->SetIterations(200);
+  r->Update();
+  EXPECT_STREQ(r->GetStopReason(), "target error");
+  const double reached = r->GetEstimatedRMSError("composite");
+  EXPECT_LE(reached, target);
+  EXPECT_GT(reached, 0.75 * target) << "overshot: " << r->GetIterationsRendered() << " iterations";
+  EXPECT_GE(r->GetIterationsRendered(), 20);
+  EXPECT_LE(r->GetIterationsRendered(), 48);
+
+  s->SetTargetError(first * 1e-3);
+  s->SetIterations(3);
+  r->Update();
+  EXPECT_STREQ(r->GetStopReason(), "iterations");
+  EXPECT_EQ(r->GetIterationsRendered(), 3);
+
+  s->SetTargetError(0.0);
+  s->SetTimeBudget(0.3);
+  r->Update();
+  EXPECT_STREQ(r->GetStopReason(), "time budget");
+  EXPECT_GE(r->GetIterationsRendered(), 1);
+}

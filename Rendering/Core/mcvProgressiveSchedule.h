@@ -1,0 +1,39 @@
+// mcvProgressiveSchedule.h -- when a progressive render stops, shared by both renderers: after
+// Iterations, when the TimeBudget would be overrun by the next iteration, or when the composite's
+// estimated error reaches the TargetError. Internal; not wrapped.
+#ifndef mcvProgressiveSchedule_h
+#define mcvProgressiveSchedule_h
+
+#include "MCVolumeRenderingCoreModule.h"
+
+#include <string>
+
+class vtkMCVolumeRenderSettings;
+
+namespace mcv
+{
+class MCVOLUMERENDERINGCORE_EXPORT ProgressiveSchedule
+{
+public:
+  explicit ProgressiveSchedule(vtkMCVolumeRenderSettings* settings);
+
+  // How many iterations to run before asking again (0: stop), given the iterations done, the
+  // seconds since the render began, the seconds one iteration takes, and the composite's
+  // estimated RMS error after them (negative when unknown). With a target, the next batch is what 1/sqrt(n) convergence
+  // predicts the target needs (5 % over), so that a GPU reads its error back a few times only.
+  int NextBatch(int done, double elapsed, double perIteration, double estimatedError);
+
+  // Whether the renderer must estimate the error after each batch.
+  bool WantsError() const { return this->Target > 0.0; }
+  // Why the render stopped: "iterations", "time budget", "target error" (after NextBatch gave 0).
+  const std::string& StopReason() const { return this->Reason; }
+
+private:
+  int MaxIterations = 1;
+  double Budget = 0.0;
+  double Target = 0.0;
+  std::string Reason;
+};
+} // namespace mcv
+
+#endif
