@@ -39,6 +39,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -349,6 +350,15 @@ int main(int argc, char** argv)
     if (!mcvcli::ParseScene(document, scene, why))
     {
       return Fail(2, scenePath + ": " + why);
+    }
+    // A scene's files are found relative to the scene file, wherever it is run from.
+    const std::filesystem::path sceneDir = std::filesystem::path(scenePath).parent_path();
+    for (std::string* path : { &scene.VolumePath, &scene.EnvironmentPath })
+    {
+      if (!path->empty() && std::filesystem::path(*path).is_relative())
+      {
+        *path = (sceneDir / *path).lexically_normal().string();
+      }
     }
   }
   if (!input.empty())

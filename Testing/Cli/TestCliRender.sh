@@ -86,3 +86,16 @@ else
   [ $status -ne 0 ] && grep -q "no X display" gpu.err || fail "--renderer gpu without a display must fail clearly"
 fi
 echo "PASS"
+
+# The example scenes render from any working directory: their files are found relative to the
+# scene file (skipped when ../shared/data is not beside the checkout).
+scenes=$(cd "$(dirname "$0")/../../Examples/Scenes" && pwd)
+if [ -e "$scenes/../../../shared/data/volumes/CThead.mhd" ]; then
+  for scene in "$scenes"/*.json; do
+    "$render" --quiet --renderer reference --scene "$scene" --size 24x24 --spp 1 --output scene.exr \
+      --png none --report scene.json || fail "example scene $scene does not render"
+    /usr/bin/python3 -c "
+import json; r = json.load(open('scene.json')); assert r['hit_pixels'] > 20, r['hit_pixels']
+print('$(basename "$scene"):', r['hit_pixels'], 'hit pixels')"
+  done
+fi
