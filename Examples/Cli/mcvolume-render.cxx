@@ -761,6 +761,9 @@ int main(int argc, char** argv)
   }
   report["estimated_rms_error"] = errorsByLayer;
   report["hit_pixels"] = figures.HitPixels;
+  double spacing[3];
+  volume->GetSpacing(spacing);
+  report["voxel_size"] = std::min({ spacing[0], spacing[1], spacing[2] });
   report["flagged_pixels"] = figures.FlaggedPixels;
   if (!useGPU)
   {

@@ -9,3 +9,9 @@ foreach(case IN ITEMS missing-file missing-raw components scalar-type scalar-typ
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestCliBadInput.sh $<TARGET_FILE:mcvolume-render> ${case})
   set_tests_properties(Cli.BadInput.${case} PROPERTIES LABELS cli)
 endforeach()
+
+if(MCV_WRAP_PYTHON)
+  add_test(NAME Cli.Convergence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestConvergence.sh
+    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-convergence)
+  set_tests_properties(Cli.Convergence PROPERTIES LABELS "cli;python")
+endif()

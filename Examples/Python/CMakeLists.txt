@@ -1,0 +1,8 @@
+# mcvolume-convergence: the error-against-run-time study, a Python driver of mcvolume-render.
+if(MCV_WRAP_PYTHON)
+  set(MCV_RENDER $<TARGET_FILE:mcvolume-render>)
+  configure_file(mcvolume-convergence.in ${CMAKE_CURRENT_BINARY_DIR}/mcvolume-convergence.configured @ONLY)
+  file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-convergence
+    INPUT ${CMAKE_CURRENT_BINARY_DIR}/mcvolume-convergence.configured
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endif()

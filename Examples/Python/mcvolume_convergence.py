@@ -1,0 +1,276 @@
+#!/usr/bin/env python3
+"""Error against run time of both renderers and both estimators on one scene.
+
+    mcvolume-convergence [--scene S.json] --name NAME --out DIR [--size N] [--max-iterations N]
+                         [--reference-iterations N] [--renderers reference,gpu]
+                         [--estimators unbiased,paper]
+
+1. A converged reference: the CPU reference, `unbiased`, --reference-iterations progressive
+   iterations of the scene's preset (default 4x the largest count measured).
+2. Every renderer and estimator at 1, 2, 4, ... --max-iterations iterations, each an independent
+   render (its own seed) through mcvolume-render, timed by the renderer (RenderTime).
+3. For every layer, over the pixels where the run and the reference hit the same surface: RMSE
+   against the converged reference, with the reference's own noise (its variance of the mean)
+   subtracted; relative RMSE (RMSE / RMS of the reference layer); relative MSE
+   (mean of (x - r)^2 / (r^2 + 0.01)); the RMSE predicted from the run's own variance; and the
+   hit position error in voxels.
+
+Writes DIR/NAME.csv, one log-log plot per layer DIR/NAME-LAYER.png (error against seconds, the
+predicted error dashed, a 1/sqrt(t) guide), and DIR/NAME.md: the slope of each composite curve,
+the time to reach 1 % and 0.1 % relative RMSE (interpolated, or extrapolated along the measured
+slope, or "never" where a bias floor lies above the target), and that floor. The GPU series are
+skipped, with a note, where no OpenGL 3.2 context can be created (run under xvfb-run -a).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+import mcvolume
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+MC_LAYERS = ["composite", "beauty.diffuse", "beauty.specular", "ao", "sss"]
+COLORS = {("reference", "unbiased"): "tab:blue", ("reference", "paper"): "tab:cyan",
+          ("gpu", "unbiased"): "tab:red", ("gpu", "paper"): "tab:orange"}
+
+
+def render(tool, scene, out_dir, tag, renderer, estimator, iterations, seed, size):
+    """One mcvolume-render run; returns (layers as numpy arrays, report) or (None, message)."""
+    exr = os.path.join(out_dir, tag + ".exr")
+    report = os.path.join(out_dir, tag + ".json")
+    command = [tool, "--quiet", "--renderer", renderer, "--estimator", estimator, "--spp",
+               str(iterations), "--seed", str(seed), "--size", "%dx%d" % (size, size),
+               "--output", exr, "--png", "none", "--report", report]
+    if scene:
+        command += ["--scene", scene]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        return None, (done.stderr or done.stdout).strip()
+    reader = mcvolume.vtkMCVolumeEXRReader()
+    reader.SetFileName(exr)
+    reader.Update()
+    image = reader.GetOutput()
+    pd = image.GetPointData()
+    layers = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)).astype(np.float64).reshape(
+        image.GetNumberOfPoints(), -1) for i in range(pd.GetNumberOfArrays())}
+    with open(report) as f:
+        info = json.load(f)
+    os.remove(exr)
+    os.remove(report)
+    return layers, info
+
+
+def layer_errors(run, ref, voxel):
+    """Error figures of every layer present in both, over pixels hit on the same surface."""
+    same = (run["hit.surface"][:, 0] == ref["hit.surface"][:, 0]) & (ref["hit.surface"][:, 0] >= 0)
+    rows = {}
+    for layer in MC_LAYERS:
+        if layer not in run or layer not in ref:
+            continue
+        x = run[layer][same, :3]
+        r = ref[layer][same, :3]
+        mse = float(np.mean((x - r) ** 2))
+        ref_var = float(np.mean(ref[layer + ".var"][same])) if layer + ".var" in ref else 0.0
+        corrected = max(mse - ref_var, 0.0)
+        rms_ref = float(np.sqrt(np.mean(r ** 2)))
+        predicted = float(np.sqrt(np.mean(run[layer + ".var"][same]))) if layer + ".var" in run else 0.0
+        rows[layer] = {
+            "rms_ref": rms_ref,
+            "rmse": math.sqrt(corrected),
+            "rmse_raw": math.sqrt(mse),
+            "rel_rmse": math.sqrt(corrected) / rms_ref if rms_ref > 0 else float("nan"),
+            "rel_mse": float(np.mean((x - r) ** 2 / (r ** 2 + 0.01))),
+            "predicted": predicted,
+        }
+    d = np.linalg.norm(run["hit.position"][same] - ref["hit.position"][same], axis=1) / voxel
+    rows["hit.position"] = {"rmse": float(np.sqrt(np.mean(d ** 2))), "rmse_raw": float(np.max(d)),
+                            "rel_rmse": float("nan"), "rel_mse": float("nan"), "predicted": 0.0}
+    mismatched = int(np.sum(run["hit.surface"][:, 0] != ref["hit.surface"][:, 0]))
+    return rows, mismatched
+
+
+def slope(points):
+    """Least-squares slope of log(error) against log(seconds)."""
+    pts = [(t, e) for t, e in points if t > 0 and e > 0]
+    if len(pts) < 2:
+        return float("nan")
+    x = np.log([t for t, _ in pts])
+    y = np.log([e for _, e in pts])
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def time_to_reach(points, target, floor):
+    """Seconds to reach a relative error: interpolated in log-log between measured points, or
+    extrapolated along the last two points' slope (marked), or None where a floor is above it."""
+    pts = sorted((t, e) for t, e in points if t > 0 and e > 0)
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if e0 >= target >= e1:
+            if e0 == e1:
+                return t0, False
+            a = math.log(target / e0) / math.log(e1 / e0)
+            return math.exp(math.log(t0) + a * math.log(t1 / t0)), False
+    if pts and pts[0][1] <= target:
+        return pts[0][0], False
+    if floor is not None and floor >= target:
+        return None, True
+    if len(pts) < 2:
+        return None, True
+    k = slope(pts[-3:])
+    if not k < -0.05:
+        return None, True
+    t_last, e_last = pts[-1]
+    return t_last * (target / e_last) ** (1.0 / k), True
+
+
+def plot(name, layer, series, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=110)
+    guide = None
+    for (renderer, estimator), rows in series.items():
+        pts = [(r["seconds"], r[layer]["rmse"]) for r in rows if layer in r and r[layer]["rmse"] > 0]
+        if not pts:
+            continue
+        color = COLORS.get((renderer, estimator), "black")
+        t, e = zip(*pts)
+        ax.loglog(t, e, "o-", color=color, label="%s, %s" % (renderer, estimator))
+        if layer != "hit.position":
+            p = [r[layer]["predicted"] for r in rows if layer in r and r[layer]["rmse"] > 0]
+            ax.loglog(t, p, "--", color=color, alpha=0.6)
+        if guide is None and layer != "hit.position":
+            guide = (t[0], e[0], t[-1])
+    if guide:
+        t0, e0, t1 = guide
+        ts = np.geomspace(t0, t1, 8)
+        ax.loglog(ts, e0 * np.sqrt(t0 / ts), ":", color="grey", label="1/sqrt(t)")
+    ax.set_xlabel("seconds (renderer's own time)")
+    ax.set_ylabel("RMSE in voxels" if layer == "hit.position" else "RMSE against converged reference")
+    ax.set_title("%s: %s (dashed: predicted from the variance)" % (name, layer), fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "%s-%s.png" % (name, layer.replace(".", "-")))
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scene", help="scene JSON (default: the built-in skin-and-bone scene)")
+    parser.add_argument("--name", required=True)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--size", type=int, default=128)
+    parser.add_argument("--max-iterations", type=int, default=64)
+    parser.add_argument("--reference-iterations", type=int, default=0)
+    parser.add_argument("--renderers", default="reference,gpu")
+    parser.add_argument("--estimators", default="unbiased,paper")
+    parser.add_argument("--render", default="mcvolume-render", help="path to mcvolume-render")
+    args = parser.parse_args(argv)
+    if args.max_iterations < 1 or args.size < 4:
+        sys.exit("mcvolume-convergence: error: --max-iterations must be >= 1 and --size >= 4")
+    if args.scene and not os.path.isfile(args.scene):
+        sys.exit("mcvolume-convergence: error: cannot open scene file '%s'" % args.scene)
+    os.makedirs(args.out, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="mcv-convergence-")
+    counts = [2 ** k for k in range(int(math.log2(args.max_iterations)) + 1)]
+    ref_iterations = args.reference_iterations or 4 * counts[-1]
+
+    print("converged reference: %d iterations ..." % ref_iterations, flush=True)
+    ref, ref_info = render(args.render, args.scene, work, "converged", "reference", "unbiased",
+                           ref_iterations, 100003, args.size)
+    if ref is None:
+        sys.exit("mcvolume-convergence: error: the converged reference failed: " + ref_info)
+    voxel = ref_info["voxel_size"]
+    series = {}
+    notes = []
+    table = []
+    for renderer in args.renderers.split(","):
+        for estimator in args.estimators.split(","):
+            rows = []
+            for n in counts:
+                run, info = render(args.render, args.scene, work, "run", renderer, estimator, n, n, args.size)
+                if run is None:
+                    notes.append("%s, %s: not measured (%s)" % (renderer, estimator, info))
+                    break
+                if info["renderer"] != renderer:
+                    notes.append("%s, %s: not measured (fell back to %s)" % (renderer, estimator, info["renderer"]))
+                    break
+                errors, mismatched = layer_errors(run, ref, voxel)
+                row = {"seconds": info["seconds"], "iterations": n, "mismatched": mismatched}
+                row.update(errors)
+                rows.append(row)
+                print("%-9s %-8s %4d it %8.3f s  composite rmse %.5f (predicted %.5f)" % (
+                    renderer, estimator, n, info["seconds"], errors["composite"]["rmse"],
+                    errors["composite"]["predicted"]), flush=True)
+                for layer, e in errors.items():
+                    table.append([args.name, renderer, estimator, n, "%.6g" % info["seconds"], layer,
+                                  "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
+                                  "%.6g" % e["rel_mse"], "%.6g" % e["predicted"], mismatched])
+            if rows:
+                series[(renderer, estimator)] = rows
+
+    csv_path = os.path.join(args.out, args.name + ".csv")
+    with open(csv_path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["scene", "renderer", "estimator", "iterations", "seconds", "layer", "rmse",
+                    "rmse_raw", "rel_rmse", "rel_mse", "predicted_rmse", "mismatched_pixels"])
+        w.writerows(table)
+    plots = [plot(args.name, layer, series, args.out) for layer in MC_LAYERS + ["hit.position"]
+             if any(layer in r for rows in series.values() for r in rows)]
+
+    md = ["# Error against run time: %s" % args.name, "",
+          "%dx%d pixels, %s; converged reference: CPU reference, unbiased, %d iterations "
+          "(its own estimated composite error %.2g, subtracted from every MSE). Errors are over the "
+          "pixels where a run and the reference hit the same surface; relative RMSE is RMSE over "
+          "the RMS of the reference layer. Times are the renderer's own (RenderTime)." % (
+              args.size, args.size, ("scene " + os.path.basename(args.scene)) if args.scene else "the built-in scene",
+              ref_iterations, ref_info["estimated_rms_error"].get("composite", float("nan"))),
+          "",
+          "| renderer | estimator | composite slope (log RMSE / log t) | time to 1 % | time to 0.1 % | "
+          "bias floor (rel.) | noise meets floor at | hit position RMSE (voxels) | mismatched pixels |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for (renderer, estimator), rows in series.items():
+        rel = [(r["seconds"], r["composite"]["rel_rmse"]) for r in rows]
+        last = rows[-1]["composite"]
+        rms_ref = last["rms_ref"]
+        bias2 = last["rmse"] ** 2 - last["predicted"] ** 2
+        floor = math.sqrt(bias2) / rms_ref if bias2 > last["predicted"] ** 2 else None
+        meets = None
+        if floor is not None and last["predicted"] > 0:
+            meets = rows[-1]["seconds"] * (last["predicted"] / (floor * rms_ref)) ** 2
+
+        def fmt_time(target):
+            t, extrapolated = time_to_reach(rel, target, floor)
+            if t is None:
+                return "never (floor)" if floor is not None and floor >= target else "—"
+            return ("~%.3g s (extrapolated)" if extrapolated else "%.3g s") % t
+
+        md.append("| %s | %s | %.2f | %s | %s | %s | %s | %.4f | %d |" % (
+            renderer, estimator, slope([(r["seconds"], r["composite"]["rmse"]) for r in rows]),
+            fmt_time(0.01), fmt_time(0.001),
+            ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise",
+            "—" if meets is None else ("before the first run" if meets < rows[0]["seconds"] else "%.3g s" % meets),
+            rows[-1]["hit.position"]["rmse"], rows[-1]["mismatched"]))
+    md += ["", "A slope of -0.5 is Monte-Carlo convergence (error ~ 1/sqrt(t)). A bias floor is "
+           "reported where, at the largest count, the measured error exceeds the predicted noise by "
+           "more than sqrt(2): sqrt(MSE - predicted^2) relative to the reference's RMS. The `paper` "
+           "estimator is biased by design (unnormalised lobes); the GPU's floor comes from its "
+           "march (step, bisections) and AO step count.", ""]
+    md += ["- " + n for n in notes]
+    md += [""] + ["![%s](%s)" % (os.path.basename(p), os.path.basename(p)) for p in plots]
+    with open(os.path.join(args.out, args.name + ".md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    os.rmdir(work) if not os.listdir(work) else None
+    print("wrote %s, %s.md and %d plots" % (csv_path, os.path.join(args.out, args.name), len(plots)))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# mcvolume-convergence end to end on the built-in scene (reference only, small): it writes the CSV,
+# a plot per layer and the summary; the unbiased error falls with the sample count and agrees
+# with the error predicted from the variance; the paper estimator shows a bias floor.
+set -eu
+tool=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$tool" --name smoke --out "$work" --size 24 --max-iterations 8 --reference-iterations 64 \
+  --renderers reference
+for f in smoke.csv smoke.md smoke-composite.png smoke-ao.png smoke-hit-position.png; do
+  [ -s "$work/$f" ] || { echo "FAIL: $f missing"; exit 1; }
+done
+/usr/bin/python3 - "$work/smoke.csv" "$work/smoke.md" <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["layer"] == "composite"]
+def series(estimator):
+    return {int(r["iterations"]): r for r in rows if r["estimator"] == estimator}
+u, p = series("unbiased"), series("paper")
+assert sorted(u) == [1, 2, 4, 8], sorted(u)
+# 8x the samples: the predicted error falls by sqrt(8) (2.83) up to the noise of the estimate,
+# and the measured error with it.
+ratio = float(u[1]["predicted_rmse"]) / float(u[8]["predicted_rmse"])
+assert 2.0 < ratio < 4.0, ratio
+measured = float(u[1]["rmse"]) / float(u[8]["rmse"])
+assert 1.6 < measured < 5.0, measured
+# Unbiased: measured within 50 % of predicted. Paper: far beyond its own noise (its bias).
+assert 0.5 < float(u[8]["rmse"]) / float(u[8]["predicted_rmse"]) < 1.5, u[8]
+assert float(p[8]["rmse"]) > 3 * float(p[8]["predicted_rmse"]), p[8]
+summary = open(sys.argv[2]).read()
+assert "| reference | paper |" in summary and "never (floor)" in summary, summary
+print("convergence ok: predicted ratio %.2f, measured ratio %.2f" % (ratio, measured))
+PY
