@@ -151,12 +151,13 @@ bool vtkMCVolumeLayerComparison::Compare()
           worst = HUGE_VAL;
           continue;
         }
-        if (monteCarlo && c < tv->GetNumberOfComponents())
+        const double pixelVariance =
+          monteCarlo && c < tv->GetNumberOfComponents() ? tv->GetComponent(i, c) + bv->GetComponent(i, c) : 0.0;
+        // Where both variances vanish the two values are deterministic (a delta lobe, AO
+        // exactly 1, a background): they are held to the deterministic tolerance.
+        if (monteCarlo && c < tv->GetNumberOfComponents() && pixelVariance > 0.0)
         {
-          const double var =
-            std::max(tv->GetComponent(i, c) + bv->GetComponent(i, c), varianceFloor);
-          // Where both variances vanish (e.g. AO exactly 1 on both sides) only equality passes,
-          // up to float storage.
+          const double var = std::max(pixelVariance, varianceFloor);
           const double floor = 1e-7 * std::max(1.0, scale);
           const double z = d / std::sqrt(var + floor * floor);
           worst = std::max(worst, std::abs(z));
@@ -182,8 +183,10 @@ bool vtkMCVolumeLayerComparison::Compare()
     // Bias: the t statistic of the per-pixel mean z, self-normalised so that correlated channels
     // and imperfect variance estimates do not inflate it. A shift far below the per-pixel noise
     // but shared by many pixels shows here.
+    // It needs enough pixels with a variance to estimate the spread of their z (30, the usual
+    // rule for a t statistic); with fewer, only the per-pixel test applies.
     double bias = 0.0;
-    if (zPixels > 1)
+    if (zPixels >= 30)
     {
       const double mean = zSum / zPixels;
       const double sd = std::sqrt(std::max(0.0, (zSquares - zSum * mean) / (zPixels - 1)));

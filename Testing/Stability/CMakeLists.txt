@@ -1,0 +1,13 @@
+# Numerical stability on stiff and extreme cases, both renderers (label "stability"; needs an
+# OpenGL context: xvfb-run). One ctest per case; Documentation/Stability.md has their figures.
+add_executable(TestStability TestStability.cxx)
+target_include_directories(TestStability PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common
+  ${PROJECT_SOURCE_DIR}/Testing/OpenGL)
+target_link_libraries(TestStability PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
+  VTK::RenderingOpenGL2 VTK::CommonExecutionModel GTest::gtest)
+vtk_module_autoinit(TARGETS TestStability MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
+foreach(case IN ITEMS SpecularExponents LobeThresholds StiffAttenuation TransmittanceStepStudy ThinShells
+    Plateaus GrazingView TotalInternalReflection DataMagnitudes Grids Cameras BrightSun LongAccumulation)
+  add_test(NAME Stability.${case} COMMAND TestStability --gtest_filter=Stability.${case})
+  set_tests_properties(Stability.${case} PROPERTIES LABELS stability SKIP_RETURN_CODE 125)
+endforeach()
