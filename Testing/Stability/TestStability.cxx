@@ -376,24 +376,35 @@ TEST(Stability, Plateaus)
   EXPECT_TRUE(WithinTolerance(zero, 2e-3, 0.03));
 }
 
-// A view 0.05 degrees above a plane: hits far along the ray, where a depth error would grow as
-// 1 / sin(angle); both march in t, so the hit error is the bisection bound along the ray.
+// Grazing views: from inside the volume 0.02 voxel above a plane, a 0.3-degree field of view
+// centred 0.076 degrees below the horizon, so rays meet the plane at 0.04 to 0.23 degrees,
+// 5 to 30 voxels away. Both march in t, so the hit error stays the bisection bound along the ray.
 TEST(Stability, GrazingView)
 {
   auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 32);
-  const double a = 0.05 * M_PI / 180.0;
-  auto camera = Camera({ 0.0, -40.0, 40.0 * std::tan(a) + 0.01 }, { 0.0, 0.0, 0.01 }, { 0, 0, 1 }, 20.0);
+  auto camera = Camera({ 0.0, -15.0, 0.02 }, { 0.0, 0.0, 0.0 }, { 0, 0, 1 }, 0.3);
   auto ref = Renderer(plane, camera, 32);
   ref->AddIsosurface(Surface(0.0, 0.7, 0.3, 0.0, 16.0));
   ref->GetSettings()->SetDiffuseSamples(4);
   ref->GetSettings()->SetSpecularSamples(4);
   Pair pair = RenderBoth(ref, 1, 16);
   const auto hit = HitDifference(pair.Reference, pair.GPU, 1.0);
-  std::cout << "FIGURE GrazingView: " << HitCount(pair.Reference) << " hits, max position difference "
-            << hit.first << " voxel, " << hit.second << " mismatched pixels\n";
+  double farthest = 0.0;
+  for (vtkIdType p = 0; p < pair.Reference->GetNumberOfPoints(); ++p)
+  {
+    if (Layer(pair.Reference, "hit.surface")->GetTuple1(p) >= 0)
+    {
+      farthest = std::max(farthest, Layer(pair.Reference, "hit.depth")->GetTuple1(p));
+    }
+  }
+  std::cout << "FIGURE GrazingView: " << HitCount(pair.Reference) << " hits up to " << farthest
+            << " voxels away, max position difference " << hit.first << " voxel, " << hit.second
+            << " mismatched pixels\n";
   EXPECT_GT(HitCount(pair.Reference), 100);
+  EXPECT_GT(farthest, 20.0);
   EXPECT_LT(hit.first, 0.01);
   EXPECT_LE(hit.second, 32);
+  EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03));
 }
 
 // Total internal reflection: seen from inside a sphere of index 1.5, rays beyond the critical
@@ -539,7 +550,9 @@ TEST(Stability, Grids)
     vtkMCVolumeMapper* mapper = nullptr;
     auto gpu = RenderOnGPU(ref, 1, 0, error, &mapper);
     EXPECT_FALSE(gpu);
-    std::cout << "FIGURE Grids: single slice: refused by both (\"" << messages.substr(0, 90) << "\")\n";
+    const size_t at = messages.find("the volume is");
+    std::cout << "FIGURE Grids: single slice: refused by both (\""
+              << (at == std::string::npos ? messages : messages.substr(at, 80)) << "\")\n";
     EXPECT_NE(messages.find("at least 2 along each axis"), std::string::npos) << messages;
   }
 }
