@@ -3,6 +3,7 @@
 // the noise predicted by the two variances (vtkMCVolumeLayerComparison: per-pixel z-test and
 // bias test), with independent seeds. Needs an OpenGL 3.2 context (xvfb-run); exits 125 without
 // a display.
+#include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
 #include "vtkMCVolumeLayerComparison.h"
@@ -407,15 +408,4 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   bad->GetIsosurface(0)->SetValue(500.0);
   EXPECT_TRUE(bad->RenderLayers(renderer, badActor, 1));
   bad->GlobalWarningDisplayOn();
-}
-
-int main(int argc, char** argv)
-{
-  if (!std::getenv("DISPLAY"))
-  {
-    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
-    return 125;
-  }
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
 }

@@ -7,6 +7,7 @@
 //
 // Needs an OpenGL 3.2 context: under X run it through xvfb-run (the README's test command does);
 // without a display it exits 125 (skipped) and says so.
+#include "mcvGPUTestMain.h"
 #include "mcvShading.h"
 
 #include "vtkNew.h"
@@ -169,15 +170,4 @@ void main()
       EXPECT_LE(worst[t][c], tolerance[t][c]) << names[t][c];
     }
   }
-}
-
-int main(int argc, char** argv)
-{
-  if (!std::getenv("DISPLAY"))
-  {
-    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
-    return 125;
-  }
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
 }

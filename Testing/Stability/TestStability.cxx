@@ -4,6 +4,7 @@
 // the march's resolution for hits), or the documented behaviour where the two must differ.
 // Every case prints "FIGURE <case>: ..." lines; Documentation/Stability.md tabulates them.
 // Needs an OpenGL 3.2 context (xvfb-run); exits 125 without a display.
+#include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
 #include "vtkCallbackCommand.h"
@@ -178,21 +179,29 @@ vtkSmartPointer<vtkCamera> SideCamera(double distance = 80.0)
 }
 } // namespace
 
-// s in {0, 1e-6, 1, 1e3, 1e6, inf}: from the hemisphere (s = 0) to the mirror (s = inf, a delta
-// lobe), the specular layer stays finite and the GPU's within its noise of the reference's.
-TEST(Stability, SpecularExponents)
+// The specular layer of a sphere with exponent s and lobe threshold T: finite, and the GPU's
+// within its noise of the reference's.
+void CheckSpecular(double s, double T, unsigned seed)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
+  auto ref = Renderer(sphere, SideCamera(), 24);
+  ref->AddIsosurface(Surface(500.0, 0.2, 0.8, 0.0, s));
+  ref->GetSettings()->SetSpecularSamples(8);
+  ref->GetSettings()->SetLobeThreshold(T);
+  Pair pair = RenderBoth(ref, 2, seed);
+  EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "s = " << s << ", T = " << T;
+  std::cout << "FIGURE Specular: s = " << s << ", T = " << T << ": mean specular ref "
+            << MeanOverHits(pair.Reference, "beauty.specular") << ", GPU "
+            << MeanOverHits(pair.GPU, "beauty.specular") << "\n";
+}
+
+// s in {0, 1e-6, 1, 1e3, 1e6, inf}: from the hemisphere (s = 0) to the mirror (s = inf, a delta
+// lobe, deterministic on both sides).
+TEST(Stability, SpecularExponents)
+{
   for (double s : { 0.0, 1e-6, 1.0, 1e3, 1e6, kInf })
   {
-    auto ref = Renderer(sphere, SideCamera(), 24);
-    ref->AddIsosurface(Surface(500.0, 0.2, 0.8, 0.0, s));
-    ref->GetSettings()->SetSpecularSamples(8);
-    Pair pair = RenderBoth(ref, 2, 11);
-    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "s = " << s;
-    std::cout << "FIGURE SpecularExponents: s = " << s << ": mean specular ref "
-              << MeanOverHits(pair.Reference, "beauty.specular") << ", GPU "
-              << MeanOverHits(pair.GPU, "beauty.specular") << "\n";
+    CheckSpecular(s, 0.1, 11);
   }
 }
 
@@ -200,18 +209,9 @@ TEST(Stability, SpecularExponents)
 // direction; gamma_max without cancellation keeps the weight finite at both ends.
 TEST(Stability, LobeThresholds)
 {
-  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
   for (double T : { 1e-9, 0.1, 1.0 - 1e-6 })
   {
-    auto ref = Renderer(sphere, SideCamera(), 24);
-    ref->AddIsosurface(Surface(500.0, 0.2, 0.8, 0.0, 32.0));
-    ref->GetSettings()->SetSpecularSamples(8);
-    ref->GetSettings()->SetLobeThreshold(T);
-    Pair pair = RenderBoth(ref, 2, 12);
-    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "T = " << T;
-    std::cout << "FIGURE LobeThresholds: T = " << T << ": mean specular ref "
-              << MeanOverHits(pair.Reference, "beauty.specular") << ", GPU "
-              << MeanOverHits(pair.GPU, "beauty.specular") << "\n";
+    CheckSpecular(32.0, T, 12);
   }
 }
 
@@ -681,15 +681,4 @@ TEST(Stability, LongAccumulation)
   EXPECT_EQ(HitCount(pair.Reference), 16);
   EXPECT_LT(worstRelative, 1e-4);
   EXPECT_LT(worstSigma, 0.1);
-}
-
-int main(int argc, char** argv)
-{
-  if (!std::getenv("DISPLAY"))
-  {
-    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
-    return 125;
-  }
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
 }
