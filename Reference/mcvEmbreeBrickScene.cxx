@@ -161,9 +161,9 @@ bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& iso
   Internals& s = *this->Impl;
   if (!s.Device)
   {
-    // Embree's threads only build the BVH, which over bricks is small; one thread keeps it out
-    // of the render's own TBB arena.
-    s.Device = rtcNewDevice("threads=1");
+    // Embree's default configuration: with its TBB backend a "threads=N" setting becomes a
+    // process-wide tbb::global_control that would cap the render's own arena at N threads too.
+    s.Device = rtcNewDevice(nullptr);
     if (!s.Device)
     {
       why = "Embree could not create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")";
