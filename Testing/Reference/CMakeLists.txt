@@ -10,7 +10,7 @@ foreach(test IN LISTS reference_tests)
   add_executable(${test} ${test}.cxx)
   target_include_directories(${test} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)
   target_link_libraries(${test} PRIVATE MCVolume::Reference MCVolume::Filters MCVolume::Shading
-    VTK::CommonExecutionModel GTest::gtest GTest::gtest_main)
+    VTK::CommonExecutionModel GTest::gtest GTest::gtest_main TBB::tbb)
   target_compile_definitions(${test} PRIVATE MCV_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
   gtest_discover_tests(${test} TEST_PREFIX "Reference." PROPERTIES LABELS reference)
 endforeach()

@@ -9,11 +9,13 @@
 #include "vtkImageData.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <iostream>
 #include <sstream>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 using namespace mcvtest;
@@ -261,6 +263,19 @@ TEST(ReferenceFirstHit, BitIdenticalForAnyThreadCount)
       }
     }
   }
+}
+
+// NumberOfThreads 0 means every core: nothing in the process (Embree's device included, whose
+// "threads=N" configuration becomes a tbb::global_control) may cap TBB's parallelism below them.
+TEST(ReferenceFirstHit, UsesEveryCoreByDefault)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 24);
+  auto r = Renderer(phantom, Camera({ 0.0, -80.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 16);
+  r->AddIsosurface(Surface(500.0));
+  r->Update();
+  ASSERT_TRUE(r->GetUseEmbree());
+  EXPECT_GE(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism),
+    static_cast<size_t>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
