@@ -650,7 +650,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     vtkErrorMacro("No camera: call SetCamera() before rendering.");
     return false;
   }
-  if (!mcv::CheckScene(this->Isosurfaces, settings, nullptr, why))
+  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, nullptr, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -677,7 +677,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     I.VolumeTime = std::max(inputTime, this->VolumeMatrix ? this->VolumeMatrix->GetMTime() : 0);
   }
   const double* range = I.Volume.DataRange();
-  if (!mcv::CheckScene(this->Isosurfaces, settings, range, why))
+  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, range, why))
   {
     vtkErrorMacro(<< why);
     return false;

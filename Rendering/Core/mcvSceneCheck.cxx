@@ -8,7 +8,8 @@
 namespace mcv
 {
 bool CheckScene(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
-  vtkMCVolumeRenderSettings* settings, const double* range, std::string& why)
+  vtkMCVolumeRenderSettings* settings, vtkMCVolumeEnvironment* environment, const double* range,
+  std::string& why)
 {
   if (surfaces.empty() || surfaces.size() > static_cast<size_t>(kMaxSurfaces))
   {
@@ -38,6 +39,11 @@ bool CheckScene(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfa
   if (!settings || !settings->Validate(reason))
   {
     why = "Render settings: " + (settings ? reason : std::string("none"));
+    return false;
+  }
+  if (!environment)
+  {
+    why = "Environment: none (SetEnvironment(nullptr)); keep the default sky or give one.";
     return false;
   }
   return true;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+class vtkMCVolumeEnvironment;
 class vtkMCVolumeIsosurface;
 class vtkMCVolumeRenderSettings;
 
@@ -17,11 +18,12 @@ namespace mcv
 {
 constexpr int kMaxSurfaces = 4;
 
-// False with the reason in `why`, naming the surface or setting. `range` may be null to skip the
-// isovalue check (before the volume is known).
+// False with the reason in `why`, naming the surface, setting or missing environment. `range` may
+// be null to skip the isovalue check (before the volume is known).
 MCVOLUMERENDERINGCORE_EXPORT bool CheckScene(
   const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
-  vtkMCVolumeRenderSettings* settings, const double* range, std::string& why);
+  vtkMCVolumeRenderSettings* settings, vtkMCVolumeEnvironment* environment, const double* range,
+  std::string& why);
 // The plan: which passes run and why each one runs or is left out (DESIGN 1.9).
 struct PassPlan
 {

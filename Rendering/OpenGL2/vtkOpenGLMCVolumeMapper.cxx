@@ -441,7 +441,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   vtkMCVolumeRenderSettings* settings = this->Settings;
   I.Settings = settings;
   std::string why;
-  if (!mcv::CheckScene(this->Isosurfaces, settings, nullptr, why))
+  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, nullptr, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -474,7 +474,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.GridTime = inputTime;
   }
   const double* range = I.Grid.Range;
-  if (!mcv::CheckScene(this->Isosurfaces, settings, range, why))
+  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, range, why))
   {
     vtkErrorMacro(<< why);
     return false;

@@ -16,6 +16,7 @@
 #include "vtkPointData.h"
 #include "vtkMath.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtk_glew.h"
 
 #include <gtest/gtest.h>
 
@@ -406,6 +407,21 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   bad->GetIsosurface(0)->SetValue(5000.0);
   EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "isovalue outside the data";
   bad->GetIsosurface(0)->SetValue(500.0);
+  bad->SetEnvironment(nullptr);
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no environment";
+  bad->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
+  vtkNew<vtkImageData> unsupported;
+  unsupported->SetDimensions(4, 4, 4);
+  unsupported->AllocateScalars(VTK_UNSIGNED_LONG_LONG, 1);
+  bad->SetInputData(unsupported);
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "unsupported scalar type";
+  vtkNew<vtkImageData> vectors;
+  vectors->SetDimensions(4, 4, 4);
+  vectors->AllocateScalars(VTK_FLOAT, 3);
+  bad->SetInputData(vectors);
+  EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "three components";
+  bad->SetInputConnection(volume->GetOutputPort());
   EXPECT_TRUE(bad->RenderLayers(renderer, badActor, 1));
+  EXPECT_EQ(glGetError(), static_cast<unsigned>(GL_NO_ERROR)) << "a GL error left behind";
   bad->GlobalWarningDisplayOn();
 }

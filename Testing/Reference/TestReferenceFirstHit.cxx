@@ -3,7 +3,10 @@
 // cell, and results independent of Embree and of the thread count.
 #include "mcvTestScene.h"
 
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
+#include "vtkExecutive.h"
 #include "vtkMatrix4x4.h"
 #include "vtkTrivialProducer.h"
 #include "vtkImageData.h"
@@ -402,4 +405,40 @@ TEST(ReferenceFirstHit, PrimaryRaysEnteringInsideASurfaceHitACap)
   EXPECT_GT(hits, 100);
   EXPECT_GT(misses, 100);
   EXPECT_EQ(r->GetFlaggedPixelCount(), hits);
+}
+
+// Bad scenes are a VTK error naming the problem, never a crash, and the renderer recovers.
+TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 16);
+  auto r = Renderer(phantom, Camera({ 0.0, -60.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 8);
+  std::string messages;
+  vtkNew<vtkCallbackCommand> onError;
+  onError->SetClientData(&messages);
+  onError->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
+    *static_cast<std::string*>(client) += static_cast<const char*>(call);
+  });
+  r->AddObserver(vtkCommand::ErrorEvent, onError);
+  r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
+  auto expectError = [&](const char* what) {
+    messages.clear();
+    r->Modified();
+    r->Update();
+    EXPECT_NE(messages.find(what), std::string::npos) << "expected '" << what << "' in: " << messages;
+  };
+  expectError("1 to 4 isosurfaces");
+  r->AddIsosurface(Surface(5000.0));
+  expectError("outside the data range");
+  r->GetIsosurface(0)->SetValue(500.0);
+  r->SetEnvironment(nullptr);
+  expectError("Environment: none");
+  r->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
+  r->SetSettings(nullptr);
+  expectError("Render settings: none");
+  r->SetSettings(vtkNew<vtkMCVolumeRenderSettings>());
+  messages.clear();
+  r->Modified();
+  r->Update();
+  EXPECT_EQ(messages, "");
+  EXPECT_GT(r->GetHitPixelCount(), 0);
 }
