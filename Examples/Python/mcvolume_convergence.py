@@ -15,7 +15,7 @@
    (mean of (x - r)^2 / (r^2 + 0.01)); the RMSE predicted from the run's own variance; and the
    hit position error in voxels.
 
-Writes DIR/NAME.csv, one log-log plot per layer DIR/NAME-LAYER.png (error against seconds, the
+Writes DIR/NAME.csv (and NAME-meta.json), one log-log plot per layer DIR/NAME-LAYER.png (error against seconds, the
 predicted error dashed, a 1/sqrt(t) guide), and DIR/NAME.md: the slope of each composite curve,
 the time to reach 1 % and 0.1 % relative RMSE (interpolated, or extrapolated along the measured
 slope, or "never" where a bias floor lies above the target), and that floor. The GPU series are
@@ -36,6 +36,8 @@ import mcvolume
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 MC_LAYERS = ["composite", "beauty.diffuse", "beauty.specular", "ao", "sss"]
+CSV_COLUMNS = ["scene", "renderer", "estimator", "iterations", "seconds", "layer", "rmse", "rmse_raw",
+               "rel_rmse", "rel_mse", "predicted_rmse", "rms_ref", "mismatched_pixels"]
 COLORS = {("reference", "unbiased"): "tab:blue", ("reference", "paper"): "tab:cyan",
           ("gpu", "unbiased"): "tab:red", ("gpu", "paper"): "tab:orange"}
 
@@ -173,7 +175,12 @@ def main(argv):
     parser.add_argument("--renderers", default="reference,gpu")
     parser.add_argument("--estimators", default="unbiased,paper")
     parser.add_argument("--render", default="mcvolume-render", help="path to mcvolume-render")
+    parser.add_argument("--summarize", action="store_true",
+                        help="only redo the plots and the summary from DIR/NAME.csv and NAME-meta.json")
     args = parser.parse_args(argv)
+    if args.summarize:
+        summarize(args.out, args.name)
+        return
     if args.max_iterations < 1 or args.size < 4:
         sys.exit("mcvolume-convergence: error: --max-iterations must be >= 1 and --size >= 4")
     if args.scene and not os.path.isfile(args.scene):
@@ -189,12 +196,10 @@ def main(argv):
     if ref is None:
         sys.exit("mcvolume-convergence: error: the converged reference failed: " + ref_info)
     voxel = ref_info["voxel_size"]
-    series = {}
     notes = []
     table = []
     for renderer in args.renderers.split(","):
         for estimator in args.estimators.split(","):
-            rows = []
             for n in counts:
                 run, info = render(args.render, args.scene, work, "run", renderer, estimator, n, n, args.size)
                 if run is None:
@@ -204,48 +209,83 @@ def main(argv):
                     notes.append("%s, %s: not measured (fell back to %s)" % (renderer, estimator, info["renderer"]))
                     break
                 errors, mismatched = layer_errors(run, ref, voxel)
-                row = {"seconds": info["seconds"], "iterations": n, "mismatched": mismatched}
-                row.update(errors)
-                rows.append(row)
                 print("%-9s %-8s %4d it %8.3f s  composite rmse %.5f (predicted %.5f)" % (
                     renderer, estimator, n, info["seconds"], errors["composite"]["rmse"],
                     errors["composite"]["predicted"]), flush=True)
                 for layer, e in errors.items():
                     table.append([args.name, renderer, estimator, n, "%.6g" % info["seconds"], layer,
                                   "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
-                                  "%.6g" % e["rel_mse"], "%.6g" % e["predicted"], mismatched])
-            if rows:
-                series[(renderer, estimator)] = rows
+                                  "%.6g" % e["rel_mse"], "%.6g" % e["predicted"],
+                                  "%.6g" % e.get("rms_ref", float("nan")), mismatched])
 
     csv_path = os.path.join(args.out, args.name + ".csv")
     with open(csv_path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["scene", "renderer", "estimator", "iterations", "seconds", "layer", "rmse",
-                    "rmse_raw", "rel_rmse", "rel_mse", "predicted_rmse", "mismatched_pixels"])
+        w.writerow(CSV_COLUMNS)
         w.writerows(table)
-    plots = [plot(args.name, layer, series, args.out) for layer in MC_LAYERS + ["hit.position"]
-             if any(layer in r for rows in series.values() for r in rows)]
+    meta = {"size": args.size, "scene": os.path.basename(args.scene) if args.scene else None,
+            "reference_iterations": ref_iterations,
+            "reference_error": ref_info["estimated_rms_error"].get("composite", float("nan")), "notes": notes}
+    with open(os.path.join(args.out, args.name + "-meta.json"), "w") as f:
+        json.dump(meta, f, indent=2)
+    if not os.listdir(work):
+        os.rmdir(work)
+    summarize(args.out, args.name)
 
-    md = ["# Error against run time: %s" % args.name, "",
+
+def load_series(csv_path):
+    """The CSV back as {(renderer, estimator): [row per iteration count]}, rows by layer."""
+    series = {}
+    with open(csv_path) as f:
+        for r in csv.DictReader(f):
+            rows = series.setdefault((r["renderer"], r["estimator"]), [])
+            n = int(r["iterations"])
+            if not rows or rows[-1]["iterations"] != n:
+                rows.append({"iterations": n, "seconds": float(r["seconds"]),
+                             "mismatched": int(r["mismatched_pixels"])})
+            rows[-1][r["layer"]] = {"rmse": float(r["rmse"]), "rmse_raw": float(r["rmse_raw"]),
+                                    "rel_rmse": float(r["rel_rmse"]), "rel_mse": float(r["rel_mse"]),
+                                    "predicted": float(r["predicted_rmse"]), "rms_ref": float(r["rms_ref"])}
+    return series
+
+
+def bias_floor(row, layer):
+    """Relative bias at a row: sqrt(MSE - predicted^2) / RMS(ref) where the measured error exceeds
+    the predicted noise by more than sqrt(2); None otherwise."""
+    e = row[layer]
+    bias2 = e["rmse"] ** 2 - e["predicted"] ** 2
+    if bias2 > e["predicted"] ** 2 and e["rms_ref"] > 0:
+        return math.sqrt(bias2) / e["rms_ref"]
+    return None
+
+
+def summarize(out, name):
+    """Plots and the Markdown summary from NAME.csv and NAME-meta.json."""
+    series = load_series(os.path.join(out, name + ".csv"))
+    with open(os.path.join(out, name + "-meta.json")) as f:
+        meta = json.load(f)
+    plots = [plot(name, layer, series, out) for layer in MC_LAYERS + ["hit.position"]
+             if any(layer in r for rows in series.values() for r in rows)]
+    md = ["# Error against run time: %s" % name, "",
           "%dx%d pixels, %s; converged reference: CPU reference, unbiased, %d iterations "
           "(its own estimated composite error %.2g, subtracted from every MSE). Errors are over the "
           "pixels where a run and the reference hit the same surface; relative RMSE is RMSE over "
-          "the RMS of the reference layer. Times are the renderer's own (RenderTime)." % (
-              args.size, args.size, ("scene " + os.path.basename(args.scene)) if args.scene else "the built-in scene",
-              ref_iterations, ref_info["estimated_rms_error"].get("composite", float("nan"))),
+          "the RMS of the reference layer. Times are the renderer's own (RenderTime). Each run is "
+          "an independent render with seed = its iteration count, the same for both renderers, "
+          "which therefore draw the same directions." % (
+              meta["size"], meta["size"], ("scene " + meta["scene"]) if meta["scene"] else "the built-in scene",
+              meta["reference_iterations"], meta["reference_error"]),
           "",
           "| renderer | estimator | composite slope (log RMSE / log t) | time to 1 % | time to 0.1 % | "
           "bias floor (rel.) | noise meets floor at | hit position RMSE (voxels) | mismatched pixels |",
           "|---|---|---|---|---|---|---|---|---|"]
     for (renderer, estimator), rows in series.items():
         rel = [(r["seconds"], r["composite"]["rel_rmse"]) for r in rows]
-        last = rows[-1]["composite"]
-        rms_ref = last["rms_ref"]
-        bias2 = last["rmse"] ** 2 - last["predicted"] ** 2
-        floor = math.sqrt(bias2) / rms_ref if bias2 > last["predicted"] ** 2 else None
+        last = rows[-1]
+        floor = bias_floor(last, "composite")
         meets = None
-        if floor is not None and last["predicted"] > 0:
-            meets = rows[-1]["seconds"] * (last["predicted"] / (floor * rms_ref)) ** 2
+        if floor is not None and last["composite"]["predicted"] > 0:
+            meets = last["seconds"] * (last["composite"]["predicted"] / (floor * last["composite"]["rms_ref"])) ** 2
 
         def fmt_time(target):
             t, extrapolated = time_to_reach(rel, target, floor)
@@ -258,18 +298,32 @@ def main(argv):
             fmt_time(0.01), fmt_time(0.001),
             ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise",
             "—" if meets is None else ("before the first run" if meets < rows[0]["seconds"] else "%.3g s" % meets),
-            rows[-1]["hit.position"]["rmse"], rows[-1]["mismatched"]))
-    md += ["", "A slope of -0.5 is Monte-Carlo convergence (error ~ 1/sqrt(t)). A bias floor is "
-           "reported where, at the largest count, the measured error exceeds the predicted noise by "
-           "more than sqrt(2): sqrt(MSE - predicted^2) relative to the reference's RMS. The `paper` "
-           "estimator is biased by design (unnormalised lobes); the GPU's floor comes from its "
-           "march (step, bisections) and AO step count.", ""]
-    md += ["- " + n for n in notes]
+            last["hit.position"]["rmse"], last["mismatched"]))
+    md += ["", "Per layer at the largest count: relative RMSE, and the bias floor where the error "
+           "exceeds the predicted noise by more than sqrt(2) (sqrt(MSE - predicted^2) over the "
+           "reference's RMS).", "",
+           "| renderer | estimator | " + " | ".join(MC_LAYERS) + " |",
+           "|---|---|" + "---|" * len(MC_LAYERS)]
+    for (renderer, estimator), rows in series.items():
+        cells = []
+        for layer in MC_LAYERS:
+            if layer not in rows[-1]:
+                cells.append("—")
+                continue
+            floor = bias_floor(rows[-1], layer)
+            cells.append("%.2g %%%s" % (100 * rows[-1][layer]["rel_rmse"],
+                                        "" if floor is None else ", floor %.2g %%" % (100 * floor)))
+        md.append("| %s | %s | %s |" % (renderer, estimator, " | ".join(cells)))
+    md += ["", "A slope of -0.5 is Monte-Carlo convergence (error ~ 1/sqrt(t)); the curve flattens "
+           "where the predicted noise falls to the floor. The `paper` estimator is biased by design "
+           "(unnormalised lobes). The GPU's floors come from its march: the first hit's step and "
+           "bisections (hit position), and above all the AO pass's few large steps (10 x 2 voxels "
+           "by default), which miss occluders the reference's exact test finds.", ""]
+    md += ["- " + n for n in meta.get("notes", [])]
     md += [""] + ["![%s](%s)" % (os.path.basename(p), os.path.basename(p)) for p in plots]
-    with open(os.path.join(args.out, args.name + ".md"), "w") as f:
+    with open(os.path.join(out, name + ".md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    os.rmdir(work) if not os.listdir(work) else None
-    print("wrote %s, %s.md and %d plots" % (csv_path, os.path.join(args.out, args.name), len(plots)))
+    print("wrote %s.md and %d plots" % (os.path.join(out, name), len(plots)))
 
 
 if __name__ == "__main__":

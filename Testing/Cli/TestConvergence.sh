@@ -11,6 +11,10 @@ trap 'rm -rf "$work"' EXIT
 for f in smoke.csv smoke.md smoke-composite.png smoke-ao.png smoke-hit-position.png; do
   [ -s "$work/$f" ] || { echo "FAIL: $f missing"; exit 1; }
 done
+# The summary and plots are redone from the CSV alone.
+rm "$work/smoke.md" "$work/smoke-ao.png"
+"$tool" --name smoke --out "$work" --summarize
+[ -s "$work/smoke.md" ] && [ -s "$work/smoke-ao.png" ] || { echo "FAIL: --summarize wrote nothing"; exit 1; }
 /usr/bin/python3 - "$work/smoke.csv" "$work/smoke.md" <<'PY'
 import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["layer"] == "composite"]
@@ -29,5 +33,6 @@ assert 0.5 < float(u[8]["rmse"]) / float(u[8]["predicted_rmse"]) < 1.5, u[8]
 assert float(p[8]["rmse"]) > 3 * float(p[8]["predicted_rmse"]), p[8]
 summary = open(sys.argv[2]).read()
 assert "| reference | paper |" in summary and "never (floor)" in summary, summary
+assert "Per layer at the largest count" in summary, summary
 print("convergence ok: predicted ratio %.2f, measured ratio %.2f" % (ratio, measured))
 PY
