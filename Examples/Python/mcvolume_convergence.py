@@ -15,11 +15,13 @@
    (mean of (x - r)^2 / (r^2 + 0.01)); the RMSE predicted from the run's own variance; and the
    hit position error in voxels.
 
-Writes DIR/NAME.csv (and NAME-meta.json), one log-log plot per layer DIR/NAME-LAYER.png (error against seconds, the
-predicted error dashed, a 1/sqrt(t) guide), and DIR/NAME.md: the slope of each composite curve,
-the time to reach 1 % and 0.1 % relative RMSE (interpolated, or extrapolated along the measured
-slope, or "never" where a bias floor lies above the target), and that floor. The GPU series are
-skipped, with a note, where no OpenGL 3.2 context can be created (run under xvfb-run -a).
+Writes DIR/NAME.csv and NAME-meta.json, one log-log plot per layer DIR/NAME-LAYER.png (error
+against seconds, the predicted error dashed, a 1/sqrt(t) guide), and DIR/NAME.md: the slope of
+each composite curve, the time to reach 1 % and 0.1 % relative RMSE (interpolated, or
+extrapolated from the last run at 1/sqrt(t), or "never" where a bias floor lies above the
+target), that floor, and a per-layer table of errors and floors. --summarize redoes the plots and
+the summary from the CSV. The GPU series are skipped, with a note, where no OpenGL 3.2 context
+can be created (run under xvfb-run -a).
 """
 import argparse
 import csv
@@ -109,7 +111,9 @@ def slope(points):
 
 def time_to_reach(points, target, floor):
     """Seconds to reach a relative error: interpolated in log-log between measured points, or
-    extrapolated along the last two points' slope (marked), or None where a floor is above it."""
+    extrapolated from the last point at 1/sqrt(t) (marked; the asymptote of any estimator with a
+    finite variance, where a slope fitted to a few heavy-tailed points is not), or None where a
+    bias floor lies above the target."""
     pts = sorted((t, e) for t, e in points if t > 0 and e > 0)
     for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
         if e0 >= target >= e1:
@@ -119,15 +123,10 @@ def time_to_reach(points, target, floor):
             return math.exp(math.log(t0) + a * math.log(t1 / t0)), False
     if pts and pts[0][1] <= target:
         return pts[0][0], False
-    if floor is not None and floor >= target:
-        return None, True
-    if len(pts) < 2:
-        return None, True
-    k = slope(pts[-3:])
-    if not k < -0.05:
+    if not pts or (floor is not None and floor >= target):
         return None, True
     t_last, e_last = pts[-1]
-    return t_last * (target / e_last) ** (1.0 / k), True
+    return t_last * (e_last / target) ** 2, True
 
 
 def plot(name, layer, series, out_dir):
@@ -291,7 +290,7 @@ def summarize(out, name):
             t, extrapolated = time_to_reach(rel, target, floor)
             if t is None:
                 return "never (floor)" if floor is not None and floor >= target else "—"
-            return ("~%.3g s (extrapolated)" if extrapolated else "%.3g s") % t
+            return ("~%.3g s (1/sqrt(t) from the last run)" if extrapolated else "%.3g s") % t
 
         md.append("| %s | %s | %.2f | %s | %s | %s | %s | %.4f | %d |" % (
             renderer, estimator, slope([(r["seconds"], r["composite"]["rmse"]) for r in rows]),
