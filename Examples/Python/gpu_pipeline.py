@@ -12,6 +12,7 @@ built-in skin-and-bone phantom. Needs the build's lib/python3/site-packages on P
 import argparse
 import sys
 
+import example_scene
 import mcvolume
 from vtkmodules.vtkRenderingCore import (vtkRenderWindow, vtkRenderWindowInteractor,
                                          vtkRenderer, vtkVolume)
@@ -27,29 +28,11 @@ def main(argv):
     parser.add_argument("--interactive", action="store_true")
     args = parser.parse_args(argv)
 
-    if args.volume:
-        reader = mcvolume.vtkMCVolumeScanReader()
-        reader.SetFileName(args.volume)
-        if not reader.Read():
-            sys.exit("error: " + reader.GetErrorMessage())
-        volume = reader.GetOutput()
-        isovalues = args.iso or sys.exit("error: give at least one isovalue")
-    else:
-        phantom = mcvolume.vtkMCVolumePhantomSource()
-        phantom.SetDimensions(64, 64, 64)
-        phantom.Update()
-        volume = phantom.GetOutput()
-        isovalues = [500.0, 1500.0]
+    volume, isovalues = example_scene.load_volume(args.volume, args.iso)
 
     mapper = mcvolume.vtkMCVolumeMapper()  # the OpenGL implementation, by VTK's object factory
     mapper.SetInputData(volume)
-    for k, value in enumerate(isovalues):
-        surface = mcvolume.vtkMCVolumeIsosurface()
-        surface.SetValue(value)
-        if k == 0 and len(isovalues) > 1:
-            surface.SetDiffuse(0.85, 0.62, 0.52)
-            surface.SetTransmission(0.9, 0.6, 0.5)
-            surface.SetTransmissionExponent(3.0)
+    for surface in example_scene.surfaces(isovalues):
         mapper.AddIsosurface(surface)
     mapper.GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
 

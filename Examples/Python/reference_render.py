@@ -9,6 +9,7 @@ lib/python3/site-packages on PYTHONPATH (Debian's VTK Python is /usr/bin/python3
 import argparse
 import sys
 
+import example_scene
 import mcvolume
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkCamera
@@ -22,29 +23,11 @@ def main(argv):
     parser.add_argument("--size", type=int, default=256)
     args = parser.parse_args(argv)
 
-    if args.volume:
-        reader = mcvolume.vtkMCVolumeScanReader()
-        reader.SetFileName(args.volume)
-        if not reader.Read():
-            sys.exit("error: " + reader.GetErrorMessage())
-        volume = reader.GetOutput()
-        isovalues = args.iso or sys.exit("error: give at least one isovalue")
-    else:
-        phantom = mcvolume.vtkMCVolumePhantomSource()
-        phantom.SetDimensions(64, 64, 64)
-        phantom.Update()
-        volume = phantom.GetOutput()
-        isovalues = [500.0, 1500.0]
+    volume, isovalues = example_scene.load_volume(args.volume, args.iso)
 
     renderer = mcvolume.vtkMCVolumeReferenceRenderer()
     renderer.SetInputData(volume)
-    for k, value in enumerate(isovalues):
-        surface = mcvolume.vtkMCVolumeIsosurface()
-        surface.SetValue(value)
-        if k == 0 and len(isovalues) > 1:  # a translucent skin over opaque bone
-            surface.SetDiffuse(0.85, 0.62, 0.52)
-            surface.SetTransmission(0.9, 0.6, 0.5)
-            surface.SetTransmissionExponent(3.0)
+    for surface in example_scene.surfaces(isovalues):
         renderer.AddIsosurface(surface)
 
     x0, x1, y0, y1, z0, z1 = volume.GetBounds()
