@@ -309,9 +309,15 @@ def summarize(out, name):
             if layer not in rows[-1]:
                 cells.append("—")
                 continue
-            floor = bias_floor(rows[-1], layer)
-            cells.append("%.2g %%%s" % (100 * rows[-1][layer]["rel_rmse"],
-                                        "" if floor is None else ", floor %.2g %%" % (100 * floor)))
+            last = rows[-1]
+            floor = bias_floor(last, layer)
+            where = ""
+            if floor is not None:
+                # The noise falls to the floor at t_last (predicted / floor)^2.
+                meets = last["seconds"] * (last[layer]["predicted"] / (floor * last[layer]["rms_ref"])) ** 2
+                where = ", floor %.2g %% (noise below it from %s)" % (
+                    100 * floor, "the first run" if meets < rows[0]["seconds"] else "%.2g s" % meets)
+            cells.append("%.2g %%%s" % (100 * last[layer]["rel_rmse"], where))
         md.append("| %s | %s | %s |" % (renderer, estimator, " | ".join(cells)))
     md += ["", "A slope of -0.5 is Monte-Carlo convergence (error ~ 1/sqrt(t)); the curve flattens "
            "where the predicted noise falls to the floor. The `paper` estimator is biased by design "
