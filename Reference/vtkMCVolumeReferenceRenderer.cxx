@@ -232,26 +232,16 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) cons
 bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, std::string& why)
 {
   const int W = this->Width, H = this->Height;
-  const bool parallel = camera->GetParallelProjection() != 0;
-  const double viewAngle = camera->GetViewAngle();
-  this->Hits.assign(static_cast<size_t>(W) * H, PixelHit());
-  double pos[3], focal[3], up[3];
-  camera->GetPosition(pos);
-  camera->GetFocalPoint(focal);
-  camera->GetViewUp(up);
-  const dvec3 eye(pos[0], pos[1], pos[2]);
-  const dvec3 forward = glm::normalize(dvec3(focal[0], focal[1], focal[2]) - eye);
-  dvec3 right = glm::cross(forward, dvec3(up[0], up[1], up[2]));
-  if (!(glm::length(right) > 1e-12))
+  mcv::CameraFrame frame;
+  if (!mcv::MakeCameraFrame(camera, frame, why))
   {
-    why = "Camera: the view-up vector is parallel to the view direction.";
     return false;
   }
-  right = glm::normalize(right);
-  const dvec3 trueUp = glm::cross(right, forward);
+  this->Hits.assign(static_cast<size_t>(W) * H, PixelHit());
+  const dvec3 eye = frame.Eye, forward = frame.Forward, right = frame.Right, trueUp = frame.Up;
+  const bool parallel = frame.Parallel;
   const double aspect = static_cast<double>(W) / H;
-  const double halfHeight = parallel ? camera->GetParallelScale()
-                                     : std::tan(0.5 * viewAngle * 3.14159265358979323846 / 180.0);
+  const double halfHeight = frame.HalfHeight;
   this->ForPixels("first-hit", 0.0, 0.1, [&](int p) {
     const int x = p % W, y = p / W;
     const double sx = (2.0 * (x + 0.5) / W - 1.0) * halfHeight * aspect;
@@ -655,11 +645,10 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     vtkErrorMacro(<< why);
     return false;
   }
-  if (this->Camera->GetParallelProjection() != 0 ? !(this->Camera->GetParallelScale() > 0.0)
-                                               : !(this->Camera->GetViewAngle() > 0.0 &&
-                                                   this->Camera->GetViewAngle() < 180.0))
+  mcv::CameraFrame frame;
+  if (!mcv::MakeCameraFrame(this->Camera, frame, why))
   {
-    vtkErrorMacro("Camera: the view angle must be in (0, 180) degrees and the parallel scale > 0.");
+    vtkErrorMacro(<< why);
     return false;
   }
   const vtkMTimeType inputTime = input ? input->GetMTime() : 0;

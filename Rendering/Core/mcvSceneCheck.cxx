@@ -1,8 +1,10 @@
 #include "mcvSceneCheck.h"
 
+#include "vtkCamera.h"
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
 
+#include <cmath>
 #include <sstream>
 
 namespace mcv
@@ -48,6 +50,39 @@ bool CheckScene(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfa
   }
   return true;
 }
+bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why)
+{
+  if (!camera)
+  {
+    why = "No camera.";
+    return false;
+  }
+  frame.Parallel = camera->GetParallelProjection() != 0;
+  if (frame.Parallel ? !(camera->GetParallelScale() > 0.0)
+                     : !(camera->GetViewAngle() > 0.0 && camera->GetViewAngle() < 180.0))
+  {
+    why = "Camera: the view angle must be in (0, 180) degrees and the parallel scale > 0.";
+    return false;
+  }
+  double pos[3], focal[3], up[3];
+  camera->GetPosition(pos);
+  camera->GetFocalPoint(focal);
+  camera->GetViewUp(up);
+  frame.Eye = glm::dvec3(pos[0], pos[1], pos[2]);
+  frame.Forward = glm::normalize(glm::dvec3(focal[0], focal[1], focal[2]) - frame.Eye);
+  const glm::dvec3 right = glm::cross(frame.Forward, glm::dvec3(up[0], up[1], up[2]));
+  if (!(glm::length(right) > 1e-12))
+  {
+    why = "Camera: the view-up vector is parallel to the view direction.";
+    return false;
+  }
+  frame.Right = glm::normalize(right);
+  frame.Up = glm::cross(frame.Right, frame.Forward);
+  frame.HalfHeight = frame.Parallel ? camera->GetParallelScale()
+                                    : std::tan(0.5 * camera->GetViewAngle() * 3.14159265358979323846 / 180.0);
+  return true;
+}
+
 PassPlan PlanPasses(const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
   vtkMCVolumeRenderSettings* settings, const std::string& firstHit, bool firstHitOnly)
 {

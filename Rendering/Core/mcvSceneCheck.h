@@ -7,9 +7,12 @@
 #include "MCVolumeRenderingCoreModule.h"
 #include "vtkSmartPointer.h"
 
+#include <glm/glm.hpp>
+
 #include <string>
 #include <vector>
 
+class vtkCamera;
 class vtkMCVolumeEnvironment;
 class vtkMCVolumeIsosurface;
 class vtkMCVolumeRenderSettings;
@@ -44,6 +47,18 @@ struct PassPlan
 MCVOLUMERENDERINGCORE_EXPORT PassPlan PlanPasses(
   const std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>>& surfaces,
   vtkMCVolumeRenderSettings* settings, const std::string& firstHit, bool firstHitOnly);
+// The camera as both renderers cast their pixel-centre rays: an orthonormal frame, the half
+// height of the image plane at unit distance (tan(angle / 2)) or the parallel scale.
+struct CameraFrame
+{
+  glm::dvec3 Eye{ 0.0 }, Forward{ 0.0, 0.0, -1.0 }, Right{ 1.0, 0.0, 0.0 }, Up{ 0.0, 1.0, 0.0 };
+  double HalfHeight = 1.0;
+  bool Parallel = false;
+};
+
+// False with the reason when the camera cannot make rays: a view-up along the view direction,
+// a view angle outside (0, 180) degrees, or a parallel scale <= 0.
+MCVOLUMERENDERINGCORE_EXPORT bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why);
 } // namespace mcv
 
 #endif

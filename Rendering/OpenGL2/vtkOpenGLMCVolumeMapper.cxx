@@ -583,30 +583,21 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
 
   // Camera, as the reference builds its rays.
   vtkCamera* camera = renderer->GetActiveCamera();
-  double pos[3], focal[3], up[3];
-  camera->GetPosition(pos);
-  camera->GetFocalPoint(focal);
-  camera->GetViewUp(up);
-  const glm::dvec3 eye(pos[0], pos[1], pos[2]);
-  const glm::dvec3 forward = glm::normalize(glm::dvec3(focal[0], focal[1], focal[2]) - eye);
-  glm::dvec3 right = glm::cross(forward, glm::dvec3(up[0], up[1], up[2]));
-  if (!(glm::length(right) > 1e-12))
+  mcv::CameraFrame frame;
+  if (!mcv::MakeCameraFrame(camera, frame, why))
   {
-    vtkErrorMacro("Camera: the view-up vector is parallel to the view direction.");
+    vtkErrorMacro(<< why);
     return false;
   }
-  right = glm::normalize(right);
-  const glm::dvec3 trueUp = glm::cross(right, forward);
   for (int a = 0; a < 3; ++a)
   {
-    I.Eye[a] = static_cast<float>(eye[a]);
-    I.Forward[a] = static_cast<float>(forward[a]);
-    I.Right[a] = static_cast<float>(right[a]);
-    I.Up[a] = static_cast<float>(trueUp[a]);
+    I.Eye[a] = static_cast<float>(frame.Eye[a]);
+    I.Forward[a] = static_cast<float>(frame.Forward[a]);
+    I.Right[a] = static_cast<float>(frame.Right[a]);
+    I.Up[a] = static_cast<float>(frame.Up[a]);
   }
-  I.Parallel = camera->GetParallelProjection();
-  I.HalfHeight = static_cast<float>(I.Parallel ? camera->GetParallelScale()
-                                               : std::tan(0.5 * camera->GetViewAngle() * M_PI / 180.0));
+  I.Parallel = frame.Parallel;
+  I.HalfHeight = static_cast<float>(frame.HalfHeight);
   I.Aspect = static_cast<float>(width) / height;
 
   // March: step, bisections, the offset of secondary rays beyond the bisection's resolution.
@@ -662,6 +653,9 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   // view angle it changed (vtkWindowToImageFilter) only to the last bits; neither restarts.
   std::ostringstream scene;
   scene.precision(7);
+  const double* pos = camera->GetPosition();
+  const double* focal = camera->GetFocalPoint();
+  const double* up = camera->GetViewUp();
   scene << this->GetMTime() << "|" << inputTime << "|" << pos[0] << "," << pos[1] << "," << pos[2]
         << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << "," << up[1]
         << "," << up[2] << "|" << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"

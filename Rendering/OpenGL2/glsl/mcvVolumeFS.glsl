@@ -137,19 +137,16 @@ float mcvExtinction(float s)
 #endif
 }
 
-// Where the ray o + t d leaves the brick holding o + t d if no point of that brick can have an
-// inside mask other than `mask` (the mask is monotone in s, so checking the brick's minimum and
-// maximum suffices); t itself otherwise.
-float mcvUniformBrickExit(vec3 o, vec3 d, float t, int mask)
+// Where the ray o + t d leaves the brick holding o + t d, and whether no point of that brick can
+// have an inside mask other than `mask` (the mask is monotone in s, so the brick's minimum and
+// maximum decide).
+float mcvBrickExit(vec3 o, vec3 d, float t, int mask, MCV_OUT(bool) uniformMask)
 {
   vec3 p = o + t * d;
   ivec3 count = textureSize(uBrickRange, 0);
   ivec3 b = clamp(ivec3(floor(p / float(uBrickCells))), ivec3(0), count - ivec3(1));
   vec2 range = texelFetch(uBrickRange, b, 0).rg;
-  if (mcvInsideMask(range.x) != mask || mcvInsideMask(range.y) != mask)
-  {
-    return t;
-  }
+  uniformMask = mcvInsideMask(range.x) == mask && mcvInsideMask(range.y) == mask;
   vec3 lo = vec3(b * uBrickCells);
   vec3 hi = min(lo + vec3(uBrickCells), vec3(uDims - ivec3(1)));
   float exit = MCV_FLOAT_MAX;
@@ -181,6 +178,9 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
   MCV_INOUT(float) depth)
 {
   int i = 0;
+  // A brick found to hold a possible change is not looked up again until the ray leaves it (the
+  // mask cannot change before the march returns).
+  float recheck = -MCV_FLOAT_MAX;
   for (int n = 0; n < uMaxSteps && i < uMaxSteps; ++n)
   {
     float t = tStart + float(i) * step;
@@ -189,13 +189,19 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
       break;
     }
 #if MCV_MARCH_SKIPS
-    // The 1e-4 step margin keeps the landing point inside the brick despite rounding.
-    int last = int(floor((min(mcvUniformBrickExit(o, d, t, mask), tEnd) - tStart) / step - 1e-4f));
-    if (last > i)
+    if (t >= recheck)
     {
-      depth += uSigma * float(last - i) * step;
-      i = last;
-      continue;
+      bool uniformMask;
+      float exit = mcvBrickExit(o, d, t, mask, uniformMask);
+      // The 1e-4 step margin keeps the landing point inside the brick despite rounding.
+      int last = int(floor((min(exit, tEnd) - tStart) / step - 1e-4f));
+      if (uniformMask && last > i)
+      {
+        depth += uSigma * float(last - i) * step;
+        i = last;
+        continue;
+      }
+      recheck = uniformMask ? t : exit;
     }
 #endif
     float tn = min(t + step, tEnd);
