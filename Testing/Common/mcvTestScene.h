@@ -77,6 +77,22 @@ inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> Renderer(
   return r;
 }
 
+// A small scene with every Monte-Carlo pass on at a few samples per iteration: the translucent
+// skin of the head phantom, for tests of progressive rendering and its stopping rules.
+inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> ProgressiveScene(int size)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
+  auto r = Renderer(phantom, Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), size);
+  r->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  s->SetDiffuseSamples(2);
+  s->SetSpecularSamples(2);
+  s->SetAmbientOcclusionRays(2);
+  s->SetSubsurfacePrimarySamples(1);
+  s->SetSubsurfaceSecondarySamples(1);
+  return r;
+}
+
 inline vtkDataArray* Layer(vtkImageData* image, const char* name)
 {
   return image->GetPointData()->GetArray(name);

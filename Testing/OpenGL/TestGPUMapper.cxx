@@ -284,16 +284,8 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
 // stops it once the composite's estimate (read back from the GPU) reaches the target.
 TEST(GPUMapper, RenderLayersStopsAtTheTargetError)
 {
-  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
-  auto camera = Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
-  auto ref = Renderer(volume, camera, 32);
-  ref->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  auto ref = ProgressiveScene(32);
   vtkMCVolumeRenderSettings* s = ref->GetSettings();
-  s->SetDiffuseSamples(2);
-  s->SetSpecularSamples(2);
-  s->SetAmbientOcclusionRays(2);
-  s->SetSubsurfacePrimarySamples(1);
-  s->SetSubsurfaceSecondarySamples(1);
   std::string error;
   vtkMCVolumeMapper* mapper = nullptr;
   auto once = RenderOnGPU(ref, 8, 0, error, &mapper);

@@ -102,16 +102,8 @@ TEST(ReferenceComposite, OpaqueFirstSurfaceHasWeightOne)
 // iteration cap; a time budget stops by itself.
 TEST(ReferenceComposite, StopsAtTheTargetError)
 {
-  auto sphere = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
-  auto camera = Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
-  auto r = Renderer(sphere, camera, 24);
-  r->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  auto r = ProgressiveScene(24);
   vtkMCVolumeRenderSettings* s = r->GetSettings();
-  s->SetDiffuseSamples(2);
-  s->SetSpecularSamples(2);
-  s->SetAmbientOcclusionRays(2);
-  s->SetSubsurfacePrimarySamples(1);
-  s->SetSubsurfaceSecondarySamples(1);
   // 8 iterations make a variance estimate good enough to predict with (with fewer, many pixels
   // still show no variance at all); halving the error then takes about 32.
   s->SetIterations(8);
