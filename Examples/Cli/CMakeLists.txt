@@ -1,7 +1,7 @@
 add_executable(mcvolume-render mcvolume-render.cxx mcvScene.cxx)
 target_link_libraries(mcvolume-render PRIVATE
   MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore MCVolume::RenderingOpenGL2
-  VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 nlohmann_json::nlohmann_json CLI11::CLI11)
+  MCVolume::Shading VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 nlohmann_json::nlohmann_json CLI11::CLI11)
 vtk_module_autoinit(TARGETS mcvolume-render MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
 
 add_executable(mcvolume-compare mcvolume-compare.cxx)

@@ -5,6 +5,7 @@
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
 #include "mcvLayerStatistics.h"
 #include "mcvScene.h"
+#include "mcvShading.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
@@ -247,10 +248,8 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
   rgba->SetNumberOfComponents(4);
   rgba->SetNumberOfTuples(composite->GetNumberOfTuples());
   // Linear radiance times the exposure, clamped, then the sRGB transfer curve.
-  auto encode = [&](double linear) {
-    const double x = std::clamp(linear * exposure, 0.0, 1.0);
-    const double srgb = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-    return static_cast<unsigned char>(std::lround(255.0 * srgb));
+  auto encode = [&](float linear) {
+    return static_cast<unsigned char>(std::lround(255.0f * mcv::mcvEncodeSRGB(linear * static_cast<float>(exposure))));
   };
   for (vtkIdType i = 0; i < composite->GetNumberOfTuples(); ++i)
   {

@@ -9,4 +9,12 @@ MCV_FN vec3 mcvComposite(vec3 beauty, float ao, vec3 sss, float w)
   return w * ao * beauty + (1.0f - w) * sss;
 }
 
+// Display encoding of linear radiance: clamped to [0, 1], then the sRGB transfer curve (IEC
+// 61966-2-1), as the command line's PNG and the GPU mapper's window show it.
+MCV_FN float mcvEncodeSRGB(float linear)
+{
+  float x = clamp(linear, 0.0f, 1.0f);
+  return x <= 0.0031308f ? 12.92f * x : 1.055f * pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
 #endif

@@ -299,3 +299,18 @@ TEST(ShadingComposite, Blend)
   const mcv::vec3 c = mcv::mcvComposite(mcv::vec3(1.0f), 0.5f, mcv::vec3(0.2f), 0.25f);
   EXPECT_FLOAT_EQ(c.x, 0.25f * 0.5f + 0.75f * 0.2f);
 }
+
+// Display encoding: the sRGB curve's fixed points, its continuous join at 0.0031308, clamping.
+TEST(ShadingComposite, SRGBEncoding)
+{
+  EXPECT_FLOAT_EQ(mcv::mcvEncodeSRGB(0.0f), 0.0f);
+  EXPECT_FLOAT_EQ(mcv::mcvEncodeSRGB(1.0f), 1.0f);
+  EXPECT_NEAR(mcv::mcvEncodeSRGB(0.5f), 0.735357f, 1e-5f);
+  EXPECT_NEAR(mcv::mcvEncodeSRGB(0.0031308f), mcv::mcvEncodeSRGB(0.00313081f), 1e-6f);
+  EXPECT_FLOAT_EQ(mcv::mcvEncodeSRGB(-3.0f), 0.0f);
+  EXPECT_FLOAT_EQ(mcv::mcvEncodeSRGB(1e30f), 1.0f);
+  for (float x = 0.0f; x < 1.0f; x += 1.0f / 512.0f)
+  {
+    EXPECT_LT(mcv::mcvEncodeSRGB(x), mcv::mcvEncodeSRGB(x + 1.0f / 512.0f)) << x;
+  }
+}

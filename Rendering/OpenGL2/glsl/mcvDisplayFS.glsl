@@ -4,6 +4,7 @@
 // background), or one pass's running mean over the hit pixels (the sum of two for beauty).
 // Radiance is encoded with the sRGB transfer curve, as the command line's PNG; normals are
 // mapped from [-1, 1] to [0, 1] and shown linearly.
+//MCV::Shading::Dec
 uniform sampler2D uLayer;
 uniform sampler2D uSecondLayer;
 uniform sampler2D uHitPosition;
@@ -30,7 +31,5 @@ void main()
     gl_FragData[0] = vec4(0.5f * c.rgb + vec3(0.5f), alpha);
     return;
   }
-  vec3 x = clamp(c.rgb, vec3(0.0f), vec3(1.0f));
-  vec3 srgb = mix(12.92f * x, 1.055f * pow(x, vec3(1.0f / 2.4f)) - 0.055f, step(vec3(0.0031308f), x));
-  gl_FragData[0] = vec4(srgb, alpha);
+  gl_FragData[0] = vec4(mcvEncodeSRGB(c.r), mcvEncodeSRGB(c.g), mcvEncodeSRGB(c.b), alpha);
 }
