@@ -155,9 +155,6 @@ struct vtkMCVolumeReferenceRenderer::Internals
     dvec3 Variance{ 0.0 };
   };
   ComposedPixel Compose(int p) const;
-  // sqrt(mean over hit pixels of the composite's variance of the mean), as EstimatedRMSError
-  // computes it from the layers; cheap enough to call after every iteration.
-  double EstimatedCompositeError() const;
   bool OpacityWeight = false;
 
   bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
@@ -788,22 +785,6 @@ vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRende
   return c;
 }
 
-double vtkMCVolumeReferenceRenderer::Internals::EstimatedCompositeError() const
-{
-  double sum = 0.0;
-  long hits = 0;
-  for (int p = 0; p < this->Width * this->Height; ++p)
-  {
-    if (this->Hits[p].Hit)
-    {
-      const dvec3 v = this->Compose(p).Variance;
-      sum += static_cast<double>(static_cast<float>((v.x + v.y + v.z) / 3.0));
-      ++hits;
-    }
-  }
-  return hits > 0 ? std::sqrt(sum / hits) : -1.0;
-}
-
 // Composite (paper 6.4) and every layer of the plan written to the output image.
 void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
 {
@@ -1049,7 +1030,12 @@ int vtkMCVolumeReferenceRenderer::RequestData(
     {
       this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
     }
-    estimate = schedule.WantsError() ? I.EstimatedCompositeError() : -1.0;
+    if (schedule.WantsError())
+    {
+      // The estimate the user gets afterwards, from the layers themselves.
+      this->RenderComposite(output);
+      estimate = mcv::EstimatedRMSError(output, "composite");
+    }
     batch = schedule.NextBatch(it, elapsed, perIteration, estimate);
   }
   this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";

@@ -1,6 +1,7 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
 #include "mcvDirectionTable.h"
+#include "mcvLayerStatistics.h"
 #include "mcvProgressiveSchedule.h"
 #include "mcvSceneCheck.h"
 #include "mcvShaderKey.h"
@@ -250,25 +251,6 @@ struct vtkOpenGLMCVolumeMapper::Internals
       this->BrickTexture = nullptr;
     }
     return ok;
-  }
-
-  // sqrt(mean over hit pixels of the composite's variance of the mean), from the composite
-  // pass's second target: what mcv::EstimatedRMSError computes from the layers.
-  double EstimatedCompositeError()
-  {
-    const std::vector<float> hits = this->FirstHit.Read(0);
-    const std::vector<float> variance = this->Composite.Read(1);
-    double sum = 0.0;
-    long count = 0;
-    for (size_t i = 0; i < hits.size(); i += 4)
-    {
-      if (hits[i + 3] >= 0.0f)
-      {
-        sum += (static_cast<double>(variance[i]) + variance[i + 1] + variance[i + 2]) / 3.0;
-        ++count;
-      }
-    }
-    return count > 0 ? std::sqrt(sum / count) : -1.0;
   }
 
   void SetCommon(vtkShaderProgram* p)
@@ -894,8 +876,10 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
         double estimate = -1.0;
         if (schedule.WantsError() && anyMC)
         {
+          // The estimate the user gets afterwards, from the layers read back.
           this->RenderComposite();
-          estimate = I.EstimatedCompositeError();
+          this->ReadLayers();
+          estimate = mcv::EstimatedRMSError(this->Layers, "composite");
         }
         glFinish();
         const int done = this->IterationsRendered;
