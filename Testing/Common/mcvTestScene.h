@@ -3,7 +3,9 @@
 #ifndef mcvTestScene_h
 #define mcvTestScene_h
 
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
+#include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMCVolumeEnvironment.h"
@@ -92,6 +94,25 @@ inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> ProgressiveScene(int size)
   s->SetSubsurfaceSecondarySamples(1);
   return r;
 }
+
+// Collects the VTK error messages of the objects it watches (instead of printing them), so a
+// test can check that bad input names its problem.
+class ErrorMessages
+{
+public:
+  ErrorMessages()
+  {
+    this->Callback->SetClientData(&this->Text);
+    this->Callback->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
+      *static_cast<std::string*>(client) += static_cast<const char*>(call);
+    });
+  }
+  void Watch(vtkObject* object) { object->AddObserver(vtkCommand::ErrorEvent, this->Callback); }
+  std::string Text;
+
+private:
+  vtkNew<vtkCallbackCommand> Callback;
+};
 
 inline vtkDataArray* Layer(vtkImageData* image, const char* name)
 {

@@ -9,9 +9,7 @@
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkTrivialProducer.h"
-#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
-#include "vtkCommand.h"
 #include "vtkFloatArray.h"
 #include "vtkPointData.h"
 #include "vtkMath.h"
@@ -326,15 +324,10 @@ TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
   mapper->AddIsosurface(Surface(3.0));
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
-  std::string message;
-  vtkNew<vtkCallbackCommand> onError;
-  onError->SetClientData(&message);
-  onError->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-    *static_cast<std::string*>(client) += static_cast<const char*>(call);
-  });
-  mapper->AddObserver(vtkCommand::ErrorEvent, onError);
+  ErrorMessages errors;
+  errors.Watch(mapper);
   EXPECT_FALSE(mapper->RenderLayers(renderer, volume, 1));
-  EXPECT_NE(message.find("3D texture size"), std::string::npos) << message;
+  EXPECT_NE(errors.Text.find("3D texture size"), std::string::npos) << errors.Text;
   // The mapper recovers once the input fits.
   image->SetDimensions(64, 2, 2);
   image->AllocateScalars(VTK_FLOAT, 1);

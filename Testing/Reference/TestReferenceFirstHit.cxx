@@ -3,8 +3,6 @@
 // cell, and results independent of Embree and of the thread count.
 #include "mcvTestScene.h"
 
-#include "vtkCallbackCommand.h"
-#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
 #include "vtkMatrix4x4.h"
@@ -412,14 +410,10 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
 {
   auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 16);
   auto r = Renderer(phantom, Camera({ 0.0, -60.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 8);
-  std::string messages;
-  vtkNew<vtkCallbackCommand> onError;
-  onError->SetClientData(&messages);
-  onError->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-    *static_cast<std::string*>(client) += static_cast<const char*>(call);
-  });
-  r->AddObserver(vtkCommand::ErrorEvent, onError);
-  r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
+  ErrorMessages errors;
+  errors.Watch(r);
+  errors.Watch(r->GetExecutive());
+  std::string& messages = errors.Text;
   auto expectError = [&](const char* what) {
     messages.clear();
     r->Modified();

@@ -7,8 +7,6 @@
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
-#include "vtkCallbackCommand.h"
-#include "vtkCommand.h"
 #include "vtkFloatArray.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMath.h"
@@ -538,13 +536,9 @@ TEST(Stability, Grids)
     auto slice = Field({ 8, 8, 1 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double, double) { return x; });
     auto ref = Renderer(slice, SideCamera(30.0), 8);
     ref->AddIsosurface(Surface(0.0));
-    std::string messages;
-    vtkNew<vtkCallbackCommand> onError;
-    onError->SetClientData(&messages);
-    onError->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      *static_cast<std::string*>(client) += static_cast<const char*>(call);
-    });
-    ref->AddObserver(vtkCommand::ErrorEvent, onError);
+    ErrorMessages errors;
+    errors.Watch(ref);
+    const std::string& messages = errors.Text;
     ref->Update();
     std::string error;
     vtkMCVolumeMapper* mapper = nullptr;
