@@ -5,7 +5,7 @@
 #ifndef mcvReferenceVolume_h
 #define mcvReferenceVolume_h
 
-#include "mcvSceneCheck.h"
+#include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
 
 #include <glm/glm.hpp>

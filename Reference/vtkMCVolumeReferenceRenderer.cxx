@@ -5,7 +5,7 @@
 #include "mcvLayerStatistics.h"
 #include "mcvProgressiveSchedule.h"
 #include "mcvReferenceVolume.h"
-#include "mcvSceneCheck.h"
+#include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
 
 #include "vtkCamera.h"
@@ -19,6 +19,7 @@
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeScene.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
@@ -44,11 +45,6 @@ namespace
 using mcvref::dvec3;
 using Clock = std::chrono::steady_clock;
 
-// Depth written where a pixel hits nothing (finite, as compositors expect; Blender's convention).
-constexpr double kMissDepth = 1e10;
-// Secondary rays start this far (in units of the smallest spacing) from the point they leave, so
-// that the root they start on is not found again.
-constexpr double kRayOffsetVoxels = 1e-3;
 // A subsurface exit path that crosses more surfaces than this is taken as absorbed.
 constexpr int kMaxExitCrossings = 64;
 
@@ -83,13 +79,6 @@ struct Accumulator
   }
 };
 
-struct SurfaceModel
-{
-  mcv::vec3 Kd, Ks, Kt;
-  float S, Q, Ior, F0, Opacity, GradientScale;
-  bool Transmissive;
-};
-
 struct PixelHit
 {
   bool Hit = false;
@@ -99,7 +88,7 @@ struct PixelHit
   mcv::vec3 Normal{ 0.0f };
   mcv::vec3 View{ 0.0f };
   float Gradient = 0.0f;
-  double Depth = kMissDepth;
+  double Depth = mcv::kMissDepth;
 };
 } // namespace
 
@@ -108,7 +97,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   mcvref::ReferenceVolume Volume;
   mcvref::EmbreeBrickScene Embree;
   mcvref::Isovalues Isovalues;
-  std::vector<SurfaceModel> Surfaces;
+  mcv::SceneSnapshot Snap;
   vtkMTimeType VolumeTime = 0;
   vtkImageData* VolumeData = nullptr;
   std::string SceneKey;
@@ -120,16 +109,8 @@ struct vtkMCVolumeReferenceRenderer::Internals
   std::map<std::string, double> PassTimes;
 
   int Width = 0, Height = 0;
-  unsigned Seed = 0;
   const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
-  int Estimator = MCV_ESTIMATOR_UNBIASED;
-  float LobeThreshold = 0.1f;
-  double RayOffset = 1e-3;
   bool UseEmbree = true;
-  bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
-  int Nd = 0, Ns = 0, Nao = 0, Np = 0, Nsec = 1;
-  double AORadius = 0.0;
-  bool FastSSS = false;
   std::atomic<long> Reflections{ 0 };
   vtkMCVolumeReferenceRenderer* Self = nullptr;
   vtkMCVolumeEnvironment* Environment = nullptr;
@@ -139,10 +120,18 @@ struct vtkMCVolumeReferenceRenderer::Internals
   template <typename Body>
   void ForPixels(const char* pass, double progressBase, double progressSpan, Body&& body);
   bool RenderFirstHit(vtkCamera* camera, std::string& why);
+  bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
+  const mcv::Material& MaterialOf(int surface) const { return this->Snap.Materials[surface]; }
   void RenderBeauty(int iteration, double progressBase, double progressSpan);
   void RenderAmbientOcclusion(int iteration, double progressBase, double progressSpan);
   void RenderSubsurface(int iteration, double progressBase, double progressSpan);
   dvec3 Radiance(const mcv::vec3& direction) const;
+  // Each pass writes its own layers of the output (the layer table's rows of its step).
+  void WriteFirstHitLayers(const mcv::LayerImage& out) const;
+  void WriteBeautyLayers(const mcv::LayerImage& out) const;
+  void WriteAmbientOcclusionLayers(const mcv::LayerImage& out) const;
+  void WriteSubsurfaceLayers(const mcv::LayerImage& out) const;
+  void WriteCompositeLayers(const mcv::LayerImage& out) const;
 
   // One hit pixel of the composite (DESIGN 1.8) from the running means, with the delta-method
   // variance of w (beauty ao) + (1 - w) sss for independent passes.
@@ -155,7 +144,6 @@ struct vtkMCVolumeReferenceRenderer::Internals
     dvec3 Variance{ 0.0 };
   };
   ComposedPixel Compose(int p) const;
-  bool OpacityWeight = false;
 
   bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
   {
@@ -176,19 +164,16 @@ struct vtkMCVolumeReferenceRenderer::Internals
   mcv::vec3 Direction(int pixel, unsigned sample, unsigned dim) const
   {
     const auto key = static_cast<unsigned>(pixel);
-    return this->DirectionTable ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, this->Seed)]
-                                : mcv::mcvRandomDirection(key, sample, dim, this->Seed);
+    const unsigned seed = this->Snap.Seed;
+    return this->DirectionTable ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)]
+                                : mcv::mcvRandomDirection(key, sample, dim, seed);
   }
   // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
   mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
   {
     const mcvref::Ray r = this->Volume.WorldToIndexRay(world, dvec3(0.0));
     const dvec3 g = this->Volume.WorldGradient(r.Origin);
-    // Threshold relative to the data: a gradient 1e-9 of the range per voxel is numerically flat.
-    const double range = this->Volume.DataRange()[1] - this->Volume.DataRange()[0];
-    const float minGradient =
-      static_cast<float>(1e-9 * range / this->Volume.MinimumSpacing());
-    return mcv::mcvShadingNormal(ToFloat(g), towards, minGradient, signedGradient);
+    return mcv::mcvShadingNormal(ToFloat(g), towards, static_cast<float>(this->Snap.MinGradient), signedGradient);
   }
 };
 
@@ -304,21 +289,21 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
     {
       return;
     }
-    const SurfaceModel& m = this->Surfaces[hit.Surface];
-    for (int j = 0; this->RunDiffuse && j < this->Nd; ++j)
+    const mcv::Material& m = this->MaterialOf(hit.Surface);
+    for (int j = 0; this->Runs(mcv::Step::BeautyDiffuse) && j < this->Snap.DiffuseSamples; ++j)
     {
-      const unsigned index = static_cast<unsigned>(it * this->Nd + j);
+      const unsigned index = static_cast<unsigned>(it * this->Snap.DiffuseSamples + j);
       mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Estimator, dir);
+      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Snap.Estimator, dir);
       this->Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
     const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
-    for (int j = 0; this->RunSpecular && j < this->Ns; ++j)
+    for (int j = 0; this->Runs(mcv::Step::BeautySpecular) && j < this->Snap.SpecularSamples; ++j)
     {
-      const unsigned index = static_cast<unsigned>(it * this->Ns + j);
+      const unsigned index = static_cast<unsigned>(it * this->Snap.SpecularSamples + j);
       mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->LobeThreshold,
-        this->Direction(p, index, MCV_DIM_SPECULAR), this->Estimator, dir);
+      const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
+        this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir);
       this->Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
     }
   });
@@ -333,14 +318,14 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, dou
     {
       return;
     }
-    for (int j = 0; j < this->Nao; ++j)
+    for (int j = 0; j < this->Snap.AORays; ++j)
     {
-      const unsigned index = static_cast<unsigned>(it * this->Nao + j);
+      const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
       const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
         this->Direction(p, index, MCV_DIM_AO),
         hit.Normal);
       const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
-      const bool open = !this->Occluded(ray, this->RayOffset, this->AORadius);
+      const bool open = !this->Occluded(ray, this->Snap.RayOffset, this->Snap.AORadius);
       this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
       this->Bent[p].Add(open ? ToDouble(dir) : dvec3(0.0));
     }
@@ -354,11 +339,11 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
 {
   this->ForPixels("sss", base, span, [&](int p) {
     const PixelHit& hit = this->Hits[p];
-    if (!hit.Hit || !this->Surfaces[hit.Surface].Transmissive)
+    if (!hit.Hit || !this->MaterialOf(hit.Surface).Transmissive)
     {
       return;
     }
-    const SurfaceModel& m = this->Surfaces[hit.Surface];
+    const mcv::Material& m = this->MaterialOf(hit.Surface);
     // Transmission axis: -v, or Snell's refraction (entering when the gradient was turned).
     mcv::vec3 axis = -hit.View;
     if (m.Ior != 1.0f && hit.Gradient != 0.0f)
@@ -369,18 +354,18 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
         ++this->Reflections;
       }
     }
-    for (int j = 0; j < this->Np; ++j)
+    for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
     {
-      const unsigned index = static_cast<unsigned>(it * this->Np + j);
+      const unsigned index = static_cast<unsigned>(it * this->Snap.SubsurfacePrimary + j);
       mcv::vec3 dir;
-      const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->LobeThreshold,
-        this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Estimator, dir);
+      const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->Snap.LobeThreshold,
+        this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Snap.Estimator, dir);
       dvec3 value(0.0);
       if (lobe.x + lobe.y + lobe.z > 0.0f)
       {
         const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
         mcvref::Crossing second;
-        if (!this->Nearest(ray, this->RayOffset, std::numeric_limits<double>::infinity(), second))
+        if (!this->Nearest(ray, this->Snap.RayOffset, std::numeric_limits<double>::infinity(), second))
         {
           // Nothing more to scatter from: the light shines straight through.
           value = ToDouble(lobe) * this->Transmittance(ray, 0.0, std::numeric_limits<double>::infinity()) *
@@ -390,22 +375,22 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
         {
           const double t1 = this->Transmittance(ray, 0.0, second.T);
           const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
-          const SurfaceModel& m2 = this->Surfaces[second.Surface];
+          const mcv::Material& m2 = this->MaterialOf(second.Surface);
           float g2;
           const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
           dvec3 sum(0.0);
-          for (int k = 0; k < this->Nsec; ++k)
+          for (int k = 0; k < this->Snap.SubsurfaceSecondary; ++k)
           {
-            const unsigned sub = index * static_cast<unsigned>(this->Nsec) + static_cast<unsigned>(k);
+            const unsigned sub = index * static_cast<unsigned>(this->Snap.SubsurfaceSecondary) + static_cast<unsigned>(k);
             mcv::vec3 out;
-            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Estimator, out);
-            if (this->FastSSS)
+            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Snap.Estimator, out);
+            if (this->Snap.FastSubsurface)
             {
               sum += ToDouble(wd) * this->Radiance(out);
               mcv::vec3 spec;
-              const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->LobeThreshold,
+              const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold,
                 this->Direction(p, sub, MCV_DIM_SSS_SPECULAR),
-                this->Estimator, spec);
+                this->Snap.Estimator, spec);
               if (ws.x + ws.y + ws.z > 0.0f)
               {
                 sum += ToDouble(ws) * this->Radiance(spec);
@@ -429,12 +414,12 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
                 throughput = dvec3(0.0);
                 break;
               }
-              if (!this->Nearest(exitRay, t + this->RayOffset, std::numeric_limits<double>::infinity(), c))
+              if (!this->Nearest(exitRay, t + this->Snap.RayOffset, std::numeric_limits<double>::infinity(), c))
               {
                 throughput *= this->Transmittance(exitRay, t, std::numeric_limits<double>::infinity());
                 break;
               }
-              throughput *= this->Transmittance(exitRay, t, c.T) * ToDouble(this->Surfaces[c.Surface].Kt);
+              throughput *= this->Transmittance(exitRay, t, c.T) * ToDouble(this->MaterialOf(c.Surface).Kt);
               t = c.T;
               if (throughput.x + throughput.y + throughput.z <= 0.0)
               {
@@ -448,8 +433,8 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
           }
           // Fast: the way back is taken to cost what the way in did, the medium's attenuation
           // and the first surface's kt once more (the paper squares the accumulated attenuation).
-          const dvec3 back = this->FastSSS ? t1 * ToDouble(m.Kt) : dvec3(1.0);
-          value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(this->Nsec);
+          const dvec3 back = this->Snap.FastSubsurface ? t1 * ToDouble(m.Kt) : dvec3(1.0);
+          value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(this->Snap.SubsurfaceSecondary);
         }
       }
       this->Subsurface[p].Add(value);
@@ -458,8 +443,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
 }
 
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
-  : Settings(vtkSmartPointer<vtkMCVolumeRenderSettings>::New())
-  , Environment(vtkSmartPointer<vtkMCVolumeEnvironment>::New())
+  : Scene(vtkSmartPointer<vtkMCVolumeScene>::New())
   , Impl(new Internals)
 {
   this->SetNumberOfInputPorts(1);
@@ -468,62 +452,17 @@ vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
 
 vtkMCVolumeReferenceRenderer::~vtkMCVolumeReferenceRenderer() = default;
 
-void vtkMCVolumeReferenceRenderer::SetCamera(vtkCamera* camera)
+void vtkMCVolumeReferenceRenderer::SetScene(vtkMCVolumeScene* scene)
 {
-  if (this->Camera != camera)
+  if (this->Scene != scene)
   {
-    this->Camera = camera;
+    this->Scene = scene;
     this->Modified();
   }
 }
-vtkCamera* vtkMCVolumeReferenceRenderer::GetCamera()
+vtkMCVolumeScene* vtkMCVolumeReferenceRenderer::GetScene()
 {
-  return this->Camera;
-}
-void vtkMCVolumeReferenceRenderer::SetSettings(vtkMCVolumeRenderSettings* settings)
-{
-  if (this->Settings != settings)
-  {
-    this->Settings = settings;
-    this->Modified();
-  }
-}
-vtkMCVolumeRenderSettings* vtkMCVolumeReferenceRenderer::GetSettings()
-{
-  return this->Settings;
-}
-void vtkMCVolumeReferenceRenderer::SetEnvironment(vtkMCVolumeEnvironment* environment)
-{
-  if (this->Environment != environment)
-  {
-    this->Environment = environment;
-    this->Modified();
-  }
-}
-vtkMCVolumeEnvironment* vtkMCVolumeReferenceRenderer::GetEnvironment()
-{
-  return this->Environment;
-}
-void vtkMCVolumeReferenceRenderer::AddIsosurface(vtkMCVolumeIsosurface* surface)
-{
-  if (surface)
-  {
-    this->Isosurfaces.emplace_back(surface);
-    this->Modified();
-  }
-}
-void vtkMCVolumeReferenceRenderer::RemoveAllIsosurfaces()
-{
-  this->Isosurfaces.clear();
-  this->Modified();
-}
-int vtkMCVolumeReferenceRenderer::GetNumberOfIsosurfaces()
-{
-  return static_cast<int>(this->Isosurfaces.size());
-}
-vtkMCVolumeIsosurface* vtkMCVolumeReferenceRenderer::GetIsosurface(int k)
-{
-  return k >= 0 && k < this->GetNumberOfIsosurfaces() ? this->Isosurfaces[k].GetPointer() : nullptr;
+  return this->Scene;
 }
 void vtkMCVolumeReferenceRenderer::SetVolumeMatrix(vtkMatrix4x4* matrix)
 {
@@ -541,17 +480,12 @@ vtkMatrix4x4* vtkMCVolumeReferenceRenderer::GetVolumeMatrix()
 vtkMTimeType vtkMCVolumeReferenceRenderer::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();
-  for (vtkObject* o : std::initializer_list<vtkObject*>{ this->Camera, this->Settings,
-         this->Environment, this->VolumeMatrix })
+  for (vtkObject* o : std::initializer_list<vtkObject*>{ this->Scene, this->VolumeMatrix })
   {
     if (o)
     {
       t = std::max(t, o->GetMTime());
     }
-  }
-  for (auto& s : this->Isosurfaces)
-  {
-    t = std::max(t, s->GetMTime());
   }
   return t;
 }
@@ -576,8 +510,9 @@ int vtkMCVolumeReferenceRenderer::FillInputPortInformation(int, vtkInformation* 
 int vtkMCVolumeReferenceRenderer::RequestInformation(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  const int w = std::clamp(this->ImageSize[0], 1, 16384);
-  const int h = std::clamp(this->ImageSize[1], 1, 16384);
+  const int* size = this->Scene ? this->Scene->GetImageSize() : nullptr;
+  const int w = size ? std::clamp(size[0], 1, 16384) : 1;
+  const int h = size ? std::clamp(size[1], 1, 16384) : 1;
   int extent[6] = { 0, w - 1, 0, h - 1, 0, 0 };
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
@@ -608,8 +543,8 @@ double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], cons
     return -1.0;
   }
   this->Impl->VolumeData = nullptr; // prepared outside a render: force a rebuild next time
-  vtkMCVolumeRenderSettings* s = this->Settings;
-  if (!s->Validate(why))
+  vtkMCVolumeRenderSettings* s = this->Scene ? this->Scene->GetSettings() : nullptr;
+  if (!s || !s->Validate(why))
   {
     vtkErrorMacro(<< why);
     return -1.0;
@@ -629,67 +564,32 @@ double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], cons
 bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
 {
   Internals& I = *this->Impl;
-  vtkMCVolumeRenderSettings* settings = this->Settings;
   // ---- validate everything before any work -------------------------------------------------
   std::string why;
-  if (!this->Camera)
-  {
-    vtkErrorMacro("No camera: call SetCamera() before rendering.");
-    return false;
-  }
-  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, nullptr, why))
-  {
-    vtkErrorMacro(<< why);
-    return false;
-  }
   mcv::CameraFrame frame;
-  if (!mcv::MakeCameraFrame(this->Camera, frame, why))
+  if (!mcv::CheckScene(this->Scene, nullptr, why) || !mcv::MakeCameraFrame(this->Scene->GetCamera(), frame, why))
   {
     vtkErrorMacro(<< why);
     return false;
   }
-  const vtkMTimeType inputTime = input ? input->GetMTime() : 0;
-  if (input != I.VolumeData || inputTime != I.VolumeTime ||
-    (this->VolumeMatrix && this->VolumeMatrix->GetMTime() > I.VolumeTime))
+  if (!this->PrepareVolume(input))
   {
-    I.VolumeData = nullptr;
-    I.SceneValid = false;
-    if (!I.Volume.Prepare(input, this->VolumeMatrix, why))
-    {
-      vtkErrorMacro("Input volume: " << why);
-      return false;
-    }
-    I.VolumeData = input;
-    I.VolumeTime = std::max(inputTime, this->VolumeMatrix ? this->VolumeMatrix->GetMTime() : 0);
+    return false;
   }
-  const double* range = I.Volume.DataRange();
-  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, range, why))
+  const std::string firstHit = std::to_string(this->Scene->GetNumberOfIsosurfaces()) +
+    " surface(s), " + (this->UseEmbree ? "Embree brick grid" : "plain cell marching");
+  if (!mcv::MakeSnapshot(this->Scene, I.Volume.DataRange(), I.Volume.MinimumSpacing(), firstHit,
+        this->FirstHitOnly, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;
   }
-  I.Surfaces.clear();
-  I.Isovalues.Count = static_cast<int>(this->Isosurfaces.size());
+  I.Isovalues.Count = I.Snap.SurfaceCount;
   std::ostringstream key;
-  for (size_t k = 0; k < this->Isosurfaces.size(); ++k)
+  for (int k = 0; k < I.Snap.SurfaceCount; ++k)
   {
-    vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
-    const double c = s->GetValue();
-    I.Isovalues.Values[k] = c;
-    key << c << ";";
-    const double* kd = s->GetDiffuse();
-    const double* ks = s->GetSpecular();
-    const double* kt = s->GetTransmission();
-    // Exponents beyond float range are mirror (delta) lobes in the float model.
-    auto exponent = [](double e) {
-      return e > std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity()
-                                                   : static_cast<float>(e);
-    };
-    I.Surfaces.push_back({ mcv::vec3(kd[0], kd[1], kd[2]), mcv::vec3(ks[0], ks[1], ks[2]),
-      mcv::vec3(kt[0], kt[1], kt[2]), exponent(s->GetSpecularExponent()),
-      exponent(s->GetTransmissionExponent()), static_cast<float>(s->GetIndexOfRefraction()),
-      static_cast<float>(s->GetFresnelF0()), static_cast<float>(s->GetOpacity()),
-      static_cast<float>(s->GetSpecularExponentGradientScale()), s->IsTransmissive() });
+    I.Isovalues.Values[k] = I.Snap.Isovalues[k];
+    key << I.Snap.Isovalues[k] << ";";
   }
   if (!I.SceneValid || key.str() != I.SceneKey)
   {
@@ -703,34 +603,40 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   }
   this->ActiveBricks = I.Embree.GetActiveBrickCount();
   this->TotalBricks = I.Embree.GetBrickCount();
-  I.Volume.SetExtinction(settings);
-
-  I.Seed = settings->GetSeed();
-  I.DirectionTable = settings->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE
-    ? &mcv::DirectionTable()
-    : nullptr;
-  I.Estimator = settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER
-    ? MCV_ESTIMATOR_PAPER
-    : MCV_ESTIMATOR_UNBIASED;
-  I.LobeThreshold = static_cast<float>(settings->GetLobeThreshold());
-  I.RayOffset = kRayOffsetVoxels * I.Volume.MinimumSpacing();
+  if (this->UseEmbree)
+  {
+    // The plan names how much of the grid Embree visits.
+    I.Snap.Plan.Decisions.front().Reason += " (" + std::to_string(this->ActiveBricks) + " of " +
+      std::to_string(this->TotalBricks) + " bricks active)";
+  }
+  I.Volume.SetExtinction(this->Scene->GetSettings());
+  I.DirectionTable = I.Snap.DirectionTable ? &mcv::DirectionTable() : nullptr;
   I.UseEmbree = this->UseEmbree;
   I.Reflections = 0;
+  this->PlanDescription = I.Snap.Plan.Text();
+  this->PlanJSON = I.Snap.Plan.JSON();
+  return true;
+}
 
-  // ---- the plan (DESIGN 1.9) ----------------------------------------------------------------
-  const mcv::PassPlan plan = mcv::PlanPasses(this->Isosurfaces, settings,
-    std::to_string(I.Isovalues.Count) + " surface(s), " +
-      (this->UseEmbree ? "Embree brick grid (" + std::to_string(this->ActiveBricks) + " of " +
-            std::to_string(this->TotalBricks) + " bricks active)"
-                       : std::string("plain cell marching")),
-    this->FirstHitOnly);
-  I.RunDiffuse = plan.Diffuse;
-  I.RunSpecular = plan.Specular;
-  I.RunAO = plan.AO;
-  I.RunSSS = plan.SSS;
-  this->PlanDescription = plan.Text();
-  this->PlanJSON = plan.JSON();
-
+bool vtkMCVolumeReferenceRenderer::PrepareVolume(vtkImageData* input)
+{
+  Internals& I = *this->Impl;
+  const vtkMTimeType inputTime = input ? input->GetMTime() : 0;
+  const vtkMTimeType matrixTime = this->VolumeMatrix ? this->VolumeMatrix->GetMTime() : 0;
+  if (input == I.VolumeData && inputTime == I.VolumeTime && matrixTime <= I.VolumeTime)
+  {
+    return true;
+  }
+  I.VolumeData = nullptr;
+  I.SceneValid = false;
+  std::string why;
+  if (!I.Volume.Prepare(input, this->VolumeMatrix, why))
+  {
+    vtkErrorMacro("Input volume: " << why);
+    return false;
+  }
+  I.VolumeData = input;
+  I.VolumeTime = std::max(inputTime, matrixTime);
   return true;
 }
 
@@ -755,29 +661,29 @@ vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRende
 {
   ComposedPixel c;
   const PixelHit& hit = this->Hits[p];
-  const SurfaceModel& m = this->Surfaces[hit.Surface];
+  const mcv::Material& m = this->MaterialOf(hit.Surface);
   c.Fresnel = mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
-  if (this->RunDiffuse)
+  if (this->Runs(mcv::Step::BeautyDiffuse))
   {
     c.Beauty += this->Diffuse[p].Mean;
     c.BeautyVariance += this->Diffuse[p].VarianceOfMean();
   }
-  if (this->RunSpecular)
+  if (this->Runs(mcv::Step::BeautySpecular))
   {
     c.Beauty += this->Specular[p].Mean;
     c.BeautyVariance += this->Specular[p].VarianceOfMean();
   }
-  if (this->RunAO)
+  if (this->Runs(mcv::Step::AmbientOcclusion))
   {
     c.Occlusion = this->Occlusion[p].Mean.x;
     c.OcclusionVariance = this->Occlusion[p].VarianceOfMean().x;
   }
-  if (this->RunSSS)
+  if (this->Runs(mcv::Step::Subsurface))
   {
     c.Subsurface = this->Subsurface[p].Mean;
     c.SubsurfaceVariance = this->Subsurface[p].VarianceOfMean();
   }
-  const double w = m.Transmissive ? (this->OpacityWeight ? m.Opacity : c.Fresnel) : 1.0;
+  const double w = m.Transmissive ? (this->Snap.OpacityWeight ? m.Opacity : c.Fresnel) : 1.0;
   c.Value = mcv::mcvComposite(ToFloat(c.Beauty), static_cast<float>(c.Occlusion), ToFloat(c.Subsurface),
     static_cast<float>(w));
   c.Variance = w * w * (c.Occlusion * c.Occlusion * c.BeautyVariance + c.Beauty * c.Beauty * c.OcclusionVariance) +
@@ -785,150 +691,178 @@ vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRende
   return c;
 }
 
-// Composite (paper 6.4) and every layer of the plan written to the output image.
-void vtkMCVolumeReferenceRenderer::RenderComposite(vtkImageData* output)
+namespace
 {
-  Internals& I = *this->Impl;
-  vtkMCVolumeRenderSettings* settings = this->Settings;
-  const int W = I.Width, H = I.Height, pixels = W * H;
-  const bool runDiffuse = I.RunDiffuse, runSpecular = I.RunSpecular, runAO = I.RunAO,
-             runSSS = I.RunSSS;
-  const int nd = I.Nd, ns = I.Ns, nao = I.Nao, np = I.Np;
-  const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
-  auto radiance = [&I](const mcv::vec3& d) { return I.Radiance(d); };
-  const auto compositeStart = Clock::now();
-  output->SetExtent(0, W - 1, 0, H - 1, 0, 0);
-  output->SetOrigin(0, 0, 0);
-  output->SetSpacing(1, 1, 1);
-  vtkPointData* pd = output->GetPointData();
-  pd->Initialize();
-  output->GetFieldData()->Initialize();
-  auto addArray = [&](const char* name, int components) {
-    vtkNew<vtkFloatArray> a;
-    a->SetName(name);
-    a->SetNumberOfComponents(components);
-    a->SetNumberOfTuples(pixels);
-    a->Fill(0.0);
-    pd->AddArray(a);
-    return a.GetPointer();
-  };
-  auto addCount = [&](const char* name, int perIteration) {
-    vtkNew<vtkIntArray> a;
-    a->SetName(name);
-    a->InsertNextValue(perIteration * this->IterationsRendered);
-    output->GetFieldData()->AddArray(a);
-  };
-  vtkFloatArray* position = addArray("hit.position", 3);
-  vtkFloatArray* normal = addArray("hit.normal", 3);
-  vtkFloatArray* gradient = addArray("hit.gradient", 1);
-  vtkFloatArray* depth = addArray("hit.depth", 1);
-  vtkFloatArray* surface = addArray("hit.surface", 1);
-  vtkFloatArray *diffuse = nullptr, *diffuseVar = nullptr, *specular = nullptr,
-                *specularVar = nullptr, *fresnel = nullptr, *ao = nullptr, *aoVar = nullptr,
-                *bent = nullptr, *bentVar = nullptr, *sss = nullptr, *sssVar = nullptr;
-  if (runDiffuse)
-  {
-    diffuse = addArray("beauty.diffuse", 3);
-    diffuseVar = addArray("beauty.diffuse.var", 3);
-    addCount("beauty.diffuse.samples", nd);
-  }
-  if (runSpecular)
-  {
-    specular = addArray("beauty.specular", 3);
-    specularVar = addArray("beauty.specular.var", 3);
-    addCount("beauty.specular.samples", ns);
-  }
-  if (!this->FirstHitOnly)
-  {
-    fresnel = addArray("beauty.fresnel", 1);
-  }
-  if (runAO)
-  {
-    ao = addArray("ao", 1);
-    aoVar = addArray("ao.var", 1);
-    bent = addArray("ao.bent", 3);
-    bentVar = addArray("ao.bent.var", 3);
-    addCount("ao.samples", nao);
-  }
-  if (runSSS)
-  {
-    sss = addArray("sss", 3);
-    sssVar = addArray("sss.var", 3);
-    addCount("sss.samples", np);
-  }
-  vtkFloatArray* composite = addArray("composite", 4);
-  vtkFloatArray* compositeVar = anyMC ? addArray("composite.var", 3) : nullptr;
-  pd->SetActiveScalars("composite");
+void Put(vtkFloatArray* a, int p, const dvec3& v)
+{
+  const float t[3] = { static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z) };
+  a->SetTypedTuple(p, t);
+}
 
-  const bool showBackground = settings->GetShowBackground();
-  auto put3 = [](vtkFloatArray* a, int p, const dvec3& v) {
-    if (a)
-    {
-      a->SetTypedTuple(p, std::array<float, 3>{ static_cast<float>(v.x), static_cast<float>(v.y),
-                            static_cast<float>(v.z) }.data());
-    }
-  };
-  for (int p = 0; p < pixels; ++p)
+// A Monte-Carlo RGB layer: the running means and the variances of the means.
+void PutMoments(const mcv::LayerImage& out, mcv::Layer layer, const std::vector<Accumulator>& acc,
+  const std::vector<PixelHit>& hits)
+{
+  for (size_t p = 0; p < hits.size(); ++p)
   {
-    const PixelHit& hit = I.Hits[p];
+    if (hits[p].Hit)
+    {
+      Put(out[layer], static_cast<int>(p), acc[p].Mean);
+      Put(out.VarianceOf(layer), static_cast<int>(p), acc[p].VarianceOfMean());
+    }
+  }
+}
+} // namespace
+
+void vtkMCVolumeReferenceRenderer::Internals::WriteFirstHitLayers(const mcv::LayerImage& out) const
+{
+  for (int p = 0; p < static_cast<int>(this->Hits.size()); ++p)
+  {
+    const PixelHit& hit = this->Hits[p];
     if (!hit.Hit)
     {
-      depth->SetValue(p, static_cast<float>(kMissDepth));
-      surface->SetValue(p, -1.0f);
-      dvec3 background(0.0);
-      if (showBackground)
-      {
-        background = radiance(ToFloat(hit.RayDirection));
-      }
-      const float rgba[4] = { static_cast<float>(background.x), static_cast<float>(background.y),
-        static_cast<float>(background.z), showBackground ? 1.0f : 0.0f };
-      composite->SetTypedTuple(p, rgba);
-      if (ao)
-      {
-        ao->SetValue(p, 1.0f);
-      }
       continue;
     }
-    put3(position, p, hit.Position);
-    put3(normal, p, ToDouble(hit.Normal));
-    gradient->SetValue(p, hit.Gradient);
-    depth->SetValue(p, static_cast<float>(hit.Depth));
-    surface->SetValue(p, static_cast<float>(hit.Surface));
-    const Internals::ComposedPixel c = I.Compose(p);
-    if (fresnel)
-    {
-      fresnel->SetValue(p, c.Fresnel);
-    }
-    if (runDiffuse)
-    {
-      put3(diffuse, p, I.Diffuse[p].Mean);
-      put3(diffuseVar, p, I.Diffuse[p].VarianceOfMean());
-    }
-    if (runSpecular)
-    {
-      put3(specular, p, I.Specular[p].Mean);
-      put3(specularVar, p, I.Specular[p].VarianceOfMean());
-    }
-    if (runAO)
-    {
-      ao->SetValue(p, static_cast<float>(c.Occlusion));
-      aoVar->SetValue(p, static_cast<float>(c.OcclusionVariance));
-      // The bent normal is the normalised mean; its variance, to first order, the mean's over
-      // its squared length.
-      const double len = glm::length(I.Bent[p].Mean);
-      put3(bent, p, len > 0.0 ? I.Bent[p].Mean / len : ToDouble(hit.Normal));
-      put3(bentVar, p, len > 0.0 ? I.Bent[p].VarianceOfMean() / (len * len) : dvec3(0.0));
-    }
-    if (runSSS)
-    {
-      put3(sss, p, c.Subsurface);
-      put3(sssVar, p, c.SubsurfaceVariance);
-    }
-    const float rgba[4] = { c.Value.x, c.Value.y, c.Value.z, 1.0f };
-    composite->SetTypedTuple(p, rgba);
-    put3(compositeVar, p, c.Variance);
+    const mcv::Material& m = this->MaterialOf(hit.Surface);
+    Put(out[mcv::Layer::HitPosition], p, hit.Position);
+    Put(out[mcv::Layer::HitNormal], p, ToDouble(hit.Normal));
+    out[mcv::Layer::HitGradient]->SetValue(p, hit.Gradient);
+    out[mcv::Layer::HitDepth]->SetValue(p, static_cast<float>(hit.Depth));
+    out[mcv::Layer::HitSurface]->SetValue(p, static_cast<float>(hit.Surface));
+    Put(out[mcv::Layer::Albedo], p, ToDouble(m.Kd + m.Ks));
   }
-  I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - compositeStart).count();
+}
+
+void vtkMCVolumeReferenceRenderer::Internals::WriteBeautyLayers(const mcv::LayerImage& out) const
+{
+  if (this->Runs(mcv::Step::BeautyDiffuse))
+  {
+    PutMoments(out, mcv::Layer::BeautyDiffuse, this->Diffuse, this->Hits);
+  }
+  if (this->Runs(mcv::Step::BeautySpecular))
+  {
+    PutMoments(out, mcv::Layer::BeautySpecular, this->Specular, this->Hits);
+  }
+}
+
+void vtkMCVolumeReferenceRenderer::Internals::WriteAmbientOcclusionLayers(const mcv::LayerImage& out) const
+{
+  if (!this->Runs(mcv::Step::AmbientOcclusion))
+  {
+    return;
+  }
+  for (int p = 0; p < static_cast<int>(this->Hits.size()); ++p)
+  {
+    if (!this->Hits[p].Hit)
+    {
+      continue;
+    }
+    out[mcv::Layer::AmbientOcclusion]->SetValue(p, static_cast<float>(this->Occlusion[p].Mean.x));
+    out.VarianceOf(mcv::Layer::AmbientOcclusion)->SetValue(p, static_cast<float>(this->Occlusion[p].VarianceOfMean().x));
+    // The bent normal is the normalised mean; its variance, to first order, the mean's over its
+    // squared length.
+    const Accumulator& bent = this->Bent[p];
+    const double len = glm::length(bent.Mean);
+    Put(out[mcv::Layer::BentNormal], p, len > 0.0 ? bent.Mean / len : ToDouble(this->Hits[p].Normal));
+    Put(out.VarianceOf(mcv::Layer::BentNormal), p, len > 0.0 ? bent.VarianceOfMean() / (len * len) : dvec3(0.0));
+  }
+}
+
+void vtkMCVolumeReferenceRenderer::Internals::WriteSubsurfaceLayers(const mcv::LayerImage& out) const
+{
+  if (this->Runs(mcv::Step::Subsurface))
+  {
+    PutMoments(out, mcv::Layer::Subsurface, this->Subsurface, this->Hits);
+  }
+}
+
+// Composite (paper 6.4) with its variance and the Fresnel layer; misses show the environment.
+void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::LayerImage& out) const
+{
+  vtkFloatArray* variance = out.VarianceOf(mcv::Layer::Composite);
+  for (int p = 0; p < static_cast<int>(this->Hits.size()); ++p)
+  {
+    const PixelHit& hit = this->Hits[p];
+    if (!hit.Hit)
+    {
+      const dvec3 background = this->Snap.ShowBackground ? this->Radiance(ToFloat(hit.RayDirection)) : dvec3(0.0);
+      const float rgba[4] = { static_cast<float>(background.x), static_cast<float>(background.y),
+        static_cast<float>(background.z), this->Snap.ShowBackground ? 1.0f : 0.0f };
+      out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
+      continue;
+    }
+    const ComposedPixel c = this->Compose(p);
+    out[mcv::Layer::BeautyFresnel]->SetValue(p, c.Fresnel);
+    const float rgba[4] = { c.Value.x, c.Value.y, c.Value.z, 1.0f };
+    out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
+    if (variance)
+    {
+      Put(variance, p, c.Variance);
+    }
+  }
+}
+
+void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
+{
+  Internals& I = *this->Impl;
+  const auto start = Clock::now();
+  const mcv::LayerImage out = mcv::MakeLayerImage(output, I.Width, I.Height, I.Snap.Plan.Runs,
+    I.Snap.SamplesPerIteration, this->IterationsRendered);
+  I.WriteFirstHitLayers(out);
+  I.WriteBeautyLayers(out);
+  I.WriteAmbientOcclusionLayers(out);
+  I.WriteSubsurfaceLayers(out);
+  I.WriteCompositeLayers(out);
+  I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)
+{
+  Internals& I = *this->Impl;
+  vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
+  const bool anyMC = I.Snap.Plan.Runs.AnyMonteCarlo();
+  mcv::ProgressiveSchedule schedule(settings);
+  const double budget = settings->GetTimeBudget();
+  const int planned = budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
+  const auto mcStart = Clock::now();
+  auto seconds = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
+  int it = 0;
+  for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); anyMC && batch > 0;)
+  {
+    for (const int end = it + batch; it < end; ++it)
+    {
+      // Progress runs by iteration when their number is known, by time under a budget.
+      const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
+      const double span = planned > 0 ? 0.85 / planned : 0.0;
+      if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
+      {
+        I.RenderBeauty(it, base, span / 3);
+      }
+      if (I.Runs(mcv::Step::AmbientOcclusion))
+      {
+        I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
+      }
+      if (I.Runs(mcv::Step::Subsurface))
+      {
+        I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+      }
+      this->IterationsRendered = it + 1;
+    }
+    const double elapsed = secondsBefore + seconds(mcStart);
+    if (budget > 0.0)
+    {
+      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
+    }
+    double estimate = -1.0;
+    if (schedule.WantsError())
+    {
+      // The estimate the user gets afterwards, from the layers themselves.
+      this->WriteLayers(output);
+      estimate = mcv::EstimatedRMSError(output, mcv::Name(mcv::Layer::Composite));
+    }
+    batch = schedule.NextBatch(it, elapsed, seconds(mcStart) / it, estimate);
+  }
+  this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
 }
 
 int vtkMCVolumeReferenceRenderer::RequestData(
@@ -938,32 +872,24 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   Internals& I = *this->Impl;
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkImageData* output = vtkImageData::GetData(outputVector);
-  vtkMCVolumeRenderSettings* settings = this->Settings;
   I.PassTimes.clear();
   this->IterationsRendered = 0;
-
   if (!this->Prepare(input))
   {
     return 0;
   }
-  const int W = std::clamp(this->ImageSize[0], 1, 16384);
-  const int H = std::clamp(this->ImageSize[1], 1, 16384);
-  const int pixels = W * H;
-  I.Width = W;
-  I.Height = H;
-  const bool runDiffuse = I.RunDiffuse, runSpecular = I.RunSpecular, runAO = I.RunAO,
-             runSSS = I.RunSSS;
-  const bool fastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
-
-  // ---- passes --------------------------------------------------------------------------------
+  const int* size = this->Scene->GetImageSize();
+  I.Width = std::clamp(size[0], 1, 16384);
+  I.Height = std::clamp(size[1], 1, 16384);
+  const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
   this->UpdateProgress(0.0);
   I.Self = this;
-  I.Environment = this->Environment;
-  const int threads = settings->GetNumberOfThreads();
+  I.Environment = this->Scene->GetEnvironment();
+  const int threads = this->Scene->GetSettings()->GetNumberOfThreads();
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   I.Arena = &arena;
   std::string why;
-  if (!I.RenderFirstHit(this->Camera, why))
+  if (!I.RenderFirstHit(this->Scene->GetCamera(), why))
   {
     vtkErrorMacro(<< why);
     return 0;
@@ -975,73 +901,16 @@ int vtkMCVolumeReferenceRenderer::RequestData(
     this->HitPixels += h.Hit;
     this->FlaggedPixels += h.Hit && h.Gradient == 0.0f;
   }
+  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) { acc.assign(on ? pixels : 0, Accumulator()); };
+  resetIf(I.Runs(mcv::Step::BeautyDiffuse), I.Diffuse);
+  resetIf(I.Runs(mcv::Step::BeautySpecular), I.Specular);
+  resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Occlusion);
+  resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Bent);
+  resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
 
-  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) {
-    acc.assign(on ? pixels : 0, Accumulator());
-  };
-  resetIf(runDiffuse, I.Diffuse);
-  resetIf(runSpecular, I.Specular);
-  resetIf(runAO, I.Occlusion);
-  resetIf(runSSS, I.Subsurface);
-  resetIf(runAO, I.Bent);
-
-  I.Nd = settings->GetDiffuseSamples();
-  I.Ns = settings->GetSpecularSamples();
-  I.Nao = settings->GetAmbientOcclusionRays();
-  I.Np = settings->GetSubsurfacePrimarySamples();
-  I.Nsec = settings->GetSubsurfaceSecondarySamples();
-  I.AORadius = settings->GetAmbientOcclusionSteps() * settings->GetAmbientOcclusionStepSize() *
-    I.Volume.MinimumSpacing();
-  I.FastSSS = fastSSS;
-
-  // ---- progressive iterations ----------------------------------------------------------------
-  I.OpacityWeight = settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
-  const bool anyMC = runDiffuse || runSpecular || runAO || runSSS;
-  mcv::ProgressiveSchedule schedule(settings);
-  const double budget = settings->GetTimeBudget();
-  const int planned = budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
-  const auto mcStart = Clock::now();
-  double estimate = -1.0;
-  int it = 0;
-  for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); anyMC && batch > 0;)
-  {
-    for (const int end = it + batch; it < end; ++it)
-    {
-      // Progress runs by iteration when their number is known, by time under a budget.
-      const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
-      const double span = planned > 0 ? 0.85 / planned : 0.0;
-      if (runDiffuse || runSpecular)
-      {
-        I.RenderBeauty(it, base, span / 3);
-      }
-      if (runAO)
-      {
-        I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
-      }
-      if (runSSS)
-      {
-        I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
-      }
-      this->IterationsRendered = it + 1;
-    }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - renderStart).count();
-    const double perIteration = std::chrono::duration<double>(Clock::now() - mcStart).count() / it;
-    if (budget > 0.0)
-    {
-      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
-    }
-    if (schedule.WantsError())
-    {
-      // The estimate the user gets afterwards, from the layers themselves.
-      this->RenderComposite(output);
-      estimate = mcv::EstimatedRMSError(output, "composite");
-    }
-    batch = schedule.NextBatch(it, elapsed, perIteration, estimate);
-  }
-  this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
+  this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->TotalInternalReflections = I.Reflections;
-
-  this->RenderComposite(output);
+  this->WriteLayers(output);
   this->RenderTime = std::chrono::duration<double>(Clock::now() - renderStart).count();
   this->UpdateProgress(1.0);
   return 1;
@@ -1050,12 +919,8 @@ int vtkMCVolumeReferenceRenderer::RequestData(
 void vtkMCVolumeReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Camera: " << this->Camera.GetPointer() << "\n";
-  os << indent << "Settings: " << this->Settings.GetPointer() << "\n";
-  os << indent << "Environment: " << this->Environment.GetPointer() << "\n";
-  os << indent << "Isosurfaces: " << this->Isosurfaces.size() << "\n";
+  os << indent << "Scene: " << this->Scene.GetPointer() << "\n";
   os << indent << "VolumeMatrix: " << this->VolumeMatrix.GetPointer() << "\n";
-  os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
   os << indent << "UseEmbree: " << this->UseEmbree << "\n";
   os << indent << "FirstHitOnly: " << this->FirstHitOnly << "\n";
   os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";

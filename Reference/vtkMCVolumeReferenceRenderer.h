@@ -3,7 +3,8 @@
  * @brief CPU reference renderer of the MCVolume model (DESIGN.md 1, 2.4) on Embree.
  *
  * Input: a vtkImageData volume (one scalar component). Output: a vtkImageData of ImageSize
- * pixels whose point-data arrays are the named layers of DESIGN 1.8:
+ * pixels (the scene's ImageSize) whose point-data arrays are the named layers of DESIGN 1.8
+ * (the table of mcvLayerTable.h, vtkMCVolumeLayerTable in Python):
  *
  * | array | components | meaning |
  * |---|---|---|
@@ -12,6 +13,7 @@
  * | hit.gradient | 1 | signed gradient magnitude, negative when turned, 0 when flagged |
  * | hit.depth | 1 | camera-space depth of the hit; 1e10 on a miss |
  * | hit.surface | 1 | index k of the surface hit, -1 on a miss |
+ * | albedo | 3 | kd + ks of the first surface hit (a denoiser's guide) |
  * | beauty.diffuse, beauty.specular | 3 | unshadowed environment lighting |
  * | beauty.fresnel | 1 | Schlick Fresnel of the first hit |
  * | ao, ao.bent | 1, 3 | ambient occlusion and bent normal |
@@ -42,11 +44,8 @@
 #include <string>
 #include <vector>
 
-class vtkCamera;
 class vtkMatrix4x4;
-class vtkMCVolumeEnvironment;
-class vtkMCVolumeIsosurface;
-class vtkMCVolumeRenderSettings;
+class vtkMCVolumeScene;
 
 class MCVOLUMEREFERENCE_EXPORT vtkMCVolumeReferenceRenderer : public vtkImageAlgorithm
 {
@@ -56,29 +55,11 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Camera (position, focal point, view up, view angle or parallel scale). Required.
-  void SetCamera(vtkCamera* camera);
-  vtkCamera* GetCamera();
-  ///@}
-
-  ///@{
-  /// Render settings; a default vtkMCVolumeRenderSettings is created on construction.
-  void SetSettings(vtkMCVolumeRenderSettings* settings);
-  vtkMCVolumeRenderSettings* GetSettings();
-  ///@}
-
-  ///@{
-  /// Environment; the built-in sky by default.
-  void SetEnvironment(vtkMCVolumeEnvironment* environment);
-  vtkMCVolumeEnvironment* GetEnvironment();
-  ///@}
-
-  ///@{
-  /// Isosurfaces, 1 to 4, in the order that gives them their index k.
-  void AddIsosurface(vtkMCVolumeIsosurface* surface);
-  void RemoveAllIsosurfaces();
-  int GetNumberOfIsosurfaces();
-  vtkMCVolumeIsosurface* GetIsosurface(int k);
+  /// What is rendered: isosurfaces, environment, settings, camera and image size. A default
+  /// scene (no isosurface yet, the sky, the preview preset) is created on construction; share
+  /// one with a vtkMCVolumeMapper to render the same scene on both backends.
+  void SetScene(vtkMCVolumeScene* scene);
+  vtkMCVolumeScene* GetScene();
   ///@}
 
   ///@{
@@ -86,12 +67,6 @@ public:
   /// user matrix). Default none.
   void SetVolumeMatrix(vtkMatrix4x4* matrix);
   vtkMatrix4x4* GetVolumeMatrix();
-  ///@}
-
-  ///@{
-  /// Output size in pixels, each in [1, 16384]. Default 512 x 512.
-  vtkSetVector2Macro(ImageSize, int);
-  vtkGetVector2Macro(ImageSize, int);
   ///@}
 
   ///@{
@@ -151,15 +126,16 @@ protected:
 
   // Checks inputs, prepares the volume and the Embree scene, and computes the plan.
   bool Prepare(vtkImageData* input);
-  // The composite pass, and every layer of the plan into the output.
-  void RenderComposite(vtkImageData* output);
+  // The volume and its index-to-world map, again only when the input or the matrix changed.
+  bool PrepareVolume(vtkImageData* input);
+  // Every layer of the plan into the output, each pass writing its own.
+  void WriteLayers(vtkImageData* output);
+  // The progressive iterations of the Monte-Carlo passes under the settings' stopping rules,
+  // `secondsBefore` into the render.
+  void RenderIterations(vtkImageData* output, double secondsBefore);
 
-  vtkSmartPointer<vtkCamera> Camera;
-  vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;
-  vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
-  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
+  vtkSmartPointer<vtkMCVolumeScene> Scene;
   vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
-  int ImageSize[2] = { 512, 512 };
   bool UseEmbree = true;
   bool FirstHitOnly = false;
 

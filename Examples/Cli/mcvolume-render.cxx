@@ -7,6 +7,7 @@
 #include "mcvScene.h"
 #include "mcvShading.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCommand.h"
@@ -623,13 +624,13 @@ int main(int argc, char** argv)
   errors.Watch(render);
   errors.Ignore(render->GetExecutive());
   render->SetInputData(volume);
-  render->SetCamera(camera);
-  render->SetSettings(settings);
-  render->SetEnvironment(environment);
-  render->SetImageSize(scene.Width, scene.Height);
+  render->GetScene()->SetCamera(camera);
+  render->GetScene()->SetSettings(settings);
+  render->GetScene()->SetEnvironment(environment);
+  render->GetScene()->SetImageSize(scene.Width, scene.Height);
   for (auto& iso : isosurfaces)
   {
-    render->AddIsosurface(iso);
+    render->GetScene()->AddIsosurface(iso);
   }
   if (explain)
   {
@@ -658,11 +659,11 @@ int main(int argc, char** argv)
     vtkSmartPointer<vtkMCVolumeMapper> mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
     errors.Watch(mapper);
     mapper->SetInputData(volume);
-    mapper->SetSettings(settings);
-    mapper->SetEnvironment(environment);
+    mapper->GetScene()->SetSettings(settings);
+    mapper->GetScene()->SetEnvironment(environment);
     for (auto& iso : isosurfaces)
     {
-      mapper->AddIsosurface(iso);
+      mapper->GetScene()->AddIsosurface(iso);
     }
     vtkNew<vtkVolume> actor;
     actor->SetMapper(mapper);

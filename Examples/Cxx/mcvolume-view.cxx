@@ -4,6 +4,7 @@
 //
 //   mcvolume-view [VOLUME.mhd ISO [ISO ...]]        (a window; needs a display)
 //   mcvolume-view --offscreen N OUT.png [VOLUME ISO...]  (N iterations, the window's image to PNG)
+#include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkImageData.h"
@@ -81,7 +82,7 @@ int main(int argc, char** argv)
       surface->SetTransmission(0.9, 0.6, 0.5);
       surface->SetTransmissionExponent(3.0);
     }
-    mapper->AddIsosurface(surface);
+    mapper->GetScene()->AddIsosurface(surface);
   }
   vtkNew<vtkVolume> actor;
   actor->SetMapper(mapper);

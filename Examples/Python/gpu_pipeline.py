@@ -33,8 +33,8 @@ def main(argv):
     mapper = mcvolume.vtkMCVolumeMapper()  # the OpenGL implementation, by VTK's object factory
     mapper.SetInputData(volume)
     for surface in example_scene.surfaces(isovalues):
-        mapper.AddIsosurface(surface)
-    mapper.GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+        mapper.GetScene().AddIsosurface(surface)
+    mapper.GetScene().GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
 
     actor = vtkVolume()
     actor.SetMapper(mapper)

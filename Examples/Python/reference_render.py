@@ -28,7 +28,7 @@ def main(argv):
     renderer = mcvolume.vtkMCVolumeReferenceRenderer()
     renderer.SetInputData(volume)
     for surface in example_scene.surfaces(isovalues):
-        renderer.AddIsosurface(surface)
+        renderer.GetScene().AddIsosurface(surface)
 
     x0, x1, y0, y1, z0, z1 = volume.GetBounds()
     centre = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
@@ -37,9 +37,9 @@ def main(argv):
     camera.SetFocalPoint(centre)
     camera.SetPosition(centre[0] + 0.8 * size, centre[1] - 2.2 * size, centre[2] + 0.6 * size)
     camera.SetViewUp(0, 0, 1)
-    renderer.SetCamera(camera)
-    renderer.SetImageSize(args.size, args.size)
-    renderer.GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+    renderer.GetScene().SetCamera(camera)
+    renderer.GetScene().SetImageSize(args.size, args.size)
+    renderer.GetScene().GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
     renderer.Update()
 
     layers = renderer.GetOutput()

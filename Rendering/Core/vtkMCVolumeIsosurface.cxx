@@ -6,6 +6,21 @@
 
 vtkStandardNewMacro(vtkMCVolumeIsosurface);
 
+void vtkMCVolumeIsosurface::ApplyPreset(int preset)
+{
+  const bool skin = preset == PRESET_SKIN;
+  this->SetDiffuse(skin ? 0.85 : 0.9, skin ? 0.62 : 0.88, skin ? 0.52 : 0.8);
+  const double ks = skin ? 0.06 : 0.25;
+  this->SetSpecular(ks, ks, ks);
+  this->SetSpecularExponent(skin ? 12.0 : 48.0);
+  this->SetTransmission(skin ? 0.9 : 0.0, skin ? 0.6 : 0.0, skin ? 0.5 : 0.0);
+  this->SetTransmissionExponent(skin ? 3.0 : 8.0);
+  this->SetIndexOfRefraction(1.0);
+  this->SetFresnelF0(skin ? 0.03 : 0.04);
+  this->SetOpacity(skin ? 0.6 : 1.0);
+  this->SetSpecularExponentGradientScale(0.0);
+}
+
 bool vtkMCVolumeIsosurface::IsTransmissive() const
 {
   return this->Transmission[0] > 0.0 || this->Transmission[1] > 0.0 ||

@@ -3,9 +3,7 @@
 #include "mcvLayerStatistics.h"
 
 #include "vtkImageData.h"
-#include "vtkMCVolumeEnvironment.h"
-#include "vtkMCVolumeIsosurface.h"
-#include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeScene.h"
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
@@ -13,58 +11,25 @@
 vtkObjectFactoryNewMacro(vtkMCVolumeMapper);
 
 vtkMCVolumeMapper::vtkMCVolumeMapper()
-  : Settings(vtkSmartPointer<vtkMCVolumeRenderSettings>::New())
-  , Environment(vtkSmartPointer<vtkMCVolumeEnvironment>::New())
+  : Scene(vtkSmartPointer<vtkMCVolumeScene>::New())
   , Layers(vtkSmartPointer<vtkImageData>::New())
 {
 }
 
 vtkMCVolumeMapper::~vtkMCVolumeMapper() = default;
 
-void vtkMCVolumeMapper::SetSettings(vtkMCVolumeRenderSettings* settings)
+void vtkMCVolumeMapper::SetScene(vtkMCVolumeScene* scene)
 {
-  if (this->Settings != settings)
+  if (this->Scene != scene)
   {
-    this->Settings = settings;
+    this->Scene = scene;
     this->Modified();
   }
 }
-vtkMCVolumeRenderSettings* vtkMCVolumeMapper::GetSettings()
+
+vtkMCVolumeScene* vtkMCVolumeMapper::GetScene()
 {
-  return this->Settings;
-}
-void vtkMCVolumeMapper::SetEnvironment(vtkMCVolumeEnvironment* environment)
-{
-  if (this->Environment != environment)
-  {
-    this->Environment = environment;
-    this->Modified();
-  }
-}
-vtkMCVolumeEnvironment* vtkMCVolumeMapper::GetEnvironment()
-{
-  return this->Environment;
-}
-void vtkMCVolumeMapper::AddIsosurface(vtkMCVolumeIsosurface* surface)
-{
-  if (surface)
-  {
-    this->Isosurfaces.emplace_back(surface);
-    this->Modified();
-  }
-}
-void vtkMCVolumeMapper::RemoveAllIsosurfaces()
-{
-  this->Isosurfaces.clear();
-  this->Modified();
-}
-int vtkMCVolumeMapper::GetNumberOfIsosurfaces()
-{
-  return static_cast<int>(this->Isosurfaces.size());
-}
-vtkMCVolumeIsosurface* vtkMCVolumeMapper::GetIsosurface(int k)
-{
-  return k >= 0 && k < this->GetNumberOfIsosurfaces() ? this->Isosurfaces[k].GetPointer() : nullptr;
+  return this->Scene;
 }
 
 vtkImageData* vtkMCVolumeMapper::GetLayers()
@@ -74,20 +39,8 @@ vtkImageData* vtkMCVolumeMapper::GetLayers()
 
 vtkMTimeType vtkMCVolumeMapper::GetMTime()
 {
-  vtkMTimeType t = this->Superclass::GetMTime();
-  if (this->Settings)
-  {
-    t = std::max(t, this->Settings->GetMTime());
-  }
-  if (this->Environment)
-  {
-    t = std::max(t, this->Environment->GetMTime());
-  }
-  for (auto& s : this->Isosurfaces)
-  {
-    t = std::max(t, s->GetMTime());
-  }
-  return t;
+  const vtkMTimeType t = this->Superclass::GetMTime();
+  return this->Scene ? std::max(t, this->Scene->GetMTime()) : t;
 }
 
 bool vtkMCVolumeMapper::RenderLayers(vtkRenderer*, vtkVolume*, int)
@@ -117,9 +70,7 @@ double vtkMCVolumeMapper::GetEstimatedRMSError(const char* layer)
 void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Settings: " << this->Settings.GetPointer() << "\n";
-  os << indent << "Environment: " << this->Environment.GetPointer() << "\n";
-  os << indent << "Isosurfaces: " << this->Isosurfaces.size() << "\n";
+  os << indent << "Scene: " << this->Scene.GetPointer() << "\n";
   os << indent << "DisplayLayer: " << this->DisplayLayer << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";

@@ -26,9 +26,7 @@
 #include <vector>
 
 class vtkImageData;
-class vtkMCVolumeEnvironment;
-class vtkMCVolumeIsosurface;
-class vtkMCVolumeRenderSettings;
+class vtkMCVolumeScene;
 
 class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeMapper : public vtkVolumeMapper
 {
@@ -38,23 +36,12 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Render settings; a default vtkMCVolumeRenderSettings is created on construction.
-  void SetSettings(vtkMCVolumeRenderSettings* settings);
-  vtkMCVolumeRenderSettings* GetSettings();
-  ///@}
-
-  ///@{
-  /// Environment; the built-in sky by default.
-  void SetEnvironment(vtkMCVolumeEnvironment* environment);
-  vtkMCVolumeEnvironment* GetEnvironment();
-  ///@}
-
-  ///@{
-  /// Isosurfaces, 1 to 4, in the order that gives them their index k.
-  void AddIsosurface(vtkMCVolumeIsosurface* surface);
-  void RemoveAllIsosurfaces();
-  int GetNumberOfIsosurfaces();
-  vtkMCVolumeIsosurface* GetIsosurface(int k);
+  /// What is rendered: isosurfaces, environment and settings (DESIGN 2.4). A default scene (no
+  /// isosurface yet, the sky, the preview preset) is created on construction; share one with a
+  /// vtkMCVolumeReferenceRenderer to render the same scene on both backends. The mapper renders
+  /// with its renderer's active camera and viewport size, not the scene's.
+  void SetScene(vtkMCVolumeScene* scene);
+  vtkMCVolumeScene* GetScene();
   ///@}
 
   ///@{
@@ -120,9 +107,7 @@ protected:
   vtkMCVolumeMapper();
   ~vtkMCVolumeMapper() override;
 
-  vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;
-  vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
-  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
+  vtkSmartPointer<vtkMCVolumeScene> Scene;
   vtkSmartPointer<vtkImageData> Layers;
   bool EmptySpaceSkipping = true;
   int DisplayLayer = DISPLAY_COMPOSITE;

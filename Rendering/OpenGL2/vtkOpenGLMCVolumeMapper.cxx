@@ -3,10 +3,12 @@
 #include "mcvDirectionTable.h"
 #include "mcvLayerStatistics.h"
 #include "mcvProgressiveSchedule.h"
-#include "mcvSceneCheck.h"
+#include "mcvSceneSnapshot.h"
 #include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
 #include "mcvShading.h"
+#include "mcvLayerTable.h"
+#include "vtkMCVolumeScene.h"
 #include "mcvVolumeGrid.h"
 
 #include "vtkCamera.h"
@@ -157,17 +159,40 @@ struct vtkOpenGLMCVolumeMapper::Internals
     (*this->PassTimes)[name] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false, FastSSS = false;
+  mcv::SceneSnapshot Snap;
+  bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
+  bool RunsBeauty() const { return this->Runs(mcv::Step::BeautyDiffuse) || this->Runs(mcv::Step::BeautySpecular); }
   int EnvMode = 0;
   bool AttenuationTF = false;
   SurfaceUniforms Surfaces;
-  int SurfaceCount = 0;
+  // The snapshot's materials as uniform arrays.
+  void SetSurfaces()
+  {
+    this->Surfaces = SurfaceUniforms();
+    for (int k = 0; k < this->Snap.SurfaceCount; ++k)
+    {
+      const mcv::Material& m = this->Snap.Materials[k];
+      this->Surfaces.Value[k] = static_cast<float>(this->Snap.Isovalues[k]);
+      for (int c = 0; c < 3; ++c)
+      {
+        this->Surfaces.Kd[k][c] = m.Kd[c];
+        this->Surfaces.Ks[k][c] = m.Ks[c];
+        this->Surfaces.Kt[k][c] = m.Kt[c];
+      }
+      this->Surfaces.S[k] = m.S;
+      this->Surfaces.Q[k] = m.Q;
+      this->Surfaces.Ior[k] = m.Ior;
+      this->Surfaces.F0[k] = m.F0;
+      this->Surfaces.Opacity[k] = m.Opacity;
+      this->Surfaces.GradientScale[k] = m.GradientScale;
+    }
+  }
   vtkMCVolumeRenderSettings* Settings = nullptr;
   vtkMCVolumeEnvironment* Environment = nullptr;
   float Eye[3], Forward[3], Right[3], Up[3];
   float HalfHeight = 1, Aspect = 1;
   int Parallel = 0;
-  float Step = 0.5f, RayOffset = 1e-3f, MinGradient = 0.0f, Sigma = 0.0f;
+  float Step = 0.5f, RayOffset = 1e-3f, Sigma = 0.0f;
   float SigmaMin = 0.0f, SigmaScale = 0.0f;
   int SigmaSize = 2;
   int MaxSteps = 1;
@@ -274,12 +299,12 @@ struct vtkOpenGLMCVolumeMapper::Internals
       static_cast<float>(this->Grid.Offset.z) };
     p->SetUniform3f("uWorldOffset", offset);
     p->SetUniform1fv("uIsovalues", 4, this->Surfaces.Value);
-    p->SetUniformf("uMinGradient", this->MinGradient);
+    p->SetUniformf("uMinGradient", static_cast<float>(this->Snap.MinGradient));
     p->SetUniformf("uStep", this->Step);
     p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
     p->SetUniformi("uMaxSteps", this->MaxSteps);
     p->SetUniformf("uRayOffset", this->RayOffset);
-    p->SetUniformi("uSeedValue", static_cast<int>(this->Settings->GetSeed()));
+    p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
     p->SetUniformi("uWidth", this->Width);
     p->SetUniform3f("uEye", this->Eye);
     p->SetUniform3f("uForward", this->Forward);
@@ -300,10 +325,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformf("uSigmaMin", this->SigmaMin);
     p->SetUniformf("uSigmaScale", this->SigmaScale);
     p->SetUniformi("uIteration", this->Iteration);
-    p->SetUniformi("uEstimator",
-      this->Settings->GetEstimator() == vtkMCVolumeRenderSettings::PAPER ? MCV_ESTIMATOR_PAPER
-                                                                         : MCV_ESTIMATOR_UNBIASED);
-    p->SetUniformf("uLobeThreshold", static_cast<float>(this->Settings->GetLobeThreshold()));
+    p->SetUniformi("uEstimator", this->Snap.Estimator);
+    p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
     p->SetUniform3fv("uKd", 4, this->Surfaces.Kd);
     p->SetUniform3fv("uKs", 4, this->Surfaces.Ks);
     p->SetUniform3fv("uKt", 4, this->Surfaces.Kt);
@@ -420,10 +443,10 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context.");
     return false;
   }
-  vtkMCVolumeRenderSettings* settings = this->Settings;
+  vtkMCVolumeRenderSettings* settings = this->Scene ? this->Scene->GetSettings() : nullptr;
   I.Settings = settings;
   std::string why;
-  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, nullptr, why))
+  if (!mcv::CheckScene(this->Scene, nullptr, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -456,46 +479,20 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.GridTime = inputTime;
   }
   const double* range = I.Grid.Range;
-  if (!mcv::CheckScene(this->Isosurfaces, settings, this->Environment, range, why))
+  std::ostringstream firstHit;
+  firstHit << this->Scene->GetNumberOfIsosurfaces() << " surface(s), march step "
+           << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections";
+  if (!mcv::MakeSnapshot(this->Scene, range, I.Grid.MinSpacing, firstHit.str(), false, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;
   }
-  I.SurfaceCount = static_cast<int>(this->Isosurfaces.size());
-  I.Surfaces = SurfaceUniforms();
-  for (int k = 0; k < I.SurfaceCount; ++k)
-  {
-    vtkMCVolumeIsosurface* s = this->Isosurfaces[k];
-    I.Surfaces.Value[k] = static_cast<float>(s->GetValue());
-    for (int c = 0; c < 3; ++c)
-    {
-      I.Surfaces.Kd[k][c] = static_cast<float>(s->GetDiffuse()[c]);
-      I.Surfaces.Ks[k][c] = static_cast<float>(s->GetSpecular()[c]);
-      I.Surfaces.Kt[k][c] = static_cast<float>(s->GetTransmission()[c]);
-    }
-    auto exponent = [](double e) { return e > 3.0e38 ? 3.0e38f : static_cast<float>(e); };
-    I.Surfaces.S[k] = exponent(s->GetSpecularExponent());
-    I.Surfaces.Q[k] = exponent(s->GetTransmissionExponent());
-    I.Surfaces.Ior[k] = static_cast<float>(s->GetIndexOfRefraction());
-    I.Surfaces.F0[k] = static_cast<float>(s->GetFresnelF0());
-    I.Surfaces.Opacity[k] = static_cast<float>(s->GetOpacity());
-    I.Surfaces.GradientScale[k] = static_cast<float>(s->GetSpecularExponentGradientScale());
-  }
-  // The plan (DESIGN 1.9), the reference's.
-  std::ostringstream firstHit;
-  firstHit << I.SurfaceCount << " surface(s), march step " << settings->GetStepFactor() << " voxel, "
-           << settings->GetBisectionSteps() << " bisections";
-  const mcv::PassPlan plan = mcv::PlanPasses(this->Isosurfaces, settings, firstHit.str(), false);
-  I.RunDiffuse = plan.Diffuse;
-  I.RunSpecular = plan.Specular;
-  I.RunAO = plan.AO;
-  I.RunSSS = plan.SSS;
-  I.FastSSS = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
-  this->PlanDescription = plan.Text();
-  this->PlanJSON = plan.JSON();
+  I.SetSurfaces();
+  this->PlanDescription = I.Snap.Plan.Text();
+  this->PlanJSON = I.Snap.Plan.JSON();
 
   // Environment.
-  vtkMCVolumeEnvironment* env = this->Environment;
+  vtkMCVolumeEnvironment* env = this->Scene->GetEnvironment();
   I.Environment = env;
   I.EnvMode = env->GetMode() == vtkMCVolumeEnvironment::SKY ? 0 : (env->GetMode() == vtkMCVolumeEnvironment::CONSTANT ? 1 : 2);
   if (I.EnvMode == 2 && (env->GetMTime() != I.EnvTime || !I.EnvTexture))
@@ -588,19 +585,19 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   const double diagonal = glm::length(I.Grid.Linear * glm::dvec3(I.Grid.Dims[0] - 1, I.Grid.Dims[1] - 1, I.Grid.Dims[2] - 1));
   I.MaxSteps = static_cast<int>(std::ceil(diagonal / std::min(I.Step, static_cast<float>(
     settings->GetAmbientOcclusionStepSize() * minSpacing)))) + 4;
-  I.RayOffset = static_cast<float>(std::max(1e-3 * minSpacing, 4.0 * I.Step / std::pow(2.0, settings->GetBisectionSteps())));
-  I.MinGradient = static_cast<float>(1e-9 * (range[1] - range[0]) / minSpacing);
+  // Secondary rays start beyond the bisection's resolution as well as the exact offset.
+  I.RayOffset = static_cast<float>(std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, settings->GetBisectionSteps())));
 
   // Shader key: booleans and small enums only; continuous values are uniforms.
   mcv::ShaderKey key;
-  key.Surfaces = I.SurfaceCount;
+  key.Surfaces = I.Snap.SurfaceCount;
   key.Environment = I.EnvMode;
   key.AttenuationTF = I.AttenuationTF;
-  key.FastSSS = I.FastSSS;
-  key.RunDiffuse = I.RunDiffuse;
-  key.RunSpecular = I.RunSpecular;
-  key.RunAO = I.RunAO;
-  key.RunSSS = I.RunSSS;
+  key.FastSSS = I.Snap.FastSubsurface;
+  key.RunDiffuse = I.Runs(mcv::Step::BeautyDiffuse);
+  key.RunSpecular = I.Runs(mcv::Step::BeautySpecular);
+  key.RunAO = I.Runs(mcv::Step::AmbientOcclusion);
+  key.RunSSS = I.Runs(mcv::Step::Subsurface);
   key.Texel = I.Texel;
   key.SkipEmpty = this->EmptySpaceSkipping;
   key.DirectionTexture = directionTable;
@@ -620,9 +617,9 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   };
   for (int b = 0; b < 2; ++b)
   {
-    ok = need(I.Beauty[b], I.RunDiffuse || I.RunSpecular, 4) && ok;
-    ok = need(I.Occlusion[b], I.RunAO, 4) && ok;
-    ok = need(I.Subsurface[b], I.RunSSS, 2) && ok;
+    ok = need(I.Beauty[b], I.RunsBeauty(), 4) && ok;
+    ok = need(I.Occlusion[b], I.Runs(mcv::Step::AmbientOcclusion), 4) && ok;
+    ok = need(I.Subsurface[b], I.Runs(mcv::Step::Subsurface), 2) && ok;
   }
   if (!ok)
   {
@@ -674,8 +671,8 @@ void vtkOpenGLMCVolumeMapper::RenderBeauty()
     return;
   }
   I.SetCommon(p);
-  p->SetUniformi("uDiffuseSamples", this->Settings->GetDiffuseSamples());
-  p->SetUniformi("uSpecularSamples", this->Settings->GetSpecularSamples());
+  p->SetUniformi("uDiffuseSamples", I.Snap.DiffuseSamples);
+  p->SetUniformi("uSpecularSamples", I.Snap.SpecularSamples);
   Internals::Bindings b;
   I.BindVolume(p, b);
   Targets& prev = I.Beauty[I.Current];
@@ -697,11 +694,9 @@ void vtkOpenGLMCVolumeMapper::RenderAmbientOcclusion()
     return;
   }
   I.SetCommon(p);
-  vtkMCVolumeRenderSettings* s = this->Settings;
-  const float step = static_cast<float>(s->GetAmbientOcclusionStepSize() * I.Grid.MinSpacing);
-  p->SetUniformi("uRays", s->GetAmbientOcclusionRays());
-  p->SetUniformf("uAOStep", step);
-  p->SetUniformf("uAORadius", step * s->GetAmbientOcclusionSteps());
+  p->SetUniformi("uRays", I.Snap.AORays);
+  p->SetUniformf("uAOStep", static_cast<float>(I.Snap.AOStep));
+  p->SetUniformf("uAORadius", static_cast<float>(I.Snap.AORadius));
   Internals::Bindings b;
   I.BindVolume(p, b);
   Targets& prev = I.Occlusion[I.Current];
@@ -723,8 +718,8 @@ void vtkOpenGLMCVolumeMapper::RenderSubsurface()
     return;
   }
   I.SetCommon(p);
-  p->SetUniformi("uPrimary", this->Settings->GetSubsurfacePrimarySamples());
-  p->SetUniformi("uSecondary", this->Settings->GetSubsurfaceSecondarySamples());
+  p->SetUniformi("uPrimary", I.Snap.SubsurfacePrimary);
+  p->SetUniformi("uSecondary", I.Snap.SubsurfaceSecondary);
   Internals::Bindings b;
   I.BindVolume(p, b);
   Targets& prev = I.Subsurface[I.Current];
@@ -744,26 +739,25 @@ void vtkOpenGLMCVolumeMapper::RenderComposite()
     return;
   }
   I.SetCommon(p);
-  p->SetUniformi("uShowBackground", this->Settings->GetShowBackground() ? 1 : 0);
-  p->SetUniformi("uOpacityWeight",
-    this->Settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY ? 1 : 0);
+  p->SetUniformi("uShowBackground", I.Snap.ShowBackground ? 1 : 0);
+  p->SetUniformi("uOpacityWeight", I.Snap.OpacityWeight ? 1 : 0);
   Internals::Bindings b;
   I.BindVolume(p, b);
   b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
   b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
-  if (I.RunDiffuse || I.RunSpecular)
+  if (I.RunsBeauty())
   {
     b.Add(p, "uDiffuseMean", I.Beauty[I.Current].Texture(0));
     b.Add(p, "uDiffuseM2", I.Beauty[I.Current].Texture(1));
     b.Add(p, "uSpecularMean", I.Beauty[I.Current].Texture(2));
     b.Add(p, "uSpecularM2", I.Beauty[I.Current].Texture(3));
   }
-  if (I.RunAO)
+  if (I.Runs(mcv::Step::AmbientOcclusion))
   {
     b.Add(p, "uAOMean", I.Occlusion[I.Current].Texture(0));
     b.Add(p, "uAOM2", I.Occlusion[I.Current].Texture(1));
   }
-  if (I.RunSSS)
+  if (I.Runs(mcv::Step::Subsurface))
   {
     b.Add(p, "uSSSMean", I.Subsurface[I.Current].Texture(0));
     b.Add(p, "uSSSM2", I.Subsurface[I.Current].Texture(1));
@@ -817,15 +811,15 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
 {
   Internals& I = *this->Impl;
   I.Iteration = this->IterationsRendered;
-  if (I.RunDiffuse || I.RunSpecular)
+  if (I.RunsBeauty())
   {
     I.Timed("beauty", [&] { this->RenderBeauty(); });
   }
-  if (I.RunAO)
+  if (I.Runs(mcv::Step::AmbientOcclusion))
   {
     I.Timed("ao", [&] { this->RenderAmbientOcclusion(); });
   }
-  if (I.RunSSS)
+  if (I.Runs(mcv::Step::Subsurface))
   {
     I.Timed("sss", [&] { this->RenderSubsurface(); });
   }
@@ -853,7 +847,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     this->PassTimes.clear();
     I.PassTimes = &this->PassTimes;
     this->RestartAccumulation();
-    const bool anyMC = I.RunDiffuse || I.RunSpecular || I.RunAO || I.RunSSS;
+    const bool anyMC = I.Snap.Plan.Runs.AnyMonteCarlo();
     if (iterations > 0)
     {
       for (int it = 0; it < iterations; ++it)
@@ -865,7 +859,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     else
     {
       // The reference's schedule; the error estimate reads back the composite's variance.
-      mcv::ProgressiveSchedule schedule(this->Settings);
+      mcv::ProgressiveSchedule schedule(I.Settings);
       const auto mcStart = Clock::now();
       for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); batch > 0;)
       {
@@ -879,7 +873,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
           // The estimate the user gets afterwards, from the layers read back.
           this->RenderComposite();
           this->ReadLayers();
-          estimate = mcv::EstimatedRMSError(this->Layers, "composite");
+          estimate = mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
         }
         glFinish();
         const int done = this->IterationsRendered;
@@ -903,114 +897,123 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   return true;
 }
 
+namespace
+{
+// The variance of the mean of `samples` samples from their M2: M2 / (n (n - 1)).
+float VarianceOfMean(float m2, float samples)
+{
+  return samples > 1.0f ? m2 / (samples * (samples - 1.0f)) : 0.0f;
+}
+
+// A Monte-Carlo layer read back from its moments (mean and count in one target, M2 in the next),
+// on hit pixels; misses keep the layer's miss value.
+void PutMoments(const mcv::LayerImage& out, mcv::Layer layer, Targets& t, int meanIndex,
+  const std::vector<float>& hits)
+{
+  const std::vector<float> mean = t.Read(meanIndex), m2 = t.Read(meanIndex + 1);
+  vtkFloatArray* value = out[layer];
+  vtkFloatArray* variance = out.VarianceOf(layer);
+  const int components = value->GetNumberOfComponents();
+  for (vtkIdType i = 0; i < value->GetNumberOfTuples(); ++i)
+  {
+    if (hits[4 * i + 3] < 0.0f)
+    {
+      continue;
+    }
+    for (int c = 0; c < components; ++c)
+    {
+      value->SetComponent(i, c, mean[4 * i + c]);
+      variance->SetComponent(i, c, VarianceOfMean(m2[4 * i + c], mean[4 * i + 3]));
+    }
+  }
+}
+} // namespace
+
 void vtkOpenGLMCVolumeMapper::ReadLayers()
 {
   Internals& I = *this->Impl;
-  const int W = I.Width, H = I.Height;
-  const vtkIdType n = static_cast<vtkIdType>(W) * H;
   vtkNew<vtkImageData> layers;
-  layers->SetDimensions(W, H, 1);
-  vtkPointData* pd = layers->GetPointData();
-  auto add = [&](const char* name, int components) {
-    vtkNew<vtkFloatArray> a;
-    a->SetName(name);
-    a->SetNumberOfComponents(components);
-    a->SetNumberOfTuples(n);
-    pd->AddArray(a);
-    return a.GetPointer();
-  };
-  auto count = [&](const char* name, int perIteration) {
-    vtkNew<vtkIntArray> a;
-    a->SetName(name);
-    a->InsertNextValue(perIteration * this->IterationsRendered);
-    layers->GetFieldData()->AddArray(a);
-  };
-  const std::vector<float> p0 = I.FirstHit.Read(0), p1 = I.FirstHit.Read(1), p2 = I.FirstHit.Read(2);
-  vtkFloatArray* position = add("hit.position", 3);
-  vtkFloatArray* normal = add("hit.normal", 3);
-  vtkFloatArray* gradient = add("hit.gradient", 1);
-  vtkFloatArray* depth = add("hit.depth", 1);
-  vtkFloatArray* surface = add("hit.surface", 1);
-  for (vtkIdType i = 0; i < n; ++i)
+  const mcv::LayerImage out = mcv::MakeLayerImage(layers, I.Width, I.Height, I.Snap.Plan.Runs,
+    I.Snap.SamplesPerIteration, this->IterationsRendered);
+  const std::vector<float> hits = I.FirstHit.Read(0);
+  this->ReadFirstHitLayers(out, hits);
+  if (I.Runs(mcv::Step::BeautyDiffuse))
   {
-    position->SetTypedTuple(i, &p0[4 * i]);
-    normal->SetTypedTuple(i, &p1[4 * i]);
-    gradient->SetValue(i, p1[4 * i + 3]);
-    depth->SetValue(i, p2[4 * i]);
-    surface->SetValue(i, p0[4 * i + 3]);
+    PutMoments(out, mcv::Layer::BeautyDiffuse, I.Beauty[I.Current], 0, hits);
   }
-  // A Monte-Carlo layer from its moments: the mean, and the variance of the mean M2 / (n (n - 1)).
-  auto moments = [&](Targets& t, int meanIndex, const char* name, const char* varName, int components) {
-    const std::vector<float> mean = t.Read(meanIndex), m2 = t.Read(meanIndex + 1);
-    vtkFloatArray* value = add(name, components);
-    vtkFloatArray* var = varName ? add(varName, components) : nullptr;
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      const float samples = mean[4 * i + 3];
-      for (int c = 0; c < components; ++c)
-      {
-        const bool hit = p0[4 * i + 3] >= 0.0f;
-        value->SetComponent(i, c, hit || components != 1 ? mean[4 * i + c] : 1.0f);
-        if (var)
-        {
-          var->SetComponent(i, c, samples > 1.0f ? m2[4 * i + c] / (samples * (samples - 1.0f)) : 0.0f);
-        }
-      }
-    }
-    return value;
-  };
-  if (I.RunDiffuse)
+  if (I.Runs(mcv::Step::BeautySpecular))
   {
-    moments(I.Beauty[I.Current], 0, "beauty.diffuse", "beauty.diffuse.var", 3);
-    count("beauty.diffuse.samples", this->Settings->GetDiffuseSamples());
+    PutMoments(out, mcv::Layer::BeautySpecular, I.Beauty[I.Current], 2, hits);
   }
-  if (I.RunSpecular)
+  if (I.Runs(mcv::Step::AmbientOcclusion))
   {
-    moments(I.Beauty[I.Current], 2, "beauty.specular", "beauty.specular.var", 3);
-    count("beauty.specular.samples", this->Settings->GetSpecularSamples());
+    PutMoments(out, mcv::Layer::AmbientOcclusion, I.Occlusion[I.Current], 0, hits);
+    this->ReadBentNormal(out, hits);
   }
+  if (I.Runs(mcv::Step::Subsurface))
+  {
+    PutMoments(out, mcv::Layer::Subsurface, I.Subsurface[I.Current], 0, hits);
+  }
+  // The composite target holds the composite, and its variance with the Fresnel term in alpha.
   const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
-  vtkFloatArray* fresnel = add("beauty.fresnel", 1);
-  if (I.RunAO)
+  vtkFloatArray* variance = out.VarianceOf(mcv::Layer::Composite);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(I.Width) * I.Height; ++i)
   {
-    moments(I.Occlusion[I.Current], 0, "ao", "ao.var", 1);
-    // The bent normal: the normalised mean, its variance over the squared length (first order).
-    const std::vector<float> bm = I.Occlusion[I.Current].Read(2), bv = I.Occlusion[I.Current].Read(3);
-    vtkFloatArray* bent = add("ao.bent", 3);
-    vtkFloatArray* bentVar = add("ao.bent.var", 3);
-    for (vtkIdType i = 0; i < n; ++i)
+    out[mcv::Layer::Composite]->SetTypedTuple(i, &c0[4 * i]);
+    out[mcv::Layer::BeautyFresnel]->SetValue(i, hits[4 * i + 3] >= 0.0f ? c1[4 * i + 3] : 0.0f);
+    if (variance)
     {
-      const float len = std::sqrt(bm[4 * i] * bm[4 * i] + bm[4 * i + 1] * bm[4 * i + 1] + bm[4 * i + 2] * bm[4 * i + 2]);
-      const float samples = bm[4 * i + 3];
-      for (int c = 0; c < 3; ++c)
-      {
-        const bool hit = p0[4 * i + 3] >= 0.0f;
-        bent->SetComponent(i, c, !hit ? 0.0f : (len > 0.0f ? bm[4 * i + c] / len : p1[4 * i + c]));
-        bentVar->SetComponent(i, c,
-          len > 0.0f && samples > 1.0f ? bv[4 * i + c] / (samples * (samples - 1.0f)) / (len * len) : 0.0f);
-      }
-    }
-    count("ao.samples", this->Settings->GetAmbientOcclusionRays());
-  }
-  if (I.RunSSS)
-  {
-    moments(I.Subsurface[I.Current], 0, "sss", "sss.var", 3);
-    count("sss.samples", this->Settings->GetSubsurfacePrimarySamples());
-  }
-  vtkFloatArray* composite = add("composite", 4);
-  const bool anyMC = I.RunDiffuse || I.RunSpecular || I.RunAO || I.RunSSS;
-  vtkFloatArray* compositeVar = anyMC ? add("composite.var", 3) : nullptr;
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    composite->SetTypedTuple(i, &c0[4 * i]);
-    fresnel->SetValue(i, p0[4 * i + 3] >= 0.0f ? c1[4 * i + 3] : 0.0f);
-    if (compositeVar)
-    {
-      compositeVar->SetTypedTuple(i, &c1[4 * i]);
+      variance->SetTypedTuple(i, &c1[4 * i]);
     }
   }
-  pd->SetActiveScalars("composite");
   this->Layers = layers;
+}
+
+// Position and surface, the turned normal and signed |g|, depth; and the albedo of the surface hit.
+void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits)
+{
+  Internals& I = *this->Impl;
+  const std::vector<float> normals = I.FirstHit.Read(1), depths = I.FirstHit.Read(2);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(I.Width) * I.Height; ++i)
+  {
+    const int k = static_cast<int>(hits[4 * i + 3]);
+    if (k < 0)
+    {
+      continue;
+    }
+    out[mcv::Layer::HitPosition]->SetTypedTuple(i, &hits[4 * i]);
+    out[mcv::Layer::HitNormal]->SetTypedTuple(i, &normals[4 * i]);
+    out[mcv::Layer::HitGradient]->SetValue(i, normals[4 * i + 3]);
+    out[mcv::Layer::HitDepth]->SetValue(i, depths[4 * i]);
+    out[mcv::Layer::HitSurface]->SetValue(i, static_cast<float>(k));
+    const mcv::Material& m = I.Snap.Materials[k];
+    const glm::vec3 albedo = m.Kd + m.Ks;
+    out[mcv::Layer::Albedo]->SetTypedTuple(i, &albedo[0]);
+  }
+}
+
+// The bent normal: the normalised mean of the open directions, its variance over the squared
+// length (first order); the shading normal where no direction was open.
+void vtkOpenGLMCVolumeMapper::ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits)
+{
+  Internals& I = *this->Impl;
+  const std::vector<float> mean = I.Occlusion[I.Current].Read(2), m2 = I.Occlusion[I.Current].Read(3);
+  const std::vector<float> normals = I.FirstHit.Read(1);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(I.Width) * I.Height; ++i)
+  {
+    if (hits[4 * i + 3] < 0.0f)
+    {
+      continue;
+    }
+    const glm::vec3 m(mean[4 * i], mean[4 * i + 1], mean[4 * i + 2]);
+    const float len = glm::length(m);
+    for (int c = 0; c < 3; ++c)
+    {
+      out[mcv::Layer::BentNormal]->SetComponent(i, c, len > 0.0f ? m[c] / len : normals[4 * i + c]);
+      out.VarianceOf(mcv::Layer::BentNormal)->SetComponent(i, c,
+        len > 0.0f ? VarianceOfMean(m2[4 * i + c], mean[4 * i + 3]) / (len * len) : 0.0f);
+    }
+  }
 }
 
 void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)

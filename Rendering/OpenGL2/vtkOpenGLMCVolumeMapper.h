@@ -22,6 +22,12 @@
 #include "vtkMCVolumeMapper.h"
 
 #include <memory>
+#include <vector>
+
+namespace mcv
+{
+struct LayerImage;
+}
 
 class vtkOpenGLRenderWindow;
 
@@ -51,6 +57,8 @@ protected:
   void RenderSubsurface();
   void RenderComposite();
   void ReadLayers();
+  void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);
+  void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);
 
 private:
   vtkOpenGLMCVolumeMapper(const vtkOpenGLMCVolumeMapper&) = delete;

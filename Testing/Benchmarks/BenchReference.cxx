@@ -10,6 +10,7 @@
 //      pass by pass.
 //
 // Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final]
+#include "vtkMCVolumeScene.h"
 #include "vtkCamera.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
@@ -110,15 +111,15 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
   window->SetSize(size, size);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
-  renderer->SetActiveCamera(scene->GetCamera());
+  renderer->SetActiveCamera(scene->GetScene()->GetCamera());
 
   vtkNew<vtkGPUVolumeRayCastMapper> peer;
   peer->SetInputData(data);
   peer->SetBlendModeToIsoSurface();
   vtkNew<vtkVolumeProperty> property;
   property->ShadeOn();
-  property->GetIsoSurfaceValues()->SetValue(0, scene->GetIsosurface(0)->GetValue());
-  property->GetIsoSurfaceValues()->SetValue(1, scene->GetIsosurface(1)->GetValue());
+  property->GetIsoSurfaceValues()->SetValue(0, scene->GetScene()->GetIsosurface(0)->GetValue());
+  property->GetIsoSurfaceValues()->SetValue(1, scene->GetScene()->GetIsosurface(1)->GetValue());
   vtkNew<vtkColorTransferFunction> color;
   color->AddRGBPoint(0, 0.8, 0.6, 0.5);
   color->AddRGBPoint(3272, 0.9, 0.9, 0.8);
@@ -137,12 +138,12 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
   // The reference's scene: surfaces, environment; first every Monte-Carlo pass off.
   vtkNew<vtkMCVolumeMapper> ours;
   ours->SetInputData(data);
-  for (int k = 0; k < scene->GetNumberOfIsosurfaces(); ++k)
+  for (int k = 0; k < scene->GetScene()->GetNumberOfIsosurfaces(); ++k)
   {
-    ours->AddIsosurface(scene->GetIsosurface(k));
+    ours->GetScene()->AddIsosurface(scene->GetScene()->GetIsosurface(k));
   }
-  ours->SetEnvironment(scene->GetEnvironment());
-  vtkMCVolumeRenderSettings* s = ours->GetSettings();
+  ours->GetScene()->SetEnvironment(scene->GetScene()->GetEnvironment());
+  vtkMCVolumeRenderSettings* s = ours->GetScene()->GetSettings();
   s->SetDiffuseSamples(0);
   s->SetSpecularSamples(0);
   s->SetAmbientOcclusionRays(0);
@@ -230,8 +231,8 @@ int main(int argc, char** argv)
   camera->SetViewAngle(33);
   vtkNew<vtkMCVolumeReferenceRenderer> renderer;
   renderer->SetInputConnection(volume->GetOutputPort());
-  renderer->SetCamera(camera);
-  renderer->SetImageSize(size, size);
+  renderer->GetScene()->SetCamera(camera);
+  renderer->GetScene()->SetImageSize(size, size);
   vtkNew<vtkMCVolumeIsosurface> skin, bone;
   skin->SetValue(700);
   skin->SetDiffuse(0.85, 0.62, 0.52);
@@ -243,11 +244,11 @@ int main(int argc, char** argv)
   bone->SetDiffuse(0.9, 0.88, 0.8);
   bone->SetSpecular(0.25, 0.25, 0.25);
   bone->SetSpecularExponent(48);
-  renderer->AddIsosurface(skin);
-  renderer->AddIsosurface(bone);
+  renderer->GetScene()->AddIsosurface(skin);
+  renderer->GetScene()->AddIsosurface(bone);
   vtkNew<vtkMCVolumeEnvironmentReader> env;
   env->SetFileName((data + "/envmaps/grace.hdr").c_str());
-  if (!env->Load(renderer->GetEnvironment()))
+  if (!env->Load(renderer->GetScene()->GetEnvironment()))
   {
     std::fprintf(stderr, "mcvolume-bench: %s\n", env->GetErrorMessage());
     return 1;
@@ -288,7 +289,7 @@ int main(int argc, char** argv)
   }
   for (int preset : presets)
   {
-    vtkMCVolumeRenderSettings* s = renderer->GetSettings();
+    vtkMCVolumeRenderSettings* s = renderer->GetScene()->GetSettings();
     s->ApplyPreset(preset);
     renderer->Modified();
     renderer->Update();

@@ -3,6 +3,7 @@
 #ifndef mcvTestScene_h
 #define mcvTestScene_h
 
+#include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCommand.h"
@@ -69,9 +70,9 @@ inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> Renderer(
 {
   auto r = vtkSmartPointer<vtkMCVolumeReferenceRenderer>::New();
   r->SetInputConnection(volume->GetOutputPort());
-  r->SetCamera(camera);
-  r->SetImageSize(size, size);
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  r->GetScene()->SetCamera(camera);
+  r->GetScene()->SetImageSize(size, size);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetDiffuseSamples(0);
   s->SetSpecularSamples(0);
   s->SetAmbientOcclusionRays(0);
@@ -85,8 +86,8 @@ inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> ProgressiveScene(int size)
 {
   auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
   auto r = Renderer(phantom, Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), size);
-  r->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  r->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.6, 12.0, 3.0));
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetDiffuseSamples(2);
   s->SetSpecularSamples(2);
   s->SetAmbientOcclusionRays(2);

@@ -6,6 +6,7 @@
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkTrivialProducer.h"
@@ -80,10 +81,10 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
     auto volume = Phantom(phantom, 41);
     auto camera = Camera({ 25.0, -70.0, 20.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 35.0);
     auto ref = Renderer(volume, camera, 48);
-    ref->AddIsosurface(Surface(phantom == vtkMCVolumePhantomSource::TRILINEAR ? 3.0 : 500.0));
+    ref->GetScene()->AddIsosurface(Surface(phantom == vtkMCVolumePhantomSource::TRILINEAR ? 3.0 : 500.0));
     if (phantom == vtkMCVolumePhantomSource::SKIN_AND_BONE)
     {
-      ref->AddIsosurface(Surface(1500.0));
+      ref->GetScene()->AddIsosurface(Surface(1500.0));
     }
     ref->Update();
     std::string error;
@@ -111,9 +112,9 @@ TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
     auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
     auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
     auto ref = Renderer(volume, camera, 40);
-    ref->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
-    ref->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
-    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    ref->GetScene()->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+    ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
     s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
     // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
     s->SetAmbientOcclusionSteps(40);
@@ -166,9 +167,9 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
     auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * scan.Up }, c, { 0, 0, scan.Up }, 35.0);
     auto ref = Renderer(producer, camera, 40);
-    ref->AddIsosurface(Surface(scan.Iso[0], 0.8, 0.1));
-    ref->AddIsosurface(Surface(scan.Iso[1], 0.9, 0.3));
-    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    ref->GetScene()->AddIsosurface(Surface(scan.Iso[0], 0.8, 0.1));
+    ref->GetScene()->AddIsosurface(Surface(scan.Iso[1], 0.9, 0.3));
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
     s->SetDiffuseSamples(8);
     s->SetSpecularSamples(8);
     s->SetAmbientOcclusionRays(8);
@@ -238,11 +239,11 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
   auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] - 90 }, c, { 0, 0, -1 }, 35.0);
   auto ref = Renderer(producer, camera, 96);
-  ref->AddIsosurface(Surface(700.0, 0.8, 0.1));
-  ref->AddIsosurface(Surface(1700.0, 0.9, 0.3));
-  ref->GetSettings()->SetDiffuseSamples(0);
-  ref->GetSettings()->SetSpecularSamples(0);
-  ref->GetSettings()->SetAmbientOcclusionRays(0);
+  ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
+  ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
+  ref->GetScene()->GetSettings()->SetDiffuseSamples(0);
+  ref->GetScene()->GetSettings()->SetSpecularSamples(0);
+  ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(0);
   std::string error;
   auto skipping = RenderOnGPU(ref, 1, 0, error);
   ASSERT_TRUE(skipping) << error;
@@ -283,7 +284,7 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
 TEST(GPUMapper, RenderLayersStopsAtTheTargetError)
 {
   auto ref = ProgressiveScene(32);
-  vtkMCVolumeRenderSettings* s = ref->GetSettings();
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
   std::string error;
   vtkMCVolumeMapper* mapper = nullptr;
   auto once = RenderOnGPU(ref, 8, 0, error, &mapper);
@@ -321,7 +322,7 @@ TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
   window->AddRenderer(renderer);
   vtkNew<vtkMCVolumeMapper> mapper;
   mapper->SetInputData(image);
-  mapper->AddIsosurface(Surface(3.0));
+  mapper->GetScene()->AddIsosurface(Surface(3.0));
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   ErrorMessages errors;
@@ -349,11 +350,11 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   camera->SetViewUp(0, 0, 1);
   vtkNew<vtkMCVolumeMapper> mapper;
   mapper->SetInputConnection(volume->GetOutputPort());
-  mapper->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5));
-  mapper->GetSettings()->SetDiffuseSamples(2);
-  mapper->GetSettings()->SetSpecularSamples(2);
-  mapper->GetSettings()->SetAmbientOcclusionRays(2);
-  mapper->GetSettings()->SetSubsurfacePrimarySamples(1);
+  mapper->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5));
+  mapper->GetScene()->GetSettings()->SetDiffuseSamples(2);
+  mapper->GetScene()->GetSettings()->SetSpecularSamples(2);
+  mapper->GetScene()->GetSettings()->SetAmbientOcclusionRays(2);
+  mapper->GetScene()->GetSettings()->SetSubsurfacePrimarySamples(1);
   vtkNew<vtkVolume> actor;
   actor->SetMapper(mapper);
   renderer->AddVolume(actor);
@@ -376,7 +377,7 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   window->Render();
   EXPECT_EQ(mapper->GetIterationsRendered(), 1);
   window->Render();
-  mapper->GetIsosurface(0)->SetDiffuse(0.5, 0.5, 0.5);
+  mapper->GetScene()->GetIsosurface(0)->SetDiffuse(0.5, 0.5, 0.5);
   window->Render();
   EXPECT_EQ(mapper->GetIterationsRendered(), 1);
 
@@ -386,15 +387,15 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   badActor->SetMapper(bad);
   bad->GlobalWarningDisplayOff();
   EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no isosurface";
-  bad->AddIsosurface(Surface(500.0));
+  bad->GetScene()->AddIsosurface(Surface(500.0));
   EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no input";
   bad->SetInputConnection(volume->GetOutputPort());
-  bad->GetIsosurface(0)->SetValue(5000.0);
+  bad->GetScene()->GetIsosurface(0)->SetValue(5000.0);
   EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "isovalue outside the data";
-  bad->GetIsosurface(0)->SetValue(500.0);
-  bad->SetEnvironment(nullptr);
+  bad->GetScene()->GetIsosurface(0)->SetValue(500.0);
+  bad->GetScene()->SetEnvironment(nullptr);
   EXPECT_FALSE(bad->RenderLayers(renderer, badActor, 1)) << "no environment";
-  bad->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
+  bad->GetScene()->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
   vtkNew<vtkImageData> unsupported;
   unsupported->SetDimensions(4, 4, 4);
   unsupported->AllocateScalars(VTK_UNSIGNED_LONG_LONG, 1);

@@ -8,6 +8,7 @@
 // a baseline is made (after checking it by eye). Exits 125 without a display.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkRegressionTestImage.h"
 #include "vtkRenderWindow.h"
@@ -52,9 +53,9 @@ int main(int argc, char* argv[])
 
   vtkNew<vtkMCVolumeMapper> mapper;
   mapper->SetInputConnection(volume->GetOutputPort());
-  mapper->AddIsosurface(mcvtest::Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
-  mapper->AddIsosurface(mcvtest::Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
-  vtkMCVolumeRenderSettings* s = mapper->GetSettings();
+  mapper->GetScene()->AddIsosurface(mcvtest::Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+  mapper->GetScene()->AddIsosurface(mcvtest::Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+  vtkMCVolumeRenderSettings* s = mapper->GetScene()->GetSettings();
   s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
   s->SetSeed(7);
   mapper->SetDisplayLayer(layer->second);

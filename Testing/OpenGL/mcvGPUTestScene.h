@@ -5,6 +5,7 @@
 
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRendererCollection.h"
@@ -36,24 +37,24 @@ inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* r
   unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr,
   const std::function<void(vtkMCVolumeMapper*)>& configure = {})
 {
-  int* size = ref->GetImageSize();
+  int* size = ref->GetScene()->GetImageSize();
   vtkRenderWindow* window = SharedWindow(size[0], size[1]);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
-  renderer->SetActiveCamera(ref->GetCamera());
+  renderer->SetActiveCamera(ref->GetScene()->GetCamera());
   window->Render();
   auto mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
   ref->GetInputAlgorithm(0, 0)->Update();
   mapper->SetInputData(vtkImageData::SafeDownCast(ref->GetInputDataObject(0, 0)));
-  for (int k = 0; k < ref->GetNumberOfIsosurfaces(); ++k)
+  for (int k = 0; k < ref->GetScene()->GetNumberOfIsosurfaces(); ++k)
   {
-    mapper->AddIsosurface(ref->GetIsosurface(k));
+    mapper->GetScene()->AddIsosurface(ref->GetScene()->GetIsosurface(k));
   }
   vtkNew<vtkMCVolumeRenderSettings> settings;
-  settings->DeepCopy(ref->GetSettings());
+  settings->DeepCopy(ref->GetScene()->GetSettings());
   settings->SetSeed(seed);
-  mapper->SetSettings(settings);
-  mapper->SetEnvironment(ref->GetEnvironment());
+  mapper->GetScene()->SetSettings(settings);
+  mapper->GetScene()->SetEnvironment(ref->GetScene()->GetEnvironment());
   if (configure)
   {
     configure(mapper);

@@ -13,8 +13,8 @@ TEST(ReferenceAmbientOcclusion, OpenPlaneIsOneAndBentNormalIsTheNormal)
   auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33); // solid below z = 0
   auto camera = Camera({ 3.0, -12.0, 60.0 }, { 0, 0, 0 }, { 0, 1, 0 }, 20.0);
   auto r = Renderer(plane, camera, 40);
-  r->AddIsosurface(Surface(0.0));
-  r->GetSettings()->SetAmbientOcclusionRays(64);
+  r->GetScene()->AddIsosurface(Surface(0.0));
+  r->GetScene()->GetSettings()->SetAmbientOcclusionRays(64);
   r->Update();
   vtkImageData* out = r->GetOutput();
   vtkDataArray* ao = Layer(out, "ao");
@@ -53,8 +53,8 @@ TEST(ReferenceAmbientOcclusion, ConcaveEdgeMatchesClosedForm)
   auto corner = Phantom(vtkMCVolumePhantomSource::CORNER, 49); // [-24, 24]^3
   auto camera = Camera({ 12.0, 0.0, 80.0 }, { 12.0, 0.0, 0.0 }, { 0, 1, 0 }, 30.0, 12.0);
   auto r = Renderer(corner, camera, 48);
-  r->AddIsosurface(Surface(0.0));
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  r->GetScene()->AddIsosurface(Surface(0.0));
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetAmbientOcclusionRays(1024);
   s->SetAmbientOcclusionSteps(8);
   s->SetAmbientOcclusionStepSize(2.0); // R = 16 voxels

@@ -32,9 +32,9 @@ TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
     auto r = Renderer(sphere, camera, 48);
     auto iso = Surface(500.0, kd, ks, 0.0, s);
     iso->SetFresnelF0(0.05);
-    r->AddIsosurface(iso);
-    r->GetEnvironment()->SetConstantColor(1, 1, 1);
-    vtkMCVolumeRenderSettings* st = r->GetSettings();
+    r->GetScene()->AddIsosurface(iso);
+    r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+    vtkMCVolumeRenderSettings* st = r->GetScene()->GetSettings();
     st->SetEstimator(estimator);
     st->SetDiffuseSamples(64);
     st->SetSpecularSamples(64);

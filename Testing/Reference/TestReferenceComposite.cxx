@@ -26,10 +26,10 @@ void Check(const Case& c)
   auto r = Renderer(sphere, camera, 24);
   auto outer = Surface(300.0, 0.7, 0.2, c.Kt, 16.0, 4.0);
   outer->SetOpacity(0.3);
-  r->AddIsosurface(outer);
-  r->AddIsosurface(Surface(800.0, 0.9, 0.1));
-  r->GetEnvironment()->SetConstantColor(0.2, 0.3, 0.4);
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  r->GetScene()->AddIsosurface(outer);
+  r->GetScene()->AddIsosurface(Surface(800.0, 0.9, 0.1));
+  r->GetScene()->GetEnvironment()->SetConstantColor(0.2, 0.3, 0.4);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetDiffuseSamples(4);
   s->SetSpecularSamples(4);
   s->SetAmbientOcclusionRays(8);
@@ -103,7 +103,7 @@ TEST(ReferenceComposite, OpaqueFirstSurfaceHasWeightOne)
 TEST(ReferenceComposite, StopsAtTheTargetError)
 {
   auto r = ProgressiveScene(24);
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   // 8 iterations make a variance estimate good enough to predict with (with fewer, many pixels
   // still show no variance at all); halving the error then takes about 32.
   s->SetIterations(8);

@@ -3,6 +3,7 @@
 // cell, and results independent of Embree and of the thread count.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
 #include "vtkMatrix4x4.h"
@@ -42,7 +43,7 @@ TEST(ReferenceFirstHit, ExactRootsOfTheTrilinearPhantom)
   auto camera = Camera({ eye[0], eye[1], eye[2] }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0);
   const double c = 3.0;
   auto r = Renderer(phantom, camera, 96);
-  r->AddIsosurface(Surface(c));
+  r->GetScene()->AddIsosurface(Surface(c));
   r->Update();
   vtkImageData* out = r->GetOutput();
   vtkDataArray* position = Layer(out, "hit.position");
@@ -124,7 +125,7 @@ TEST(ReferenceFirstHit, SphereWithinInterpolationErrorAndNormals)
   const double radius = R * std::sqrt(1.0 - c / 1000.0);
   auto camera = Camera({ 30.0, -140.0, 45.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 25.0);
   auto r = Renderer(phantom, camera, 80);
-  r->AddIsosurface(Surface(c));
+  r->GetScene()->AddIsosurface(Surface(c));
   r->Update();
   vtkImageData* out = r->GetOutput();
   vtkDataArray* position = Layer(out, "hit.position");
@@ -185,7 +186,7 @@ TEST(ReferenceFirstHit, TwoRootsInsideOneCellAreNotMissed)
   // A parallel camera looking along +x+y through the cell's centre line at z = 0.5.
   auto camera = Camera({ -5.0, -5.0, 0.5 }, { 0.5, 0.5, 0.5 }, { 0, 0, 1 }, 30.0, 0.01);
   auto r = Renderer(producer, camera, 3);
-  r->AddIsosurface(Surface(0.5));
+  r->GetScene()->AddIsosurface(Surface(0.5));
   r->Update();
   double x[3];
   Layer(r->GetOutput(), "hit.position")->GetTuple(4, x); // the centre pixel
@@ -204,10 +205,10 @@ TEST(ReferenceFirstHit, EmbreeAndPlainMarchingAgreeExactly)
   for (bool embree : { true, false })
   {
     auto r = Renderer(phantom, camera, 64);
-    r->AddIsosurface(Surface(500.0));
-    r->AddIsosurface(Surface(1500.0));
+    r->GetScene()->AddIsosurface(Surface(500.0));
+    r->GetScene()->AddIsosurface(Surface(1500.0));
     r->SetUseEmbree(embree);
-    r->GetSettings()->SetAmbientOcclusionRays(4);
+    r->GetScene()->GetSettings()->SetAmbientOcclusionRays(4);
     r->Update();
     auto copy = vtkSmartPointer<vtkImageData>::New();
     copy->DeepCopy(r->GetOutput());
@@ -235,9 +236,9 @@ TEST(ReferenceFirstHit, BitIdenticalForAnyThreadCount)
   for (int threads : { 1, 2, 3 })
   {
     auto r = Renderer(phantom, camera, 40);
-    r->AddIsosurface(Surface(500.0, 0.8, 0.2, 0.5));
-    r->AddIsosurface(Surface(1500.0, 0.9, 0.3));
-    vtkMCVolumeRenderSettings* s = r->GetSettings();
+    r->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.2, 0.5));
+    r->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.3));
+    vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
     s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
     s->SetNumberOfThreads(threads);
     s->SetSeed(7);
@@ -272,7 +273,7 @@ TEST(ReferenceFirstHit, UsesEveryCoreByDefault)
 {
   auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 24);
   auto r = Renderer(phantom, Camera({ 0.0, -80.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 16);
-  r->AddIsosurface(Surface(500.0));
+  r->GetScene()->AddIsosurface(Surface(500.0));
   r->Update();
   ASSERT_TRUE(r->GetUseEmbree());
   EXPECT_GE(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism),
@@ -344,7 +345,7 @@ TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
     { moved[0], moved[1], moved[2] }, { 0, 0, 1 }, 30.0);
   auto r = Renderer(producer, camera, 48);
   r->SetVolumeMatrix(user);
-  r->AddIsosurface(Surface(0.0));
+  r->GetScene()->AddIsosurface(Surface(0.0));
   r->Update();
   vtkImageData* out = r->GetOutput();
   int hits = 0;
@@ -382,7 +383,7 @@ TEST(ReferenceFirstHit, PrimaryRaysEnteringInsideASurfaceHitACap)
   auto box = Phantom(vtkMCVolumePhantomSource::UNIFORM, 17); // [-8, 8]^3
   auto camera = Camera({ 0.0, -40.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0, 12.0);
   auto r = Renderer(box, camera, 24);
-  r->AddIsosurface(Surface(1.0));
+  r->GetScene()->AddIsosurface(Surface(1.0));
   r->Update();
   vtkImageData* out = r->GetOutput();
   int hits = 0, misses = 0;
@@ -421,15 +422,15 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
     EXPECT_NE(messages.find(what), std::string::npos) << "expected '" << what << "' in: " << messages;
   };
   expectError("1 to 4 isosurfaces");
-  r->AddIsosurface(Surface(5000.0));
+  r->GetScene()->AddIsosurface(Surface(5000.0));
   expectError("outside the data range");
-  r->GetIsosurface(0)->SetValue(500.0);
-  r->SetEnvironment(nullptr);
+  r->GetScene()->GetIsosurface(0)->SetValue(500.0);
+  r->GetScene()->SetEnvironment(nullptr);
   expectError("Environment: none");
-  r->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
-  r->SetSettings(nullptr);
+  r->GetScene()->SetEnvironment(vtkNew<vtkMCVolumeEnvironment>());
+  r->GetScene()->SetSettings(nullptr);
   expectError("Render settings: none");
-  r->SetSettings(vtkNew<vtkMCVolumeRenderSettings>());
+  r->GetScene()->SetSettings(vtkNew<vtkMCVolumeRenderSettings>());
   messages.clear();
   r->Modified();
   r->Update();

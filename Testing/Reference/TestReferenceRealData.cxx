@@ -3,6 +3,7 @@
 // is missing, saying so.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkTrivialProducer.h"
@@ -38,12 +39,12 @@ TEST(ReferenceRealData, CTheadUnderGraceRendersEveryLayerFinite)
   // CThead's slice 0 is the top of the head: anatomical up is -z.
   auto camera = Camera({ centre[0] + 150, centre[1] - 520, centre[2] - 80 }, centre, { 0, 0, -1 }, 35.0);
   auto r = Renderer(volume, camera, 64);
-  r->AddIsosurface(Surface(700.0, 0.8, 0.05, 0.6, 12.0, 3.0));
-  r->AddIsosurface(Surface(1700.0, 0.9, 0.3, 0.0, 48.0));
+  r->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.05, 0.6, 12.0, 3.0));
+  r->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3, 0.0, 48.0));
   vtkNew<vtkMCVolumeEnvironmentReader> env;
   env->SetFileName((DataDir() + "/envmaps/grace.hdr").c_str());
-  ASSERT_TRUE(env->Load(r->GetEnvironment())) << env->GetErrorMessage();
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  ASSERT_TRUE(env->Load(r->GetScene()->GetEnvironment())) << env->GetErrorMessage();
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetDiffuseSamples(4);
   s->SetSpecularSamples(4);
   s->SetAmbientOcclusionRays(4);

@@ -4,6 +4,7 @@
 // must fail (the test can fail). MCV_UPDATE_BASELINES=1 rewrites the baseline instead.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeEXRReader.h"
 #include "vtkMCVolumeEXRWriter.h"
 #include "vtkMCVolumeLayerComparison.h"
@@ -25,9 +26,9 @@ vtkSmartPointer<vtkImageData> Render(unsigned seed, double skinKd)
   auto camera = Camera({ 22.0, -70.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
   auto r = Renderer(phantom, camera, 40);
   auto skin = Surface(500.0, skinKd, 0.06, 0.8, 12.0, 3.0);
-  r->AddIsosurface(skin);
-  r->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  r->GetScene()->AddIsosurface(skin);
+  r->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
   s->SetSeed(seed);
   s->SetIterations(2);

@@ -4,6 +4,7 @@
 // where the transmitted rays meet the inner shell obliquely is measured and reported.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkPiecewiseFunction.h"
 
 #include <gtest/gtest.h>
@@ -22,10 +23,10 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
          vtkMCVolumeRenderSettings::SUBSURFACE_FAST })
   {
     auto r = Renderer(sphere, camera, 48);
-    r->AddIsosurface(Surface(200.0, 0.0, 0.0, 0.8, 32.0, 20.0)); // outer, transmissive
-    r->AddIsosurface(Surface(800.0, 0.9, 0.0));                   // inner, diffuse
-    r->GetEnvironment()->SetConstantColor(1, 1, 1);
-    vtkMCVolumeRenderSettings* s = r->GetSettings();
+    r->GetScene()->AddIsosurface(Surface(200.0, 0.0, 0.0, 0.8, 32.0, 20.0)); // outer, transmissive
+    r->GetScene()->AddIsosurface(Surface(800.0, 0.9, 0.0));                   // inner, diffuse
+    r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+    vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
     s->SetSubsurfaceMode(mode);
     s->SetSubsurfacePrimarySamples(32);
     s->SetSubsurfaceSecondarySamples(8);

@@ -2,6 +2,7 @@
 // slab of known sigma, including a stiff one, and a non-constant sigma against quadrature.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkPiecewiseFunction.h"
 
 #include <gtest/gtest.h>
@@ -16,8 +17,8 @@ TEST(ReferenceTransmittance, ConstantTauIsBeerLambertInsideTheBoxOnly)
   auto box = Phantom(vtkMCVolumePhantomSource::UNIFORM, 33);
   vtkNew<vtkMCVolumeReferenceRenderer> r;
   r->SetInputConnection(box->GetOutputPort());
-  r->GetSettings()->SetTransmittance(0.99);
-  r->GetSettings()->SetAttenuationUnitDistance(2.0);
+  r->GetScene()->GetSettings()->SetTransmittance(0.99);
+  r->GetScene()->GetSettings()->SetAttenuationUnitDistance(2.0);
   const double a[3] = { -40.0, 3.0, -2.0 }, b[3] = { 40.0, 3.0, -2.0 };
   const double sigma = -std::log(0.99) / 2.0;
   EXPECT_NEAR(r->ComputeOpticalDepth(a, b), sigma * 32.0, 1e-12);
@@ -30,7 +31,7 @@ TEST(ReferenceTransmittance, TransferFunctionSlabIncludingStiff)
   auto box = Phantom(vtkMCVolumePhantomSource::UNIFORM, 33);
   vtkNew<vtkMCVolumeReferenceRenderer> r;
   r->SetInputConnection(box->GetOutputPort());
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
   const double a[3] = { -16.0, -16.0, -16.0 }, b[3] = { 16.0, 16.0, 16.0 };
   const double length = 32.0 * std::sqrt(3.0);
@@ -58,7 +59,7 @@ TEST(ReferenceTransmittance, NonConstantSigmaMatchesQuadrature)
   auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
   vtkNew<vtkMCVolumeReferenceRenderer> r;
   r->SetInputConnection(plane->GetOutputPort());
-  vtkMCVolumeRenderSettings* s = r->GetSettings();
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
   vtkNew<vtkPiecewiseFunction> opacity;
   opacity->AddPoint(-16.0, 0.0);

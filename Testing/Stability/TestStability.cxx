@@ -7,6 +7,7 @@
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
+#include "vtkMCVolumeScene.h"
 #include "vtkFloatArray.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMath.h"
@@ -71,7 +72,7 @@ Pair RenderBoth(vtkSmartPointer<vtkMCVolumeReferenceRenderer> ref, int iteration
 {
   Pair pair;
   pair.Renderer = ref;
-  ref->GetSettings()->SetIterations(iterations);
+  ref->GetScene()->GetSettings()->SetIterations(iterations);
   ref->Update();
   pair.Reference = vtkSmartPointer<vtkImageData>::New();
   pair.Reference->DeepCopy(ref->GetOutput());
@@ -183,9 +184,9 @@ void CheckSpecular(double s, double T, unsigned seed)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
   auto ref = Renderer(sphere, SideCamera(), 24);
-  ref->AddIsosurface(Surface(500.0, 0.2, 0.8, 0.0, s));
-  ref->GetSettings()->SetSpecularSamples(8);
-  ref->GetSettings()->SetLobeThreshold(T);
+  ref->GetScene()->AddIsosurface(Surface(500.0, 0.2, 0.8, 0.0, s));
+  ref->GetScene()->GetSettings()->SetSpecularSamples(8);
+  ref->GetScene()->GetSettings()->SetLobeThreshold(T);
   Pair pair = RenderBoth(ref, 2, seed);
   EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "s = " << s << ", T = " << T;
   std::cout << "FIGURE Specular: s = " << s << ", T = " << T << ": mean specular ref "
@@ -222,8 +223,8 @@ TEST(Stability, StiffAttenuation)
   for (int mode : { vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT, vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION })
   {
     auto ref = Renderer(sphere, SideCamera(), 24);
-    ref->AddIsosurface(Surface(300.0, 0.6, 0.0, 1.0, 8.0, 4.0));
-    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    ref->GetScene()->AddIsosurface(Surface(300.0, 0.6, 0.0, 1.0, 8.0, 4.0));
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
     s->SetSubsurfacePrimarySamples(4);
     s->SetSubsurfaceSecondarySamples(2);
     s->SetAttenuationMode(mode);
@@ -251,8 +252,8 @@ TEST(Stability, TransmittanceStepStudy)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
   auto ref = Renderer(sphere, SideCamera(), 24);
-  ref->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
-  vtkMCVolumeRenderSettings* s = ref->GetSettings();
+  ref->GetScene()->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
   s->SetSubsurfacePrimarySamples(4);
   s->SetSubsurfaceSecondarySamples(2);
   s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
@@ -264,7 +265,7 @@ TEST(Stability, TransmittanceStepStudy)
   s->SetAttenuationUnitDistance(4.0);
   s->SetBisectionSteps(16);
   s->SetSeed(5);
-  ref->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
+  ref->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
   std::vector<double> steps, errors;
   for (double step : { 1.0, 0.5, 0.25, 0.125 })
   {
@@ -312,8 +313,8 @@ TEST(Stability, ThinShells)
   for (double step : { 0.5, 0.1 })
   {
     auto ref = Renderer(shell, SideCamera(60.0), 32);
-    ref->AddIsosurface(Surface(0.5));
-    ref->GetSettings()->SetStepFactor(step);
+    ref->GetScene()->AddIsosurface(Surface(0.5));
+    ref->GetScene()->GetSettings()->SetStepFactor(step);
     Pair pair = RenderBoth(ref, 1, 0);
     ASSERT_TRUE(pair.GPU);
     long refHits = 0, gpuMisses = 0, falseHits = 0;
@@ -345,8 +346,8 @@ TEST(Stability, Plateaus)
     return std::max({ std::abs(x), std::abs(y), std::abs(z) }) <= 6.5 ? 100.0 : 0.0;
   });
   auto ref = Renderer(box, SideCamera(60.0), 24);
-  ref->AddIsosurface(Surface(100.0, 0.7));
-  ref->GetSettings()->SetDiffuseSamples(4);
+  ref->GetScene()->AddIsosurface(Surface(100.0, 0.7));
+  ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
   Pair plateau = RenderBoth(ref, 1, 14);
   const auto hit = HitDifference(plateau.Reference, plateau.GPU, 1.0);
   std::cout << "FIGURE Plateaus: isovalue on a plateau: " << HitCount(plateau.Reference)
@@ -357,8 +358,8 @@ TEST(Stability, Plateaus)
 
   auto uniform = Phantom(vtkMCVolumePhantomSource::UNIFORM, 8);
   auto flat = Renderer(uniform, SideCamera(30.0), 24);
-  flat->AddIsosurface(Surface(1.0, 0.7));
-  flat->GetSettings()->SetDiffuseSamples(4);
+  flat->GetScene()->AddIsosurface(Surface(1.0, 0.7));
+  flat->GetScene()->GetSettings()->SetDiffuseSamples(4);
   Pair zero = RenderBoth(flat, 1, 15);
   ASSERT_TRUE(zero.GPU);
   long flagged[2] = { 0, 0 };
@@ -382,9 +383,9 @@ TEST(Stability, GrazingView)
   auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 32);
   auto camera = Camera({ 0.0, -15.0, 0.02 }, { 0.0, 0.0, 0.0 }, { 0, 0, 1 }, 0.3);
   auto ref = Renderer(plane, camera, 32);
-  ref->AddIsosurface(Surface(0.0, 0.7, 0.3, 0.0, 16.0));
-  ref->GetSettings()->SetDiffuseSamples(4);
-  ref->GetSettings()->SetSpecularSamples(4);
+  ref->GetScene()->AddIsosurface(Surface(0.0, 0.7, 0.3, 0.0, 16.0));
+  ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
+  ref->GetScene()->GetSettings()->SetSpecularSamples(4);
   Pair pair = RenderBoth(ref, 1, 16);
   const auto hit = HitDifference(pair.Reference, pair.GPU, 1.0);
   double farthest = 0.0;
@@ -418,9 +419,9 @@ TEST(Stability, TotalInternalReflection)
     auto ref = Renderer(sphere, camera, 24);
     auto surface = Surface(300.0, 0.6, 0.1, 0.8, 16.0, 8.0);
     surface->SetIndexOfRefraction(ior);
-    ref->AddIsosurface(surface);
-    ref->GetSettings()->SetSubsurfacePrimarySamples(4);
-    ref->GetSettings()->SetSubsurfaceSecondarySamples(2);
+    ref->GetScene()->AddIsosurface(surface);
+    ref->GetScene()->GetSettings()->SetSubsurfacePrimarySamples(4);
+    ref->GetScene()->GetSettings()->SetSubsurfaceSecondarySamples(2);
     Pair pair = RenderBoth(ref, 2, 17);
     const long reflections = pair.Renderer->GetTotalInternalReflectionCount();
     std::cout << "FIGURE TotalInternalReflection: ior " << ior << ": " << HitCount(pair.Reference)
@@ -447,7 +448,7 @@ TEST(Stability, DataMagnitudes)
   vtkMCVolumePhantomSource* source = phantom;
   auto field = [source](double x, double y, double z) { return source->Evaluate(x, y, z); };
   auto baseline = Renderer(phantom, SideCamera(), 24);
-  baseline->AddIsosurface(Surface(500.0, 0.7));
+  baseline->GetScene()->AddIsosurface(Surface(500.0, 0.7));
   baseline->Update();
   struct Case
   {
@@ -468,8 +469,8 @@ TEST(Stability, DataMagnitudes)
     double range[2];
     scalars->GetRange(range);
     auto ref = Renderer(volume, SideCamera(), 24);
-    ref->AddIsosurface(Surface(500.0 * c.Scale + c.Shift, 0.7));
-    ref->GetSettings()->SetDiffuseSamples(4);
+    ref->GetScene()->AddIsosurface(Surface(500.0 * c.Scale + c.Shift, 0.7));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
     Pair pair = RenderBoth(ref, 1, 18);
     ASSERT_TRUE(pair.GPU);
     const auto toBaseline = HitDifference(pair.Reference, baseline->GetOutput(), 1.0);
@@ -494,9 +495,9 @@ TEST(Stability, Grids)
       return 1000.0 * (1.0 - (x * x + y * y + z * z) / 100.0);
     });
     auto ref = Renderer(sphere, SideCamera(50.0), 24);
-    ref->AddIsosurface(Surface(300.0, 0.7));
-    ref->GetSettings()->SetDiffuseSamples(4);
-    ref->GetSettings()->SetAmbientOcclusionRays(4);
+    ref->GetScene()->AddIsosurface(Surface(300.0, 0.7));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
+    ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(4);
     Pair pair = RenderBoth(ref, 1, 19);
     const auto hit = HitDifference(pair.Reference, pair.GPU, 1.0);
     std::cout << "FIGURE Grids: spacing 1:1:10: " << HitCount(pair.Reference) << " hits, GPU vs reference "
@@ -509,8 +510,8 @@ TEST(Stability, Grids)
       return (x > 0) + 2.0 * (y > 0) + 4.0 * (z > 0);
     });
     auto ref = Renderer(cell, SideCamera(30.0), 24);
-    ref->AddIsosurface(Surface(3.5, 0.7));
-    ref->GetSettings()->SetDiffuseSamples(4);
+    ref->GetScene()->AddIsosurface(Surface(3.5, 0.7));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
     Pair pair = RenderBoth(ref, 1, 20);
     const auto hit = HitDifference(pair.Reference, pair.GPU, 10.0);
     std::cout << "FIGURE Grids: 2x2x2: " << HitCount(pair.Reference) << " hits, GPU vs reference "
@@ -523,8 +524,8 @@ TEST(Stability, Grids)
       return std::sin(0.5 * x) * std::cos(0.4 * y) + 0.3 * z;
     });
     auto ref = Renderer(slab, Camera({ 10.0, -40.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0), 24);
-    ref->AddIsosurface(Surface(0.0, 0.7));
-    ref->GetSettings()->SetDiffuseSamples(2);
+    ref->GetScene()->AddIsosurface(Surface(0.0, 0.7));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(2);
     Pair pair = RenderBoth(ref, 1, 21);
     const auto hit = HitDifference(pair.Reference, pair.GPU, 0.05);
     std::cout << "FIGURE Grids: 1024x1024x8: " << HitCount(pair.Reference) << " hits, GPU vs reference "
@@ -535,7 +536,7 @@ TEST(Stability, Grids)
   {
     auto slice = Field({ 8, 8, 1 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double, double) { return x; });
     auto ref = Renderer(slice, SideCamera(30.0), 8);
-    ref->AddIsosurface(Surface(0.0));
+    ref->GetScene()->AddIsosurface(Surface(0.0));
     ErrorMessages errors;
     errors.Watch(ref);
     const std::string& messages = errors.Text;
@@ -572,9 +573,9 @@ TEST(Stability, Cameras)
          Case{ "view angle 179 deg", hollow, Camera({ 0.0, 0.0, 0.0 }, { 0.0, 1.0, 0.0 }, { 0, 0, 1 }, 179.0) } })
   {
     auto ref = Renderer(c.Volume, c.View, 24);
-    ref->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5, 12.0, 3.0));
-    ref->AddIsosurface(Surface(1500.0, 0.9, 0.2));
-    vtkMCVolumeRenderSettings* s = ref->GetSettings();
+    ref->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5, 12.0, 3.0));
+    ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.2));
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
     s->SetDiffuseSamples(2);
     s->SetSpecularSamples(2);
     s->SetAmbientOcclusionRays(8);
@@ -619,17 +620,17 @@ TEST(Stability, BrightSun)
   for (int withSun = 0; withSun < 2; ++withSun)
   {
     auto ref = Renderer(sphere, SideCamera(), 24);
-    ref->AddIsosurface(Surface(500.0, 0.7, 0.2, 0.0, 8.0));
+    ref->GetScene()->AddIsosurface(Surface(500.0, 0.7, 0.2, 0.0, 8.0));
     if (withSun)
     {
-      ASSERT_TRUE(ref->GetEnvironment()->SetEquirectangularMap(map));
+      ASSERT_TRUE(ref->GetScene()->GetEnvironment()->SetEquirectangularMap(map));
     }
     else
     {
-      ref->GetEnvironment()->SetConstantColor(0.5, 0.5, 0.5);
+      ref->GetScene()->GetEnvironment()->SetConstantColor(0.5, 0.5, 0.5);
     }
-    ref->GetSettings()->SetDiffuseSamples(16);
-    ref->GetSettings()->SetSpecularSamples(16);
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(16);
+    ref->GetScene()->GetSettings()->SetSpecularSamples(16);
     Pair pair = RenderBoth(ref, 4, 23);
     error[withSun] = pair.Renderer->GetEstimatedRMSError("composite");
     std::string report;
@@ -649,10 +650,10 @@ TEST(Stability, LongAccumulation)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 16);
   auto ref = Renderer(sphere, Camera({ 0.0, -40.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 3.0), 4);
-  ref->AddIsosurface(Surface(500.0, 0.5));
-  ref->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
-  ref->GetSettings()->SetDiffuseSamples(100);
-  ref->GetSettings()->SetSeed(9);
+  ref->GetScene()->AddIsosurface(Surface(500.0, 0.5));
+  ref->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
+  ref->GetScene()->GetSettings()->SetDiffuseSamples(100);
+  ref->GetScene()->GetSettings()->SetSeed(9);
   Pair pair = RenderBoth(ref, 1000, 9);
   ASSERT_TRUE(pair.GPU);
   vtkDataArray* a = Layer(pair.Reference, "beauty.diffuse");

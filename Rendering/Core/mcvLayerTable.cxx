@@ -1,0 +1,139 @@
+#include "mcvLayerTable.h"
+
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+
+#include <cstring>
+
+namespace mcv
+{
+namespace
+{
+const char* const kStepNames[] = { "first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss",
+  "composite" };
+
+const std::array<LayerInfo, kLayerCount> kLayers = { {
+  { Layer::HitPosition, "hit.position", "XYZ", 0.0f, false, false, 0, Step::FirstHit,
+    "world position of the first hit; 0 on a miss" },
+  { Layer::HitNormal, "hit.normal", "XYZ", 0.0f, false, false, 0, Step::FirstHit,
+    "shading normal g/|g| turned towards the viewer (eq 8)" },
+  { Layer::HitGradient, "hit.gradient", "Y", 0.0f, false, false, 0, Step::FirstHit,
+    "signed |g| (data units per world unit), negative when turned; 0 flags a zero gradient" },
+  { Layer::HitDepth, "hit.depth", "Z", kMissDepth, false, false, 0, Step::FirstHit,
+    "camera-space depth; 1e10 on a miss" },
+  { Layer::HitSurface, "hit.surface", "Y", -1.0f, false, false, 0, Step::FirstHit,
+    "surface index k, -1 on a miss" },
+  { Layer::Albedo, "albedo", "RGB", 0.0f, false, false, 0, Step::FirstHit,
+    "kd + ks of the first surface hit (a denoiser's guide); 0 on a miss" },
+  { Layer::BeautyDiffuse, "beauty.diffuse", "RGB", 0.0f, true, true, 3, Step::BeautyDiffuse,
+    "unshadowed diffuse environment lighting of the first hit" },
+  { Layer::BeautySpecular, "beauty.specular", "RGB", 0.0f, true, true, 3, Step::BeautySpecular,
+    "unshadowed specular environment lighting of the first hit" },
+  { Layer::BeautyFresnel, "beauty.fresnel", "Y", 0.0f, false, false, 0, Step::Composite,
+    "Schlick Fresnel of the first hit" },
+  { Layer::AmbientOcclusion, "ao", "Y", 1.0f, true, true, 1, Step::AmbientOcclusion,
+    "fraction of hemisphere rays that cross no surface within R; 1 on a miss" },
+  { Layer::BentNormal, "ao.bent", "XYZ", 0.0f, true, false, 3, Step::AmbientOcclusion,
+    "bent normal (normalised mean of the open directions)" },
+  { Layer::Subsurface, "sss", "RGB", 0.0f, true, true, 3, Step::Subsurface,
+    "subsurface scattering (accurate or fast variant)" },
+  { Layer::Composite, "composite", "RGBA", 0.0f, true, false, 3, Step::Composite,
+    "w beauty ao + (1 - w) sss; misses show the environment" },
+} };
+constexpr const char* kVarianceSuffix = ".var";
+} // namespace
+
+const char* StepName(Step step)
+{
+  return kStepNames[static_cast<int>(step)];
+}
+
+const std::array<LayerInfo, kLayerCount>& Layers()
+{
+  return kLayers;
+}
+
+const LayerInfo& Info(Layer layer)
+{
+  return kLayers[static_cast<int>(layer)];
+}
+
+std::string VarianceName(Layer layer)
+{
+  return std::string(Name(layer)) + kVarianceSuffix;
+}
+
+std::string SamplesName(Layer layer)
+{
+  return std::string(Name(layer)) + ".samples";
+}
+
+const LayerInfo* Find(const std::string& arrayName, bool* isVariance)
+{
+  for (const LayerInfo& info : kLayers)
+  {
+    const bool variance = info.MonteCarlo && arrayName == std::string(info.Name) + kVarianceSuffix;
+    if (arrayName == info.Name || variance)
+    {
+      if (isVariance)
+      {
+        *isVariance = variance;
+      }
+      return &info;
+    }
+  }
+  return nullptr;
+}
+
+bool Written(Layer layer, const StepSet& steps)
+{
+  // The composite's variance exists only when some Monte-Carlo step ran; its value always.
+  return steps[Info(layer).WrittenBy];
+}
+
+LayerImage MakeLayerImage(vtkImageData* image, int width, int height, const StepSet& steps,
+  const std::array<int, kLayerCount>& samplesPerIteration, int iterations)
+{
+  LayerImage out;
+  out.Image = image;
+  image->Initialize();
+  image->SetExtent(0, width - 1, 0, height - 1, 0, 0);
+  const vtkIdType pixels = static_cast<vtkIdType>(width) * height;
+  vtkPointData* pd = image->GetPointData();
+  auto add = [&](const std::string& name, int components, float fill) {
+    vtkNew<vtkFloatArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(pixels);
+    a->Fill(fill);
+    pd->AddArray(a);
+    return a.GetPointer();
+  };
+  for (const LayerInfo& info : kLayers)
+  {
+    const int i = static_cast<int>(info.Id);
+    if (!Written(info.Id, steps))
+    {
+      continue;
+    }
+    out.Value[i] = add(info.Name, Components(info.Id), info.Miss);
+    if (info.MonteCarlo && (info.Id != Layer::Composite || steps.AnyMonteCarlo()))
+    {
+      out.Variance[i] = add(VarianceName(info.Id), info.VarianceComponents, 0.0f);
+    }
+    if (info.CountsSamples)
+    {
+      vtkNew<vtkIntArray> count;
+      count->SetName(SamplesName(info.Id).c_str());
+      count->InsertNextValue(samplesPerIteration[i] * iterations);
+      image->GetFieldData()->AddArray(count);
+    }
+  }
+  pd->SetActiveScalars(Name(Layer::Composite));
+  return out;
+}
+} // namespace mcv

@@ -1,0 +1,100 @@
+// mcvSceneSnapshot.h -- what both renderers decide before any work, computed once: the scene
+// checks (DESIGN 1.1-1.2: 1 to 4 valid isosurfaces with isovalues inside the data range, valid
+// settings, an environment), the plan of passes (DESIGN 1.9), the camera frame, and one flat
+// snapshot of the scene (materials in one float encoding, isovalues, sample counts, offsets) that
+// both backends consume. Internal; not wrapped.
+#ifndef mcvSceneSnapshot_h
+#define mcvSceneSnapshot_h
+
+#include "MCVolumeRenderingCoreModule.h"
+#include "mcvLayerTable.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+class vtkCamera;
+class vtkMCVolumeScene;
+
+namespace mcv
+{
+constexpr int kMaxSurfaces = 4;
+// Secondary rays start this far (in units of the smallest spacing) beyond the point they leave,
+// so that the crossing they start on is not found again (the GPU adds its bisection's error).
+constexpr double kRayOffsetVoxels = 1e-3;
+// A gradient below this fraction of the data range per voxel is numerically flat (eq 8 flags it).
+constexpr double kMinGradientRelative = 1e-9;
+
+// False with the reason in `why`, naming the surface, setting or missing environment. `range` may
+// be null to skip the isovalue check (before the volume is known).
+MCVOLUMERENDERINGCORE_EXPORT bool CheckScene(vtkMCVolumeScene* scene, const double* range, std::string& why);
+
+// The plan: which steps run and why each one runs or is left out (DESIGN 1.9).
+struct PassPlan
+{
+  struct Decision
+  {
+    Step Which;
+    bool Runs;
+    std::string Reason;
+  };
+  std::vector<Decision> Decisions;
+  StepSet Runs; // the steps that run; every layer they write is in the output
+  std::string Text() const; // "<pass>: runs (reason)" or "<pass>: left out (reason)" lines
+  std::string JSON() const; // [{"pass", "runs", "reason"}, ...]
+};
+
+// The camera as both renderers cast their pixel-centre rays: an orthonormal frame, the half
+// height of the image plane at unit distance (tan(angle / 2)) or the parallel scale.
+struct CameraFrame
+{
+  glm::dvec3 Eye{ 0.0 }, Forward{ 0.0, 0.0, -1.0 }, Right{ 1.0, 0.0, 0.0 }, Up{ 0.0, 1.0, 0.0 };
+  double HalfHeight = 1.0;
+  bool Parallel = false;
+};
+
+// False with the reason when the camera cannot make rays: a view-up along the view direction,
+// a view angle outside (0, 180) degrees, or a parallel scale <= 0.
+MCVOLUMERENDERINGCORE_EXPORT bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why);
+
+// One surface's material in the one encoding both renderers use: float, exponents beyond float
+// range clamped to the largest float (a mirror lobe in the shared model, on either side).
+struct Material
+{
+  glm::vec3 Kd{ 0.0f }, Ks{ 0.0f }, Kt{ 0.0f };
+  float S = 0.0f, Q = 0.0f, Ior = 1.0f, F0 = 0.0f, Opacity = 1.0f, GradientScale = 0.0f;
+  bool Transmissive = false;
+};
+
+// Everything a backend reads of the scene, for one render.
+struct SceneSnapshot
+{
+  int SurfaceCount = 0;
+  std::array<double, kMaxSurfaces> Isovalues{};
+  std::array<Material, kMaxSurfaces> Materials{};
+  PassPlan Plan;
+  int Estimator = 1;           // MCV_ESTIMATOR_PAPER or MCV_ESTIMATOR_UNBIASED
+  float LobeThreshold = 0.1f;  // T of eq 4
+  unsigned Seed = 0;
+  bool DirectionTable = false; // the paper's pre-computed directions
+  int DiffuseSamples = 0, SpecularSamples = 0, AORays = 0, SubsurfacePrimary = 0, SubsurfaceSecondary = 1;
+  double AOStep = 0.0, AORadius = 0.0; // world units
+  bool FastSubsurface = false, OpacityWeight = false, ShowBackground = true;
+  double MinSpacing = 1.0;
+  double MinGradient = 0.0; // |g| at or below which the normal is flagged (eq 8)
+  double RayOffset = 0.0;   // of secondary rays, world units (exact crossings)
+  // Samples each iteration adds to a layer's count (MakeLayerImage), indexed by Layer.
+  std::array<int, kLayerCount> SamplesPerIteration{};
+};
+
+// Checks the scene against the volume (data range, smallest spacing) and fills `snapshot`; the
+// plan's first-hit line is `firstHit`, and `firstHitOnly` leaves every Monte-Carlo step out.
+// False with the reason when the scene cannot be rendered.
+MCVOLUMERENDERINGCORE_EXPORT bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2],
+  double minSpacing, const std::string& firstHit, bool firstHitOnly, SceneSnapshot& snapshot,
+  std::string& why);
+} // namespace mcv
+
+#endif

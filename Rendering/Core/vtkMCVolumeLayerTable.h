@@ -1,0 +1,48 @@
+/**
+ * @class vtkMCVolumeLayerTable
+ * @brief The layers both renderers write (DESIGN 1.8), for Python and other wrapped callers.
+ *
+ * Each layer's name, EXR channels, whether it is a Monte-Carlo estimate with a variance layer,
+ * and the plan step that writes it, read from the one table (mcvLayerTable.h) that the renderers,
+ * the EXR writer and reader, and the comparison use. Every method is static.
+ */
+#ifndef vtkMCVolumeLayerTable_h
+#define vtkMCVolumeLayerTable_h
+
+#include "MCVolumeRenderingCoreModule.h"
+#include "vtkObject.h"
+
+#include <string>
+
+class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeLayerTable : public vtkObject
+{
+public:
+  static vtkMCVolumeLayerTable* New();
+  vtkTypeMacro(vtkMCVolumeLayerTable, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Number of layers in the table.
+  static int GetNumberOfLayers();
+  /// Name of layer i, in [0, GetNumberOfLayers()); empty outside.
+  static std::string GetLayerName(int i);
+  /// Channel letters of a layer ("XYZ", "RGB", "Y", "Z", "RGBA"); empty for an unknown name.
+  static std::string GetChannels(const std::string& layer);
+  /// Whether a layer is a Monte-Carlo estimate (it has a variance layer).
+  static bool IsMonteCarlo(const std::string& layer);
+  /// The variance layer of a Monte-Carlo layer ("ao" -> "ao.var"); empty otherwise.
+  static std::string GetVarianceName(const std::string& layer);
+  /// The plan step that writes a layer ("first-hit", "beauty.diffuse", ...); empty if unknown.
+  static std::string GetStep(const std::string& layer);
+  /// What a layer holds, one line (as the README's table says).
+  static std::string GetMeaning(const std::string& layer);
+
+protected:
+  vtkMCVolumeLayerTable() = default;
+  ~vtkMCVolumeLayerTable() override = default;
+
+private:
+  vtkMCVolumeLayerTable(const vtkMCVolumeLayerTable&) = delete;
+  void operator=(const vtkMCVolumeLayerTable&) = delete;
+};
+
+#endif
