@@ -19,6 +19,7 @@
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -106,7 +107,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   std::vector<PixelHit> Hits;
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
   std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
-  std::map<std::string, double> PassTimes;
+  vtkMCVolumeRenderStatistics* Statistics = nullptr;
 
   int Width = 0, Height = 0;
   const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
@@ -200,7 +201,7 @@ void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
     });
     this->Self->UpdateProgress(progressBase + progressSpan * y1 / H);
   }
-  this->PassTimes[pass] += std::chrono::duration<double>(Clock::now() - start).count();
+  this->Statistics->AddPassTime(pass, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) const
@@ -444,6 +445,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
 
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
   : Scene(vtkSmartPointer<vtkMCVolumeScene>::New())
+  , Statistics(vtkSmartPointer<vtkMCVolumeRenderStatistics>::New())
   , Impl(new Internals)
 {
   this->SetNumberOfInputPorts(1);
@@ -490,15 +492,9 @@ vtkMTimeType vtkMCVolumeReferenceRenderer::GetMTime()
   return t;
 }
 
-double vtkMCVolumeReferenceRenderer::GetPassTime(const char* pass)
+vtkMCVolumeRenderStatistics* vtkMCVolumeReferenceRenderer::GetStatistics()
 {
-  auto it = this->Impl->PassTimes.find(pass ? pass : "");
-  return it == this->Impl->PassTimes.end() ? 0.0 : it->second;
-}
-
-double vtkMCVolumeReferenceRenderer::GetEstimatedRMSError(const char* layer)
-{
-  return mcv::EstimatedRMSError(this->GetOutput(), layer);
+  return this->Statistics;
 }
 
 int vtkMCVolumeReferenceRenderer::FillInputPortInformation(int, vtkInformation* info)
@@ -614,7 +610,8 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   I.UseEmbree = this->UseEmbree;
   I.Reflections = 0;
   this->PlanDescription = I.Snap.Plan.Text();
-  this->PlanJSON = I.Snap.Plan.JSON();
+  this->Statistics->SetPlanDescription(this->PlanDescription);
+  this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
   return true;
 }
 
@@ -807,62 +804,52 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
   Internals& I = *this->Impl;
   const auto start = Clock::now();
   const mcv::LayerImage out = mcv::MakeLayerImage(output, I.Width, I.Height, I.Snap.Plan.Runs,
-    I.Snap.SamplesPerIteration, this->IterationsRendered);
+    I.Snap.SamplesPerIteration, this->Statistics->GetIterations());
   I.WriteFirstHitLayers(out);
   I.WriteBeautyLayers(out);
   I.WriteAmbientOcclusionLayers(out);
   I.WriteSubsurfaceLayers(out);
   I.WriteCompositeLayers(out);
-  I.PassTimes["composite"] = std::chrono::duration<double>(Clock::now() - start).count();
+  this->Statistics->AddPassTime("composite", std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)
 {
   Internals& I = *this->Impl;
   vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
-  const bool anyMC = I.Snap.Plan.Runs.AnyMonteCarlo();
-  mcv::ProgressiveSchedule schedule(settings);
   const double budget = settings->GetTimeBudget();
   const int planned = budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
-  const auto mcStart = Clock::now();
-  auto seconds = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
-  int it = 0;
-  for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); anyMC && batch > 0;)
-  {
-    for (const int end = it + batch; it < end; ++it)
+  const auto start = Clock::now();
+  auto elapsed = [&] { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto iterate = [&](int it) {
+    // Progress runs by iteration when their number is known, by time under a budget.
+    const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
+    const double span = planned > 0 ? 0.85 / planned : 0.0;
+    if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
     {
-      // Progress runs by iteration when their number is known, by time under a budget.
-      const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
-      const double span = planned > 0 ? 0.85 / planned : 0.0;
-      if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
-      {
-        I.RenderBeauty(it, base, span / 3);
-      }
-      if (I.Runs(mcv::Step::AmbientOcclusion))
-      {
-        I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
-      }
-      if (I.Runs(mcv::Step::Subsurface))
-      {
-        I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
-      }
-      this->IterationsRendered = it + 1;
+      I.RenderBeauty(it, base, span / 3);
     }
-    const double elapsed = secondsBefore + seconds(mcStart);
+    if (I.Runs(mcv::Step::AmbientOcclusion))
+    {
+      I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
+    }
+    if (I.Runs(mcv::Step::Subsurface))
+    {
+      I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+    }
+    this->Statistics->SetIterations(it + 1);
     if (budget > 0.0)
     {
-      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed / budget));
+      this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed() / budget));
     }
-    double estimate = -1.0;
-    if (schedule.WantsError())
-    {
-      // The estimate the user gets afterwards, from the layers themselves.
-      this->WriteLayers(output);
-      estimate = mcv::EstimatedRMSError(output, mcv::Name(mcv::Layer::Composite));
-    }
-    batch = schedule.NextBatch(it, elapsed, seconds(mcStart) / it, estimate);
-  }
-  this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
+  };
+  auto estimate = [&] {
+    this->WriteLayers(output);
+    return mcv::EstimatedRMSError(output, mcv::Name(mcv::Layer::Composite));
+  };
+  std::string reason;
+  mcv::RunProgressive(settings, 0, I.Snap.Plan.Runs.AnyMonteCarlo(), iterate, estimate, elapsed, reason);
+  this->Statistics->SetStopReason(reason);
 }
 
 int vtkMCVolumeReferenceRenderer::RequestData(
@@ -872,8 +859,9 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   Internals& I = *this->Impl;
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkImageData* output = vtkImageData::GetData(outputVector);
-  I.PassTimes.clear();
-  this->IterationsRendered = 0;
+  this->Statistics->Reset();
+  this->Statistics->SetRenderer("reference");
+  I.Statistics = this->Statistics;
   if (!this->Prepare(input))
   {
     return 0;
@@ -894,13 +882,6 @@ int vtkMCVolumeReferenceRenderer::RequestData(
     vtkErrorMacro(<< why);
     return 0;
   }
-  this->HitPixels = 0;
-  this->FlaggedPixels = 0;
-  for (const PixelHit& h : I.Hits)
-  {
-    this->HitPixels += h.Hit;
-    this->FlaggedPixels += h.Hit && h.Gradient == 0.0f;
-  }
   auto resetIf = [&](bool on, std::vector<Accumulator>& acc) { acc.assign(on ? pixels : 0, Accumulator()); };
   resetIf(I.Runs(mcv::Step::BeautyDiffuse), I.Diffuse);
   resetIf(I.Runs(mcv::Step::BeautySpecular), I.Specular);
@@ -909,9 +890,10 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
 
   this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());
-  this->TotalInternalReflections = I.Reflections;
+  this->Statistics->SetTotalInternalReflectionCount(I.Reflections);
   this->WriteLayers(output);
-  this->RenderTime = std::chrono::duration<double>(Clock::now() - renderStart).count();
+  this->Statistics->MeasureLayers(output);
+  this->Statistics->SetRenderTime(std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -923,6 +905,6 @@ void vtkMCVolumeReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VolumeMatrix: " << this->VolumeMatrix.GetPointer() << "\n";
   os << indent << "UseEmbree: " << this->UseEmbree << "\n";
   os << indent << "FirstHitOnly: " << this->FirstHitOnly << "\n";
-  os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";
-  os << indent << "RenderTime: " << this->RenderTime << "\n";
+  os << indent << "Statistics:\n";
+  this->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

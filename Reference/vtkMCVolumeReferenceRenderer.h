@@ -22,7 +22,7 @@
  *
  * Each Monte-Carlo layer X also has `X.var`, the per-pixel variance of its mean (Welford), and
  * its sample count per pixel in the output's field data (`X.samples`). Layers of passes that the
- * plan leaves out (DESIGN 1.9) are not produced; GetPlanDescription() says why.
+ * plan leaves out (DESIGN 1.9) are not produced; the statistics' plan says why.
  *
  * First hits are exact crossings of the trilinear interpolant (cell-wise cubic roots in double);
  * Embree visits only bricks of cells that can hold an isovalue. Random numbers are the shared
@@ -45,6 +45,7 @@
 #include <vector>
 
 class vtkMatrix4x4;
+class vtkMCVolumeRenderStatistics;
 class vtkMCVolumeScene;
 
 class MCVOLUMEREFERENCE_EXPORT vtkMCVolumeReferenceRenderer : public vtkImageAlgorithm
@@ -92,23 +93,12 @@ public:
   /// and input, as the subsurface pass computes it. Negative on error. For tests and tools.
   double ComputeOpticalDepth(const double a[3], const double b[3]);
 
+  /// Figures of the last render: iterations and stop reason, plan, seconds per pass, hit and
+  /// flagged pixels, total internal reflections, estimated errors (the mapper's record).
+  vtkMCVolumeRenderStatistics* GetStatistics();
+
   ///@{
-  /// Figures of the last render.
-  int GetIterationsRendered() { return this->IterationsRendered; }
-  /// Why the progressive iterations stopped: "iterations", "time budget", "target error".
-  const char* GetStopReason() { return this->StopReason.c_str(); }
-  double GetRenderTime() { return this->RenderTime; }
-  /// Seconds spent in a pass: "first-hit", "beauty", "ao", "sss", "composite".
-  double GetPassTime(const char* pass);
-  /// One line per pass: "<pass>: run (...)" or "<pass>: left out (reason)".
-  const char* GetPlanDescription() { return this->PlanDescription.c_str(); }
-  /// Plan as JSON array of {"pass", "runs", "reason"} objects.
-  const char* GetPlanJSON() { return this->PlanJSON.c_str(); }
-  /// Estimated RMS error of a Monte-Carlo layer's pixels, sqrt(mean of X.var), over hit pixels.
-  double GetEstimatedRMSError(const char* layer);
-  vtkIdType GetHitPixelCount() { return this->HitPixels; }
-  vtkIdType GetFlaggedPixelCount() { return this->FlaggedPixels; }
-  vtkIdType GetTotalInternalReflectionCount() { return this->TotalInternalReflections; }
+  /// Bricks of the Embree grid that can hold an isovalue, and all bricks, of the last render.
   long GetActiveBrickCount() { return this->ActiveBricks; }
   long GetBrickCount() { return this->TotalBricks; }
   ///@}
@@ -139,14 +129,8 @@ protected:
   bool UseEmbree = true;
   bool FirstHitOnly = false;
 
-  int IterationsRendered = 0;
-  std::string StopReason;
-  double RenderTime = 0.0;
+  vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   std::string PlanDescription;
-  std::string PlanJSON;
-  vtkIdType HitPixels = 0;
-  vtkIdType FlaggedPixels = 0;
-  vtkIdType TotalInternalReflections = 0;
   long ActiveBricks = 0;
   long TotalBricks = 0;
 

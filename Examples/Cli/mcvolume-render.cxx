@@ -3,7 +3,7 @@
 // mcvolume.exr (every layer) and mcvolume.png (the tone-mapped composite).
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
-#include "mcvLayerStatistics.h"
+#include "mcvLayerTable.h"
 #include "mcvScene.h"
 #include "mcvShading.h"
 
@@ -22,6 +22,7 @@
 #include "vtkMCVolumePhantomSource.h"
 #include "vtkMCVolumeReferenceRenderer.h"
 #include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
@@ -163,67 +164,6 @@ vtkSmartPointer<vtkRenderWindow> OpenGPUWindow(int width, int height, std::strin
   return window;
 }
 
-// Figures of a layer set that both renderers' reports share: the estimated RMS error of each
-// Monte-Carlo layer, sqrt(mean over hit pixels of its variance, averaged over channels), and the
-// hit and flagged (zero-gradient) pixel counts.
-struct LayerFigures
-{
-  std::map<std::string, double> RMSError;
-  long HitPixels = 0;
-  long FlaggedPixels = 0;
-};
-
-LayerFigures MeasureLayers(vtkImageData* layers)
-{
-  LayerFigures f;
-  vtkPointData* pd = layers->GetPointData();
-  vtkDataArray* surface = pd->GetArray("hit.surface");
-  vtkDataArray* gradient = pd->GetArray("hit.gradient");
-  for (vtkIdType i = 0; surface && i < surface->GetNumberOfTuples(); ++i)
-  {
-    const bool hit = surface->GetTuple1(i) >= 0;
-    f.HitPixels += hit;
-    f.FlaggedPixels += hit && gradient && gradient->GetTuple1(i) == 0.0;
-  }
-  for (const char* layer : { "beauty.diffuse", "beauty.specular", "ao", "sss", "composite" })
-  {
-    const double e = mcv::EstimatedRMSError(layers, layer);
-    if (e >= 0.0)
-    {
-      f.RMSError[layer] = e;
-    }
-  }
-  if (!f.RMSError.count("composite"))
-  {
-    f.RMSError["composite"] = 0.0;
-  }
-  return f;
-}
-
-SurfaceSpec SkinMaterial(double value)
-{
-  SurfaceSpec s;
-  s.Value = value;
-  s.Kd = { 0.85, 0.62, 0.52 };
-  s.Ks = { 0.06, 0.06, 0.06 };
-  s.Kt = { 0.9, 0.6, 0.5 };
-  s.S = 12.0;
-  s.Q = 3.0;
-  s.F0 = 0.03;
-  s.Opacity = 0.6;
-  return s;
-}
-
-SurfaceSpec BoneMaterial(double value)
-{
-  SurfaceSpec s;
-  s.Value = value;
-  s.Kd = { 0.9, 0.88, 0.8 };
-  s.Ks = { 0.25, 0.25, 0.25 };
-  s.S = 48.0;
-  return s;
-}
-
 // Writes through a temporary name so that a failure leaves no partial file.
 template <typename WriteFn>
 bool WriteAtomically(const std::string& path, WriteFn write, std::string& why)
@@ -240,7 +180,8 @@ bool WriteAtomically(const std::string& path, WriteFn write, std::string& why)
 
 bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, std::string& why)
 {
-  vtkFloatArray* composite = vtkFloatArray::SafeDownCast(layers->GetPointData()->GetArray("composite"));
+  vtkFloatArray* composite =
+    vtkFloatArray::SafeDownCast(layers->GetPointData()->GetArray(mcv::Name(mcv::Layer::Composite)));
   int dims[3];
   layers->GetDimensions(dims);
   vtkNew<vtkImageData> image;
@@ -273,46 +214,49 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
     },
     why);
 }
-} // namespace
+// What the command line asks for; flags override the scene file.
+struct Options
+{
+  std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator;
+  std::string Output = "mcvolume.exr", Png = "mcvolume.png", ReportPath;
+  std::vector<double> Isovalues;
+  int Spp = 0, Threads = 0;
+  long long Seed = -1;
+  double TimeBudget = 0.0, TargetError = 0.0, Exposure = 1.0;
+  bool Explain = false, Quiet = false;
+};
 
-int main(int argc, char** argv)
+// -1 to go on, else the exit status (help, or 2 for bad arguments).
+int ParseArguments(int argc, char** argv, Options& o)
 {
   CLI::App app{ "mcvolume-render: Monte-Carlo volume raycasting of isosurfaces (Rezk-Salama), "
                 "rendering the paper's layers to one OpenEXR file." };
-  std::string scenePath, input, env, renderer = "auto", preset, size, estimator;
-  std::string output = "mcvolume.exr", png = "mcvolume.png", reportPath;
-  std::vector<double> isovalues;
-  int spp = 0, threads = 0;
-  long long seed = -1;
-  double timeBudget = 0.0, targetError = 0.0, exposure = 1.0;
-  bool explain = false, quiet = false;
-  app.add_option("--scene", scenePath, "Scene description (JSON; keys in the README)");
-  app.add_option("--input", input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
-  app.add_option("--iso", isovalues, "Isovalue(s); replaces the scene's surface values")->expected(1, 4);
-  app.add_option("--env", env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
-  app.add_option("--renderer", renderer, "auto, reference or gpu")
+  app.add_option("--scene", o.ScenePath, "Scene description (JSON; keys in the README)");
+  app.add_option("--input", o.Input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
+  app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")->expected(1, 4);
+  app.add_option("--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
+  app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
     ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
-  app.add_option("--preset", preset, "preview or final (the paper's Table 1)")
+  app.add_option("--preset", o.Preset, "preview or final (the paper's Table 1)")
     ->check(CLI::IsMember({ "preview", "final" }));
-  app.add_option("--spp", spp, "Progressive iterations, each adding the preset's samples")
+  app.add_option("--spp", o.Spp, "Progressive iterations, each adding the preset's samples")
     ->check(CLI::Range(1, 1 << 24));
-  app.add_option("--time-budget", timeBudget, "Render until this many seconds are spent")
+  app.add_option("--time-budget", o.TimeBudget, "Render until this many seconds are spent")
     ->check(CLI::Range(0.0, 1e9));
-  app.add_option("--target-error", targetError,
+  app.add_option("--target-error", o.TargetError,
        "Stop once the composite's estimated RMS error (from the variance) reaches this; "
        "needs --time-budget or --spp as the bound")
     ->check(CLI::Range(0.0, 1e30));
-  app.add_option("--size", size, "Image size WxH");
-  app.add_option("--seed", seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
-  app.add_option("--estimator", estimator, "paper or unbiased")
-    ->check(CLI::IsMember({ "paper", "unbiased" }));
-  app.add_option("--output", output, "OpenEXR file with every layer");
-  app.add_option("--png", png, "Tone-mapped composite (PNG); 'none' to skip");
-  app.add_option("--exposure", exposure, "Exposure of the PNG")->check(CLI::Range(0.0, 1e9));
-  app.add_option("--report", reportPath, "JSON report: plan, samples and time per pass, error estimates");
-  app.add_flag("--explain", explain, "Print the render plan (what runs, what is left out, why) and exit");
-  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 4096));
-  app.add_flag("--quiet", quiet, "No progress bar or summary");
+  app.add_option("--size", o.Size, "Image size WxH");
+  app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
+  app.add_option("--estimator", o.Estimator, "paper or unbiased")->check(CLI::IsMember({ "paper", "unbiased" }));
+  app.add_option("--output", o.Output, "OpenEXR file with every layer");
+  app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
+  app.add_option("--exposure", o.Exposure, "Exposure of the PNG")->check(CLI::Range(0.0, 1e9));
+  app.add_option("--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
+  app.add_flag("--explain", o.Explain, "Print the render plan (what runs, what is left out, why) and exit");
+  app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 4096));
+  app.add_flag("--quiet", o.Quiet, "No progress bar or summary");
   // A flag given twice takes its last value, so a wrapper's defaults can be overridden.
   for (CLI::Option* option : app.get_options())
   {
@@ -327,203 +271,233 @@ int main(int argc, char** argv)
   {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  return -1;
+}
 
-  // ---- scene ---------------------------------------------------------------------------------
-  Scene scene;
-  if (!scenePath.empty())
+// The scene file, its relative paths resolved against its folder.
+bool ReadSceneFile(const std::string& path, Scene& scene, std::string& why)
+{
+  std::ifstream file(path);
+  if (!file)
   {
-    std::ifstream file(scenePath);
-    if (!file)
-    {
-      return Fail(2, "cannot open scene file '" + scenePath + "'");
-    }
-    nlohmann::json document;
-    try
-    {
-      file >> document;
-    }
-    catch (const nlohmann::json::exception& e)
-    {
-      return Fail(2, "scene file '" + scenePath + "' is not valid JSON: " + e.what());
-    }
-    std::string why;
-    if (!mcvcli::ParseScene(document, scene, why))
-    {
-      return Fail(2, scenePath + ": " + why);
-    }
-    // A scene's files are found relative to the scene file, wherever it is run from.
-    const std::filesystem::path sceneDir = std::filesystem::path(scenePath).parent_path();
-    for (std::string* path : { &scene.VolumePath, &scene.EnvironmentPath })
-    {
-      if (!path->empty() && std::filesystem::path(*path).is_relative())
-      {
-        *path = (sceneDir / *path).lexically_normal().string();
-      }
-    }
+    why = "cannot open scene file '" + path + "'";
+    return false;
   }
-  if (!input.empty())
+  nlohmann::json document;
+  try
   {
-    if (input.rfind("phantom:", 0) == 0)
+    file >> document;
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    why = "scene file '" + path + "' is not valid JSON: " + e.what();
+    return false;
+  }
+  if (!mcvcli::ParseScene(document, scene, why))
+  {
+    why = path + ": " + why;
+    return false;
+  }
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (std::string* p : { &scene.VolumePath, &scene.EnvironmentPath })
+  {
+    if (!p->empty() && std::filesystem::path(*p).is_relative())
     {
-      scene.VolumePath.clear();
-      scene.Phantom = input.substr(8);
-      vtkNew<vtkMCVolumePhantomSource> probe;
-      if (!probe->SetPhantomByName(scene.Phantom.c_str()) || scene.Phantom == "uniform")
-      {
-        return Fail(2, "unknown phantom '" + scene.Phantom +
-            "' (sphere, skin-and-bone, trilinear, plane, corner)");
-      }
-    }
-    else
-    {
-      scene.VolumePath = input;
+      *p = (folder / *p).lexically_normal().string();
     }
   }
-  if (!preset.empty())
-  {
-    scene.Preset = preset;
-  }
-  if (!estimator.empty())
-  {
-    scene.Estimator = estimator;
-  }
-  if (seed >= 0)
-  {
-    scene.Seed = static_cast<unsigned>(seed);
-  }
-  if (spp > 0)
-  {
-    scene.Iterations = spp;
-  }
-  if (targetError > 0.0 && timeBudget <= 0.0 && spp <= 0)
-  {
-    return Fail(2, "--target-error needs a bound: give --time-budget S or --spp N as well");
-  }
-  if (!size.empty() && !mcvcli::ParseSize(size, scene.Width, scene.Height))
-  {
-    return Fail(2, "--size must be WxH with each side in [1, 16384], got '" + size + "'");
-  }
-  if (!env.empty())
-  {
-    if (env == "sky")
-    {
-      scene.EnvironmentKind = "sky";
-    }
-    else if (env.rfind("color:", 0) == 0)
-    {
-      double r, g, b;
-      if (std::sscanf(env.c_str() + 6, "%lf,%lf,%lf", &r, &g, &b) != 3 || r < 0 || g < 0 || b < 0)
-      {
-        return Fail(2, "--env color:R,G,B needs three non-negative numbers");
-      }
-      scene.EnvironmentKind = "color";
-      scene.EnvironmentColor = { r, g, b };
-    }
-    else
-    {
-      scene.EnvironmentKind = "file";
-      scene.EnvironmentPath = env;
-    }
-  }
-  std::string why;
-  if (!Writable(output, why) || (png != "none" && !Writable(png, why)) ||
-    (!reportPath.empty() && !Writable(reportPath, why)))
-  {
-    return Fail(2, why);
-  }
+  return true;
+}
 
-  // ---- volume --------------------------------------------------------------------------------
-  vtkSmartPointer<vtkImageData> volume;
-  std::string volumeName;
+bool OverrideInput(const std::string& input, Scene& scene, std::string& why)
+{
+  if (input.rfind("phantom:", 0) != 0)
+  {
+    scene.VolumePath = input;
+    return true;
+  }
+  scene.VolumePath.clear();
+  scene.Phantom = input.substr(8);
+  vtkNew<vtkMCVolumePhantomSource> probe;
+  if (!probe->SetPhantomByName(scene.Phantom.c_str()) || scene.Phantom == "uniform")
+  {
+    why = "unknown phantom '" + scene.Phantom + "' (sphere, skin-and-bone, trilinear, plane, corner)";
+    return false;
+  }
+  return true;
+}
+
+bool OverrideEnvironment(const std::string& env, Scene& scene, std::string& why)
+{
+  if (env == "sky")
+  {
+    scene.EnvironmentKind = "sky";
+  }
+  else if (env.rfind("color:", 0) == 0)
+  {
+    double r, g, b;
+    if (std::sscanf(env.c_str() + 6, "%lf,%lf,%lf", &r, &g, &b) != 3 || r < 0 || g < 0 || b < 0)
+    {
+      why = "--env color:R,G,B needs three non-negative numbers";
+      return false;
+    }
+    scene.EnvironmentKind = "color";
+    scene.EnvironmentColor = { r, g, b };
+  }
+  else
+  {
+    scene.EnvironmentKind = "file";
+    scene.EnvironmentPath = env;
+  }
+  return true;
+}
+
+// The scene file with the flags on top, and the outputs checked writable, before any work.
+bool LoadScene(const Options& o, Scene& scene, std::string& why)
+{
+  if ((!o.ScenePath.empty() && !ReadSceneFile(o.ScenePath, scene, why)) ||
+    (!o.Input.empty() && !OverrideInput(o.Input, scene, why)) ||
+    (!o.Env.empty() && !OverrideEnvironment(o.Env, scene, why)))
+  {
+    return false;
+  }
+  scene.Preset = o.Preset.empty() ? scene.Preset : o.Preset;
+  scene.Estimator = o.Estimator.empty() ? scene.Estimator : o.Estimator;
+  scene.Seed = o.Seed >= 0 ? static_cast<unsigned>(o.Seed) : scene.Seed;
+  scene.Iterations = o.Spp > 0 ? o.Spp : scene.Iterations;
+  if (o.TargetError > 0.0 && o.TimeBudget <= 0.0 && o.Spp <= 0)
+  {
+    why = "--target-error needs a bound: give --time-budget S or --spp N as well";
+    return false;
+  }
+  if (!o.Size.empty() && !mcvcli::ParseSize(o.Size, scene.Width, scene.Height))
+  {
+    why = "--size must be WxH with each side in [1, 16384], got '" + o.Size + "'";
+    return false;
+  }
+  return Writable(o.Output, why) && (o.Png == "none" || Writable(o.Png, why)) &&
+    (o.ReportPath.empty() || Writable(o.ReportPath, why));
+}
+
+bool LoadVolume(const Scene& scene, vtkSmartPointer<vtkImageData>& volume, std::string& name, std::string& why)
+{
   if (!scene.VolumePath.empty())
   {
     vtkNew<vtkMCVolumeScanReader> reader;
     reader->SetFileName(scene.VolumePath.c_str());
     if (!reader->Read())
     {
-      return Fail(2, reader->GetErrorMessage());
+      why = reader->GetErrorMessage();
+      return false;
     }
     volume = reader->GetOutput();
-    volumeName = scene.VolumePath;
+    name = scene.VolumePath;
+    return true;
+  }
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  phantom->SetPhantomByName(scene.Phantom.c_str());
+  phantom->SetDimensions(scene.PhantomDimensions.data());
+  phantom->SetSpacing(scene.PhantomSpacing.data());
+  phantom->Update();
+  volume = phantom->GetOutput();
+  name = "phantom:" + scene.Phantom;
+  return true;
+}
+
+vtkSmartPointer<vtkMCVolumeIsosurface> MakeSurface(const SurfaceSpec& s)
+{
+  auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
+  iso->SetValue(s.Value);
+  iso->SetDiffuse(s.Kd.data());
+  iso->SetSpecular(s.Ks.data());
+  iso->SetTransmission(s.Kt.data());
+  iso->SetSpecularExponent(s.S);
+  iso->SetTransmissionExponent(s.Q);
+  iso->SetIndexOfRefraction(s.Ior);
+  iso->SetFresnelF0(s.F0);
+  iso->SetOpacity(s.Opacity);
+  iso->SetSpecularExponentGradientScale(s.SGradientScale);
+  return iso;
+}
+
+vtkSmartPointer<vtkMCVolumeIsosurface> MakePreset(int preset, double value)
+{
+  auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
+  iso->ApplyPreset(preset);
+  iso->SetValue(value);
+  return iso;
+}
+
+// The scene's surfaces; --iso replaces their values, taking the scene's materials where it has
+// them, else skin for the outer of several surfaces and bone for the others. Without any, the
+// phantom's own (skin 500 + bone 1500 on the built-in scene).
+bool AddSurfaces(const Scene& scene, const Options& o, vtkMCVolumeScene* out, std::string& why)
+{
+  const int skin = vtkMCVolumeIsosurface::PRESET_SKIN, bone = vtkMCVolumeIsosurface::PRESET_BONE;
+  const size_t count = o.Isovalues.empty() ? scene.Surfaces.size() : o.Isovalues.size();
+  if (count > 4)
+  {
+    why = "at most 4 isosurfaces, got " + std::to_string(count);
+    return false;
+  }
+  for (size_t k = 0; k < count; ++k)
+  {
+    const bool fromScene = k < scene.Surfaces.size();
+    auto iso = fromScene ? MakeSurface(scene.Surfaces[k]) : MakePreset(count > 1 && k == 0 ? skin : bone, 0.0);
+    iso->SetValue(o.Isovalues.empty() ? scene.Surfaces[k].Value : o.Isovalues[k]);
+    out->AddIsosurface(iso);
+  }
+  if (count > 0)
+  {
+    return true;
+  }
+  if (!scene.VolumePath.empty())
+  {
+    why = "no isosurfaces: give --iso VALUE or 'isosurfaces' in the scene";
+    return false;
+  }
+  if (scene.Phantom == "skin-and-bone")
+  {
+    out->AddIsosurface(MakePreset(skin, 500.0));
+    out->AddIsosurface(MakePreset(bone, 1500.0));
   }
   else
   {
-    vtkNew<vtkMCVolumePhantomSource> phantom;
-    phantom->SetPhantomByName(scene.Phantom.c_str());
-    phantom->SetDimensions(scene.PhantomDimensions.data());
-    phantom->SetSpacing(scene.PhantomSpacing.data());
-    phantom->Update();
-    volume = phantom->GetOutput();
-    volumeName = "phantom:" + scene.Phantom;
+    out->AddIsosurface(MakePreset(bone, scene.Phantom == "sphere" ? 500.0 : 0.0));
   }
+  return true;
+}
 
-  // ---- surfaces ------------------------------------------------------------------------------
-  std::vector<SurfaceSpec> surfaces = scene.Surfaces;
-  if (!isovalues.empty())
-  {
-    // --iso sets the values; materials come from the scene where it has them, else skin for the
-    // outer of several surfaces and bone for the others (or bone for a single one).
-    std::vector<SurfaceSpec> chosen;
-    for (size_t k = 0; k < isovalues.size(); ++k)
+void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettings* settings)
+{
+  using S = vtkMCVolumeRenderSettings;
+  settings->ApplyPreset(scene.Preset == "final" ? S::PRESET_FINAL : S::PRESET_PREVIEW);
+  auto set = [settings](int value, void (S::*setter)(int)) {
+    if (value >= 0)
     {
-      SurfaceSpec s = k < surfaces.size()
-        ? surfaces[k]
-        : (isovalues.size() > 1 && k == 0 ? SkinMaterial(0) : BoneMaterial(0));
-      s.Value = isovalues[k];
-      chosen.push_back(s);
+      (settings->*setter)(value);
     }
-    surfaces = chosen;
-  }
-  else if (surfaces.empty())
-  {
-    if (!scene.VolumePath.empty())
-    {
-      return Fail(2, "no isosurfaces: give --iso VALUE or 'isosurfaces' in the scene");
-    }
-    if (scene.Phantom == "skin-and-bone")
-    {
-      surfaces = { SkinMaterial(500.0), BoneMaterial(1500.0) };
-    }
-    else
-    {
-      const double mid = scene.Phantom == "sphere" ? 500.0 : 0.0;
-      surfaces = { BoneMaterial(mid) };
-    }
-  }
-  if (surfaces.size() > 4)
-  {
-    return Fail(2, "at most 4 isosurfaces, got " + std::to_string(surfaces.size()));
-  }
-
-  // ---- settings, environment, camera ---------------------------------------------------------
-  vtkNew<vtkMCVolumeRenderSettings> settings;
-  settings->ApplyPreset(scene.Preset == "final" ? vtkMCVolumeRenderSettings::PRESET_FINAL
-                                                : vtkMCVolumeRenderSettings::PRESET_PREVIEW);
-  if (scene.Diffuse >= 0) settings->SetDiffuseSamples(scene.Diffuse);
-  if (scene.Specular >= 0) settings->SetSpecularSamples(scene.Specular);
-  if (scene.AORays >= 0) settings->SetAmbientOcclusionRays(scene.AORays);
-  if (scene.AOSteps >= 0) settings->SetAmbientOcclusionSteps(scene.AOSteps);
-  if (scene.SSSPrimary >= 0) settings->SetSubsurfacePrimarySamples(scene.SSSPrimary);
-  if (scene.SSSSecondary >= 0) settings->SetSubsurfaceSecondarySamples(scene.SSSSecondary);
+  };
+  set(scene.Diffuse, &S::SetDiffuseSamples);
+  set(scene.Specular, &S::SetSpecularSamples);
+  set(scene.AORays, &S::SetAmbientOcclusionRays);
+  set(scene.AOSteps, &S::SetAmbientOcclusionSteps);
+  set(scene.SSSPrimary, &S::SetSubsurfacePrimarySamples);
+  set(scene.SSSSecondary, &S::SetSubsurfaceSecondarySamples);
   settings->SetAmbientOcclusionStepSize(scene.AOStep);
-  settings->SetSubsurfaceMode(scene.SSSMode == "fast" ? vtkMCVolumeRenderSettings::SUBSURFACE_FAST
-                                                      : vtkMCVolumeRenderSettings::SUBSURFACE_ACCURATE);
-  settings->SetCompositeWeight(scene.CompositeWeight == "opacity"
-      ? vtkMCVolumeRenderSettings::WEIGHT_OPACITY
-      : vtkMCVolumeRenderSettings::WEIGHT_FRESNEL);
+  settings->SetSubsurfaceMode(scene.SSSMode == "fast" ? S::SUBSURFACE_FAST : S::SUBSURFACE_ACCURATE);
+  settings->SetCompositeWeight(scene.CompositeWeight == "opacity" ? S::WEIGHT_OPACITY : S::WEIGHT_FRESNEL);
   settings->SetShowBackground(scene.Background);
-  settings->SetRandomDirections(scene.Directions == "table" ? vtkMCVolumeRenderSettings::DIRECTIONS_TABLE
-                                                            : vtkMCVolumeRenderSettings::DIRECTIONS_HASHED);
-  settings->SetEstimator(scene.Estimator == "paper" ? vtkMCVolumeRenderSettings::PAPER
-                                                    : vtkMCVolumeRenderSettings::UNBIASED);
+  settings->SetRandomDirections(scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
+  settings->SetEstimator(scene.Estimator == "paper" ? S::PAPER : S::UNBIASED);
   settings->SetLobeThreshold(scene.LobeThreshold);
   settings->SetStepFactor(scene.StepFactor);
   settings->SetBisectionSteps(scene.Bisection);
   settings->SetSeed(scene.Seed);
   settings->SetIterations(scene.Iterations);
-  settings->SetTimeBudget(timeBudget);
-  settings->SetTargetError(targetError);
-  settings->SetNumberOfThreads(threads);
+  settings->SetTimeBudget(o.TimeBudget);
+  settings->SetTargetError(o.TargetError);
+  settings->SetNumberOfThreads(o.Threads);
   settings->SetTransmittance(scene.Tau);
   settings->SetAttenuationUnitDistance(scene.UnitDistance);
   if (scene.AttenuationFromOpacity)
@@ -534,14 +508,15 @@ int main(int argc, char** argv)
       opacity->AddPoint(p.first, p.second);
     }
     settings->SetScalarOpacity(opacity);
-    settings->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+    settings->SetAttenuationMode(S::ATTENUATION_TRANSFER_FUNCTION);
   }
+}
 
-  vtkNew<vtkMCVolumeEnvironment> environment;
+bool LoadEnvironment(const Scene& scene, vtkMCVolumeEnvironment* environment, std::string& why)
+{
   if (scene.EnvironmentKind == "color")
   {
-    environment->SetConstantColor(scene.EnvironmentColor[0], scene.EnvironmentColor[1],
-      scene.EnvironmentColor[2]);
+    environment->SetConstantColor(scene.EnvironmentColor[0], scene.EnvironmentColor[1], scene.EnvironmentColor[2]);
   }
   else if (scene.EnvironmentKind == "file")
   {
@@ -549,245 +524,287 @@ int main(int argc, char** argv)
     reader->SetFileName(scene.EnvironmentPath.c_str());
     if (!reader->Load(environment))
     {
-      return Fail(2, reader->GetErrorMessage());
+      why = reader->GetErrorMessage();
+      return false;
     }
   }
   environment->SetRotation(scene.EnvironmentRotation);
   environment->SetIntensity(scene.EnvironmentIntensity);
+  return true;
+}
 
-  vtkNew<vtkCamera> camera;
+// The library's framing of the volume, then whatever the scene fixes of the camera.
+void PlaceCamera(const Scene& scene, vtkImageData* volume, vtkMCVolumeScene* out)
+{
+  vtkCamera* camera = out->GetCamera();
+  camera->SetViewAngle(scene.ViewAngle);
+  double bounds[6];
+  volume->GetBounds(bounds);
+  out->FrameBounds(bounds);
+  if (scene.HasFocalPoint)
   {
-    double bounds[6];
-    volume->GetBounds(bounds);
-    const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-      0.5 * (bounds[4] + bounds[5]) };
-    // Scans are mostly air at their corners: frame the sphere around the largest side, not the
-    // whole diagonal.
-    const double radius =
-      0.6 * std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
-    const double* focal = scene.HasFocalPoint ? scene.FocalPoint.data() : center;
-    camera->SetFocalPoint(focal[0], focal[1], focal[2]);
-    camera->SetViewUp(scene.ViewUp[0], scene.ViewUp[1], scene.ViewUp[2]);
-    camera->SetViewAngle(scene.ViewAngle);
-    if (scene.HasPosition)
-    {
-      camera->SetPosition(scene.Position.data());
-    }
-    else
-    {
-      // Frame that sphere from the front-right, slightly above.
-      const double dir[3] = { 0.34, -0.9, 0.27 };
-      const double n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-      const double distance = 1.05 * radius / std::sin(0.5 * scene.ViewAngle * M_PI / 180.0);
-      camera->SetPosition(focal[0] + distance * dir[0] / n, focal[1] + distance * dir[1] / n,
-        focal[2] + distance * dir[2] / n);
-    }
-    if (scene.ParallelScale > 0.0)
-    {
-      camera->ParallelProjectionOn();
-      camera->SetParallelScale(scene.ParallelScale);
-    }
+    // Framed around the given focal point: the same offset from it.
+    const double* f = camera->GetFocalPoint();
+    const double* p = camera->GetPosition();
+    const double offset[3] = { p[0] - f[0], p[1] - f[1], p[2] - f[2] };
+    camera->SetFocalPoint(scene.FocalPoint.data());
+    camera->SetPosition(scene.FocalPoint[0] + offset[0], scene.FocalPoint[1] + offset[1],
+      scene.FocalPoint[2] + offset[2]);
   }
+  if (scene.HasPosition)
+  {
+    camera->SetPosition(scene.Position.data());
+  }
+  camera->SetViewUp(scene.ViewUp.data());
+  if (scene.ParallelScale > 0.0)
+  {
+    camera->ParallelProjectionOn();
+    camera->SetParallelScale(scene.ParallelScale);
+  }
+}
 
-  // ---- render --------------------------------------------------------------------------------
-  std::string noGPU;
-  vtkSmartPointer<vtkRenderWindow> window =
-    renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
-  const bool useGPU = window != nullptr;
-  if (renderer == "gpu" && !useGPU)
+vtkSmartPointer<vtkMCVolumeScene> BuildScene(const Scene& scene, const Options& o, vtkImageData* volume, std::string& why)
+{
+  auto out = vtkSmartPointer<vtkMCVolumeScene>::New();
+  if (!AddSurfaces(scene, o, out, why) || !LoadEnvironment(scene, out->GetEnvironment(), why))
   {
-    return Fail(2, "--renderer gpu: " + noGPU);
+    return nullptr;
   }
-  if (renderer == "auto" && !useGPU && !quiet)
+  ApplySettings(scene, o, out->GetSettings());
+  PlaceCamera(scene, volume, out);
+  out->SetImageSize(scene.Width, scene.Height);
+  return out;
+}
+
+// One render by either backend: its layers and its statistics.
+struct Rendered
+{
+  vtkSmartPointer<vtkImageData> Layers;
+  vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
+  long ActiveBricks = -1, Bricks = -1;
+};
+
+bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* scene, bool explain,
+  Rendered& out, std::string& why)
+{
+  vtkNew<vtkRenderer> viewport;
+  window->AddRenderer(viewport);
+  viewport->SetActiveCamera(scene->GetCamera());
+  window->Render();
+  auto mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
+  ErrorCatcher errors;
+  errors.Watch(mapper);
+  mapper->SetInputData(volume);
+  mapper->SetScene(scene);
+  if (explain)
   {
-    std::cerr << "mcvolume-render: no GPU (" << noGPU << "); using the reference renderer\n";
+    why = mapper->ExplainPlan();
+    return !why.empty() || (why = errors.Message, false);
   }
-  const std::string rendererName = useGPU ? "gpu" : "reference";
-  std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> isosurfaces;
-  for (const SurfaceSpec& s : surfaces)
+  vtkNew<vtkVolume> actor;
+  actor->SetMapper(mapper);
+  // 0: the settings' iterations, time budget and target error decide, as for the reference.
+  if (!mapper->RenderLayers(viewport, actor, 0))
   {
-    auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
-    iso->SetValue(s.Value);
-    iso->SetDiffuse(s.Kd.data());
-    iso->SetSpecular(s.Ks.data());
-    iso->SetTransmission(s.Kt.data());
-    iso->SetSpecularExponent(s.S);
-    iso->SetTransmissionExponent(s.Q);
-    iso->SetIndexOfRefraction(s.Ior);
-    iso->SetFresnelF0(s.F0);
-    iso->SetOpacity(s.Opacity);
-    iso->SetSpecularExponentGradientScale(s.SGradientScale);
-    isosurfaces.push_back(iso);
+    why = errors.Message.empty() ? "the GPU render failed" : errors.Message;
+    return false;
   }
-  vtkNew<vtkMCVolumeReferenceRenderer> render;
+  out.Layers = mapper->GetLayers();
+  out.Statistics = mapper->GetStatistics();
+  return true;
+}
+
+bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool explain, bool quiet,
+  Rendered& out, std::string& why)
+{
+  auto render = vtkSmartPointer<vtkMCVolumeReferenceRenderer>::New();
   ErrorCatcher errors;
   errors.Watch(render);
   errors.Ignore(render->GetExecutive());
   render->SetInputData(volume);
-  render->GetScene()->SetCamera(camera);
-  render->GetScene()->SetSettings(settings);
-  render->GetScene()->SetEnvironment(environment);
-  render->GetScene()->SetImageSize(scene.Width, scene.Height);
-  for (auto& iso : isosurfaces)
-  {
-    render->GetScene()->AddIsosurface(iso);
-  }
+  render->SetScene(scene);
   if (explain)
   {
-    // Both renderers plan from the same rules; the reference also validates the whole scene.
-    const std::string plan = render->ExplainPlan();
-    if (plan.empty())
-    {
-      return Fail(2, errors.Message.empty() ? "the scene is invalid" : errors.Message);
-    }
-    std::cout << "renderer: " << (useGPU ? "gpu (OpenGL)" : "reference (CPU, Embree)")
-              << "\nvolume: " << volumeName << "\nplan:\n" << plan;
-    return 0;
+    why = render->ExplainPlan();
+    return !why.empty() || (why = errors.Message, false);
   }
-  vtkSmartPointer<vtkImageData> layers;
-  double seconds = 0.0;
-  int iterationsDone = 0;
-  std::string planText, stopReason;
-  std::function<double(const char*)> passTime;
-  nlohmann::json planJson;
-  if (useGPU)
+  ProgressBar progress;
+  vtkNew<vtkCallbackCommand> progressCallback;
+  progressCallback->SetCallback(&ProgressBar::Update);
+  progressCallback->SetClientData(&progress);
+  if (!quiet)
   {
-    vtkNew<vtkRenderer> viewport;
-    window->AddRenderer(viewport);
-    viewport->SetActiveCamera(camera);
-    window->Render();
-    vtkSmartPointer<vtkMCVolumeMapper> mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
-    errors.Watch(mapper);
-    mapper->SetInputData(volume);
-    mapper->GetScene()->SetSettings(settings);
-    mapper->GetScene()->SetEnvironment(environment);
-    for (auto& iso : isosurfaces)
-    {
-      mapper->GetScene()->AddIsosurface(iso);
-    }
-    vtkNew<vtkVolume> actor;
-    actor->SetMapper(mapper);
-    // 0: the settings' iterations, time budget and target error decide, as for the reference.
-    if (!mapper->RenderLayers(viewport, actor, 0))
-    {
-      return Fail(1, errors.Message.empty() ? "the GPU render failed" : errors.Message);
-    }
-    layers = mapper->GetLayers();
-    seconds = mapper->GetRenderTime();
-    stopReason = mapper->GetStopReason();
-    passTime = [mapper](const char* pass) { return mapper->GetPassTime(pass); };
-    iterationsDone = mapper->GetIterationsRendered();
-    planText = mapper->GetPlanDescription();
-    planJson = nlohmann::json::parse(mapper->GetPlanJSON());
+    render->AddObserver(vtkCommand::ProgressEvent, progressCallback);
   }
-  else
+  render->Update();
+  progress.Finish();
+  if (!errors.Message.empty())
   {
-    ProgressBar progress;
-    vtkNew<vtkCallbackCommand> progressCallback;
-    progressCallback->SetCallback(&ProgressBar::Update);
-    progressCallback->SetClientData(&progress);
-    if (!quiet)
-    {
-      render->AddObserver(vtkCommand::ProgressEvent, progressCallback);
-    }
-    render->Update();
-    progress.Finish();
-    if (!errors.Message.empty())
-    {
-      return Fail(2, errors.Message);
-    }
-    layers = render->GetOutput();
-    seconds = render->GetRenderTime();
-    stopReason = render->GetStopReason();
-    passTime = [&render](const char* pass) { return render->GetPassTime(pass); };
-    iterationsDone = render->GetIterationsRendered();
-    planText = render->GetPlanDescription();
-    planJson = nlohmann::json::parse(render->GetPlanJSON());
+    why = errors.Message;
+    return false;
   }
+  out.Layers = render->GetOutput();
+  out.Statistics = render->GetStatistics();
+  out.ActiveBricks = render->GetActiveBrickCount();
+  out.Bricks = render->GetBrickCount();
+  return true;
+}
 
-  // ---- outputs -------------------------------------------------------------------------------
-  vtkNew<vtkMCVolumeEXRWriter> exr;
-  ErrorCatcher exrErrors;
-  exrErrors.Watch(exr);
-  exr->SetFileName(output.c_str());
-  exr->SetInputData(layers);
-  exr->AddHeaderString("renderer", rendererName.c_str());
-  exr->AddHeaderString("volume", volumeName.c_str());
-  exr->AddHeaderString("estimator", scene.Estimator.c_str());
-  exr->AddHeaderString("plan", planText.c_str());
-  exr->Write();
-  if (!exrErrors.Message.empty() || exr->GetErrorCode() != 0)
-  {
-    return Fail(1, exrErrors.Message.empty() ? "cannot write '" + output + "'" : exrErrors.Message);
-  }
-  if (png != "none" && !WritePNG(layers, png, exposure, why))
-  {
-    std::remove(output.c_str());
-    return Fail(1, why);
-  }
+nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o, const std::string& volumeName,
+  vtkImageData* volume)
+{
+  vtkMCVolumeRenderStatistics* stats = r.Statistics;
   nlohmann::json report;
-  report["renderer"] = rendererName;
+  report["renderer"] = stats->GetRenderer();
   report["volume"] = volumeName;
   report["image"] = { { "width", scene.Width }, { "height", scene.Height } };
   report["estimator"] = scene.Estimator;
   report["preset"] = scene.Preset;
-  report["iterations"] = iterationsDone;
-  report["stopped_by"] = stopReason;
-  if (targetError > 0.0)
+  report["iterations"] = stats->GetIterations();
+  report["stopped_by"] = stats->GetStopReason();
+  if (o.TargetError > 0.0)
   {
-    report["target_error"] = targetError;
+    report["target_error"] = o.TargetError;
   }
-  report["seconds"] = seconds;
-  report["plan"] = planJson;
+  report["seconds"] = stats->GetRenderTime();
+  report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());
   nlohmann::json passes;
   for (const char* pass : { "first-hit", "beauty", "ao", "sss", "composite" })
   {
-    passes[pass] = { { "seconds", passTime(pass) } };
+    passes[pass] = { { "seconds", stats->GetPassTime(pass) } };
   }
-  auto samples = [&](const char* name) {
-    vtkDataArray* count = layers->GetFieldData()->GetArray(name);
+  auto samples = [&](mcv::Layer layer) {
+    vtkDataArray* count = r.Layers->GetFieldData()->GetArray(mcv::SamplesName(layer).c_str());
     return count ? count->GetTuple1(0) : 0.0;
   };
-  passes["beauty"]["diffuse_samples_per_pixel"] = samples("beauty.diffuse.samples");
-  passes["beauty"]["specular_samples_per_pixel"] = samples("beauty.specular.samples");
-  passes["ao"]["samples_per_pixel"] = samples("ao.samples");
-  passes["sss"]["samples_per_pixel"] = samples("sss.samples");
+  passes["beauty"]["diffuse_samples_per_pixel"] = samples(mcv::Layer::BeautyDiffuse);
+  passes["beauty"]["specular_samples_per_pixel"] = samples(mcv::Layer::BeautySpecular);
+  passes["ao"]["samples_per_pixel"] = samples(mcv::Layer::AmbientOcclusion);
+  passes["sss"]["samples_per_pixel"] = samples(mcv::Layer::Subsurface);
   report["passes"] = passes;
-  const LayerFigures figures = MeasureLayers(layers);
-  nlohmann::json errorsByLayer;
-  for (const auto& kv : figures.RMSError)
+  nlohmann::json errors = nlohmann::json::object();
+  for (const mcv::LayerInfo& info : mcv::Layers())
   {
-    errorsByLayer[kv.first] = kv.second;
+    const double e = stats->GetEstimatedRMSError(info.Name);
+    if (e >= 0.0 && (info.CountsSamples || info.Id == mcv::Layer::Composite))
+    {
+      errors[info.Name] = e;
+    }
   }
-  report["estimated_rms_error"] = errorsByLayer;
-  report["hit_pixels"] = figures.HitPixels;
+  if (!errors.contains(mcv::Name(mcv::Layer::Composite)))
+  {
+    errors[mcv::Name(mcv::Layer::Composite)] = 0.0;
+  }
+  report["estimated_rms_error"] = errors;
+  report["hit_pixels"] = stats->GetHitPixelCount();
   double spacing[3];
   volume->GetSpacing(spacing);
   report["voxel_size"] = std::min({ spacing[0], spacing[1], spacing[2] });
-  report["flagged_pixels"] = figures.FlaggedPixels;
-  if (!useGPU)
+  report["flagged_pixels"] = stats->GetFlaggedPixelCount();
+  if (stats->GetTotalInternalReflectionCount() >= 0)
   {
-    report["total_internal_reflections"] = render->GetTotalInternalReflectionCount();
-    report["bricks"] = { { "active", render->GetActiveBrickCount() }, { "total", render->GetBrickCount() } };
+    report["total_internal_reflections"] = stats->GetTotalInternalReflectionCount();
   }
-  if (!reportPath.empty() &&
-    !WriteAtomically(reportPath,
-      [&](const std::string& file) {
-        std::ofstream out(file);
-        out << report.dump(2) << "\n";
-        return static_cast<bool>(out);
-      },
-      why))
+  if (r.Bricks >= 0)
+  {
+    report["bricks"] = { { "active", r.ActiveBricks }, { "total", r.Bricks } };
+  }
+  return report;
+}
+
+// The EXR with every layer, the PNG and the report, each written whole or not at all.
+bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o, const std::string& volumeName,
+  vtkImageData* volume, std::string& why)
+{
+  vtkNew<vtkMCVolumeEXRWriter> exr;
+  ErrorCatcher exrErrors;
+  exrErrors.Watch(exr);
+  exr->SetFileName(o.Output.c_str());
+  exr->SetInputData(r.Layers);
+  exr->AddHeaderString("renderer", r.Statistics->GetRenderer().c_str());
+  exr->AddHeaderString("volume", volumeName.c_str());
+  exr->AddHeaderString("estimator", scene.Estimator.c_str());
+  exr->AddHeaderString("plan", r.Statistics->GetPlanDescription().c_str());
+  exr->Write();
+  if (!exrErrors.Message.empty() || exr->GetErrorCode() != 0)
+  {
+    why = exrErrors.Message.empty() ? "cannot write '" + o.Output + "'" : exrErrors.Message;
+    return false;
+  }
+  if (o.Png != "none" && !WritePNG(r.Layers, o.Png, o.Exposure, why))
+  {
+    std::remove(o.Output.c_str());
+    return false;
+  }
+  const nlohmann::json report = Report(r, scene, o, volumeName, volume);
+  auto writeReport = [&](const std::string& file) {
+    std::ofstream out(file);
+    out << report.dump(2) << "\n";
+    return static_cast<bool>(out);
+  };
+  return o.ReportPath.empty() || WriteAtomically(o.ReportPath, writeReport, why);
+}
+
+// The GPU when a context can be had (or is asked for), else the reference.
+bool ChooseRenderer(const Options& o, const Scene& scene, vtkSmartPointer<vtkRenderWindow>& window, std::string& why)
+{
+  std::string noGPU;
+  window = o.Renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
+  if (o.Renderer == "gpu" && !window)
+  {
+    why = "--renderer gpu: " + noGPU;
+    return false;
+  }
+  if (o.Renderer == "auto" && !window && !o.Quiet)
+  {
+    std::cerr << "mcvolume-render: no GPU (" << noGPU << "); using the reference renderer\n";
+  }
+  return true;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  const int parsed = ParseArguments(argc, argv, o);
+  if (parsed >= 0)
+  {
+    return parsed;
+  }
+  Scene scene;
+  vtkSmartPointer<vtkImageData> volume;
+  std::string volumeName, why;
+  vtkSmartPointer<vtkMCVolumeScene> built;
+  vtkSmartPointer<vtkRenderWindow> window;
+  if (!LoadScene(o, scene, why) || !LoadVolume(scene, volume, volumeName, why) ||
+    !(built = BuildScene(scene, o, volume, why)) || !ChooseRenderer(o, scene, window, why))
+  {
+    return Fail(2, why);
+  }
+  Rendered rendered;
+  const bool ok = window ? RenderOnGPU(window, volume, built, o.Explain, rendered, why)
+                         : RenderOnReference(volume, built, o.Explain, o.Quiet, rendered, why);
+  if (o.Explain && ok)
+  {
+    std::cout << "renderer: " << (window ? "gpu (OpenGL)" : "reference (CPU, Embree)") << "\nvolume: "
+              << volumeName << "\nplan:\n" << why;
+    return 0;
+  }
+  if (!ok)
+  {
+    return Fail(o.Explain || !window ? 2 : 1, why.empty() ? "the scene is invalid" : why);
+  }
+  if (!WriteOutputs(rendered, scene, o, volumeName, volume, why))
   {
     return Fail(1, why);
   }
-  if (!quiet)
+  if (!o.Quiet)
   {
-    std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the " << rendererName
-              << " renderer in " << seconds << " s (" << iterationsDone
-              << " iteration(s)); composite RMS error ~ " << figures.RMSError.at("composite")
-              << "\nwrote " << output
-              << (png != "none" ? " and " + png : std::string()) << "\n";
+    std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the "
+              << rendered.Statistics->GetRenderer() << " renderer in " << rendered.Statistics->GetRenderTime()
+              << " s (" << rendered.Statistics->GetIterations() << " iteration(s)); composite RMS error ~ "
+              << std::max(0.0, rendered.Statistics->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)))
+              << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string()) << "\n";
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 //
 //   mcvolume-view [VOLUME.mhd ISO [ISO ...]]        (a window; needs a display)
 //   mcvolume-view --offscreen N OUT.png [VOLUME ISO...]  (N iterations, the window's image to PNG)
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
@@ -113,7 +114,7 @@ int main(int argc, char** argv)
     writer->SetFileName(png.c_str());
     writer->SetInputConnection(grab->GetOutputPort());
     writer->Write();
-    std::cout << mapper->GetIterationsRendered() << " iterations; wrote " << png << "\n";
+    std::cout << mapper->GetStatistics()->GetIterations() << " iterations; wrote " << png << "\n";
     return writer->GetErrorCode() == 0 ? 0 : 1;
   }
   vtkNew<vtkRenderWindowInteractor> interactor;

@@ -64,18 +64,18 @@ def main(argv):
     window.SetOffScreenRendering(1)
     for _ in range(args.frames):
         window.Render()
-    print("%d progressive iterations shown" % mapper.GetIterationsRendered())
+    print("%d progressive iterations shown" % mapper.GetStatistics().GetIterations())
     if not mapper.RenderLayers(renderer, actor, args.frames):
         sys.exit("error: the GPU render failed")
-    print(mapper.GetPlanDescription(), end="")
+    print(mapper.GetStatistics().GetPlanDescription(), end="")
     writer = mcvolume.vtkMCVolumeEXRWriter()
     writer.SetFileName(args.out)
     writer.SetInputData(mapper.GetLayers())
     writer.Write()
     if writer.GetErrorCode():
         sys.exit("error: cannot write " + args.out)
-    print("rendered %d iterations in %.2f s; wrote %s" % (mapper.GetIterationsRendered(),
-                                                          mapper.GetRenderTime(), args.out))
+    print("rendered %d iterations in %.2f s; wrote %s" % (mapper.GetStatistics().GetIterations(),
+                                                          mapper.GetStatistics().GetRenderTime(), args.out))
 
 
 if __name__ == "__main__":

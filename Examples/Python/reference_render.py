@@ -44,9 +44,9 @@ def main(argv):
 
     layers = renderer.GetOutput()
     composite = vtk_to_numpy(layers.GetPointData().GetArray("composite"))
-    print(renderer.GetPlanDescription(), end="")
+    print(renderer.GetStatistics().GetPlanDescription(), end="")
     print("rendered in %.2f s; composite RMS error ~ %.4f; mean composite %.4f"
-          % (renderer.GetRenderTime(), renderer.GetEstimatedRMSError("composite"),
+          % (renderer.GetStatistics().GetRenderTime(), renderer.GetStatistics().GetEstimatedRMSError("composite"),
              composite[:, :3].mean()))
 
     writer = mcvolume.vtkMCVolumeEXRWriter()

@@ -4,6 +4,7 @@ set(classes
   vtkMCVolumeLayerTable
   vtkMCVolumeMapper
   vtkMCVolumeRenderSettings
+  vtkMCVolumeRenderStatistics
   vtkMCVolumeScene)
 vtk_module_add_module(MCVolume::RenderingCore
   CLASSES ${classes}

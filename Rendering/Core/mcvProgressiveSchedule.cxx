@@ -49,4 +49,39 @@ int ProgressiveSchedule::NextBatch(int done, double elapsed, double perIteration
   }
   return allowed;
 }
+
+int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, bool anyMonteCarlo,
+  const std::function<void(int)>& iterate, const std::function<double()>& estimate,
+  const std::function<double()>& elapsed, std::string& stopReason)
+{
+  if (!anyMonteCarlo)
+  {
+    stopReason = "no Monte-Carlo pass";
+    return 0;
+  }
+  int done = 0;
+  if (fixedIterations > 0)
+  {
+    for (; done < fixedIterations; ++done)
+    {
+      iterate(done);
+    }
+    stopReason = "iterations";
+    return done;
+  }
+  ProgressiveSchedule schedule(settings);
+  const double start = elapsed();
+  for (int batch = schedule.NextBatch(0, start, 0.0, -1.0); batch > 0;)
+  {
+    for (const int end = done + batch; done < end; ++done)
+    {
+      iterate(done);
+    }
+    const double error = schedule.WantsError() ? estimate() : -1.0;
+    const double now = elapsed();
+    batch = schedule.NextBatch(done, now, (now - start) / done, error);
+  }
+  stopReason = schedule.StopReason();
+  return done;
+}
 } // namespace mcv

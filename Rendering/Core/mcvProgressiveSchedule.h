@@ -6,6 +6,7 @@
 
 #include "MCVolumeRenderingCoreModule.h"
 
+#include <functional>
 #include <string>
 
 class vtkMCVolumeRenderSettings;
@@ -34,6 +35,16 @@ private:
   double Target = 0.0;
   std::string Reason;
 };
+
+// The progressive loop of both backends: calls iterate(i) for i = 0, 1, ... until the settings'
+// rules stop it, or exactly `fixedIterations` times when that is > 0. Under a target error,
+// estimate() gives the composite's estimated RMS error after the iterations so far (the figure
+// the user then reads); elapsed() the render's seconds so far. Returns the iterations run and
+// why they stopped ("no Monte-Carlo pass" when none runs).
+MCVOLUMERENDERINGCORE_EXPORT int RunProgressive(vtkMCVolumeRenderSettings* settings,
+  int fixedIterations, bool anyMonteCarlo, const std::function<void(int)>& iterate,
+  const std::function<double()>& estimate, const std::function<double()>& elapsed,
+  std::string& stopReason);
 } // namespace mcv
 
 #endif

@@ -1,18 +1,23 @@
 #include "vtkMCVolumeMapper.h"
 
-#include "mcvLayerStatistics.h"
+#include "mcvSceneSnapshot.h"
+#include "mcvVolumeGrid.h"
 
 #include "vtkImageData.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
+#include <sstream>
 
 vtkObjectFactoryNewMacro(vtkMCVolumeMapper);
 
 vtkMCVolumeMapper::vtkMCVolumeMapper()
   : Scene(vtkSmartPointer<vtkMCVolumeScene>::New())
   , Layers(vtkSmartPointer<vtkImageData>::New())
+  , Statistics(vtkSmartPointer<vtkMCVolumeRenderStatistics>::New())
 {
 }
 
@@ -56,15 +61,33 @@ void vtkMCVolumeMapper::Render(vtkRenderer*, vtkVolume*)
                 "and initialise it (vtk_module_autoinit, or import mcvolume in Python).");
 }
 
-double vtkMCVolumeMapper::GetPassTime(const char* pass)
+vtkMCVolumeRenderStatistics* vtkMCVolumeMapper::GetStatistics()
 {
-  auto it = this->PassTimes.find(pass ? pass : "");
-  return it == this->PassTimes.end() ? 0.0 : it->second;
+  return this->Statistics;
 }
 
-double vtkMCVolumeMapper::GetEstimatedRMSError(const char* layer)
+std::string vtkMCVolumeMapper::FirstHitDescription()
 {
-  return mcv::EstimatedRMSError(this->Layers, layer);
+  vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
+  std::ostringstream text;
+  text << this->Scene->GetNumberOfIsosurfaces() << " surface(s), march step "
+       << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections";
+  return text.str();
+}
+
+std::string vtkMCVolumeMapper::ExplainPlan()
+{
+  std::string why;
+  mcv::VolumeGrid grid;
+  mcv::SceneSnapshot snapshot;
+  if (!mcv::CheckScene(this->Scene, nullptr, why) ||
+    !grid.Prepare(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
+    !mcv::MakeSnapshot(this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, snapshot, why))
+  {
+    vtkErrorMacro(<< why);
+    return std::string();
+  }
+  return snapshot.Plan.Text();
 }
 
 void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
@@ -73,5 +96,6 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Scene: " << this->Scene.GetPointer() << "\n";
   os << indent << "DisplayLayer: " << this->DisplayLayer << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
-  os << indent << "IterationsRendered: " << this->IterationsRendered << "\n";
+  os << indent << "Statistics:\n";
+  this->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

@@ -21,11 +21,10 @@
 #include "vtkSmartPointer.h"
 #include "vtkVolumeMapper.h"
 
-#include <map>
 #include <string>
-#include <vector>
 
 class vtkImageData;
+class vtkMCVolumeRenderStatistics;
 class vtkMCVolumeScene;
 
 class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeMapper : public vtkVolumeMapper
@@ -76,28 +75,17 @@ public:
   /// GPU and always fails.
   virtual bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations);
 
-  /// Why the last RenderLayers() stopped: "iterations", "time budget", "target error".
-  const char* GetStopReason() { return this->StopReason.c_str(); }
-
   /// The layers of the last RenderLayers(), named as the reference's (see the README).
   vtkImageData* GetLayers();
 
-  /// Progressive iterations accumulated so far.
-  vtkGetMacro(IterationsRendered, int);
+  /// Figures of the last RenderLayers() (the reference's record): iterations and stop reason,
+  /// plan, seconds per pass (each bounded by glFinish), hit pixels, estimated errors. While
+  /// rendering in a window, the iterations accumulated so far.
+  vtkMCVolumeRenderStatistics* GetStatistics();
 
-  /// One line per pass: "<pass>: runs (...)" or "<pass>: left out (reason)", after a render.
-  const char* GetPlanDescription() { return this->PlanDescription.c_str(); }
-  /// The plan as a JSON array of {"pass", "runs", "reason"} objects.
-  const char* GetPlanJSON() { return this->PlanJSON.c_str(); }
-
-  /// Seconds of the last RenderLayers() (GPU work included: it reads the layers back).
-  vtkGetMacro(RenderTime, double);
-  /// Seconds a pass took in the last RenderLayers(), summed over its iterations: "first-hit",
-  /// "beauty", "ao", "sss", "composite" (the reference's names); 0 for a pass that did not run.
-  double GetPassTime(const char* pass);
-  /// Estimated RMS error of a Monte-Carlo layer of GetLayers() ("beauty.diffuse", "ao",
-  /// "composite", ...): sqrt(mean over hit pixels of its variance of the mean); -1 if absent.
-  double GetEstimatedRMSError(const char* layer);
+  /// Validates the scene against the input volume and returns the plan a render would follow,
+  /// one line per pass, without a GPU; empty (and a VTK error) when the scene is invalid.
+  std::string ExplainPlan();
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
 
@@ -108,15 +96,13 @@ protected:
   ~vtkMCVolumeMapper() override;
 
   vtkSmartPointer<vtkMCVolumeScene> Scene;
+  // How this backend finds the first hit, for the plan's first line.
+  std::string FirstHitDescription();
+
   vtkSmartPointer<vtkImageData> Layers;
+  vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   bool EmptySpaceSkipping = true;
   int DisplayLayer = DISPLAY_COMPOSITE;
-  int IterationsRendered = 0;
-  double RenderTime = 0.0;
-  std::map<std::string, double> PassTimes;
-  std::string StopReason;
-  std::string PlanDescription;
-  std::string PlanJSON;
 
 private:
   vtkMCVolumeMapper(const vtkMCVolumeMapper&) = delete;

@@ -8,6 +8,7 @@
 #include "mcvShaderSources.h"
 #include "mcvShading.h"
 #include "mcvLayerTable.h"
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "mcvVolumeGrid.h"
 
@@ -142,7 +143,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   std::string SceneKey;
   std::string ShaderKey;
   std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
-  std::map<std::string, double>* PassTimes = nullptr; // set while RenderLayers times its passes
+  vtkMCVolumeRenderStatistics* PassTimes = nullptr; // set while RenderLayers times its passes
 
   template <typename Pass>
   void Timed(const char* name, Pass&& pass)
@@ -156,7 +157,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     const auto start = std::chrono::steady_clock::now();
     pass();
     glFinish();
-    (*this->PassTimes)[name] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    this->PassTimes->AddPassTime(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 
   mcv::SceneSnapshot Snap;
@@ -479,17 +480,14 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
     I.GridTime = inputTime;
   }
   const double* range = I.Grid.Range;
-  std::ostringstream firstHit;
-  firstHit << this->Scene->GetNumberOfIsosurfaces() << " surface(s), march step "
-           << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections";
-  if (!mcv::MakeSnapshot(this->Scene, range, I.Grid.MinSpacing, firstHit.str(), false, I.Snap, why))
+  if (!mcv::MakeSnapshot(this->Scene, range, I.Grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;
   }
   I.SetSurfaces();
-  this->PlanDescription = I.Snap.Plan.Text();
-  this->PlanJSON = I.Snap.Plan.JSON();
+  this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
+  this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
 
   // Environment.
   vtkMCVolumeEnvironment* env = this->Scene->GetEnvironment();
@@ -643,7 +641,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, 
   if (scene.str() != I.SceneKey)
   {
     I.SceneKey = scene.str();
-    this->IterationsRendered = 0;
+    this->Statistics->SetIterations(0);
   }
   return true;
 }
@@ -794,7 +792,7 @@ struct PassState
 void vtkOpenGLMCVolumeMapper::RestartAccumulation()
 {
   Internals& I = *this->Impl;
-  this->IterationsRendered = 0;
+  this->Statistics->SetIterations(0);
   I.Timed("first-hit", [&] { this->RenderFirstHit(); });
   I.Current = 0;
   for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
@@ -810,7 +808,7 @@ void vtkOpenGLMCVolumeMapper::RestartAccumulation()
 void vtkOpenGLMCVolumeMapper::RenderIteration()
 {
   Internals& I = *this->Impl;
-  I.Iteration = this->IterationsRendered;
+  I.Iteration = this->Statistics->GetIterations();
   if (I.RunsBeauty())
   {
     I.Timed("beauty", [&] { this->RenderBeauty(); });
@@ -824,7 +822,7 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
     I.Timed("sss", [&] { this->RenderSubsurface(); });
   }
   I.Current = 1 - I.Current;
-  ++this->IterationsRendered;
+  this->Statistics->SetIterations(I.Iteration + 1);
 }
 
 bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)
@@ -836,6 +834,8 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     vtkErrorMacro("RenderLayers needs a renderer in a render window of non-zero size.");
     return false;
   }
+  this->Statistics->Reset();
+  this->Statistics->SetRenderer("gpu");
   if (!this->Prepare(renderer, volume, size[0], size[1]))
   {
     return false;
@@ -844,45 +844,22 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   {
     PassState state(I.Window->GetState());
     // Offline, each pass is timed to its end (glFinish), which costs little next to the readback.
-    this->PassTimes.clear();
-    I.PassTimes = &this->PassTimes;
+    I.PassTimes = this->Statistics;
     this->RestartAccumulation();
-    const bool anyMC = I.Snap.Plan.Runs.AnyMonteCarlo();
-    if (iterations > 0)
-    {
-      for (int it = 0; it < iterations; ++it)
-      {
-        this->RenderIteration();
-      }
-      this->StopReason = "iterations";
-    }
-    else
-    {
-      // The reference's schedule; the error estimate reads back the composite's variance.
-      mcv::ProgressiveSchedule schedule(I.Settings);
-      const auto mcStart = Clock::now();
-      for (int batch = schedule.NextBatch(0, 0.0, 0.0, -1.0); batch > 0;)
-      {
-        for (int b = 0; b < batch; ++b)
-        {
-          this->RenderIteration();
-        }
-        double estimate = -1.0;
-        if (schedule.WantsError() && anyMC)
-        {
-          // The estimate the user gets afterwards, from the layers read back.
-          this->RenderComposite();
-          this->ReadLayers();
-          estimate = mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
-        }
-        glFinish();
-        const int done = this->IterationsRendered;
-        batch = anyMC ? schedule.NextBatch(done, std::chrono::duration<double>(Clock::now() - start).count(),
-                          std::chrono::duration<double>(Clock::now() - mcStart).count() / done, estimate)
-                      : 0;
-      }
-      this->StopReason = anyMC ? schedule.StopReason() : "no Monte-Carlo pass";
-    }
+    auto estimate = [&] {
+      // The estimate the user gets afterwards, from the layers read back.
+      this->RenderComposite();
+      this->ReadLayers();
+      return mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
+    };
+    auto elapsed = [&] {
+      glFinish();
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    std::string reason;
+    mcv::RunProgressive(I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
+      [&](int) { this->RenderIteration(); }, estimate, elapsed, reason);
+    this->Statistics->SetStopReason(reason);
     I.Timed("composite", [&] { this->RenderComposite(); });
     I.PassTimes = nullptr;
     this->ReadLayers();
@@ -893,7 +870,8 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     vtkErrorMacro("OpenGL error " << error << " while rendering the layers.");
     return false;
   }
-  this->RenderTime = std::chrono::duration<double>(Clock::now() - start).count();
+  this->Statistics->MeasureLayers(this->Layers);
+  this->Statistics->SetRenderTime(std::chrono::duration<double>(Clock::now() - start).count());
   return true;
 }
 
@@ -934,7 +912,7 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
   Internals& I = *this->Impl;
   vtkNew<vtkImageData> layers;
   const mcv::LayerImage out = mcv::MakeLayerImage(layers, I.Width, I.Height, I.Snap.Plan.Runs,
-    I.Snap.SamplesPerIteration, this->IterationsRendered);
+    I.Snap.SamplesPerIteration, this->Statistics->GetIterations());
   const std::vector<float> hits = I.FirstHit.Read(0);
   this->ReadFirstHitLayers(out, hits);
   if (I.Runs(mcv::Step::BeautyDiffuse))
@@ -1027,7 +1005,7 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   Internals& I = *this->Impl;
   {
     PassState state(I.Window->GetState());
-    if (this->IterationsRendered == 0)
+    if (this->Statistics->GetIterations() == 0)
     {
       this->RestartAccumulation();
     }
@@ -1083,5 +1061,5 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 void vtkOpenGLMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Plan:\n" << this->PlanDescription;
+  os << indent << "Plan:\n" << this->Statistics->GetPlanDescription();
 }

@@ -10,6 +10,7 @@
 //      pass by pass.
 //
 // Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final]
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkCamera.h"
 #include "vtkFieldData.h"
@@ -181,8 +182,8 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
     }
     PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "GPU final preset (paper Table 1)"
                                                                   : "GPU preview preset (paper Table 1)",
-      s, hits, [&](const char* pass) { return ours->GetPassTime(pass); }, ours->GetRenderTime(),
-      ours->GetEstimatedRMSError("composite"));
+      s, hits, [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); }, ours->GetStatistics()->GetRenderTime(),
+      ours->GetStatistics()->GetEstimatedRMSError("composite"));
   }
 }
 } // namespace
@@ -267,7 +268,7 @@ int main(int argc, char** argv)
     {
       renderer->Modified();
       renderer->Update();
-      t.push_back(renderer->GetPassTime("first-hit"));
+      t.push_back(renderer->GetStatistics()->GetPassTime("first-hit"));
     }
     times[embree] = Median(t);
   }
@@ -295,9 +296,9 @@ int main(int argc, char** argv)
     renderer->Update();
     PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "reference final preset (paper Table 1)"
                                                                   : "reference preview preset (paper Table 1)",
-      s, static_cast<double>(renderer->GetHitPixelCount()),
-      [&](const char* pass) { return renderer->GetPassTime(pass); }, renderer->GetRenderTime(),
-      renderer->GetEstimatedRMSError("composite"));
+      s, static_cast<double>(renderer->GetStatistics()->GetHitPixelCount()),
+      [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); }, renderer->GetStatistics()->GetRenderTime(),
+      renderer->GetStatistics()->GetEstimatedRMSError("composite"));
   }
   if (std::getenv("DISPLAY"))
   {

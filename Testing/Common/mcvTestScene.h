@@ -3,6 +3,7 @@
 #ifndef mcvTestScene_h
 #define mcvTestScene_h
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"

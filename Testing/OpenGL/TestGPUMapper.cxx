@@ -6,6 +6,7 @@
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScanReader.h"
@@ -289,19 +290,19 @@ TEST(GPUMapper, RenderLayersStopsAtTheTargetError)
   vtkMCVolumeMapper* mapper = nullptr;
   auto once = RenderOnGPU(ref, 8, 0, error, &mapper);
   ASSERT_TRUE(once) << error;
-  const double first = mapper->GetEstimatedRMSError("composite");
+  const double first = mapper->GetStatistics()->GetEstimatedRMSError("composite");
   mapper->Delete();
   ASSERT_GT(first, 0.0);
   s->SetTargetError(first / 2.0);
   s->SetIterations(200);
   auto layers = RenderOnGPU(ref, 0, 0, error, &mapper);
   ASSERT_TRUE(layers) << error;
-  EXPECT_STREQ(mapper->GetStopReason(), "target error");
-  const double reached = mapper->GetEstimatedRMSError("composite");
+  EXPECT_EQ(mapper->GetStatistics()->GetStopReason(), "target error");
+  const double reached = mapper->GetStatistics()->GetEstimatedRMSError("composite");
   EXPECT_LE(reached, first / 2.0);
   EXPECT_GT(reached, 0.75 * first / 2.0);
-  EXPECT_GE(mapper->GetIterationsRendered(), 20);
-  EXPECT_LE(mapper->GetIterationsRendered(), 48);
+  EXPECT_GE(mapper->GetStatistics()->GetIterations(), 20);
+  EXPECT_LE(mapper->GetStatistics()->GetIterations(), 48);
   mapper->Delete();
 }
 
@@ -362,7 +363,7 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   {
     window->Render();
   }
-  EXPECT_EQ(mapper->GetIterationsRendered(), 3) << "each Render() adds one iteration";
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 3) << "each Render() adds one iteration";
   // The window shows the running composite: the sky behind, the phantom in the middle.
   vtkNew<vtkUnsignedCharArray> pixels;
   window->GetPixelData(0, 0, 39, 39, 0, pixels);
@@ -375,11 +376,11 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   // A change of camera or material restarts the accumulation.
   camera->Azimuth(10);
   window->Render();
-  EXPECT_EQ(mapper->GetIterationsRendered(), 1);
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 1);
   window->Render();
   mapper->GetScene()->GetIsosurface(0)->SetDiffuse(0.5, 0.5, 0.5);
   window->Render();
-  EXPECT_EQ(mapper->GetIterationsRendered(), 1);
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 1);
 
   // Bad input: a clear error, no crash, and the mapper recovers.
   vtkNew<vtkMCVolumeMapper> bad;

@@ -8,6 +8,7 @@
 // a baseline is made (after checking it by eye). Exits 125 without a display.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkRegressionTestImage.h"
@@ -67,9 +68,9 @@ int main(int argc, char* argv[])
   {
     window->Render();
   }
-  if (mapper->GetIterationsRendered() != 4)
+  if (mapper->GetStatistics()->GetIterations() != 4)
   {
-    std::cerr << "expected 4 accumulated iterations, got " << mapper->GetIterationsRendered() << "\n";
+    std::cerr << "expected 4 accumulated iterations, got " << mapper->GetStatistics()->GetIterations() << "\n";
     return 1;
   }
   const int result = vtkRegressionTestImage(window);

@@ -5,6 +5,7 @@
 
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkRenderWindow.h"

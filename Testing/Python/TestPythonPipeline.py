@@ -73,8 +73,8 @@ class PythonPipeline(unittest.TestCase):
         self.assertAlmostEqual(diffuse.mean(), 0.8, delta=4.5 * se)
         composite = vtk_to_numpy(pd.GetArray("composite"))
         self.assertTrue(np.all(np.isfinite(composite)))
-        self.assertGreater(renderer.GetEstimatedRMSError("composite"), 0.0)
-        self.assertIn("sss: left out (kt = 0 on every surface)", renderer.GetPlanDescription())
+        self.assertGreater(renderer.GetStatistics().GetEstimatedRMSError("composite"), 0.0)
+        self.assertIn("sss: left out (kt = 0 on every surface)", renderer.GetStatistics().GetPlanDescription())
 
     def test_bad_volume_is_a_vtk_error(self):
         image = vtkImageData()
@@ -119,7 +119,7 @@ class PythonPipeline(unittest.TestCase):
         renderer.GetActiveCamera().SetViewUp(0, 0, 1)
         window.Render()
         window.Render()
-        self.assertEqual(mapper.GetIterationsRendered(), 2)
+        self.assertEqual(mapper.GetStatistics().GetIterations(), 2)
         self.assertTrue(mapper.RenderLayers(renderer, actor, 2))
         pd = mapper.GetLayers().GetPointData()
         hit = vtk_to_numpy(pd.GetArray("hit.surface")) == 0

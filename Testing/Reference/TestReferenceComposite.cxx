@@ -108,28 +108,28 @@ TEST(ReferenceComposite, StopsAtTheTargetError)
   // still show no variance at all); halving the error then takes about 32.
   s->SetIterations(8);
   r->Update();
-  const double first = r->GetEstimatedRMSError("composite");
+  const double first = r->GetStatistics()->GetEstimatedRMSError("composite");
   ASSERT_GT(first, 0.0);
   const double target = first / 2.0;
   s->SetTargetError(target);
   s->SetIterations(200);
   r->Update();
-  EXPECT_STREQ(r->GetStopReason(), "target error");
-  const double reached = r->GetEstimatedRMSError("composite");
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
+  const double reached = r->GetStatistics()->GetEstimatedRMSError("composite");
   EXPECT_LE(reached, target);
-  EXPECT_GT(reached, 0.75 * target) << "overshot: " << r->GetIterationsRendered() << " iterations";
-  EXPECT_GE(r->GetIterationsRendered(), 20);
-  EXPECT_LE(r->GetIterationsRendered(), 48);
+  EXPECT_GT(reached, 0.75 * target) << "overshot: " << r->GetStatistics()->GetIterations() << " iterations";
+  EXPECT_GE(r->GetStatistics()->GetIterations(), 20);
+  EXPECT_LE(r->GetStatistics()->GetIterations(), 48);
 
   s->SetTargetError(first * 1e-3);
   s->SetIterations(3);
   r->Update();
-  EXPECT_STREQ(r->GetStopReason(), "iterations");
-  EXPECT_EQ(r->GetIterationsRendered(), 3);
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "iterations");
+  EXPECT_EQ(r->GetStatistics()->GetIterations(), 3);
 
   s->SetTargetError(0.0);
   s->SetTimeBudget(0.3);
   r->Update();
-  EXPECT_STREQ(r->GetStopReason(), "time budget");
-  EXPECT_GE(r->GetIterationsRendered(), 1);
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "time budget");
+  EXPECT_GE(r->GetStatistics()->GetIterations(), 1);
 }

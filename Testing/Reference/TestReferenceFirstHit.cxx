@@ -3,6 +3,7 @@
 // cell, and results independent of Embree and of the thread count.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
@@ -403,7 +404,7 @@ TEST(ReferenceFirstHit, PrimaryRaysEnteringInsideASurfaceHitACap)
   }
   EXPECT_GT(hits, 100);
   EXPECT_GT(misses, 100);
-  EXPECT_EQ(r->GetFlaggedPixelCount(), hits);
+  EXPECT_EQ(r->GetStatistics()->GetFlaggedPixelCount(), hits);
 }
 
 // Bad scenes are a VTK error naming the problem, never a crash, and the renderer recovers.
@@ -435,5 +436,5 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
   r->Modified();
   r->Update();
   EXPECT_EQ(messages, "");
-  EXPECT_GT(r->GetHitPixelCount(), 0);
+  EXPECT_GT(r->GetStatistics()->GetHitPixelCount(), 0);
 }

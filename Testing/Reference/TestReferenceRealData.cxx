@@ -3,6 +3,7 @@
 // is missing, saying so.
 #include "mcvTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumeScanReader.h"
@@ -58,7 +59,7 @@ TEST(ReferenceRealData, CTheadUnderGraceRendersEveryLayerFinite)
     EXPECT_NE(Layer(out, layer), nullptr) << layer;
   }
   EXPECT_EQ(FirstNonFinite(out), "");
-  EXPECT_GT(r->GetHitPixelCount(), 64 * 64 / 5);
+  EXPECT_GT(r->GetStatistics()->GetHitPixelCount(), 64 * 64 / 5);
   EXPECT_LT(r->GetActiveBrickCount(), r->GetBrickCount());
   // Both surfaces are seen: skin where it is hit first, bone nowhere first (inside the skin)
   // unless cut open, so at least the skin.

@@ -7,6 +7,7 @@
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
+#include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkFloatArray.h"
 #include "vtkMCVolumeLayerComparison.h"
@@ -423,7 +424,7 @@ TEST(Stability, TotalInternalReflection)
     ref->GetScene()->GetSettings()->SetSubsurfacePrimarySamples(4);
     ref->GetScene()->GetSettings()->SetSubsurfaceSecondarySamples(2);
     Pair pair = RenderBoth(ref, 2, 17);
-    const long reflections = pair.Renderer->GetTotalInternalReflectionCount();
+    const long reflections = pair.Renderer->GetStatistics()->GetTotalInternalReflectionCount();
     std::cout << "FIGURE TotalInternalReflection: ior " << ior << ": " << HitCount(pair.Reference)
               << " hits from inside, " << reflections << " total internal reflections\n";
     EXPECT_EQ(HitCount(pair.Reference), 24 * 24);
@@ -632,7 +633,7 @@ TEST(Stability, BrightSun)
     ref->GetScene()->GetSettings()->SetDiffuseSamples(16);
     ref->GetScene()->GetSettings()->SetSpecularSamples(16);
     Pair pair = RenderBoth(ref, 4, 23);
-    error[withSun] = pair.Renderer->GetEstimatedRMSError("composite");
+    error[withSun] = pair.Renderer->GetStatistics()->GetEstimatedRMSError("composite");
     std::string report;
     const bool same = WithinTolerance(pair, 2e-3, 0.03, &report);
     std::cout << "FIGURE BrightSun: " << (withSun ? "sun 1e5 x sky" : "uniform sky") << ": composite mean "

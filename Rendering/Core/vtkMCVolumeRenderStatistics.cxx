@@ -1,0 +1,85 @@
+#include "vtkMCVolumeRenderStatistics.h"
+
+#include "mcvLayerStatistics.h"
+#include "mcvLayerTable.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+
+vtkStandardNewMacro(vtkMCVolumeRenderStatistics);
+
+double vtkMCVolumeRenderStatistics::GetPassTime(const std::string& pass) const
+{
+  auto it = this->PassTimes.find(pass);
+  return it == this->PassTimes.end() ? 0.0 : it->second;
+}
+
+void vtkMCVolumeRenderStatistics::AddPassTime(const std::string& pass, double seconds)
+{
+  this->PassTimes[pass] += seconds;
+}
+
+double vtkMCVolumeRenderStatistics::GetEstimatedRMSError(const std::string& layer) const
+{
+  auto it = this->Errors.find(layer);
+  return it == this->Errors.end() ? -1.0 : it->second;
+}
+
+void vtkMCVolumeRenderStatistics::Reset()
+{
+  this->Iterations = 0;
+  this->StopReason.clear();
+  this->RenderTime = 0.0;
+  this->PassTimes.clear();
+  this->Errors.clear();
+  this->HitPixelCount = 0;
+  this->FlaggedPixelCount = 0;
+  this->TotalInternalReflectionCount = -1;
+  this->Modified();
+}
+
+void vtkMCVolumeRenderStatistics::MeasureLayers(vtkImageData* layers)
+{
+  this->Errors.clear();
+  this->HitPixelCount = 0;
+  this->FlaggedPixelCount = 0;
+  vtkPointData* pd = layers ? layers->GetPointData() : nullptr;
+  vtkDataArray* surface = pd ? pd->GetArray(mcv::Name(mcv::Layer::HitSurface)) : nullptr;
+  vtkDataArray* gradient = pd ? pd->GetArray(mcv::Name(mcv::Layer::HitGradient)) : nullptr;
+  for (vtkIdType i = 0; surface && gradient && i < surface->GetNumberOfTuples(); ++i)
+  {
+    const bool hit = surface->GetTuple1(i) >= 0;
+    this->HitPixelCount += hit;
+    this->FlaggedPixelCount += hit && gradient->GetTuple1(i) == 0.0;
+  }
+  for (const mcv::LayerInfo& info : mcv::Layers())
+  {
+    const double e = info.MonteCarlo ? mcv::EstimatedRMSError(layers, info.Name) : -1.0;
+    if (e >= 0.0)
+    {
+      this->Errors[info.Name] = e;
+    }
+  }
+  this->Modified();
+}
+
+void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Renderer: " << this->Renderer << "\n";
+  os << indent << "Iterations: " << this->Iterations << " (stopped by " << this->StopReason << ")\n";
+  os << indent << "RenderTime: " << this->RenderTime << "\n";
+  for (const auto& kv : this->PassTimes)
+  {
+    os << indent << "PassTime(" << kv.first << "): " << kv.second << "\n";
+  }
+  for (const auto& kv : this->Errors)
+  {
+    os << indent << "EstimatedRMSError(" << kv.first << "): " << kv.second << "\n";
+  }
+  os << indent << "HitPixelCount: " << this->HitPixelCount << "\n";
+  os << indent << "FlaggedPixelCount: " << this->FlaggedPixelCount << "\n";
+  os << indent << "TotalInternalReflectionCount: " << this->TotalInternalReflectionCount << "\n";
+}

@@ -1,0 +1,95 @@
+/**
+ * @class vtkMCVolumeRenderStatistics
+ * @brief The figures of a render, one record for both backends (DESIGN 2.4): iterations and what
+ * stopped them, the plan, seconds per pass, hit and flagged pixels, total internal reflections,
+ * and the estimated RMS error of each Monte-Carlo layer.
+ *
+ * vtkMCVolumeMapper::GetStatistics() and vtkMCVolumeReferenceRenderer::GetStatistics() return
+ * one, refilled by each render; the command line's report is written from it.
+ */
+#ifndef vtkMCVolumeRenderStatistics_h
+#define vtkMCVolumeRenderStatistics_h
+
+#include "MCVolumeRenderingCoreModule.h"
+#include "vtkObject.h"
+
+#include <map>
+#include <string>
+
+class vtkImageData;
+
+class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeRenderStatistics : public vtkObject
+{
+public:
+  static vtkMCVolumeRenderStatistics* New();
+  vtkTypeMacro(vtkMCVolumeRenderStatistics, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Which backend rendered: "gpu" or "reference".
+  std::string GetRenderer() const { return this->Renderer; }
+  void SetRenderer(const std::string& value) { this->Renderer = value; }
+
+  /// Progressive iterations rendered.
+  vtkGetMacro(Iterations, int);
+  vtkSetMacro(Iterations, int);
+
+  /// Why the iterations stopped: "iterations", "time budget", "target error" or
+  /// "no Monte-Carlo pass".
+  std::string GetStopReason() const { return this->StopReason; }
+  void SetStopReason(const std::string& value) { this->StopReason = value; }
+
+  /// Seconds of the whole render (a GPU's reading the layers back included).
+  vtkGetMacro(RenderTime, double);
+  vtkSetMacro(RenderTime, double);
+
+  /// One line per pass: "<pass>: runs (...)" or "<pass>: left out (reason)".
+  std::string GetPlanDescription() const { return this->PlanDescription; }
+  void SetPlanDescription(const std::string& value) { this->PlanDescription = value; }
+  /// The plan as a JSON array of {"pass", "runs", "reason"} objects.
+  std::string GetPlanJSON() const { return this->PlanJSON; }
+  void SetPlanJSON(const std::string& value) { this->PlanJSON = value; }
+
+  /// Seconds a pass took, summed over its iterations: "first-hit", "beauty", "ao", "sss",
+  /// "composite"; 0 for a pass that did not run.
+  double GetPassTime(const std::string& pass) const;
+  void AddPassTime(const std::string& pass, double seconds);
+
+  /// Pixels that hit a surface, and those among them whose gradient was flagged as zero.
+  vtkGetMacro(HitPixelCount, vtkIdType);
+  vtkGetMacro(FlaggedPixelCount, vtkIdType);
+  /// Total internal reflections met by transmitted rays; -1 where the backend does not count
+  /// them (the GPU).
+  vtkGetMacro(TotalInternalReflectionCount, vtkIdType);
+  vtkSetMacro(TotalInternalReflectionCount, vtkIdType);
+
+  /// Estimated RMS error of a Monte-Carlo layer ("beauty.diffuse", "ao", "composite", ...):
+  /// sqrt(mean over hit pixels of its variance of the mean); -1 for a layer not rendered.
+  double GetEstimatedRMSError(const std::string& layer) const;
+
+  /// Starts a new record (every figure back to its empty value).
+  void Reset();
+  /// Takes the pixel counts and the layers' estimated errors from a finished layer set.
+  void MeasureLayers(vtkImageData* layers);
+
+protected:
+  vtkMCVolumeRenderStatistics() = default;
+  ~vtkMCVolumeRenderStatistics() override = default;
+
+  std::string Renderer;
+  int Iterations = 0;
+  std::string StopReason;
+  double RenderTime = 0.0;
+  std::string PlanDescription;
+  std::string PlanJSON;
+  std::map<std::string, double> PassTimes;
+  std::map<std::string, double> Errors;
+  vtkIdType HitPixelCount = 0;
+  vtkIdType FlaggedPixelCount = 0;
+  vtkIdType TotalInternalReflectionCount = -1;
+
+private:
+  vtkMCVolumeRenderStatistics(const vtkMCVolumeRenderStatistics&) = delete;
+  void operator=(const vtkMCVolumeRenderStatistics&) = delete;
+};
+
+#endif
