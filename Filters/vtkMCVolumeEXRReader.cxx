@@ -1,5 +1,7 @@
 #include "vtkMCVolumeEXRReader.h"
 
+#include "mcvLayerTable.h"
+
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -49,10 +51,11 @@ bool ReadLayout(const std::string& path, Layout& layout, std::string& why)
     const Imath::Box2i dw = file.header().dataWindow();
     layout.Width = dw.max.x - dw.min.x + 1;
     layout.Height = dw.max.y - dw.min.y + 1;
+    const std::string composite = mcv::Name(mcv::Layer::Composite);
     bool hasComposite = false;
     for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
     {
-      hasComposite |= std::string(it.name()).rfind("composite.", 0) == 0;
+      hasComposite |= std::string(it.name()).rfind(composite + ".", 0) == 0;
     }
     for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
     {
@@ -64,7 +67,7 @@ bool ReadLayout(const std::string& path, Layout& layout, std::string& why)
         {
           continue; // the writer's plain copy of the composite
         }
-        layout.Layers["composite"][ComponentOf(name)] = name;
+        layout.Layers[composite][ComponentOf(name)] = name;
         continue;
       }
       const std::string layer = name.substr(0, dot), suffix = name.substr(dot + 1);
@@ -195,9 +198,9 @@ int vtkMCVolumeEXRReader::RequestData(
     vtkErrorMacro("cannot read EXR '" << this->FileName << "': " << e.what());
     return 0;
   }
-  if (output->GetPointData()->GetArray("composite"))
+  if (output->GetPointData()->GetArray(mcv::Name(mcv::Layer::Composite)))
   {
-    output->GetPointData()->SetActiveScalars("composite");
+    output->GetPointData()->SetActiveScalars(mcv::Name(mcv::Layer::Composite));
   }
   return 1;
 }

@@ -1,5 +1,7 @@
 #include "vtkMCVolumeEXRWriter.h"
 
+#include "mcvLayerTable.h"
+
 #include "vtkDataArray.h"
 #include "vtkErrorCode.h"
 #include "vtkFieldData.h"
@@ -52,18 +54,22 @@ int vtkMCVolumeEXRWriter::FillInputPortInformation(int, vtkInformation* info)
 
 std::string vtkMCVolumeEXRWriter::ChannelSuffixes(const char* arrayName, int components)
 {
-  std::string name = arrayName ? arrayName : "";
-  const std::string var = ".var";
-  if (name.size() > var.size() && name.compare(name.size() - var.size(), var.size(), var) == 0)
+  // The table's channels; a variance layer has its layer's (the composite's without alpha).
+  bool variance = false;
+  const mcv::LayerInfo* info = mcv::Find(arrayName ? arrayName : "", &variance);
+  if (info)
   {
-    name.resize(name.size() - var.size());
+    const std::string channels = info->Channels;
+    const size_t count = variance ? static_cast<size_t>(info->VarianceComponents) : channels.size();
+    return static_cast<size_t>(components) == count ? channels.substr(0, count) : "";
   }
+  // An array outside the table: by its component count.
   switch (components)
   {
     case 1:
-      return name == "hit.depth" ? "Z" : "Y";
+      return "Y";
     case 3:
-      return name == "hit.position" || name == "hit.normal" || name == "ao.bent" ? "XYZ" : "RGB";
+      return "RGB";
     case 4:
       return "RGBA";
     default:
@@ -126,7 +132,7 @@ void vtkMCVolumeEXRWriter::WriteData()
       continue;
     }
     addPlanes(a, std::string(a->GetName()) + ".", suffixes);
-    if (std::string(a->GetName()) == "composite")
+    if (std::string(a->GetName()) == mcv::Name(mcv::Layer::Composite))
     {
       addPlanes(a, "", suffixes);
     }

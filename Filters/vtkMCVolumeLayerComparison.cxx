@@ -1,7 +1,10 @@
 #include "vtkMCVolumeLayerComparison.h"
 
+#include "mcvLayerTable.h"
+
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 
@@ -9,9 +12,86 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <vector>
 
 vtkStandardNewMacro(vtkMCVolumeLayerComparison);
+
+namespace
+{
+bool SameSize(vtkImageData* a, vtkImageData* b)
+{
+  int da[3], db[3];
+  a->GetDimensions(da);
+  b->GetDimensions(db);
+  return da[0] == db[0] && da[1] == db[1] && da[2] == db[2];
+}
+
+// The figures of one layer: values beyond their tolerance, the worst |z| or relative error, the
+// bias of the per-pixel mean z (a t statistic) and the RMSE.
+struct LayerFigures
+{
+  vtkIdType Bad = 0, Values = 0;
+  double Worst = 0.0, SumSquares = 0.0;
+  double ZSum = 0.0, ZSquares = 0.0;
+  vtkIdType ZPixels = 0;
+
+  // Self-normalised, so that correlated channels and imperfect variance estimates do not inflate
+  // it: a shift far below the per-pixel noise but shared by many pixels shows here. It needs
+  // enough pixels with a variance to estimate the spread of their z (30, the usual rule for a t
+  // statistic); with fewer, only the per-pixel test applies.
+  double Bias() const
+  {
+    if (this->ZPixels < 30)
+    {
+      return 0.0;
+    }
+    const double mean = this->ZSum / this->ZPixels;
+    const double sd = std::sqrt(std::max(0.0, (this->ZSquares - this->ZSum * mean) / (this->ZPixels - 1)));
+    return sd > 0.0 ? mean / (sd / std::sqrt(static_cast<double>(this->ZPixels))) : (mean == 0.0 ? 0.0 : HUGE_VAL);
+  }
+  double RMSE() const { return this->Values ? std::sqrt(this->SumSquares / this->Values) : 0.0; }
+};
+
+double LargestMagnitude(vtkDataArray* a)
+{
+  double scale = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      scale = std::max(scale, std::abs(a->GetComponent(i, c)));
+    }
+  }
+  return scale;
+}
+
+// Variances estimated from a few samples per pixel are themselves noisy (with 4 samples their
+// relative spread is 80 %), and a pixel whose samples happen to agree would give a huge z: a
+// quarter of the layer's mean variance floors every pixel's.
+double VarianceFloor(vtkDataArray* tv, vtkDataArray* bv, const std::vector<bool>& silhouette)
+{
+  double sum = 0.0;
+  vtkIdType count = 0;
+  for (vtkIdType i = 0; i < tv->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; !silhouette[i] && c < tv->GetNumberOfComponents(); ++c)
+    {
+      sum += tv->GetComponent(i, c) + bv->GetComponent(i, c);
+      ++count;
+    }
+  }
+  return count ? 0.25 * sum / count : 0.0;
+}
+
+double Quantile(const std::vector<double>& sorted, double q)
+{
+  if (sorted.empty())
+  {
+    return 0.0;
+  }
+  const double clamped = std::clamp(q, 0.0, 1.0);
+  return sorted[std::min(sorted.size() - 1, static_cast<size_t>(clamped * sorted.size()))];
+}
+} // namespace
 
 void vtkMCVolumeLayerComparison::SetTestData(vtkImageData* image)
 {
@@ -25,202 +105,212 @@ void vtkMCVolumeLayerComparison::SetBaselineData(vtkImageData* image)
   this->Modified();
 }
 
+std::vector<bool> vtkMCVolumeLayerComparison::Silhouettes(vtkIdType& count)
+{
+  const vtkIdType n = this->Baseline->GetNumberOfPoints();
+  std::vector<bool> silhouette(n, false);
+  count = 0;
+  vtkDataArray* ts = this->Test->GetPointData()->GetArray(mcv::Name(mcv::Layer::HitSurface));
+  vtkDataArray* bs = this->Baseline->GetPointData()->GetArray(mcv::Name(mcv::Layer::HitSurface));
+  for (vtkIdType i = 0; ts && bs && i < n; ++i)
+  {
+    silhouette[i] = ts->GetComponent(i, 0) != bs->GetComponent(i, 0);
+    count += silhouette[i];
+  }
+  return silhouette;
+}
+
+bool vtkMCVolumeLayerComparison::CompareLayer(
+  const std::string& name, const std::vector<bool>& silhouette, std::string& line)
+{
+  vtkPointData* tp = this->Test->GetPointData();
+  vtkPointData* bp = this->Baseline->GetPointData();
+  vtkDataArray* b = bp->GetArray(name.c_str());
+  vtkDataArray* t = tp->GetArray(name.c_str());
+  if (!t || t->GetNumberOfComponents() != b->GetNumberOfComponents())
+  {
+    line = name + ": missing from the test or with another component count -- FAILED";
+    return false;
+  }
+  const int nc = b->GetNumberOfComponents();
+  vtkDataArray* tv = tp->GetArray((name + ".var").c_str());
+  vtkDataArray* bv = bp->GetArray((name + ".var").c_str());
+  const bool monteCarlo = tv && bv && tv->GetNumberOfComponents() >= std::min(nc, 3);
+  const int varianceChannels = monteCarlo ? tv->GetNumberOfComponents() : 0;
+  const double scale = LargestMagnitude(b);
+  const double varianceFloor = monteCarlo ? VarianceFloor(tv, bv, silhouette) : 0.0;
+  LayerFigures f;
+  for (vtkIdType i = 0; i < b->GetNumberOfTuples(); ++i)
+  {
+    if (monteCarlo && silhouette[i])
+    {
+      continue;
+    }
+    double pixelZ = 0.0;
+    int pixelChannels = 0;
+    for (int c = 0; c < nc; ++c)
+    {
+      const double x = t->GetComponent(i, c), d = x - b->GetComponent(i, c);
+      f.SumSquares += d * d;
+      ++f.Values;
+      if (!std::isfinite(x))
+      {
+        ++f.Bad;
+        f.Worst = HUGE_VAL;
+        continue;
+      }
+      const double pixelVariance = c < varianceChannels ? tv->GetComponent(i, c) + bv->GetComponent(i, c) : 0.0;
+      // Where both variances vanish the two values are deterministic (a delta lobe, AO exactly
+      // 1, a background): they are held to the deterministic tolerance.
+      if (pixelVariance > 0.0)
+      {
+        const double floor = 1e-7 * std::max(1.0, scale);
+        const double z = d / std::sqrt(std::max(pixelVariance, varianceFloor) + floor * floor);
+        f.Worst = std::max(f.Worst, std::abs(z));
+        f.Bad += std::abs(z) > this->ZLimit;
+        pixelZ += z;
+        ++pixelChannels;
+      }
+      else
+      {
+        const double e = std::abs(d) / std::max(1.0, scale);
+        f.Worst = std::max(f.Worst, e);
+        f.Bad += e > this->AbsoluteTolerance;
+      }
+    }
+    if (pixelChannels > 0)
+    {
+      pixelZ /= pixelChannels;
+      f.ZSum += pixelZ;
+      f.ZSquares += pixelZ * pixelZ;
+      ++f.ZPixels;
+    }
+  }
+  const double bias = f.Bias();
+  const double limit = (monteCarlo ? this->OutlierFraction : this->MismatchFraction) * f.Values;
+  const bool failed = f.Bad > limit || (monteCarlo && std::abs(bias) > this->BiasLimit);
+  char text[512];
+  if (monteCarlo)
+  {
+    std::snprintf(text, sizeof(text), "%s: z-test, max |z| %.3g, %lld of %lld values beyond, bias t %.3g, rmse %.3g%s",
+      name.c_str(), f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), bias, f.RMSE(),
+      failed ? " -- FAILED" : "");
+  }
+  else
+  {
+    std::snprintf(text, sizeof(text), "%s: tolerance, max rel. error %.3g, %lld of %lld values beyond, rmse %.3g%s",
+      name.c_str(), f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), f.RMSE(),
+      failed ? " -- FAILED" : "");
+  }
+  line = text;
+  return !failed;
+}
+
 bool vtkMCVolumeLayerComparison::Compare()
 {
   std::ostringstream report;
   this->FailedLayers = 0;
-  auto fail = [&](const std::string& line) {
+  auto record = [&](bool passed, const std::string& line) {
     report << line << "\n";
-    ++this->FailedLayers;
+    this->FailedLayers += !passed;
   };
-  if (!this->Test || !this->Baseline)
+  if (!this->Test || !this->Baseline || !SameSize(this->Test, this->Baseline))
   {
-    fail("comparison: a test and a baseline layer set are both needed");
-    this->Report = report.str();
-    return false;
-  }
-  int dt[3], db[3];
-  this->Test->GetDimensions(dt);
-  this->Baseline->GetDimensions(db);
-  if (dt[0] != db[0] || dt[1] != db[1] || dt[2] != db[2])
-  {
-    fail("size: test " + std::to_string(dt[0]) + "x" + std::to_string(dt[1]) + ", baseline " +
-      std::to_string(db[0]) + "x" + std::to_string(db[1]));
-    this->Report = report.str();
-    return false;
-  }
-  vtkPointData* tp = this->Test->GetPointData();
-  vtkPointData* bp = this->Baseline->GetPointData();
-  const vtkIdType n = this->Baseline->GetNumberOfPoints();
-  // Silhouette pixels: the surface hit differs.
-  std::vector<bool> silhouette(n, false);
-  vtkIdType silhouettes = 0;
-  vtkDataArray* ts = tp->GetArray("hit.surface");
-  vtkDataArray* bs = bp->GetArray("hit.surface");
-  if (ts && bs)
-  {
-    for (vtkIdType i = 0; i < n; ++i)
+    int dt[3] = { 0, 0, 0 }, db[3] = { 0, 0, 0 };
+    if (this->Test && this->Baseline)
     {
-      silhouette[i] = ts->GetComponent(i, 0) != bs->GetComponent(i, 0);
-      silhouettes += silhouette[i];
+      this->Test->GetDimensions(dt);
+      this->Baseline->GetDimensions(db);
     }
+    record(false, this->Test && this->Baseline
+        ? "size: test " + std::to_string(dt[0]) + "x" + std::to_string(dt[1]) + ", baseline " +
+          std::to_string(db[0]) + "x" + std::to_string(db[1])
+        : "comparison: a test and a baseline layer set are both needed");
+    this->Report = report.str();
+    return false;
   }
-  const double allowedMismatch = this->MismatchFraction * n;
-  char line[512];
-  std::snprintf(line, sizeof(line), "silhouette: %lld of %lld pixels hit another surface%s",
-    static_cast<long long>(silhouettes), static_cast<long long>(n),
-    silhouettes > allowedMismatch ? " -- FAILED" : "");
-  if (silhouettes > allowedMismatch)
-  {
-    fail(line);
-  }
-  else
-  {
-    report << line << "\n";
-  }
+  vtkIdType silhouettes = 0;
+  const std::vector<bool> silhouette = this->Silhouettes(silhouettes);
+  const vtkIdType n = this->Baseline->GetNumberOfPoints();
+  const bool tooMany = silhouettes > this->MismatchFraction * n;
+  record(!tooMany, "silhouette: " + std::to_string(silhouettes) + " of " + std::to_string(n) +
+      " pixels hit another surface" + (tooMany ? " -- FAILED" : ""));
+  vtkPointData* bp = this->Baseline->GetPointData();
   for (int a = 0; a < bp->GetNumberOfArrays(); ++a)
   {
-    vtkDataArray* b = bp->GetArray(a);
-    if (!b || !b->GetName())
+    const char* name = bp->GetArrayName(a);
+    const std::string text = name ? name : "";
+    const std::string suffix = ".var";
+    if (!name || (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0))
     {
-      continue;
+      continue; // variance layers are read with their layer
     }
-    const std::string name = b->GetName();
-    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".var") == 0)
-    {
-      continue;
-    }
-    vtkDataArray* t = tp->GetArray(name.c_str());
-    if (!t || t->GetNumberOfComponents() != b->GetNumberOfComponents())
-    {
-      fail(name + ": missing from the test or with another component count -- FAILED");
-      continue;
-    }
-    const int nc = b->GetNumberOfComponents();
-    vtkDataArray* tv = tp->GetArray((name + ".var").c_str());
-    vtkDataArray* bv = bp->GetArray((name + ".var").c_str());
-    double scale = 0.0;
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      for (int c = 0; c < nc; ++c)
-      {
-        scale = std::max(scale, std::abs(b->GetComponent(i, c)));
-      }
-    }
-    double sumSquares = 0.0, worst = 0.0;
-    vtkIdType bad = 0, values = 0;
-    const bool monteCarlo = tv && bv && tv->GetNumberOfComponents() >= std::min(nc, 3);
-    // Variances estimated from a few samples per pixel are themselves noisy (with 4 samples
-    // their relative spread is 80 %), and a pixel whose samples happen to agree would give a
-    // huge z: a quarter of the layer's mean variance floors every pixel's.
-    double varianceFloor = 0.0;
-    if (monteCarlo)
-    {
-      double sum = 0.0;
-      vtkIdType count = 0;
-      for (vtkIdType i = 0; i < n; ++i)
-      {
-        for (int c = 0; !silhouette[i] && c < std::min(nc, tv->GetNumberOfComponents()); ++c)
-        {
-          sum += tv->GetComponent(i, c) + bv->GetComponent(i, c);
-          ++count;
-        }
-      }
-      varianceFloor = count ? 0.25 * sum / count : 0.0;
-    }
-    // Per-pixel signed z averaged over the channels, for the bias test.
-    double zSum = 0.0, zSquares = 0.0;
-    vtkIdType zPixels = 0;
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      if (monteCarlo && silhouette[i])
-      {
-        continue;
-      }
-      double pixelZ = 0.0;
-      int pixelChannels = 0;
-      for (int c = 0; c < nc; ++c)
-      {
-        const double x = t->GetComponent(i, c), y = b->GetComponent(i, c);
-        const double d = x - y;
-        sumSquares += d * d;
-        ++values;
-        if (!std::isfinite(x))
-        {
-          ++bad;
-          worst = HUGE_VAL;
-          continue;
-        }
-        const double pixelVariance =
-          monteCarlo && c < tv->GetNumberOfComponents() ? tv->GetComponent(i, c) + bv->GetComponent(i, c) : 0.0;
-        // Where both variances vanish the two values are deterministic (a delta lobe, AO
-        // exactly 1, a background): they are held to the deterministic tolerance.
-        if (monteCarlo && c < tv->GetNumberOfComponents() && pixelVariance > 0.0)
-        {
-          const double var = std::max(pixelVariance, varianceFloor);
-          const double floor = 1e-7 * std::max(1.0, scale);
-          const double z = d / std::sqrt(var + floor * floor);
-          worst = std::max(worst, std::abs(z));
-          bad += std::abs(z) > this->ZLimit;
-          pixelZ += z;
-          ++pixelChannels;
-        }
-        else
-        {
-          const double e = std::abs(d) / std::max(1.0, scale);
-          worst = std::max(worst, e);
-          bad += e > this->AbsoluteTolerance;
-        }
-      }
-      if (pixelChannels > 0)
-      {
-        pixelZ /= pixelChannels;
-        zSum += pixelZ;
-        zSquares += pixelZ * pixelZ;
-        ++zPixels;
-      }
-    }
-    // Bias: the t statistic of the per-pixel mean z, self-normalised so that correlated channels
-    // and imperfect variance estimates do not inflate it. A shift far below the per-pixel noise
-    // but shared by many pixels shows here.
-    // It needs enough pixels with a variance to estimate the spread of their z (30, the usual
-    // rule for a t statistic); with fewer, only the per-pixel test applies.
-    double bias = 0.0;
-    if (zPixels >= 30)
-    {
-      const double mean = zSum / zPixels;
-      const double sd = std::sqrt(std::max(0.0, (zSquares - zSum * mean) / (zPixels - 1)));
-      bias = sd > 0.0 ? mean / (sd / std::sqrt(static_cast<double>(zPixels))) : (mean == 0.0 ? 0.0 : HUGE_VAL);
-    }
-    const double rmse = values ? std::sqrt(sumSquares / values) : 0.0;
-    const double limit = (monteCarlo ? this->OutlierFraction : this->MismatchFraction) * values;
-    const bool biased = monteCarlo && std::abs(bias) > this->BiasLimit;
-    const bool failed = bad > limit || biased;
-    if (monteCarlo)
-    {
-      std::snprintf(line, sizeof(line),
-        "%s: z-test, max |z| %.3g, %lld of %lld values beyond, bias t %.3g, rmse %.3g%s",
-        name.c_str(), worst, static_cast<long long>(bad), static_cast<long long>(values), bias, rmse,
-        failed ? " -- FAILED" : "");
-    }
-    else
-    {
-      std::snprintf(line, sizeof(line),
-        "%s: tolerance, max rel. error %.3g, %lld of %lld values beyond, rmse %.3g%s", name.c_str(),
-        worst, static_cast<long long>(bad), static_cast<long long>(values), rmse,
-        failed ? " -- FAILED" : "");
-    }
-    if (failed)
-    {
-      fail(line);
-    }
-    else
-    {
-      report << line << "\n";
-    }
+    std::string line;
+    const bool passed = this->CompareLayer(text, silhouette, line);
+    record(passed, line);
   }
   this->Report = report.str();
   return this->FailedLayers == 0;
+}
+
+bool vtkMCVolumeLayerComparison::CompareHits()
+{
+  this->PositionErrors.clear();
+  this->NormalErrors.clear();
+  this->MismatchedPixels = 0;
+  auto layer = [](vtkImageData* image, mcv::Layer l) {
+    return image ? image->GetPointData()->GetArray(mcv::Name(l)) : nullptr;
+  };
+  vtkDataArray* ts = layer(this->Test, mcv::Layer::HitSurface);
+  vtkDataArray* bs = layer(this->Baseline, mcv::Layer::HitSurface);
+  vtkDataArray* tp = layer(this->Test, mcv::Layer::HitPosition);
+  vtkDataArray* bp = layer(this->Baseline, mcv::Layer::HitPosition);
+  vtkDataArray* tn = layer(this->Test, mcv::Layer::HitNormal);
+  vtkDataArray* bn = layer(this->Baseline, mcv::Layer::HitNormal);
+  if (!ts || !bs || !tp || !bp || !tn || !bn || !SameSize(this->Test, this->Baseline))
+  {
+    vtkErrorMacro("CompareHits needs two layer sets of one size with hit.surface, hit.position and hit.normal.");
+    return false;
+  }
+  for (vtkIdType p = 0; p < bs->GetNumberOfTuples(); ++p)
+  {
+    const double st = ts->GetComponent(p, 0), sb = bs->GetComponent(p, 0);
+    this->MismatchedPixels += st != sb;
+    if (st != sb || sb < 0)
+    {
+      continue;
+    }
+    double a[3], b[3], na[3], nb[3];
+    tp->GetTuple(p, a);
+    bp->GetTuple(p, b);
+    tn->GetTuple(p, na);
+    bn->GetTuple(p, nb);
+    this->PositionErrors.push_back(std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) / this->VoxelSize);
+    this->NormalErrors.push_back(vtkMath::DegreesFromRadians(std::acos(std::clamp(vtkMath::Dot(na, nb), -1.0, 1.0))));
+  }
+  std::sort(this->PositionErrors.begin(), this->PositionErrors.end());
+  std::sort(this->NormalErrors.begin(), this->NormalErrors.end());
+  return true;
+}
+
+double vtkMCVolumeLayerComparison::GetPositionErrorQuantile(double q)
+{
+  return Quantile(this->PositionErrors, q);
+}
+
+double vtkMCVolumeLayerComparison::GetPositionRMSError()
+{
+  double sum = 0.0;
+  for (double e : this->PositionErrors)
+  {
+    sum += e * e;
+  }
+  return this->PositionErrors.empty() ? 0.0 : std::sqrt(sum / this->PositionErrors.size());
+}
+
+double vtkMCVolumeLayerComparison::GetNormalErrorQuantile(double q)
+{
+  return Quantile(this->NormalErrors, q);
 }
 
 void vtkMCVolumeLayerComparison::PrintSelf(ostream& os, vtkIndent indent)
@@ -231,5 +321,6 @@ void vtkMCVolumeLayerComparison::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AbsoluteTolerance: " << this->AbsoluteTolerance << "\n";
   os << indent << "MismatchFraction: " << this->MismatchFraction << "\n";
   os << indent << "BiasLimit: " << this->BiasLimit << "\n";
+  os << indent << "VoxelSize: " << this->VoxelSize << "\n";
   os << indent << "FailedLayers: " << this->FailedLayers << "\n";
 }

@@ -19,6 +19,11 @@
  * Pixels whose `hit.surface` differs between the two (silhouettes that a last-bit change can
  * flip) are left out of the Monte-Carlo tests and counted against MismatchFraction. A layer
  * missing from the test, or images of different sizes, fail.
+ *
+ * CompareHits() measures the first hits where both sets hit the same surface: the distance
+ * between the hit positions in voxels and the angle between the normals, as quantiles, and the
+ * pixels that hit another surface (or miss on one side). The tests and the convergence tool
+ * measure the GPU's hits against the reference's exact roots with it.
  */
 #ifndef vtkMCVolumeLayerComparison_h
 #define vtkMCVolumeLayerComparison_h
@@ -28,6 +33,7 @@
 #include "vtkSmartPointer.h"
 
 #include <string>
+#include <vector>
 
 class vtkImageData;
 
@@ -81,6 +87,31 @@ public:
   /// Runs the comparison; true when every layer passes.
   bool Compare();
 
+  ///@{
+  /// World length of a voxel for CompareHits() (position errors are reported in voxels).
+  /// Range (0, inf). Default 1.
+  vtkSetClampMacro(VoxelSize, double, 1e-300, VTK_DOUBLE_MAX);
+  vtkGetMacro(VoxelSize, double);
+  ///@}
+
+  /// Compares hit.position, hit.normal and hit.surface of the two sets; false (with a VTK error)
+  /// when a set lacks them or the sizes differ.
+  bool CompareHits();
+  ///@{
+  /// Figures of the last CompareHits(), over pixels where both hit the same surface: the
+  /// q-quantile (q in [0, 1]) and the RMS of the position error in voxels, and the q-quantile of
+  /// the normal's angle error in degrees; 0 when no pixel was compared.
+  double GetPositionErrorQuantile(double q);
+  double GetPositionRMSError();
+  double GetNormalErrorQuantile(double q);
+  ///@}
+  ///@{
+  /// Pixels compared by the last CompareHits(), and those hitting another surface (or missing on
+  /// one side only).
+  vtkIdType GetNumberOfComparedPixels() { return static_cast<vtkIdType>(this->PositionErrors.size()); }
+  vtkIdType GetNumberOfMismatchedPixels() { return this->MismatchedPixels; }
+  ///@}
+
   /// One line per layer with its figures, after Compare().
   const char* GetReport() { return this->Report.c_str(); }
   int GetNumberOfFailedLayers() { return this->FailedLayers; }
@@ -96,8 +127,17 @@ protected:
   double AbsoluteTolerance = 1e-4;
   double MismatchFraction = 0.01;
   double BiasLimit = 5.0;
+  double VoxelSize = 1.0;
   std::string Report;
   int FailedLayers = 0;
+  std::vector<double> PositionErrors; // sorted
+  std::vector<double> NormalErrors;   // sorted
+  vtkIdType MismatchedPixels = 0;
+
+  // Pixels whose hit.surface differs between the two sets, and their count.
+  std::vector<bool> Silhouettes(vtkIdType& count);
+  // One line of the report for a layer of the baseline; false when it fails.
+  bool CompareLayer(const std::string& name, const std::vector<bool>& silhouette, std::string& line);
 
 private:
   vtkMCVolumeLayerComparison(const vtkMCVolumeLayerComparison&) = delete;

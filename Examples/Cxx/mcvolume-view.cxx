@@ -75,14 +75,11 @@ int main(int argc, char** argv)
   mapper->SetInputData(volume);
   for (size_t k = 0; k < isovalues.size(); ++k)
   {
+    // The library's presets: a translucent skin over bone when there are several surfaces.
     vtkNew<vtkMCVolumeIsosurface> surface;
+    surface->ApplyPreset(k == 0 && isovalues.size() > 1 ? vtkMCVolumeIsosurface::PRESET_SKIN
+                                                       : vtkMCVolumeIsosurface::PRESET_BONE);
     surface->SetValue(isovalues[k]);
-    if (k == 0 && isovalues.size() > 1)
-    {
-      surface->SetDiffuse(0.85, 0.62, 0.52);
-      surface->SetTransmission(0.9, 0.6, 0.5);
-      surface->SetTransmissionExponent(3.0);
-    }
     mapper->GetScene()->AddIsosurface(surface);
   }
   vtkNew<vtkVolume> actor;
@@ -92,14 +89,11 @@ int main(int argc, char** argv)
   vtkNew<vtkRenderWindow> window;
   window->SetSize(512, 512);
   window->AddRenderer(renderer);
-  double b[6];
-  volume->GetBounds(b);
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double size = std::max({ b[1] - b[0], b[3] - b[2], b[5] - b[4] });
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->SetFocalPoint(c);
-  camera->SetPosition(c[0] + 0.8 * size, c[1] - 2.2 * size, c[2] + 0.6 * size);
-  camera->SetViewUp(0, 0, 1);
+  // The library's framing of the volume, the command line's.
+  double bounds[6];
+  volume->GetBounds(bounds);
+  mapper->GetScene()->FrameBounds(bounds);
+  renderer->SetActiveCamera(mapper->GetScene()->GetCamera());
 
   if (offscreenIterations > 0)
   {

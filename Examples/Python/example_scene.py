@@ -20,14 +20,25 @@ def load_volume(path, isovalues):
 
 
 def surfaces(isovalues):
-    """One isosurface per value; with several, the first is a translucent skin."""
+    """One isosurface per value, with the library's presets: with several, the first is a
+    translucent skin, the others bone."""
+    iso = mcvolume.vtkMCVolumeIsosurface
     result = []
     for k, value in enumerate(isovalues):
-        surface = mcvolume.vtkMCVolumeIsosurface()
+        surface = iso()
+        surface.ApplyPreset(iso.PRESET_SKIN if k == 0 and len(isovalues) > 1 else iso.PRESET_BONE)
         surface.SetValue(value)
-        if k == 0 and len(isovalues) > 1:
-            surface.SetDiffuse(0.85, 0.62, 0.52)
-            surface.SetTransmission(0.9, 0.6, 0.5)
-            surface.SetTransmissionExponent(3.0)
         result.append(surface)
     return result
+
+
+def make_scene(volume, isovalues, size=256):
+    """The scene both examples hand to their backend: the surfaces, the preview preset, the
+    library's framing of the volume and a size x size image."""
+    scene = mcvolume.vtkMCVolumeScene()
+    for surface in surfaces(isovalues):
+        scene.AddIsosurface(surface)
+    scene.GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+    scene.FrameBounds(volume.GetBounds())
+    scene.SetImageSize(size, size)
+    return scene

@@ -32,9 +32,7 @@ def main(argv):
 
     mapper = mcvolume.vtkMCVolumeMapper()  # the OpenGL implementation, by VTK's object factory
     mapper.SetInputData(volume)
-    for surface in example_scene.surfaces(isovalues):
-        mapper.GetScene().AddIsosurface(surface)
-    mapper.GetScene().GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+    mapper.SetScene(example_scene.make_scene(volume, isovalues, args.size))
 
     actor = vtkVolume()
     actor.SetMapper(mapper)
@@ -43,13 +41,7 @@ def main(argv):
     window = vtkRenderWindow()
     window.SetSize(args.size, args.size)
     window.AddRenderer(renderer)
-    x0, x1, y0, y1, z0, z1 = volume.GetBounds()
-    centre = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
-    size = max(x1 - x0, y1 - y0, z1 - z0)
-    camera = renderer.GetActiveCamera()
-    camera.SetFocalPoint(centre)
-    camera.SetPosition(centre[0] + 0.8 * size, centre[1] - 2.2 * size, centre[2] + 0.6 * size)
-    camera.SetViewUp(0, 0, 1)
+    renderer.SetActiveCamera(mapper.GetScene().GetCamera())
 
     if args.interactive:
         interactor = vtkRenderWindowInteractor()

@@ -37,7 +37,14 @@ import numpy as np
 import mcvolume
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-MC_LAYERS = ["composite", "beauty.diffuse", "beauty.specular", "ao", "sss"]
+# Layer names from the one table the renderers write (vtkMCVolumeLayerTable).
+TABLE = mcvolume.vtkMCVolumeLayerTable
+NAMES = [TABLE.GetLayerName(i) for i in range(TABLE.GetNumberOfLayers())]
+COMPOSITE = TABLE.GetLayerName(TABLE.COMPOSITE)
+POSITION = TABLE.GetLayerName(TABLE.HIT_POSITION)
+SURFACE = TABLE.GetLayerName(TABLE.HIT_SURFACE)
+# The composite and every layer with its own sample count (the bent normal is AO's by-product).
+MC_LAYERS = [COMPOSITE] + [name for name in NAMES if TABLE.HasSampleCount(name)]
 CSV_COLUMNS = ["scene", "renderer", "estimator", "iterations", "seconds", "layer", "rmse", "rmse_raw",
                "rel_rmse", "rel_mse", "predicted_rmse", "rms_ref", "mismatched_pixels"]
 COLORS = {("reference", "unbiased"): "tab:blue", ("reference", "paper"): "tab:cyan",
@@ -63,6 +70,7 @@ def render(tool, scene, out_dir, tag, renderer, estimator, iterations, seed, siz
     pd = image.GetPointData()
     layers = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)).astype(np.float64).reshape(
         image.GetNumberOfPoints(), -1) for i in range(pd.GetNumberOfArrays())}
+    layers["image"] = image
     with open(report) as f:
         info = json.load(f)
     os.remove(exr)
@@ -72,7 +80,7 @@ def render(tool, scene, out_dir, tag, renderer, estimator, iterations, seed, siz
 
 def layer_errors(run, ref, voxel):
     """Error figures of every layer present in both, over pixels hit on the same surface."""
-    same = (run["hit.surface"][:, 0] == ref["hit.surface"][:, 0]) & (ref["hit.surface"][:, 0] >= 0)
+    same = (run[SURFACE][:, 0] == ref[SURFACE][:, 0]) & (ref[SURFACE][:, 0] >= 0)
     rows = {}
     for layer in MC_LAYERS:
         if layer not in run or layer not in ref:
@@ -80,10 +88,11 @@ def layer_errors(run, ref, voxel):
         x = run[layer][same, :3]
         r = ref[layer][same, :3]
         mse = float(np.mean((x - r) ** 2))
-        ref_var = float(np.mean(ref[layer + ".var"][same])) if layer + ".var" in ref else 0.0
+        var = TABLE.GetVarianceName(layer)
+        ref_var = float(np.mean(ref[var][same])) if var in ref else 0.0
         corrected = max(mse - ref_var, 0.0)
         rms_ref = float(np.sqrt(np.mean(r ** 2)))
-        predicted = float(np.sqrt(np.mean(run[layer + ".var"][same]))) if layer + ".var" in run else 0.0
+        predicted = float(np.sqrt(np.mean(run[var][same]))) if var in run else 0.0
         rows[layer] = {
             "rms_ref": rms_ref,
             "rmse": math.sqrt(corrected),
@@ -92,10 +101,14 @@ def layer_errors(run, ref, voxel):
             "rel_mse": float(np.mean((x - r) ** 2 / (r ** 2 + 0.01))),
             "predicted": predicted,
         }
-    d = np.linalg.norm(run["hit.position"][same] - ref["hit.position"][same], axis=1) / voxel
-    rows["hit.position"] = {"rmse": float(np.sqrt(np.mean(d ** 2))), "rmse_raw": float(np.max(d)),
-                            "rel_rmse": float("nan"), "rel_mse": float("nan"), "predicted": 0.0}
-    mismatched = int(np.sum(run["hit.surface"][:, 0] != ref["hit.surface"][:, 0]))
+    hits = mcvolume.vtkMCVolumeLayerComparison()
+    hits.SetTestData(run["image"])
+    hits.SetBaselineData(ref["image"])
+    hits.SetVoxelSize(voxel)
+    hits.CompareHits()
+    rows[POSITION] = {"rmse": hits.GetPositionRMSError(), "rmse_raw": hits.GetPositionErrorQuantile(1.0),
+                      "rel_rmse": float("nan"), "rel_mse": float("nan"), "predicted": 0.0}
+    mismatched = int(hits.GetNumberOfMismatchedPixels())
     return rows, mismatched
 
 
@@ -142,17 +155,17 @@ def plot(name, layer, series, out_dir):
         color = COLORS.get((renderer, estimator), "black")
         t, e = zip(*pts)
         ax.loglog(t, e, "o-", color=color, label="%s, %s" % (renderer, estimator))
-        if layer != "hit.position":
+        if layer != POSITION:
             p = [r[layer]["predicted"] for r in rows if layer in r and r[layer]["rmse"] > 0]
             ax.loglog(t, p, "--", color=color, alpha=0.6)
-        if guide is None and layer != "hit.position":
+        if guide is None and layer != POSITION:
             guide = (t[0], e[0], t[-1])
     if guide:
         t0, e0, t1 = guide
         ts = np.geomspace(t0, t1, 8)
         ax.loglog(ts, e0 * np.sqrt(t0 / ts), ":", color="grey", label="1/sqrt(t)")
     ax.set_xlabel("seconds (renderer's own time)")
-    ax.set_ylabel("RMSE in voxels" if layer == "hit.position" else "RMSE against converged reference")
+    ax.set_ylabel("RMSE in voxels" if layer == POSITION else "RMSE against converged reference")
     ax.set_title("%s: %s (dashed: predicted from the variance)" % (name, layer), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
@@ -209,8 +222,8 @@ def main(argv):
                     break
                 errors, mismatched = layer_errors(run, ref, voxel)
                 print("%-9s %-8s %4d it %8.3f s  composite rmse %.5f (predicted %.5f)" % (
-                    renderer, estimator, n, info["seconds"], errors["composite"]["rmse"],
-                    errors["composite"]["predicted"]), flush=True)
+                    renderer, estimator, n, info["seconds"], errors[COMPOSITE]["rmse"],
+                    errors[COMPOSITE]["predicted"]), flush=True)
                 for layer, e in errors.items():
                     table.append([args.name, renderer, estimator, n, "%.6g" % info["seconds"], layer,
                                   "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
@@ -224,7 +237,7 @@ def main(argv):
         w.writerows(table)
     meta = {"size": args.size, "scene": os.path.basename(args.scene) if args.scene else None,
             "reference_iterations": ref_iterations,
-            "reference_error": ref_info["estimated_rms_error"].get("composite", float("nan")), "notes": notes}
+            "reference_error": ref_info["estimated_rms_error"].get(COMPOSITE, float("nan")), "notes": notes}
     with open(os.path.join(args.out, args.name + "-meta.json"), "w") as f:
         json.dump(meta, f, indent=2)
     if not os.listdir(work):
@@ -263,7 +276,7 @@ def summarize(out, name):
     series = load_series(os.path.join(out, name + ".csv"))
     with open(os.path.join(out, name + "-meta.json")) as f:
         meta = json.load(f)
-    plots = [plot(name, layer, series, out) for layer in MC_LAYERS + ["hit.position"]
+    plots = [plot(name, layer, series, out) for layer in MC_LAYERS + [POSITION]
              if any(layer in r for rows in series.values() for r in rows)]
     md = ["# Error against run time: %s" % name, "",
           "%dx%d pixels, %s; converged reference: CPU reference, unbiased, %d iterations "
@@ -279,12 +292,12 @@ def summarize(out, name):
           "bias floor (rel.) | noise meets floor at | hit position RMSE (voxels) | mismatched pixels |",
           "|---|---|---|---|---|---|---|---|---|"]
     for (renderer, estimator), rows in series.items():
-        rel = [(r["seconds"], r["composite"]["rel_rmse"]) for r in rows]
+        rel = [(r["seconds"], r[COMPOSITE]["rel_rmse"]) for r in rows]
         last = rows[-1]
-        floor = bias_floor(last, "composite")
+        floor = bias_floor(last, COMPOSITE)
         meets = None
-        if floor is not None and last["composite"]["predicted"] > 0:
-            meets = last["seconds"] * (last["composite"]["predicted"] / (floor * last["composite"]["rms_ref"])) ** 2
+        if floor is not None and last[COMPOSITE]["predicted"] > 0:
+            meets = last["seconds"] * (last[COMPOSITE]["predicted"] / (floor * last[COMPOSITE]["rms_ref"])) ** 2
 
         def fmt_time(target):
             t, extrapolated = time_to_reach(rel, target, floor)
@@ -293,11 +306,11 @@ def summarize(out, name):
             return ("~%.3g s (1/sqrt(t) from the last run)" if extrapolated else "%.3g s") % t
 
         md.append("| %s | %s | %.2f | %s | %s | %s | %s | %.4f | %d |" % (
-            renderer, estimator, slope([(r["seconds"], r["composite"]["rmse"]) for r in rows]),
+            renderer, estimator, slope([(r["seconds"], r[COMPOSITE]["rmse"]) for r in rows]),
             fmt_time(0.01), fmt_time(0.001),
             ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise",
             "—" if meets is None else ("before the first run" if meets < rows[0]["seconds"] else "%.3g s" % meets),
-            last["hit.position"]["rmse"], last["mismatched"]))
+            last[POSITION]["rmse"], last["mismatched"]))
     md += ["", "Per layer at the largest count: relative RMSE, and the bias floor where the error "
            "exceeds the predicted noise by more than sqrt(2) (sqrt(MSE - predicted^2) over the "
            "reference's RMS).", "",

@@ -11,8 +11,11 @@ import sys
 
 import example_scene
 import mcvolume
+
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkCamera
+
+# Layer names come from the one table the renderers use.
+COMPOSITE = mcvolume.vtkMCVolumeLayerTable.GetLayerName(mcvolume.vtkMCVolumeLayerTable.COMPOSITE)
 
 
 def main(argv):
@@ -27,23 +30,11 @@ def main(argv):
 
     renderer = mcvolume.vtkMCVolumeReferenceRenderer()
     renderer.SetInputData(volume)
-    for surface in example_scene.surfaces(isovalues):
-        renderer.GetScene().AddIsosurface(surface)
-
-    x0, x1, y0, y1, z0, z1 = volume.GetBounds()
-    centre = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
-    size = max(x1 - x0, y1 - y0, z1 - z0)
-    camera = vtkCamera()
-    camera.SetFocalPoint(centre)
-    camera.SetPosition(centre[0] + 0.8 * size, centre[1] - 2.2 * size, centre[2] + 0.6 * size)
-    camera.SetViewUp(0, 0, 1)
-    renderer.GetScene().SetCamera(camera)
-    renderer.GetScene().SetImageSize(args.size, args.size)
-    renderer.GetScene().GetSettings().ApplyPreset(mcvolume.vtkMCVolumeRenderSettings.PRESET_PREVIEW)
+    renderer.SetScene(example_scene.make_scene(volume, isovalues, args.size))
     renderer.Update()
 
     layers = renderer.GetOutput()
-    composite = vtk_to_numpy(layers.GetPointData().GetArray("composite"))
+    composite = vtk_to_numpy(layers.GetPointData().GetArray(COMPOSITE))
     print(renderer.GetStatistics().GetPlanDescription(), end="")
     print("rendered in %.2f s; composite RMS error ~ %.4f; mean composite %.4f"
           % (renderer.GetStatistics().GetRenderTime(), renderer.GetStatistics().GetEstimatedRMSError("composite"),

@@ -1,4 +1,5 @@
 #include "mcvLayerStatistics.h"
+#include "mcvLayerTable.h"
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -15,9 +16,14 @@ double EstimatedRMSError(vtkImageData* layers, const char* layer)
   {
     return -1.0;
   }
+  const LayerInfo* info = Find(layer);
+  if (!info || !info->MonteCarlo)
+  {
+    return -1.0;
+  }
   vtkPointData* pd = layers->GetPointData();
-  vtkDataArray* variance = pd->GetArray((std::string(layer) + ".var").c_str());
-  vtkDataArray* surface = pd->GetArray("hit.surface");
+  vtkDataArray* variance = pd->GetArray(VarianceName(info->Id).c_str());
+  vtkDataArray* surface = pd->GetArray(Name(Layer::HitSurface));
   if (!variance || !surface)
   {
     return -1.0;

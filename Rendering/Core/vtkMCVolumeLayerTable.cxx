@@ -6,6 +6,11 @@
 
 vtkStandardNewMacro(vtkMCVolumeLayerTable);
 
+static_assert(vtkMCVolumeLayerTable::NUMBER_OF_LAYERS == mcv::kLayerCount &&
+    vtkMCVolumeLayerTable::COMPOSITE == static_cast<int>(mcv::Layer::Composite) &&
+    vtkMCVolumeLayerTable::ALBEDO == static_cast<int>(mcv::Layer::Albedo),
+  "the wrapped layer indices follow the table");
+
 int vtkMCVolumeLayerTable::GetNumberOfLayers()
 {
   return mcv::kLayerCount;
@@ -26,6 +31,12 @@ bool vtkMCVolumeLayerTable::IsMonteCarlo(const std::string& layer)
 {
   const mcv::LayerInfo* info = mcv::Find(layer);
   return info && info->MonteCarlo;
+}
+
+bool vtkMCVolumeLayerTable::HasSampleCount(const std::string& layer)
+{
+  const mcv::LayerInfo* info = mcv::Find(layer);
+  return info && info->CountsSamples;
 }
 
 std::string vtkMCVolumeLayerTable::GetVarianceName(const std::string& layer)

@@ -21,6 +21,25 @@ public:
   vtkTypeMacro(vtkMCVolumeLayerTable, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// The layers, in the table's order (the index GetLayerName() takes).
+  enum Layers
+  {
+    HIT_POSITION = 0,
+    HIT_NORMAL,
+    HIT_GRADIENT,
+    HIT_DEPTH,
+    HIT_SURFACE,
+    ALBEDO,
+    BEAUTY_DIFFUSE,
+    BEAUTY_SPECULAR,
+    BEAUTY_FRESNEL,
+    AMBIENT_OCCLUSION,
+    BENT_NORMAL,
+    SUBSURFACE,
+    COMPOSITE,
+    NUMBER_OF_LAYERS
+  };
+
   /// Number of layers in the table.
   static int GetNumberOfLayers();
   /// Name of layer i, in [0, GetNumberOfLayers()); empty outside.
@@ -29,6 +48,9 @@ public:
   static std::string GetChannels(const std::string& layer);
   /// Whether a layer is a Monte-Carlo estimate (it has a variance layer).
   static bool IsMonteCarlo(const std::string& layer);
+  /// Whether a layer has its own sample count ("<layer>.samples" in the field data, an EXR header
+  /// attribute): the Monte-Carlo layers but the composite and the bent normal.
+  static bool HasSampleCount(const std::string& layer);
   /// The variance layer of a Monte-Carlo layer ("ao" -> "ao.var"); empty otherwise.
   static std::string GetVarianceName(const std::string& layer);
   /// The plan step that writes a layer ("first-hit", "beauty.diffuse", ...); empty if unknown.

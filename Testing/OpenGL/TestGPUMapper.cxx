@@ -31,44 +31,15 @@ using namespace mcvtest;
 
 namespace
 {
-double Percentile(std::vector<double> v, double q)
+// The GPU's hits against the reference's where both hit the same surface (positions in voxels).
+vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(vtkImageData* gpu, vtkImageData* ref, double voxel)
 {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
-}
-
-struct HitErrors
-{
-  std::vector<double> Depth, Angle;
-  int Mismatched = 0, Compared = 0;
-};
-
-// Per-pixel depth (in voxels) and normal errors where both renderers hit the same surface.
-HitErrors CompareHits(vtkImageData* gpu, vtkImageData* ref, double voxel)
-{
-  HitErrors e;
-  for (vtkIdType p = 0; p < ref->GetNumberOfPoints(); ++p)
-  {
-    const double sr = Layer(ref, "hit.surface")->GetTuple1(p), sg = Layer(gpu, "hit.surface")->GetTuple1(p);
-    if (sr != sg)
-    {
-      ++e.Mismatched;
-      continue;
-    }
-    if (sr < 0)
-    {
-      continue;
-    }
-    ++e.Compared;
-    double a[3], b[3], na[3], nb[3];
-    Layer(ref, "hit.position")->GetTuple(p, a);
-    Layer(gpu, "hit.position")->GetTuple(p, b);
-    Layer(ref, "hit.normal")->GetTuple(p, na);
-    Layer(gpu, "hit.normal")->GetTuple(p, nb);
-    e.Depth.push_back(std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) / voxel);
-    e.Angle.push_back(std::acos(std::clamp(vtkMath::Dot(na, nb), -1.0, 1.0)) * 180.0 / M_PI);
-  }
-  return e;
+  auto c = vtkSmartPointer<vtkMCVolumeLayerComparison>::New();
+  c->SetTestData(gpu);
+  c->SetBaselineData(ref);
+  c->SetVoxelSize(voxel);
+  EXPECT_TRUE(c->CompareHits());
+  return c;
 }
 } // namespace
 
@@ -91,16 +62,16 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
     std::string error;
     auto gpu = RenderOnGPU(ref, 1, 0, error);
     ASSERT_TRUE(gpu) << error;
-    HitErrors e = CompareHits(gpu, ref->GetOutput(), 1.0);
+    auto e = CompareHits(gpu, ref->GetOutput(), 1.0);
     std::cout << vtkMCVolumePhantomSource::GetPhantomName(phantom) << ": depth error median "
-              << Percentile(e.Depth, 0.5) << " p99 " << Percentile(e.Depth, 0.99) << " voxel; normal "
-              << "median " << Percentile(e.Angle, 0.5) << " p99 " << Percentile(e.Angle, 0.99)
-              << " deg; " << e.Mismatched << " silhouette pixels of " << e.Compared << "\n";
-    ASSERT_GT(e.Compared, 300);
-    EXPECT_LT(Percentile(e.Depth, 0.5), 0.004);
-    EXPECT_LT(Percentile(e.Depth, 0.99), 0.006);
-    EXPECT_LT(Percentile(e.Angle, 0.99), 0.5);
-    EXPECT_LE(e.Mismatched, e.Compared / 100);
+              << e->GetPositionErrorQuantile(0.5) << " p99 " << e->GetPositionErrorQuantile(0.99) << " voxel; normal "
+              << "median " << e->GetNormalErrorQuantile(0.5) << " p99 " << e->GetNormalErrorQuantile(0.99)
+              << " deg; " << e->GetNumberOfMismatchedPixels() << " silhouette pixels of " << e->GetNumberOfComparedPixels() << "\n";
+    ASSERT_GT(e->GetNumberOfComparedPixels(), 300);
+    EXPECT_LT(e->GetPositionErrorQuantile(0.5), 0.004);
+    EXPECT_LT(e->GetPositionErrorQuantile(0.99), 0.006);
+    EXPECT_LT(e->GetNormalErrorQuantile(0.99), 0.5);
+    EXPECT_LE(e->GetNumberOfMismatchedPixels(), e->GetNumberOfComparedPixels() / 100);
   }
 }
 
@@ -182,14 +153,14 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     std::string error;
     auto gpu = RenderOnGPU(ref, 2, 4, error);
     ASSERT_TRUE(gpu) << error;
-    HitErrors e = CompareHits(gpu, ref->GetOutput(), 1.0);
-    std::cout << scan.File << ": depth error median " << Percentile(e.Depth, 0.5) << " p99 "
-              << Percentile(e.Depth, 0.99) << " voxel; " << e.Mismatched << " silhouette pixels of "
-              << e.Compared << "\n";
-    ASSERT_GT(e.Compared, 200);
+    auto e = CompareHits(gpu, ref->GetOutput(), 1.0);
+    std::cout << scan.File << ": depth error median " << e->GetPositionErrorQuantile(0.5) << " p99 "
+              << e->GetPositionErrorQuantile(0.99) << " voxel; " << e->GetNumberOfMismatchedPixels() << " silhouette pixels of "
+              << e->GetNumberOfComparedPixels() << "\n";
+    ASSERT_GT(e->GetNumberOfComparedPixels(), 200);
     // Real scans are noisy: thin features that a 0.5-voxel step skips show as a small tail.
-    EXPECT_LT(Percentile(e.Depth, 0.5), 0.004) << scan.File;
-    EXPECT_LT(Percentile(e.Depth, 0.95), 0.01) << scan.File;
+    EXPECT_LT(e->GetPositionErrorQuantile(0.5), 0.004) << scan.File;
+    EXPECT_LT(e->GetPositionErrorQuantile(0.95), 0.01) << scan.File;
     vtkNew<vtkMCVolumeLayerComparison> compare;
     compare->SetTestData(gpu);
     compare->SetBaselineData(ref->GetOutput());

@@ -151,26 +151,12 @@ long HitCount(vtkImageData* image)
 // number of pixels where they hit different surfaces (or one misses).
 std::pair<double, long> HitDifference(vtkImageData* a, vtkImageData* b, double voxel)
 {
-  double worst = 0.0;
-  long mismatched = 0;
-  for (vtkIdType p = 0; p < a->GetNumberOfPoints(); ++p)
-  {
-    const double sa = Layer(a, "hit.surface")->GetTuple1(p), sb = Layer(b, "hit.surface")->GetTuple1(p);
-    if (sa != sb)
-    {
-      ++mismatched;
-      continue;
-    }
-    if (sa < 0)
-    {
-      continue;
-    }
-    double x[3], y[3];
-    Layer(a, "hit.position")->GetTuple(p, x);
-    Layer(b, "hit.position")->GetTuple(p, y);
-    worst = std::max(worst, std::sqrt(vtkMath::Distance2BetweenPoints(x, y)) / voxel);
-  }
-  return { worst, mismatched };
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(a);
+  compare->SetBaselineData(b);
+  compare->SetVoxelSize(voxel);
+  EXPECT_TRUE(compare->CompareHits());
+  return { compare->GetPositionErrorQuantile(1.0), static_cast<long>(compare->GetNumberOfMismatchedPixels()) };
 }
 
 vtkSmartPointer<vtkCamera> SideCamera(double distance = 80.0)
