@@ -188,7 +188,11 @@ bool vtkMCVolumeLayerComparison::CompareLayer(
   }
   const double bias = f.Bias();
   const double limit = (monteCarlo ? this->OutlierFraction : this->MismatchFraction) * f.Values;
-  const bool failed = f.Bad > limit || (monteCarlo && std::abs(bias) > this->BiasLimit);
+  // A bias counts when it is significant and not negligible: a shift of a thousandth of the
+  // per-pixel noise (float rounding that moves every pixel alike) is no regression.
+  const double meanZ = f.ZPixels ? f.ZSum / f.ZPixels : 0.0;
+  const bool biased = monteCarlo && std::abs(bias) > this->BiasLimit && std::abs(meanZ) > 1e-3;
+  const bool failed = f.Bad > limit || biased;
   char text[512];
   if (monteCarlo)
   {

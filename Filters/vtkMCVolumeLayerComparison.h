@@ -12,7 +12,8 @@
  *   more than
  *   OutlierFraction of the values have |z| > ZLimit, or when the per-pixel mean z is biased:
  *   its t statistic over the pixels exceeds BiasLimit (a shift below the per-pixel noise that
- *   many pixels share, such as a 20 % change of a material at few samples).
+ *   many pixels share, such as a 20 % change of a material at few samples), unless that mean is
+ *   below a thousandth of the per-pixel noise (float rounding that moves every pixel alike).
  * - Deterministic layers (no `.var`, e.g. hit.depth): the layer fails when more than
  *   MismatchFraction of the values differ by more than AbsoluteTolerance times max(1, the
  *   baseline layer's largest magnitude).

@@ -3,6 +3,7 @@
 #include "mcvDirectionTable.h"
 #include "mcvEmbreeBrickScene.h"
 #include "mcvLayerStatistics.h"
+#include "mcvMoments.h"
 #include "mcvProgressiveSchedule.h"
 #include "mcvReferenceVolume.h"
 #include "mcvSceneSnapshot.h"
@@ -46,8 +47,6 @@ namespace
 using mcvref::dvec3;
 using Clock = std::chrono::steady_clock;
 
-// A subsurface exit path that crosses more surfaces than this is taken as absorbed.
-constexpr int kMaxExitCrossings = 64;
 
 
 mcv::vec3 ToFloat(const dvec3& v)
@@ -59,26 +58,8 @@ dvec3 ToDouble(const mcv::vec3& v)
   return dvec3(v.x, v.y, v.z);
 }
 
-// Running mean and M2 of an RGB estimate (Welford), in double so that long accumulations do not
-// drift.
-struct Accumulator
-{
-  double Count = 0.0;
-  dvec3 Mean{ 0.0 };
-  dvec3 M2{ 0.0 };
-  void Add(const dvec3& x)
-  {
-    this->Count += 1.0;
-    const dvec3 d = x - this->Mean;
-    this->Mean += d / this->Count;
-    this->M2 += d * (x - this->Mean);
-  }
-  // Variance of the mean, per channel.
-  dvec3 VarianceOfMean() const
-  {
-    return this->Count > 1.0 ? this->M2 / (this->Count * (this->Count - 1.0)) : dvec3(0.0);
-  }
-};
+// Per-pixel running moments of an RGB estimate, in double so that long accumulations do not drift.
+using Accumulator = mcv::RunningMoments<dvec3>;
 
 struct PixelHit
 {
@@ -98,6 +79,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   mcvref::ReferenceVolume Volume;
   mcvref::EmbreeBrickScene Embree;
   mcvref::Isovalues Isovalues;
+  mcv::vec4 IsovalueVector{ 0.0f }; // as the shared model reads them
   mcv::SceneSnapshot Snap;
   vtkMTimeType VolumeTime = 0;
   vtkImageData* VolumeData = nullptr;
@@ -226,9 +208,9 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   const double aspect = static_cast<double>(W) / H;
   const double halfHeight = frame.HalfHeight;
   this->ForPixels("first-hit", 0.0, 0.1, [&](int p) {
-    const int x = p % W, y = p / W;
-    const double sx = (2.0 * (x + 0.5) / W - 1.0) * halfHeight * aspect;
-    const double sy = (2.0 * (y + 0.5) / H - 1.0) * halfHeight;
+    const mcv::vec2 plane = mcv::mcvImagePlanePoint(mcv::vec2(p % W + 0.5f, p / W + 0.5f),
+      mcv::vec2(W, H), static_cast<float>(halfHeight), static_cast<float>(aspect));
+    const double sx = plane.x, sy = plane.y;
     dvec3 origin = eye, dir = forward;
     if (parallel)
     {
@@ -250,18 +232,11 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
     bool found = false;
     if (b0 > 0.0)
     {
-      // Entering the box from the empty exterior: inside a surface already means a cap there
-      // (the lowest such isovalue is the outermost surface).
+      // Entering the box from the empty exterior inside a surface: a cap.
       const double s = this->Volume.Sample(ray.Origin + b0 * ray.Direction);
-      for (int k = 0; k < this->Isovalues.Count; ++k)
-      {
-        if (s >= this->Isovalues.Values[k] && (!found || this->Isovalues.Values[k] < this->Isovalues.Values[c.Surface]))
-        {
-          c.T = b0;
-          c.Surface = k;
-          found = true;
-        }
-      }
+      c.Surface = mcv::mcvEntryCap(static_cast<float>(s), this->IsovalueVector, this->Isovalues.Count);
+      c.T = b0;
+      found = c.Surface >= 0;
     }
     if (!found)
     {
@@ -345,15 +320,10 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
       return;
     }
     const mcv::Material& m = this->MaterialOf(hit.Surface);
-    // Transmission axis: -v, or Snell's refraction (entering when the gradient was turned).
-    mcv::vec3 axis = -hit.View;
-    if (m.Ior != 1.0f && hit.Gradient != 0.0f)
+    mcv::vec3 axis;
+    if (!mcv::mcvTransmissionAxis(hit.View, hit.Normal, hit.Gradient, m.Ior, axis))
     {
-      const float etaRatio = hit.Gradient < 0.0f ? 1.0f / m.Ior : m.Ior;
-      if (!mcv::mcvRefract(hit.View, hit.Normal, etaRatio, axis))
-      {
-        ++this->Reflections;
-      }
+      ++this->Reflections;
     }
     for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
     {
@@ -410,7 +380,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
             for (;; ++crossings)
             {
               mcvref::Crossing c;
-              if (crossings >= kMaxExitCrossings)
+              if (crossings >= MCV_MAX_EXIT_CROSSINGS)
               {
                 throughput = dvec3(0.0);
                 break;
@@ -432,9 +402,9 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
               sum += throughput * this->Radiance(out);
             }
           }
-          // Fast: the way back is taken to cost what the way in did, the medium's attenuation
-          // and the first surface's kt once more (the paper squares the accumulated attenuation).
-          const dvec3 back = this->Snap.FastSubsurface ? t1 * ToDouble(m.Kt) : dvec3(1.0);
+          const dvec3 back = this->Snap.FastSubsurface
+            ? ToDouble(mcv::mcvFastSubsurfaceReturn(static_cast<float>(t1), m.Kt))
+            : dvec3(1.0);
           value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(this->Snap.SubsurfaceSecondary);
         }
       }
@@ -585,6 +555,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   for (int k = 0; k < I.Snap.SurfaceCount; ++k)
   {
     I.Isovalues.Values[k] = I.Snap.Isovalues[k];
+    I.IsovalueVector[k] = static_cast<float>(I.Snap.Isovalues[k]);
     key << I.Snap.Isovalues[k] << ";";
   }
   if (!I.SceneValid || key.str() != I.SceneKey)
@@ -680,11 +651,11 @@ vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRende
     c.Subsurface = this->Subsurface[p].Mean;
     c.SubsurfaceVariance = this->Subsurface[p].VarianceOfMean();
   }
-  const double w = m.Transmissive ? (this->Snap.OpacityWeight ? m.Opacity : c.Fresnel) : 1.0;
-  c.Value = mcv::mcvComposite(ToFloat(c.Beauty), static_cast<float>(c.Occlusion), ToFloat(c.Subsurface),
-    static_cast<float>(w));
-  c.Variance = w * w * (c.Occlusion * c.Occlusion * c.BeautyVariance + c.Beauty * c.Beauty * c.OcclusionVariance) +
-    (1.0 - w) * (1.0 - w) * c.SubsurfaceVariance;
+  const float w = mcv::mcvCompositeWeight(m.Transmissive, this->Snap.OpacityWeight, m.Opacity, c.Fresnel);
+  const float ao = static_cast<float>(c.Occlusion);
+  c.Value = mcv::mcvComposite(ToFloat(c.Beauty), ao, ToFloat(c.Subsurface), w);
+  c.Variance = ToDouble(mcv::mcvCompositeVariance(ToFloat(c.Beauty), ToFloat(c.BeautyVariance), ao,
+    static_cast<float>(c.OcclusionVariance), ToFloat(c.SubsurfaceVariance), w));
   return c;
 }
 

@@ -9,6 +9,6 @@ set(classes
 vtk_module_add_module(MCVolume::RenderingCore
   CLASSES ${classes}
   SOURCES mcvDirectionTable.cxx mcvLayerStatistics.cxx mcvLayerTable.cxx mcvProgressiveSchedule.cxx mcvSceneSnapshot.cxx mcvVolumeGrid.cxx
-  NOWRAP_HEADERS mcvDirectionTable.h mcvLayerStatistics.h mcvLayerTable.h mcvProgressiveSchedule.h mcvSceneSnapshot.h mcvVolumeGrid.h)
+  NOWRAP_HEADERS mcvDirectionTable.h mcvLayerStatistics.h mcvLayerTable.h mcvMoments.h mcvProgressiveSchedule.h mcvSceneSnapshot.h mcvVolumeGrid.h)
 vtk_module_link(MCVolume::RenderingCore PRIVATE MCVolume::Shading)
 vtk_module_link(MCVolume::RenderingCore PUBLIC glm::glm)

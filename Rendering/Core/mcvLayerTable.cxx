@@ -1,5 +1,7 @@
 #include "mcvLayerTable.h"
 
+#include "mcvShading.h"
+
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -11,6 +13,8 @@
 
 namespace mcv
 {
+static_assert(kMissDepth == MCV_MISS_DEPTH, "one miss depth");
+
 namespace
 {
 const char* const kStepNames[] = { "first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss",

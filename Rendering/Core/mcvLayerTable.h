@@ -67,7 +67,7 @@ struct LayerInfo
   const char* Meaning;
 };
 
-// Depth of a pixel that hits nothing: finite, as compositors expect (Blender's convention).
+// Depth of a pixel that hits nothing (the shared model's MCV_MISS_DEPTH).
 constexpr float kMissDepth = 1e10f;
 
 MCVOLUMERENDERINGCORE_EXPORT const std::array<LayerInfo, kLayerCount>& Layers();

@@ -6,6 +6,7 @@
 #include "vtkMCVolumeScene.h"
 #include "mcvShading.h"
 
+#include <algorithm>
 #include <limits>
 
 #include <cmath>
@@ -202,7 +203,10 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   out.OpacityWeight = s->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY;
   out.ShowBackground = s->GetShowBackground();
   out.MinSpacing = minSpacing;
-  out.MinGradient = kMinGradientRelative * (range[1] - range[0]) / minSpacing;
+  // Relative to the data's range, or to its magnitude where the range is degenerate (a constant
+  // volume, whose interpolation rounds to gradients of 1e-16 rather than exactly 0).
+  const double scale = std::max(range[1] - range[0], std::max(std::abs(range[0]), std::abs(range[1])) * 1e-6);
+  out.MinGradient = kMinGradientRelative * scale / minSpacing;
   out.RayOffset = kRayOffsetVoxels * minSpacing;
   auto samples = [&out](Layer layer, int perIteration) {
     out.SamplesPerIteration[static_cast<int>(layer)] = perIteration;

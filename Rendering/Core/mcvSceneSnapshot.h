@@ -24,7 +24,8 @@ constexpr int kMaxSurfaces = 4;
 // Secondary rays start this far (in units of the smallest spacing) beyond the point they leave,
 // so that the crossing they start on is not found again (the GPU adds its bisection's error).
 constexpr double kRayOffsetVoxels = 1e-3;
-// A gradient below this fraction of the data range per voxel is numerically flat (eq 8 flags it).
+// A gradient below this fraction of the data range per voxel (of a millionth of the data's
+// magnitude where the range is smaller) is numerically flat: eq 8 flags it.
 constexpr double kMinGradientRelative = 1e-9;
 
 // False with the reason in `why`, naming the surface, setting or missing environment. `range` may

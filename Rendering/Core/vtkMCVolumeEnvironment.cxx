@@ -165,10 +165,8 @@ void vtkMCVolumeEnvironment::Radiance(const double direction[3], double rgb[3]) 
     }
     case CUBE_MAP:
     {
-      // Rotate the lookup direction by -rotation about +Z, as the equirectangular map does.
-      const double c = std::cos(rotation), s = std::sin(rotation);
-      const mcv::vec3 d(c * direction[0] + s * direction[1], -s * direction[0] + c * direction[1],
-        direction[2]);
+      const mcv::vec3 d = mcv::mcvEnvironmentFrame(
+        mcv::vec3(direction[0], direction[1], direction[2]), static_cast<float>(rotation));
       mcv::vec2 st;
       const int face = mcv::mcvCubeFace(d, st);
       this->Faces[face].Bilinear(st.x, st.y, false, rgb);
@@ -176,10 +174,8 @@ void vtkMCVolumeEnvironment::Radiance(const double direction[3], double rgb[3]) 
     }
     default:
     {
-      const double c = std::cos(rotation), s = std::sin(rotation);
-      const mcv::vec3 d(c * direction[0] + s * direction[1], -s * direction[0] + c * direction[1],
-        direction[2]);
-      const mcv::vec3 sky = mcv::mcvSkyRadiance(d);
+      const mcv::vec3 sky = mcv::mcvSkyRadiance(mcv::mcvEnvironmentFrame(
+        mcv::vec3(direction[0], direction[1], direction[2]), static_cast<float>(rotation)));
       rgb[0] = sky.x;
       rgb[1] = sky.y;
       rgb[2] = sky.z;

@@ -877,10 +877,10 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
 
 namespace
 {
-// The variance of the mean of `samples` samples from their M2: M2 / (n (n - 1)).
+// The variance of the mean of `samples` samples from one channel's M2 (the shared model's).
 float VarianceOfMean(float m2, float samples)
 {
-  return samples > 1.0f ? m2 / (samples * (samples - 1.0f)) : 0.0f;
+  return mcv::mcvVarianceOfMean(mcv::vec3(m2), samples).x;
 }
 
 // A Monte-Carlo layer read back from its moments (mean and count in one target, M2 in the next),

@@ -12,4 +12,6 @@ set(MCV_SHADING_GLSL
   ${CMAKE_CURRENT_SOURCE_DIR}/mcvLobes.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/mcvEnvironment.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/mcvComposite.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/mcvModel.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/mcvMoments.glsl
   CACHE INTERNAL "Shared model sources, in include order")

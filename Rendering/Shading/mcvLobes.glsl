@@ -59,21 +59,44 @@ MCV_FN float mcvFresnelF0(float ior, float materialF0)
   return r * r;
 }
 
-// 2 pi alpha^2 C_s = (s + 1) alpha^2 / (1 - T^((s + 1) / s)): the O(1) factor of the focused
-// lobe's weight f / pdf (alpha^2 ~ -2 ln T / s cancels C_s ~ s for huge s).
-MCV_FN float mcvFocusedLobeScale(float s, float T, float alpha)
+// C_s = (s + 1) / (2 pi (1 - T^((s + 1) / s))): the truncated Phong lobe's normalisation over
+// its cone (DESIGN 1.6); the untruncated (s + 1) / 2pi where T = 0 or s = 0.
+MCV_FN float mcvPhongNormalization(float s, float T)
 {
   if (s <= 0.0f || T <= 0.0f)
   {
-    return (s + 1.0f) * alpha * alpha;
+    return (s + 1.0f) * MCV_INV_TWO_PI;
   }
-  float oneMinusTPow = -mcvExpm1(mcvLogThreshold(T) * (1.0f + 1.0f / s));
-  return (s + 1.0f) * alpha * alpha / oneMinusTPow;
+  return (s + 1.0f) * MCV_INV_TWO_PI / -mcvExpm1(mcvLogThreshold(T) * (1.0f + 1.0f / s));
+}
+
+// 2 pi alpha^2 C_s: the O(1) factor of the focused lobe's weight f / pdf (alpha^2 ~ -2 ln T / s
+// cancels C_s ~ s for huge s; beyond s ~ 1e10 the lobe is sampled as a mirror).
+MCV_FN float mcvFocusedLobeScale(float s, float T, float alpha)
+{
+  return MCV_TWO_PI * alpha * alpha * mcvPhongNormalization(s, T);
+}
+
+// f / k of the truncated, normalised Phong lobe around h: C_s (h . omega)^s inside the cone where
+// (h . omega)^s >= T (the hemisphere around h for s = 0), 0 outside.
+MCV_FN float mcvPhongLobeEval(vec3 h, vec3 w, float s, float T)
+{
+  float lobe = mcvPowCos(h, w, s);
+  return dot(h, w) > 0.0f && lobe >= T ? mcvPhongNormalization(s, T) * lobe : 0.0f;
+}
+
+// The estimators' weight of one sample of a lobe k f around h: the paper's plain k (h . omega)^s,
+// or the unbiased f / pdf, with C and the pdf both scaled by 2 pi alpha^2 so that neither
+// overflows however large s (DESIGN 1.7):
+//   f / pdf = k (2 pi alpha^2 C) (h . omega)^s / (2 pi alpha^2 pdf).
+MCV_FN vec3 mcvLobeWeight(int estimator, vec3 k, float lobe, float scaledNormalization, float scaledPdf)
+{
+  return estimator == MCV_ESTIMATOR_PAPER ? k * lobe : k * (scaledNormalization * lobe / scaledPdf);
 }
 
 // Samples the truncated Phong lobe k C (h . omega)^s around h with the focus warp (eqs 3-6) and
-// returns the estimator's weight; the direction goes to dir. For the unbiased estimator
-//   f / pdf = k (2 pi alpha^2 C) (h . omega)^s (r_H . omega) / d^2,  d = |alpha r_H + (1-alpha) h|.
+// returns the estimator's weight; the direction goes to dir. A cone narrower than float
+// directions resolve is the mirror direction with weight k.
 MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, vec3 rS, int estimator,
   MCV_OUT(vec3) dir)
 {
@@ -85,22 +108,23 @@ MCV_FN vec3 mcvSamplePhongLobe(vec3 h, vec3 k, float s, float T, vec3 rS, int es
   }
   vec3 rH;
   dir = mcvSampleFocus(rS, h, alpha, rH);
-  float lobe = mcvPowCos(h, dir, s);
-  if (estimator == MCV_ESTIMATOR_PAPER)
-  {
-    return k * lobe;
-  }
-  vec3 m = alpha * rH + (1.0f - alpha) * h;
-  return k * (mcvFocusedLobeScale(s, T, alpha) * lobe * max(dot(rH, dir), 0.0f) / dot(m, m));
+  return mcvLobeWeight(estimator, k, mcvPowCos(h, dir, s), mcvFocusedLobeScale(s, T, alpha),
+    mcvFocusPdfScaled(rH, dir, h, alpha));
 }
 
-// Diffuse lobe (eq 10) sampled by the hemisphere flip (eq 2). Unbiased weight:
-// (kd / pi)(n . w) / (1 / 2pi) = 2 kd (n . w); paper: kd (n . w).
+// Lambert's f_d = (kd / pi)(n . omega) (eq 10), zero below the horizon.
+MCV_FN vec3 mcvDiffuseEval(vec3 n, vec3 kd, vec3 w)
+{
+  return kd * (MCV_INV_PI * max(dot(n, w), 0.0f));
+}
+
+// Diffuse lobe sampled by the hemisphere flip (eq 2). Unbiased weight f_d / (1 / 2pi) =
+// 2 kd (n . w); paper: kd (n . w).
 MCV_FN vec3 mcvSampleDiffuse(vec3 n, vec3 kd, vec3 rS, int estimator, MCV_OUT(vec3) dir)
 {
   dir = mcvFlipToHemisphere(rS, n);
   float c = max(dot(n, dir), 0.0f);
-  return estimator == MCV_ESTIMATOR_PAPER ? kd * c : kd * (2.0f * c);
+  return estimator == MCV_ESTIMATOR_PAPER ? kd * c : mcvDiffuseEval(n, kd, dir) / mcvHemispherePdf(dir, n);
 }
 
 // Specular lobe (eq 11) around r = reflect(v) (eq 12); zero below the horizon of n.

@@ -7,7 +7,6 @@
 #define MCV_INV_PI 0.31830988618379067154f
 #define MCV_INV_TWO_PI 0.15915494309189533577f
 #define MCV_INV_FOUR_PI 0.07957747154594766788f
-#define MCV_HALF_PI 1.57079632679489661923f
 
 // exp(x) - 1 without cancellation near 0. The series branch keeps full float precision on any
 // hardware (GLSL's exp() has only a few ulp of guaranteed accuracy); its truncation error
@@ -39,11 +38,6 @@ MCV_FN float mcvLog1p(float x)
 // Largest finite float; used as "no limit" since GLSL has no infinity literal.
 #define MCV_FLOAT_MAX 3.402823466e+38f
 
-MCV_FN bool mcvIsFiniteFloat(float x)
-{
-  return !(isnan(x) || isinf(x));
-}
-
 // (a.b)^s for unit vectors, accurate when a.b is close to 1 and s is huge: 1 - a.b = |a - b|^2 / 2
 // exactly, so (a.b)^s = exp(s * log1p(-|a - b|^2 / 2)). Zero where a.b <= 0 (for s > 0).
 MCV_FN float mcvPowCos(vec3 a, vec3 b, float s)
@@ -63,16 +57,6 @@ MCV_FN float mcvPowCos(vec3 a, vec3 b, float s)
     return 0.0f;
   }
   return exp(s * mcvLog1p(-oneMinusCos));
-}
-
-// An orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
-MCV_FN void mcvOrthonormalBasis(vec3 n, MCV_OUT(vec3) b1, MCV_OUT(vec3) b2)
-{
-  float sgn = n.z >= 0.0f ? 1.0f : -1.0f;
-  float a = -1.0f / (sgn + n.z);
-  float b = n.x * n.y * a;
-  b1 = vec3(1.0f + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
-  b2 = vec3(b, sgn + n.y * n.y * a, -n.y);
 }
 
 #endif

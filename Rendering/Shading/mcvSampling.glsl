@@ -17,6 +17,13 @@ MCV_FN float mcvUniformSpherePdf()
   return MCV_INV_FOUR_PI;
 }
 
+// Inverse of mcvSampleUniformSphere: u1 = (1 - z) / 2, u2 = phi / 2pi in [0, 1).
+MCV_FN vec2 mcvUniformSphereInverse(vec3 w)
+{
+  float phi = atan(w.y, w.x);
+  return vec2(0.5f * (1.0f - w.z), fract(phi * MCV_INV_TWO_PI + 1.0f));
+}
+
 // The samplers below start from one direction r_S uniform on the sphere (the paper's basis,
 // sec. 4). It comes from the hash of its key through the warp above, or from the paper's
 // pre-computed table of directions.
@@ -56,7 +63,8 @@ MCV_FN vec3 mcvDirectionTableEntry(uint i)
   return vec3(0.0f, 0.0f, 1.0f);
 }
 
-// eq 2: r_H(n) = sgn(n . r_S) r_S, uniform on the hemisphere around n (pdf 1 / 2pi).
+// eq 2: r_H(n) = sgn(n . r_S) r_S, uniform on the hemisphere around n (pdf 1 / 2pi). Its inverse
+// is two-valued (r_S = +-r_H): the flip forgets the side.
 MCV_FN vec3 mcvFlipToHemisphere(vec3 rS, vec3 n)
 {
   return dot(n, rS) < 0.0f ? -rS : rS;
@@ -89,25 +97,11 @@ MCV_FN float mcvLobeOneMinusCos(float s, float T)
   return min(-mcvExpm1(mcvLogThreshold(T) / s), 1.0f);
 }
 
-// eq 5: gamma_max = arccos(T^(1/s)) = 2 asin(sqrt((1 - T^(1/s)) / 2)).
-MCV_FN float mcvLobeHalfAngle(float s, float T)
-{
-  return 2.0f * asin(sqrt(0.5f * mcvLobeOneMinusCos(s, T)));
-}
-
-// eq 6: alpha = (1 + tan(gamma - pi/4)) / 2, rewritten as tan(g) / (1 + tan(g)) =
-// sin(g) / (sin(g) + cos(g)) so that small cones do not cancel. gamma = atan(alpha / (1 - alpha))
-// is the cone's half-angle: the warp maps the hemisphere's rim to it.
-MCV_FN float mcvFocusAlpha(float gammaMax)
-{
-  float s = sin(gammaMax);
-  float c = cos(gammaMax);
-  return s / (s + c);
-}
-
-// eq 5-6 without any trigonometry: with x = 1 - cos(gamma_max), sin = sqrt(x (2 - x)) and
-// cos = 1 - x. The sampler uses this form: GPUs implement asin and atan by short polynomials
-// (Mesa's to about 1e-4), which would put the cone of a lobe elsewhere than its normalisation.
+// eq 6, alpha = (1 + tan(gamma_max - pi/4)) / 2 = sin / (sin + cos) of gamma_max (eq 5), without
+// any trigonometry: with x = 1 - cos(gamma_max), sin = sqrt(x (2 - x)) and cos = 1 - x. GPUs
+// implement asin and atan by short polynomials (Mesa's to about 1e-4), which would put the cone
+// of a lobe elsewhere than its normalisation. gamma = atan(alpha / (1 - alpha)) is the cone's
+// half-angle: the warp maps the hemisphere's rim to it.
 MCV_FN float mcvLobeFocusAlpha(float s, float T)
 {
   float x = mcvLobeOneMinusCos(s, T);
@@ -134,35 +128,62 @@ MCV_FN vec3 mcvSampleFocus(vec3 rS, vec3 h, float alpha, MCV_OUT(vec3) rH)
 // alpha: omega = (r_H + c) / r with r = |r_H + c| = d / alpha, d = |alpha r_H + (1 - alpha) h|.
 // Projecting area to solid angle, d(omega) = (r_H . omega) dA / r^2, so
 //   pdf(omega) = (1 / 2pi) r^2 / (r_H . omega) = d^2 / (2 pi alpha^2 (r_H . omega)).
-// Given omega at angle theta from h, r is the far root of |r omega - c| = 1:
-//   r_H . omega = sqrt(1 - D^2 sin^2 theta),  r = D cos theta + r_H . omega,
+// This returns 2 pi alpha^2 pdf = d^2 / (r_H . omega), which stays O(1) however narrow the cone
+// (the sampler's weight divides by it); the largest float where r_H . omega <= 0.
+MCV_FN float mcvFocusPdfScaled(vec3 rH, vec3 w, vec3 h, float alpha)
+{
+  vec3 m = alpha * rH + (1.0f - alpha) * h;
+  float cosine = dot(rH, w);
+  return cosine > 0.0f ? dot(m, m) / cosine : MCV_FLOAT_MAX;
+}
+
+// Inverse of the focus warp: the hemisphere point r_H that maps to omega. Given omega at angle
+// theta from h, r is the far root of |r omega - c| = 1:
+//   r_H . omega = sqrt(1 - D^2 sin^2 theta),  r = D cos theta + r_H . omega,  r_H = r omega - c,
 // and the support (r_H . h = r cos theta - D >= 0) is the cone theta <= atan(1 / D) = gamma_max.
-MCV_FN float mcvFocusPdf(vec3 w, vec3 h, float alpha)
+// False outside the support (and for alpha = 0, a delta lobe).
+MCV_FN bool mcvFocusWarpInverse(vec3 w, vec3 h, float alpha, MCV_OUT(vec3) rH)
 {
   float cosTheta = dot(w, h);
   if (cosTheta <= 0.0f || alpha <= 0.0f)
   {
-    return 0.0f; // alpha = 0 is a delta lobe: no density
+    return false;
   }
   if (alpha >= 1.0f)
   {
-    return MCV_INV_TWO_PI;
+    rH = w;
+    return true;
   }
   float D = (1.0f - alpha) / alpha;
   vec3 crossWH = cross(w, h);
-  float sin2Theta = dot(crossWH, crossWH);
-  float disc = 1.0f - D * D * sin2Theta;
+  float disc = 1.0f - D * D * dot(crossWH, crossWH);
   if (disc <= 0.0f)
   {
-    return 0.0f;
+    return false;
   }
-  float rHDotW = sqrt(disc);
-  float r = D * cosTheta + rHDotW;
+  float r = D * cosTheta + sqrt(disc);
   if (r * cosTheta < D)
+  {
+    return false;
+  }
+  rH = normalize(r * w - D * h);
+  return true;
+}
+
+// The focus warp's pdf at any direction omega (for MIS and the tests): the sampler's own
+// mcvFocusPdfScaled at the r_H the inverse finds, over 2 pi alpha^2. alpha = 1 is the hemisphere.
+MCV_FN float mcvFocusPdf(vec3 w, vec3 h, float alpha)
+{
+  if (alpha >= 1.0f)
+  {
+    return mcvHemispherePdf(w, h);
+  }
+  vec3 rH;
+  if (!mcvFocusWarpInverse(w, h, alpha, rH))
   {
     return 0.0f;
   }
-  return r * r / (MCV_TWO_PI * rHDotW);
+  return mcvFocusPdfScaled(rH, w, h, alpha) / (MCV_TWO_PI * alpha * alpha);
 }
 
 #endif

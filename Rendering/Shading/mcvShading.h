@@ -27,6 +27,8 @@ using uint = glm::uint;
 #include "mcvLobes.glsl"
 #include "mcvEnvironment.glsl"
 #include "mcvComposite.glsl"
+#include "mcvModel.glsl"
+#include "mcvMoments.glsl"
 
 #undef MCV_FN
 #undef MCV_OUT

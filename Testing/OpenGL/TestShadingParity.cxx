@@ -33,7 +33,7 @@
 namespace
 {
 constexpr int kSize = 64;          // kSize^2 test cases
-constexpr int kTargets = 4;        // RGBA32F render targets
+constexpr int kTargets = 8;        // RGBA32F render targets
 constexpr unsigned kSeed = 2024u;
 const float kExponents[8] = { 0.0f, 1e-3f, 1.0f, 8.0f, 64.0f, 1e3f, 1e6f, 1e12f };
 
@@ -70,7 +70,7 @@ TEST(ShadingParity, GLSLMatchesCxx)
   // The shader: VTK's version line, the shared model, the case function, a main writing MRTs.
   std::string fs = "//VTK::System::Dec\n//VTK::Output::Dec\n";
   for (const char* file : { "mcvPrelude.glsl", "mcvMath.glsl", "mcvRandom.glsl", "mcvSampling.glsl",
-         "mcvLobes.glsl", "mcvEnvironment.glsl", "mcvComposite.glsl" })
+         "mcvLobes.glsl", "mcvEnvironment.glsl", "mcvComposite.glsl", "mcvModel.glsl", "mcvMoments.glsl" })
   {
     fs += ReadFile(std::string(MCV_SHADING_DIR) + "/" + file) + "\n";
   }
@@ -80,12 +80,16 @@ uniform float uExponents[8];
 void main()
 {
   uint pixel = uint(gl_FragCoord.x) + 64u * uint(gl_FragCoord.y);
-  vec4 o0; vec4 o1; vec4 o2; vec4 o3;
-  mcvParityCase(pixel, uExponents[pixel % 8u], o0, o1, o2, o3);
+  vec4 o0; vec4 o1; vec4 o2; vec4 o3; vec4 o4; vec4 o5; vec4 o6; vec4 o7;
+  mcvParityCase(pixel, uExponents[pixel % 8u], o0, o1, o2, o3, o4, o5, o6, o7);
   gl_FragData[0] = o0;
   gl_FragData[1] = o1;
   gl_FragData[2] = o2;
   gl_FragData[3] = o3;
+  gl_FragData[4] = o4;
+  gl_FragData[5] = o5;
+  gl_FragData[6] = o6;
+  gl_FragData[7] = o7;
 }
 )GLSL";
   vtkOpenGLQuadHelper quad(gl, nullptr, fs.c_str(), "");
@@ -122,8 +126,8 @@ void main()
   unsigned worstPixel[kTargets][4] = {};
   for (unsigned p = 0; p < kSize * kSize; ++p)
   {
-    mcv::vec4 o[4];
-    mcv::mcvParityCase(p, kExponents[p % 8u], o[0], o[1], o[2], o[3]);
+    mcv::vec4 o[kTargets];
+    mcv::mcvParityCase(p, kExponents[p % 8u], o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7]);
     for (int t = 0; t < kTargets; ++t)
     {
       for (int c = 0; c < 4; ++c)
@@ -131,9 +135,9 @@ void main()
         const float g = gpu[t][4 * p + c];
         const float x = o[t][c];
         ASSERT_TRUE(std::isfinite(g)) << "target " << t << " channel " << c << " pixel " << p;
-        // The focus pdf is ill-conditioned near the rim of a narrow cone (it grows like
-        // 1 / sqrt(1 - D^2 sin^2)); compare it where the lobe is wide.
-        if (t == 1 && c == 3 && kExponents[p % 8u] > 64.0f)
+        // The focus pdf and the warp's inverse are ill-conditioned near the rim of a narrow cone
+        // (they grow like 1 / sqrt(1 - D^2 sin^2)); compare them where the lobe is wide.
+        if (((t == 1 && c == 3) || (t == 7 && c == 2)) && kExponents[p % 8u] > 64.0f)
         {
           continue;
         }
@@ -149,7 +153,11 @@ void main()
   static const char* names[kTargets][4] = { { "random u1", "random u2", "diffuse weight",
                                               "specular weight" },
     { "specular dir x", "specular dir y", "specular dir z", "focus pdf" },
-    { "1 - cos gamma_max", "alpha", "refracted", "fresnel" }, { "sky", "equirect u", "equirect v", "signed |g|" } };
+    { "1 - cos gamma_max", "alpha", "refracted", "fresnel" }, { "sky", "equirect u", "equirect v", "signed |g|" },
+    { "image plane x", "image plane y", "entry cap", "transmits" },
+    { "transmission axis x", "transmission axis y", "transmission axis z", "composite weight" },
+    { "composite variance", "environment frame x", "environment frame y", "environment frame z" },
+    { "merged mean", "variance of the mean", "inverse focus warp", "lobe eval / C" } };
   for (int t = 0; t < kTargets; ++t)
   {
     for (int c = 0; c < 4; ++c)
@@ -162,7 +170,8 @@ void main()
   // Tolerances, relative: float rounding (a few ulp) for the algebra; the steep specular weight
   // amplifies direction rounding; Mesa evaluates acos by a short polynomial (about 5e-5).
   const double tolerance[kTargets][4] = { { 0.0, 0.0, 2e-6, 2e-4 }, { 2e-6, 2e-6, 2e-6, 2e-4 },
-    { 2e-6, 2e-6, 0.0, 2e-6 }, { 2e-6, 2e-6, 2e-4, 2e-6 } };
+    { 2e-6, 2e-6, 0.0, 2e-6 }, { 2e-6, 2e-6, 2e-4, 2e-6 }, { 2e-6, 2e-6, 0.0, 0.0 },
+    { 2e-6, 2e-6, 2e-6, 2e-6 }, { 2e-6, 2e-6, 2e-6, 2e-6 }, { 2e-6, 2e-6, 1e-5, 2e-4 } };
   for (int t = 0; t < kTargets; ++t)
   {
     for (int c = 0; c < 4; ++c)

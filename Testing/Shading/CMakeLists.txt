@@ -1,5 +1,5 @@
-add_executable(TestShading TestShadingSamplers.cxx TestShadingLobes.cxx)
-target_include_directories(TestShading PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)
+add_executable(TestShading TestShadingSamplers.cxx TestShadingLobes.cxx TestShadingWarps.cxx)
+target_include_directories(TestShading PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${PROJECT_SOURCE_DIR}/Rendering/Core)
 target_link_libraries(TestShading PRIVATE MCVolume::Shading GTest::gtest GTest::gtest_main)
 gtest_discover_tests(TestShading TEST_PREFIX "Shading." PROPERTIES LABELS shading)
 

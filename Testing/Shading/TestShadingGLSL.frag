@@ -27,10 +27,25 @@ void main()
   float f = mcvFresnelSchlick(dot(sn, n), mcvFresnelF0(1.5f, 0.04f));
   vec3 sky = mcvSkyRadiance(d2);
   vec3 c = mcvComposite(wd + ws, f, wt * sky, 0.5f);
-  vec3 b1;
-  vec3 b2;
-  mcvOrthonormalBasis(n, b1, b2);
+  vec3 rH;
+  bool inCone = mcvFocusWarpInverse(d2, n, 0.3f, rH);
+  vec2 u = mcvUniformSphereInverse(d1);
+  float lobe = mcvPhongLobeEval(n, d2, uS, 0.1f) + mcvFocusPdfScaled(rH, d2, n, 0.3f) + mcvDiffuseEval(sn, vec3(0.8f), d1).x;
+  vec2 plane = mcvImagePlanePoint(gl_FragCoord.xy, vec2(64.0f), 0.3f, 1.5f);
+  int cap = mcvEntryCap(u1, vec4(0.1f, 0.2f, 0.3f, 0.4f), 4);
+  vec3 axis;
+  bool transmits = mcvTransmissionAxis(n, sn, gmag, 1.33f, axis);
+  float w = mcvCompositeWeight(transmits, uEstimator == 0, 0.5f, f);
+  vec3 var = mcvCompositeVariance(wd, ws, f, u1, wt, w) + mcvFastSubsurfaceReturn(u2, wt) + mcvEnvironmentFrame(axis, u1);
+  float count = 0.0f;
+  vec3 mean = vec3(0.0f);
+  vec3 m2 = vec3(0.0f);
+  mcvWelford(var, count, mean, m2);
+  vec4 merged;
+  vec3 mergedM2;
+  mcvMergeMoments(vec4(c, 2.0f), var, mean, m2, count, merged, mergedM2);
   float e = mcvExpm1(u1) + mcvLog1p(u2) + mcvPowCos(n, d2, uS) + gmag + pdf + float(face) +
-    st.x + (refracted ? 1.0f : 0.0f) + (mcvIsFiniteFloat(u1) ? 0.0f : 1.0f) + b1.x + b2.y;
+    st.x + (refracted ? 1.0f : 0.0f) + (inCone ? 1.0f : 0.0f) + u.x + lobe + plane.y + float(cap) +
+    mcvVarianceOfMean(mergedM2, merged.w).x;
   fragColor = vec4(c, e);
 }

@@ -13,6 +13,19 @@ namespace
 constexpr int kSamples = 200000;
 const float kInf = std::numeric_limits<float>::infinity();
 
+constexpr float kHalfPi = 1.57079632679489661923f;
+
+// eq 5 with its trigonometry, gamma_max = arccos(T^(1/s)) = 2 asin(sqrt((1 - T^(1/s)) / 2)), and
+// eq 6 from it: the closed forms the sampler's trigonometry-free alpha is held to.
+float LobeHalfAngle(float s, float T)
+{
+  return 2.0f * std::asin(std::sqrt(0.5f * mcv::mcvLobeOneMinusCos(s, T)));
+}
+float FocusAlpha(float gammaMax)
+{
+  return std::sin(gammaMax) / (std::sin(gammaMax) + std::cos(gammaMax));
+}
+
 float U(mcv::uint i, mcv::uint dim)
 {
   return mcv::mcvRandom(i, 11u, dim, 77u);
@@ -72,10 +85,10 @@ TEST_P(SpecularFurnace, UnbiasedReturnsKs)
   const float s = std::get<0>(GetParam());
   const float T = std::get<1>(GetParam());
   const mcv::vec3 n(0, 0, 1);
-  const float gamma = mcv::mcvLobeHalfAngle(s, T);
+  const float gamma = LobeHalfAngle(s, T);
   // A head-on view with a hemisphere-wide cone touches the horizon; tilt nothing, but the cone
   // must stay above it for the furnace identity to hold.
-  ASSERT_LE(gamma, MCV_HALF_PI);
+  ASSERT_LE(gamma, kHalfPi);
   auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
     return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
       MCV_ESTIMATOR_UNBIASED, d);
@@ -130,21 +143,21 @@ TEST(ShadingFurnace, PaperSpecularIsTheLobeMeanUnderTheFocusPdf)
 
 TEST(ShadingCorners, LobeHalfAngleLimitsAndStability)
 {
-  EXPECT_FLOAT_EQ(mcv::mcvLobeHalfAngle(0.0f, 0.1f), MCV_HALF_PI);
-  EXPECT_FLOAT_EQ(mcv::mcvLobeHalfAngle(10.0f, 0.0f), MCV_HALF_PI);
-  EXPECT_FLOAT_EQ(mcv::mcvLobeHalfAngle(kInf, 0.1f), 0.0f);
-  EXPECT_FLOAT_EQ(mcv::mcvLobeHalfAngle(10.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(LobeHalfAngle(0.0f, 0.1f), kHalfPi);
+  EXPECT_FLOAT_EQ(LobeHalfAngle(10.0f, 0.0f), kHalfPi);
+  EXPECT_FLOAT_EQ(LobeHalfAngle(kInf, 0.1f), 0.0f);
+  EXPECT_FLOAT_EQ(LobeHalfAngle(10.0f, 1.0f), 0.0f);
   // Against a double-precision reference over twelve decades of s, and T near 0 and 1.
   for (double s : { 1e-6, 1e-3, 1.0, 10.0, 1e3, 1e6, 1e9, 1e12 })
   {
     for (double T : { 1e-9, 0.1, 0.5, 1.0 - 1e-6 })
     {
       const double ref = 2.0 * std::asin(std::sqrt(-std::expm1(std::log(T) / s) / 2.0));
-      const float got = mcv::mcvLobeHalfAngle(static_cast<float>(s), static_cast<float>(T));
+      const float got = LobeHalfAngle(static_cast<float>(s), static_cast<float>(T));
       // T = 1 - 1e-6 is itself only representable to ~6 % in float.
       const double tol = T > 0.99 ? 0.04 : 2e-5;
       EXPECT_NEAR(got, ref, tol * ref + 1e-7) << "s=" << s << " T=" << T;
-      const float alpha = mcv::mcvFocusAlpha(got);
+      const float alpha = FocusAlpha(got);
       EXPECT_TRUE(std::isfinite(alpha) && alpha >= 0.0f && alpha <= 1.0f);
       // The sampler's trigonometry-free alpha agrees with eq 6 at the double-precision angle.
       const double alphaRef = std::sin(ref) / (std::sin(ref) + std::cos(ref));

@@ -14,13 +14,18 @@ namespace
 constexpr double kAlpha = 1e-3;
 constexpr int kSamples = 400000;
 
+// An orthonormal frame around unit z (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
 struct Frame
 {
   mcv::vec3 X, Y, Z;
   explicit Frame(mcv::vec3 z)
     : Z(z)
   {
-    mcv::mcvOrthonormalBasis(z, X, Y);
+    const float sign = z.z >= 0.0f ? 1.0f : -1.0f;
+    const float a = -1.0f / (sign + z.z);
+    const float b = z.x * z.y * a;
+    X = mcv::vec3(1.0f + sign * z.x * z.x * a, sign * b, -sign * z.x);
+    Y = mcv::vec3(b, sign + z.y * z.y * a, -z.y);
   }
 };
 

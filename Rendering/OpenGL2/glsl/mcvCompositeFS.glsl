@@ -23,11 +23,6 @@ uniform float uF0[4];
 uniform float uOpacity[4];
 uniform vec3 uKt[4];
 
-vec3 mcvVarianceOfMean(vec4 mean, vec4 m2)
-{
-  return mean.w > 1.0f ? m2.xyz / (mean.w * (mean.w - 1.0f)) : vec3(0.0f);
-}
-
 void main()
 {
   MCV_KEEP_QUAD_ATTRIBUTE
@@ -55,26 +50,25 @@ void main()
 #if MCV_RUN_DIFFUSE
   vec4 dm = texelFetch(uDiffuseMean, px, 0);
   beauty += dm.xyz;
-  beautyVar += mcvVarianceOfMean(dm, texelFetch(uDiffuseM2, px, 0));
+  beautyVar += mcvVarianceOfMean(texelFetch(uDiffuseM2, px, 0).xyz, dm.w);
 #endif
 #if MCV_RUN_SPECULAR
   vec4 sm = texelFetch(uSpecularMean, px, 0);
   beauty += sm.xyz;
-  beautyVar += mcvVarianceOfMean(sm, texelFetch(uSpecularM2, px, 0));
+  beautyVar += mcvVarianceOfMean(texelFetch(uSpecularM2, px, 0).xyz, sm.w);
 #endif
 #if MCV_RUN_AO
   vec4 am = texelFetch(uAOMean, px, 0);
   ao = am.x;
-  aoVar = mcvVarianceOfMean(am, texelFetch(uAOM2, px, 0)).x;
+  aoVar = mcvVarianceOfMean(texelFetch(uAOM2, px, 0).xyz, am.w).x;
 #endif
 #if MCV_RUN_SSS
   vec4 ssm = texelFetch(uSSSMean, px, 0);
   sss = ssm.xyz;
-  sssVar = mcvVarianceOfMean(ssm, texelFetch(uSSSM2, px, 0));
+  sssVar = mcvVarianceOfMean(texelFetch(uSSSM2, px, 0).xyz, ssm.w);
 #endif
   bool transmissive = uKt[k].x + uKt[k].y + uKt[k].z > 0.0f;
-  float w = transmissive ? (uOpacityWeight != 0 ? uOpacity[k] : F) : 1.0f;
+  float w = mcvCompositeWeight(transmissive, uOpacityWeight != 0, uOpacity[k], F);
   gl_FragData[0] = vec4(mcvComposite(beauty, ao, sss, w), 1.0f);
-  vec3 var = w * w * (ao * ao * beautyVar + beauty * beauty * aoVar) + (1.0f - w) * (1.0f - w) * sssVar;
-  gl_FragData[1] = vec4(var, F);
+  gl_FragData[1] = vec4(mcvCompositeVariance(beauty, beautyVar, ao, aoVar, sssVar, w), F);
 }

@@ -21,7 +21,7 @@ void main()
   float t1;
   gl_FragData[0] = vec4(0.0f, 0.0f, 0.0f, -1.0f);
   gl_FragData[1] = vec4(0.0f);
-  gl_FragData[2] = vec4(1e10f, 0.0f, 0.0f, 0.0f);
+  gl_FragData[2] = vec4(MCV_MISS_DEPTH, 0.0f, 0.0f, 0.0f);
   if (!mcvClipBox(o, d, t0, t1) || t1 < 0.0f)
   {
     return;
@@ -31,16 +31,10 @@ void main()
   float depth = 0.0f;
   if (t0 > 0.0f)
   {
-    // Entering from the empty exterior inside a surface: a cap (the lowest such isovalue).
-    float s = mcvSampleField(o + t0 * d);
-    for (int k = 0; k < MCV_SURFACES; ++k)
-    {
-      if (s >= uIsovalues[k] && (surface < 0 || uIsovalues[k] < uIsovalues[surface]))
-      {
-        surface = k;
-        tHit = t0;
-      }
-    }
+    // Entering from the empty exterior inside a surface: a cap.
+    vec4 isovalues = vec4(uIsovalues[0], uIsovalues[1], uIsovalues[2], uIsovalues[3]);
+    surface = mcvEntryCap(mcvSampleField(o + t0 * d), isovalues, MCV_SURFACES);
+    tHit = t0;
   }
   if (surface < 0)
   {

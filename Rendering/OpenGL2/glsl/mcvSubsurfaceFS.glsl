@@ -22,8 +22,6 @@ uniform float uExponent[4];
 uniform float uTransmissionExponent[4];
 uniform float uIor[4];
 
-#define MCV_MAX_EXIT_CROSSINGS 64
-
 void main()
 {
   MCV_KEEP_QUAD_ATTRIBUTE
@@ -42,12 +40,8 @@ void main()
   uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
   vec3 n = hitN.xyz;
   vec3 v = uParallel != 0 ? -uForward : normalize(uEye - hitP.xyz);
-  vec3 axis = -v;
-  if (uIor[k] != 1.0f && hitN.w != 0.0f)
-  {
-    float etaRatio = hitN.w < 0.0f ? 1.0f / uIor[k] : uIor[k];
-    mcvRefract(v, n, etaRatio, axis); // total internal reflection takes t = r
-  }
+  vec3 axis;
+  mcvTransmissionAxis(v, n, hitN.w, uIor[k], axis); // total internal reflection takes t = r
   vec3 o = mcvToIndex(hitP.xyz);
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
@@ -137,7 +131,7 @@ void main()
 #endif
         }
 #if MCV_SSS_FAST
-        vec3 back = t1In * uKt[k];
+        vec3 back = mcvFastSubsurfaceReturn(t1In, uKt[k]);
 #else
         vec3 back = vec3(1.0f);
 #endif

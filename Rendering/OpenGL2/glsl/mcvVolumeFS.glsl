@@ -260,17 +260,16 @@ vec3 mcvUniformDirection(uint pixel, uint sampleIndex, uint dimension)
 // The pixel-centre camera ray, as the reference casts it.
 void mcvCameraRay(vec2 fragCoord, vec2 size, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
 {
-  float sx = (2.0f * fragCoord.x / size.x - 1.0f) * uHalfHeight * uAspect;
-  float sy = (2.0f * fragCoord.y / size.y - 1.0f) * uHalfHeight;
+  vec2 plane = mcvImagePlanePoint(fragCoord, size, uHalfHeight, uAspect);
   origin = uEye;
   dir = uForward;
   if (uParallel != 0)
   {
-    origin = uEye + sx * uRight + sy * uUp;
+    origin = uEye + plane.x * uRight + plane.y * uUp;
   }
   else
   {
-    dir = normalize(uForward + sx * uRight + sy * uUp);
+    dir = normalize(uForward + plane.x * uRight + plane.y * uUp);
   }
 }
 
@@ -279,9 +278,7 @@ void mcvCameraRay(vec2 fragCoord, vec2 size, MCV_OUT(vec3) origin, MCV_OUT(vec3)
 vec3 mcvEnvironment(vec3 w)
 {
 #if MCV_ENVIRONMENT == 0
-  float c = cos(uEnvRotation);
-  float s = sin(uEnvRotation);
-  return uEnvIntensity * mcvSkyRadiance(vec3(c * w.x + s * w.y, -s * w.x + c * w.y, w.z));
+  return uEnvIntensity * mcvSkyRadiance(mcvEnvironmentFrame(w, uEnvRotation));
 #elif MCV_ENVIRONMENT == 1
   return uEnvIntensity * uEnvColor;
 #else
@@ -303,27 +300,6 @@ vec3 mcvEnvironment(vec3 w)
   vec3 b = mix(texelFetch(uEnvMap, ivec2(x0, y1), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y1), 0).rgb, fx);
   return uEnvIntensity * mix(a, b, fy);
 #endif
-}
-
-// Chan et al.'s merge of a batch's mean and M2 (nb samples) into running moments whose mean and
-// count are in prevMean (xyz, w) and whose M2 is prevM2.
-void mcvMergeMoments(vec4 prevMean, vec3 prevM2, vec3 batchMean, vec3 batchM2, float nb,
-  MCV_OUT(vec4) mean, MCV_OUT(vec3) m2)
-{
-  float na = prevMean.w;
-  float n = na + nb;
-  vec3 delta = batchMean - prevMean.xyz;
-  mean = vec4(prevMean.xyz + delta * (nb / n), n);
-  m2 = prevM2 + batchM2 + delta * delta * (na * nb / n);
-}
-
-// Welford update of a batch.
-void mcvWelford(vec3 x, MCV_INOUT(float) count, MCV_INOUT(vec3) mean, MCV_INOUT(vec3) m2)
-{
-  count += 1.0f;
-  vec3 d = x - mean;
-  mean += d / count;
-  m2 += d * (x - mean);
 }
 
 #endif
