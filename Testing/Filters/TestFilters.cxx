@@ -334,6 +334,19 @@ TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
   EXPECT_TRUE(compare->Compare()) << compare->GetReport();
   compare->SetTestData(make(2, 0.5 * sigma));
   EXPECT_FALSE(compare->Compare()) << "a shift of half a sigma on every pixel is a bias";
+  // The same noise again, moved by a millionth of a sigma (float rounding): identical in
+  // distribution, whatever its t statistic.
+  auto rounded = make(1, 0.0);
+  for (int i = 0; i < N; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      rounded->GetPointData()->GetArray("sss")->SetComponent(i, c,
+        baseline->GetPointData()->GetArray("sss")->GetComponent(i, c) + 1e-6 * sigma);
+    }
+  }
+  compare->SetTestData(rounded);
+  EXPECT_TRUE(compare->Compare()) << compare->GetReport();
   auto outlier = make(2, 0.0);
   outlier->GetPointData()->GetArray("sss")->SetComponent(100, 1, 1.0 + 50 * sigma);
   compare->SetOutlierFraction(0.0);
@@ -346,4 +359,54 @@ TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
   compare->SetTestData(missing);
   EXPECT_FALSE(compare->Compare());
   EXPECT_NE(std::string(compare->GetReport()).find("hit.depth: missing"), std::string::npos);
+}
+
+// The hit comparison: positions in voxels and normal angles where both hit the same surface, and
+// the pixels that hit another surface or miss on one side only.
+TEST(FiltersLayerComparison, CompareHitsMeasuresPositionsNormalsAndMismatches)
+{
+  const int N = 100;
+  auto make = [&](double offset, double tilt) {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->SetDimensions(N, 1, 1);
+    auto position = Array("hit.position", 3, N, 0.0f);
+    auto normal = Array("hit.normal", 3, N, 0.0f);
+    auto surface = Array("hit.surface", 1, N, 0.0f);
+    for (int i = 0; i < N; ++i)
+    {
+      // Pixel i moves by offset * i / N along x; the normal tilts by `tilt` radians.
+      position->SetTuple3(i, i + offset * i / N, 2.0, 3.0);
+      normal->SetTuple3(i, std::sin(tilt), 0.0, std::cos(tilt));
+      surface->SetTuple1(i, i < 90 ? 0.0 : (i < 95 ? 1.0 : -1.0));
+    }
+    image->GetPointData()->AddArray(position);
+    image->GetPointData()->AddArray(normal);
+    image->GetPointData()->AddArray(surface);
+    return image;
+  };
+  auto baseline = make(0.0, 0.0);
+  auto test = make(0.5, M_PI / 180.0);
+  // Two pixels hit the other surface in the test, one misses there.
+  test->GetPointData()->GetArray("hit.surface")->SetTuple1(10, 1.0);
+  test->GetPointData()->GetArray("hit.surface")->SetTuple1(91, 0.0);
+  test->GetPointData()->GetArray("hit.surface")->SetTuple1(20, -1.0);
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetBaselineData(baseline);
+  compare->SetTestData(test);
+  compare->SetVoxelSize(0.5);
+  ASSERT_TRUE(compare->CompareHits());
+  EXPECT_EQ(compare->GetNumberOfMismatchedPixels(), 3);
+  EXPECT_EQ(compare->GetNumberOfComparedPixels(), 95 - 3);
+  // Errors offset * i / N / voxel = i / 100 voxel over the compared pixels: the largest is 0.94.
+  EXPECT_NEAR(compare->GetPositionErrorQuantile(1.0), 0.94, 1e-5);
+  EXPECT_NEAR(compare->GetPositionErrorQuantile(0.5), 0.48, 0.02);
+  EXPECT_NEAR(compare->GetNormalErrorQuantile(0.5), 1.0, 1e-3);
+  EXPECT_GT(compare->GetPositionRMSError(), 0.5);
+  // A set without the hit layers is refused.
+  auto bare = vtkSmartPointer<vtkImageData>::New();
+  bare->SetDimensions(N, 1, 1);
+  compare->SetTestData(bare);
+  compare->GlobalWarningDisplayOff();
+  EXPECT_FALSE(compare->CompareHits());
+  compare->GlobalWarningDisplayOn();
 }

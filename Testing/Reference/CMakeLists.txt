@@ -1,5 +1,6 @@
 set(reference_tests
   TestReferenceFirstHit
+  TestReferenceLayers
   TestReferenceTransmittance
   TestReferenceAmbientOcclusion
   TestReferenceBeauty
