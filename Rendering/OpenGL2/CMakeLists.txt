@@ -1,7 +1,7 @@
 # The passes' GLSL templates and the shared model, embedded as string literals at configure time.
 set(mcv_glsl_templates
-  mcvVolumeFS mcvFirstHitFS mcvBeautyFS mcvAmbientOcclusionFS mcvSubsurfaceFS mcvCompositeFS
-  mcvDisplayFS)
+  mcvQuadFS mcvVolumeFS mcvCameraFS mcvEnvironmentFS mcvSamplingFS mcvMaterialFS mcvPassInputsFS
+  mcvFirstHitFS mcvBeautyFS mcvAmbientOcclusionFS mcvSubsurfaceFS mcvCompositeFS mcvDisplayFS)
 set(mcv_shader_header ${CMAKE_CURRENT_BINARY_DIR}/mcvShaderSources.h)
 set(mcv_shader_text "// Generated from Rendering/OpenGL2/glsl and Rendering/Shading; do not edit.\n#ifndef mcvShaderSources_h\n#define mcvShaderSources_h\nnamespace mcvglsl\n{\n")
 foreach(name IN LISTS mcv_glsl_templates)
@@ -27,7 +27,7 @@ vtk_object_factory_configure(
 
 vtk_module_add_module(MCVolume::RenderingOpenGL2
   CLASSES vtkOpenGLMCVolumeMapper
-  SOURCES ${mcv_factory_source}
-  PRIVATE_HEADERS ${mcv_factory_header} ${mcv_shader_header} mcvShaderKey.h)
+  SOURCES ${mcv_factory_source} mcvGPUResources.cxx
+  PRIVATE_HEADERS ${mcv_factory_header} ${mcv_shader_header} mcvShaderKey.h mcvShaderAssembly.h mcvGPUResources.h)
 vtk_module_include(MCVolume::RenderingOpenGL2 PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 vtk_module_link(MCVolume::RenderingOpenGL2 PRIVATE MCVolume::Shading)

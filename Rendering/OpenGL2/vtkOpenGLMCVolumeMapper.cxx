@@ -1,34 +1,28 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
-#include "mcvDirectionTable.h"
+#include "mcvGPUResources.h"
 #include "mcvLayerStatistics.h"
+#include "mcvLayerTable.h"
 #include "mcvProgressiveSchedule.h"
 #include "mcvSceneSnapshot.h"
+#include "mcvShaderAssembly.h"
 #include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
 #include "mcvShading.h"
-#include "mcvLayerTable.h"
-#include "vtkMCVolumeRenderStatistics.h"
-#include "vtkMCVolumeScene.h"
-#include "mcvVolumeGrid.h"
 
 #include "vtkCamera.h"
-#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
-#include "vtkIntArray.h"
 #include "vtkMCVolumeEnvironment.h"
-#include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeRenderStatistics.h"
+#include "vtkMCVolumeScene.h"
 #include "vtkMatrix3x3.h"
-#include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
-#include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
@@ -49,722 +43,36 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-// A framebuffer with `count` RGBA32F texture attachments.
-struct Targets
-{
-  vtkSmartPointer<vtkOpenGLFramebufferObject> Fbo;
-  int Count = 0;
-  int Width = 0;
-  int Height = 0;
-
-  bool Make(vtkOpenGLRenderWindow* window, int width, int height, int count)
-  {
-    if (this->Fbo && this->Width == width && this->Height == height && this->Count == count)
-    {
-      return true;
-    }
-    this->Release(window);
-    this->Fbo = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
-    this->Fbo->SetContext(window);
-    window->GetState()->PushFramebufferBindings();
-    const bool ok = this->Fbo->PopulateFramebuffer(width, height, true, count, VTK_FLOAT, false, 0, 0);
-    window->GetState()->PopFramebufferBindings();
-    this->Count = ok ? count : 0;
-    this->Width = width;
-    this->Height = height;
-    return ok;
-  }
-  vtkTextureObject* Texture(int i) { return this->Fbo->GetColorAttachmentAsTextureObject(i); }
-  // Binds the framebuffer with all its attachments as draw buffers. glDrawBuffers is called
-  // directly: VTK 9.1's state cache can skip ActivateDrawBuffers' call when another framebuffer
-  // had the same count, leaving only attachment 0 written.
-  void Bind()
-  {
-    this->Fbo->Bind();
-    this->Fbo->ActivateDrawBuffers(this->Count);
-    GLenum buffers[8];
-    for (int i = 0; i < this->Count; ++i)
-    {
-      buffers[i] = GL_COLOR_ATTACHMENT0 + i;
-    }
-    glDrawBuffers(this->Count, buffers);
-  }
-  void Clear(vtkOpenGLState* state)
-  {
-    this->Bind();
-    state->vtkglViewport(0, 0, this->Width, this->Height);
-    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    state->vtkglClear(GL_COLOR_BUFFER_BIT);
-  }
-  // All attachments as float RGBA planes, rows bottom to top (VTK's order).
-  std::vector<float> Read(int i)
-  {
-    std::vector<float> pixels(static_cast<size_t>(this->Width) * this->Height * 4);
-    this->Fbo->Bind();
-    glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
-    glReadPixels(0, 0, this->Width, this->Height, GL_RGBA, GL_FLOAT, pixels.data());
-    return pixels;
-  }
-  void Release(vtkWindow* window)
-  {
-    if (this->Fbo)
-    {
-      this->Fbo->ReleaseGraphicsResources(window);
-      this->Fbo = nullptr;
-    }
-    this->Count = 0;
-  }
-};
-
-struct SurfaceUniforms
+// The snapshot's materials as uniform arrays (mcvMaterialFS.glsl).
+struct MaterialUniforms
 {
   float Value[4] = { 0, 0, 0, 0 };
   float Kd[4][3] = {}, Ks[4][3] = {}, Kt[4][3] = {};
   float S[4] = {}, Q[4] = {}, Ior[4] = { 1, 1, 1, 1 }, F0[4] = {}, Opacity[4] = { 1, 1, 1, 1 };
   float GradientScale[4] = {};
-};
-} // namespace
 
-struct vtkOpenGLMCVolumeMapper::Internals
-{
-  vtkOpenGLRenderWindow* Window = nullptr;
-  mcv::VolumeGrid Grid;
-  vtkImageData* GridInput = nullptr;
-  vtkMTimeType GridTime = 0;
-  vtkSmartPointer<vtkTextureObject> VolumeTexture, BrickTexture, EnvTexture, SigmaTexture, DirectionTexture;
-  int Texel = mcv::ShaderKey::TEXEL_FLOAT;
-  vtkMTimeType EnvTime = 0;
-  vtkMTimeType SigmaTime = 0;
-  double SigmaRange[2] = { 0.0, 0.0 };
-  int EnvSize[2] = { 1, 1 };
-  Targets FirstHit, Beauty[2], Occlusion[2], Subsurface[2], Composite;
-  int Current = 0;
-  int Width = 0, Height = 0;
-  std::string SceneKey;
-  std::string ShaderKey;
-  std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
-  vtkMCVolumeRenderStatistics* PassTimes = nullptr; // set while RenderLayers times its passes
-
-  template <typename Pass>
-  void Timed(const char* name, Pass&& pass)
+  explicit MaterialUniforms(const mcv::SceneSnapshot& snap)
   {
-    if (!this->PassTimes)
+    for (int k = 0; k < snap.SurfaceCount; ++k)
     {
-      pass();
-      return;
-    }
-    glFinish();
-    const auto start = std::chrono::steady_clock::now();
-    pass();
-    glFinish();
-    this->PassTimes->AddPassTime(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-
-  mcv::SceneSnapshot Snap;
-  bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
-  bool RunsBeauty() const { return this->Runs(mcv::Step::BeautyDiffuse) || this->Runs(mcv::Step::BeautySpecular); }
-  int EnvMode = 0;
-  bool AttenuationTF = false;
-  SurfaceUniforms Surfaces;
-  // The snapshot's materials as uniform arrays.
-  void SetSurfaces()
-  {
-    this->Surfaces = SurfaceUniforms();
-    for (int k = 0; k < this->Snap.SurfaceCount; ++k)
-    {
-      const mcv::Material& m = this->Snap.Materials[k];
-      this->Surfaces.Value[k] = static_cast<float>(this->Snap.Isovalues[k]);
+      const mcv::Material& m = snap.Materials[k];
+      this->Value[k] = static_cast<float>(snap.Isovalues[k]);
       for (int c = 0; c < 3; ++c)
       {
-        this->Surfaces.Kd[k][c] = m.Kd[c];
-        this->Surfaces.Ks[k][c] = m.Ks[c];
-        this->Surfaces.Kt[k][c] = m.Kt[c];
+        this->Kd[k][c] = m.Kd[c];
+        this->Ks[k][c] = m.Ks[c];
+        this->Kt[k][c] = m.Kt[c];
       }
-      this->Surfaces.S[k] = m.S;
-      this->Surfaces.Q[k] = m.Q;
-      this->Surfaces.Ior[k] = m.Ior;
-      this->Surfaces.F0[k] = m.F0;
-      this->Surfaces.Opacity[k] = m.Opacity;
-      this->Surfaces.GradientScale[k] = m.GradientScale;
+      this->S[k] = m.S;
+      this->Q[k] = m.Q;
+      this->Ior[k] = m.Ior;
+      this->F0[k] = m.F0;
+      this->Opacity[k] = m.Opacity;
+      this->GradientScale[k] = m.GradientScale;
     }
-  }
-  vtkMCVolumeRenderSettings* Settings = nullptr;
-  vtkMCVolumeEnvironment* Environment = nullptr;
-  float Eye[3], Forward[3], Right[3], Up[3];
-  float HalfHeight = 1, Aspect = 1;
-  int Parallel = 0;
-  float Step = 0.5f, RayOffset = 1e-3f, Sigma = 0.0f;
-  float SigmaMin = 0.0f, SigmaScale = 0.0f;
-  int SigmaSize = 2;
-  int MaxSteps = 1;
-  int Iteration = 0;
-
-  // The pass's program for the current shader key: the template with the shared model and the
-  // volume helpers substituted and the key's #defines in front of them.
-  vtkShaderProgram* Program(const char* pass, const char* source)
-  {
-    const std::string key = std::string(pass) + "|" + this->ShaderKey;
-    auto it = this->Quads.find(key);
-    if (it == this->Quads.end())
-    {
-      std::string fs = source;
-      const std::string shading = this->ShaderKey + mcvglsl::SharedModel;
-      vtkShaderProgram::Substitute(fs, "//MCV::Shading::Dec", shading);
-      vtkShaderProgram::Substitute(fs, "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS);
-      it = this->Quads.emplace(key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), "")).first;
-    }
-    vtkShaderProgram* program = it->second->Program;
-    if (!program || !program->GetCompiled())
-    {
-      return nullptr;
-    }
-    this->Window->GetShaderCache()->ReadyShaderProgram(program);
-    return program;
-  }
-
-  // The volume as a 3D texture of its native precision: 8/16-bit integers as integer texels
-  // (exact, half or a quarter of float's memory), everything else as float; and the bricks'
-  // value ranges for empty-space skipping.
-  bool UploadVolume(std::string& why)
-  {
-    this->VolumeTexture = vtkSmartPointer<vtkTextureObject>::New();
-    this->VolumeTexture->SetContext(this->Window);
-    const int* dims = this->Grid.Dims;
-    const size_t count = this->Grid.Values.size();
-    bool ok = false;
-    auto upload = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType) {
-      std::vector<decltype(typed)> texels(count);
-      std::transform(this->Grid.Values.begin(), this->Grid.Values.end(), texels.begin(),
-        [](float v) { return static_cast<decltype(typed)>(v); });
-      this->VolumeTexture->SetInternalFormat(internalFormat);
-      this->VolumeTexture->SetFormat(GL_RED_INTEGER);
-      this->VolumeTexture->SetDataType(glType);
-      ok = this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, vtkType, texels.data());
-    };
-    switch (this->Grid.ScalarType)
-    {
-      case VTK_UNSIGNED_CHAR:
-        this->Texel = mcv::ShaderKey::TEXEL_UNSIGNED;
-        upload(std::uint8_t(), VTK_UNSIGNED_CHAR, GL_R8UI, GL_UNSIGNED_BYTE);
-        break;
-      case VTK_SIGNED_CHAR:
-      case VTK_CHAR:
-        this->Texel = mcv::ShaderKey::TEXEL_SIGNED;
-        upload(std::int8_t(), VTK_SIGNED_CHAR, GL_R8I, GL_BYTE);
-        break;
-      case VTK_UNSIGNED_SHORT:
-        this->Texel = mcv::ShaderKey::TEXEL_UNSIGNED;
-        upload(std::uint16_t(), VTK_UNSIGNED_SHORT, GL_R16UI, GL_UNSIGNED_SHORT);
-        break;
-      case VTK_SHORT:
-        this->Texel = mcv::ShaderKey::TEXEL_SIGNED;
-        upload(std::int16_t(), VTK_SHORT, GL_R16I, GL_SHORT);
-        break;
-      default:
-        this->Texel = mcv::ShaderKey::TEXEL_FLOAT;
-        ok = this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, this->Grid.Values.data());
-    }
-    int bricks[3];
-    std::vector<float> ranges;
-    this->Grid.BrickRanges(mcv::kBrickCells, bricks, ranges);
-    this->BrickTexture = vtkSmartPointer<vtkTextureObject>::New();
-    this->BrickTexture->SetContext(this->Window);
-    ok = ok && this->BrickTexture->Create3DFromRaw(bricks[0], bricks[1], bricks[2], 2, VTK_FLOAT, ranges.data());
-    if (!ok)
-    {
-      why = "the 3D textures could not be created (out of GPU memory?)";
-      this->VolumeTexture = nullptr;
-      this->BrickTexture = nullptr;
-    }
-    return ok;
-  }
-
-  void SetCommon(vtkShaderProgram* p)
-  {
-    const float dims[3] = { static_cast<float>(this->Grid.Dims[0]), static_cast<float>(this->Grid.Dims[1]),
-      static_cast<float>(this->Grid.Dims[2]) };
-    p->SetUniform3f("uDimensions", dims);
-    p->SetUniformi("uBrickCells", mcv::kBrickCells);
-    vtkNew<vtkMatrix3x3> w2i, g2w;
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        w2i->SetElement(r, c, this->Grid.InverseLinear[c][r]);
-        g2w->SetElement(r, c, this->Grid.GradientToWorld[c][r]);
-      }
-    }
-    p->SetUniformMatrix("uWorldToIndex", w2i);
-    p->SetUniformMatrix("uGradientToWorld", g2w);
-    const float offset[3] = { static_cast<float>(this->Grid.Offset.x), static_cast<float>(this->Grid.Offset.y),
-      static_cast<float>(this->Grid.Offset.z) };
-    p->SetUniform3f("uWorldOffset", offset);
-    p->SetUniform1fv("uIsovalues", 4, this->Surfaces.Value);
-    p->SetUniformf("uMinGradient", static_cast<float>(this->Snap.MinGradient));
-    p->SetUniformf("uStep", this->Step);
-    p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
-    p->SetUniformi("uMaxSteps", this->MaxSteps);
-    p->SetUniformf("uRayOffset", this->RayOffset);
-    p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
-    p->SetUniformi("uWidth", this->Width);
-    p->SetUniform3f("uEye", this->Eye);
-    p->SetUniform3f("uForward", this->Forward);
-    p->SetUniform3f("uRight", this->Right);
-    p->SetUniform3f("uUp", this->Up);
-    p->SetUniformf("uHalfHeight", this->HalfHeight);
-    p->SetUniformf("uAspect", this->Aspect);
-    p->SetUniformi("uParallel", this->Parallel);
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("uImageSize", size);
-    p->SetUniformf("uEnvIntensity", static_cast<float>(this->Environment->GetIntensity()));
-    p->SetUniformf("uEnvRotation", static_cast<float>(this->Environment->GetRotation() * M_PI / 180.0));
-    const double* color = this->Environment->GetConstantColor();
-    p->SetUniform3f("uEnvColor", color);
-    p->SetUniform2i("uEnvSize", this->EnvSize);
-    p->SetUniformf("uSigma", this->Sigma);
-    p->SetUniformi("uSigmaSize", this->SigmaSize);
-    p->SetUniformf("uSigmaMin", this->SigmaMin);
-    p->SetUniformf("uSigmaScale", this->SigmaScale);
-    p->SetUniformi("uIteration", this->Iteration);
-    p->SetUniformi("uEstimator", this->Snap.Estimator);
-    p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
-    p->SetUniform3fv("uKd", 4, this->Surfaces.Kd);
-    p->SetUniform3fv("uKs", 4, this->Surfaces.Ks);
-    p->SetUniform3fv("uKt", 4, this->Surfaces.Kt);
-    p->SetUniform1fv("uExponent", 4, this->Surfaces.S);
-    p->SetUniform1fv("uTransmissionExponent", 4, this->Surfaces.Q);
-    p->SetUniform1fv("uExponentGradientScale", 4, this->Surfaces.GradientScale);
-    p->SetUniform1fv("uIor", 4, this->Surfaces.Ior);
-    p->SetUniform1fv("uF0", 4, this->Surfaces.F0);
-    p->SetUniform1fv("uOpacity", 4, this->Surfaces.Opacity);
-  }
-
-  // Binds textures to named samplers for one draw; unbinds them on destruction.
-  struct Bindings
-  {
-    std::vector<vtkTextureObject*> Bound;
-    void Add(vtkShaderProgram* p, const char* name, vtkTextureObject* texture)
-    {
-      if (texture)
-      {
-        texture->Activate();
-        p->SetUniformi(name, texture->GetTextureUnit());
-        this->Bound.push_back(texture);
-      }
-    }
-    ~Bindings()
-    {
-      for (vtkTextureObject* t : this->Bound)
-      {
-        t->Deactivate();
-      }
-    }
-  };
-
-  void BindVolume(vtkShaderProgram* p, Bindings& b)
-  {
-    b.Add(p, "uVolume", this->VolumeTexture);
-    b.Add(p, "uBrickRange", this->BrickTexture);
-    if (this->EnvTexture)
-    {
-      b.Add(p, "uEnvMap", this->EnvTexture);
-    }
-    if (this->SigmaTexture)
-    {
-      b.Add(p, "uSigmaTable", this->SigmaTexture);
-    }
-    if (this->DirectionTexture)
-    {
-      b.Add(p, "uDirections", this->DirectionTexture);
-    }
-  }
-
-  void Draw(Targets& out, const std::string& pass)
-  {
-    out.Bind();
-    vtkOpenGLState* state = this->Window->GetState();
-    state->vtkglViewport(0, 0, out.Width, out.Height);
-    this->Quads[pass + "|" + this->ShaderKey]->Render();
   }
 };
 
-vtkOpenGLMCVolumeMapper::vtkOpenGLMCVolumeMapper()
-  : Impl(new Internals)
-{
-}
-
-vtkOpenGLMCVolumeMapper::~vtkOpenGLMCVolumeMapper() = default;
-
-void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
-{
-  Internals& I = *this->Impl;
-  for (auto& q : I.Quads)
-  {
-    q.second->ReleaseGraphicsResources(window);
-  }
-  I.Quads.clear();
-  for (Targets* t : { &I.FirstHit, &I.Beauty[0], &I.Beauty[1], &I.Occlusion[0], &I.Occlusion[1],
-         &I.Subsurface[0], &I.Subsurface[1], &I.Composite })
-  {
-    t->Release(window);
-  }
-  for (auto* tex : { &I.VolumeTexture, &I.BrickTexture, &I.EnvTexture, &I.SigmaTexture, &I.DirectionTexture })
-  {
-    if (*tex)
-    {
-      (*tex)->ReleaseGraphicsResources(window);
-      *tex = nullptr;
-    }
-  }
-  I.GridInput = nullptr;
-  I.EnvTime = 0;
-  I.SceneKey.clear();
-  I.Window = nullptr;
-}
-
-bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height)
-{
-  Internals& I = *this->Impl;
-  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer ? renderer->GetRenderWindow() : nullptr);
-  if (!window)
-  {
-    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL render window.");
-    return false;
-  }
-  if (I.Window && I.Window != window)
-  {
-    this->ReleaseGraphicsResources(I.Window);
-  }
-  I.Window = window;
-  window->MakeCurrent();
-  int major = 0, minor = 0;
-  window->GetOpenGLVersion(major, minor);
-  if (major * 10 + minor < 32)
-  {
-    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context.");
-    return false;
-  }
-  vtkMCVolumeRenderSettings* settings = this->Scene ? this->Scene->GetSettings() : nullptr;
-  I.Settings = settings;
-  std::string why;
-  if (!mcv::CheckScene(this->Scene, nullptr, why))
-  {
-    vtkErrorMacro(<< why);
-    return false;
-  }
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  vtkMatrix4x4* matrix = volume ? volume->GetMatrix() : nullptr;
-  const vtkMTimeType inputTime = std::max(input ? input->GetMTime() : 0, matrix ? matrix->GetMTime() : 0);
-  if (input != I.GridInput || inputTime != I.GridTime || !I.VolumeTexture)
-  {
-    I.GridInput = nullptr;
-    if (!I.Grid.Prepare(input, matrix, why))
-    {
-      vtkErrorMacro("Input volume: " << why);
-      return false;
-    }
-    GLint max3D = 0;
-    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
-    if (std::max({ I.Grid.Dims[0], I.Grid.Dims[1], I.Grid.Dims[2] }) > max3D)
-    {
-      vtkErrorMacro("Input volume: " << I.Grid.Dims[0] << "x" << I.Grid.Dims[1] << "x" << I.Grid.Dims[2]
-                                     << " exceeds this GPU's 3D texture size of " << max3D << ".");
-      return false;
-    }
-    if (!I.UploadVolume(why))
-    {
-      vtkErrorMacro("Input volume: " << why);
-      return false;
-    }
-    I.GridInput = input;
-    I.GridTime = inputTime;
-  }
-  const double* range = I.Grid.Range;
-  if (!mcv::MakeSnapshot(this->Scene, range, I.Grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
-  {
-    vtkErrorMacro(<< why);
-    return false;
-  }
-  I.SetSurfaces();
-  this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
-  this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
-
-  // Environment.
-  vtkMCVolumeEnvironment* env = this->Scene->GetEnvironment();
-  I.Environment = env;
-  I.EnvMode = env->GetMode() == vtkMCVolumeEnvironment::SKY ? 0 : (env->GetMode() == vtkMCVolumeEnvironment::CONSTANT ? 1 : 2);
-  if (I.EnvMode == 2 && (env->GetMTime() != I.EnvTime || !I.EnvTexture))
-  {
-    std::vector<float> rgb;
-    env->GetEquirectangularTexels(I.EnvSize, rgb);
-    I.EnvTexture = vtkSmartPointer<vtkTextureObject>::New();
-    I.EnvTexture->SetContext(window);
-    if (!I.EnvTexture->Create2DFromRaw(I.EnvSize[0], I.EnvSize[1], 3, VTK_FLOAT, rgb.data()))
-    {
-      vtkErrorMacro("Environment: the texture could not be created.");
-      I.EnvTexture = nullptr;
-      return false;
-    }
-    I.EnvTime = env->GetMTime();
-  }
-  else if (I.EnvMode != 2)
-  {
-    I.EnvTexture = nullptr;
-  }
-  // Attenuation: a constant, or sigma(s) tabulated over the data range.
-  I.AttenuationTF = settings->GetAttenuationMode() == vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
-  I.Sigma = static_cast<float>(settings->Extinction(0.0));
-  if (I.AttenuationTF && (!I.SigmaTexture || settings->GetMTime() != I.SigmaTime ||
-                           I.Grid.Range[0] != I.SigmaRange[0] || I.Grid.Range[1] != I.SigmaRange[1]))
-  {
-    // Uploaded when the transfer function or the data range changes, not every frame.
-    std::vector<float> table(4096);
-    for (size_t i = 0; i < table.size(); ++i)
-    {
-      table[i] = static_cast<float>(settings->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0)));
-    }
-    I.SigmaTexture = vtkSmartPointer<vtkTextureObject>::New();
-    I.SigmaTexture->SetContext(window);
-    I.SigmaTexture->Create2DFromRaw(static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data());
-    I.SigmaSize = static_cast<int>(table.size());
-    I.SigmaMin = static_cast<float>(range[0]);
-    I.SigmaScale = range[1] > range[0] ? static_cast<float>((table.size() - 1) / (range[1] - range[0])) : 0.0f;
-    I.SigmaTime = settings->GetMTime();
-    I.SigmaRange[0] = range[0];
-    I.SigmaRange[1] = range[1];
-  }
-  else if (!I.AttenuationTF)
-  {
-    I.SigmaTexture = nullptr;
-  }
-
-  // The paper's random-direction table, uploaded once and kept while it is chosen.
-  const bool directionTable = settings->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE;
-  if (directionTable && !I.DirectionTexture)
-  {
-    const std::vector<glm::vec3>& table = mcv::DirectionTable();
-    const unsigned edge = MCV_DIRECTION_TABLE_EDGE;
-    I.DirectionTexture = vtkSmartPointer<vtkTextureObject>::New();
-    I.DirectionTexture->SetContext(window);
-    if (!I.DirectionTexture->Create3DFromRaw(edge, edge, edge, 3, VTK_FLOAT, const_cast<glm::vec3*>(table.data())))
-    {
-      vtkErrorMacro("Random directions: the 3D texture could not be created.");
-      I.DirectionTexture = nullptr;
-      return false;
-    }
-  }
-  else if (!directionTable)
-  {
-    I.DirectionTexture = nullptr;
-  }
-
-  // Camera, as the reference builds its rays.
-  vtkCamera* camera = renderer->GetActiveCamera();
-  mcv::CameraFrame frame;
-  if (!mcv::MakeCameraFrame(camera, frame, why))
-  {
-    vtkErrorMacro(<< why);
-    return false;
-  }
-  for (int a = 0; a < 3; ++a)
-  {
-    I.Eye[a] = static_cast<float>(frame.Eye[a]);
-    I.Forward[a] = static_cast<float>(frame.Forward[a]);
-    I.Right[a] = static_cast<float>(frame.Right[a]);
-    I.Up[a] = static_cast<float>(frame.Up[a]);
-  }
-  I.Parallel = frame.Parallel;
-  I.HalfHeight = static_cast<float>(frame.HalfHeight);
-  I.Aspect = static_cast<float>(width) / height;
-
-  // March: step, bisections, the offset of secondary rays beyond the bisection's resolution.
-  const double minSpacing = I.Grid.MinSpacing;
-  I.Step = static_cast<float>(settings->GetStepFactor() * minSpacing);
-  const double diagonal = glm::length(I.Grid.Linear * glm::dvec3(I.Grid.Dims[0] - 1, I.Grid.Dims[1] - 1, I.Grid.Dims[2] - 1));
-  I.MaxSteps = static_cast<int>(std::ceil(diagonal / std::min(I.Step, static_cast<float>(
-    settings->GetAmbientOcclusionStepSize() * minSpacing)))) + 4;
-  // Secondary rays start beyond the bisection's resolution as well as the exact offset.
-  I.RayOffset = static_cast<float>(std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, settings->GetBisectionSteps())));
-
-  // Shader key: booleans and small enums only; continuous values are uniforms.
-  mcv::ShaderKey key;
-  key.Surfaces = I.Snap.SurfaceCount;
-  key.Environment = I.EnvMode;
-  key.AttenuationTF = I.AttenuationTF;
-  key.FastSSS = I.Snap.FastSubsurface;
-  key.RunDiffuse = I.Runs(mcv::Step::BeautyDiffuse);
-  key.RunSpecular = I.Runs(mcv::Step::BeautySpecular);
-  key.RunAO = I.Runs(mcv::Step::AmbientOcclusion);
-  key.RunSSS = I.Runs(mcv::Step::Subsurface);
-  key.Texel = I.Texel;
-  key.SkipEmpty = this->EmptySpaceSkipping;
-  key.DirectionTexture = directionTable;
-  I.ShaderKey = key.Defines();
-
-  // Targets; those of passes the plan leaves out are not allocated (or released).
-  I.Width = width;
-  I.Height = height;
-  bool ok = I.FirstHit.Make(window, width, height, 3) && I.Composite.Make(window, width, height, 2);
-  auto need = [&](Targets& t, bool run, int count) {
-    if (!run)
-    {
-      t.Release(window);
-      return true;
-    }
-    return t.Make(window, width, height, count);
-  };
-  for (int b = 0; b < 2; ++b)
-  {
-    ok = need(I.Beauty[b], I.RunsBeauty(), 4) && ok;
-    ok = need(I.Occlusion[b], I.Runs(mcv::Step::AmbientOcclusion), 4) && ok;
-    ok = need(I.Subsurface[b], I.Runs(mcv::Step::Subsurface), 2) && ok;
-  }
-  if (!ok)
-  {
-    vtkErrorMacro("Could not create the float framebuffers of " << width << "x" << height << " pixels.");
-    return false;
-  }
-
-  // Everything that restarts the accumulation.
-  // The camera by value, to 7 digits: VTK moves its clipping range every frame, and restores a
-  // view angle it changed (vtkWindowToImageFilter) only to the last bits; neither restarts.
-  std::ostringstream scene;
-  scene.precision(7);
-  const double* pos = camera->GetPosition();
-  const double* focal = camera->GetFocalPoint();
-  const double* up = camera->GetViewUp();
-  scene << this->GetMTime() << "|" << inputTime << "|" << pos[0] << "," << pos[1] << "," << pos[2]
-        << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << "," << up[1]
-        << "," << up[2] << "|" << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"
-        << I.Parallel << "|" << width << "x" << height << "|" << (volume ? volume->GetMTime() : 0);
-
-  if (scene.str() != I.SceneKey)
-  {
-    I.SceneKey = scene.str();
-    this->Statistics->SetIterations(0);
-  }
-  return true;
-}
-
-void vtkOpenGLMCVolumeMapper::RenderFirstHit()
-{
-  Internals& I = *this->Impl;
-  vtkShaderProgram* p = I.Program("first-hit", mcvglsl::mcvFirstHitFS);
-  if (!p)
-  {
-    return;
-  }
-  I.SetCommon(p);
-  Internals::Bindings b;
-  I.BindVolume(p, b);
-  I.Draw(I.FirstHit, "first-hit");
-}
-
-void vtkOpenGLMCVolumeMapper::RenderBeauty()
-{
-  Internals& I = *this->Impl;
-  vtkShaderProgram* p = I.Program("beauty", mcvglsl::mcvBeautyFS);
-  if (!p)
-  {
-    return;
-  }
-  I.SetCommon(p);
-  p->SetUniformi("uDiffuseSamples", I.Snap.DiffuseSamples);
-  p->SetUniformi("uSpecularSamples", I.Snap.SpecularSamples);
-  Internals::Bindings b;
-  I.BindVolume(p, b);
-  Targets& prev = I.Beauty[I.Current];
-  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
-  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
-  b.Add(p, "uPrevDiffuseMean", prev.Texture(0));
-  b.Add(p, "uPrevDiffuseM2", prev.Texture(1));
-  b.Add(p, "uPrevSpecularMean", prev.Texture(2));
-  b.Add(p, "uPrevSpecularM2", prev.Texture(3));
-  I.Draw(I.Beauty[1 - I.Current], "beauty");
-}
-
-void vtkOpenGLMCVolumeMapper::RenderAmbientOcclusion()
-{
-  Internals& I = *this->Impl;
-  vtkShaderProgram* p = I.Program("ao", mcvglsl::mcvAmbientOcclusionFS);
-  if (!p)
-  {
-    return;
-  }
-  I.SetCommon(p);
-  p->SetUniformi("uRays", I.Snap.AORays);
-  p->SetUniformf("uAOStep", static_cast<float>(I.Snap.AOStep));
-  p->SetUniformf("uAORadius", static_cast<float>(I.Snap.AORadius));
-  Internals::Bindings b;
-  I.BindVolume(p, b);
-  Targets& prev = I.Occlusion[I.Current];
-  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
-  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
-  b.Add(p, "uPrevAOMean", prev.Texture(0));
-  b.Add(p, "uPrevAOM2", prev.Texture(1));
-  b.Add(p, "uPrevBentMean", prev.Texture(2));
-  b.Add(p, "uPrevBentM2", prev.Texture(3));
-  I.Draw(I.Occlusion[1 - I.Current], "ao");
-}
-
-void vtkOpenGLMCVolumeMapper::RenderSubsurface()
-{
-  Internals& I = *this->Impl;
-  vtkShaderProgram* p = I.Program("sss", mcvglsl::mcvSubsurfaceFS);
-  if (!p)
-  {
-    return;
-  }
-  I.SetCommon(p);
-  p->SetUniformi("uPrimary", I.Snap.SubsurfacePrimary);
-  p->SetUniformi("uSecondary", I.Snap.SubsurfaceSecondary);
-  Internals::Bindings b;
-  I.BindVolume(p, b);
-  Targets& prev = I.Subsurface[I.Current];
-  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
-  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
-  b.Add(p, "uPrevMean", prev.Texture(0));
-  b.Add(p, "uPrevM2", prev.Texture(1));
-  I.Draw(I.Subsurface[1 - I.Current], "sss");
-}
-
-void vtkOpenGLMCVolumeMapper::RenderComposite()
-{
-  Internals& I = *this->Impl;
-  vtkShaderProgram* p = I.Program("composite", mcvglsl::mcvCompositeFS);
-  if (!p)
-  {
-    return;
-  }
-  I.SetCommon(p);
-  p->SetUniformi("uShowBackground", I.Snap.ShowBackground ? 1 : 0);
-  p->SetUniformi("uOpacityWeight", I.Snap.OpacityWeight ? 1 : 0);
-  Internals::Bindings b;
-  I.BindVolume(p, b);
-  b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
-  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
-  if (I.RunsBeauty())
-  {
-    b.Add(p, "uDiffuseMean", I.Beauty[I.Current].Texture(0));
-    b.Add(p, "uDiffuseM2", I.Beauty[I.Current].Texture(1));
-    b.Add(p, "uSpecularMean", I.Beauty[I.Current].Texture(2));
-    b.Add(p, "uSpecularM2", I.Beauty[I.Current].Texture(3));
-  }
-  if (I.Runs(mcv::Step::AmbientOcclusion))
-  {
-    b.Add(p, "uAOMean", I.Occlusion[I.Current].Texture(0));
-    b.Add(p, "uAOM2", I.Occlusion[I.Current].Texture(1));
-  }
-  if (I.Runs(mcv::Step::Subsurface))
-  {
-    b.Add(p, "uSSSMean", I.Subsurface[I.Current].Texture(0));
-    b.Add(p, "uSSSM2", I.Subsurface[I.Current].Texture(1));
-  }
-  I.Draw(I.Composite, "composite");
-}
-
-namespace
-{
 // Scoped GL state for the mapper's passes: VTK leaves the scissor test on, and blending and
 // depth testing must not touch float accumulation.
 struct PassState
@@ -788,18 +96,476 @@ struct PassState
 };
 } // namespace
 
+struct vtkOpenGLMCVolumeMapper::Internals
+{
+  using Bindings = mcv::TextureBindings;
+
+  // A Monte-Carlo pass: its name (the reference's, for timings), template, the step of the plan
+  // that runs it, its running moments (ping-pong targets of `Attachments` RGBA planes) and the
+  // setter of its shader parameters.
+  struct MonteCarloPass
+  {
+    const char* Name;
+    const char* Template;
+    mcv::Step RunsWith, OrWith;
+    int Attachments;
+    void (Internals::*Parameters)(vtkShaderProgram*, Bindings&);
+    std::array<mcv::Targets, 2> Moments;
+  };
+  enum PassIndex
+  {
+    BEAUTY = 0,
+    AMBIENT_OCCLUSION = 1,
+    SUBSURFACE = 2
+  };
+  std::array<MonteCarloPass, 3> Passes = { {
+    { "beauty", mcvglsl::mcvBeautyFS, mcv::Step::BeautyDiffuse, mcv::Step::BeautySpecular, 4,
+      &Internals::SetBeautyParameters, {} },
+    { "ao", mcvglsl::mcvAmbientOcclusionFS, mcv::Step::AmbientOcclusion, mcv::Step::AmbientOcclusion, 4,
+      &Internals::SetAmbientOcclusionParameters, {} },
+    { "sss", mcvglsl::mcvSubsurfaceFS, mcv::Step::Subsurface, mcv::Step::Subsurface, 2,
+      &Internals::SetSubsurfaceParameters, {} },
+  } };
+
+  vtkOpenGLRenderWindow* Window = nullptr;
+  mcv::VolumeResource Volume;
+  mcv::EnvironmentResource Environment;
+  mcv::ExtinctionResource Extinction;
+  mcv::DirectionResource Directions;
+  mcv::Targets FirstHit, Composite;
+  int Current = 0; // which of each pass's moments holds the running estimate
+  int Width = 0, Height = 0;
+  std::string SceneKey;
+  std::string ShaderKey;
+  std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
+  vtkMCVolumeRenderStatistics* PassTimes = nullptr; // set while RenderLayers times its passes
+
+  mcv::SceneSnapshot Snap;
+  vtkMCVolumeRenderSettings* Settings = nullptr;
+  vtkMCVolumeEnvironment* EnvironmentSource = nullptr;
+  mcv::CameraFrame Frame;
+  float Step = 0.5f, RayOffset = 1e-3f;
+  int MaxSteps = 1;
+  int Iteration = 0;
+
+  bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
+  bool Runs(const MonteCarloPass& pass) const { return this->Runs(pass.RunsWith) || this->Runs(pass.OrWith); }
+
+  template <typename Pass>
+  void Timed(const char* name, Pass&& pass)
+  {
+    if (!this->PassTimes)
+    {
+      pass();
+      return;
+    }
+    glFinish();
+    const auto start = Clock::now();
+    pass();
+    glFinish();
+    this->PassTimes->AddPassTime(name, std::chrono::duration<double>(Clock::now() - start).count());
+  }
+
+  // The pass's program for the current shader key (mcv::AssembleShader).
+  vtkShaderProgram* Program(const char* pass, const char* source)
+  {
+    const std::string key = std::string(pass) + "|" + this->ShaderKey;
+    auto it = this->Quads.find(key);
+    if (it == this->Quads.end())
+    {
+      const std::string fs = mcv::AssembleShader(source, this->ShaderKey);
+      it = this->Quads.emplace(key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), "")).first;
+    }
+    vtkShaderProgram* program = it->second->Program;
+    if (!program || !program->GetCompiled())
+    {
+      return nullptr;
+    }
+    this->Window->GetShaderCache()->ReadyShaderProgram(program);
+    return program;
+  }
+
+  void Draw(mcv::Targets& out, const std::string& pass)
+  {
+    out.Bind();
+    this->Window->GetState()->vtkglViewport(0, 0, out.Width(), out.Height());
+    this->Quads[pass + "|" + this->ShaderKey]->Render();
+  }
+
+  // ---- one setter per GLSL concern ---------------------------------------------------------
+  // mcvVolumeFS.glsl: the volume, its geometry, the isovalues, the march and the attenuation.
+  void SetVolumeShaderParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    const mcv::VolumeGrid& grid = this->Volume.Grid();
+    const float dims[3] = { static_cast<float>(grid.Dims[0]), static_cast<float>(grid.Dims[1]),
+      static_cast<float>(grid.Dims[2]) };
+    p->SetUniform3f("uDimensions", dims);
+    p->SetUniformi("uBrickCells", mcv::kBrickCells);
+    vtkNew<vtkMatrix3x3> worldToIndex, gradientToWorld;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        worldToIndex->SetElement(r, c, grid.InverseLinear[c][r]);
+        gradientToWorld->SetElement(r, c, grid.GradientToWorld[c][r]);
+      }
+    }
+    p->SetUniformMatrix("uWorldToIndex", worldToIndex);
+    p->SetUniformMatrix("uGradientToWorld", gradientToWorld);
+    const float offset[3] = { static_cast<float>(grid.Offset.x), static_cast<float>(grid.Offset.y),
+      static_cast<float>(grid.Offset.z) };
+    p->SetUniform3f("uWorldOffset", offset);
+    p->SetUniform1fv("uIsovalues", 4, MaterialUniforms(this->Snap).Value);
+    p->SetUniformf("uMinGradient", static_cast<float>(this->Snap.MinGradient));
+    p->SetUniformf("uStep", this->Step);
+    p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
+    p->SetUniformi("uMaxSteps", this->MaxSteps);
+    p->SetUniformf("uRayOffset", this->RayOffset);
+    this->Extinction.SetUniforms(p);
+    this->Volume.Bind(p, b);
+    this->Extinction.Bind(p, b);
+  }
+
+  // mcvCameraFS.glsl: the camera frame of mcv::MakeCameraFrame and the image size.
+  void SetCameraShaderParameters(vtkShaderProgram* p)
+  {
+    auto set = [p](const char* name, const glm::dvec3& v) {
+      const float f[3] = { static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z) };
+      p->SetUniform3f(name, f);
+    };
+    set("uEye", this->Frame.Eye);
+    set("uForward", this->Frame.Forward);
+    set("uRight", this->Frame.Right);
+    set("uUp", this->Frame.Up);
+    p->SetUniformf("uHalfHeight", static_cast<float>(this->Frame.HalfHeight));
+    p->SetUniformf("uAspect", static_cast<float>(this->Width) / this->Height);
+    p->SetUniformi("uParallel", this->Frame.Parallel ? 1 : 0);
+    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+    p->SetUniform2f("uImageSize", size);
+  }
+
+  // mcvEnvironmentFS.glsl: the environment's kind (in the key), intensity, rotation and map.
+  void SetEnvironmentShaderParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    vtkMCVolumeEnvironment* env = this->EnvironmentSource;
+    p->SetUniformf("uEnvIntensity", static_cast<float>(env->GetIntensity()));
+    p->SetUniformf("uEnvRotation", static_cast<float>(env->GetRotation() * M_PI / 180.0));
+    p->SetUniform3f("uEnvColor", env->GetConstantColor());
+    p->SetUniform2i("uEnvSize", this->Environment.Size());
+    this->Environment.Bind(p, b);
+  }
+
+  // mcvSamplingFS.glsl: the random-number key, estimator, threshold, iteration, direction table.
+  void SetSamplingShaderParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
+    p->SetUniformi("uWidth", this->Width);
+    p->SetUniformi("uIteration", this->Iteration);
+    p->SetUniformi("uEstimator", this->Snap.Estimator);
+    p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
+    this->Directions.Bind(p, b);
+  }
+
+  // mcvMaterialFS.glsl: the snapshot's materials.
+  void SetMaterialShaderParameters(vtkShaderProgram* p)
+  {
+    MaterialUniforms m(this->Snap);
+    p->SetUniform3fv("uKd", 4, m.Kd);
+    p->SetUniform3fv("uKs", 4, m.Ks);
+    p->SetUniform3fv("uKt", 4, m.Kt);
+    p->SetUniform1fv("uExponent", 4, m.S);
+    p->SetUniform1fv("uTransmissionExponent", 4, m.Q);
+    p->SetUniform1fv("uExponentGradientScale", 4, m.GradientScale);
+    p->SetUniform1fv("uIor", 4, m.Ior);
+    p->SetUniform1fv("uF0", 4, m.F0);
+    p->SetUniform1fv("uOpacity", 4, m.Opacity);
+  }
+
+  // mcvPassInputsFS.glsl: the first hit and a pass's previous moments.
+  void BindPassInputs(vtkShaderProgram* p, Bindings& b, mcv::Targets* previous, int attachments)
+  {
+    b.Add(p, "uHitPosition", this->FirstHit.Texture(0));
+    b.Add(p, "uHitNormal", this->FirstHit.Texture(1));
+    static const char* const names[4] = { "uPrevMoments0", "uPrevMoments1", "uPrevMoments2", "uPrevMoments3" };
+    for (int i = 0; previous && i < attachments; ++i)
+    {
+      b.Add(p, names[i], previous->Texture(i));
+    }
+  }
+
+  // ---- each pass's own parameters ------------------------------------------------------------
+  void SetBeautyParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    this->SetCameraShaderParameters(p);
+    this->SetEnvironmentShaderParameters(p, b);
+    this->SetSamplingShaderParameters(p, b);
+    this->SetMaterialShaderParameters(p);
+    p->SetUniformi("uDiffuseSamples", this->Snap.DiffuseSamples);
+    p->SetUniformi("uSpecularSamples", this->Snap.SpecularSamples);
+  }
+
+  void SetAmbientOcclusionParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    this->SetVolumeShaderParameters(p, b);
+    this->SetSamplingShaderParameters(p, b);
+    p->SetUniformi("uRays", this->Snap.AORays);
+    p->SetUniformf("uAOStep", static_cast<float>(this->Snap.AOStep));
+    p->SetUniformf("uAORadius", static_cast<float>(this->Snap.AORadius));
+  }
+
+  void SetSubsurfaceParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    this->SetVolumeShaderParameters(p, b);
+    this->SetCameraShaderParameters(p);
+    this->SetEnvironmentShaderParameters(p, b);
+    this->SetSamplingShaderParameters(p, b);
+    this->SetMaterialShaderParameters(p);
+    p->SetUniformi("uPrimary", this->Snap.SubsurfacePrimary);
+    p->SetUniformi("uSecondary", this->Snap.SubsurfaceSecondary);
+  }
+
+  // ---- the passes ------------------------------------------------------------------------------
+  void RenderFirstHit()
+  {
+    vtkShaderProgram* p = this->Program("first-hit", mcvglsl::mcvFirstHitFS);
+    if (!p)
+    {
+      return;
+    }
+    Bindings b;
+    this->SetVolumeShaderParameters(p, b);
+    this->SetCameraShaderParameters(p);
+    this->Draw(this->FirstHit, "first-hit");
+  }
+
+  // One iteration of a Monte-Carlo pass: its batch merged into the running moments.
+  void RenderMonteCarloPass(MonteCarloPass& pass)
+  {
+    vtkShaderProgram* p = this->Program(pass.Name, pass.Template);
+    if (!p)
+    {
+      return;
+    }
+    Bindings b;
+    (this->*pass.Parameters)(p, b);
+    this->BindPassInputs(p, b, &pass.Moments[this->Current], pass.Attachments);
+    this->Draw(pass.Moments[1 - this->Current], pass.Name);
+  }
+
+  void RenderComposite()
+  {
+    vtkShaderProgram* p = this->Program("composite", mcvglsl::mcvCompositeFS);
+    if (!p)
+    {
+      return;
+    }
+    Bindings b;
+    this->SetCameraShaderParameters(p);
+    this->SetEnvironmentShaderParameters(p, b);
+    this->SetMaterialShaderParameters(p);
+    this->BindPassInputs(p, b, nullptr, 0);
+    p->SetUniformi("uShowBackground", this->Snap.ShowBackground ? 1 : 0);
+    p->SetUniformi("uOpacityWeight", this->Snap.OpacityWeight ? 1 : 0);
+    static const char* const moments[3][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean", "uSpecularM2" },
+      { "uAOMean", "uAOM2", nullptr, nullptr }, { "uSSSMean", "uSSSM2", nullptr, nullptr } };
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int a = 0; this->Runs(this->Passes[i]) && a < 4 && moments[i][a]; ++a)
+      {
+        b.Add(p, moments[i][a], this->Passes[i].Moments[this->Current].Texture(a));
+      }
+    }
+    this->Draw(this->Composite, "composite");
+  }
+};
+
+vtkOpenGLMCVolumeMapper::vtkOpenGLMCVolumeMapper()
+  : Impl(new Internals)
+{
+}
+
+vtkOpenGLMCVolumeMapper::~vtkOpenGLMCVolumeMapper() = default;
+
+void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  Internals& I = *this->Impl;
+  for (auto& q : I.Quads)
+  {
+    q.second->ReleaseGraphicsResources(window);
+  }
+  I.Quads.clear();
+  I.FirstHit.Release(window);
+  I.Composite.Release(window);
+  for (auto& pass : I.Passes)
+  {
+    pass.Moments[0].Release(window);
+    pass.Moments[1].Release(window);
+  }
+  I.Volume.Release(window);
+  I.Environment.Release(window);
+  I.Extinction.Release(window);
+  I.Directions.Release(window);
+  I.SceneKey.clear();
+  I.Window = nullptr;
+}
+
+bool vtkOpenGLMCVolumeMapper::PrepareContext(vtkRenderer* renderer)
+{
+  Internals& I = *this->Impl;
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer ? renderer->GetRenderWindow() : nullptr);
+  if (!window)
+  {
+    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL render window.");
+    return false;
+  }
+  if (I.Window && I.Window != window)
+  {
+    this->ReleaseGraphicsResources(I.Window);
+  }
+  I.Window = window;
+  window->MakeCurrent();
+  int major = 0, minor = 0;
+  window->GetOpenGLVersion(major, minor);
+  if (major * 10 + minor < 32)
+  {
+    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context.");
+    return false;
+  }
+  return true;
+}
+
+// The volume, the snapshot of the scene against it, and the resources it needs.
+bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
+{
+  Internals& I = *this->Impl;
+  std::string why;
+  if (!mcv::CheckScene(this->Scene, nullptr, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
+  if (!I.Volume.Update(I.Window, vtkImageData::SafeDownCast(this->GetInput()), volume ? volume->GetMatrix() : nullptr, why))
+  {
+    vtkErrorMacro("Input volume: " << why);
+    return false;
+  }
+  const mcv::VolumeGrid& grid = I.Volume.Grid();
+  if (!mcv::MakeSnapshot(this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
+  this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
+  this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
+  I.Settings = this->Scene->GetSettings();
+  I.EnvironmentSource = this->Scene->GetEnvironment();
+  if (!I.Environment.Update(I.Window, I.EnvironmentSource, why) ||
+    !I.Extinction.Update(I.Window, I.Settings, grid.Range, why) ||
+    !I.Directions.Update(I.Window, I.Snap.DirectionTable, why))
+  {
+    vtkErrorMacro("Could not upload the scene: " << why);
+    return false;
+  }
+  return true;
+}
+
+// The camera frame, the march, the shader key and the targets of the plan.
+bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int height)
+{
+  Internals& I = *this->Impl;
+  std::string why;
+  if (!mcv::MakeCameraFrame(camera, I.Frame, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
+  I.Width = width;
+  I.Height = height;
+  // March: step, bisections, the offset of secondary rays beyond the bisection's resolution.
+  const mcv::VolumeGrid& grid = I.Volume.Grid();
+  I.Step = static_cast<float>(I.Settings->GetStepFactor() * grid.MinSpacing);
+  const double diagonal = glm::length(grid.Linear * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1));
+  I.MaxSteps = static_cast<int>(std::ceil(diagonal / std::min(static_cast<double>(I.Step), I.Snap.AOStep))) + 4;
+  I.RayOffset = static_cast<float>(std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
+  // Shader key: booleans and small enums only; continuous values are uniforms.
+  mcv::ShaderKey key;
+  key.Surfaces = I.Snap.SurfaceCount;
+  key.Environment = I.Environment.Mode();
+  key.AttenuationTF = I.Extinction.Tabulated();
+  key.FastSSS = I.Snap.FastSubsurface;
+  key.RunDiffuse = I.Runs(mcv::Step::BeautyDiffuse);
+  key.RunSpecular = I.Runs(mcv::Step::BeautySpecular);
+  key.RunAO = I.Runs(mcv::Step::AmbientOcclusion);
+  key.RunSSS = I.Runs(mcv::Step::Subsurface);
+  key.Texel = I.Volume.Texel();
+  key.SkipEmpty = this->EmptySpaceSkipping;
+  key.DirectionTexture = I.Snap.DirectionTable;
+  I.ShaderKey = key.Defines();
+  // Targets; those of passes the plan leaves out are not allocated (or released).
+  bool ok = I.FirstHit.Make(I.Window, width, height, 3) && I.Composite.Make(I.Window, width, height, 2);
+  for (auto& pass : I.Passes)
+  {
+    for (mcv::Targets& t : pass.Moments)
+    {
+      if (!I.Runs(pass))
+      {
+        t.Release(I.Window);
+      }
+      ok = (!I.Runs(pass) || t.Make(I.Window, width, height, pass.Attachments)) && ok;
+    }
+  }
+  if (!ok)
+  {
+    vtkErrorMacro("Could not create the float framebuffers of " << width << "x" << height << " pixels.");
+  }
+  return ok;
+}
+
+// Everything that restarts the accumulation. The camera by value, to 7 digits: VTK moves its
+// clipping range every frame, and restores a view angle it changed (vtkWindowToImageFilter) only
+// to the last bits; neither restarts.
+void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volume)
+{
+  Internals& I = *this->Impl;
+  std::ostringstream scene;
+  scene.precision(7);
+  const double* pos = camera->GetPosition();
+  const double* focal = camera->GetFocalPoint();
+  const double* up = camera->GetViewUp();
+  scene << this->GetMTime() << "|" << I.Volume.Time() << "|" << pos[0] << "," << pos[1] << "," << pos[2]
+        << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << "," << up[1]
+        << "," << up[2] << "|" << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"
+        << I.Frame.Parallel << "|" << I.Width << "x" << I.Height << "|" << (volume ? volume->GetMTime() : 0);
+  if (scene.str() != I.SceneKey)
+  {
+    I.SceneKey = scene.str();
+    this->Statistics->SetIterations(0);
+  }
+}
+
+bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height)
+{
+  if (!this->PrepareContext(renderer) || !this->PrepareScene(volume) ||
+    !this->PrepareView(renderer->GetActiveCamera(), width, height))
+  {
+    return false;
+  }
+  this->RestartOnChange(renderer->GetActiveCamera(), volume);
+  return true;
+}
+
 // The first hit again, and empty accumulators.
 void vtkOpenGLMCVolumeMapper::RestartAccumulation()
 {
   Internals& I = *this->Impl;
   this->Statistics->SetIterations(0);
-  I.Timed("first-hit", [&] { this->RenderFirstHit(); });
+  I.Timed("first-hit", [&] { I.RenderFirstHit(); });
   I.Current = 0;
-  for (Targets* t : { &I.Beauty[0], &I.Occlusion[0], &I.Subsurface[0] })
+  for (auto& pass : I.Passes)
   {
-    if (t->Fbo)
+    if (pass.Moments[0].Valid())
     {
-      t->Clear(I.Window->GetState());
+      pass.Moments[0].Clear(I.Window->GetState());
     }
   }
 }
@@ -809,17 +575,12 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
 {
   Internals& I = *this->Impl;
   I.Iteration = this->Statistics->GetIterations();
-  if (I.RunsBeauty())
+  for (auto& pass : I.Passes)
   {
-    I.Timed("beauty", [&] { this->RenderBeauty(); });
-  }
-  if (I.Runs(mcv::Step::AmbientOcclusion))
-  {
-    I.Timed("ao", [&] { this->RenderAmbientOcclusion(); });
-  }
-  if (I.Runs(mcv::Step::Subsurface))
-  {
-    I.Timed("sss", [&] { this->RenderSubsurface(); });
+    if (I.Runs(pass))
+    {
+      I.Timed(pass.Name, [&] { I.RenderMonteCarloPass(pass); });
+    }
   }
   I.Current = 1 - I.Current;
   this->Statistics->SetIterations(I.Iteration + 1);
@@ -848,7 +609,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     this->RestartAccumulation();
     auto estimate = [&] {
       // The estimate the user gets afterwards, from the layers read back.
-      this->RenderComposite();
+      I.RenderComposite();
       this->ReadLayers();
       return mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
     };
@@ -860,7 +621,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     mcv::RunProgressive(I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
       [&](int) { this->RenderIteration(); }, estimate, elapsed, reason);
     this->Statistics->SetStopReason(reason);
-    I.Timed("composite", [&] { this->RenderComposite(); });
+    I.Timed("composite", [&] { I.RenderComposite(); });
     I.PassTimes = nullptr;
     this->ReadLayers();
   }
@@ -885,7 +646,7 @@ float VarianceOfMean(float m2, float samples)
 
 // A Monte-Carlo layer read back from its moments (mean and count in one target, M2 in the next),
 // on hit pixels; misses keep the layer's miss value.
-void PutMoments(const mcv::LayerImage& out, mcv::Layer layer, Targets& t, int meanIndex,
+void PutMoments(const mcv::LayerImage& out, mcv::Layer layer, mcv::Targets& t, int meanIndex,
   const std::vector<float>& hits)
 {
   const std::vector<float> mean = t.Read(meanIndex), m2 = t.Read(meanIndex + 1);
@@ -917,20 +678,20 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
   this->ReadFirstHitLayers(out, hits);
   if (I.Runs(mcv::Step::BeautyDiffuse))
   {
-    PutMoments(out, mcv::Layer::BeautyDiffuse, I.Beauty[I.Current], 0, hits);
+    PutMoments(out, mcv::Layer::BeautyDiffuse, I.Passes[Internals::BEAUTY].Moments[I.Current], 0, hits);
   }
   if (I.Runs(mcv::Step::BeautySpecular))
   {
-    PutMoments(out, mcv::Layer::BeautySpecular, I.Beauty[I.Current], 2, hits);
+    PutMoments(out, mcv::Layer::BeautySpecular, I.Passes[Internals::BEAUTY].Moments[I.Current], 2, hits);
   }
   if (I.Runs(mcv::Step::AmbientOcclusion))
   {
-    PutMoments(out, mcv::Layer::AmbientOcclusion, I.Occlusion[I.Current], 0, hits);
+    PutMoments(out, mcv::Layer::AmbientOcclusion, I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current], 0, hits);
     this->ReadBentNormal(out, hits);
   }
   if (I.Runs(mcv::Step::Subsurface))
   {
-    PutMoments(out, mcv::Layer::Subsurface, I.Subsurface[I.Current], 0, hits);
+    PutMoments(out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
   }
   // The composite target holds the composite, and its variance with the Fresnel term in alpha.
   const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
@@ -975,7 +736,8 @@ void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(const mcv::LayerImage& out, con
 void vtkOpenGLMCVolumeMapper::ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits)
 {
   Internals& I = *this->Impl;
-  const std::vector<float> mean = I.Occlusion[I.Current].Read(2), m2 = I.Occlusion[I.Current].Read(3);
+  mcv::Targets& moments = I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current];
+  const std::vector<float> mean = moments.Read(2), m2 = moments.Read(3);
   const std::vector<float> normals = I.FirstHit.Read(1);
   for (vtkIdType i = 0; i < static_cast<vtkIdType>(I.Width) * I.Height; ++i)
   {
@@ -997,7 +759,6 @@ void vtkOpenGLMCVolumeMapper::ReadBentNormal(const mcv::LayerImage& out, const s
 void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
   int* size = renderer->GetSize();
-  int* origin = renderer->GetOrigin();
   if (!size || size[0] < 1 || size[1] < 1 || !this->Prepare(renderer, volume, size[0], size[1]))
   {
     return;
@@ -1010,9 +771,15 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       this->RestartAccumulation();
     }
     this->RenderIteration();
-    this->RenderComposite();
+    I.RenderComposite();
   }
-  // Show the running composite in the viewport, over whatever the renderer drew before.
+  this->Display(renderer);
+}
+
+// Shows the chosen layer in the renderer's viewport, over whatever the renderer drew before.
+void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
+{
+  Internals& I = *this->Impl;
   vtkShaderProgram* p = I.Program("display", mcvglsl::mcvDisplayFS);
   if (!p)
   {
@@ -1025,28 +792,31 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   state->vtkglDisable(GL_DEPTH_TEST);
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  Internals::Bindings b;
+  // The layer shown and, for beauty, the second one added to it; a layer the plan leaves out
+  // shows the composite.
+  auto running = [&](int pass) -> mcv::Targets& { return I.Passes[pass].Moments[I.Current]; };
   vtkTextureObject* layer = I.Composite.Texture(0);
   vtkTextureObject* second = nullptr;
   const int shown = this->DisplayLayer;
-  if (shown == DISPLAY_BEAUTY && I.Beauty[I.Current].Fbo)
+  if (shown == DISPLAY_BEAUTY && running(Internals::BEAUTY).Valid())
   {
-    layer = I.Beauty[I.Current].Texture(0);
-    second = I.Beauty[I.Current].Texture(2);
+    layer = running(Internals::BEAUTY).Texture(0);
+    second = running(Internals::BEAUTY).Texture(2);
   }
-  else if (shown == DISPLAY_AMBIENT_OCCLUSION && I.Occlusion[I.Current].Fbo)
+  else if (shown == DISPLAY_AMBIENT_OCCLUSION && running(Internals::AMBIENT_OCCLUSION).Valid())
   {
-    layer = I.Occlusion[I.Current].Texture(0);
+    layer = running(Internals::AMBIENT_OCCLUSION).Texture(0);
   }
-  else if (shown == DISPLAY_SUBSURFACE && I.Subsurface[I.Current].Fbo)
+  else if (shown == DISPLAY_SUBSURFACE && running(Internals::SUBSURFACE).Valid())
   {
-    layer = I.Subsurface[I.Current].Texture(0);
+    layer = running(Internals::SUBSURFACE).Texture(0);
   }
   else if (shown == DISPLAY_NORMAL)
   {
     layer = I.FirstHit.Texture(1);
   }
   const bool composite = layer == I.Composite.Texture(0);
+  mcv::TextureBindings b;
   b.Add(p, "uLayer", layer);
   b.Add(p, "uSecondLayer", second ? second : layer);
   b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
@@ -1054,6 +824,8 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   p->SetUniformi("uGrey", !composite && shown == DISPLAY_AMBIENT_OCCLUSION);
   p->SetUniformi("uNormal", !composite && shown == DISPLAY_NORMAL);
   p->SetUniformi("uComposite", composite);
+  int* size = renderer->GetSize();
+  int* origin = renderer->GetOrigin();
   state->vtkglViewport(origin[0], origin[1], size[0], size[1]);
   I.Quads["display|" + I.ShaderKey]->Render();
 }

@@ -5,7 +5,12 @@
  * Full-screen passes through vtkOpenGLQuadHelper into float framebuffers: first hit (three
  * targets: position and surface, turned normal and signed |g|, depth), then per progressive
  * iteration beauty, ambient occlusion and subsurface scattering, each merging its batch into
- * running moments (mean and M2, ping-pong), and the composite. The volume is a 3D texture read
+ * running moments (mean and M2, ping-pong), and the composite. Each pass is a GLSL template in
+ * glsl/ whose //MCV::<Concern>::Dec tags pull in one include per concern (volume, camera,
+ * environment, sampling, material, pass inputs), each paired with one Set*ShaderParameters
+ * helper, as VTK's vtkOpenGLGPUVolumeRayCastMapper pairs its ReplaceShader* and
+ * Set*ShaderParameters; the resources (volume and bricks, environment, extinction table,
+ * direction table, targets) are small helpers with one update rule each (mcvGPUResources.h). The volume is a 3D texture read
  * by texelFetch with exact trilinear weights, the environment the analytic sky, a constant, or an
  * equirectangular float texture (cube maps are resampled to one). Shader features are compiled
  * out by #defines from a key of booleans and small enums (surface count, environment kind,
@@ -29,7 +34,7 @@ namespace mcv
 struct LayerImage;
 }
 
-class vtkOpenGLRenderWindow;
+class vtkCamera;
 
 class MCVOLUMERENDERINGOPENGL2_EXPORT vtkOpenGLMCVolumeMapper : public vtkMCVolumeMapper
 {
@@ -47,15 +52,18 @@ protected:
   ~vtkOpenGLMCVolumeMapper() override;
 
   // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
-  // key changed; false with a VTK error when the scene cannot be rendered.
+  // key changed; false with a VTK error when the scene cannot be rendered. Its steps:
   bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
+  bool PrepareContext(vtkRenderer* renderer);
+  bool PrepareScene(vtkVolume* volume);
+  bool PrepareView(vtkCamera* camera, int width, int height);
+  void RestartOnChange(vtkCamera* camera, vtkVolume* volume);
+
+  // The first hit again and empty moments; one iteration of every Monte-Carlo pass of the plan
+  // (the passes are a table of the implementation: name, GLSL template, moments, parameters).
   void RestartAccumulation();
   void RenderIteration();
-  void RenderFirstHit();
-  void RenderBeauty();
-  void RenderAmbientOcclusion();
-  void RenderSubsurface();
-  void RenderComposite();
+  void Display(vtkRenderer* renderer);
   void ReadLayers();
   void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);

@@ -23,7 +23,7 @@ add_executable(TestShaderVariants TestShaderVariants.cxx)
 target_include_directories(TestShaderVariants PRIVATE ${PROJECT_BINARY_DIR}/Rendering/OpenGL2
   ${PROJECT_SOURCE_DIR}/Rendering/OpenGL2)
 target_compile_definitions(TestShaderVariants PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
-target_link_libraries(TestShaderVariants PRIVATE GTest::gtest GTest::gtest_main)
+target_link_libraries(TestShaderVariants PRIVATE VTK::RenderingOpenGL2 GTest::gtest GTest::gtest_main)
 add_test(NAME OpenGL.ShaderVariants COMMAND TestShaderVariants)
 set_tests_properties(OpenGL.ShaderVariants PROPERTIES LABELS "opengl;shading")
 

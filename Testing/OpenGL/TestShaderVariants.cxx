@@ -1,8 +1,9 @@
 // Every GLSL specialisation the GPU mapper's shader key can produce compiles: each pass template,
-// with the shared model and the volume helpers substituted as the mapper does, for every surface
+// assembled as the mapper does (mcv::AssembleShader), for every surface
 // count, environment kind, attenuation kind and SSS variant, with each pass's switches on and off,
 // is handed to glslangValidator (the version line and outputs written as VTK's shader cache
 // writes them). The real driver compiles the variants the other OpenGL tests use.
+#include "mcvShaderAssembly.h"
 #include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
 
@@ -69,9 +70,7 @@ TEST(ShaderVariants, EveryKeyCompiles)
     key.RunSSS = (runs & 8) != 0;
     key.Texel = texel;
     key.DirectionTexture = directions;
-    std::string fs = source;
-    Replace(fs, "//MCV::Shading::Dec", key.Defines() + mcvglsl::SharedModel);
-    Replace(fs, "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS);
+    const std::string fs = mcv::AssembleShader(source, key.Defines());
     const std::string file = dir + "/variant.frag";
     std::ofstream(file) << AsVTKWould(fs);
     const std::string command =

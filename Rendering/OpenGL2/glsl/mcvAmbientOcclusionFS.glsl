@@ -3,17 +3,14 @@
 // Ambient occlusion pass (paper 6.2): uniform hemisphere rays around the normal, traced a few
 // large steps (uAOStep up to the radius uAORadius); a ray is open when no surface is crossed.
 // The bent normal is the mean of (direction if open, else 0).
+// Moments: 0 open fraction mean and count, 1 its M2, 2 bent-normal mean and count, 3 its M2.
 //MCV::Shading::Dec
+//MCV::Quad::Dec
 // The march depth is not used here, so bricks may be skipped under any attenuation.
 #define MCV_MARCH_IGNORES_DEPTH 1
 //MCV::Volume::Dec
-uniform sampler2D uHitPosition;
-uniform sampler2D uHitNormal;
-uniform sampler2D uPrevAOMean;
-uniform sampler2D uPrevAOM2;
-uniform sampler2D uPrevBentMean;
-uniform sampler2D uPrevBentM2;
-uniform int uIteration;
+//MCV::Sampling::Dec
+//MCV::PassInputs::Dec
 uniform int uRays;
 uniform float uAOStep;
 uniform float uAORadius;
@@ -23,10 +20,10 @@ void main()
   MCV_KEEP_QUAD_ATTRIBUTE
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
-  vec4 aoMean = texelFetch(uPrevAOMean, px, 0);
-  vec4 aoM2 = texelFetch(uPrevAOM2, px, 0);
-  vec4 bentMean = texelFetch(uPrevBentMean, px, 0);
-  vec4 bentM2 = texelFetch(uPrevBentM2, px, 0);
+  vec4 aoMean = texelFetch(uPrevMoments0, px, 0);
+  vec4 aoM2 = texelFetch(uPrevMoments1, px, 0);
+  vec4 bentMean = texelFetch(uPrevMoments2, px, 0);
+  vec4 bentM2 = texelFetch(uPrevMoments3, px, 0);
   gl_FragData[0] = aoMean;
   gl_FragData[1] = aoM2;
   gl_FragData[2] = bentMean;
@@ -36,7 +33,7 @@ void main()
     return;
   }
   vec3 n = texelFetch(uHitNormal, px, 0).xyz;
-  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  uint pixel = mcvPixelKey(px);
   vec3 o = mcvToIndex(hitP.xyz);
   float count = 0.0f;
   vec3 openMean = vec3(0.0f);

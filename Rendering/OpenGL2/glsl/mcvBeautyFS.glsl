@@ -2,23 +2,16 @@
 //VTK::Output::Dec
 // Beauty pass (paper 6.1): unshadowed environment lighting of the first hit, diffuse samples by
 // the hemisphere flip and specular samples by the focus warp, merged into running moments.
+// Moments: 0 diffuse mean and count, 1 its M2, 2 specular mean and count, 3 its M2.
 //MCV::Shading::Dec
-//MCV::Volume::Dec
-uniform sampler2D uHitPosition;
-uniform sampler2D uHitNormal;
-uniform sampler2D uPrevDiffuseMean;
-uniform sampler2D uPrevDiffuseM2;
-uniform sampler2D uPrevSpecularMean;
-uniform sampler2D uPrevSpecularM2;
-uniform int uIteration;
+//MCV::Quad::Dec
+//MCV::Camera::Dec
+//MCV::Environment::Dec
+//MCV::Sampling::Dec
+//MCV::Material::Dec
+//MCV::PassInputs::Dec
 uniform int uDiffuseSamples;
 uniform int uSpecularSamples;
-uniform int uEstimator;
-uniform float uLobeThreshold;
-uniform vec3 uKd[4];
-uniform vec3 uKs[4];
-uniform float uExponent[4];
-uniform float uExponentGradientScale[4];
 
 void main()
 {
@@ -26,10 +19,10 @@ void main()
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
   vec4 hitN = texelFetch(uHitNormal, px, 0);
-  vec4 dMean = texelFetch(uPrevDiffuseMean, px, 0);
-  vec4 dM2 = texelFetch(uPrevDiffuseM2, px, 0);
-  vec4 sMean = texelFetch(uPrevSpecularMean, px, 0);
-  vec4 sM2 = texelFetch(uPrevSpecularM2, px, 0);
+  vec4 dMean = texelFetch(uPrevMoments0, px, 0);
+  vec4 dM2 = texelFetch(uPrevMoments1, px, 0);
+  vec4 sMean = texelFetch(uPrevMoments2, px, 0);
+  vec4 sM2 = texelFetch(uPrevMoments3, px, 0);
   gl_FragData[0] = dMean;
   gl_FragData[1] = dM2;
   gl_FragData[2] = sMean;
@@ -39,13 +32,9 @@ void main()
   {
     return;
   }
-  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  uint pixel = mcvPixelKey(px);
   vec3 n = hitN.xyz;
-  vec3 v = normalize(uEye - hitP.xyz);
-  if (uParallel != 0)
-  {
-    v = -uForward;
-  }
+  vec3 v = mcvViewDirection(hitP.xyz);
 #if MCV_RUN_DIFFUSE
   {
     float count = 0.0f;
@@ -67,8 +56,7 @@ void main()
 #endif
 #if MCV_RUN_SPECULAR
   {
-    float s = uExponentGradientScale[k] > 0.0f ? uExponent[k] * abs(hitN.w) * uExponentGradientScale[k]
-                                               : uExponent[k];
+    float s = mcvSpecularExponent(k, hitN.w);
     float count = 0.0f;
     vec3 mean = vec3(0.0f);
     vec3 m2 = vec3(0.0f);

@@ -4,9 +4,11 @@
 // transmissive first surface and 1 on an opaque one; misses show the environment (or alpha 0).
 // Also writes the composite's delta-method variance and the Fresnel layer.
 //MCV::Shading::Dec
-//MCV::Volume::Dec
-uniform sampler2D uHitPosition;
-uniform sampler2D uHitNormal;
+//MCV::Quad::Dec
+//MCV::Camera::Dec
+//MCV::Environment::Dec
+//MCV::Material::Dec
+//MCV::PassInputs::Dec
 uniform sampler2D uDiffuseMean;
 uniform sampler2D uDiffuseM2;
 uniform sampler2D uSpecularMean;
@@ -15,13 +17,8 @@ uniform sampler2D uAOMean;
 uniform sampler2D uAOM2;
 uniform sampler2D uSSSMean;
 uniform sampler2D uSSSM2;
-uniform vec2 uImageSize;
 uniform int uShowBackground;
 uniform int uOpacityWeight;
-uniform float uIor[4];
-uniform float uF0[4];
-uniform float uOpacity[4];
-uniform vec3 uKt[4];
 
 void main()
 {
@@ -33,13 +30,13 @@ void main()
   {
     vec3 origin;
     vec3 dir;
-    mcvCameraRay(gl_FragCoord.xy, uImageSize, origin, dir);
+    mcvCameraRay(gl_FragCoord.xy, origin, dir);
     gl_FragData[0] = uShowBackground != 0 ? vec4(mcvEnvironment(dir), 1.0f) : vec4(0.0f);
     gl_FragData[1] = vec4(0.0f);
     return;
   }
   vec3 n = texelFetch(uHitNormal, px, 0).xyz;
-  vec3 v = uParallel != 0 ? -uForward : normalize(uEye - hitP.xyz);
+  vec3 v = mcvViewDirection(hitP.xyz);
   float F = mcvFresnelSchlick(dot(n, v), mcvFresnelF0(uIor[k], uF0[k]));
   vec3 beauty = vec3(0.0f);
   vec3 beautyVar = vec3(0.0f);
@@ -67,8 +64,7 @@ void main()
   sss = ssm.xyz;
   sssVar = mcvVarianceOfMean(texelFetch(uSSSM2, px, 0).xyz, ssm.w);
 #endif
-  bool transmissive = uKt[k].x + uKt[k].y + uKt[k].z > 0.0f;
-  float w = mcvCompositeWeight(transmissive, uOpacityWeight != 0, uOpacity[k], F);
+  float w = mcvCompositeWeight(mcvTransmissive(k), uOpacityWeight != 0, uOpacity[k], F);
   gl_FragData[0] = vec4(mcvComposite(beauty, ao, sss, w), 1.0f);
   gl_FragData[1] = vec4(mcvCompositeVariance(beauty, beautyVar, ao, aoVar, sssVar, w), F);
 }

@@ -4,17 +4,18 @@
 // the volume, detect the first change of inside-ness of any surface, refine it by bisection, and
 // store position and surface, the turned normal and signed gradient magnitude, and depth.
 //MCV::Shading::Dec
+//MCV::Quad::Dec
 // The march depth is not used here, so bricks may be skipped under any attenuation.
 #define MCV_MARCH_IGNORES_DEPTH 1
 //MCV::Volume::Dec
-uniform vec2 uImageSize;
+//MCV::Camera::Dec
 
 void main()
 {
   MCV_KEEP_QUAD_ATTRIBUTE
   vec3 origin;
   vec3 dir;
-  mcvCameraRay(gl_FragCoord.xy, uImageSize, origin, dir);
+  mcvCameraRay(gl_FragCoord.xy, origin, dir);
   vec3 o = mcvToIndex(origin);
   vec3 d = uWorldToIndex * dir;
   float t0;

@@ -4,23 +4,17 @@
 // attenuation to the next crossing, bounce diffusely there and march out without turning, each
 // crossed surface filtering by its kt. Fast (MCV_SSS_FAST): light the second hit directly, the
 // way back costing what the way in did.
+// Moments: 0 mean and count, 1 M2.
 //MCV::Shading::Dec
+//MCV::Quad::Dec
 //MCV::Volume::Dec
-uniform sampler2D uHitPosition;
-uniform sampler2D uHitNormal;
-uniform sampler2D uPrevMean;
-uniform sampler2D uPrevM2;
-uniform int uIteration;
+//MCV::Camera::Dec
+//MCV::Environment::Dec
+//MCV::Sampling::Dec
+//MCV::Material::Dec
+//MCV::PassInputs::Dec
 uniform int uPrimary;
 uniform int uSecondary;
-uniform int uEstimator;
-uniform float uLobeThreshold;
-uniform vec3 uKd[4];
-uniform vec3 uKs[4];
-uniform vec3 uKt[4];
-uniform float uExponent[4];
-uniform float uTransmissionExponent[4];
-uniform float uIor[4];
 
 void main()
 {
@@ -28,18 +22,18 @@ void main()
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
   vec4 hitN = texelFetch(uHitNormal, px, 0);
-  vec4 prevMean = texelFetch(uPrevMean, px, 0);
-  vec4 prevM2 = texelFetch(uPrevM2, px, 0);
+  vec4 prevMean = texelFetch(uPrevMoments0, px, 0);
+  vec4 prevM2 = texelFetch(uPrevMoments1, px, 0);
   gl_FragData[0] = prevMean;
   gl_FragData[1] = prevM2;
   int k = int(hitP.w);
-  if (k < 0 || uKt[k].x + uKt[k].y + uKt[k].z <= 0.0f)
+  if (k < 0 || !mcvTransmissive(k))
   {
     return;
   }
-  uint pixel = uint(px.x) + uint(uWidth) * uint(px.y);
+  uint pixel = mcvPixelKey(px);
   vec3 n = hitN.xyz;
-  vec3 v = uParallel != 0 ? -uForward : normalize(uEye - hitP.xyz);
+  vec3 v = mcvViewDirection(hitP.xyz);
   vec3 axis;
   mcvTransmissionAxis(v, n, hitN.w, uIor[k], axis); // total internal reflection takes t = r
   vec3 o = mcvToIndex(hitP.xyz);

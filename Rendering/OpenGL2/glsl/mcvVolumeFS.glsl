@@ -1,8 +1,8 @@
-// mcvVolumeFS.glsl -- GLSL side of volume access shared by every pass of the GPU mapper:
-// trilinear sampling (texelFetch, exact float weights, as the reference), central-difference
-// gradients, the camera ray, marching to the next change of inside-ness with bisection,
-// attenuation, the environment, and the merge of Monte-Carlo moments. The reference's twins are
-// in Reference/mcvReferenceVolume.cxx (exact roots instead of marching).
+// mcvVolumeFS.glsl -- the volume concern of the GPU passes, paired with the mapper's
+// SetVolumeShaderParameters(): trilinear sampling (texelFetch, exact float weights, as the
+// reference), central-difference gradients, the box, marching to the next change of inside-ness
+// with bisection and empty-space skipping, and attenuation. The reference's twins are in
+// Reference/mcvReferenceVolume.cxx (exact roots instead of marching).
 #ifndef MCV_VOLUME_FS_GLSL
 #define MCV_VOLUME_FS_GLSL
 
@@ -12,7 +12,6 @@ uniform vec3 uDimensions;
 // Brick value ranges (min, max) for empty-space skipping, uBrickCells cells per brick edge.
 uniform sampler3D uBrickRange;
 uniform int uBrickCells;
-#define uDims ivec3(uDimensions)
 uniform mat3 uWorldToIndex;
 uniform vec3 uWorldOffset;
 uniform mat3 uGradientToWorld;
@@ -22,49 +21,27 @@ uniform float uStep;
 uniform int uBisection;
 uniform int uMaxSteps;
 uniform float uRayOffset;
-uniform int uSeedValue;
-#define uSeed uint(uSeedValue)
-uniform int uWidth;
-
-uniform vec3 uEye;
-uniform vec3 uForward;
-uniform vec3 uRight;
-uniform vec3 uUp;
-uniform float uHalfHeight;
-uniform float uAspect;
-uniform int uParallel;
-
-// The paper's pre-computed random directions (MCV_DIRECTION_TABLE_EDGE^3 texels, x fastest).
-uniform sampler3D uDirections;
-
-uniform float uEnvIntensity;
-uniform float uEnvRotation;
-uniform vec3 uEnvColor;
-uniform sampler2D uEnvMap;
-uniform ivec2 uEnvSize;
-
 uniform float uSigma;
 uniform sampler2D uSigmaTable;
 uniform int uSigmaSize;
 uniform float uSigmaMin;
 uniform float uSigmaScale;
 
-// VTK's full-screen quad feeds texCoord; a pass that never reads it would let the linker drop
-// the attribute, which VTK reports as an error. Every pass reads it in a branch no pixel takes.
-in vec2 texCoord;
-// (One line: GLSL before 4.20 has no line continuation.)
-#define MCV_KEEP_QUAD_ATTRIBUTE if (uWidth < 0) { gl_FragData[0] = vec4(texCoord, 0.0f, 0.0f); return; }
+ivec3 mcvDims()
+{
+  return ivec3(uDimensions);
+}
 
 float mcvVoxel(ivec3 i)
 {
-  return float(texelFetch(uVolume, clamp(i, ivec3(0), uDims - ivec3(1)), 0).r);
+  return float(texelFetch(uVolume, clamp(i, ivec3(0), mcvDims() - ivec3(1)), 0).r);
 }
 
 // Trilinear interpolation between voxel centres, clamped to the border (DESIGN 1.1).
 float mcvSampleField(vec3 p)
 {
-  vec3 x = clamp(p, vec3(0.0f), vec3(uDims - ivec3(1)));
-  ivec3 i = min(ivec3(floor(x)), uDims - ivec3(2));
+  vec3 x = clamp(p, vec3(0.0f), vec3(mcvDims() - ivec3(1)));
+  ivec3 i = min(ivec3(floor(x)), mcvDims() - ivec3(2));
   vec3 f = x - vec3(i);
   float c00 = mix(mcvVoxel(i), mcvVoxel(i + ivec3(1, 0, 0)), f.x);
   float c10 = mix(mcvVoxel(i + ivec3(0, 1, 0)), mcvVoxel(i + ivec3(1, 1, 0)), f.x);
@@ -90,7 +67,7 @@ vec3 mcvWorldGradient(vec3 p)
 // The parameter interval of an index-space ray inside the box of voxel centres.
 bool mcvClipBox(vec3 o, vec3 d, out float t0, out float t1)
 {
-  vec3 hi = vec3(uDims - ivec3(1));
+  vec3 hi = vec3(mcvDims() - ivec3(1));
   t0 = -MCV_FLOAT_MAX;
   t1 = MCV_FLOAT_MAX;
   for (int a = 0; a < 3; ++a)
@@ -148,7 +125,7 @@ float mcvBrickExit(vec3 o, vec3 d, float t, int mask, MCV_OUT(bool) uniformMask)
   vec2 range = texelFetch(uBrickRange, b, 0).rg;
   uniformMask = mcvInsideMask(range.x) == mask && mcvInsideMask(range.y) == mask;
   vec3 lo = vec3(b * uBrickCells);
-  vec3 hi = min(lo + vec3(uBrickCells), vec3(uDims - ivec3(1)));
+  vec3 hi = min(lo + vec3(uBrickCells), vec3(mcvDims() - ivec3(1)));
   float exit = MCV_FLOAT_MAX;
   for (int a = 0; a < 3; ++a)
   {
@@ -244,62 +221,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
   return -1;
 }
 
-// The uniform direction r_S a sampler starts from, for key (pixel, sample, dimension): hashed, or
-// read from the paper's table at the hashed entry, as the reference's Direction().
-vec3 mcvUniformDirection(uint pixel, uint sampleIndex, uint dimension)
-{
-#if MCV_DIRECTION_TEXTURE
-  uint i = mcvDirectionTableIndex(pixel, sampleIndex, dimension, uSeed);
-  uint edge = MCV_DIRECTION_TABLE_EDGE;
-  return texelFetch(uDirections, ivec3(int(i % edge), int((i / edge) % edge), int(i / (edge * edge))), 0).xyz;
-#else
-  return mcvRandomDirection(pixel, sampleIndex, dimension, uSeed);
-#endif
-}
 
-// The pixel-centre camera ray, as the reference casts it.
-void mcvCameraRay(vec2 fragCoord, vec2 size, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
-{
-  vec2 plane = mcvImagePlanePoint(fragCoord, size, uHalfHeight, uAspect);
-  origin = uEye;
-  dir = uForward;
-  if (uParallel != 0)
-  {
-    origin = uEye + plane.x * uRight + plane.y * uUp;
-  }
-  else
-  {
-    dir = normalize(uForward + plane.x * uRight + plane.y * uUp);
-  }
-}
 
-// L_env(w): the analytic sky, a constant, or an equirectangular map with the reference's
-// bilinear lookup between texel centres (wrapping in u).
-vec3 mcvEnvironment(vec3 w)
-{
-#if MCV_ENVIRONMENT == 0
-  return uEnvIntensity * mcvSkyRadiance(mcvEnvironmentFrame(w, uEnvRotation));
-#elif MCV_ENVIRONMENT == 1
-  return uEnvIntensity * uEnvColor;
-#else
-  vec2 uv = mcvDirectionToEquirect(w, uEnvRotation);
-  float x = uv.x * float(uEnvSize.x) - 0.5f;
-  float y = clamp(uv.y * float(uEnvSize.y) - 0.5f, 0.0f, float(uEnvSize.y - 1));
-  float x0f = floor(x);
-  float y0f = floor(y);
-  float fx = x - x0f;
-  float fy = y - y0f;
-  int x0 = int(x0f);
-  int x1 = x0 + 1;
-  // Wrap in u (GLSL leaves % of negative integers undefined).
-  x0 -= uEnvSize.x * int(floor(float(x0) / float(uEnvSize.x)));
-  x1 -= uEnvSize.x * int(floor(float(x1) / float(uEnvSize.x)));
-  int y0 = int(y0f);
-  int y1 = min(y0 + 1, uEnvSize.y - 1);
-  vec3 a = mix(texelFetch(uEnvMap, ivec2(x0, y0), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y0), 0).rgb, fx);
-  vec3 b = mix(texelFetch(uEnvMap, ivec2(x0, y1), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y1), 0).rgb, fx);
-  return uEnvIntensity * mix(a, b, fy);
-#endif
-}
 
 #endif

@@ -1,0 +1,37 @@
+// mcvCameraFS.glsl -- the camera concern of the GPU passes, paired with the mapper's
+// SetCameraShaderParameters(): the frame of mcv::MakeCameraFrame and the image size.
+#ifndef MCV_CAMERA_FS_GLSL
+#define MCV_CAMERA_FS_GLSL
+
+uniform vec3 uEye;
+uniform vec3 uForward;
+uniform vec3 uRight;
+uniform vec3 uUp;
+uniform float uHalfHeight;
+uniform float uAspect;
+uniform int uParallel;
+uniform vec2 uImageSize;
+
+// The pixel-centre camera ray, as the reference casts it.
+void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
+{
+  vec2 plane = mcvImagePlanePoint(fragCoord, uImageSize, uHalfHeight, uAspect);
+  origin = uEye;
+  dir = uForward;
+  if (uParallel != 0)
+  {
+    origin = uEye + plane.x * uRight + plane.y * uUp;
+  }
+  else
+  {
+    dir = normalize(uForward + plane.x * uRight + plane.y * uUp);
+  }
+}
+
+// v at a world point: towards the eye, or against the view direction of a parallel camera.
+vec3 mcvViewDirection(vec3 position)
+{
+  return uParallel != 0 ? -uForward : normalize(uEye - position);
+}
+
+#endif

@@ -1,0 +1,135 @@
+// mcvGPUResources.h -- the GPU mapper's resources, each a small helper with one update rule:
+// float render targets, the volume and its brick ranges, the environment map, the extinction
+// table and the paper's direction table; and the texture bindings of one draw. Internal to
+// MCVolume::RenderingOpenGL2 (as vtkVolumeTexture is to VTK's volume mapper).
+#ifndef mcvGPUResources_h
+#define mcvGPUResources_h
+
+#include "mcvShaderKey.h"
+#include "mcvVolumeGrid.h"
+
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <string>
+#include <vector>
+
+class vtkImageData;
+class vtkMatrix4x4;
+class vtkMCVolumeEnvironment;
+class vtkMCVolumeRenderSettings;
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLRenderWindow;
+class vtkOpenGLState;
+class vtkShaderProgram;
+class vtkTextureObject;
+class vtkWindow;
+
+namespace mcv
+{
+// A framebuffer with `count` RGBA32F texture attachments, (re)made when its size or count changes.
+class Targets
+{
+public:
+  bool Make(vtkOpenGLRenderWindow* window, int width, int height, int count);
+  void Release(vtkWindow* window);
+  bool Valid() const { return this->Fbo != nullptr; }
+  int Width() const { return this->W; }
+  int Height() const { return this->H; }
+  vtkTextureObject* Texture(int i);
+  // Binds the framebuffer with all its attachments as draw buffers.
+  void Bind();
+  void Clear(vtkOpenGLState* state);
+  // Attachment i as float RGBA, rows bottom to top (VTK's order).
+  std::vector<float> Read(int i);
+
+private:
+  vtkSmartPointer<vtkOpenGLFramebufferObject> Fbo;
+  int Count = 0, W = 0, H = 0;
+};
+
+// Binds textures to named samplers for one draw; unbinds them on destruction.
+class TextureBindings
+{
+public:
+  void Add(vtkShaderProgram* program, const char* name, vtkTextureObject* texture);
+  ~TextureBindings();
+
+private:
+  std::vector<vtkTextureObject*> Bound;
+};
+
+// The volume as a 3D texture of its native precision (8/16-bit integers as exact integer texels,
+// float otherwise) and the bricks' value ranges for empty-space skipping. Uploaded again when the
+// input, its modification time or the volume's matrix changes.
+class VolumeResource
+{
+public:
+  // False with the reason (an invalid volume, one beyond the GPU's 3D texture size, no memory).
+  bool Update(vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  const VolumeGrid& Grid() const { return this->GridData; }
+  int Texel() const { return this->Texel_; }
+  vtkMTimeType Time() const { return this->InputTime; }
+
+private:
+  bool Upload(vtkOpenGLRenderWindow* window, std::string& why);
+  VolumeGrid GridData;
+  vtkImageData* Input = nullptr;
+  vtkMTimeType InputTime = 0;
+  int Texel_ = ShaderKey::TEXEL_FLOAT;
+  vtkSmartPointer<vtkTextureObject> Volume, Bricks;
+};
+
+// The environment as the shaders read it: the sky, a constant, or an equirectangular float
+// texture (cube maps resampled to one), uploaded again when the environment changes.
+class EnvironmentResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeEnvironment* environment, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  int Mode() const { return this->Mode_; } // 0 sky, 1 constant, 2 map (the shader key's)
+  const int* Size() const { return this->Size_; }
+
+private:
+  vtkSmartPointer<vtkTextureObject> Map;
+  vtkMTimeType Time = 0;
+  int Mode_ = 0;
+  int Size_[2] = { 1, 1 };
+};
+
+// sigma(s) of the scalar-opacity transfer function tabulated over the data range, uploaded again
+// when the settings or the range change; nothing for a constant extinction.
+class ExtinctionResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings, const double range[2], std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  void SetUniforms(vtkShaderProgram* program) const;
+  bool Tabulated() const { return this->Table != nullptr; }
+
+private:
+  vtkSmartPointer<vtkTextureObject> Table;
+  vtkMTimeType Time = 0;
+  double Range[2] = { 0.0, 0.0 };
+  float Sigma = 0.0f, Minimum = 0.0f, Scale = 0.0f;
+  int Size = 2;
+};
+
+// The paper's random-direction table as a 3D texture, uploaded once while it is chosen.
+class DirectionResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, bool wanted, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+
+private:
+  vtkSmartPointer<vtkTextureObject> Table;
+};
+} // namespace mcv
+
+#endif
