@@ -266,21 +266,27 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
       return;
     }
     const mcv::Material& m = this->MaterialOf(hit.Surface);
-    for (int j = 0; this->Runs(mcv::Step::BeautyDiffuse) && j < this->Snap.DiffuseSamples; ++j)
+    const float s = mcv::mcvGradientScaledExponent(m.S, hit.Gradient, m.GradientScale);
+    // One iteration of a lobe's samples: the specular lobe when `specular`, else the diffuse one.
+    auto lobe = [&](bool specular, int samples, Accumulator& moments) {
+      for (int j = 0; j < samples; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * samples + j);
+        mcv::vec3 dir;
+        const mcv::vec3 w = specular
+          ? mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
+              this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir)
+          : mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Snap.Estimator, dir);
+        moments.Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+      }
+    };
+    if (this->Runs(mcv::Step::BeautyDiffuse))
     {
-      const unsigned index = static_cast<unsigned>(it * this->Snap.DiffuseSamples + j);
-      mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Snap.Estimator, dir);
-      this->Diffuse[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+      lobe(false, this->Snap.DiffuseSamples, this->Diffuse[p]);
     }
-    const float s = m.GradientScale > 0.0f ? m.S * std::abs(hit.Gradient) * m.GradientScale : m.S;
-    for (int j = 0; this->Runs(mcv::Step::BeautySpecular) && j < this->Snap.SpecularSamples; ++j)
+    if (this->Runs(mcv::Step::BeautySpecular))
     {
-      const unsigned index = static_cast<unsigned>(it * this->Snap.SpecularSamples + j);
-      mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
-        this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir);
-      this->Specular[p].Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+      lobe(true, this->Snap.SpecularSamples, this->Specular[p]);
     }
   });
 }

@@ -59,6 +59,13 @@ MCV_FN vec3 mcvFastSubsurfaceReturn(float transmittanceIn, vec3 kt)
   return transmittanceIn * kt;
 }
 
+// The specular exponent at a hit (paper Fig. 5): s, or s |g| scale where the material scales it
+// with the gradient magnitude (scale > 0).
+MCV_FN float mcvGradientScaledExponent(float s, float signedGradient, float scale)
+{
+  return scale > 0.0f ? s * abs(signedGradient) * scale : s;
+}
+
 // The composite's weight w (DESIGN 1.8): the Fresnel term, or the surface's opacity, of a
 // transmissive first surface; 1 on an opaque one (nothing of the subsurface shows through it).
 MCV_FN float mcvCompositeWeight(bool transmissive, bool opacityWeight, float opacity, float fresnel)

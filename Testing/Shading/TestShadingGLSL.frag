@@ -46,6 +46,6 @@ void main()
   mcvMergeMoments(vec4(c, 2.0f), var, mean, m2, count, merged, mergedM2);
   float e = mcvExpm1(u1) + mcvLog1p(u2) + mcvPowCos(n, d2, uS) + gmag + pdf + float(face) +
     st.x + (refracted ? 1.0f : 0.0f) + (inCone ? 1.0f : 0.0f) + u.x + lobe + plane.y + float(cap) +
-    mcvVarianceOfMean(mergedM2, merged.w).x;
+    mcvVarianceOfMean(mergedM2, merged.w).x + mcvGradientScaledExponent(uS, gmag, u1);
   fragColor = vec4(c, e);
 }

@@ -172,6 +172,13 @@ TEST(ShadingModel, CompositeWeightAndVariance)
   EXPECT_LT(mcv::length(mcv::mcvFastSubsurfaceReturn(0.5f, mcv::vec3(0.2f, 0.4f, 0.8f)) - mcv::vec3(0.1f, 0.2f, 0.4f)), 1e-7f);
 }
 
+TEST(ShadingModel, GradientScaledExponent)
+{
+  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, -4.0f, 0.0f), 32.0f) << "off at scale 0";
+  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, -4.0f, 0.5f), 64.0f) << "s |g| scale, |g| unsigned";
+  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, 0.0f, 0.5f), 0.0f) << "a flagged gradient: diffuse-like";
+}
+
 TEST(ShadingModel, EnvironmentFrameTurnsAboutZ)
 {
   // A map turned by +90 degrees shows at +Y what it has at +X.

@@ -13,6 +13,28 @@
 uniform int uDiffuseSamples;
 uniform int uSpecularSamples;
 
+// One iteration of a lobe's samples (the specular lobe when `specular`, else the diffuse one)
+// merged into its running moments.
+void mcvBeautyLobe(bool specular, int samples, uint pixel, int k, vec3 n, vec3 v, float s, vec4 prevMean,
+  vec4 prevM2, MCV_OUT(vec4) outMean, MCV_OUT(vec4) outM2)
+{
+  float count = 0.0f;
+  vec3 mean = vec3(0.0f);
+  vec3 m2 = vec3(0.0f);
+  for (int j = 0; j < samples; ++j)
+  {
+    uint index = uint(uIteration * samples + j);
+    vec3 dir;
+    vec3 w = specular
+      ? mcvSampleSpecular(n, v, uKs[k], s, uLobeThreshold, mcvUniformDirection(pixel, index, MCV_DIM_SPECULAR), uEstimator, dir)
+      : mcvSampleDiffuse(n, uKd[k], mcvUniformDirection(pixel, index, MCV_DIM_DIFFUSE), uEstimator, dir);
+    mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
+  }
+  vec3 merged;
+  mcvMergeMoments(prevMean, prevM2.xyz, mean, m2, count, outMean, merged);
+  outM2 = vec4(merged, 0.0f);
+}
+
 void main()
 {
   MCV_KEEP_QUAD_ATTRIBUTE
@@ -33,46 +55,17 @@ void main()
     return;
   }
   uint pixel = mcvPixelKey(px);
-  vec3 n = hitN.xyz;
   vec3 v = mcvViewDirection(hitP.xyz);
+  vec4 mean;
+  vec4 m2;
 #if MCV_RUN_DIFFUSE
-  {
-    float count = 0.0f;
-    vec3 mean = vec3(0.0f);
-    vec3 m2 = vec3(0.0f);
-    for (int j = 0; j < uDiffuseSamples; ++j)
-    {
-      uint index = uint(uIteration * uDiffuseSamples + j);
-      vec3 dir;
-      vec3 w = mcvSampleDiffuse(n, uKd[k], mcvUniformDirection(pixel, index, MCV_DIM_DIFFUSE), uEstimator, dir);
-      mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
-    }
-    vec4 outMean;
-    vec3 outM2;
-    mcvMergeMoments(dMean, dM2.xyz, mean, m2, count, outMean, outM2);
-    gl_FragData[0] = outMean;
-    gl_FragData[1] = vec4(outM2, 0.0f);
-  }
+  mcvBeautyLobe(false, uDiffuseSamples, pixel, k, hitN.xyz, v, 0.0f, dMean, dM2, mean, m2);
+  gl_FragData[0] = mean;
+  gl_FragData[1] = m2;
 #endif
 #if MCV_RUN_SPECULAR
-  {
-    float s = mcvSpecularExponent(k, hitN.w);
-    float count = 0.0f;
-    vec3 mean = vec3(0.0f);
-    vec3 m2 = vec3(0.0f);
-    for (int j = 0; j < uSpecularSamples; ++j)
-    {
-      uint index = uint(uIteration * uSpecularSamples + j);
-      vec3 dir;
-      vec3 w = mcvSampleSpecular(n, v, uKs[k], s, uLobeThreshold,
-        mcvUniformDirection(pixel, index, MCV_DIM_SPECULAR), uEstimator, dir);
-      mcvWelford(w.x + w.y + w.z > 0.0f ? w * mcvEnvironment(dir) : vec3(0.0f), count, mean, m2);
-    }
-    vec4 outMean;
-    vec3 outM2;
-    mcvMergeMoments(sMean, sM2.xyz, mean, m2, count, outMean, outM2);
-    gl_FragData[2] = outMean;
-    gl_FragData[3] = vec4(outM2, 0.0f);
-  }
+  mcvBeautyLobe(true, uSpecularSamples, pixel, k, hitN.xyz, v, mcvSpecularExponent(k, hitN.w), sMean, sM2, mean, m2);
+  gl_FragData[2] = mean;
+  gl_FragData[3] = m2;
 #endif
 }

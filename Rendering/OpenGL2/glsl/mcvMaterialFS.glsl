@@ -21,8 +21,7 @@ bool mcvTransmissive(int k)
 // The specular exponent at a hit: s, or s |g| scale with the gradient-scaled exponent (Fig. 5).
 float mcvSpecularExponent(int k, float signedGradient)
 {
-  return uExponentGradientScale[k] > 0.0f ? uExponent[k] * abs(signedGradient) * uExponentGradientScale[k]
-                                          : uExponent[k];
+  return mcvGradientScaledExponent(uExponent[k], signedGradient, uExponentGradientScale[k]);
 }
 
 #endif
