@@ -477,48 +477,40 @@ TEST(Stability, DataMagnitudes)
 // voxels, a 2048-texel-limit GPU takes it), and a single slice, which both refuse by name.
 TEST(Stability, Grids)
 {
+  struct Case
   {
-    auto sphere = Field({ 24, 24, 5 }, { 1, 1, 10 }, VTK_FLOAT, [](double x, double y, double z) {
-      return 1000.0 * (1.0 - (x * x + y * y + z * z) / 100.0);
-    });
-    auto ref = Renderer(sphere, SideCamera(50.0), 24);
-    ref->GetScene()->AddIsosurface(Surface(300.0, 0.7));
-    ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
-    ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(4);
-    Pair pair = RenderBoth(ref, 1, 19);
-    const auto hit = HitDifference(pair.Reference, pair.GPU, 1.0);
-    std::cout << "FIGURE Grids: spacing 1:1:10: " << HitCount(pair.Reference) << " hits, GPU vs reference "
-              << hit.first << " (smallest spacing), " << hit.second << " mismatched\n";
-    EXPECT_GT(HitCount(pair.Reference), 100);
-    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03));
-  }
+    const char* Name;
+    vtkSmartPointer<vtkTrivialProducer> Volume;
+    vtkSmartPointer<vtkCamera> View;
+    double Isovalue, Voxel; // hit differences in units of the smallest spacing
+    int Diffuse, AORays;
+    long MinimumHits;
+    double Mismatch;
+  };
+  const Case cases[] = {
+    { "spacing 1:1:10", Field({ 24, 24, 5 }, { 1, 1, 10 }, VTK_FLOAT, [](double x, double y, double z) {
+        return 1000.0 * (1.0 - (x * x + y * y + z * z) / 100.0);
+      }), SideCamera(50.0), 300.0, 1.0, 4, 4, 100, 0.03 },
+    { "2x2x2", Field({ 2, 2, 2 }, { 10, 10, 10 }, VTK_FLOAT, [](double x, double y, double z) {
+        return (x > 0) + 2.0 * (y > 0) + 4.0 * (z > 0);
+      }), SideCamera(30.0), 3.5, 10.0, 4, 0, 20, 0.05 },
+    { "1024x1024x8", Field({ 1024, 1024, 8 }, { 0.05, 0.05, 1 }, VTK_FLOAT, [](double x, double y, double z) {
+        return std::sin(0.5 * x) * std::cos(0.4 * y) + 0.3 * z;
+      }), Camera({ 10.0, -40.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0), 0.0, 0.05, 2, 0, 200, 0.05 },
+  };
+  unsigned seed = 19;
+  for (const Case& c : cases)
   {
-    auto cell = Field({ 2, 2, 2 }, { 10, 10, 10 }, VTK_FLOAT, [](double x, double y, double z) {
-      return (x > 0) + 2.0 * (y > 0) + 4.0 * (z > 0);
-    });
-    auto ref = Renderer(cell, SideCamera(30.0), 24);
-    ref->GetScene()->AddIsosurface(Surface(3.5, 0.7));
-    ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
-    Pair pair = RenderBoth(ref, 1, 20);
-    const auto hit = HitDifference(pair.Reference, pair.GPU, 10.0);
-    std::cout << "FIGURE Grids: 2x2x2: " << HitCount(pair.Reference) << " hits, GPU vs reference "
+    auto ref = Renderer(c.Volume, c.View, 24);
+    ref->GetScene()->AddIsosurface(Surface(c.Isovalue, 0.7));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(c.Diffuse);
+    ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(c.AORays);
+    Pair pair = RenderBoth(ref, 1, seed++);
+    const auto hit = HitDifference(pair.Reference, pair.GPU, c.Voxel);
+    std::cout << "FIGURE Grids: " << c.Name << ": " << HitCount(pair.Reference) << " hits, GPU vs reference "
               << hit.first << " voxel, " << hit.second << " mismatched\n";
-    EXPECT_GT(HitCount(pair.Reference), 20);
-    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.05));
-  }
-  {
-    auto slab = Field({ 1024, 1024, 8 }, { 0.05, 0.05, 1 }, VTK_FLOAT, [](double x, double y, double z) {
-      return std::sin(0.5 * x) * std::cos(0.4 * y) + 0.3 * z;
-    });
-    auto ref = Renderer(slab, Camera({ 10.0, -40.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0), 24);
-    ref->GetScene()->AddIsosurface(Surface(0.0, 0.7));
-    ref->GetScene()->GetSettings()->SetDiffuseSamples(2);
-    Pair pair = RenderBoth(ref, 1, 21);
-    const auto hit = HitDifference(pair.Reference, pair.GPU, 0.05);
-    std::cout << "FIGURE Grids: 1024x1024x8: " << HitCount(pair.Reference) << " hits, GPU vs reference "
-              << hit.first << " voxel, " << hit.second << " mismatched\n";
-    EXPECT_GT(HitCount(pair.Reference), 200);
-    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.05));
+    EXPECT_GT(HitCount(pair.Reference), c.MinimumHits) << c.Name;
+    EXPECT_TRUE(WithinTolerance(pair, 2e-3, c.Mismatch)) << c.Name;
   }
   {
     auto slice = Field({ 8, 8, 1 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double, double) { return x; });
