@@ -18,13 +18,15 @@ public:
   explicit ReaderErrors(vtkObject* reader)
   {
     this->Callback->SetClientData(&this->Message);
-    this->Callback->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      auto* message = static_cast<std::string*>(client);
-      if (message->empty() && call)
+    this->Callback->SetCallback(
+      [](vtkObject*, unsigned long, void* client, void* call)
       {
-        *message = static_cast<const char*>(call);
-      }
-    });
+        auto* message = static_cast<std::string*>(client);
+        if (message->empty() && call)
+        {
+          *message = static_cast<const char*>(call);
+        }
+      });
     reader->AddObserver(vtkCommand::ErrorEvent, this->Callback);
     reader->AddObserver(vtkCommand::WarningEvent, this->Callback);
   }

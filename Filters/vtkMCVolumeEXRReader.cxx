@@ -122,7 +122,8 @@ int vtkMCVolumeEXRReader::RequestInformation(
     return 0;
   }
   int extent[6] = { 0, layout.Width - 1, 0, layout.Height - 1, 0, 0 };
-  outputVector->GetInformationObject(0)->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  outputVector->GetInformationObject(0)->Set(
+    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   return 1;
 }
 
@@ -152,7 +153,8 @@ int vtkMCVolumeEXRReader::RequestData(
         plane.assign(static_cast<size_t>(W) * H, 0.0f);
         char* base = reinterpret_cast<char*>(plane.data()) -
           (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * W) * sizeof(float);
-        frame.insert(channel.second, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * W));
+        frame.insert(
+          channel.second, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * W));
       }
     }
     file.setFrameBuffer(frame);

@@ -77,6 +77,55 @@ std::string vtkMCVolumeEXRWriter::ChannelSuffixes(const char* arrayName, int com
   }
 }
 
+namespace
+{
+// Every channel of every layer as its own top-to-bottom float plane (the composite twice: as its
+// layer and as plain R G B A, so that any viewer shows the picture).
+using Planes = std::vector<std::pair<std::string, std::vector<float>>>;
+
+Planes ChannelPlanes(vtkImageData* image)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  const int W = dims[0], H = dims[1];
+  Planes planes;
+  auto addPlanes = [&](vtkDataArray* a, const std::string& prefix, const std::string& suffixes)
+  {
+    for (size_t c = 0; c < suffixes.size(); ++c)
+    {
+      std::vector<float> plane(static_cast<size_t>(W) * H);
+      for (int y = 0; y < H; ++y)
+      {
+        for (int x = 0; x < W; ++x)
+        {
+          plane[static_cast<size_t>(H - 1 - y) * W + x] = static_cast<float>(
+            a->GetComponent(static_cast<vtkIdType>(y) * W + x, static_cast<int>(c)));
+        }
+      }
+      planes.emplace_back(prefix + suffixes[c], std::move(plane));
+    }
+  };
+  vtkPointData* pd = image->GetPointData();
+  for (int i = 0; i < pd->GetNumberOfArrays(); ++i)
+  {
+    vtkDataArray* a = pd->GetArray(i);
+    const std::string suffixes = a && a->GetName()
+      ? vtkMCVolumeEXRWriter::ChannelSuffixes(a->GetName(), a->GetNumberOfComponents())
+      : std::string();
+    if (suffixes.empty())
+    {
+      continue;
+    }
+    addPlanes(a, std::string(a->GetName()) + ".", suffixes);
+    if (std::string(a->GetName()) == mcv::Name(mcv::Layer::Composite))
+    {
+      addPlanes(a, "", suffixes);
+    }
+  }
+  return planes;
+}
+} // namespace
+
 void vtkMCVolumeEXRWriter::WriteData()
 {
   vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
@@ -101,48 +150,18 @@ void vtkMCVolumeEXRWriter::WriteData()
     this->SetErrorCode(vtkErrorCode::UnknownError);
     return;
   }
-  // Every channel as its own top-to-bottom float plane.
-  std::vector<std::pair<std::string, std::vector<float>>> planes;
-  vtkPointData* pd = image->GetPointData();
-  auto addPlanes = [&](vtkDataArray* a, const std::string& prefix, const std::string& suffixes) {
-    for (size_t c = 0; c < suffixes.size(); ++c)
-    {
-      std::vector<float> plane(static_cast<size_t>(W) * H);
-      for (int y = 0; y < H; ++y)
-      {
-        for (int x = 0; x < W; ++x)
-        {
-          plane[static_cast<size_t>(H - 1 - y) * W + x] =
-            static_cast<float>(a->GetComponent(static_cast<vtkIdType>(y) * W + x, static_cast<int>(c)));
-        }
-      }
-      planes.emplace_back(prefix + suffixes[c], std::move(plane));
-    }
-  };
-  for (int i = 0; i < pd->GetNumberOfArrays(); ++i)
-  {
-    vtkDataArray* a = pd->GetArray(i);
-    if (!a || !a->GetName())
-    {
-      continue;
-    }
-    const std::string suffixes = ChannelSuffixes(a->GetName(), a->GetNumberOfComponents());
-    if (suffixes.empty())
-    {
-      continue;
-    }
-    addPlanes(a, std::string(a->GetName()) + ".", suffixes);
-    if (std::string(a->GetName()) == mcv::Name(mcv::Layer::Composite))
-    {
-      addPlanes(a, "", suffixes);
-    }
-  }
+  Planes planes = ChannelPlanes(image);
   if (planes.empty())
   {
     vtkErrorMacro("The layer image has no layers to write.");
     this->SetErrorCode(vtkErrorCode::UnknownError);
     return;
   }
+  this->WritePlanes(planes, W, H, image->GetFieldData());
+}
+
+void vtkMCVolumeEXRWriter::WritePlanes(Planes& planes, int W, int H, vtkFieldData* fd)
+{
   const std::string target = this->FileName;
   const std::string temporary = target + ".partial-" + std::to_string(::getpid());
   try
@@ -153,13 +172,13 @@ void vtkMCVolumeEXRWriter::WriteData()
     {
       header.channels().insert(plane.first, Imf::Channel(Imf::FLOAT));
     }
-    vtkFieldData* fd = image->GetFieldData();
     for (int i = 0; fd && i < fd->GetNumberOfArrays(); ++i)
     {
       vtkIntArray* counts = vtkIntArray::SafeDownCast(fd->GetAbstractArray(i));
       if (counts && counts->GetName() && counts->GetNumberOfValues() > 0)
       {
-        header.insert(std::string("mcvolume/") + counts->GetName(), Imf::IntAttribute(counts->GetValue(0)));
+        header.insert(
+          std::string("mcvolume/") + counts->GetName(), Imf::IntAttribute(counts->GetValue(0)));
       }
     }
     for (const auto& kv : this->HeaderStrings)

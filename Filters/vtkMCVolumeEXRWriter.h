@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+class vtkFieldData;
 class vtkImageData;
 
 class MCVOLUMEFILTERS_EXPORT vtkMCVolumeEXRWriter : public vtkWriter
@@ -52,6 +53,12 @@ protected:
 
   char* FileName = nullptr;
   std::vector<std::pair<std::string, std::string>> HeaderStrings;
+
+  // Named float planes of W x H values, rows top to bottom, as they go into the file.
+  using Planes = std::vector<std::pair<std::string, std::vector<float>>>;
+  // Writes the planes with the sample counts of `fieldData` and the header strings, through a
+  // temporary name.
+  void WritePlanes(Planes& planes, int width, int height, vtkFieldData* fieldData);
 
 private:
   vtkMCVolumeEXRWriter(const vtkMCVolumeEXRWriter&) = delete;

@@ -68,7 +68,8 @@ vtkSmartPointer<vtkImageData> ReadImage(const std::string& path, std::string& wh
       const Imath::Box2i dw = file.dataWindow();
       const int W = dw.max.x - dw.min.x + 1, H = dw.max.y - dw.min.y + 1;
       Imf::Array2D<Imf::Rgba> pixels(H, W);
-      file.setFrameBuffer(&pixels[0][0] - dw.min.x - dw.min.y * W, 1, W);
+      file.setFrameBuffer(
+        &pixels[0][0] - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * W, 1, W);
       file.readPixels(dw.min.y, dw.max.y);
       auto image = vtkSmartPointer<vtkImageData>::New();
       image->SetDimensions(W, H, 1);
@@ -127,8 +128,8 @@ bool vtkMCVolumeEnvironmentReader::Load(vtkMCVolumeEnvironment* environment)
       }
       if (!Exists(file))
       {
-        this->ErrorMessage = "cube map folder '" + path + "' has no face " + faces[f] + ".hdr or " +
-          faces[f] + ".exr";
+        this->ErrorMessage =
+          "cube map folder '" + path + "' has no face " + faces[f] + ".hdr or " + faces[f] + ".exr";
         return false;
       }
       images[f] = ReadImage(file, this->ErrorMessage);

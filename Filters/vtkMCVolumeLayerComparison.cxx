@@ -45,8 +45,10 @@ struct LayerFigures
       return 0.0;
     }
     const double mean = this->ZSum / this->ZPixels;
-    const double sd = std::sqrt(std::max(0.0, (this->ZSquares - this->ZSum * mean) / (this->ZPixels - 1)));
-    return sd > 0.0 ? mean / (sd / std::sqrt(static_cast<double>(this->ZPixels))) : (mean == 0.0 ? 0.0 : HUGE_VAL);
+    const double sd =
+      std::sqrt(std::max(0.0, (this->ZSquares - this->ZSum * mean) / (this->ZPixels - 1)));
+    return sd > 0.0 ? mean / (sd / std::sqrt(static_cast<double>(this->ZPixels)))
+                    : (mean == 0.0 ? 0.0 : HUGE_VAL);
   }
   double RMSE() const { return this->Values ? std::sqrt(this->SumSquares / this->Values) : 0.0; }
 };
@@ -80,6 +82,69 @@ double VarianceFloor(vtkDataArray* tv, vtkDataArray* bv, const std::vector<bool>
     }
   }
   return count ? 0.25 * sum / count : 0.0;
+}
+
+// Per value: a z-score against the two variances where the values have one, else the relative
+// difference against the deterministic tolerance; per pixel, the mean z for the bias test.
+// Monte-Carlo values of silhouette pixels are left out. tv and bv are null for a deterministic
+// layer.
+LayerFigures Measure(vtkDataArray* t, vtkDataArray* b, vtkDataArray* tv, vtkDataArray* bv,
+  const std::vector<bool>& silhouette, double zLimit, double tolerance)
+{
+  const bool monteCarlo = tv != nullptr;
+  const int nc = b->GetNumberOfComponents();
+  const int varianceChannels = monteCarlo ? tv->GetNumberOfComponents() : 0;
+  const double scale = LargestMagnitude(b);
+  const double varianceFloor = monteCarlo ? VarianceFloor(tv, bv, silhouette) : 0.0;
+  LayerFigures f;
+  for (vtkIdType i = 0; i < b->GetNumberOfTuples(); ++i)
+  {
+    if (monteCarlo && silhouette[i])
+    {
+      continue;
+    }
+    double pixelZ = 0.0;
+    int pixelChannels = 0;
+    for (int c = 0; c < nc; ++c)
+    {
+      const double x = t->GetComponent(i, c), d = x - b->GetComponent(i, c);
+      f.SumSquares += d * d;
+      ++f.Values;
+      if (!std::isfinite(x))
+      {
+        ++f.Bad;
+        f.Worst = HUGE_VAL;
+        continue;
+      }
+      const double pixelVariance =
+        c < varianceChannels ? tv->GetComponent(i, c) + bv->GetComponent(i, c) : 0.0;
+      // Where both variances vanish the two values are deterministic (a delta lobe, AO exactly
+      // 1, a background): they are held to the deterministic tolerance.
+      if (pixelVariance > 0.0)
+      {
+        const double floor = 1e-7 * std::max(1.0, scale);
+        const double z = d / std::sqrt(std::max(pixelVariance, varianceFloor) + floor * floor);
+        f.Worst = std::max(f.Worst, std::abs(z));
+        f.Bad += std::abs(z) > zLimit;
+        pixelZ += z;
+        ++pixelChannels;
+      }
+      else
+      {
+        const double e = std::abs(d) / std::max(1.0, scale);
+        f.Worst = std::max(f.Worst, e);
+        f.Bad += e > tolerance;
+      }
+    }
+    if (pixelChannels > 0)
+    {
+      pixelZ /= pixelChannels;
+      f.ZSum += pixelZ;
+      f.ZSquares += pixelZ * pixelZ;
+      ++f.ZPixels;
+    }
+  }
+  return f;
 }
 
 double Quantile(const std::vector<double>& sorted, double q)
@@ -136,56 +201,8 @@ bool vtkMCVolumeLayerComparison::CompareLayer(
   vtkDataArray* tv = tp->GetArray((name + ".var").c_str());
   vtkDataArray* bv = bp->GetArray((name + ".var").c_str());
   const bool monteCarlo = tv && bv && tv->GetNumberOfComponents() >= std::min(nc, 3);
-  const int varianceChannels = monteCarlo ? tv->GetNumberOfComponents() : 0;
-  const double scale = LargestMagnitude(b);
-  const double varianceFloor = monteCarlo ? VarianceFloor(tv, bv, silhouette) : 0.0;
-  LayerFigures f;
-  for (vtkIdType i = 0; i < b->GetNumberOfTuples(); ++i)
-  {
-    if (monteCarlo && silhouette[i])
-    {
-      continue;
-    }
-    double pixelZ = 0.0;
-    int pixelChannels = 0;
-    for (int c = 0; c < nc; ++c)
-    {
-      const double x = t->GetComponent(i, c), d = x - b->GetComponent(i, c);
-      f.SumSquares += d * d;
-      ++f.Values;
-      if (!std::isfinite(x))
-      {
-        ++f.Bad;
-        f.Worst = HUGE_VAL;
-        continue;
-      }
-      const double pixelVariance = c < varianceChannels ? tv->GetComponent(i, c) + bv->GetComponent(i, c) : 0.0;
-      // Where both variances vanish the two values are deterministic (a delta lobe, AO exactly
-      // 1, a background): they are held to the deterministic tolerance.
-      if (pixelVariance > 0.0)
-      {
-        const double floor = 1e-7 * std::max(1.0, scale);
-        const double z = d / std::sqrt(std::max(pixelVariance, varianceFloor) + floor * floor);
-        f.Worst = std::max(f.Worst, std::abs(z));
-        f.Bad += std::abs(z) > this->ZLimit;
-        pixelZ += z;
-        ++pixelChannels;
-      }
-      else
-      {
-        const double e = std::abs(d) / std::max(1.0, scale);
-        f.Worst = std::max(f.Worst, e);
-        f.Bad += e > this->AbsoluteTolerance;
-      }
-    }
-    if (pixelChannels > 0)
-    {
-      pixelZ /= pixelChannels;
-      f.ZSum += pixelZ;
-      f.ZSquares += pixelZ * pixelZ;
-      ++f.ZPixels;
-    }
-  }
+  const LayerFigures f = Measure(t, b, monteCarlo ? tv : nullptr, monteCarlo ? bv : nullptr,
+    silhouette, this->ZLimit, this->AbsoluteTolerance);
   const double bias = f.Bias();
   const double limit = (monteCarlo ? this->OutlierFraction : this->MismatchFraction) * f.Values;
   // A bias counts when it is significant and not negligible: a shift of a thousandth of the
@@ -196,14 +213,16 @@ bool vtkMCVolumeLayerComparison::CompareLayer(
   char text[512];
   if (monteCarlo)
   {
-    std::snprintf(text, sizeof(text), "%s: z-test, max |z| %.3g, %lld of %lld values beyond, bias t %.3g, rmse %.3g%s",
-      name.c_str(), f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), bias, f.RMSE(),
-      failed ? " -- FAILED" : "");
+    std::snprintf(text, sizeof(text),
+      "%s: z-test, max |z| %.3g, %lld of %lld values beyond, bias t %.3g, rmse %.3g%s",
+      name.c_str(), f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), bias,
+      f.RMSE(), failed ? " -- FAILED" : "");
   }
   else
   {
-    std::snprintf(text, sizeof(text), "%s: tolerance, max rel. error %.3g, %lld of %lld values beyond, rmse %.3g%s",
-      name.c_str(), f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), f.RMSE(),
+    std::snprintf(text, sizeof(text),
+      "%s: tolerance, max rel. error %.3g, %lld of %lld values beyond, rmse %.3g%s", name.c_str(),
+      f.Worst, static_cast<long long>(f.Bad), static_cast<long long>(f.Values), f.RMSE(),
       failed ? " -- FAILED" : "");
   }
   line = text;
@@ -214,7 +233,8 @@ bool vtkMCVolumeLayerComparison::Compare()
 {
   std::ostringstream report;
   this->FailedLayers = 0;
-  auto record = [&](bool passed, const std::string& line) {
+  auto record = [&](bool passed, const std::string& line)
+  {
     report << line << "\n";
     this->FailedLayers += !passed;
   };
@@ -226,7 +246,8 @@ bool vtkMCVolumeLayerComparison::Compare()
       this->Test->GetDimensions(dt);
       this->Baseline->GetDimensions(db);
     }
-    record(false, this->Test && this->Baseline
+    record(false,
+      this->Test && this->Baseline
         ? "size: test " + std::to_string(dt[0]) + "x" + std::to_string(dt[1]) + ", baseline " +
           std::to_string(db[0]) + "x" + std::to_string(db[1])
         : "comparison: a test and a baseline layer set are both needed");
@@ -237,7 +258,8 @@ bool vtkMCVolumeLayerComparison::Compare()
   const std::vector<bool> silhouette = this->Silhouettes(silhouettes);
   const vtkIdType n = this->Baseline->GetNumberOfPoints();
   const bool tooMany = silhouettes > this->MismatchFraction * n;
-  record(!tooMany, "silhouette: " + std::to_string(silhouettes) + " of " + std::to_string(n) +
+  record(!tooMany,
+    "silhouette: " + std::to_string(silhouettes) + " of " + std::to_string(n) +
       " pixels hit another surface" + (tooMany ? " -- FAILED" : ""));
   vtkPointData* bp = this->Baseline->GetPointData();
   for (int a = 0; a < bp->GetNumberOfArrays(); ++a)
@@ -245,7 +267,9 @@ bool vtkMCVolumeLayerComparison::Compare()
     const char* name = bp->GetArrayName(a);
     const std::string text = name ? name : "";
     const std::string suffix = ".var";
-    if (!name || (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0))
+    if (!name ||
+      (text.size() > suffix.size() &&
+        text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0))
     {
       continue; // variance layers are read with their layer
     }
@@ -262,9 +286,8 @@ bool vtkMCVolumeLayerComparison::CompareHits()
   this->PositionErrors.clear();
   this->NormalErrors.clear();
   this->MismatchedPixels = 0;
-  auto layer = [](vtkImageData* image, mcv::Layer l) {
-    return image ? image->GetPointData()->GetArray(mcv::Name(l)) : nullptr;
-  };
+  auto layer = [](vtkImageData* image, mcv::Layer l)
+  { return image ? image->GetPointData()->GetArray(mcv::Name(l)) : nullptr; };
   vtkDataArray* ts = layer(this->Test, mcv::Layer::HitSurface);
   vtkDataArray* bs = layer(this->Baseline, mcv::Layer::HitSurface);
   vtkDataArray* tp = layer(this->Test, mcv::Layer::HitPosition);
@@ -273,7 +296,8 @@ bool vtkMCVolumeLayerComparison::CompareHits()
   vtkDataArray* bn = layer(this->Baseline, mcv::Layer::HitNormal);
   if (!ts || !bs || !tp || !bp || !tn || !bn || !SameSize(this->Test, this->Baseline))
   {
-    vtkErrorMacro("CompareHits needs two layer sets of one size with hit.surface, hit.position and hit.normal.");
+    vtkErrorMacro("CompareHits needs two layer sets of one size with hit.surface, hit.position and "
+                  "hit.normal.");
     return false;
   }
   for (vtkIdType p = 0; p < bs->GetNumberOfTuples(); ++p)
@@ -289,8 +313,10 @@ bool vtkMCVolumeLayerComparison::CompareHits()
     bp->GetTuple(p, b);
     tn->GetTuple(p, na);
     bn->GetTuple(p, nb);
-    this->PositionErrors.push_back(std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) / this->VoxelSize);
-    this->NormalErrors.push_back(vtkMath::DegreesFromRadians(std::acos(std::clamp(vtkMath::Dot(na, nb), -1.0, 1.0))));
+    this->PositionErrors.push_back(
+      std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) / this->VoxelSize);
+    this->NormalErrors.push_back(
+      vtkMath::DegreesFromRadians(std::acos(std::clamp(vtkMath::Dot(na, nb), -1.0, 1.0))));
   }
   std::sort(this->PositionErrors.begin(), this->PositionErrors.end());
   std::sort(this->NormalErrors.begin(), this->NormalErrors.end());

@@ -109,7 +109,10 @@ public:
   ///@{
   /// Pixels compared by the last CompareHits(), and those hitting another surface (or missing on
   /// one side only).
-  vtkIdType GetNumberOfComparedPixels() { return static_cast<vtkIdType>(this->PositionErrors.size()); }
+  vtkIdType GetNumberOfComparedPixels()
+  {
+    return static_cast<vtkIdType>(this->PositionErrors.size());
+  }
   vtkIdType GetNumberOfMismatchedPixels() { return this->MismatchedPixels; }
   ///@}
 
@@ -138,7 +141,8 @@ protected:
   // Pixels whose hit.surface differs between the two sets, and their count.
   std::vector<bool> Silhouettes(vtkIdType& count);
   // One line of the report for a layer of the baseline; false when it fails.
-  bool CompareLayer(const std::string& name, const std::vector<bool>& silhouette, std::string& line);
+  bool CompareLayer(
+    const std::string& name, const std::vector<bool>& silhouette, std::string& line);
 
 private:
   vtkMCVolumeLayerComparison(const vtkMCVolumeLayerComparison&) = delete;

@@ -16,7 +16,8 @@ vtkStandardNewMacro(vtkMCVolumePhantomSource);
 
 namespace
 {
-const char* const kNames[] = { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform" };
+const char* const kNames[] = { "sphere", "skin-and-bone", "trilinear", "plane", "corner",
+  "uniform" };
 
 double Logistic(double x)
 {
@@ -78,10 +79,11 @@ double vtkMCVolumePhantomSource::Evaluate(double x, double y, double z)
       // percent of lumpy noise at rho = 0.9, a skull shell between rho = 0.7 and 0.8 with two eye
       // sockets cut through it, soft tissue (1000) inside, bone 2000, air 0.
       const double u = x / R, v = y / R, w = z / R;
-      const double lumps = std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1) +
+      const double lumps =
+        std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1) +
         0.35 * std::sin(11.3 * u + 0.5) * std::sin(9.1 * v + 1.0) * std::sin(10.7 * w + 0.3);
-      const double nose = 0.09 * std::exp(-(u * u / 0.006 + (w + 0.05) * (w + 0.05) / 0.02)) *
-        Logistic(-v / 0.05);
+      const double nose =
+        0.09 * std::exp(-(u * u / 0.006 + (w + 0.05) * (w + 0.05) / 0.02)) * Logistic(-v / 0.05);
       const double rhoSkin =
         std::sqrt(u * u + v * v / 0.85 + w * w / 1.25) * (1.0 + 0.025 * lumps) - nose;
       const double skin = Logistic((0.9 - rhoSkin) / 0.012);

@@ -9,11 +9,10 @@
  * | phantom | field s(x) | surfaces |
  * |---|---|---|
  * | SPHERE | 1000 (1 - abs(x)^2 / R^2) | sphere of radius R sqrt(1 - c / 1000) |
- * | SKIN_AND_BONE | air 0, tissue 1000, a skull shell 2000 with eye sockets, lumpy, head-shaped | skin 500, bone 1500 |
- * | TRILINEAR | x y / R + z (exactly reproduced by trilinear interpolation) | saddle |
- * | PLANE | -z | plane z = -c |
- * | CORNER | max(-x, -z) (solid where x <= 0 or z <= 0) | concave edge along y |
- * | UNIFORM | 1 | none (attenuation tests) |
+ * | SKIN_AND_BONE | air 0, tissue 1000, a skull shell 2000 with eye sockets, lumpy, head-shaped |
+ * skin 500, bone 1500 | | TRILINEAR | x y / R + z (exactly reproduced by trilinear interpolation) |
+ * saddle | | PLANE | -z | plane z = -c | | CORNER | max(-x, -z) (solid where x <= 0 or z <= 0) |
+ * concave edge along y | | UNIFORM | 1 | none (attenuation tests) |
  */
 #ifndef vtkMCVolumePhantomSource_h
 #define vtkMCVolumePhantomSource_h

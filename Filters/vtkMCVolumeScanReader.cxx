@@ -42,8 +42,10 @@ bool vtkMCVolumeScanReader::Read()
     this->ErrorMessage = "cannot open volume file '" + path + "'";
     return false;
   }
-  std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::string ext =
+    path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
+  std::transform(
+    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   vtkSmartPointer<vtkAlgorithm> reader;
   if ((ext == ".mhd" || ext == ".mha") && !this->CheckMetaImageHeader(path))
   {
@@ -103,16 +105,20 @@ bool vtkMCVolumeScanReader::CheckMetaImageHeader(const std::string& path)
     {
       continue;
     }
-    auto trim = [](std::string s) {
+    auto trim = [](const std::string& s)
+    {
       const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
       return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
     };
     const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
     if (key == "ElementType" &&
-      std::none_of(std::begin(supported), std::end(supported), [&](const char* t) { return value == t; }))
+      std::none_of(
+        std::begin(supported), std::end(supported), [&](const char* t) { return value == t; }))
     {
-      this->ErrorMessage = "cannot read volume '" + path + "': unsupported scalar type " + value +
-        " (uint8, int8, uint16, int16, int32, float or double)";
+      std::ostringstream message;
+      message << "cannot read volume '" << path << "': unsupported scalar type " << value
+              << " (uint8, int8, uint16, int16, int32, float or double)";
+      this->ErrorMessage = message.str();
       return false;
     }
     if (key == "ElementSpacing" || key == "ElementSize")
@@ -123,8 +129,11 @@ bool vtkMCVolumeScanReader::CheckMetaImageHeader(const std::string& path)
       {
         if (!(s > 0.0))
         {
-          this->ErrorMessage = "cannot read volume '" + path + "': the volume's spacing must be "
-            "positive and finite (" + key + " = " + value + ")";
+          std::ostringstream message;
+          message << "cannot read volume '" << path
+                  << "': the volume's spacing must be positive and finite (" << key << " = "
+                  << value << ")";
+          this->ErrorMessage = message.str();
           return false;
         }
       }

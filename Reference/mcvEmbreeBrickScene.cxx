@@ -156,7 +156,8 @@ EmbreeBrickScene::EmbreeBrickScene()
 
 EmbreeBrickScene::~EmbreeBrickScene() = default;
 
-bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& isovalues, std::string& why)
+bool EmbreeBrickScene::Build(
+  const ReferenceVolume& volume, const Isovalues& isovalues, std::string& why)
 {
   Internals& s = *this->Impl;
   if (!s.Device)
@@ -166,7 +167,8 @@ bool EmbreeBrickScene::Build(const ReferenceVolume& volume, const Isovalues& iso
     s.Device = rtcNewDevice(nullptr);
     if (!s.Device)
     {
-      why = "Embree could not create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")";
+      why = "Embree could not create a device (error " +
+        std::to_string(rtcGetDeviceError(nullptr)) + ")";
       return false;
     }
   }
@@ -256,7 +258,8 @@ void FillRay(RTCRay& ray, const Ray& r, double tNear, double tFar)
 }
 } // namespace
 
-bool EmbreeBrickScene::Intersect(const Ray& ray, double tNear, double tFar, Crossing& crossing) const
+bool EmbreeBrickScene::Intersect(
+  const Ray& ray, double tNear, double tFar, Crossing& crossing) const
 {
   if (this->Impl->Bricks.empty())
   {

@@ -278,8 +278,8 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
       {
         if (!cubicReady)
         {
-          f = CellCubic(c, ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]),
-            ray.Direction);
+          f = CellCubic(
+            c, ray.Origin + t * ray.Direction - dvec3(cell[0], cell[1], cell[2]), ray.Direction);
           cubicReady = true;
         }
         const double scale = std::max({ std::abs(cmin), std::abs(cmax), std::abs(iso) });
@@ -302,8 +302,8 @@ bool ReferenceVolume::FirstCrossingInCells(const Ray& ray, double t0, double t1,
   return false;
 }
 
-bool ReferenceVolume::FirstCrossing(const Ray& ray, double t0, double t1,
-  const Isovalues& isovalues, Crossing& crossing) const
+bool ReferenceVolume::FirstCrossing(
+  const Ray& ray, double t0, double t1, const Isovalues& isovalues, Crossing& crossing) const
 {
   double b0, b1;
   if (!this->ClipToBox(ray, b0, b1))
@@ -323,14 +323,9 @@ void ReferenceVolume::SetExtinction(vtkMCVolumeRenderSettings* settings)
     this->SetConstantExtinction(settings->Extinction(0.0));
     return;
   }
-  // sigma(s) tabulated over the data range: fine enough for 16-bit data, and the table makes
-  // the transfer function's lookups thread-safe and cheap.
-  std::vector<double> table(16385);
-  for (size_t i = 0; i < table.size(); ++i)
-  {
-    table[i] = settings->Extinction(this->Range[0] + (this->Range[1] - this->Range[0]) * i / (table.size() - 1.0));
-  }
-  this->SetExtinctionTable(table, this->Range[0], this->Range[1]);
+  // The shared table, as the GPU reads it.
+  const mcv::ExtinctionTable table = mcv::TabulateExtinction(settings, this->Range);
+  this->SetExtinctionTable(table.Sigma, this->Range[0], this->Range[1]);
 }
 
 void ReferenceVolume::SetConstantExtinction(double sigma)
@@ -350,8 +345,8 @@ void ReferenceVolume::SetExtinctionTable(
 
 double ReferenceVolume::Extinction(double s) const
 {
-  const double x = std::clamp((s - this->SigmaMin) * this->SigmaScale, 0.0,
-    static_cast<double>(this->SigmaTable.size() - 1));
+  const double x = std::clamp(
+    (s - this->SigmaMin) * this->SigmaScale, 0.0, static_cast<double>(this->SigmaTable.size() - 1));
   const size_t i = std::min(static_cast<size_t>(x), this->SigmaTable.size() - 2);
   const double f = x - i;
   return (1.0 - f) * this->SigmaTable[i] + f * this->SigmaTable[i + 1];

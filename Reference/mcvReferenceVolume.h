@@ -49,7 +49,6 @@ struct Crossing
 class ReferenceVolume : public mcv::VolumeGrid
 {
 public:
-
   const int* Dimensions() const { return this->Dims; }
   const double* DataRange() const { return this->Range; }
   double MinimumSpacing() const { return this->MinSpacing; }
@@ -80,8 +79,8 @@ public:
     const Isovalues& isovalues, Crossing& crossing) const;
 
   // The same over the whole volume: plain marching through every cell (no acceleration).
-  bool FirstCrossing(const Ray& ray, double t0, double t1, const Isovalues& isovalues,
-    Crossing& crossing) const;
+  bool FirstCrossing(
+    const Ray& ray, double t0, double t1, const Isovalues& isovalues, Crossing& crossing) const;
 
   // Optical depth integral of sigma(s(x(t))) dt over [t0, t1] clipped to the box: exact for a
   // constant sigma; otherwise 3-point Gauss-Legendre on every cell segment (cut into pieces of at

@@ -47,8 +47,6 @@ namespace
 using mcvref::dvec3;
 using Clock = std::chrono::steady_clock;
 
-
-
 mcv::vec3 ToFloat(const dvec3& v)
 {
   return mcv::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
@@ -100,7 +98,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   tbb::task_arena* Arena = nullptr;
 
   // One method per pass (DESIGN 2.4), each looping over the pixels in parallel.
-  template <typename Body>
+  template<typename Body>
   void ForPixels(const char* pass, double progressBase, double progressSpan, Body&& body);
   bool RenderFirstHit(vtkCamera* camera, std::string& why);
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
@@ -108,6 +106,10 @@ struct vtkMCVolumeReferenceRenderer::Internals
   void RenderBeauty(int iteration, double progressBase, double progressSpan);
   void RenderAmbientOcclusion(int iteration, double progressBase, double progressSpan);
   void RenderSubsurface(int iteration, double progressBase, double progressSpan);
+  dvec3 SubsurfaceSample(int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const;
+  dvec3 SecondHitLight(
+    int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
+  dvec3 ExitThroughput(const dvec3& x, const mcv::vec3& out, dvec3 throughput) const;
   dvec3 Radiance(const mcv::vec3& direction) const;
   // Each pass writes its own layers of the output (the layer table's rows of its step).
   void WriteFirstHitLayers(const mcv::LayerImage& out) const;
@@ -148,19 +150,21 @@ struct vtkMCVolumeReferenceRenderer::Internals
   {
     const auto key = static_cast<unsigned>(pixel);
     const unsigned seed = this->Snap.Seed;
-    return this->DirectionTable ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)]
-                                : mcv::mcvRandomDirection(key, sample, dim, seed);
+    return this->DirectionTable
+      ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)]
+      : mcv::mcvRandomDirection(key, sample, dim, seed);
   }
   // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
   mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
   {
     const mcvref::Ray r = this->Volume.WorldToIndexRay(world, dvec3(0.0));
     const dvec3 g = this->Volume.WorldGradient(r.Origin);
-    return mcv::mcvShadingNormal(ToFloat(g), towards, static_cast<float>(this->Snap.MinGradient), signedGradient);
+    return mcv::mcvShadingNormal(
+      ToFloat(g), towards, static_cast<float>(this->Snap.MinGradient), signedGradient);
   }
 };
 
-template <typename Body>
+template<typename Body>
 void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
   const char* pass, double progressBase, double progressSpan, Body&& body)
 {
@@ -172,15 +176,18 @@ void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
   for (int y0 = 0; y0 < H; y0 += chunkRows)
   {
     const int y1 = std::min(H, y0 + chunkRows);
-    this->Arena->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(y0 * W, y1 * W, 64),
-        [&](const tbb::blocked_range<int>& r) {
-          for (int p = r.begin(); p != r.end(); ++p)
+    this->Arena->execute(
+      [&]
+      {
+        tbb::parallel_for(tbb::blocked_range<int>(y0 * W, y1 * W, 64),
+          [&](const tbb::blocked_range<int>& r)
           {
-            body(p);
-          }
-        });
-    });
+            for (int p = r.begin(); p != r.end(); ++p)
+            {
+              body(p);
+            }
+          });
+      });
     this->Self->UpdateProgress(progressBase + progressSpan * y1 / H);
   }
   this->Statistics->AddPassTime(pass, std::chrono::duration<double>(Clock::now() - start).count());
@@ -207,111 +214,122 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   const bool parallel = frame.Parallel;
   const double aspect = static_cast<double>(W) / H;
   const double halfHeight = frame.HalfHeight;
-  this->ForPixels("first-hit", 0.0, 0.1, [&](int p) {
-    const mcv::vec2 plane = mcv::mcvImagePlanePoint(mcv::vec2(p % W + 0.5f, p / W + 0.5f),
-      mcv::vec2(W, H), static_cast<float>(halfHeight), static_cast<float>(aspect));
-    const double sx = plane.x, sy = plane.y;
-    dvec3 origin = eye, dir = forward;
-    if (parallel)
+  this->ForPixels("first-hit", 0.0, 0.1,
+    [&](int p)
     {
-      origin = eye + sx * right + sy * trueUp;
-    }
-    else
-    {
-      dir = glm::normalize(forward + sx * right + sy * trueUp);
-    }
-    PixelHit& hit = this->Hits[p];
-    hit.RayDirection = dir;
-    const mcvref::Ray ray = this->Volume.WorldToIndexRay(origin, dir);
-    double b0, b1;
-    if (!this->Volume.ClipToBox(ray, b0, b1) || b1 < 0.0)
-    {
-      return;
-    }
-    mcvref::Crossing c;
-    bool found = false;
-    if (b0 > 0.0)
-    {
-      // Entering the box from the empty exterior inside a surface: a cap.
-      const double s = this->Volume.Sample(ray.Origin + b0 * ray.Direction);
-      c.Surface = mcv::mcvEntryCap(static_cast<float>(s), this->IsovalueVector, this->Isovalues.Count);
-      c.T = b0;
-      found = c.Surface >= 0;
-    }
-    if (!found)
-    {
-      found = this->Nearest(ray, std::max(b0, 0.0), b1, c);
-    }
-    if (!found)
-    {
-      return;
-    }
-    hit.Hit = true;
-    hit.Surface = c.Surface;
-    hit.Position = origin + c.T * dir;
-    hit.Depth = c.T * glm::dot(dir, forward);
-    hit.View = ToFloat(-dir);
-    hit.Normal = this->NormalAt(hit.Position, hit.View, hit.Gradient);
-  });
+      const int x = p % W, y = p / W;
+      const mcv::vec2 plane = mcv::mcvImagePlanePoint(
+        mcv::vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), mcv::vec2(W, H),
+        static_cast<float>(halfHeight), static_cast<float>(aspect));
+      const double sx = plane.x, sy = plane.y;
+      dvec3 origin = eye, dir = forward;
+      if (parallel)
+      {
+        origin = eye + sx * right + sy * trueUp;
+      }
+      else
+      {
+        dir = glm::normalize(forward + sx * right + sy * trueUp);
+      }
+      PixelHit& hit = this->Hits[p];
+      hit.RayDirection = dir;
+      const mcvref::Ray ray = this->Volume.WorldToIndexRay(origin, dir);
+      double b0, b1;
+      if (!this->Volume.ClipToBox(ray, b0, b1) || b1 < 0.0)
+      {
+        return;
+      }
+      mcvref::Crossing c;
+      bool found = false;
+      if (b0 > 0.0)
+      {
+        // Entering the box from the empty exterior inside a surface: a cap.
+        const double s = this->Volume.Sample(ray.Origin + b0 * ray.Direction);
+        c.Surface =
+          mcv::mcvEntryCap(static_cast<float>(s), this->IsovalueVector, this->Isovalues.Count);
+        c.T = b0;
+        found = c.Surface >= 0;
+      }
+      if (!found)
+      {
+        found = this->Nearest(ray, std::max(b0, 0.0), b1, c);
+      }
+      if (!found)
+      {
+        return;
+      }
+      hit.Hit = true;
+      hit.Surface = c.Surface;
+      hit.Position = origin + c.T * dir;
+      hit.Depth = c.T * glm::dot(dir, forward);
+      hit.View = ToFloat(-dir);
+      hit.Normal = this->NormalAt(hit.Position, hit.View, hit.Gradient);
+    });
   return true;
 }
 
 // Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
 void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, double span)
 {
-  this->ForPixels("beauty", base, span, [&](int p) {
-    const PixelHit& hit = this->Hits[p];
-    if (!hit.Hit)
+  this->ForPixels("beauty", base, span,
+    [&](int p)
     {
-      return;
-    }
-    const mcv::Material& m = this->MaterialOf(hit.Surface);
-    const float s = mcv::mcvGradientScaledExponent(m.S, hit.Gradient, m.GradientScale);
-    // One iteration of a lobe's samples: the specular lobe when `specular`, else the diffuse one.
-    auto lobe = [&](bool specular, int samples, Accumulator& moments) {
-      for (int j = 0; j < samples; ++j)
+      const PixelHit& hit = this->Hits[p];
+      if (!hit.Hit)
       {
-        const unsigned index = static_cast<unsigned>(it * samples + j);
-        mcv::vec3 dir;
-        const mcv::vec3 w = specular
-          ? mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
-              this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir)
-          : mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE), this->Snap.Estimator, dir);
-        moments.Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+        return;
       }
-    };
-    if (this->Runs(mcv::Step::BeautyDiffuse))
-    {
-      lobe(false, this->Snap.DiffuseSamples, this->Diffuse[p]);
-    }
-    if (this->Runs(mcv::Step::BeautySpecular))
-    {
-      lobe(true, this->Snap.SpecularSamples, this->Specular[p]);
-    }
-  });
+      const mcv::Material& m = this->MaterialOf(hit.Surface);
+      const float s = mcv::mcvGradientScaledExponent(m.S, hit.Gradient, m.GradientScale);
+      // One iteration of a lobe's samples: the specular lobe when `specular`, else the diffuse one.
+      auto lobe = [&](bool specular, int samples, Accumulator& moments)
+      {
+        for (int j = 0; j < samples; ++j)
+        {
+          const unsigned index = static_cast<unsigned>(it * samples + j);
+          mcv::vec3 dir;
+          const mcv::vec3 w = specular
+            ? mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
+                this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir)
+            : mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE),
+                this->Snap.Estimator, dir);
+          moments.Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+        }
+      };
+      if (this->Runs(mcv::Step::BeautyDiffuse))
+      {
+        lobe(false, this->Snap.DiffuseSamples, this->Diffuse[p]);
+      }
+      if (this->Runs(mcv::Step::BeautySpecular))
+      {
+        lobe(true, this->Snap.SpecularSamples, this->Specular[p]);
+      }
+    });
 }
 
 // Ambient occlusion: uniform hemisphere rays that cross no surface within the radius.
-void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, double base, double span)
+void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
+  int it, double base, double span)
 {
-  this->ForPixels("ao", base, span, [&](int p) {
-    const PixelHit& hit = this->Hits[p];
-    if (!hit.Hit)
+  this->ForPixels("ao", base, span,
+    [&](int p)
     {
-      return;
-    }
-    for (int j = 0; j < this->Snap.AORays; ++j)
-    {
-      const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
-      const mcv::vec3 dir = mcv::mcvFlipToHemisphere(
-        this->Direction(p, index, MCV_DIM_AO),
-        hit.Normal);
-      const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
-      const bool open = !this->Occluded(ray, this->Snap.RayOffset, this->Snap.AORadius);
-      this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
-      this->Bent[p].Add(open ? ToDouble(dir) : dvec3(0.0));
-    }
-  });
+      const PixelHit& hit = this->Hits[p];
+      if (!hit.Hit)
+      {
+        return;
+      }
+      for (int j = 0; j < this->Snap.AORays; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
+        const mcv::vec3 dir =
+          mcv::mcvFlipToHemisphere(this->Direction(p, index, MCV_DIM_AO), hit.Normal);
+        const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+        const bool open = !this->Occluded(ray, this->Snap.RayOffset, this->Snap.AORadius);
+        this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
+        this->Bent[p].Add(open ? ToDouble(dir) : dvec3(0.0));
+      }
+    });
 }
 
 // Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
@@ -319,104 +337,114 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(int it, dou
 // second hit and light it from the environment directly (fast).
 void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double base, double span)
 {
-  this->ForPixels("sss", base, span, [&](int p) {
-    const PixelHit& hit = this->Hits[p];
-    if (!hit.Hit || !this->MaterialOf(hit.Surface).Transmissive)
+  this->ForPixels("sss", base, span,
+    [&](int p)
     {
-      return;
-    }
-    const mcv::Material& m = this->MaterialOf(hit.Surface);
-    mcv::vec3 axis;
-    if (!mcv::mcvTransmissionAxis(hit.View, hit.Normal, hit.Gradient, m.Ior, axis))
-    {
-      ++this->Reflections;
-    }
-    for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
-    {
-      const unsigned index = static_cast<unsigned>(it * this->Snap.SubsurfacePrimary + j);
-      mcv::vec3 dir;
-      const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->Snap.LobeThreshold,
-        this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Snap.Estimator, dir);
-      dvec3 value(0.0);
-      if (lobe.x + lobe.y + lobe.z > 0.0f)
+      const PixelHit& hit = this->Hits[p];
+      if (!hit.Hit || !this->MaterialOf(hit.Surface).Transmissive)
       {
-        const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
-        mcvref::Crossing second;
-        if (!this->Nearest(ray, this->Snap.RayOffset, std::numeric_limits<double>::infinity(), second))
-        {
-          // Nothing more to scatter from: the light shines straight through.
-          value = ToDouble(lobe) * this->Transmittance(ray, 0.0, std::numeric_limits<double>::infinity()) *
-            this->Radiance(dir);
-        }
-        else
-        {
-          const double t1 = this->Transmittance(ray, 0.0, second.T);
-          const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
-          const mcv::Material& m2 = this->MaterialOf(second.Surface);
-          float g2;
-          const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
-          dvec3 sum(0.0);
-          for (int k = 0; k < this->Snap.SubsurfaceSecondary; ++k)
-          {
-            const unsigned sub = index * static_cast<unsigned>(this->Snap.SubsurfaceSecondary) + static_cast<unsigned>(k);
-            mcv::vec3 out;
-            const mcv::vec3 wd = mcv::mcvSampleDiffuse(n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Snap.Estimator, out);
-            if (this->Snap.FastSubsurface)
-            {
-              sum += ToDouble(wd) * this->Radiance(out);
-              mcv::vec3 spec;
-              const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold,
-                this->Direction(p, sub, MCV_DIM_SSS_SPECULAR),
-                this->Snap.Estimator, spec);
-              if (ws.x + ws.y + ws.z > 0.0f)
-              {
-                sum += ToDouble(ws) * this->Radiance(spec);
-              }
-              continue;
-            }
-            if (wd.x + wd.y + wd.z <= 0.0f)
-            {
-              continue;
-            }
-            // Leave the volume without turning; crossed surfaces filter by their kt.
-            const mcvref::Ray exitRay = this->Volume.WorldToIndexRay(x2, ToDouble(out));
-            dvec3 throughput = ToDouble(wd);
-            double t = 0.0;
-            int crossings = 0;
-            for (;; ++crossings)
-            {
-              mcvref::Crossing c;
-              if (crossings >= MCV_MAX_EXIT_CROSSINGS)
-              {
-                throughput = dvec3(0.0);
-                break;
-              }
-              if (!this->Nearest(exitRay, t + this->Snap.RayOffset, std::numeric_limits<double>::infinity(), c))
-              {
-                throughput *= this->Transmittance(exitRay, t, std::numeric_limits<double>::infinity());
-                break;
-              }
-              throughput *= this->Transmittance(exitRay, t, c.T) * ToDouble(this->MaterialOf(c.Surface).Kt);
-              t = c.T;
-              if (throughput.x + throughput.y + throughput.z <= 0.0)
-              {
-                break;
-              }
-            }
-            if (throughput.x + throughput.y + throughput.z > 0.0)
-            {
-              sum += throughput * this->Radiance(out);
-            }
-          }
-          const dvec3 back = this->Snap.FastSubsurface
-            ? ToDouble(mcv::mcvFastSubsurfaceReturn(static_cast<float>(t1), m.Kt))
-            : dvec3(1.0);
-          value = ToDouble(lobe) * t1 * back * sum / static_cast<double>(this->Snap.SubsurfaceSecondary);
-        }
+        return;
       }
-      this->Subsurface[p].Add(value);
+      mcv::vec3 axis;
+      if (!mcv::mcvTransmissionAxis(
+            hit.View, hit.Normal, hit.Gradient, this->MaterialOf(hit.Surface).Ior, axis))
+      {
+        ++this->Reflections;
+      }
+      for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
+      {
+        const unsigned index = static_cast<unsigned>(it * this->Snap.SubsurfacePrimary + j);
+        this->Subsurface[p].Add(this->SubsurfaceSample(p, index, hit, axis));
+      }
+    });
+}
+
+// One transmitted ray of a pixel: through the medium to the next crossing and the light
+// scattered back from there, or straight through to the environment when nothing is crossed.
+dvec3 vtkMCVolumeReferenceRenderer::Internals::SubsurfaceSample(
+  int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const
+{
+  const mcv::Material& m = this->MaterialOf(hit.Surface);
+  mcv::vec3 dir;
+  const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->Snap.LobeThreshold,
+    this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Snap.Estimator, dir);
+  if (lobe.x + lobe.y + lobe.z <= 0.0f)
+  {
+    return dvec3(0.0);
+  }
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
+  mcvref::Crossing second;
+  if (!this->Nearest(ray, this->Snap.RayOffset, kFar, second))
+  {
+    return ToDouble(lobe) * this->Transmittance(ray, 0.0, kFar) * this->Radiance(dir);
+  }
+  const double t1 = this->Transmittance(ray, 0.0, second.T);
+  const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
+  const dvec3 back = this->Snap.FastSubsurface
+    ? ToDouble(mcv::mcvFastSubsurfaceReturn(static_cast<float>(t1), m.Kt))
+    : dvec3(1.0);
+  return ToDouble(lobe) * t1 * back * this->SecondHitLight(p, index, x2, dir, second.Surface);
+}
+
+// The mean light of the secondary samples at the second crossing x2 reached along dir: a
+// diffuse bounce that leaves the volume (accurate), or the diffuse and specular lobes lit
+// directly (fast).
+dvec3 vtkMCVolumeReferenceRenderer::Internals::SecondHitLight(
+  int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const
+{
+  const mcv::Material& m2 = this->MaterialOf(surface);
+  float g2;
+  const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
+  const int secondary = this->Snap.SubsurfaceSecondary;
+  dvec3 sum(0.0);
+  for (int k = 0; k < secondary; ++k)
+  {
+    const unsigned sub = index * static_cast<unsigned>(secondary) + static_cast<unsigned>(k);
+    mcv::vec3 out;
+    const mcv::vec3 wd = mcv::mcvSampleDiffuse(
+      n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Snap.Estimator, out);
+    if (this->Snap.FastSubsurface)
+    {
+      sum += ToDouble(wd) * this->Radiance(out);
+      mcv::vec3 spec;
+      const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold,
+        this->Direction(p, sub, MCV_DIM_SSS_SPECULAR), this->Snap.Estimator, spec);
+      sum += ws.x + ws.y + ws.z > 0.0f ? ToDouble(ws) * this->Radiance(spec) : dvec3(0.0);
     }
-  });
+    else if (wd.x + wd.y + wd.z > 0.0f)
+    {
+      const dvec3 throughput = this->ExitThroughput(x2, out, ToDouble(wd));
+      sum += throughput.x + throughput.y + throughput.z > 0.0 ? throughput * this->Radiance(out)
+                                                              : dvec3(0.0);
+    }
+  }
+  return sum / static_cast<double>(secondary);
+}
+
+// Leaves the volume from x along out without turning: the medium attenuates, and each surface
+// crossed filters by its kt; a path of more than MCV_MAX_EXIT_CROSSINGS crossings is absorbed.
+dvec3 vtkMCVolumeReferenceRenderer::Internals::ExitThroughput(
+  const dvec3& x, const mcv::vec3& out, dvec3 throughput) const
+{
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  const mcvref::Ray exitRay = this->Volume.WorldToIndexRay(x, ToDouble(out));
+  double t = 0.0;
+  for (int crossings = 0; crossings < MCV_MAX_EXIT_CROSSINGS; ++crossings)
+  {
+    mcvref::Crossing c;
+    if (!this->Nearest(exitRay, t + this->Snap.RayOffset, kFar, c))
+    {
+      return throughput * this->Transmittance(exitRay, t, kFar);
+    }
+    throughput *= this->Transmittance(exitRay, t, c.T) * ToDouble(this->MaterialOf(c.Surface).Kt);
+    t = c.T;
+    if (throughput.x + throughput.y + throughput.z <= 0.0)
+    {
+      return dvec3(0.0);
+    }
+  }
+  return dvec3(0.0);
 }
 
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
@@ -539,7 +567,8 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   // ---- validate everything before any work -------------------------------------------------
   std::string why;
   mcv::CameraFrame frame;
-  if (!mcv::CheckScene(this->Scene, nullptr, why) || !mcv::MakeCameraFrame(this->Scene->GetCamera(), frame, why))
+  if (!mcv::CheckScene(this->Scene, nullptr, why) ||
+    !mcv::MakeCameraFrame(this->Scene->GetCamera(), frame, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -630,13 +659,14 @@ const char* vtkMCVolumeReferenceRenderer::ExplainPlan()
   return this->PlanDescription.c_str();
 }
 
-vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRenderer::Internals::Compose(
-  int p) const
+vtkMCVolumeReferenceRenderer::Internals::ComposedPixel
+vtkMCVolumeReferenceRenderer::Internals::Compose(int p) const
 {
   ComposedPixel c;
   const PixelHit& hit = this->Hits[p];
   const mcv::Material& m = this->MaterialOf(hit.Surface);
-  c.Fresnel = mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
+  c.Fresnel =
+    mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
   if (this->Runs(mcv::Step::BeautyDiffuse))
   {
     c.Beauty += this->Diffuse[p].Mean;
@@ -657,7 +687,8 @@ vtkMCVolumeReferenceRenderer::Internals::ComposedPixel vtkMCVolumeReferenceRende
     c.Subsurface = this->Subsurface[p].Mean;
     c.SubsurfaceVariance = this->Subsurface[p].VarianceOfMean();
   }
-  const float w = mcv::mcvCompositeWeight(m.Transmissive, this->Snap.OpacityWeight, m.Opacity, c.Fresnel);
+  const float w =
+    mcv::mcvCompositeWeight(m.Transmissive, this->Snap.OpacityWeight, m.Opacity, c.Fresnel);
   const float ao = static_cast<float>(c.Occlusion);
   c.Value = mcv::mcvComposite(ToFloat(c.Beauty), ao, ToFloat(c.Subsurface), w);
   c.Variance = ToDouble(mcv::mcvCompositeVariance(ToFloat(c.Beauty), ToFloat(c.BeautyVariance), ao,
@@ -719,7 +750,8 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteBeautyLayers(const mcv::Layer
   }
 }
 
-void vtkMCVolumeReferenceRenderer::Internals::WriteAmbientOcclusionLayers(const mcv::LayerImage& out) const
+void vtkMCVolumeReferenceRenderer::Internals::WriteAmbientOcclusionLayers(
+  const mcv::LayerImage& out) const
 {
   if (!this->Runs(mcv::Step::AmbientOcclusion))
   {
@@ -732,17 +764,21 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteAmbientOcclusionLayers(const 
       continue;
     }
     out[mcv::Layer::AmbientOcclusion]->SetValue(p, static_cast<float>(this->Occlusion[p].Mean.x));
-    out.VarianceOf(mcv::Layer::AmbientOcclusion)->SetValue(p, static_cast<float>(this->Occlusion[p].VarianceOfMean().x));
+    out.VarianceOf(mcv::Layer::AmbientOcclusion)
+      ->SetValue(p, static_cast<float>(this->Occlusion[p].VarianceOfMean().x));
     // The bent normal is the normalised mean; its variance, to first order, the mean's over its
     // squared length.
     const Accumulator& bent = this->Bent[p];
     const double len = glm::length(bent.Mean);
-    Put(out[mcv::Layer::BentNormal], p, len > 0.0 ? bent.Mean / len : ToDouble(this->Hits[p].Normal));
-    Put(out.VarianceOf(mcv::Layer::BentNormal), p, len > 0.0 ? bent.VarianceOfMean() / (len * len) : dvec3(0.0));
+    Put(
+      out[mcv::Layer::BentNormal], p, len > 0.0 ? bent.Mean / len : ToDouble(this->Hits[p].Normal));
+    Put(out.VarianceOf(mcv::Layer::BentNormal), p,
+      len > 0.0 ? bent.VarianceOfMean() / (len * len) : dvec3(0.0));
   }
 }
 
-void vtkMCVolumeReferenceRenderer::Internals::WriteSubsurfaceLayers(const mcv::LayerImage& out) const
+void vtkMCVolumeReferenceRenderer::Internals::WriteSubsurfaceLayers(
+  const mcv::LayerImage& out) const
 {
   if (this->Runs(mcv::Step::Subsurface))
   {
@@ -759,7 +795,8 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::La
     const PixelHit& hit = this->Hits[p];
     if (!hit.Hit)
     {
-      const dvec3 background = this->Snap.ShowBackground ? this->Radiance(ToFloat(hit.RayDirection)) : dvec3(0.0);
+      const dvec3 background =
+        this->Snap.ShowBackground ? this->Radiance(ToFloat(hit.RayDirection)) : dvec3(0.0);
       const float rgba[4] = { static_cast<float>(background.x), static_cast<float>(background.y),
         static_cast<float>(background.z), this->Snap.ShowBackground ? 1.0f : 0.0f };
       out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
@@ -787,7 +824,8 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
   I.WriteAmbientOcclusionLayers(out);
   I.WriteSubsurfaceLayers(out);
   I.WriteCompositeLayers(out);
-  this->Statistics->AddPassTime("composite", std::chrono::duration<double>(Clock::now() - start).count());
+  this->Statistics->AddPassTime(
+    "composite", std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)
@@ -795,10 +833,13 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   Internals& I = *this->Impl;
   vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
   const double budget = settings->GetTimeBudget();
-  const int planned = budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
+  const int planned =
+    budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
   const auto start = Clock::now();
-  auto elapsed = [&] { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
-  auto iterate = [&](int it) {
+  auto elapsed = [&]
+  { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto iterate = [&](int it)
+  {
     // Progress runs by iteration when their number is known, by time under a budget.
     const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
     const double span = planned > 0 ? 0.85 / planned : 0.0;
@@ -820,12 +861,14 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
       this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed() / budget));
     }
   };
-  auto estimate = [&] {
+  auto estimate = [&]
+  {
     this->WriteLayers(output);
     return mcv::EstimatedRMSError(output, mcv::Name(mcv::Layer::Composite));
   };
   std::string reason;
-  mcv::RunProgressive(settings, 0, I.Snap.Plan.Runs.AnyMonteCarlo(), iterate, estimate, elapsed, reason);
+  mcv::RunProgressive(
+    settings, 0, I.Snap.Plan.Runs.AnyMonteCarlo(), iterate, estimate, elapsed, reason);
   this->Statistics->SetStopReason(reason);
 }
 
@@ -859,7 +902,8 @@ int vtkMCVolumeReferenceRenderer::RequestData(
     vtkErrorMacro(<< why);
     return 0;
   }
-  auto resetIf = [&](bool on, std::vector<Accumulator>& acc) { acc.assign(on ? pixels : 0, Accumulator()); };
+  auto resetIf = [&](bool on, std::vector<Accumulator>& acc)
+  { acc.assign(on ? pixels : 0, Accumulator()); };
   resetIf(I.Runs(mcv::Step::BeautyDiffuse), I.Diffuse);
   resetIf(I.Runs(mcv::Step::BeautySpecular), I.Specular);
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Occlusion);
@@ -870,7 +914,8 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->SetTotalInternalReflectionCount(I.Reflections);
   this->WriteLayers(output);
   this->Statistics->MeasureLayers(output);
-  this->Statistics->SetRenderTime(std::chrono::duration<double>(Clock::now() - renderStart).count());
+  this->Statistics->SetRenderTime(
+    std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->UpdateProgress(1.0);
   return 1;
 }

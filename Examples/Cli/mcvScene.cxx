@@ -42,8 +42,8 @@ std::string Join(const std::string& path, const std::string& key)
   return path.empty() ? key : path + "." + key;
 }
 
-void Number(const json& j, const std::string& path, const std::string& key, double lo, double hi,
-  double& out)
+void Number(
+  const json& j, const std::string& path, const std::string& key, double lo, double hi, double& out)
 {
   if (!j.contains(key))
   {
@@ -57,13 +57,15 @@ void Number(const json& j, const std::string& path, const std::string& key, doub
   const double x = v.get<double>();
   if (!(x >= lo && x <= hi))
   {
-    Fail(Join(path, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-        "], got " + std::to_string(x));
+    Fail(Join(path, key),
+      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+        std::to_string(x));
   }
   out = x;
 }
 
-void Integer(const json& j, const std::string& path, const std::string& key, int lo, int hi, int& out)
+void Integer(
+  const json& j, const std::string& path, const std::string& key, int lo, int hi, int& out)
 {
   if (!j.contains(key))
   {
@@ -76,8 +78,9 @@ void Integer(const json& j, const std::string& path, const std::string& key, int
   const long long x = j[key].get<long long>();
   if (x < lo || x > hi)
   {
-    Fail(Join(path, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-        "], got " + std::to_string(x));
+    Fail(Join(path, key),
+      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+        std::to_string(x));
   }
   out = static_cast<int>(x);
 }
@@ -139,7 +142,8 @@ void Vector(const json& j, const std::string& path, const std::string& key, doub
   given = true;
 }
 
-void Vector(const json& j, const std::string& path, const std::string& key, double lo, double hi, Vec3& out)
+void Vector(
+  const json& j, const std::string& path, const std::string& key, double lo, double hi, Vec3& out)
 {
   bool given = false;
   Vector(j, path, key, lo, hi, out, given);
@@ -166,8 +170,8 @@ void ParseVolume(const json& j, Scene& scene)
     Fail("volume", "give either 'path' or 'phantom', not both");
   }
   Text(j, "volume", "path", {}, scene.VolumePath);
-  Text(j, "volume", "phantom",
-    { "sphere", "skin-and-bone", "trilinear", "plane", "corner" }, scene.Phantom);
+  Text(j, "volume", "phantom", { "sphere", "skin-and-bone", "trilinear", "plane", "corner" },
+    scene.Phantom);
   if (j.contains("dimensions"))
   {
     const json& d = j["dimensions"];
@@ -197,13 +201,15 @@ void ParseSurfaces(const json& j, Scene& scene)
   for (size_t i = 0; i < j.size(); ++i)
   {
     const std::string path = "isosurfaces[" + std::to_string(i) + "]";
-    Keys(j[i], path, { "value", "kd", "ks", "kt", "s", "q", "ior", "f0", "opacity", "s_gradient_scale" });
+    Keys(j[i], path,
+      { "value", "kd", "ks", "kt", "s", "q", "ior", "f0", "opacity", "s_gradient_scale" });
     if (!j[i].contains("value"))
     {
       Fail(path + ".value", "is required");
     }
     SurfaceSpec s;
-    Number(j[i], path, "value", -std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), s.Value);
+    Number(j[i], path, "value", -std::numeric_limits<double>::max(),
+      std::numeric_limits<double>::max(), s.Value);
     Vector(j[i], path, "kd", 0.0, 1e3, s.Kd);
     Vector(j[i], path, "ks", 0.0, 1e3, s.Ks);
     Vector(j[i], path, "kt", 0.0, 1e3, s.Kt);
@@ -348,14 +354,17 @@ void ParsePasses(const json& j, Scene& scene)
   if (j.contains("composite"))
   {
     Keys(j["composite"], "passes.composite", { "weight", "background" });
-    Text(j["composite"], "passes.composite", "weight", { "fresnel", "opacity" }, scene.CompositeWeight);
+    Text(j["composite"], "passes.composite", "weight", { "fresnel", "opacity" },
+      scene.CompositeWeight);
     Boolean(j["composite"], "passes.composite", "background", scene.Background);
   }
 }
 
 void ParseSampling(const json& j, Scene& scene)
 {
-  Keys(j, "sampling", { "estimator", "directions", "lobe_threshold", "step_factor", "bisection", "seed", "iterations" });
+  Keys(j, "sampling",
+    { "estimator", "directions", "lobe_threshold", "step_factor", "bisection", "seed",
+      "iterations" });
   Text(j, "sampling", "estimator", { "paper", "unbiased" }, scene.Estimator);
   Text(j, "sampling", "directions", { "hashed", "table" }, scene.Directions);
   Number(j, "sampling", "lobe_threshold", 0.0, 1.0, scene.LobeThreshold);
@@ -372,8 +381,9 @@ bool ParseScene(const json& document, Scene& scene, std::string& error)
 {
   try
   {
-    Keys(document, "", { "volume", "isosurfaces", "attenuation", "environment", "camera", "image",
-                         "passes", "sampling", "preset" });
+    Keys(document, "",
+      { "volume", "isosurfaces", "attenuation", "environment", "camera", "image", "passes",
+        "sampling", "preset" });
     if (document.contains("volume"))
     {
       ParseVolume(document["volume"], scene);

@@ -26,7 +26,7 @@ struct SurfaceSpec
 struct Scene
 {
   // volume
-  std::string VolumePath;              // a file, or empty for a phantom
+  std::string VolumePath; // a file, or empty for a phantom
   std::string Phantom = "skin-and-bone";
   std::array<int, 3> PhantomDimensions{ 96, 96, 96 };
   Vec3 PhantomSpacing{ 1.0, 1.0, 1.0 };

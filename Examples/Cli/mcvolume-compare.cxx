@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
 namespace
 {
@@ -38,16 +39,23 @@ vtkSmartPointer<vtkImageData> Read(const std::string& path)
 }
 } // namespace
 
-int main(int argc, char** argv)
+namespace
 {
-  CLI::App app{ "mcvolume-compare: compare a layer set with a baseline, within its Monte-Carlo noise" };
+int Run(int argc, char** argv)
+{
+  CLI::App app{
+    "mcvolume-compare: compare a layer set with a baseline, within its Monte-Carlo noise"
+  };
   std::string test, baseline;
   double z = 5.0, outliers = 0.01, tolerance = 1e-4, mismatch = 0.01;
   app.add_option("test", test, "Rendered EXR")->required();
   app.add_option("baseline", baseline, "Baseline EXR")->required();
-  app.add_option("--z", z, "|z| beyond which a Monte-Carlo value is an outlier")->check(CLI::Range(1.0, 100.0));
-  app.add_option("--outliers", outliers, "Largest fraction of outliers per layer")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--tolerance", tolerance, "Relative tolerance of deterministic layers")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--z", z, "|z| beyond which a Monte-Carlo value is an outlier")
+    ->check(CLI::Range(1.0, 100.0));
+  app.add_option("--outliers", outliers, "Largest fraction of outliers per layer")
+    ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--tolerance", tolerance, "Relative tolerance of deterministic layers")
+    ->check(CLI::Range(0.0, 1.0));
   app.add_option("--mismatch", mismatch, "Largest fraction of mismatching deterministic values")
     ->check(CLI::Range(0.0, 1.0));
   try
@@ -71,7 +79,27 @@ int main(int argc, char** argv)
   compare->SetAbsoluteTolerance(tolerance);
   compare->SetMismatchFraction(mismatch);
   const bool same = compare->Compare();
-  std::cout << compare->GetReport() << (same ? "PASS" : "FAIL") << ": " << test << " against " << baseline
-            << "\n";
+  std::cout << compare->GetReport() << (same ? "PASS" : "FAIL") << ": " << test << " against "
+            << baseline << "\n";
   return same ? 0 : 1;
+}
+} // namespace
+
+// Anything thrown (a memory bomb's bad_alloc, a library's exception) is a message and a non-zero
+// exit, never a crash; outputs are written under temporary names, so none is left half-written.
+int main(int argc, char** argv)
+{
+  try
+  {
+    return Run(argc, argv);
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "mcvolume-compare: error: out of memory\n";
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "mcvolume-compare: error: " << e.what() << "\n";
+  }
+  return 1;
 }

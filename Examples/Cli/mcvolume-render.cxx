@@ -46,6 +46,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <new>
 #include <map>
 #include <unistd.h>
 
@@ -64,7 +65,8 @@ int Fail(int code, const std::string& message)
 bool Writable(const std::string& path, std::string& why)
 {
   const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string dir =
+    slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   if (::access(dir.c_str(), W_OK) != 0)
   {
     why = "cannot write '" + path + "': folder '" + dir + "' does not exist or is not writable";
@@ -82,19 +84,21 @@ struct ErrorCatcher
   void Watch(vtkObject* object)
   {
     this->Callback->SetClientData(&this->Message);
-    this->Callback->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      auto* m = static_cast<std::string*>(client);
-      if (m->empty() && call)
+    this->Callback->SetCallback(
+      [](vtkObject*, unsigned long, void* client, void* call)
       {
-        std::string text = static_cast<const char*>(call);
-        const size_t colon = text.rfind("): ");
-        *m = colon == std::string::npos ? text : text.substr(colon + 3);
-        while (!m->empty() && m->back() == '\n')
+        auto* m = static_cast<std::string*>(client);
+        if (m->empty() && call)
         {
-          m->pop_back();
+          std::string text = static_cast<const char*>(call);
+          const size_t colon = text.rfind("): ");
+          *m = colon == std::string::npos ? text : text.substr(colon + 3);
+          while (!m->empty() && m->back() == '\n')
+          {
+            m->pop_back();
+          }
         }
-      }
-    });
+      });
     object->AddObserver(vtkCommand::ErrorEvent, this->Callback);
   }
   void Ignore(vtkObject* object) { object->AddObserver(vtkCommand::ErrorEvent, this->Silence); }
@@ -165,7 +169,7 @@ vtkSmartPointer<vtkRenderWindow> OpenGPUWindow(int width, int height, std::strin
 }
 
 // Writes through a temporary name so that a failure leaves no partial file.
-template <typename WriteFn>
+template<typename WriteFn>
 bool WriteAtomically(const std::string& path, WriteFn write, std::string& why)
 {
   const std::string temporary = path + ".partial-" + std::to_string(::getpid());
@@ -190,8 +194,10 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
   rgba->SetNumberOfComponents(4);
   rgba->SetNumberOfTuples(composite->GetNumberOfTuples());
   // Linear radiance times the exposure, clamped, then the sRGB transfer curve.
-  auto encode = [&](float linear) {
-    return static_cast<unsigned char>(std::lround(255.0f * mcv::mcvEncodeSRGB(linear * static_cast<float>(exposure))));
+  auto encode = [&](float linear)
+  {
+    return static_cast<unsigned char>(
+      std::lround(255.0f * mcv::mcvEncodeSRGB(linear * static_cast<float>(exposure))));
   };
   for (vtkIdType i = 0; i < composite->GetNumberOfTuples(); ++i)
   {
@@ -202,8 +208,10 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
     rgba->SetTypedTuple(i, px);
   }
   image->GetPointData()->SetScalars(rgba);
-  return WriteAtomically(path,
-    [&](const std::string& file) {
+  return WriteAtomically(
+    path,
+    [&](const std::string& file)
+    {
       vtkNew<vtkPNGWriter> writer;
       ErrorCatcher errors;
       errors.Watch(writer);
@@ -233,8 +241,10 @@ int ParseArguments(int argc, char** argv, Options& o)
                 "rendering the paper's layers to one OpenEXR file." };
   app.add_option("--scene", o.ScenePath, "Scene description (JSON; keys in the README)");
   app.add_option("--input", o.Input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
-  app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")->expected(1, 4);
-  app.add_option("--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
+  app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")
+    ->expected(1, 4);
+  app.add_option(
+    "--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
   app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
     ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
   app.add_option("--preset", o.Preset, "preview or final (the paper's Table 1)")
@@ -243,19 +253,24 @@ int ParseArguments(int argc, char** argv, Options& o)
     ->check(CLI::Range(1, 1 << 24));
   app.add_option("--time-budget", o.TimeBudget, "Render until this many seconds are spent")
     ->check(CLI::Range(0.0, 1e9));
-  app.add_option("--target-error", o.TargetError,
-       "Stop once the composite's estimated RMS error (from the variance) reaches this; "
-       "needs --time-budget or --spp as the bound")
+  app
+    .add_option("--target-error", o.TargetError,
+      "Stop once the composite's estimated RMS error (from the variance) reaches this; "
+      "needs --time-budget or --spp as the bound")
     ->check(CLI::Range(0.0, 1e30));
   app.add_option("--size", o.Size, "Image size WxH");
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
-  app.add_option("--estimator", o.Estimator, "paper or unbiased")->check(CLI::IsMember({ "paper", "unbiased" }));
+  app.add_option("--estimator", o.Estimator, "paper or unbiased")
+    ->check(CLI::IsMember({ "paper", "unbiased" }));
   app.add_option("--output", o.Output, "OpenEXR file with every layer");
   app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
   app.add_option("--exposure", o.Exposure, "Exposure of the PNG")->check(CLI::Range(0.0, 1e9));
-  app.add_option("--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
-  app.add_flag("--explain", o.Explain, "Print the render plan (what runs, what is left out, why) and exit");
-  app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 4096));
+  app.add_option(
+    "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
+  app.add_flag(
+    "--explain", o.Explain, "Print the render plan (what runs, what is left out, why) and exit");
+  app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")
+    ->check(CLI::Range(0, 4096));
   app.add_flag("--quiet", o.Quiet, "No progress bar or summary");
   // A flag given twice takes its last value, so a wrapper's defaults can be overridden.
   for (CLI::Option* option : app.get_options())
@@ -321,7 +336,8 @@ bool OverrideInput(const std::string& input, Scene& scene, std::string& why)
   vtkNew<vtkMCVolumePhantomSource> probe;
   if (!probe->SetPhantomByName(scene.Phantom.c_str()) || scene.Phantom == "uniform")
   {
-    why = "unknown phantom '" + scene.Phantom + "' (sphere, skin-and-bone, trilinear, plane, corner)";
+    why =
+      "unknown phantom '" + scene.Phantom + "' (sphere, skin-and-bone, trilinear, plane, corner)";
     return false;
   }
   return true;
@@ -379,7 +395,8 @@ bool LoadScene(const Options& o, Scene& scene, std::string& why)
     (o.ReportPath.empty() || Writable(o.ReportPath, why));
 }
 
-bool LoadVolume(const Scene& scene, vtkSmartPointer<vtkImageData>& volume, std::string& name, std::string& why)
+bool LoadVolume(
+  const Scene& scene, vtkSmartPointer<vtkImageData>& volume, std::string& name, std::string& why)
 {
   if (!scene.VolumePath.empty())
   {
@@ -443,7 +460,8 @@ bool AddSurfaces(const Scene& scene, const Options& o, vtkMCVolumeScene* out, st
   for (size_t k = 0; k < count; ++k)
   {
     const bool fromScene = k < scene.Surfaces.size();
-    auto iso = fromScene ? MakeSurface(scene.Surfaces[k]) : MakePreset(count > 1 && k == 0 ? skin : bone, 0.0);
+    auto iso = fromScene ? MakeSurface(scene.Surfaces[k])
+                         : MakePreset(count > 1 && k == 0 ? skin : bone, 0.0);
     iso->SetValue(o.Isovalues.empty() ? scene.Surfaces[k].Value : o.Isovalues[k]);
     out->AddIsosurface(iso);
   }
@@ -472,7 +490,8 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
 {
   using S = vtkMCVolumeRenderSettings;
   settings->ApplyPreset(scene.Preset == "final" ? S::PRESET_FINAL : S::PRESET_PREVIEW);
-  auto set = [settings](int value, void (S::*setter)(int)) {
+  auto set = [settings](int value, void (S::*setter)(int))
+  {
     if (value >= 0)
     {
       (settings->*setter)(value);
@@ -485,10 +504,13 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   set(scene.SSSPrimary, &S::SetSubsurfacePrimarySamples);
   set(scene.SSSSecondary, &S::SetSubsurfaceSecondarySamples);
   settings->SetAmbientOcclusionStepSize(scene.AOStep);
-  settings->SetSubsurfaceMode(scene.SSSMode == "fast" ? S::SUBSURFACE_FAST : S::SUBSURFACE_ACCURATE);
-  settings->SetCompositeWeight(scene.CompositeWeight == "opacity" ? S::WEIGHT_OPACITY : S::WEIGHT_FRESNEL);
+  settings->SetSubsurfaceMode(
+    scene.SSSMode == "fast" ? S::SUBSURFACE_FAST : S::SUBSURFACE_ACCURATE);
+  settings->SetCompositeWeight(
+    scene.CompositeWeight == "opacity" ? S::WEIGHT_OPACITY : S::WEIGHT_FRESNEL);
   settings->SetShowBackground(scene.Background);
-  settings->SetRandomDirections(scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
+  settings->SetRandomDirections(
+    scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
   settings->SetEstimator(scene.Estimator == "paper" ? S::PAPER : S::UNBIASED);
   settings->SetLobeThreshold(scene.LobeThreshold);
   settings->SetStepFactor(scene.StepFactor);
@@ -516,7 +538,8 @@ bool LoadEnvironment(const Scene& scene, vtkMCVolumeEnvironment* environment, st
 {
   if (scene.EnvironmentKind == "color")
   {
-    environment->SetConstantColor(scene.EnvironmentColor[0], scene.EnvironmentColor[1], scene.EnvironmentColor[2]);
+    environment->SetConstantColor(
+      scene.EnvironmentColor[0], scene.EnvironmentColor[1], scene.EnvironmentColor[2]);
   }
   else if (scene.EnvironmentKind == "file")
   {
@@ -563,7 +586,8 @@ void PlaceCamera(const Scene& scene, vtkImageData* volume, vtkMCVolumeScene* out
   }
 }
 
-vtkSmartPointer<vtkMCVolumeScene> BuildScene(const Scene& scene, const Options& o, vtkImageData* volume, std::string& why)
+vtkSmartPointer<vtkMCVolumeScene> BuildScene(
+  const Scene& scene, const Options& o, vtkImageData* volume, std::string& why)
 {
   auto out = vtkSmartPointer<vtkMCVolumeScene>::New();
   if (!AddSurfaces(scene, o, out, why) || !LoadEnvironment(scene, out->GetEnvironment(), why))
@@ -584,8 +608,8 @@ struct Rendered
   long ActiveBricks = -1, Bricks = -1;
 };
 
-bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* scene, bool explain,
-  Rendered& out, std::string& why)
+bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* scene,
+  bool explain, Rendered& out, std::string& why)
 {
   vtkNew<vtkRenderer> viewport;
   window->AddRenderer(viewport);
@@ -650,8 +674,8 @@ bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool expla
   return true;
 }
 
-nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o, const std::string& volumeName,
-  vtkImageData* volume)
+nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
+  const std::string& volumeName, vtkImageData* volume)
 {
   vtkMCVolumeRenderStatistics* stats = r.Statistics;
   nlohmann::json report;
@@ -673,7 +697,8 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o, c
   {
     passes[pass] = { { "seconds", stats->GetPassTime(pass) } };
   }
-  auto samples = [&](mcv::Layer layer) {
+  auto samples = [&](mcv::Layer layer)
+  {
     vtkDataArray* count = r.Layers->GetFieldData()->GetArray(mcv::SamplesName(layer).c_str());
     return count ? count->GetTuple1(0) : 0.0;
   };
@@ -713,8 +738,8 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o, c
 }
 
 // The EXR with every layer, the PNG and the report, each written whole or not at all.
-bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o, const std::string& volumeName,
-  vtkImageData* volume, std::string& why)
+bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
+  const std::string& volumeName, vtkImageData* volume, std::string& why)
 {
   vtkNew<vtkMCVolumeEXRWriter> exr;
   ErrorCatcher exrErrors;
@@ -737,7 +762,8 @@ bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o, const
     return false;
   }
   const nlohmann::json report = Report(r, scene, o, volumeName, volume);
-  auto writeReport = [&](const std::string& file) {
+  auto writeReport = [&](const std::string& file)
+  {
     std::ofstream out(file);
     out << report.dump(2) << "\n";
     return static_cast<bool>(out);
@@ -746,7 +772,8 @@ bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o, const
 }
 
 // The GPU when a context can be had (or is asked for), else the reference.
-bool ChooseRenderer(const Options& o, const Scene& scene, vtkSmartPointer<vtkRenderWindow>& window, std::string& why)
+bool ChooseRenderer(
+  const Options& o, const Scene& scene, vtkSmartPointer<vtkRenderWindow>& window, std::string& why)
 {
   std::string noGPU;
   window = o.Renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
@@ -763,7 +790,9 @@ bool ChooseRenderer(const Options& o, const Scene& scene, vtkSmartPointer<vtkRen
 }
 } // namespace
 
-int main(int argc, char** argv)
+namespace
+{
+int Run(int argc, char** argv)
 {
   Options o;
   const int parsed = ParseArguments(argc, argv, o);
@@ -786,8 +815,9 @@ int main(int argc, char** argv)
                          : RenderOnReference(volume, built, o.Explain, o.Quiet, rendered, why);
   if (o.Explain && ok)
   {
-    std::cout << "renderer: " << (window ? "gpu (OpenGL)" : "reference (CPU, Embree)") << "\nvolume: "
-              << volumeName << "\nplan:\n" << why;
+    std::cout << "renderer: " << (window ? "gpu (OpenGL)" : "reference (CPU, Embree)")
+              << "\nvolume: " << volumeName << "\nplan:\n"
+              << why;
     return 0;
   }
   if (!ok)
@@ -801,10 +831,33 @@ int main(int argc, char** argv)
   if (!o.Quiet)
   {
     std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the "
-              << rendered.Statistics->GetRenderer() << " renderer in " << rendered.Statistics->GetRenderTime()
-              << " s (" << rendered.Statistics->GetIterations() << " iteration(s)); composite RMS error ~ "
-              << std::max(0.0, rendered.Statistics->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)))
-              << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string()) << "\n";
+              << rendered.Statistics->GetRenderer() << " renderer in "
+              << rendered.Statistics->GetRenderTime() << " s ("
+              << rendered.Statistics->GetIterations() << " iteration(s)); composite RMS error ~ "
+              << std::max(
+                   0.0, rendered.Statistics->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)))
+              << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
+              << "\n";
   }
   return 0;
+}
+} // namespace
+
+// Anything thrown (a memory bomb's bad_alloc, a library's exception) is a message and a non-zero
+// exit, never a crash; outputs are written under temporary names, so none is left half-written.
+int main(int argc, char** argv)
+{
+  try
+  {
+    return Run(argc, argv);
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "mcvolume-render: error: out of memory\n";
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "mcvolume-render: error: " << e.what() << "\n";
+  }
+  return 1;
 }

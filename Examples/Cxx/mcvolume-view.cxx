@@ -30,6 +30,91 @@
 #include <string>
 #include <vector>
 
+namespace
+{
+// The scan named on the command line and its isovalues, or the built-in phantom with skin 500
+// and bone 1500; null after a message when the arguments are wrong.
+vtkSmartPointer<vtkImageData> LoadVolume(
+  int argc, char** argv, int first, std::vector<double>& isovalues)
+{
+  if (argc <= first)
+  {
+    vtkNew<vtkMCVolumePhantomSource> phantom;
+    phantom->Update();
+    isovalues = { 500.0, 1500.0 };
+    return phantom->GetOutput();
+  }
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName(argv[first]);
+  if (!reader->Read())
+  {
+    std::cerr << "mcvolume-view: error: " << reader->GetErrorMessage() << "\n";
+    return nullptr;
+  }
+  for (int i = first + 1; i < argc; ++i)
+  {
+    isovalues.push_back(std::atof(argv[i]));
+  }
+  if (isovalues.empty())
+  {
+    std::cerr << "mcvolume-view: error: give at least one isovalue after the volume\n";
+    return nullptr;
+  }
+  return reader->GetOutput();
+}
+
+// The library's presets (a translucent skin over bone when there are several surfaces) and its
+// framing of the volume, the command line's.
+void BuildScene(
+  vtkMCVolumeMapper* mapper, vtkImageData* volume, const std::vector<double>& isovalues)
+{
+  for (size_t k = 0; k < isovalues.size(); ++k)
+  {
+    vtkNew<vtkMCVolumeIsosurface> surface;
+    surface->ApplyPreset(k == 0 && isovalues.size() > 1 ? vtkMCVolumeIsosurface::PRESET_SKIN
+                                                        : vtkMCVolumeIsosurface::PRESET_BONE);
+    surface->SetValue(isovalues[k]);
+    mapper->GetScene()->AddIsosurface(surface);
+  }
+  double bounds[6];
+  volume->GetBounds(bounds);
+  mapper->GetScene()->FrameBounds(bounds);
+}
+
+int RenderOffscreen(
+  vtkRenderWindow* window, vtkMCVolumeMapper* mapper, int iterations, const std::string& png)
+{
+  window->SetOffScreenRendering(1);
+  for (int i = 0; i < iterations; ++i)
+  {
+    window->Render();
+  }
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(png.c_str());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  std::cout << mapper->GetStatistics()->GetIterations() << " iterations; wrote " << png << "\n";
+  return writer->GetErrorCode() == 0 ? 0 : 1;
+}
+
+// Keeps refining while the window is idle: each render adds one iteration.
+void Interact(vtkRenderWindow* window)
+{
+  vtkNew<vtkRenderWindowInteractor> interactor;
+  interactor->SetRenderWindow(window);
+  interactor->Initialize();
+  vtkNew<vtkCallbackCommand> refine;
+  refine->SetClientData(window);
+  refine->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+    { static_cast<vtkRenderWindow*>(client)->Render(); });
+  interactor->AddObserver(vtkCommand::TimerEvent, refine);
+  interactor->CreateRepeatingTimer(30);
+  interactor->Start();
+}
+} // namespace
+
 int main(int argc, char** argv)
 {
   int offscreenIterations = 0;
@@ -41,86 +126,27 @@ int main(int argc, char** argv)
     png = argv[3];
     first = 4;
   }
-  vtkSmartPointer<vtkImageData> volume;
   std::vector<double> isovalues;
-  if (argc > first)
+  vtkSmartPointer<vtkImageData> volume = LoadVolume(argc, argv, first, isovalues);
+  if (!volume)
   {
-    vtkNew<vtkMCVolumeScanReader> reader;
-    reader->SetFileName(argv[first]);
-    if (!reader->Read())
-    {
-      std::cerr << "mcvolume-view: error: " << reader->GetErrorMessage() << "\n";
-      return 2;
-    }
-    volume = reader->GetOutput();
-    for (int i = first + 1; i < argc; ++i)
-    {
-      isovalues.push_back(std::atof(argv[i]));
-    }
-    if (isovalues.empty())
-    {
-      std::cerr << "mcvolume-view: error: give at least one isovalue after the volume\n";
-      return 2;
-    }
+    return 2;
   }
-  else
-  {
-    vtkNew<vtkMCVolumePhantomSource> phantom;
-    phantom->Update();
-    volume = phantom->GetOutput();
-    isovalues = { 500.0, 1500.0 };
-  }
-
   vtkNew<vtkMCVolumeMapper> mapper; // vtkOpenGLMCVolumeMapper through VTK's object factory
   mapper->SetInputData(volume);
-  for (size_t k = 0; k < isovalues.size(); ++k)
-  {
-    // The library's presets: a translucent skin over bone when there are several surfaces.
-    vtkNew<vtkMCVolumeIsosurface> surface;
-    surface->ApplyPreset(k == 0 && isovalues.size() > 1 ? vtkMCVolumeIsosurface::PRESET_SKIN
-                                                       : vtkMCVolumeIsosurface::PRESET_BONE);
-    surface->SetValue(isovalues[k]);
-    mapper->GetScene()->AddIsosurface(surface);
-  }
+  BuildScene(mapper, volume, isovalues);
   vtkNew<vtkVolume> actor;
   actor->SetMapper(mapper);
   vtkNew<vtkRenderer> renderer;
   renderer->AddVolume(actor);
+  renderer->SetActiveCamera(mapper->GetScene()->GetCamera());
   vtkNew<vtkRenderWindow> window;
   window->SetSize(512, 512);
   window->AddRenderer(renderer);
-  // The library's framing of the volume, the command line's.
-  double bounds[6];
-  volume->GetBounds(bounds);
-  mapper->GetScene()->FrameBounds(bounds);
-  renderer->SetActiveCamera(mapper->GetScene()->GetCamera());
-
   if (offscreenIterations > 0)
   {
-    window->SetOffScreenRendering(1);
-    for (int i = 0; i < offscreenIterations; ++i)
-    {
-      window->Render();
-    }
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(window);
-    vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(png.c_str());
-    writer->SetInputConnection(grab->GetOutputPort());
-    writer->Write();
-    std::cout << mapper->GetStatistics()->GetIterations() << " iterations; wrote " << png << "\n";
-    return writer->GetErrorCode() == 0 ? 0 : 1;
+    return RenderOffscreen(window, mapper, offscreenIterations, png);
   }
-  vtkNew<vtkRenderWindowInteractor> interactor;
-  interactor->SetRenderWindow(window);
-  interactor->Initialize();
-  vtkNew<vtkCallbackCommand> refine;
-  refine->SetClientData(window.GetPointer());
-  refine->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
-    static_cast<vtkRenderWindow*>(client)->Render();
-  });
-  interactor->AddObserver(vtkCommand::TimerEvent, refine);
-  interactor->CreateRepeatingTimer(30);
-  interactor->Start();
+  Interact(window);
   return 0;
 }

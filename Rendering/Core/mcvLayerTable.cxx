@@ -108,7 +108,8 @@ LayerImage MakeLayerImage(vtkImageData* image, int width, int height, const Step
   image->SetExtent(0, width - 1, 0, height - 1, 0, 0);
   const vtkIdType pixels = static_cast<vtkIdType>(width) * height;
   vtkPointData* pd = image->GetPointData();
-  auto add = [&](const std::string& name, int components, float fill) {
+  auto add = [&](const std::string& name, int components, float fill)
+  {
     vtkNew<vtkFloatArray> a;
     a->SetName(name.c_str());
     a->SetNumberOfComponents(components);

@@ -72,13 +72,20 @@ constexpr float kMissDepth = 1e10f;
 
 MCVOLUMERENDERINGCORE_EXPORT const std::array<LayerInfo, kLayerCount>& Layers();
 MCVOLUMERENDERINGCORE_EXPORT const LayerInfo& Info(Layer layer);
-inline const char* Name(Layer layer) { return Info(layer).Name; }
-inline int Components(Layer layer) { return static_cast<int>(std::char_traits<char>::length(Info(layer).Channels)); }
+inline const char* Name(Layer layer)
+{
+  return Info(layer).Name;
+}
+inline int Components(Layer layer)
+{
+  return static_cast<int>(std::char_traits<char>::length(Info(layer).Channels));
+}
 MCVOLUMERENDERINGCORE_EXPORT std::string VarianceName(Layer layer);
 MCVOLUMERENDERINGCORE_EXPORT std::string SamplesName(Layer layer);
 // The layer an array name belongs to ("ao" and "ao.var" both give AmbientOcclusion); null for a
 // name outside the table. `isVariance` says whether it named the variance layer.
-MCVOLUMERENDERINGCORE_EXPORT const LayerInfo* Find(const std::string& arrayName, bool* isVariance = nullptr);
+MCVOLUMERENDERINGCORE_EXPORT const LayerInfo* Find(
+  const std::string& arrayName, bool* isVariance = nullptr);
 
 // Which plan steps run; every layer of a running step is written.
 struct StepSet

@@ -7,7 +7,7 @@
 namespace mcv
 {
 // Running mean and M2 of an estimate of type V (double or a glm double vector), by Welford.
-template <typename V>
+template<typename V>
 struct RunningMoments
 {
   double Count = 0.0;

@@ -19,7 +19,8 @@ ProgressiveSchedule::ProgressiveSchedule(vtkMCVolumeRenderSettings* settings)
 {
 }
 
-int ProgressiveSchedule::NextBatch(int done, double elapsed, double perIteration, double estimatedError)
+int ProgressiveSchedule::NextBatch(
+  int done, double elapsed, double perIteration, double estimatedError)
 {
   if (done == 0)
   {
@@ -33,8 +34,8 @@ int ProgressiveSchedule::NextBatch(int done, double elapsed, double perIteration
   int allowed = this->MaxIterations - done;
   if (this->Budget > 0.0)
   {
-    allowed = static_cast<int>(
-      std::min<double>(allowed, std::floor((this->Budget - elapsed) / std::max(perIteration, 1e-9))));
+    allowed = static_cast<int>(std::min<double>(
+      allowed, std::floor((this->Budget - elapsed) / std::max(perIteration, 1e-9))));
   }
   if (allowed <= 0)
   {

@@ -20,8 +20,9 @@ public:
 
   // How many iterations to run before asking again (0: stop), given the iterations done, the
   // seconds since the render began, the seconds one iteration takes, and the composite's
-  // estimated RMS error after them (negative when unknown). With a target, the next batch is what 1/sqrt(n) convergence
-  // predicts the target needs (5 % over), so that a GPU reads its error back a few times only.
+  // estimated RMS error after them (negative when unknown). With a target, the next batch is what
+  // 1/sqrt(n) convergence predicts the target needs (5 % over), so that a GPU reads its error back
+  // a few times only.
   int NextBatch(int done, double elapsed, double perIteration, double estimatedError);
 
   // Whether the renderer must estimate the error after each batch.

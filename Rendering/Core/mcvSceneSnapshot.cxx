@@ -89,8 +89,9 @@ bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why)
   }
   frame.Right = glm::normalize(right);
   frame.Up = glm::cross(frame.Right, frame.Forward);
-  frame.HalfHeight = frame.Parallel ? camera->GetParallelScale()
-                                    : std::tan(0.5 * camera->GetViewAngle() * 3.14159265358979323846 / 180.0);
+  frame.HalfHeight = frame.Parallel
+    ? camera->GetParallelScale()
+    : std::tan(0.5 * camera->GetViewAngle() * 3.14159265358979323846 / 180.0);
   return true;
 }
 
@@ -112,24 +113,30 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
     anyKt |= s->IsTransmissive();
   }
   PassPlan plan;
-  auto record = [&plan](Step step, bool runs, const std::string& reason) {
+  auto record = [&plan](Step step, bool runs, const std::string& reason)
+  {
     plan.Decisions.push_back({ step, runs, reason });
     plan.Runs.Runs[static_cast<int>(step)] = runs;
   };
   auto decide = [&](Step step, bool wanted, bool needed, const std::string& off,
-                  const std::string& noNeed, const std::string& on) {
+                  const std::string& noNeed, const std::string& on)
+  {
     record(step, !firstHitOnly && wanted && needed,
       firstHitOnly ? "first-hit only render" : (!wanted ? off : (!needed ? noNeed : on)));
   };
   record(Step::FirstHit, true, firstHit);
   decide(Step::BeautyDiffuse, settings->GetDiffuseSamples() > 0, anyKd, "0 diffuse samples",
-    "kd = 0 on every surface", std::to_string(settings->GetDiffuseSamples()) + " samples per iteration");
+    "kd = 0 on every surface",
+    std::to_string(settings->GetDiffuseSamples()) + " samples per iteration");
   decide(Step::BeautySpecular, settings->GetSpecularSamples() > 0, anyKs, "0 specular samples",
-    "ks = 0 on every surface", std::to_string(settings->GetSpecularSamples()) + " samples per iteration");
+    "ks = 0 on every surface",
+    std::to_string(settings->GetSpecularSamples()) + " samples per iteration");
   std::ostringstream ao;
-  ao << settings->GetAmbientOcclusionRays() << " rays, radius " << settings->GetAmbientOcclusionSteps()
-     << " x " << settings->GetAmbientOcclusionStepSize() << " voxels";
-  decide(Step::AmbientOcclusion, settings->GetAmbientOcclusionRays() > 0, true, "0 AO rays", "", ao.str());
+  ao << settings->GetAmbientOcclusionRays() << " rays, radius "
+     << settings->GetAmbientOcclusionSteps() << " x " << settings->GetAmbientOcclusionStepSize()
+     << " voxels";
+  decide(Step::AmbientOcclusion, settings->GetAmbientOcclusionRays() > 0, true, "0 AO rays", "",
+    ao.str());
   const bool fast = settings->GetSubsurfaceMode() == vtkMCVolumeRenderSettings::SUBSURFACE_FAST;
   decide(Step::Subsurface, settings->GetSubsurfacePrimarySamples() > 0, anyKt,
     "0 subsurface samples", "kt = 0 on every surface",
@@ -146,7 +153,8 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
 // Exponents beyond float range become the largest float: a mirror lobe in the shared model.
 float MaterialExponent(double e)
 {
-  return e > std::numeric_limits<float>::max() ? std::numeric_limits<float>::max() : static_cast<float>(e);
+  return e > std::numeric_limits<float>::max() ? std::numeric_limits<float>::max()
+                                               : static_cast<float>(e);
 }
 
 glm::vec3 Colour(const double* c)
@@ -171,6 +179,20 @@ Material MakeMaterial(vtkMCVolumeIsosurface* s)
 }
 } // namespace
 
+ExtinctionTable TabulateExtinction(vtkMCVolumeRenderSettings* settings, const double range[2])
+{
+  ExtinctionTable table;
+  table.Sigma.resize(kExtinctionTableSize);
+  const double width = range[1] - range[0];
+  for (int i = 0; i < kExtinctionTableSize; ++i)
+  {
+    table.Sigma[i] = settings->Extinction(range[0] + width * i / (kExtinctionTableSize - 1.0));
+  }
+  table.Minimum = range[0];
+  table.Scale = width > 0.0 ? (kExtinctionTableSize - 1) / width : 0.0;
+  return table;
+}
+
 bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpacing,
   const std::string& firstHit, bool firstHitOnly, SceneSnapshot& snapshot, std::string& why)
 {
@@ -188,7 +210,8 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   }
   out.Plan = PlanPasses(scene, firstHit, firstHitOnly);
   vtkMCVolumeRenderSettings* s = scene->GetSettings();
-  out.Estimator = s->GetEstimator() == vtkMCVolumeRenderSettings::PAPER ? MCV_ESTIMATOR_PAPER : MCV_ESTIMATOR_UNBIASED;
+  out.Estimator = s->GetEstimator() == vtkMCVolumeRenderSettings::PAPER ? MCV_ESTIMATOR_PAPER
+                                                                        : MCV_ESTIMATOR_UNBIASED;
   out.LobeThreshold = static_cast<float>(s->GetLobeThreshold());
   out.Seed = s->GetSeed();
   out.DirectionTable = s->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE;
@@ -205,12 +228,12 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   out.MinSpacing = minSpacing;
   // Relative to the data's range, or to its magnitude where the range is degenerate (a constant
   // volume, whose interpolation rounds to gradients of 1e-16 rather than exactly 0).
-  const double scale = std::max(range[1] - range[0], std::max(std::abs(range[0]), std::abs(range[1])) * 1e-6);
+  const double scale =
+    std::max(range[1] - range[0], std::max(std::abs(range[0]), std::abs(range[1])) * 1e-6);
   out.MinGradient = kMinGradientRelative * scale / minSpacing;
   out.RayOffset = kRayOffsetVoxels * minSpacing;
-  auto samples = [&out](Layer layer, int perIteration) {
-    out.SamplesPerIteration[static_cast<int>(layer)] = perIteration;
-  };
+  auto samples = [&out](Layer layer, int perIteration)
+  { out.SamplesPerIteration[static_cast<int>(layer)] = perIteration; };
   samples(Layer::BeautyDiffuse, out.DiffuseSamples);
   samples(Layer::BeautySpecular, out.SpecularSamples);
   samples(Layer::AmbientOcclusion, out.AORays);
@@ -223,7 +246,8 @@ std::string PassPlan::Text() const
   std::ostringstream text;
   for (const Decision& s : this->Decisions)
   {
-    text << StepName(s.Which) << ": " << (s.Runs ? "runs" : "left out") << " (" << s.Reason << ")\n";
+    text << StepName(s.Which) << ": " << (s.Runs ? "runs" : "left out") << " (" << s.Reason
+         << ")\n";
   }
   return text.str();
 }

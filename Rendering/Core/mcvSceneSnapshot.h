@@ -16,6 +16,7 @@
 #include <vector>
 
 class vtkCamera;
+class vtkMCVolumeRenderSettings;
 class vtkMCVolumeScene;
 
 namespace mcv
@@ -30,7 +31,8 @@ constexpr double kMinGradientRelative = 1e-9;
 
 // False with the reason in `why`, naming the surface, setting or missing environment. `range` may
 // be null to skip the isovalue check (before the volume is known).
-MCVOLUMERENDERINGCORE_EXPORT bool CheckScene(vtkMCVolumeScene* scene, const double* range, std::string& why);
+MCVOLUMERENDERINGCORE_EXPORT bool CheckScene(
+  vtkMCVolumeScene* scene, const double* range, std::string& why);
 
 // The plan: which steps run and why each one runs or is left out (DESIGN 1.9).
 struct PassPlan
@@ -42,7 +44,7 @@ struct PassPlan
     std::string Reason;
   };
   std::vector<Decision> Decisions;
-  StepSet Runs; // the steps that run; every layer they write is in the output
+  StepSet Runs;             // the steps that run; every layer they write is in the output
   std::string Text() const; // "<pass>: runs (reason)" or "<pass>: left out (reason)" lines
   std::string JSON() const; // [{"pass", "runs", "reason"}, ...]
 };
@@ -58,7 +60,8 @@ struct CameraFrame
 
 // False with the reason when the camera cannot make rays: a view-up along the view direction,
 // a view angle outside (0, 180) degrees, or a parallel scale <= 0.
-MCVOLUMERENDERINGCORE_EXPORT bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why);
+MCVOLUMERENDERINGCORE_EXPORT bool MakeCameraFrame(
+  vtkCamera* camera, CameraFrame& frame, std::string& why);
 
 // One surface's material in the one encoding both renderers use: float, exponents beyond float
 // range clamped to the largest float (a mirror lobe in the shared model, on either side).
@@ -76,11 +79,12 @@ struct SceneSnapshot
   std::array<double, kMaxSurfaces> Isovalues{};
   std::array<Material, kMaxSurfaces> Materials{};
   PassPlan Plan;
-  int Estimator = 1;           // MCV_ESTIMATOR_PAPER or MCV_ESTIMATOR_UNBIASED
-  float LobeThreshold = 0.1f;  // T of eq 4
+  int Estimator = 1;          // MCV_ESTIMATOR_PAPER or MCV_ESTIMATOR_UNBIASED
+  float LobeThreshold = 0.1f; // T of eq 4
   unsigned Seed = 0;
   bool DirectionTable = false; // the paper's pre-computed directions
-  int DiffuseSamples = 0, SpecularSamples = 0, AORays = 0, SubsurfacePrimary = 0, SubsurfaceSecondary = 1;
+  int DiffuseSamples = 0, SpecularSamples = 0, AORays = 0, SubsurfacePrimary = 0,
+      SubsurfaceSecondary = 1;
   double AOStep = 0.0, AORadius = 0.0; // world units
   bool FastSubsurface = false, OpacityWeight = false, ShowBackground = true;
   double MinSpacing = 1.0;
@@ -89,6 +93,19 @@ struct SceneSnapshot
   // Samples each iteration adds to a layer's count (MakeLayerImage), indexed by Layer.
   std::array<int, kLayerCount> SamplesPerIteration{};
 };
+
+// sigma(s) of the scalar-opacity transfer function (DESIGN 1.4) tabulated over the data range,
+// read by both renderers with linear interpolation: the table makes the lookups thread-safe and
+// cheap, and gives the GPU (a float texture) and the reference the same sigma(s).
+constexpr int kExtinctionTableSize = 4096;
+struct ExtinctionTable
+{
+  std::vector<double> Sigma;
+  double Minimum = 0.0; // the data value of entry 0
+  double Scale = 0.0;   // entries per data unit
+};
+MCVOLUMERENDERINGCORE_EXPORT ExtinctionTable TabulateExtinction(
+  vtkMCVolumeRenderSettings* settings, const double range[2]);
 
 // Checks the scene against the volume (data range, smallest spacing) and fills `snapshot`; the
 // plan's first-hit line is `firstHit`, and `firstHitOnly` leaves every Monte-Carlo step out.

@@ -46,6 +46,14 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
     why = "no input volume";
     return false;
   }
+  return this->CheckExtent(image, why) && this->CopyValues(image, why) &&
+    this->MapToWorld(image, userMatrix, why);
+}
+
+// One scalar component of a supported type, at least 2 voxels along each axis, positive finite
+// spacing, a finite origin.
+bool VolumeGrid::CheckExtent(vtkImageData* image, std::string& why)
+{
   vtkDataArray* scalars = image->GetPointData() ? image->GetPointData()->GetScalars() : nullptr;
   if (!scalars)
   {
@@ -72,8 +80,8 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
       "x" + std::to_string(this->Dims[2]) + " voxels; at least 2 along each axis are needed";
     return false;
   }
-  const vtkIdType count = static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
-  if (scalars->GetNumberOfTuples() != count)
+  if (scalars->GetNumberOfTuples() !=
+    static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1] * this->Dims[2])
   {
     why = "the volume's scalar array does not match its extent";
     return false;
@@ -85,8 +93,8 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
   {
     if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a]))
     {
-      why = "the volume's spacing must be positive and finite (axis " + std::to_string(a) +
-        " is " + std::to_string(spacing[a]) + ")";
+      why = "the volume's spacing must be positive and finite (axis " + std::to_string(a) + " is " +
+        std::to_string(spacing[a]) + ")";
       return false;
     }
     if (!std::isfinite(origin[a]))
@@ -95,6 +103,14 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
       return false;
     }
   }
+  return true;
+}
+
+// The scalars as floats and their range; a NaN or infinite voxel is refused, naming it.
+bool VolumeGrid::CopyValues(vtkImageData* image, std::string& why)
+{
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  const vtkIdType count = scalars->GetNumberOfTuples();
   this->Values.resize(static_cast<size_t>(count));
   this->Range[0] = kInfinity;
   this->Range[1] = -kInfinity;
@@ -114,7 +130,15 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
     this->Range[0] = std::min(this->Range[0], v);
     this->Range[1] = std::max(this->Range[1], v);
   }
-  // Index to world: world = U (origin + D diag(spacing) i), U the optional user matrix.
+  return true;
+}
+
+// Index to world: world = U (origin + D diag(spacing) i), U the optional user matrix.
+bool VolumeGrid::MapToWorld(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why)
+{
+  double spacing[3], origin[3];
+  image->GetSpacing(spacing);
+  image->GetOrigin(origin);
   dmat3 direction(1.0);
   const vtkMatrix3x3* dm = image->GetDirectionMatrix();
   for (int r = 0; r < 3; ++r)
@@ -164,7 +188,8 @@ void VolumeGrid::CellRange(const int lo[3], const int hi[3], float& minimum, flo
   {
     for (int j = lo[1]; j <= hi[1]; ++j)
     {
-      const float* row = this->Values.data() + (static_cast<size_t>(k) * this->Dims[1] + j) * this->Dims[0];
+      const float* row =
+        this->Values.data() + (static_cast<size_t>(k) * this->Dims[1] + j) * this->Dims[0];
       for (int i = lo[0]; i <= hi[0]; ++i)
       {
         minimum = std::min(minimum, row[i]);

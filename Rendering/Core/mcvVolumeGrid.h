@@ -37,14 +37,20 @@ struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
   void BrickRanges(int cells, int counts[3], std::vector<float>& minmax) const;
 
   int Dims[3] = { 0, 0, 0 };
-  int ScalarType = 0;         // the input's VTK scalar type; Values hold it exactly up to 16 bits
+  int ScalarType = 0;        // the input's VTK scalar type; Values hold it exactly up to 16 bits
   std::vector<float> Values; // x fastest
   double Range[2] = { 0.0, 0.0 };
   double MinSpacing = 1.0;
-  glm::dmat3 Linear{ 1.0 };          // world = Linear index + Offset
+  glm::dmat3 Linear{ 1.0 }; // world = Linear index + Offset
   glm::dmat3 InverseLinear{ 1.0 };
   glm::dmat3 GradientToWorld{ 1.0 }; // inverse transpose: index-space gradient to world
   glm::dvec3 Offset{ 0.0 };
+
+private:
+  // The steps of Prepare, each false with the reason.
+  bool CheckExtent(vtkImageData* image, std::string& why);
+  bool CopyValues(vtkImageData* image, std::string& why);
+  bool MapToWorld(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
 };
 } // namespace mcv
 

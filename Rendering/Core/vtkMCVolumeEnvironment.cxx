@@ -127,7 +127,8 @@ void vtkMCVolumeEnvironment::Texture::Bilinear(double u, double v, bool wrapU, d
   const double y0f = std::floor(y);
   const double fx = x - x0f;
   const double fy = y - y0f;
-  auto column = [&](int i) {
+  auto column = [&](int i)
+  {
     return wrapU ? ((i % this->Width) + this->Width) % this->Width
                  : std::clamp(i, 0, this->Width - 1);
   };
@@ -223,7 +224,8 @@ bool vtkMCVolumeEnvironment::GetEquirectangularTexels(int size[2], std::vector<f
 
 double vtkMCVolumeEnvironment::GetMaximumRadiance() const
 {
-  auto maxOf = [](const Texture& t) {
+  auto maxOf = [](const Texture& t)
+  {
     return t.Rgb.empty() ? 0.0 : static_cast<double>(*std::max_element(t.Rgb.begin(), t.Rgb.end()));
   };
   double peak = 0.0;

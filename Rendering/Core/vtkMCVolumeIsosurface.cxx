@@ -23,13 +23,13 @@ void vtkMCVolumeIsosurface::ApplyPreset(int preset)
 
 bool vtkMCVolumeIsosurface::IsTransmissive() const
 {
-  return this->Transmission[0] > 0.0 || this->Transmission[1] > 0.0 ||
-    this->Transmission[2] > 0.0;
+  return this->Transmission[0] > 0.0 || this->Transmission[1] > 0.0 || this->Transmission[2] > 0.0;
 }
 
 bool vtkMCVolumeIsosurface::Validate(std::string& why) const
 {
-  auto colourOk = [&](const char* name, const double* c) {
+  auto colourOk = [&](const char* name, const double* c)
+  {
     for (int i = 0; i < 3; ++i)
     {
       if (!std::isfinite(c[i]) || c[i] < 0.0)
@@ -57,13 +57,12 @@ void vtkMCVolumeIsosurface::PrintSelf(ostream& os, vtkIndent indent)
      << this->Diffuse[2] << "\n";
   os << indent << "Specular: " << this->Specular[0] << " " << this->Specular[1] << " "
      << this->Specular[2] << "\n";
-  os << indent << "Transmission: " << this->Transmission[0] << " " << this->Transmission[1]
-     << " " << this->Transmission[2] << "\n";
+  os << indent << "Transmission: " << this->Transmission[0] << " " << this->Transmission[1] << " "
+     << this->Transmission[2] << "\n";
   os << indent << "SpecularExponent: " << this->SpecularExponent << "\n";
   os << indent << "TransmissionExponent: " << this->TransmissionExponent << "\n";
   os << indent << "IndexOfRefraction: " << this->IndexOfRefraction << "\n";
   os << indent << "FresnelF0: " << this->FresnelF0 << "\n";
   os << indent << "Opacity: " << this->Opacity << "\n";
-  os << indent << "SpecularExponentGradientScale: " << this->SpecularExponentGradientScale
-     << "\n";
+  os << indent << "SpecularExponentGradientScale: " << this->SpecularExponentGradientScale << "\n";
 }

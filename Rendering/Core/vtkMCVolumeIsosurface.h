@@ -90,7 +90,8 @@ public:
   /// Python): the isovalue is left as it is.
   enum Presets
   {
-    PRESET_SKIN = 0, ///< translucent skin: kd (0.85, 0.62, 0.52), ks 0.06, s 12, kt (0.9, 0.6, 0.5), q 3, F0 0.03, opacity 0.6
+    PRESET_SKIN = 0, ///< translucent skin: kd (0.85, 0.62, 0.52), ks 0.06, s 12, kt (0.9, 0.6,
+                     ///< 0.5), q 3, F0 0.03, opacity 0.6
     PRESET_BONE = 1  ///< opaque bone: kd (0.9, 0.88, 0.8), ks 0.25, s 48, kt 0
   };
   /// Sets every material parameter but the isovalue to a preset (the others to their defaults).

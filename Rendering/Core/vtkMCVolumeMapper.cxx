@@ -82,7 +82,8 @@ std::string vtkMCVolumeMapper::ExplainPlan()
   mcv::SceneSnapshot snapshot;
   if (!mcv::CheckScene(this->Scene, nullptr, why) ||
     !grid.Prepare(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
-    !mcv::MakeSnapshot(this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, snapshot, why))
+    !mcv::MakeSnapshot(
+      this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, snapshot, why))
   {
     vtkErrorMacro(<< why);
     return std::string();

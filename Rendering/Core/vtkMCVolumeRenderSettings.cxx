@@ -115,7 +115,9 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Estimator: " << (this->Estimator == PAPER ? "paper" : "unbiased") << "\n";
-  os << indent << "RandomDirections: " << (this->RandomDirections == DIRECTIONS_TABLE ? "table" : "hashed") << "\n";
+  os << indent
+     << "RandomDirections: " << (this->RandomDirections == DIRECTIONS_TABLE ? "table" : "hashed")
+     << "\n";
   os << indent << "LobeThreshold: " << this->LobeThreshold << "\n";
   os << indent << "StepFactor: " << this->StepFactor << "\n";
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
@@ -125,16 +127,17 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AmbientOcclusionRays: " << this->AmbientOcclusionRays << "\n";
   os << indent << "AmbientOcclusionSteps: " << this->AmbientOcclusionSteps << "\n";
   os << indent << "AmbientOcclusionStepSize: " << this->AmbientOcclusionStepSize << "\n";
-  os << indent << "SubsurfaceMode: "
-     << (this->SubsurfaceMode == SUBSURFACE_FAST ? "fast" : "accurate") << "\n";
+  os << indent
+     << "SubsurfaceMode: " << (this->SubsurfaceMode == SUBSURFACE_FAST ? "fast" : "accurate")
+     << "\n";
   os << indent << "SubsurfacePrimarySamples: " << this->SubsurfacePrimarySamples << "\n";
   os << indent << "SubsurfaceSecondarySamples: " << this->SubsurfaceSecondarySamples << "\n";
-  os << indent << "CompositeWeight: "
-     << (this->CompositeWeight == WEIGHT_OPACITY ? "opacity" : "fresnel") << "\n";
+  os << indent
+     << "CompositeWeight: " << (this->CompositeWeight == WEIGHT_OPACITY ? "opacity" : "fresnel")
+     << "\n";
   os << indent << "ShowBackground: " << this->ShowBackground << "\n";
   os << indent << "AttenuationMode: "
-     << (this->AttenuationMode == ATTENUATION_CONSTANT ? "constant" : "transfer function")
-     << "\n";
+     << (this->AttenuationMode == ATTENUATION_CONSTANT ? "constant" : "transfer function") << "\n";
   os << indent << "Transmittance: " << this->Transmittance << "\n";
   os << indent << "AttenuationUnitDistance: " << this->AttenuationUnitDistance << "\n";
   os << indent << "ScalarOpacity: " << this->ScalarOpacity.GetPointer() << "\n";

@@ -69,7 +69,8 @@ void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Renderer: " << this->Renderer << "\n";
-  os << indent << "Iterations: " << this->Iterations << " (stopped by " << this->StopReason << ")\n";
+  os << indent << "Iterations: " << this->Iterations << " (stopped by " << this->StopReason
+     << ")\n";
   os << indent << "RenderTime: " << this->RenderTime << "\n";
   for (const auto& kv : this->PassTimes)
   {

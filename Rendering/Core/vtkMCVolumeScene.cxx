@@ -99,8 +99,8 @@ void vtkMCVolumeScene::FrameBounds(const double bounds[6])
     0.6 * std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
   // From the front-right, slightly above, with 5 % of margin around that sphere.
   const double direction[3] = { 0.34, -0.9, 0.27 };
-  const double norm = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] +
-    direction[2] * direction[2]);
+  const double norm = std::sqrt(
+    direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
   const double halfAngle = 0.5 * this->Camera->GetViewAngle() * 3.14159265358979323846 / 180.0;
   const double distance = 1.05 * radius / std::sin(halfAngle);
   this->Camera->SetFocalPoint(center[0], center[1], center[2]);
@@ -113,7 +113,8 @@ void vtkMCVolumeScene::FrameBounds(const double bounds[6])
 vtkMTimeType vtkMCVolumeScene::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();
-  for (vtkObject* o : std::initializer_list<vtkObject*>{ this->Settings, this->Environment, this->Camera })
+  for (vtkObject* o :
+    std::initializer_list<vtkObject*>{ this->Settings, this->Environment, this->Camera })
   {
     if (o)
     {

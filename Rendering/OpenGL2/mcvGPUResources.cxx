@@ -1,6 +1,7 @@
 #include "mcvGPUResources.h"
 
 #include "mcvDirectionTable.h"
+#include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
 
 #include "vtkImageData.h"
@@ -48,7 +49,8 @@ bool Targets::Make(vtkOpenGLRenderWindow* window, int width, int height, int cou
   this->Fbo = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
   this->Fbo->SetContext(window);
   window->GetState()->PushFramebufferBindings();
-  const bool ok = this->Fbo->PopulateFramebuffer(width, height, true, count, VTK_FLOAT, false, 0, 0);
+  const bool ok =
+    this->Fbo->PopulateFramebuffer(width, height, true, count, VTK_FLOAT, false, 0, 0);
   window->GetState()->PopFramebufferBindings();
   this->Count = ok ? count : 0;
   this->W = width;
@@ -120,9 +122,11 @@ TextureBindings::~TextureBindings()
   }
 }
 
-bool VolumeResource::Update(vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why)
+bool VolumeResource::Update(
+  vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why)
 {
-  const vtkMTimeType time = std::max(input ? input->GetMTime() : 0, matrix ? matrix->GetMTime() : 0);
+  const vtkMTimeType time =
+    std::max(input ? input->GetMTime() : 0, matrix ? matrix->GetMTime() : 0);
   if (input == this->Input && time == this->InputTime && this->Volume)
   {
     return true;
@@ -156,9 +160,11 @@ bool VolumeResource::Upload(vtkOpenGLRenderWindow* window, std::string& why)
   const int* dims = this->GridData.Dims;
   const std::vector<float>& values = this->GridData.Values;
   bool ok = false;
-  auto integers = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType) {
+  auto integers = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType)
+  {
     std::vector<decltype(typed)> texels(values.size());
-    std::transform(values.begin(), values.end(), texels.begin(), [](float v) { return static_cast<decltype(typed)>(v); });
+    std::transform(values.begin(), values.end(), texels.begin(),
+      [](float v) { return static_cast<decltype(typed)>(v); });
     this->Volume->SetInternalFormat(internalFormat);
     this->Volume->SetFormat(GL_RED_INTEGER);
     this->Volume->SetDataType(glType);
@@ -186,13 +192,15 @@ bool VolumeResource::Upload(vtkOpenGLRenderWindow* window, std::string& why)
       integers(std::int16_t(), VTK_SHORT, GL_R16I, GL_SHORT);
       break;
     default:
-      ok = this->Volume->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, const_cast<float*>(values.data()));
+      ok = this->Volume->Create3DFromRaw(
+        dims[0], dims[1], dims[2], 1, VTK_FLOAT, const_cast<float*>(values.data()));
   }
   int bricks[3];
   std::vector<float> ranges;
   this->GridData.BrickRanges(kBrickCells, bricks, ranges);
   this->Bricks = NewTexture(window);
-  ok = ok && this->Bricks->Create3DFromRaw(bricks[0], bricks[1], bricks[2], 2, VTK_FLOAT, ranges.data());
+  ok = ok &&
+    this->Bricks->Create3DFromRaw(bricks[0], bricks[1], bricks[2], 2, VTK_FLOAT, ranges.data());
   if (!ok)
   {
     why = "the 3D textures could not be created (out of GPU memory?)";
@@ -215,10 +223,12 @@ void VolumeResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) 
   bindings.Add(program, "uBrickRange", this->Bricks);
 }
 
-bool EnvironmentResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeEnvironment* environment, std::string& why)
+bool EnvironmentResource::Update(
+  vtkOpenGLRenderWindow* window, vtkMCVolumeEnvironment* environment, std::string& why)
 {
   const int mode = environment->GetMode();
-  this->Mode_ = mode == vtkMCVolumeEnvironment::SKY ? 0 : (mode == vtkMCVolumeEnvironment::CONSTANT ? 1 : 2);
+  this->Mode_ =
+    mode == vtkMCVolumeEnvironment::SKY ? 0 : (mode == vtkMCVolumeEnvironment::CONSTANT ? 1 : 2);
   if (this->Mode_ != 2)
   {
     ReleaseTexture(this->Map, window);
@@ -252,7 +262,8 @@ void EnvironmentResource::Bind(vtkShaderProgram* program, TextureBindings& bindi
   bindings.Add(program, "uEnvMap", this->Map);
 }
 
-bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings, const double range[2], std::string& why)
+bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
+  const double range[2], std::string& why)
 {
   this->Sigma = static_cast<float>(settings->Extinction(0.0));
   if (settings->GetAttenuationMode() != vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION)
@@ -260,25 +271,24 @@ bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRender
     ReleaseTexture(this->Table, window);
     return true;
   }
-  if (this->Table && settings->GetMTime() == this->Time && range[0] == this->Range[0] && range[1] == this->Range[1])
+  if (this->Table && settings->GetMTime() == this->Time && range[0] == this->Range[0] &&
+    range[1] == this->Range[1])
   {
     return true;
   }
-  std::vector<float> table(4096);
-  for (size_t i = 0; i < table.size(); ++i)
-  {
-    table[i] = static_cast<float>(settings->Extinction(range[0] + (range[1] - range[0]) * i / (table.size() - 1.0)));
-  }
+  const mcv::ExtinctionTable sigma = mcv::TabulateExtinction(settings, range);
+  std::vector<float> table(sigma.Sigma.begin(), sigma.Sigma.end());
   this->Table = NewTexture(window);
-  if (!this->Table->Create2DFromRaw(static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data()))
+  if (!this->Table->Create2DFromRaw(
+        static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data()))
   {
     why = "the extinction table could not be created.";
     this->Table = nullptr;
     return false;
   }
   this->Size = static_cast<int>(table.size());
-  this->Minimum = static_cast<float>(range[0]);
-  this->Scale = range[1] > range[0] ? static_cast<float>((table.size() - 1) / (range[1] - range[0])) : 0.0f;
+  this->Minimum = static_cast<float>(sigma.Minimum);
+  this->Scale = static_cast<float>(sigma.Scale);
   this->Time = settings->GetMTime();
   this->Range[0] = range[0];
   this->Range[1] = range[1];
@@ -317,7 +327,8 @@ bool DirectionResource::Update(vtkOpenGLRenderWindow* window, bool wanted, std::
   const std::vector<glm::vec3>& table = DirectionTable();
   const unsigned edge = MCV_DIRECTION_TABLE_EDGE;
   this->Table = NewTexture(window);
-  if (!this->Table->Create3DFromRaw(edge, edge, edge, 3, VTK_FLOAT, const_cast<glm::vec3*>(table.data())))
+  if (!this->Table->Create3DFromRaw(
+        edge, edge, edge, 3, VTK_FLOAT, const_cast<glm::vec3*>(table.data())))
   {
     why = "the 3D texture could not be created.";
     this->Table = nullptr;

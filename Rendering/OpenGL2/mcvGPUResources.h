@@ -66,7 +66,8 @@ class VolumeResource
 {
 public:
   // False with the reason (an invalid volume, one beyond the GPU's 3D texture size, no memory).
-  bool Update(vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why);
+  bool Update(
+    vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why);
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   const VolumeGrid& Grid() const { return this->GridData; }
@@ -105,7 +106,8 @@ private:
 class ExtinctionResource
 {
 public:
-  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings, const double range[2], std::string& why);
+  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
+    const double range[2], std::string& why);
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   void SetUniforms(vtkShaderProgram* program) const;

@@ -19,8 +19,8 @@ struct ShaderKey
     TEXEL_SIGNED = 2
   };
 
-  int Surfaces = 1;        // 1..4
-  int Environment = 0;     // 0 sky, 1 constant, 2 equirectangular map
+  int Surfaces = 1;    // 1..4
+  int Environment = 0; // 0 sky, 1 constant, 2 equirectangular map
   bool AttenuationTF = false;
   bool FastSSS = false;
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
@@ -32,12 +32,13 @@ struct ShaderKey
   {
     static const char* const samplers[] = { "sampler3D", "usampler3D", "isampler3D" };
     std::ostringstream key;
-    key << "#define MCV_SURFACES " << this->Surfaces << "\n#define MCV_ENVIRONMENT " << this->Environment
-        << "\n#define MCV_ATTENUATION_TF " << this->AttenuationTF << "\n#define MCV_SSS_FAST " << this->FastSSS
-        << "\n#define MCV_RUN_DIFFUSE " << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
+    key << "#define MCV_SURFACES " << this->Surfaces << "\n#define MCV_ENVIRONMENT "
+        << this->Environment << "\n#define MCV_ATTENUATION_TF " << this->AttenuationTF
+        << "\n#define MCV_SSS_FAST " << this->FastSSS << "\n#define MCV_RUN_DIFFUSE "
+        << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
         << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
-        << "\n#define MCV_VOLUME_SAMPLER " << samplers[this->Texel] << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE "
-        << this->DirectionTexture << "\n";
+        << "\n#define MCV_VOLUME_SAMPLER " << samplers[this->Texel] << "\n#define MCV_SKIP_EMPTY "
+        << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture << "\n";
     return key.str();
   }
 };

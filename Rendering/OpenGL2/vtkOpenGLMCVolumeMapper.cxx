@@ -121,8 +121,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   std::array<MonteCarloPass, 3> Passes = { {
     { "beauty", mcvglsl::mcvBeautyFS, mcv::Step::BeautyDiffuse, mcv::Step::BeautySpecular, 4,
       &Internals::SetBeautyParameters, {} },
-    { "ao", mcvglsl::mcvAmbientOcclusionFS, mcv::Step::AmbientOcclusion, mcv::Step::AmbientOcclusion, 4,
-      &Internals::SetAmbientOcclusionParameters, {} },
+    { "ao", mcvglsl::mcvAmbientOcclusionFS, mcv::Step::AmbientOcclusion,
+      mcv::Step::AmbientOcclusion, 4, &Internals::SetAmbientOcclusionParameters, {} },
     { "sss", mcvglsl::mcvSubsurfaceFS, mcv::Step::Subsurface, mcv::Step::Subsurface, 2,
       &Internals::SetSubsurfaceParameters, {} },
   } };
@@ -149,9 +149,12 @@ struct vtkOpenGLMCVolumeMapper::Internals
   int Iteration = 0;
 
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
-  bool Runs(const MonteCarloPass& pass) const { return this->Runs(pass.RunsWith) || this->Runs(pass.OrWith); }
+  bool Runs(const MonteCarloPass& pass) const
+  {
+    return this->Runs(pass.RunsWith) || this->Runs(pass.OrWith);
+  }
 
-  template <typename Pass>
+  template<typename Pass>
   void Timed(const char* name, Pass&& pass)
   {
     if (!this->PassTimes)
@@ -174,7 +177,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
     if (it == this->Quads.end())
     {
       const std::string fs = mcv::AssembleShader(source, this->ShaderKey);
-      it = this->Quads.emplace(key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), "")).first;
+      it = this->Quads
+             .emplace(
+               key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), ""))
+             .first;
     }
     vtkShaderProgram* program = it->second->Program;
     if (!program || !program->GetCompiled())
@@ -229,8 +235,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
   // mcvCameraFS.glsl: the camera frame of mcv::MakeCameraFrame and the image size.
   void SetCameraShaderParameters(vtkShaderProgram* p)
   {
-    auto set = [p](const char* name, const glm::dvec3& v) {
-      const float f[3] = { static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z) };
+    auto set = [p](const char* name, const glm::dvec3& v)
+    {
+      const float f[3] = { static_cast<float>(v.x), static_cast<float>(v.y),
+        static_cast<float>(v.z) };
       p->SetUniform3f(name, f);
     };
     set("uEye", this->Frame.Eye);
@@ -286,7 +294,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   {
     b.Add(p, "uHitPosition", this->FirstHit.Texture(0));
     b.Add(p, "uHitNormal", this->FirstHit.Texture(1));
-    static const char* const names[4] = { "uPrevMoments0", "uPrevMoments1", "uPrevMoments2", "uPrevMoments3" };
+    static const char* const names[4] = { "uPrevMoments0", "uPrevMoments1", "uPrevMoments2",
+      "uPrevMoments3" };
     for (int i = 0; previous && i < attachments; ++i)
     {
       b.Add(p, names[i], previous->Texture(i));
@@ -366,7 +375,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->BindPassInputs(p, b, nullptr, 0);
     p->SetUniformi("uShowBackground", this->Snap.ShowBackground ? 1 : 0);
     p->SetUniformi("uOpacityWeight", this->Snap.OpacityWeight ? 1 : 0);
-    static const char* const moments[3][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean", "uSpecularM2" },
+    static const char* const moments[3][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean",
+                                                 "uSpecularM2" },
       { "uAOMean", "uAOM2", nullptr, nullptr }, { "uSSSMean", "uSSSM2", nullptr, nullptr } };
     for (int i = 0; i < 3; ++i)
     {
@@ -412,7 +422,8 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 bool vtkOpenGLMCVolumeMapper::PrepareContext(vtkRenderer* renderer)
 {
   Internals& I = *this->Impl;
-  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer ? renderer->GetRenderWindow() : nullptr);
+  auto* window =
+    vtkOpenGLRenderWindow::SafeDownCast(renderer ? renderer->GetRenderWindow() : nullptr);
   if (!window)
   {
     vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL render window.");
@@ -444,13 +455,15 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
     vtkErrorMacro(<< why);
     return false;
   }
-  if (!I.Volume.Update(I.Window, vtkImageData::SafeDownCast(this->GetInput()), volume ? volume->GetMatrix() : nullptr, why))
+  if (!I.Volume.Update(I.Window, vtkImageData::SafeDownCast(this->GetInput()),
+        volume ? volume->GetMatrix() : nullptr, why))
   {
     vtkErrorMacro("Input volume: " << why);
     return false;
   }
   const mcv::VolumeGrid& grid = I.Volume.Grid();
-  if (!mcv::MakeSnapshot(this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
+  if (!mcv::MakeSnapshot(
+        this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -484,9 +497,13 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   // March: step, bisections, the offset of secondary rays beyond the bisection's resolution.
   const mcv::VolumeGrid& grid = I.Volume.Grid();
   I.Step = static_cast<float>(I.Settings->GetStepFactor() * grid.MinSpacing);
-  const double diagonal = glm::length(grid.Linear * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1));
-  I.MaxSteps = static_cast<int>(std::ceil(diagonal / std::min(static_cast<double>(I.Step), I.Snap.AOStep))) + 4;
-  I.RayOffset = static_cast<float>(std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
+  const double diagonal =
+    glm::length(grid.Linear * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1));
+  I.MaxSteps =
+    static_cast<int>(std::ceil(diagonal / std::min(static_cast<double>(I.Step), I.Snap.AOStep))) +
+    4;
+  I.RayOffset = static_cast<float>(
+    std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
   // Shader key: booleans and small enums only; continuous values are uniforms.
   mcv::ShaderKey key;
   key.Surfaces = I.Snap.SurfaceCount;
@@ -502,7 +519,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.DirectionTexture = I.Snap.DirectionTable;
   I.ShaderKey = key.Defines();
   // Targets; those of passes the plan leaves out are not allocated (or released).
-  bool ok = I.FirstHit.Make(I.Window, width, height, 3) && I.Composite.Make(I.Window, width, height, 2);
+  bool ok =
+    I.FirstHit.Make(I.Window, width, height, 3) && I.Composite.Make(I.Window, width, height, 2);
   for (auto& pass : I.Passes)
   {
     for (mcv::Targets& t : pass.Moments)
@@ -516,7 +534,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   }
   if (!ok)
   {
-    vtkErrorMacro("Could not create the float framebuffers of " << width << "x" << height << " pixels.");
+    vtkErrorMacro(
+      "Could not create the float framebuffers of " << width << "x" << height << " pixels.");
   }
   return ok;
 }
@@ -532,10 +551,11 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
   const double* pos = camera->GetPosition();
   const double* focal = camera->GetFocalPoint();
   const double* up = camera->GetViewUp();
-  scene << this->GetMTime() << "|" << I.Volume.Time() << "|" << pos[0] << "," << pos[1] << "," << pos[2]
-        << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << "," << up[1]
-        << "," << up[2] << "|" << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"
-        << I.Frame.Parallel << "|" << I.Width << "x" << I.Height << "|" << (volume ? volume->GetMTime() : 0);
+  scene << this->GetMTime() << "|" << I.Volume.Time() << "|" << pos[0] << "," << pos[1] << ","
+        << pos[2] << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << ","
+        << up[1] << "," << up[2] << "|" << camera->GetViewAngle() << "|"
+        << camera->GetParallelScale() << "|" << I.Frame.Parallel << "|" << I.Width << "x"
+        << I.Height << "|" << (volume ? volume->GetMTime() : 0);
   if (scene.str() != I.SceneKey)
   {
     I.SceneKey = scene.str();
@@ -543,7 +563,8 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
   }
 }
 
-bool vtkOpenGLMCVolumeMapper::Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height)
+bool vtkOpenGLMCVolumeMapper::Prepare(
+  vtkRenderer* renderer, vtkVolume* volume, int width, int height)
 {
   if (!this->PrepareContext(renderer) || !this->PrepareScene(volume) ||
     !this->PrepareView(renderer->GetActiveCamera(), width, height))
@@ -607,18 +628,21 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     // Offline, each pass is timed to its end (glFinish), which costs little next to the readback.
     I.PassTimes = this->Statistics;
     this->RestartAccumulation();
-    auto estimate = [&] {
+    auto estimate = [&]
+    {
       // The estimate the user gets afterwards, from the layers read back.
       I.RenderComposite();
       this->ReadLayers();
       return mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
     };
-    auto elapsed = [&] {
+    auto elapsed = [&]
+    {
       glFinish();
       return std::chrono::duration<double>(Clock::now() - start).count();
     };
     std::string reason;
-    mcv::RunProgressive(I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
+    mcv::RunProgressive(
+      I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
       [&](int) { this->RenderIteration(); }, estimate, elapsed, reason);
     this->Statistics->SetStopReason(reason);
     I.Timed("composite", [&] { I.RenderComposite(); });
@@ -678,20 +702,24 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
   this->ReadFirstHitLayers(out, hits);
   if (I.Runs(mcv::Step::BeautyDiffuse))
   {
-    PutMoments(out, mcv::Layer::BeautyDiffuse, I.Passes[Internals::BEAUTY].Moments[I.Current], 0, hits);
+    PutMoments(
+      out, mcv::Layer::BeautyDiffuse, I.Passes[Internals::BEAUTY].Moments[I.Current], 0, hits);
   }
   if (I.Runs(mcv::Step::BeautySpecular))
   {
-    PutMoments(out, mcv::Layer::BeautySpecular, I.Passes[Internals::BEAUTY].Moments[I.Current], 2, hits);
+    PutMoments(
+      out, mcv::Layer::BeautySpecular, I.Passes[Internals::BEAUTY].Moments[I.Current], 2, hits);
   }
   if (I.Runs(mcv::Step::AmbientOcclusion))
   {
-    PutMoments(out, mcv::Layer::AmbientOcclusion, I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current], 0, hits);
+    PutMoments(out, mcv::Layer::AmbientOcclusion,
+      I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current], 0, hits);
     this->ReadBentNormal(out, hits);
   }
   if (I.Runs(mcv::Step::Subsurface))
   {
-    PutMoments(out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
+    PutMoments(
+      out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
   }
   // The composite target holds the composite, and its variance with the Fresnel term in alpha.
   const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
@@ -709,7 +737,8 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
 }
 
 // Position and surface, the turned normal and signed |g|, depth; and the albedo of the surface hit.
-void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits)
+void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(
+  const mcv::LayerImage& out, const std::vector<float>& hits)
 {
   Internals& I = *this->Impl;
   const std::vector<float> normals = I.FirstHit.Read(1), depths = I.FirstHit.Read(2);
@@ -733,7 +762,8 @@ void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(const mcv::LayerImage& out, con
 
 // The bent normal: the normalised mean of the open directions, its variance over the squared
 // length (first order); the shading normal where no direction was open.
-void vtkOpenGLMCVolumeMapper::ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits)
+void vtkOpenGLMCVolumeMapper::ReadBentNormal(
+  const mcv::LayerImage& out, const std::vector<float>& hits)
 {
   Internals& I = *this->Impl;
   mcv::Targets& moments = I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current];
@@ -750,8 +780,9 @@ void vtkOpenGLMCVolumeMapper::ReadBentNormal(const mcv::LayerImage& out, const s
     for (int c = 0; c < 3; ++c)
     {
       out[mcv::Layer::BentNormal]->SetComponent(i, c, len > 0.0f ? m[c] / len : normals[4 * i + c]);
-      out.VarianceOf(mcv::Layer::BentNormal)->SetComponent(i, c,
-        len > 0.0f ? VarianceOfMean(m2[4 * i + c], mean[4 * i + 3]) / (len * len) : 0.0f);
+      out.VarianceOf(mcv::Layer::BentNormal)
+        ->SetComponent(
+          i, c, len > 0.0f ? VarianceOfMean(m2[4 * i + c], mean[4 * i + 3]) / (len * len) : 0.0f);
     }
   }
 }
@@ -791,7 +822,8 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
   state->vtkglDisable(GL_DEPTH_TEST);
   state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  state->vtkglBlendFuncSeparate(
+    GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   // The layer shown and, for beauty, the second one added to it; a layer the plan leaves out
   // shows the composite.
   auto running = [&](int pass) -> mcv::Targets& { return I.Passes[pass].Moments[I.Current]; };

@@ -10,11 +10,12 @@
  * environment, sampling, material, pass inputs), each paired with one Set*ShaderParameters
  * helper, as VTK's vtkOpenGLGPUVolumeRayCastMapper pairs its ReplaceShader* and
  * Set*ShaderParameters; the resources (volume and bricks, environment, extinction table,
- * direction table, targets) are small helpers with one update rule each (mcvGPUResources.h). The volume is a 3D texture read
- * by texelFetch with exact trilinear weights, the environment the analytic sky, a constant, or an
- * equirectangular float texture (cube maps are resampled to one). Shader features are compiled
- * out by #defines from a key of booleans and small enums (surface count, environment kind,
- * attenuation kind, SSS variant, which passes run); continuous values are uniforms.
+ * direction table, targets) are small helpers with one update rule each (mcvGPUResources.h). The
+ * volume is a 3D texture read by texelFetch with exact trilinear weights, the environment the
+ * analytic sky, a constant, or an equirectangular float texture (cube maps are resampled to one).
+ * Shader features are compiled out by #defines from a key of booleans and small enums (surface
+ * count, environment kind, attenuation kind, SSS variant, which passes run); continuous values are
+ * uniforms.
  *
  * The GPU marches with step StepFactor * (smallest spacing) and refines each sign change by
  * BisectionSteps bisections: its hit error is at most step / 2^(B+1) for crossings the step does

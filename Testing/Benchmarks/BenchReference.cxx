@@ -83,28 +83,31 @@ void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
   const Row rows[] = { { "first-hit", 1 },
     { "beauty", static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
     { "ao", static_cast<double>(s->GetAmbientOcclusionRays()) },
-    { "sss", static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
+    { "sss",
+      static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
     { "composite", 0 } };
   for (const Row& row : rows)
   {
     const double t = passTime(row.Pass);
     if (row.PerPixel > 0 && t > 0)
     {
-      std::printf("  %-10s %8.3f s  %8.2f M samples/s\n", row.Pass, t, hits * row.PerPixel / t / 1e6);
+      std::printf(
+        "  %-10s %8.3f s  %8.2f M samples/s\n", row.Pass, t, hits * row.PerPixel / t / 1e6);
     }
     else
     {
       std::printf("  %-10s %8.3f s\n", row.Pass, t);
     }
   }
-  std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n", "total",
-    total, rms);
+  std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n",
+    "total", total, rms);
 }
 
 // 3. On the same OpenGL context and data: our first-hit pass (every Monte-Carlo pass off, so a
 // frame is the first hit and the composite) against VTK's vtkGPUVolumeRayCastMapper in
 // isosurface blend mode with shading, the peer a VTK user would pick; then our preview preset.
-void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size, int repeat)
+void BenchGPU(
+  vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size, int repeat)
 {
   vtkImageData* data = vtkImageData::SafeDownCast(scene->GetInputDataObject(0, 0));
   vtkNew<vtkRenderWindow> window;
@@ -159,11 +162,12 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
   ours->EmptySpaceSkippingOn();
   std::printf("GPU first hit, %dx%d (median of %d frames, %s)\n", size, size, repeat,
     reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
-  std::printf("  %-58s %8.3f s\n", "vtkGPUVolumeRayCastMapper, isosurface blend, shaded (peer)", peerTime);
-  std::printf("  %-58s %8.3f s  (%.2fx the peer's time)\n", "vtkMCVolumeMapper first hit + composite", ourTime,
-    ourTime / peerTime);
-  std::printf("  %-58s %8.3f s  (skipping saves %.2fx)\n\n", "  the same without empty-space skipping", marchTime,
-    marchTime / ourTime);
+  std::printf(
+    "  %-58s %8.3f s\n", "vtkGPUVolumeRayCastMapper, isosurface blend, shaded (peer)", peerTime);
+  std::printf("  %-58s %8.3f s  (%.2fx the peer's time)\n",
+    "vtkMCVolumeMapper first hit + composite", ourTime, ourTime / peerTime);
+  std::printf("  %-58s %8.3f s  (skipping saves %.2fx)\n\n",
+    "  the same without empty-space skipping", marchTime, marchTime / ourTime);
 
   for (int preset : presets)
   {
@@ -180,9 +184,11 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
     {
       hits += surface->GetComponent(p, 0) >= 0;
     }
-    PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "GPU final preset (paper Table 1)"
-                                                                  : "GPU preview preset (paper Table 1)",
-      s, hits, [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); }, ours->GetStatistics()->GetRenderTime(),
+    PrintPasses(
+      preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "GPU final preset (paper Table 1)"
+                                                        : "GPU preview preset (paper Table 1)",
+      s, hits, [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); },
+      ours->GetStatistics()->GetRenderTime(),
       ours->GetStatistics()->GetEstimatedRMSError("composite"));
   }
 }
@@ -273,12 +279,12 @@ int main(int argc, char** argv)
     times[embree] = Median(t);
   }
   std::printf("first-hit pass (median of %d)\n", repeat);
-  std::printf("  %-44s %8.3f s  %7.2f Mrays/s\n", "plain marching, exact cell roots (peer)", times[0],
-    size * size / times[0] / 1e6);
+  std::printf("  %-44s %8.3f s  %7.2f Mrays/s\n", "plain marching, exact cell roots (peer)",
+    times[0], size * size / times[0] / 1e6);
   std::printf("  %-44s %8.3f s  %7.2f Mrays/s\n", "Embree brick grid, exact cell roots", times[1],
     size * size / times[1] / 1e6);
-  std::printf("  speed-up of the brick grid: %.2fx (%ld of %ld bricks active)\n\n", times[0] / times[1],
-    renderer->GetActiveBrickCount(), renderer->GetBrickCount());
+  std::printf("  speed-up of the brick grid: %.2fx (%ld of %ld bricks active)\n\n",
+    times[0] / times[1], renderer->GetActiveBrickCount(), renderer->GetBrickCount());
 
   // 2. The paper's presets, whole renders.
   renderer->FirstHitOnlyOff();
@@ -294,10 +300,13 @@ int main(int argc, char** argv)
     s->ApplyPreset(preset);
     renderer->Modified();
     renderer->Update();
-    PrintPasses(preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "reference final preset (paper Table 1)"
-                                                                  : "reference preview preset (paper Table 1)",
+    PrintPasses(
+      preset == vtkMCVolumeRenderSettings::PRESET_FINAL
+        ? "reference final preset (paper Table 1)"
+        : "reference preview preset (paper Table 1)",
       s, static_cast<double>(renderer->GetStatistics()->GetHitPixelCount()),
-      [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); }, renderer->GetStatistics()->GetRenderTime(),
+      [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); },
+      renderer->GetStatistics()->GetRenderTime(),
       renderer->GetStatistics()->GetEstimatedRMSError("composite"));
   }
   if (std::getenv("DISPLAY"))

@@ -59,8 +59,8 @@ struct ChiSquareResult
   double Statistic = 0.0;
   int DegreesOfFreedom = 0;
   double PValue = 0.0;
-  double PdfIntegral = 0.0;   // integral of the pdf over the binned domain (should be 1)
-  long SamplesOutside = 0;    // samples where the expected count is zero
+  double PdfIntegral = 0.0; // integral of the pdf over the binned domain (should be 1)
+  long SamplesOutside = 0;  // samples where the expected count is zero
   std::string Describe() const
   {
     return "chi2=" + std::to_string(Statistic) + " dof=" + std::to_string(DegreesOfFreedom) +

@@ -36,8 +36,9 @@ inline vtkSmartPointer<vtkMCVolumePhantomSource> Phantom(int type, int n, double
   return p;
 }
 
-inline vtkSmartPointer<vtkCamera> Camera(std::array<double, 3> position, std::array<double, 3> focal,
-  std::array<double, 3> up, double viewAngle = 30.0, double parallelScale = 0.0)
+inline vtkSmartPointer<vtkCamera> Camera(std::array<double, 3> position,
+  std::array<double, 3> focal, std::array<double, 3> up, double viewAngle = 30.0,
+  double parallelScale = 0.0)
 {
   auto c = vtkSmartPointer<vtkCamera>::New();
   c->SetPosition(position.data());
@@ -52,8 +53,8 @@ inline vtkSmartPointer<vtkCamera> Camera(std::array<double, 3> position, std::ar
   return c;
 }
 
-inline vtkSmartPointer<vtkMCVolumeIsosurface> Surface(double value, double kd = 0.8, double ks = 0.0,
-  double kt = 0.0, double s = 32.0, double q = 8.0)
+inline vtkSmartPointer<vtkMCVolumeIsosurface> Surface(
+  double value, double kd = 0.8, double ks = 0.0, double kt = 0.0, double s = 32.0, double q = 8.0)
 {
   auto iso = vtkSmartPointer<vtkMCVolumeIsosurface>::New();
   iso->SetValue(value);
@@ -105,9 +106,8 @@ public:
   ErrorMessages()
   {
     this->Callback->SetClientData(&this->Text);
-    this->Callback->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      *static_cast<std::string*>(client) += static_cast<const char*>(call);
-    });
+    this->Callback->SetCallback([](vtkObject*, unsigned long, void* client, void* call)
+      { *static_cast<std::string*>(client) += static_cast<const char*>(call); });
   }
   void Watch(vtkObject* object) { object->AddObserver(vtkCommand::ErrorEvent, this->Callback); }
   std::string Text;

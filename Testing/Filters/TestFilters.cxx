@@ -108,11 +108,13 @@ TEST(FiltersEXRWriter, ChannelsRowOrderAndHeader)
     "composite.R", "composite.G", "composite.B", "composite.A", "R", "G", "B", "A" };
   EXPECT_EQ(names, expected);
   EXPECT_EQ(file.header().typedAttribute<Imf::IntAttribute>("mcvolume/ao.samples").value(), 32);
-  EXPECT_EQ(file.header().typedAttribute<Imf::StringAttribute>("mcvolume/renderer").value(), "reference");
+  EXPECT_EQ(
+    file.header().typedAttribute<Imf::StringAttribute>("mcvolume/renderer").value(), "reference");
   std::vector<float> depth(W * H), normalY(W * H);
   Imf::FrameBuffer fb;
   fb.insert("hit.depth.Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(depth.data()), 4, 4 * W));
-  fb.insert("hit.normal.Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(normalY.data()), 4, 4 * W));
+  fb.insert(
+    "hit.normal.Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(normalY.data()), 4, 4 * W));
   file.setFrameBuffer(fb);
   file.readPixels(0, H - 1);
   // EXR row 0 is the top: VTK's row H - 1.
@@ -208,7 +210,8 @@ TEST(FiltersEnvironment, ReaderErrorsNameTheProblem)
   vtkNew<vtkMCVolumeEnvironmentReader> reader;
   reader->SetFileName("/nonexistent/probe.hdr");
   EXPECT_FALSE(reader->Load(env));
-  EXPECT_NE(std::string(reader->GetErrorMessage()).find("cannot open environment file"), std::string::npos);
+  EXPECT_NE(
+    std::string(reader->GetErrorMessage()).find("cannot open environment file"), std::string::npos);
   reader->SetFileName("/tmp");
   EXPECT_FALSE(reader->Load(env));
   EXPECT_NE(std::string(reader->GetErrorMessage()).find("has no face px"), std::string::npos);
@@ -241,7 +244,8 @@ TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
     vtkDataArray* s = out->GetPointData()->GetScalars();
     ASSERT_EQ(s->GetNumberOfTuples(), 9 * 7 * 5);
     const vtkIdType i = 3 + 9 * (2 + 7 * 4);
-    EXPECT_FLOAT_EQ(s->GetTuple1(i), static_cast<float>(phantom->Evaluate(-1.0, -2.0, 1.0))) << name;
+    EXPECT_FLOAT_EQ(s->GetTuple1(i), static_cast<float>(phantom->Evaluate(-1.0, -2.0, 1.0)))
+      << name;
   }
   EXPECT_FALSE(phantom->SetPhantomByName("teapot"));
 }
@@ -299,14 +303,16 @@ TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
   // pixel is moved by 50 sigma (outlier), then a layer goes missing.
   const int W = 64, H = 64, N = W * H;
   const double sigma = 0.1;
-  auto make = [&](unsigned seed, double shift) {
+  auto make = [&](unsigned seed, double shift)
+  {
     auto image = vtkSmartPointer<vtkImageData>::New();
     image->SetDimensions(W, H, 1);
     auto value = Array("sss", 3, N, 0.0f);
     auto var = Array("sss.var", 3, N, 0.0f);
     auto depth = Array("hit.depth", 1, N, 0.0f);
     unsigned state = seed;
-    auto gauss = [&]() {
+    auto gauss = [&]()
+    {
       // Box-Muller from an LCG: enough for a test of a test.
       state = state * 1664525u + 1013904223u;
       const double u1 = (state >> 8) / 16777216.0 + 1e-9;
@@ -341,8 +347,8 @@ TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
   {
     for (int c = 0; c < 3; ++c)
     {
-      rounded->GetPointData()->GetArray("sss")->SetComponent(i, c,
-        baseline->GetPointData()->GetArray("sss")->GetComponent(i, c) + 1e-6 * sigma);
+      rounded->GetPointData()->GetArray("sss")->SetComponent(
+        i, c, baseline->GetPointData()->GetArray("sss")->GetComponent(i, c) + 1e-6 * sigma);
     }
   }
   compare->SetTestData(rounded);
@@ -366,7 +372,8 @@ TEST(FiltersLayerComparison, PassesNoiseCatchesShiftsAndMissingLayers)
 TEST(FiltersLayerComparison, CompareHitsMeasuresPositionsNormalsAndMismatches)
 {
   const int N = 100;
-  auto make = [&](double offset, double tilt) {
+  auto make = [&](double offset, double tilt)
+  {
     auto image = vtkSmartPointer<vtkImageData>::New();
     image->SetDimensions(N, 1, 1);
     auto position = Array("hit.position", 3, N, 0.0f);

@@ -32,7 +32,8 @@ using namespace mcvtest;
 namespace
 {
 // The GPU's hits against the reference's where both hit the same surface (positions in voxels).
-vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(vtkImageData* gpu, vtkImageData* ref, double voxel)
+vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(
+  vtkImageData* gpu, vtkImageData* ref, double voxel)
 {
   auto c = vtkSmartPointer<vtkMCVolumeLayerComparison>::New();
   c->SetTestData(gpu);
@@ -53,7 +54,8 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
     auto volume = Phantom(phantom, 41);
     auto camera = Camera({ 25.0, -70.0, 20.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 35.0);
     auto ref = Renderer(volume, camera, 48);
-    ref->GetScene()->AddIsosurface(Surface(phantom == vtkMCVolumePhantomSource::TRILINEAR ? 3.0 : 500.0));
+    ref->GetScene()->AddIsosurface(
+      Surface(phantom == vtkMCVolumePhantomSource::TRILINEAR ? 3.0 : 500.0));
     if (phantom == vtkMCVolumePhantomSource::SKIN_AND_BONE)
     {
       ref->GetScene()->AddIsosurface(Surface(1500.0));
@@ -64,9 +66,11 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
     ASSERT_TRUE(gpu) << error;
     auto e = CompareHits(gpu, ref->GetOutput(), 1.0);
     std::cout << vtkMCVolumePhantomSource::GetPhantomName(phantom) << ": depth error median "
-              << e->GetPositionErrorQuantile(0.5) << " p99 " << e->GetPositionErrorQuantile(0.99) << " voxel; normal "
-              << "median " << e->GetNormalErrorQuantile(0.5) << " p99 " << e->GetNormalErrorQuantile(0.99)
-              << " deg; " << e->GetNumberOfMismatchedPixels() << " silhouette pixels of " << e->GetNumberOfComparedPixels() << "\n";
+              << e->GetPositionErrorQuantile(0.5) << " p99 " << e->GetPositionErrorQuantile(0.99)
+              << " voxel; normal "
+              << "median " << e->GetNormalErrorQuantile(0.5) << " p99 "
+              << e->GetNormalErrorQuantile(0.99) << " deg; " << e->GetNumberOfMismatchedPixels()
+              << " silhouette pixels of " << e->GetNumberOfComparedPixels() << "\n";
     ASSERT_GT(e->GetNumberOfComparedPixels(), 300);
     EXPECT_LT(e->GetPositionErrorQuantile(0.5), 0.004);
     EXPECT_LT(e->GetPositionErrorQuantile(0.99), 0.006);
@@ -79,7 +83,8 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
 // sources of directions (hashed, and the paper's table that both renderers share).
 TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
 {
-  for (int directions : { vtkMCVolumeRenderSettings::DIRECTIONS_HASHED, vtkMCVolumeRenderSettings::DIRECTIONS_TABLE })
+  for (int directions :
+    { vtkMCVolumeRenderSettings::DIRECTIONS_HASHED, vtkMCVolumeRenderSettings::DIRECTIONS_TABLE })
   {
     auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
     auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
@@ -107,7 +112,8 @@ TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
     compare->SetMismatchFraction(0.03);
     const bool same = compare->Compare();
     std::cout << (directions == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE ? "table" : "hashed")
-              << " directions:\n" << compare->GetReport();
+              << " directions:\n"
+              << compare->GetReport();
     EXPECT_TRUE(same) << compare->GetReport();
   }
 }
@@ -124,7 +130,8 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     double Iso[2];
     double Up;
   };
-  for (const Scan& scan : { Scan{ "CThead.mhd", { 700.0, 1700.0 }, -1.0 }, Scan{ "engine.mhd", { 80.0, 190.0 }, 1.0 } })
+  for (const Scan& scan :
+    { Scan{ "CThead.mhd", { 700.0, 1700.0 }, -1.0 }, Scan{ "engine.mhd", { 80.0, 190.0 }, 1.0 } })
   {
     vtkNew<vtkMCVolumeScanReader> reader;
     reader->SetFileName((data + "/volumes/" + scan.File).c_str());
@@ -136,8 +143,10 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     producer->SetOutput(reader->GetOutput());
     double b[6];
     reader->GetOutput()->GetBounds(b);
-    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-    auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * scan.Up }, c, { 0, 0, scan.Up }, 35.0);
+    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]),
+      0.5 * (b[4] + b[5]) };
+    auto camera =
+      Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * scan.Up }, c, { 0, 0, scan.Up }, 35.0);
     auto ref = Renderer(producer, camera, 40);
     ref->GetScene()->AddIsosurface(Surface(scan.Iso[0], 0.8, 0.1));
     ref->GetScene()->AddIsosurface(Surface(scan.Iso[1], 0.9, 0.3));
@@ -155,8 +164,8 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     ASSERT_TRUE(gpu) << error;
     auto e = CompareHits(gpu, ref->GetOutput(), 1.0);
     std::cout << scan.File << ": depth error median " << e->GetPositionErrorQuantile(0.5) << " p99 "
-              << e->GetPositionErrorQuantile(0.99) << " voxel; " << e->GetNumberOfMismatchedPixels() << " silhouette pixels of "
-              << e->GetNumberOfComparedPixels() << "\n";
+              << e->GetPositionErrorQuantile(0.99) << " voxel; " << e->GetNumberOfMismatchedPixels()
+              << " silhouette pixels of " << e->GetNumberOfComparedPixels() << "\n";
     ASSERT_GT(e->GetNumberOfComparedPixels(), 200);
     // Real scans are noisy: thin features that a 0.5-voxel step skips show as a small tail.
     EXPECT_LT(e->GetPositionErrorQuantile(0.5), 0.004) << scan.File;
@@ -219,7 +228,8 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   std::string error;
   auto skipping = RenderOnGPU(ref, 1, 0, error);
   ASSERT_TRUE(skipping) << error;
-  auto marching = RenderOnGPU(ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->EmptySpaceSkippingOff(); });
+  auto marching = RenderOnGPU(
+    ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->EmptySpaceSkippingOff(); });
   ASSERT_TRUE(marching) << error;
   vtkNew<vtkImageData> asFloat;
   asFloat->DeepCopy(reader->GetOutput());

@@ -31,12 +31,15 @@ int main(int argc, char* argv[])
     return 125;
   }
   const std::map<std::string, int> layers = { { "first-hit", vtkMCVolumeMapper::DISPLAY_NORMAL },
-    { "beauty", vtkMCVolumeMapper::DISPLAY_BEAUTY }, { "ao", vtkMCVolumeMapper::DISPLAY_AMBIENT_OCCLUSION },
-    { "sss", vtkMCVolumeMapper::DISPLAY_SUBSURFACE }, { "composite", vtkMCVolumeMapper::DISPLAY_COMPOSITE } };
+    { "beauty", vtkMCVolumeMapper::DISPLAY_BEAUTY },
+    { "ao", vtkMCVolumeMapper::DISPLAY_AMBIENT_OCCLUSION },
+    { "sss", vtkMCVolumeMapper::DISPLAY_SUBSURFACE },
+    { "composite", vtkMCVolumeMapper::DISPLAY_COMPOSITE } };
   auto layer = argc > 1 ? layers.find(argv[1]) : layers.end();
   if (layer == layers.end())
   {
-    std::cerr << "usage: TestRegressionImages <first-hit|beauty|ao|sss|composite> -V baseline.png -T dir\n";
+    std::cerr
+      << "usage: TestRegressionImages <first-hit|beauty|ao|sss|composite> -V baseline.png -T dir\n";
     return 2;
   }
   auto volume = mcvtest::Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
@@ -70,7 +73,8 @@ int main(int argc, char* argv[])
   }
   if (mapper->GetStatistics()->GetIterations() != 4)
   {
-    std::cerr << "expected 4 accumulated iterations, got " << mapper->GetStatistics()->GetIterations() << "\n";
+    std::cerr << "expected 4 accumulated iterations, got "
+              << mapper->GetStatistics()->GetIterations() << "\n";
     return 1;
   }
   const int result = vtkRegressionTestImage(window);

@@ -48,9 +48,10 @@ std::string AsVTKWould(std::string fs)
 
 TEST(ShaderVariants, EveryKeyCompiles)
 {
-  const char* passes[][2] = { { "first-hit", mcvglsl::mcvFirstHitFS }, { "beauty", mcvglsl::mcvBeautyFS },
-    { "ao", mcvglsl::mcvAmbientOcclusionFS }, { "sss", mcvglsl::mcvSubsurfaceFS },
-    { "composite", mcvglsl::mcvCompositeFS }, { "display", mcvglsl::mcvDisplayFS } };
+  const char* passes[][2] = { { "first-hit", mcvglsl::mcvFirstHitFS },
+    { "beauty", mcvglsl::mcvBeautyFS }, { "ao", mcvglsl::mcvAmbientOcclusionFS },
+    { "sss", mcvglsl::mcvSubsurfaceFS }, { "composite", mcvglsl::mcvCompositeFS },
+    { "display", mcvglsl::mcvDisplayFS } };
   const std::string dir = "/tmp/mcv-variants-" + std::to_string(::getpid());
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   // The key's parts and which passes read them: the surface count (loop bounds; 1 and 4 cover
@@ -58,7 +59,8 @@ TEST(ShaderVariants, EveryKeyCompiles)
   // switches (beauty and composite).
   int compiled = 0;
   auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
-                   int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false) {
+                   int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false)
+  {
     mcv::ShaderKey key;
     key.Surfaces = surfaces;
     key.Environment = env;
@@ -113,10 +115,12 @@ TEST(ShaderVariants, EveryKeyCompiles)
     ASSERT_TRUE(compile("first-hit", mcvglsl::mcvFirstHitFS, 2, 0, 0, 0, 0xF, texel));
     ASSERT_TRUE(compile("sss", mcvglsl::mcvSubsurfaceFS, 2, 2, 1, 0, 0xF, texel));
   }
-  for (const auto& pass : { std::make_pair("beauty", mcvglsl::mcvBeautyFS), std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),
+  for (const auto& pass : { std::make_pair("beauty", mcvglsl::mcvBeautyFS),
+         std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),
          std::make_pair("sss", mcvglsl::mcvSubsurfaceFS) })
   {
-    ASSERT_TRUE(compile(pass.first, pass.second, 2, 2, 0, 0, 0xF, mcv::ShaderKey::TEXEL_FLOAT, true));
+    ASSERT_TRUE(
+      compile(pass.first, pass.second, 2, 2, 0, 0, 0xF, mcv::ShaderKey::TEXEL_FLOAT, true));
   }
   ASSERT_TRUE(compile("display", mcvglsl::mcvDisplayFS, 1, 0, 0, 0, 0xF));
   std::system(("rm -rf " + dir).c_str());

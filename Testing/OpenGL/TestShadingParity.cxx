@@ -32,8 +32,8 @@
 
 namespace
 {
-constexpr int kSize = 64;          // kSize^2 test cases
-constexpr int kTargets = 8;        // RGBA32F render targets
+constexpr int kSize = 64;   // kSize^2 test cases
+constexpr int kTargets = 8; // RGBA32F render targets
 constexpr unsigned kSeed = 2024u;
 const float kExponents[8] = { 0.0f, 1e-3f, 1.0f, 8.0f, 64.0f, 1e3f, 1e6f, 1e12f };
 
@@ -69,8 +69,9 @@ TEST(ShadingParity, GLSLMatchesCxx)
 
   // The shader: VTK's version line, the shared model, the case function, a main writing MRTs.
   std::string fs = "//VTK::System::Dec\n//VTK::Output::Dec\n";
-  for (const char* file : { "mcvPrelude.glsl", "mcvMath.glsl", "mcvRandom.glsl", "mcvSampling.glsl",
-         "mcvLobes.glsl", "mcvEnvironment.glsl", "mcvComposite.glsl", "mcvModel.glsl", "mcvMoments.glsl" })
+  for (const char* file :
+    { "mcvPrelude.glsl", "mcvMath.glsl", "mcvRandom.glsl", "mcvSampling.glsl", "mcvLobes.glsl",
+      "mcvEnvironment.glsl", "mcvComposite.glsl", "mcvModel.glsl", "mcvMoments.glsl" })
   {
     fs += ReadFile(std::string(MCV_SHADING_DIR) + "/" + file) + "\n";
   }
@@ -153,7 +154,8 @@ void main()
   static const char* names[kTargets][4] = { { "random u1", "random u2", "diffuse weight",
                                               "specular weight" },
     { "specular dir x", "specular dir y", "specular dir z", "focus pdf" },
-    { "1 - cos gamma_max", "alpha", "refracted", "fresnel" }, { "sky", "equirect u", "equirect v", "signed |g|" },
+    { "1 - cos gamma_max", "alpha", "refracted", "fresnel" },
+    { "sky", "equirect u", "equirect v", "signed |g|" },
     { "image plane x", "image plane y", "entry cap", "transmits" },
     { "transmission axis x", "transmission axis y", "transmission axis z", "composite weight" },
     { "composite variance", "environment frame x", "environment frame y", "environment frame z" },

@@ -62,7 +62,8 @@ TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
       const double cosView = -(n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) / len;
       const double nv = std::abs(cosView);
       const float expectedF = mcv::mcvFresnelSchlick(static_cast<float>(nv), 0.05f);
-      worstFresnel = std::max(worstFresnel, std::abs(Layer(out, "beauty.fresnel")->GetTuple1(p) - expectedF));
+      worstFresnel =
+        std::max(worstFresnel, std::abs(Layer(out, "beauty.fresnel")->GetTuple1(p) - expectedF));
       diffuse.Sum += Layer(out, "beauty.diffuse")->GetComponent(p, 0);
       diffuse.Var += Layer(out, "beauty.diffuse.var")->GetComponent(p, 0);
       ++diffuse.N;

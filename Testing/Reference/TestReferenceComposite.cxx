@@ -71,8 +71,8 @@ void Check(const Case& c)
       const double scattered = sss ? Layer(out, "sss")->GetComponent(p, k) : 0.0;
       const double scatteredVar = sss ? Layer(out, "sss.var")->GetComponent(p, k) : 0.0;
       ASSERT_NEAR(rgba[k], w * beauty * ao + (1 - w) * scattered, 1e-5) << "pixel " << p;
-      const double var = w * w * (ao * ao * beautyVar + beauty * beauty * aoVar) +
-        (1 - w) * (1 - w) * scatteredVar;
+      const double var =
+        w * w * (ao * ao * beautyVar + beauty * beauty * aoVar) + (1 - w) * (1 - w) * scatteredVar;
       ASSERT_NEAR(Layer(out, "composite.var")->GetComponent(p, k), var, 1e-5 * var + 1e-9);
     }
   }
@@ -117,7 +117,8 @@ TEST(ReferenceComposite, StopsAtTheTargetError)
   EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
   const double reached = r->GetStatistics()->GetEstimatedRMSError("composite");
   EXPECT_LE(reached, target);
-  EXPECT_GT(reached, 0.75 * target) << "overshot: " << r->GetStatistics()->GetIterations() << " iterations";
+  EXPECT_GT(reached, 0.75 * target)
+    << "overshot: " << r->GetStatistics()->GetIterations() << " iterations";
   EXPECT_GE(r->GetStatistics()->GetIterations(), 20);
   EXPECT_LE(r->GetStatistics()->GetIterations(), 48);
 

@@ -292,7 +292,8 @@ TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
   const double spacing[3] = { 0.8, 1.0, 1.3 };
   image->SetSpacing(spacing);
   const double angle = 30.0 * M_PI / 180.0;
-  const double dir[9] = { std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1 };
+  const double dir[9] = { std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0,
+    0, 0, 1 };
   image->SetDirectionMatrix(dir);
   double origin[3];
   for (int a = 0; a < 3; ++a)
@@ -323,7 +324,8 @@ TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
         double r2 = 0;
         for (int r = 0; r < 3; ++r)
         {
-          x[r] = origin[r] + dir[3 * r] * ijk[0] + dir[3 * r + 1] * ijk[1] + dir[3 * r + 2] * ijk[2];
+          x[r] =
+            origin[r] + dir[3 * r] * ijk[0] + dir[3 * r + 1] * ijk[1] + dir[3 * r + 2] * ijk[2];
           r2 += (x[r] - c[r]) * (x[r] - c[r]);
         }
         values->SetValue(i + n[0] * (j + n[1] * k), 1000.0 * (1.0 - r2 / (R * R)));
@@ -369,7 +371,8 @@ TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
     }
     len = std::sqrt(len);
     worst = std::max(worst, std::abs(len - R));
-    worstAngle = std::max(worstAngle, std::acos(std::min(1.0, (nn[0] * d[0] + nn[1] * d[1] + nn[2] * d[2]) / len)));
+    worstAngle = std::max(
+      worstAngle, std::acos(std::min(1.0, (nn[0] * d[0] + nn[1] * d[1] + nn[2] * d[2]) / len)));
   }
   EXPECT_GT(hits, 400);
   // Interpolation bound 3 h^2 / (8 r) with the largest spacing h = 1.3.
@@ -416,11 +419,13 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
   errors.Watch(r);
   errors.Watch(r->GetExecutive());
   std::string& messages = errors.Text;
-  auto expectError = [&](const char* what) {
+  auto expectError = [&](const char* what)
+  {
     messages.clear();
     r->Modified();
     r->Update();
-    EXPECT_NE(messages.find(what), std::string::npos) << "expected '" << what << "' in: " << messages;
+    EXPECT_NE(messages.find(what), std::string::npos)
+      << "expected '" << what << "' in: " << messages;
   };
   expectError("1 to 4 isosurfaces");
   r->GetScene()->AddIsosurface(Surface(5000.0));

@@ -44,7 +44,8 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
     int arrays = 0;
     for (const mcv::LayerInfo& info : mcv::Layers())
     {
-      const bool absent = leaveOut && (info.WrittenBy == mcv::Step::AmbientOcclusion || info.WrittenBy == mcv::Step::Subsurface);
+      const bool absent = leaveOut &&
+        (info.WrittenBy == mcv::Step::AmbientOcclusion || info.WrittenBy == mcv::Step::Subsurface);
       vtkDataArray* a = out->GetPointData()->GetArray(info.Name);
       vtkDataArray* var = out->GetPointData()->GetArray(mcv::VarianceName(info.Id).c_str());
       vtkDataArray* samples = out->GetFieldData()->GetArray(mcv::SamplesName(info.Id).c_str());
@@ -55,7 +56,8 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
       }
       ASSERT_TRUE(a) << info.Name;
       ++arrays;
-      EXPECT_EQ(a->GetNumberOfComponents(), static_cast<int>(std::strlen(info.Channels))) << info.Name;
+      EXPECT_EQ(a->GetNumberOfComponents(), static_cast<int>(std::strlen(info.Channels)))
+        << info.Name;
       EXPECT_EQ(var != nullptr, info.MonteCarlo) << info.Name;
       arrays += var != nullptr;
       if (var)
@@ -65,7 +67,9 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
       EXPECT_EQ(samples != nullptr, info.CountsSamples) << info.Name;
       if (samples)
       {
-        EXPECT_EQ(samples->GetTuple1(0), 3 * 2 * 1.0 * (info.Id == mcv::Layer::AmbientOcclusion ? 2 : 1)) << info.Name;
+        EXPECT_EQ(
+          samples->GetTuple1(0), 3 * 2 * 1.0 * (info.Id == mcv::Layer::AmbientOcclusion ? 2 : 1))
+          << info.Name;
       }
       // Misses hold the table's miss value (the composite's show the environment).
       for (vtkIdType p = 0; p < out->GetNumberOfPoints() && info.Id != mcv::Layer::Composite; ++p)

@@ -35,10 +35,11 @@ TEST(ReferenceRealData, CTheadUnderGraceRendersEveryLayerFinite)
   volume->SetOutput(reader->GetOutput());
   double bounds[6];
   reader->GetOutput()->GetBounds(bounds);
-  const std::array<double, 3> centre = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-    0.5 * (bounds[4] + bounds[5]) };
+  const std::array<double, 3> centre = { 0.5 * (bounds[0] + bounds[1]),
+    0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5]) };
   // CThead's slice 0 is the top of the head: anatomical up is -z.
-  auto camera = Camera({ centre[0] + 150, centre[1] - 520, centre[2] - 80 }, centre, { 0, 0, -1 }, 35.0);
+  auto camera =
+    Camera({ centre[0] + 150, centre[1] - 520, centre[2] - 80 }, centre, { 0, 0, -1 }, 35.0);
   auto r = Renderer(volume, camera, 64);
   r->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.05, 0.6, 12.0, 3.0));
   r->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3, 0.0, 48.0));
@@ -53,8 +54,9 @@ TEST(ReferenceRealData, CTheadUnderGraceRendersEveryLayerFinite)
   s->SetSubsurfaceSecondarySamples(2);
   r->Update();
   vtkImageData* out = r->GetOutput();
-  for (const char* layer : { "hit.position", "hit.normal", "hit.gradient", "hit.depth", "hit.surface",
-         "beauty.diffuse", "beauty.specular", "beauty.fresnel", "ao", "ao.bent", "sss", "composite" })
+  for (const char* layer :
+    { "hit.position", "hit.normal", "hit.gradient", "hit.depth", "hit.surface", "beauty.diffuse",
+      "beauty.specular", "beauty.fresnel", "ao", "ao.bent", "sss", "composite" })
   {
     EXPECT_NE(Layer(out, layer), nullptr) << layer;
   }

@@ -19,12 +19,12 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
   auto camera = Camera({ 0.0, -150.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 22.0);
   double centre[2] = { 0, 0 }, rim[2] = { 0, 0 }, centreErr[2] = { 0, 0 };
   int centreN = 0, rimN = 0;
-  for (int mode : { vtkMCVolumeRenderSettings::SUBSURFACE_ACCURATE,
-         vtkMCVolumeRenderSettings::SUBSURFACE_FAST })
+  for (int mode :
+    { vtkMCVolumeRenderSettings::SUBSURFACE_ACCURATE, vtkMCVolumeRenderSettings::SUBSURFACE_FAST })
   {
     auto r = Renderer(sphere, camera, 48);
     r->GetScene()->AddIsosurface(Surface(200.0, 0.0, 0.0, 0.8, 32.0, 20.0)); // outer, transmissive
-    r->GetScene()->AddIsosurface(Surface(800.0, 0.9, 0.0));                   // inner, diffuse
+    r->GetScene()->AddIsosurface(Surface(800.0, 0.9, 0.0));                  // inner, diffuse
     r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
     vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
     s->SetSubsurfaceMode(mode);
@@ -52,7 +52,8 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
       }
       double x[3];
       pos->GetTuple(p, x);
-      const double lateral = std::sqrt(x[0] * x[0] + x[2] * x[2]) / (sphere->GetRadius() * std::sqrt(0.8));
+      const double lateral =
+        std::sqrt(x[0] * x[0] + x[2] * x[2]) / (sphere->GetRadius() * std::sqrt(0.8));
       if (lateral < 0.3)
       {
         centre[mode] += sss->GetComponent(p, 0);

@@ -33,7 +33,7 @@ float U(mcv::uint i, mcv::uint dim)
 
 // Mean of the first colour channel of a lobe's weights in a white furnace (L = 1), with every
 // weight checked finite and non-negative.
-template <typename Lobe>
+template<typename Lobe>
 mcvtest::RunningMean Furnace(Lobe lobe)
 {
   mcvtest::RunningMean m;
@@ -64,13 +64,19 @@ TEST(ShadingFurnace, DiffuseBothEstimators)
 {
   const mcv::vec3 n = mcv::normalize(mcv::vec3(0.1f, 0.2f, 0.9f));
   const mcv::vec3 kd(0.7f);
-  auto unbiased = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleDiffuse(n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
-  });
+  auto unbiased = Furnace(
+    [&](mcv::uint i, mcv::vec3& d)
+    {
+      return mcv::mcvSampleDiffuse(
+        n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
+    });
   ExpectWithinNoise(unbiased, 0.7, "unbiased diffuse returns kd");
-  auto paper = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleDiffuse(n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_PAPER, d);
-  });
+  auto paper = Furnace(
+    [&](mcv::uint i, mcv::vec3& d)
+    {
+      return mcv::mcvSampleDiffuse(
+        n, kd, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_PAPER, d);
+    });
   ExpectWithinNoise(paper, 0.35, "paper diffuse returns kd / 2");
 }
 
@@ -89,10 +95,12 @@ TEST_P(SpecularFurnace, UnbiasedReturnsKs)
   // A head-on view with a hemisphere-wide cone touches the horizon; tilt nothing, but the cone
   // must stay above it for the furnace identity to hold.
   ASSERT_LE(gamma, kHalfPi);
-  auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-    return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
-      MCV_ESTIMATOR_UNBIASED, d);
-  });
+  auto m = Furnace(
+    [&](mcv::uint i, mcv::vec3& d)
+    {
+      return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T,
+        mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
+    });
   ExpectWithinNoise(m, 0.5, "s=" + std::to_string(s) + " T=" + std::to_string(T));
 }
 
@@ -105,10 +113,12 @@ TEST(ShadingFurnace, TransmissionReturnsKtForAnyDirection)
   const mcv::vec3 t = mcv::normalize(mcv::vec3(0.3f, -0.7f, -0.5f));
   for (float q : { 0.0f, 2.0f, 50.0f, 1e5f })
   {
-    auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-      return mcv::mcvSampleTransmission(t, mcv::vec3(0.25f), q, 0.1f, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
-        MCV_ESTIMATOR_UNBIASED, d);
-    });
+    auto m = Furnace(
+      [&](mcv::uint i, mcv::vec3& d)
+      {
+        return mcv::mcvSampleTransmission(t, mcv::vec3(0.25f), q, 0.1f,
+          mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
+      });
     ExpectWithinNoise(m, 0.25, "q=" + std::to_string(q));
   }
 }
@@ -128,14 +138,17 @@ TEST(ShadingFurnace, PaperSpecularIsTheLobeMeanUnderTheFocusPdf)
     for (int k = 0; k < steps; ++k)
     {
       const double theta = (k + 0.5) * cone / steps;
-      const mcv::vec3 w(static_cast<float>(std::sin(theta)), 0.0f, static_cast<float>(std::cos(theta)));
+      const mcv::vec3 w(
+        static_cast<float>(std::sin(theta)), 0.0f, static_cast<float>(std::cos(theta)));
       expected += std::pow(std::cos(theta), s) * mcv::mcvFocusPdf(w, n, alpha) * 2 * M_PI *
         std::sin(theta) * cone / steps;
     }
-    auto m = Furnace([&](mcv::uint i, mcv::vec3& d) {
-      return mcv::mcvSampleSpecular(n, n, mcv::vec3(1.0f), s, T, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)),
-        MCV_ESTIMATOR_PAPER, d);
-    });
+    auto m = Furnace(
+      [&](mcv::uint i, mcv::vec3& d)
+      {
+        return mcv::mcvSampleSpecular(n, n, mcv::vec3(1.0f), s, T,
+          mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_PAPER, d);
+      });
     EXPECT_NEAR(m.Mean, expected, 4.5 * m.StandardError() + 1e-3) << "s=" << s;
     EXPECT_LT(m.Mean, 1.0) << "the paper's lobe is unnormalised";
   }
@@ -165,8 +178,8 @@ TEST(ShadingCorners, LobeHalfAngleLimitsAndStability)
         (T > 0.99 ? 0.04 : 2e-5) * alphaRef + 1e-7)
         << "s=" << s << " T=" << T;
       // eq 6 as printed, in double, agrees with the rewritten form.
-      EXPECT_NEAR(alpha, (1.0 + std::tan(static_cast<double>(got) - M_PI / 4)) / 2.0,
-        1e-6 + 1e-5 * alpha);
+      EXPECT_NEAR(
+        alpha, (1.0 + std::tan(static_cast<double>(got) - M_PI / 4)) / 2.0, 1e-6 + 1e-5 * alpha);
     }
   }
 }
@@ -181,8 +194,8 @@ TEST(ShadingCorners, DeltaLobeTakesTheMirrorDirection)
     for (int est : { MCV_ESTIMATOR_PAPER, MCV_ESTIMATOR_UNBIASED })
     {
       mcv::vec3 d;
-      const mcv::vec3 w =
-        mcv::mcvSampleSpecular(n, v, mcv::vec3(0.6f), s, 0.1f, mcv::mcvSampleUniformSphere(0.3f, 0.8f), est, d);
+      const mcv::vec3 w = mcv::mcvSampleSpecular(
+        n, v, mcv::vec3(0.6f), s, 0.1f, mcv::mcvSampleUniformSphere(0.3f, 0.8f), est, d);
       EXPECT_FLOAT_EQ(w.x, 0.6f);
       EXPECT_NEAR(mcv::dot(d, r), 1.0f, 1e-6f);
     }
@@ -200,7 +213,8 @@ TEST(ShadingCorners, GrazingViewsStayFinite)
       for (mcv::uint i = 0; i < 2000u; ++i)
       {
         mcv::vec3 d;
-        const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, mcv::vec3(1.0f), s, 0.1f, mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
+        const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, mcv::vec3(1.0f), s, 0.1f,
+          mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
         ASSERT_TRUE(std::isfinite(w.x) && w.x >= 0.0f) << "s=" << s << " cos=" << cosView;
         if (mcv::dot(d, n) <= 0.0f)
         {

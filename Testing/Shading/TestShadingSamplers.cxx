@@ -14,7 +14,8 @@ namespace
 constexpr double kAlpha = 1e-3;
 constexpr int kSamples = 400000;
 
-// An orthonormal frame around unit z (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+// An orthonormal frame around unit z (Duff et al. 2017, "Building an Orthonormal Basis,
+// Revisited").
 struct Frame
 {
   mcv::vec3 X, Y, Z;
@@ -30,7 +31,7 @@ struct Frame
 };
 
 // Draws directions with `sampler(i)`, expresses them in the frame of `axis`, and runs the test.
-template <typename Sampler, typename Pdf>
+template<typename Sampler, typename Pdf>
 mcvtest::ChiSquareResult RunChiSquare(Sampler sampler, Pdf pdfOfDirection, mcv::vec3 axis,
   double thetaMax, int thetaBins = 20, int phiBins = 12, int samples = kSamples)
 {
@@ -44,7 +45,8 @@ mcvtest::ChiSquareResult RunChiSquare(Sampler sampler, Pdf pdfOfDirection, mcv::
     cosTheta[i] = std::cos(std::atan2(std::sqrt(x * x + y * y), z));
     phi[i] = std::atan2(mcv::dot(w, frame.Y), mcv::dot(w, frame.X));
   }
-  auto pdfThetaPhi = [&](double theta, double p) {
+  auto pdfThetaPhi = [&](double theta, double p)
+  {
     const mcv::vec3 w = static_cast<float>(std::sin(theta) * std::cos(p)) * frame.X +
       static_cast<float>(std::sin(theta) * std::sin(p)) * frame.Y +
       static_cast<float>(std::cos(theta)) * frame.Z;
@@ -73,7 +75,8 @@ TEST(ShadingRandom, UniformAndIndependent)
     bins1[static_cast<int>(a * 64)] += 1;
     bins2[static_cast<int>(a * 16) * 16 + static_cast<int>(b * 16)] += 1;
   }
-  auto pValue = [](const std::vector<double>& bins, double expected) {
+  auto pValue = [](const std::vector<double>& bins, double expected)
+  {
     double x2 = 0;
     for (double o : bins)
     {
@@ -103,8 +106,8 @@ TEST(ShadingSamplers, UniformSphere)
 TEST(ShadingSamplers, DirectionTableIsUniform)
 {
   auto r = RunChiSquare([](mcv::uint i) { return mcv::mcvDirectionTableEntry(i); },
-    [](mcv::vec3) { return mcv::mcvUniformSpherePdf(); }, mcv::normalize(mcv::vec3(0.2f, 0.7f, -0.4f)), M_PI,
-    20, 12, MCV_DIRECTION_TABLE_SIZE);
+    [](mcv::vec3) { return mcv::mcvUniformSpherePdf(); },
+    mcv::normalize(mcv::vec3(0.2f, 0.7f, -0.4f)), M_PI, 20, 12, MCV_DIRECTION_TABLE_SIZE);
   EXPECT_GT(r.PValue, kAlpha) << r.Describe();
   for (mcv::uint i = 0; i < 4096; ++i)
   {
@@ -128,10 +131,8 @@ TEST(ShadingSamplers, DirectionTableIsUniform)
 TEST(ShadingSamplers, HemisphereFlip)
 {
   const mcv::vec3 n = mcv::normalize(mcv::vec3(0.3f, -0.5f, 0.8f));
-  auto r = RunChiSquare(
-    [&](mcv::uint i) {
-      return mcv::mcvFlipToHemisphere(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), n);
-    },
+  auto r = RunChiSquare([&](mcv::uint i)
+    { return mcv::mcvFlipToHemisphere(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), n); },
     [&](mcv::vec3 w) { return mcv::mcvHemispherePdf(w, n); }, n, M_PI / 2);
   EXPECT_NEAR(r.PdfIntegral, 1.0, 1e-3) << r.Describe();
   EXPECT_EQ(r.SamplesOutside, 0) << r.Describe();
@@ -149,7 +150,8 @@ TEST_P(FocusWarp, MatchesClosedFormPdf)
   // The support is the cone of half-angle atan(alpha / (1 - alpha)); bins cover it exactly.
   const double cone = alpha >= 1.0f ? M_PI / 2 : std::atan(alpha / (1.0 - alpha));
   auto r = RunChiSquare(
-    [&](mcv::uint i) {
+    [&](mcv::uint i)
+    {
       mcv::vec3 rH;
       return mcv::mcvSampleFocus(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), h, alpha, rH);
     },
@@ -159,8 +161,8 @@ TEST_P(FocusWarp, MatchesClosedFormPdf)
   EXPECT_GT(r.PValue, kAlpha) << r.Describe();
 }
 
-INSTANTIATE_TEST_SUITE_P(Alphas, FocusWarp,
-  ::testing::Values(1.0f, 0.95f, 0.7f, 0.5f, 0.35f, 0.15f, 0.05f, 0.01f));
+INSTANTIATE_TEST_SUITE_P(
+  Alphas, FocusWarp, ::testing::Values(1.0f, 0.95f, 0.7f, 0.5f, 0.35f, 0.15f, 0.05f, 0.01f));
 
 TEST(ShadingSamplers, PhongLobeConeMatchesThreshold)
 {
@@ -174,7 +176,9 @@ TEST(ShadingSamplers, PhongLobeConeMatchesThreshold)
     for (mcv::uint i = 0; i < 20000u; ++i)
     {
       mcv::vec3 rH;
-      minCos = std::min(minCos, mcv::dot(h, mcv::mcvSampleFocus(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), h, alpha, rH)));
+      minCos = std::min(minCos,
+        mcv::dot(
+          h, mcv::mcvSampleFocus(mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), h, alpha, rH)));
     }
     const double expectedCos = std::pow(0.1, 1.0 / s);
     EXPECT_GE(minCos, expectedCos - 1e-5) << "s=" << s;

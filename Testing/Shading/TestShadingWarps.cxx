@@ -66,13 +66,15 @@ TEST_P(FocusWarpPieces, InverseAndPdfAgreeWithTheSample)
   // Outside the cone there is no preimage and no density.
   const float cone = alpha >= 1.0f ? 1.5707f : std::atan(alpha / (1.0f - alpha));
   const mcv::vec3 side = mcv::normalize(mcv::cross(h, mcv::vec3(0, 0, 1)));
-  const mcv::vec3 outside = std::cos(cone * 1.01f + 0.01f) * h + std::sin(cone * 1.01f + 0.01f) * side;
+  const mcv::vec3 outside =
+    std::cos(cone * 1.01f + 0.01f) * h + std::sin(cone * 1.01f + 0.01f) * side;
   mcv::vec3 none;
   EXPECT_FALSE(alpha < 1.0f && mcv::mcvFocusWarpInverse(outside, h, alpha, none));
   EXPECT_EQ(alpha < 1.0f ? mcv::mcvFocusPdf(outside, h, alpha) : 0.0f, 0.0f);
 }
 
-INSTANTIATE_TEST_SUITE_P(Alphas, FocusWarpPieces, ::testing::Values(1.0f, 0.8f, 0.5f, 0.2f, 0.05f, 0.01f));
+INSTANTIATE_TEST_SUITE_P(
+  Alphas, FocusWarpPieces, ::testing::Values(1.0f, 0.8f, 0.5f, 0.2f, 0.05f, 0.01f));
 
 // The truncated, normalised Phong lobe integrates to one over its cone (DESIGN 1.6), by
 // quadrature in the angle from its axis.
@@ -88,8 +90,10 @@ TEST(ShadingWarps, PhongLobeEvalIntegratesToOne)
       for (int j = 0; j < steps; ++j)
       {
         const double theta = (j + 0.5) * (M_PI / 2) / steps;
-        const mcv::vec3 w(static_cast<float>(std::sin(theta)), 0.0f, static_cast<float>(std::cos(theta)));
-        integral += 2.0 * M_PI * mcv::mcvPhongLobeEval(h, w, s, T) * std::sin(theta) * (M_PI / 2) / steps;
+        const mcv::vec3 w(
+          static_cast<float>(std::sin(theta)), 0.0f, static_cast<float>(std::cos(theta)));
+        integral +=
+          2.0 * M_PI * mcv::mcvPhongLobeEval(h, w, s, T) * std::sin(theta) * (M_PI / 2) / steps;
       }
       EXPECT_NEAR(integral, 1.0, 2e-3) << "s=" << s << " T=" << T;
     }
@@ -110,7 +114,8 @@ TEST(ShadingWarps, UnbiasedWeightIsEvalOverPdf)
     for (mcv::uint i = 0; i < 5000u; ++i)
     {
       mcv::vec3 dir;
-      const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, k, s, T, UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
+      const mcv::vec3 w =
+        mcv::mcvSampleSpecular(n, v, k, s, T, UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
       const float lobe = mcv::mcvPowCos(r, dir, s);
       if (lobe < 1.01f * T || mcv::dot(n, dir) <= 0.0f)
       {
@@ -127,7 +132,8 @@ TEST(ShadingWarps, UnbiasedWeightIsEvalOverPdf)
   for (mcv::uint i = 0; i < 1000u; ++i)
   {
     mcv::vec3 dir;
-    const mcv::vec3 w = mcv::mcvSampleDiffuse(n, k, UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
+    const mcv::vec3 w =
+      mcv::mcvSampleDiffuse(n, k, UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
     const mcv::vec3 expected = mcv::mcvDiffuseEval(n, k, dir) / mcv::mcvHemispherePdf(dir, n);
     EXPECT_LT(mcv::length(w - expected), 1e-6f);
   }
@@ -137,8 +143,8 @@ TEST(ShadingModel, EntryCapIsTheOutermostSurfaceInside)
 {
   const mcv::vec4 c(500.0f, 1500.0f, 200.0f, 9e9f);
   EXPECT_EQ(mcv::mcvEntryCap(100.0f, c, 3), -1);
-  EXPECT_EQ(mcv::mcvEntryCap(200.0f, c, 3), 2);   // on the isovalue counts as inside
-  EXPECT_EQ(mcv::mcvEntryCap(1600.0f, c, 3), 2);  // inside all three: the lowest isovalue
+  EXPECT_EQ(mcv::mcvEntryCap(200.0f, c, 3), 2);  // on the isovalue counts as inside
+  EXPECT_EQ(mcv::mcvEntryCap(1600.0f, c, 3), 2); // inside all three: the lowest isovalue
   EXPECT_EQ(mcv::mcvEntryCap(1600.0f, c, 2), 0);
   EXPECT_EQ(mcv::mcvEntryCap(1e10f, c, 4), 2);
 }
@@ -167,16 +173,21 @@ TEST(ShadingModel, CompositeWeightAndVariance)
   EXPECT_EQ(mcv::mcvCompositeWeight(true, true, 0.3f, 0.04f), 0.3f);
   EXPECT_EQ(mcv::mcvCompositeWeight(true, false, 0.3f, 0.04f), 0.04f);
   // w^2 (ao^2 Var[b] + b^2 Var[ao]) + (1 - w)^2 Var[sss] with b = 2, ao = 0.5, w = 0.25.
-  const mcv::vec3 var = mcv::mcvCompositeVariance(mcv::vec3(2.0f), mcv::vec3(0.04f), 0.5f, 0.01f, mcv::vec3(0.16f), 0.25f);
+  const mcv::vec3 var = mcv::mcvCompositeVariance(
+    mcv::vec3(2.0f), mcv::vec3(0.04f), 0.5f, 0.01f, mcv::vec3(0.16f), 0.25f);
   EXPECT_NEAR(var.x, 0.0625 * (0.25 * 0.04 + 4.0 * 0.01) + 0.5625 * 0.16, 1e-7);
-  EXPECT_LT(mcv::length(mcv::mcvFastSubsurfaceReturn(0.5f, mcv::vec3(0.2f, 0.4f, 0.8f)) - mcv::vec3(0.1f, 0.2f, 0.4f)), 1e-7f);
+  EXPECT_LT(mcv::length(mcv::mcvFastSubsurfaceReturn(0.5f, mcv::vec3(0.2f, 0.4f, 0.8f)) -
+              mcv::vec3(0.1f, 0.2f, 0.4f)),
+    1e-7f);
 }
 
 TEST(ShadingModel, GradientScaledExponent)
 {
   EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, -4.0f, 0.0f), 32.0f) << "off at scale 0";
-  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, -4.0f, 0.5f), 64.0f) << "s |g| scale, |g| unsigned";
-  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, 0.0f, 0.5f), 0.0f) << "a flagged gradient: diffuse-like";
+  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, -4.0f, 0.5f), 64.0f)
+    << "s |g| scale, |g| unsigned";
+  EXPECT_EQ(mcv::mcvGradientScaledExponent(32.0f, 0.0f, 0.5f), 0.0f)
+    << "a flagged gradient: diffuse-like";
 }
 
 TEST(ShadingModel, EnvironmentFrameTurnsAboutZ)
@@ -184,7 +195,8 @@ TEST(ShadingModel, EnvironmentFrameTurnsAboutZ)
   // A map turned by +90 degrees shows at +Y what it has at +X.
   const mcv::vec3 d = mcv::mcvEnvironmentFrame(mcv::vec3(0, 1, 0.5f), static_cast<float>(M_PI / 2));
   EXPECT_LT(mcv::length(d - mcv::vec3(1, 0, 0.5f)), 1e-6f);
-  const mcv::vec2 plane = mcv::mcvImagePlanePoint(mcv::vec2(0.5f, 9.5f), mcv::vec2(10.0f), 0.5f, 2.0f);
+  const mcv::vec2 plane =
+    mcv::mcvImagePlanePoint(mcv::vec2(0.5f, 9.5f), mcv::vec2(10.0f), 0.5f, 2.0f);
   EXPECT_NEAR(plane.x, -0.9f, 1e-6f); // the first pixel centre, a tenth in from the left edge
   EXPECT_NEAR(plane.y, 0.45f, 1e-6f);
 }
@@ -202,7 +214,8 @@ TEST(ShadingModel, MergedMomentsMatchTheDoubleTwin)
     mcv::vec3 batchMean(0.0f), batchM2(0.0f);
     for (mcv::uint j = 0; j < 1u + batch % 7u; ++j)
     {
-      const mcv::vec3 x(U(batch * 16 + j, 2), 3.0f * U(batch * 16 + j, 3), 100.0f + U(batch * 16 + j, 4));
+      const mcv::vec3 x(
+        U(batch * 16 + j, 2), 3.0f * U(batch * 16 + j, 3), 100.0f + U(batch * 16 + j, 4));
       mcv::mcvWelford(x, count, batchMean, batchM2);
       twin.Add(glm::dvec3(x));
     }

@@ -33,8 +33,8 @@ namespace
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A volume of any scalar type from a field of world coordinates, centred on the origin.
-vtkSmartPointer<vtkTrivialProducer> Field(std::array<int, 3> dims, std::array<double, 3> spacing, int type,
-  const std::function<double(double, double, double)>& f)
+vtkSmartPointer<vtkTrivialProducer> Field(std::array<int, 3> dims, std::array<double, 3> spacing,
+  int type, const std::function<double(double, double, double)>& f)
 {
   vtkNew<vtkImageData> image;
   image->SetDimensions(dims.data());
@@ -90,7 +90,8 @@ Pair RenderBoth(vtkSmartPointer<vtkMCVolumeReferenceRenderer> ref, int iteration
 
 // The GPU's layers against the reference's: Monte-Carlo layers by their noise, deterministic
 // layers by `tolerance` (relative to max(1, |value|)) with up to `mismatch` of them beyond it.
-bool WithinTolerance(const Pair& pair, double tolerance, double mismatch, std::string* report = nullptr)
+bool WithinTolerance(
+  const Pair& pair, double tolerance, double mismatch, std::string* report = nullptr)
 {
   if (!pair.GPU)
   {
@@ -156,7 +157,8 @@ std::pair<double, long> HitDifference(vtkImageData* a, vtkImageData* b, double v
   compare->SetBaselineData(b);
   compare->SetVoxelSize(voxel);
   EXPECT_TRUE(compare->CompareHits());
-  return { compare->GetPositionErrorQuantile(1.0), static_cast<long>(compare->GetNumberOfMismatchedPixels()) };
+  return { compare->GetPositionErrorQuantile(1.0),
+    static_cast<long>(compare->GetNumberOfMismatchedPixels()) };
 }
 
 vtkSmartPointer<vtkCamera> SideCamera(double distance = 80.0)
@@ -207,7 +209,8 @@ TEST(Stability, LobeThresholds)
 TEST(Stability, StiffAttenuation)
 {
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
-  for (int mode : { vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT, vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION })
+  for (int mode : { vtkMCVolumeRenderSettings::ATTENUATION_CONSTANT,
+         vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION })
   {
     auto ref = Renderer(sphere, SideCamera(), 24);
     ref->GetScene()->AddIsosurface(Surface(300.0, 0.6, 0.0, 1.0, 8.0, 4.0));
@@ -223,8 +226,10 @@ TEST(Stability, StiffAttenuation)
     s->SetScalarOpacity(opacity);
     s->SetAttenuationUnitDistance(1e-3);
     Pair pair = RenderBoth(ref, 1, 13);
-    const double ref_sss = MeanOverHits(pair.Reference, "sss"), gpu_sss = MeanOverHits(pair.GPU, "sss");
-    std::cout << "FIGURE StiffAttenuation: " << (mode ? "transfer function (sigma 1.6e4 per voxel)" : "tau 1e-300")
+    const double ref_sss = MeanOverHits(pair.Reference, "sss"),
+                 gpu_sss = MeanOverHits(pair.GPU, "sss");
+    std::cout << "FIGURE StiffAttenuation: "
+              << (mode ? "transfer function (sigma 1.6e4 per voxel)" : "tau 1e-300")
               << ": mean sss ref " << ref_sss << ", GPU " << gpu_sss << "\n";
     EXPECT_LT(ref_sss, 1e-12);
     EXPECT_LT(gpu_sss, 1e-12);
@@ -276,8 +281,8 @@ TEST(Stability, TransmittanceStepStudy)
     }
     steps.push_back(step);
     errors.push_back(std::sqrt(num / den));
-    std::cout << "FIGURE TransmittanceStepStudy: step " << step << " voxel: relative RMS difference of sss "
-              << errors.back() << "\n";
+    std::cout << "FIGURE TransmittanceStepStudy: step " << step
+              << " voxel: relative RMS difference of sss " << errors.back() << "\n";
   }
   const double order = std::log(errors[0] / errors[3]) / std::log(steps[0] / steps[3]);
   std::cout << "FIGURE TransmittanceStepStudy: observed order " << order << "\n";
@@ -292,9 +297,9 @@ TEST(Stability, TransmittanceStepStudy)
 TEST(Stability, ThinShells)
 {
   const double R = 12.0, w = 0.35;
-  auto shell = Field({ 32, 32, 32 }, { 1, 1, 1 }, VTK_FLOAT, [&](double x, double y, double z) {
-    return std::max(0.0, 1.0 - std::abs(std::sqrt(x * x + y * y + z * z) - R) / w);
-  });
+  auto shell = Field({ 32, 32, 32 }, { 1, 1, 1 }, VTK_FLOAT,
+    [&](double x, double y, double z)
+    { return std::max(0.0, 1.0 - std::abs(std::sqrt(x * x + y * y + z * z) - R) / w); });
   double missed[2] = { 0, 0 };
   int k = 0;
   for (double step : { 0.5, 0.1 })
@@ -314,8 +319,9 @@ TEST(Stability, ThinShells)
       falseHits += g && !r;
     }
     missed[k++] = static_cast<double>(gpuMisses) / std::max(1L, refHits);
-    std::cout << "FIGURE ThinShells: step " << step << " voxel: reference " << refHits << " hits, GPU misses "
-              << gpuMisses << " (" << 100.0 * missed[k - 1] << " %), false hits " << falseHits << "\n";
+    std::cout << "FIGURE ThinShells: step " << step << " voxel: reference " << refHits
+              << " hits, GPU misses " << gpuMisses << " (" << 100.0 * missed[k - 1]
+              << " %), false hits " << falseHits << "\n";
     EXPECT_GT(refHits, 150);
     EXPECT_EQ(falseHits, 0);
   }
@@ -329,16 +335,18 @@ TEST(Stability, ThinShells)
 // normal = view).
 TEST(Stability, Plateaus)
 {
-  auto box = Field({ 24, 24, 24 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double y, double z) {
-    return std::max({ std::abs(x), std::abs(y), std::abs(z) }) <= 6.5 ? 100.0 : 0.0;
-  });
+  auto box = Field({ 24, 24, 24 }, { 1, 1, 1 }, VTK_FLOAT,
+    [](double x, double y, double z) {
+      return std::max({ std::abs(x), std::abs(y), std::abs(z) }) <= 6.5 ? 100.0 : 0.0;
+    });
   auto ref = Renderer(box, SideCamera(60.0), 24);
   ref->GetScene()->AddIsosurface(Surface(100.0, 0.7));
   ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
   Pair plateau = RenderBoth(ref, 1, 14);
   const auto hit = HitDifference(plateau.Reference, plateau.GPU, 1.0);
   std::cout << "FIGURE Plateaus: isovalue on a plateau: " << HitCount(plateau.Reference)
-            << " hits, max position difference " << hit.first << " voxel, " << hit.second << " mismatched\n";
+            << " hits, max position difference " << hit.first << " voxel, " << hit.second
+            << " mismatched\n";
   EXPECT_GT(HitCount(plateau.Reference), 100);
   EXPECT_LT(hit.first, 0.01);
   EXPECT_TRUE(WithinTolerance(plateau, 2e-3, 0.03));
@@ -352,11 +360,13 @@ TEST(Stability, Plateaus)
   long flagged[2] = { 0, 0 };
   for (vtkIdType p = 0; p < zero.Reference->GetNumberOfPoints(); ++p)
   {
-    flagged[0] += Layer(zero.Reference, "hit.surface")->GetTuple1(p) >= 0 && Layer(zero.Reference, "hit.gradient")->GetTuple1(p) == 0.0;
-    flagged[1] += Layer(zero.GPU, "hit.surface")->GetTuple1(p) >= 0 && Layer(zero.GPU, "hit.gradient")->GetTuple1(p) == 0.0;
+    flagged[0] += Layer(zero.Reference, "hit.surface")->GetTuple1(p) >= 0 &&
+      Layer(zero.Reference, "hit.gradient")->GetTuple1(p) == 0.0;
+    flagged[1] += Layer(zero.GPU, "hit.surface")->GetTuple1(p) >= 0 &&
+      Layer(zero.GPU, "hit.gradient")->GetTuple1(p) == 0.0;
   }
-  std::cout << "FIGURE Plateaus: |grad s| = 0 at the hit: " << HitCount(zero.Reference) << " hits, flagged ref "
-            << flagged[0] << ", GPU " << flagged[1] << "\n";
+  std::cout << "FIGURE Plateaus: |grad s| = 0 at the hit: " << HitCount(zero.Reference)
+            << " hits, flagged ref " << flagged[0] << ", GPU " << flagged[1] << "\n";
   EXPECT_EQ(flagged[0], HitCount(zero.Reference));
   EXPECT_EQ(flagged[1], HitCount(zero.GPU));
   EXPECT_TRUE(WithinTolerance(zero, 2e-3, 0.03));
@@ -444,15 +454,21 @@ TEST(Stability, DataMagnitudes)
     double Scale, Shift;
   };
   // Sphere values run from about -2500 (corners) to 1000 (centre).
-  for (const Case& c : { Case{ "float x 1e-30", VTK_FLOAT, 1e-30, 0.0 }, Case{ "float x 1e30", VTK_FLOAT, 1e30, 0.0 },
-         Case{ "uint16, full range", VTK_UNSIGNED_SHORT, 65535.0 / 3600.0, 2600.0 * 65535.0 / 3600.0 },
-         Case{ "int16, negative", VTK_SHORT, 8.0, -32000.0 } })
+  for (const Case& c :
+    { Case{ "float x 1e-30", VTK_FLOAT, 1e-30, 0.0 }, Case{ "float x 1e30", VTK_FLOAT, 1e30, 0.0 },
+      Case{ "uint16, full range", VTK_UNSIGNED_SHORT, 65535.0 / 3600.0, 2600.0 * 65535.0 / 3600.0 },
+      Case{ "int16, negative", VTK_SHORT, 8.0, -32000.0 } })
   {
-    auto volume = Field({ 32, 32, 32 }, { 1, 1, 1 }, c.Type, [&](double x, double y, double z) {
-      const double v = field(x, y, z) * c.Scale + c.Shift;
-      return c.Type == VTK_FLOAT ? v : std::round(std::clamp(v, c.Type == VTK_SHORT ? -32768.0 : 0.0, c.Type == VTK_SHORT ? 32767.0 : 65535.0));
-    });
-    vtkDataArray* scalars = vtkImageData::SafeDownCast(volume->GetOutputDataObject(0))->GetPointData()->GetScalars();
+    auto volume = Field({ 32, 32, 32 }, { 1, 1, 1 }, c.Type,
+      [&](double x, double y, double z)
+      {
+        const double v = field(x, y, z) * c.Scale + c.Shift;
+        return c.Type == VTK_FLOAT ? v
+                                   : std::round(std::clamp(v, c.Type == VTK_SHORT ? -32768.0 : 0.0,
+                                       c.Type == VTK_SHORT ? 32767.0 : 65535.0));
+      });
+    vtkDataArray* scalars =
+      vtkImageData::SafeDownCast(volume->GetOutputDataObject(0))->GetPointData()->GetScalars();
     double range[2];
     scalars->GetRange(range);
     auto ref = Renderer(volume, SideCamera(), 24);
@@ -463,8 +479,9 @@ TEST(Stability, DataMagnitudes)
     const auto toBaseline = HitDifference(pair.Reference, baseline->GetOutput(), 1.0);
     const auto gpu = HitDifference(pair.Reference, pair.GPU, 1.0);
     std::cout << "FIGURE DataMagnitudes: " << c.Name << " [" << range[0] << ", " << range[1]
-              << "]: reference vs unscaled field " << toBaseline.first << " voxel (" << toBaseline.second
-              << " mismatched), GPU vs reference " << gpu.first << " voxel (" << gpu.second << " mismatched)\n";
+              << "]: reference vs unscaled field " << toBaseline.first << " voxel ("
+              << toBaseline.second << " mismatched), GPU vs reference " << gpu.first << " voxel ("
+              << gpu.second << " mismatched)\n";
     // Integer data is the field rounded: at most half a step of the scaled data off.
     EXPECT_LT(toBaseline.first, c.Type == VTK_FLOAT ? 1e-4 : 0.05) << c.Name;
     EXPECT_LE(toBaseline.second, 8) << c.Name;
@@ -488,15 +505,20 @@ TEST(Stability, Grids)
     double Mismatch;
   };
   const Case cases[] = {
-    { "spacing 1:1:10", Field({ 24, 24, 5 }, { 1, 1, 10 }, VTK_FLOAT, [](double x, double y, double z) {
-        return 1000.0 * (1.0 - (x * x + y * y + z * z) / 100.0);
-      }), SideCamera(50.0), 300.0, 1.0, 4, 4, 100, 0.03 },
-    { "2x2x2", Field({ 2, 2, 2 }, { 10, 10, 10 }, VTK_FLOAT, [](double x, double y, double z) {
-        return (x > 0) + 2.0 * (y > 0) + 4.0 * (z > 0);
-      }), SideCamera(30.0), 3.5, 10.0, 4, 0, 20, 0.05 },
-    { "1024x1024x8", Field({ 1024, 1024, 8 }, { 0.05, 0.05, 1 }, VTK_FLOAT, [](double x, double y, double z) {
-        return std::sin(0.5 * x) * std::cos(0.4 * y) + 0.3 * z;
-      }), Camera({ 10.0, -40.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0), 0.0, 0.05, 2, 0, 200, 0.05 },
+    { "spacing 1:1:10",
+      Field({ 24, 24, 5 }, { 1, 1, 10 }, VTK_FLOAT,
+        [](double x, double y, double z)
+        { return 1000.0 * (1.0 - (x * x + y * y + z * z) / 100.0); }),
+      SideCamera(50.0), 300.0, 1.0, 4, 4, 100, 0.03 },
+    { "2x2x2",
+      Field({ 2, 2, 2 }, { 10, 10, 10 }, VTK_FLOAT,
+        [](double x, double y, double z) { return (x > 0) + 2.0 * (y > 0) + 4.0 * (z > 0); }),
+      SideCamera(30.0), 3.5, 10.0, 4, 0, 20, 0.05 },
+    { "1024x1024x8",
+      Field({ 1024, 1024, 8 }, { 0.05, 0.05, 1 }, VTK_FLOAT,
+        [](double x, double y, double z)
+        { return std::sin(0.5 * x) * std::cos(0.4 * y) + 0.3 * z; }),
+      Camera({ 10.0, -40.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 40.0), 0.0, 0.05, 2, 0, 200, 0.05 },
   };
   unsigned seed = 19;
   for (const Case& c : cases)
@@ -507,13 +529,15 @@ TEST(Stability, Grids)
     ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(c.AORays);
     Pair pair = RenderBoth(ref, 1, seed++);
     const auto hit = HitDifference(pair.Reference, pair.GPU, c.Voxel);
-    std::cout << "FIGURE Grids: " << c.Name << ": " << HitCount(pair.Reference) << " hits, GPU vs reference "
-              << hit.first << " voxel, " << hit.second << " mismatched\n";
+    std::cout << "FIGURE Grids: " << c.Name << ": " << HitCount(pair.Reference)
+              << " hits, GPU vs reference " << hit.first << " voxel, " << hit.second
+              << " mismatched\n";
     EXPECT_GT(HitCount(pair.Reference), c.MinimumHits) << c.Name;
     EXPECT_TRUE(WithinTolerance(pair, 2e-3, c.Mismatch)) << c.Name;
   }
   {
-    auto slice = Field({ 8, 8, 1 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double, double) { return x; });
+    auto slice =
+      Field({ 8, 8, 1 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double, double) { return x; });
     auto ref = Renderer(slice, SideCamera(30.0), 8);
     ref->GetScene()->AddIsosurface(Surface(0.0));
     ErrorMessages errors;
@@ -537,19 +561,24 @@ TEST(Stability, Grids)
 TEST(Stability, Cameras)
 {
   auto head = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);
-  auto hollow = Field({ 32, 32, 32 }, { 1, 1, 1 }, VTK_FLOAT, [](double x, double y, double z) {
-    return 2000.0 * std::max(0.0, 1.0 - std::abs(std::sqrt(x * x + y * y + z * z) - 11.0) / 3.0);
-  });
+  auto hollow = Field({ 32, 32, 32 }, { 1, 1, 1 }, VTK_FLOAT,
+    [](double x, double y, double z) {
+      return 2000.0 * std::max(0.0, 1.0 - std::abs(std::sqrt(x * x + y * y + z * z) - 11.0) / 3.0);
+    });
   struct Case
   {
     const char* Name;
     vtkAlgorithm* Volume;
     vtkSmartPointer<vtkCamera> View;
   };
-  for (const Case& c : { Case{ "inside the volume", head, Camera({ 0.0, -2.0, 1.0 }, { 0.0, 10.0, 0.0 }, { 0, 0, 1 }, 100.0) },
-         Case{ "parallel projection", head, Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0, 14.0) },
-         Case{ "view angle 0.01 deg", head, Camera({ 20.0, -60000.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 0.01) },
-         Case{ "view angle 179 deg", hollow, Camera({ 0.0, 0.0, 0.0 }, { 0.0, 1.0, 0.0 }, { 0, 0, 1 }, 179.0) } })
+  for (const Case& c : { Case{ "inside the volume", head,
+                           Camera({ 0.0, -2.0, 1.0 }, { 0.0, 10.0, 0.0 }, { 0, 0, 1 }, 100.0) },
+         Case{ "parallel projection", head,
+           Camera({ 20.0, -60.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0, 14.0) },
+         Case{ "view angle 0.01 deg", head,
+           Camera({ 20.0, -60000.0, 15.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 0.01) },
+         Case{ "view angle 179 deg", hollow,
+           Camera({ 0.0, 0.0, 0.0 }, { 0.0, 1.0, 0.0 }, { 0, 0, 1 }, 179.0) } })
   {
     auto ref = Renderer(c.Volume, c.View, 24);
     ref->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.1, 0.5, 12.0, 3.0));
@@ -566,8 +595,9 @@ TEST(Stability, Cameras)
     Pair pair = RenderBoth(ref, 2, 22);
     ASSERT_TRUE(pair.GPU);
     const auto hit = HitDifference(pair.Reference, pair.GPU, 1.0);
-    std::cout << "FIGURE Cameras: " << c.Name << ": " << HitCount(pair.Reference) << " hits, GPU vs reference "
-              << hit.first << " voxel, " << hit.second << " mismatched\n";
+    std::cout << "FIGURE Cameras: " << c.Name << ": " << HitCount(pair.Reference)
+              << " hits, GPU vs reference " << hit.first << " voxel, " << hit.second
+              << " mismatched\n";
     EXPECT_GT(HitCount(pair.Reference), 50) << c.Name;
     // The phantom's skin is a logistic 0.15 voxel wide at 32^3: |grad s| changes by about 1.5 %
     // per 0.01 voxel along a ray, so the march's 0.004-voxel hit error moves it by up to 0.6 %.
@@ -614,8 +644,9 @@ TEST(Stability, BrightSun)
     error[withSun] = pair.Renderer->GetStatistics()->GetEstimatedRMSError("composite");
     std::string report;
     const bool same = WithinTolerance(pair, 2e-3, 0.03, &report);
-    std::cout << "FIGURE BrightSun: " << (withSun ? "sun 1e5 x sky" : "uniform sky") << ": composite mean "
-              << MeanOverHits(pair.Reference, "composite", 0) << ", estimated RMS error " << error[withSun] << "\n";
+    std::cout << "FIGURE BrightSun: " << (withSun ? "sun 1e5 x sky" : "uniform sky")
+              << ": composite mean " << MeanOverHits(pair.Reference, "composite", 0)
+              << ", estimated RMS error " << error[withSun] << "\n";
     EXPECT_TRUE(same) << report;
   }
   EXPECT_GT(error[1], 10 * error[0]) << "the variance must show the fireflies";
