@@ -7,6 +7,7 @@ packages=(
   libembree-dev libtbb-dev libopenexr-dev libglm-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
+  clang-format clang-tidy
 )
 missing=()
 for p in "${packages[@]}"; do
