@@ -99,7 +99,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   // One method per pass (DESIGN 2.4), each looping over the pixels in parallel.
   template<typename Body>
-  void ForPixels(const char* pass, double progressBase, double progressSpan, Body&& body);
+  void ForPixels(mcv::Pass pass, double progressBase, double progressSpan, Body&& body);
   bool RenderFirstHit(vtkCamera* camera, std::string& why);
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
   const mcv::Material& MaterialOf(int surface) const { return this->Snap.Materials[surface]; }
@@ -166,7 +166,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
 template<typename Body>
 void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
-  const char* pass, double progressBase, double progressSpan, Body&& body)
+  mcv::Pass pass, double progressBase, double progressSpan, Body&& body)
 {
   // Rows in chunks so that progress can be reported from this thread; pixels are independent,
   // so the result does not depend on how the work is split.
@@ -190,7 +190,8 @@ void vtkMCVolumeReferenceRenderer::Internals::ForPixels(
       });
     this->Self->UpdateProgress(progressBase + progressSpan * y1 / H);
   }
-  this->Statistics->AddPassTime(pass, std::chrono::duration<double>(Clock::now() - start).count());
+  this->Statistics->AddPassTime(
+    mcv::PassName(pass), std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) const
@@ -214,7 +215,7 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   const bool parallel = frame.Parallel;
   const double aspect = static_cast<double>(W) / H;
   const double halfHeight = frame.HalfHeight;
-  this->ForPixels("first-hit", 0.0, 0.1,
+  this->ForPixels(mcv::Pass::FirstHit, 0.0, 0.1,
     [&](int p)
     {
       const int x = p % W, y = p / W;
@@ -271,7 +272,7 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
 // Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
 void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, double span)
 {
-  this->ForPixels("beauty", base, span,
+  this->ForPixels(mcv::Pass::Beauty, base, span,
     [&](int p)
     {
       const PixelHit& hit = this->Hits[p];
@@ -311,7 +312,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
 void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
   int it, double base, double span)
 {
-  this->ForPixels("ao", base, span,
+  this->ForPixels(mcv::Pass::AmbientOcclusion, base, span,
     [&](int p)
     {
       const PixelHit& hit = this->Hits[p];
@@ -337,7 +338,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
 // second hit and light it from the environment directly (fast).
 void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double base, double span)
 {
-  this->ForPixels("sss", base, span,
+  this->ForPixels(mcv::Pass::Subsurface, base, span,
     [&](int p)
     {
       const PixelHit& hit = this->Hits[p];
@@ -824,8 +825,8 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
   I.WriteAmbientOcclusionLayers(out);
   I.WriteSubsurfaceLayers(out);
   I.WriteCompositeLayers(out);
-  this->Statistics->AddPassTime(
-    "composite", std::chrono::duration<double>(Clock::now() - start).count());
+  this->Statistics->AddPassTime(mcv::PassName(mcv::Pass::Composite),
+    std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)

@@ -693,19 +693,23 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   report["seconds"] = stats->GetRenderTime();
   report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());
   nlohmann::json passes;
-  for (const char* pass : { "first-hit", "beauty", "ao", "sss", "composite" })
+  for (int pass = 0; pass < mcv::kPassCount; ++pass)
   {
-    passes[pass] = { { "seconds", stats->GetPassTime(pass) } };
+    const char* name = mcv::PassName(static_cast<mcv::Pass>(pass));
+    passes[name] = { { "seconds", stats->GetPassTime(name) } };
   }
   auto samples = [&](mcv::Layer layer)
   {
     vtkDataArray* count = r.Layers->GetFieldData()->GetArray(mcv::SamplesName(layer).c_str());
     return count ? count->GetTuple1(0) : 0.0;
   };
-  passes["beauty"]["diffuse_samples_per_pixel"] = samples(mcv::Layer::BeautyDiffuse);
-  passes["beauty"]["specular_samples_per_pixel"] = samples(mcv::Layer::BeautySpecular);
-  passes["ao"]["samples_per_pixel"] = samples(mcv::Layer::AmbientOcclusion);
-  passes["sss"]["samples_per_pixel"] = samples(mcv::Layer::Subsurface);
+  const char* beauty = mcv::PassName(mcv::Pass::Beauty);
+  passes[beauty]["diffuse_samples_per_pixel"] = samples(mcv::Layer::BeautyDiffuse);
+  passes[beauty]["specular_samples_per_pixel"] = samples(mcv::Layer::BeautySpecular);
+  passes[mcv::PassName(mcv::Pass::AmbientOcclusion)]["samples_per_pixel"] =
+    samples(mcv::Layer::AmbientOcclusion);
+  passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
+    samples(mcv::Layer::Subsurface);
   report["passes"] = passes;
   nlohmann::json errors = nlohmann::json::object();
   for (const mcv::LayerInfo& info : mcv::Layers())

@@ -17,6 +17,7 @@ static_assert(kMissDepth == MCV_MISS_DEPTH, "one miss depth");
 
 namespace
 {
+const char* const kPassNames[] = { "first-hit", "beauty", "ao", "sss", "composite" };
 const char* const kStepNames[] = { "first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss",
   "composite" };
 
@@ -50,6 +51,11 @@ const std::array<LayerInfo, kLayerCount> kLayers = { {
 } };
 constexpr const char* kVarianceSuffix = ".var";
 } // namespace
+
+const char* PassName(Pass pass)
+{
+  return kPassNames[static_cast<int>(pass)];
+}
 
 const char* StepName(Step step)
 {

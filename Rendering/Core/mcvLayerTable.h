@@ -30,6 +30,20 @@ enum class Step
 };
 MCVOLUMERENDERINGCORE_EXPORT const char* StepName(Step step);
 
+// The renderers' passes, by which their times are reported (a pass may serve several steps:
+// beauty runs the diffuse and the specular one).
+enum class Pass
+{
+  FirstHit,
+  Beauty,
+  AmbientOcclusion,
+  Subsurface,
+  Composite,
+  Count
+};
+constexpr int kPassCount = static_cast<int>(Pass::Count);
+MCVOLUMERENDERINGCORE_EXPORT const char* PassName(Pass pass);
+
 enum class Layer
 {
   HitPosition,

@@ -119,12 +119,13 @@ struct vtkOpenGLMCVolumeMapper::Internals
     SUBSURFACE = 2
   };
   std::array<MonteCarloPass, 3> Passes = { {
-    { "beauty", mcvglsl::mcvBeautyFS, mcv::Step::BeautyDiffuse, mcv::Step::BeautySpecular, 4,
-      &Internals::SetBeautyParameters, {} },
-    { "ao", mcvglsl::mcvAmbientOcclusionFS, mcv::Step::AmbientOcclusion,
-      mcv::Step::AmbientOcclusion, 4, &Internals::SetAmbientOcclusionParameters, {} },
-    { "sss", mcvglsl::mcvSubsurfaceFS, mcv::Step::Subsurface, mcv::Step::Subsurface, 2,
-      &Internals::SetSubsurfaceParameters, {} },
+    { mcv::PassName(mcv::Pass::Beauty), mcvglsl::mcvBeautyFS, mcv::Step::BeautyDiffuse,
+      mcv::Step::BeautySpecular, 4, &Internals::SetBeautyParameters, {} },
+    { mcv::PassName(mcv::Pass::AmbientOcclusion), mcvglsl::mcvAmbientOcclusionFS,
+      mcv::Step::AmbientOcclusion, mcv::Step::AmbientOcclusion, 4,
+      &Internals::SetAmbientOcclusionParameters, {} },
+    { mcv::PassName(mcv::Pass::Subsurface), mcvglsl::mcvSubsurfaceFS, mcv::Step::Subsurface,
+      mcv::Step::Subsurface, 2, &Internals::SetSubsurfaceParameters, {} },
   } };
 
   vtkOpenGLRenderWindow* Window = nullptr;
@@ -336,7 +337,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   // ---- the passes ------------------------------------------------------------------------------
   void RenderFirstHit()
   {
-    vtkShaderProgram* p = this->Program("first-hit", mcvglsl::mcvFirstHitFS);
+    vtkShaderProgram* p = this->Program(mcv::PassName(mcv::Pass::FirstHit), mcvglsl::mcvFirstHitFS);
     if (!p)
     {
       return;
@@ -344,7 +345,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     Bindings b;
     this->SetVolumeShaderParameters(p, b);
     this->SetCameraShaderParameters(p);
-    this->Draw(this->FirstHit, "first-hit");
+    this->Draw(this->FirstHit, mcv::PassName(mcv::Pass::FirstHit));
   }
 
   // One iteration of a Monte-Carlo pass: its batch merged into the running moments.
@@ -363,7 +364,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
 
   void RenderComposite()
   {
-    vtkShaderProgram* p = this->Program("composite", mcvglsl::mcvCompositeFS);
+    vtkShaderProgram* p =
+      this->Program(mcv::PassName(mcv::Pass::Composite), mcvglsl::mcvCompositeFS);
     if (!p)
     {
       return;
@@ -385,7 +387,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
         b.Add(p, moments[i][a], this->Passes[i].Moments[this->Current].Texture(a));
       }
     }
-    this->Draw(this->Composite, "composite");
+    this->Draw(this->Composite, mcv::PassName(mcv::Pass::Composite));
   }
 };
 
@@ -580,7 +582,7 @@ void vtkOpenGLMCVolumeMapper::RestartAccumulation()
 {
   Internals& I = *this->Impl;
   this->Statistics->SetIterations(0);
-  I.Timed("first-hit", [&] { I.RenderFirstHit(); });
+  I.Timed(mcv::PassName(mcv::Pass::FirstHit), [&] { I.RenderFirstHit(); });
   I.Current = 0;
   for (auto& pass : I.Passes)
   {
@@ -645,7 +647,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
       I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
       [&](int) { this->RenderIteration(); }, estimate, elapsed, reason);
     this->Statistics->SetStopReason(reason);
-    I.Timed("composite", [&] { I.RenderComposite(); });
+    I.Timed(mcv::PassName(mcv::Pass::Composite), [&] { I.RenderComposite(); });
     I.PassTimes = nullptr;
     this->ReadLayers();
   }

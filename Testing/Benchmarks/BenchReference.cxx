@@ -10,6 +10,7 @@
 //      pass by pass.
 //
 // Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final]
+#include "mcvLayerTable.h"
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkCamera.h"
@@ -80,12 +81,14 @@ void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
     const char* Pass;
     double PerPixel;
   };
-  const Row rows[] = { { "first-hit", 1 },
-    { "beauty", static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
-    { "ao", static_cast<double>(s->GetAmbientOcclusionRays()) },
-    { "sss",
+  const Row rows[] = { { mcv::PassName(mcv::Pass::FirstHit), 1 },
+    { mcv::PassName(mcv::Pass::Beauty),
+      static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
+    { mcv::PassName(mcv::Pass::AmbientOcclusion),
+      static_cast<double>(s->GetAmbientOcclusionRays()) },
+    { mcv::PassName(mcv::Pass::Subsurface),
       static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
-    { "composite", 0 } };
+    { mcv::PassName(mcv::Pass::Composite), 0 } };
   for (const Row& row : rows)
   {
     const double t = passTime(row.Pass);
@@ -139,14 +142,10 @@ void BenchGPU(
   const double peerTime = TimeRenders(window, repeat, [] {});
   renderer->RemoveVolume(peerActor);
 
-  // The reference's scene: surfaces, environment; first every Monte-Carlo pass off.
+  // The reference's scene itself, handed to the GPU backend; first every Monte-Carlo pass off.
   vtkNew<vtkMCVolumeMapper> ours;
   ours->SetInputData(data);
-  for (int k = 0; k < scene->GetScene()->GetNumberOfIsosurfaces(); ++k)
-  {
-    ours->GetScene()->AddIsosurface(scene->GetScene()->GetIsosurface(k));
-  }
-  ours->GetScene()->SetEnvironment(scene->GetScene()->GetEnvironment());
+  ours->SetScene(scene->GetScene());
   vtkMCVolumeRenderSettings* s = ours->GetScene()->GetSettings();
   s->SetDiffuseSamples(0);
   s->SetSpecularSamples(0);
@@ -178,18 +177,13 @@ void BenchGPU(
       std::printf("GPU preset: RenderLayers failed\n");
       return;
     }
-    vtkDataArray* surface = ours->GetLayers()->GetPointData()->GetArray("hit.surface");
-    double hits = 0;
-    for (vtkIdType p = 0; p < surface->GetNumberOfTuples(); ++p)
-    {
-      hits += surface->GetComponent(p, 0) >= 0;
-    }
+    const double hits = static_cast<double>(ours->GetStatistics()->GetHitPixelCount());
     PrintPasses(
       preset == vtkMCVolumeRenderSettings::PRESET_FINAL ? "GPU final preset (paper Table 1)"
                                                         : "GPU preview preset (paper Table 1)",
       s, hits, [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); },
       ours->GetStatistics()->GetRenderTime(),
-      ours->GetStatistics()->GetEstimatedRMSError("composite"));
+      ours->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
   }
 }
 } // namespace
@@ -240,17 +234,12 @@ int main(int argc, char** argv)
   renderer->SetInputConnection(volume->GetOutputPort());
   renderer->GetScene()->SetCamera(camera);
   renderer->GetScene()->SetImageSize(size, size);
+  // The library's presets (the skin's F0 0.03 and opacity 0.6 do not enter these passes' cost).
   vtkNew<vtkMCVolumeIsosurface> skin, bone;
+  skin->ApplyPreset(vtkMCVolumeIsosurface::PRESET_SKIN);
   skin->SetValue(700);
-  skin->SetDiffuse(0.85, 0.62, 0.52);
-  skin->SetSpecular(0.06, 0.06, 0.06);
-  skin->SetTransmission(0.9, 0.6, 0.5);
-  skin->SetSpecularExponent(12);
-  skin->SetTransmissionExponent(3);
+  bone->ApplyPreset(vtkMCVolumeIsosurface::PRESET_BONE);
   bone->SetValue(1700);
-  bone->SetDiffuse(0.9, 0.88, 0.8);
-  bone->SetSpecular(0.25, 0.25, 0.25);
-  bone->SetSpecularExponent(48);
   renderer->GetScene()->AddIsosurface(skin);
   renderer->GetScene()->AddIsosurface(bone);
   vtkNew<vtkMCVolumeEnvironmentReader> env;
@@ -274,7 +263,7 @@ int main(int argc, char** argv)
     {
       renderer->Modified();
       renderer->Update();
-      t.push_back(renderer->GetStatistics()->GetPassTime("first-hit"));
+      t.push_back(renderer->GetStatistics()->GetPassTime(mcv::PassName(mcv::Pass::FirstHit)));
     }
     times[embree] = Median(t);
   }
@@ -307,7 +296,7 @@ int main(int argc, char** argv)
       s, static_cast<double>(renderer->GetStatistics()->GetHitPixelCount()),
       [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); },
       renderer->GetStatistics()->GetRenderTime(),
-      renderer->GetStatistics()->GetEstimatedRMSError("composite"));
+      renderer->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
   }
   if (std::getenv("DISPLAY"))
   {

@@ -75,6 +75,16 @@ class PythonPipeline(unittest.TestCase):
         self.assertTrue(np.all(np.isfinite(composite)))
         self.assertGreater(renderer.GetStatistics().GetEstimatedRMSError("composite"), 0.0)
         self.assertIn("sss: left out (kt = 0 on every surface)", renderer.GetStatistics().GetPlanDescription())
+        # Every array is a row of the layer table (or its variance), with the table's channels.
+        table = mcvolume.vtkMCVolumeLayerTable
+        names = [table.GetLayerName(i) for i in range(table.GetNumberOfLayers())]
+        for i in range(pd.GetNumberOfArrays()):
+            name = pd.GetArrayName(i)
+            layer = name[:-4] if name.endswith(".var") else name
+            self.assertIn(layer, names)
+            if name == layer:
+                self.assertEqual(pd.GetArray(i).GetNumberOfComponents(), len(table.GetChannels(name)))
+        self.assertIsNone(pd.GetArray(table.GetVarianceName("sss")), "a step left out writes nothing")
 
     def test_bad_volume_is_a_vtk_error(self):
         image = vtkImageData()
