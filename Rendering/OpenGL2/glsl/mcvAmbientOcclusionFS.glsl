@@ -10,6 +10,7 @@
 #define MCV_MARCH_IGNORES_DEPTH 1
 //MCV::Volume::Dec
 //MCV::Sampling::Dec
+#define MCV_PASS_MOMENTS 4
 //MCV::PassInputs::Dec
 uniform int uRays;
 uniform float uAOStep;
@@ -20,14 +21,11 @@ void main()
   MCV_KEEP_QUAD_ATTRIBUTE
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
-  vec4 aoMean = texelFetch(uPrevMoments0, px, 0);
-  vec4 aoM2 = texelFetch(uPrevMoments1, px, 0);
-  vec4 bentMean = texelFetch(uPrevMoments2, px, 0);
-  vec4 bentM2 = texelFetch(uPrevMoments3, px, 0);
-  gl_FragData[0] = aoMean;
-  gl_FragData[1] = aoM2;
-  gl_FragData[2] = bentMean;
-  gl_FragData[3] = bentM2;
+  vec4 aoMean;
+  vec4 aoM2;
+  vec4 bentMean;
+  vec4 bentM2;
+  mcvKeepPreviousMoments(px, aoMean, aoM2, bentMean, bentM2);
   if (int(hitP.w) < 0)
   {
     return;

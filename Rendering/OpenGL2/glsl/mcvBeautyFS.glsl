@@ -9,6 +9,7 @@
 //MCV::Environment::Dec
 //MCV::Sampling::Dec
 //MCV::Material::Dec
+#define MCV_PASS_MOMENTS 4
 //MCV::PassInputs::Dec
 uniform int uDiffuseSamples;
 uniform int uSpecularSamples;
@@ -41,14 +42,11 @@ void main()
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
   vec4 hitN = texelFetch(uHitNormal, px, 0);
-  vec4 dMean = texelFetch(uPrevMoments0, px, 0);
-  vec4 dM2 = texelFetch(uPrevMoments1, px, 0);
-  vec4 sMean = texelFetch(uPrevMoments2, px, 0);
-  vec4 sM2 = texelFetch(uPrevMoments3, px, 0);
-  gl_FragData[0] = dMean;
-  gl_FragData[1] = dM2;
-  gl_FragData[2] = sMean;
-  gl_FragData[3] = sM2;
+  vec4 dMean;
+  vec4 dM2;
+  vec4 sMean;
+  vec4 sM2;
+  mcvKeepPreviousMoments(px, dMean, dM2, sMean, sM2);
   int k = int(hitP.w);
   if (k < 0)
   {

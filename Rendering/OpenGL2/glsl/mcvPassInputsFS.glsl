@@ -11,4 +11,26 @@ uniform sampler2D uPrevMoments1;
 uniform sampler2D uPrevMoments2;
 uniform sampler2D uPrevMoments3;
 
+// The pass's previous moments at px (MCV_PASS_MOMENTS targets, 2 or 4, defined before the
+// include), written through unchanged, so that a pixel that adds no sample keeps them.
+#if !defined(MCV_PASS_MOMENTS)
+#define MCV_PASS_MOMENTS 2
+#endif
+void mcvKeepPreviousMoments(ivec2 px, MCV_OUT(vec4) m0, MCV_OUT(vec4) m1, MCV_OUT(vec4) m2, MCV_OUT(vec4) m3)
+{
+  m0 = texelFetch(uPrevMoments0, px, 0);
+  m1 = texelFetch(uPrevMoments1, px, 0);
+  gl_FragData[0] = m0;
+  gl_FragData[1] = m1;
+#if MCV_PASS_MOMENTS > 2
+  m2 = texelFetch(uPrevMoments2, px, 0);
+  m3 = texelFetch(uPrevMoments3, px, 0);
+  gl_FragData[2] = m2;
+  gl_FragData[3] = m3;
+#else
+  m2 = vec4(0.0f);
+  m3 = vec4(0.0f);
+#endif
+}
+
 #endif

@@ -22,10 +22,11 @@ void main()
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
   vec4 hitN = texelFetch(uHitNormal, px, 0);
-  vec4 prevMean = texelFetch(uPrevMoments0, px, 0);
-  vec4 prevM2 = texelFetch(uPrevMoments1, px, 0);
-  gl_FragData[0] = prevMean;
-  gl_FragData[1] = prevM2;
+  vec4 prevMean;
+  vec4 prevM2;
+  vec4 unused2;
+  vec4 unused3;
+  mcvKeepPreviousMoments(px, prevMean, prevM2, unused2, unused3);
   int k = int(hitP.w);
   if (k < 0 || !mcvTransmissive(k))
   {
