@@ -1,19 +1,20 @@
 #include "vtkMCVolumeEnvironmentReader.h"
 
+#include "mcvResourceLimits.h"
+
 #include "mcvReaderErrors.h"
 
 #include "vtkFloatArray.h"
-#include "vtkHDRReader.h"
 #include "vtkImageData.h"
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
 
-#include <ImfArray.h>
-#include <ImfRgbaFile.h>
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <exception>
 #include <sys/stat.h>
@@ -34,8 +35,12 @@ bool Exists(const std::string& path)
   return ::stat(path.c_str(), &st) == 0;
 }
 
-// One image file as float RGB in VTK's row order, or null with `why` set.
-vtkSmartPointer<vtkImageData> ReadImage(const std::string& path, std::string& why)
+// One image file as float RGB in VTK's row order, or null with `why` set. Read by OpenImageIO,
+// which is built for untrusted images (VTK 9.1's HDR reader crashes on malformed headers); the
+// size is checked against the memory limit before any pixel is read, and non-finite radiance is
+// refused.
+vtkSmartPointer<vtkImageData> ReadImage(
+  const std::string& path, std::int64_t memoryLimit, std::string& why)
 {
   const size_t dot = path.find_last_of('.');
   const std::string ext = Lower(dot == std::string::npos ? "" : path.substr(dot));
@@ -44,58 +49,62 @@ vtkSmartPointer<vtkImageData> ReadImage(const std::string& path, std::string& wh
     why = "cannot open environment file '" + path + "'";
     return nullptr;
   }
-  if (ext == ".hdr")
+  if (ext != ".hdr" && ext != ".exr")
   {
-    vtkNew<vtkHDRReader> reader;
-    mcvfilters::ReaderErrors errors(reader);
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    vtkImageData* image = reader->GetOutput();
-    if (errors.Any() || !image || image->GetNumberOfPoints() == 0)
-    {
-      why = "cannot read '" + path + "'" + (errors.Any() ? ": " + errors.First() : std::string());
-      return nullptr;
-    }
-    auto copy = vtkSmartPointer<vtkImageData>::New();
-    copy->ShallowCopy(image);
-    return copy;
+    why = "unsupported environment format '" + ext + "' of '" + path + "' (use .hdr or .exr)";
+    return nullptr;
   }
-  if (ext == ".exr")
+  auto in = OIIO::ImageInput::open(path);
+  if (!in)
   {
-    try
+    why = "cannot read '" + path + "': " + OIIO::geterror();
+    return nullptr;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int W = spec.width, H = spec.height, channels = spec.nchannels;
+  std::int64_t values = 0;
+  if (W < 1 || H < 1 || spec.depth > 1 || channels < 1 ||
+    !mcv::CheckedProduct({ W, H, std::max(channels, 3) }, values))
+  {
+    why = "cannot read '" + path + "': it is not a 2D image (" + std::to_string(W) + "x" +
+      std::to_string(H) + ")";
+    return nullptr;
+  }
+  // The file's pixels and the map's RGB copy, in float.
+  if (!mcv::WithinMemoryLimit(4.0 * (values + 3.0 * W * H), memoryLimit,
+        "the environment map '" + path + "' (" + std::to_string(W) + "x" + std::to_string(H) + ")",
+        "raise it with SetMemoryLimit, or --memory-limit on the command line", why))
+  {
+    return nullptr;
+  }
+  std::vector<float> pixels(static_cast<size_t>(W) * H * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+  {
+    why = "cannot read '" + path + "': " + in->geterror();
+    return nullptr;
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(W, H, 1);
+  vtkNew<vtkFloatArray> rgb;
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
+  for (int y = 0; y < H; ++y)
+  {
+    for (int x = 0; x < W; ++x)
     {
-      Imf::RgbaInputFile file(path.c_str());
-      const Imath::Box2i dw = file.dataWindow();
-      const int W = dw.max.x - dw.min.x + 1, H = dw.max.y - dw.min.y + 1;
-      Imf::Array2D<Imf::Rgba> pixels(H, W);
-      file.setFrameBuffer(
-        &pixels[0][0] - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * W, 1, W);
-      file.readPixels(dw.min.y, dw.max.y);
-      auto image = vtkSmartPointer<vtkImageData>::New();
-      image->SetDimensions(W, H, 1);
-      vtkNew<vtkFloatArray> rgb;
-      rgb->SetNumberOfComponents(3);
-      rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
-      for (int y = 0; y < H; ++y)
+      const float* px = &pixels[(static_cast<size_t>(H - 1 - y) * W + x) * channels];
+      const float v[3] = { px[0], px[std::min(1, channels - 1)], px[std::min(2, channels - 1)] };
+      if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
       {
-        for (int x = 0; x < W; ++x)
-        {
-          const Imf::Rgba& px = pixels[H - 1 - y][x];
-          const float v[3] = { px.r, px.g, px.b };
-          rgb->SetTypedTuple(static_cast<vtkIdType>(y) * W + x, v);
-        }
+        why = "cannot read '" + path + "': pixel (" + std::to_string(x) + ", " +
+          std::to_string(H - 1 - y) + ") is not finite";
+        return nullptr;
       }
-      image->GetPointData()->SetScalars(rgb);
-      return image;
-    }
-    catch (const std::exception& e)
-    {
-      why = "cannot read '" + path + "': " + e.what();
-      return nullptr;
+      rgb->SetTypedTuple(static_cast<vtkIdType>(y) * W + x, v);
     }
   }
-  why = "unsupported environment format '" + ext + "' of '" + path + "' (use .hdr or .exr)";
-  return nullptr;
+  image->GetPointData()->SetScalars(rgb);
+  return image;
 }
 } // namespace
 
@@ -132,7 +141,7 @@ bool vtkMCVolumeEnvironmentReader::Load(vtkMCVolumeEnvironment* environment)
           "cube map folder '" + path + "' has no face " + faces[f] + ".hdr or " + faces[f] + ".exr";
         return false;
       }
-      images[f] = ReadImage(file, this->ErrorMessage);
+      images[f] = ReadImage(file, this->MemoryLimit, this->ErrorMessage);
       if (!images[f])
       {
         return false;
@@ -147,7 +156,7 @@ bool vtkMCVolumeEnvironmentReader::Load(vtkMCVolumeEnvironment* environment)
     }
     return true;
   }
-  vtkSmartPointer<vtkImageData> image = ReadImage(path, this->ErrorMessage);
+  vtkSmartPointer<vtkImageData> image = ReadImage(path, this->MemoryLimit, this->ErrorMessage);
   if (!image)
   {
     return false;

@@ -26,12 +26,20 @@ public:
   vtkGetStringMacro(FileName);
   ///@}
 
+  ///@{
+  /// Bytes a map may take in memory while it is read; 0 (the default) for half of the physical
+  /// memory. Range [0, 2^62].
+  vtkSetClampMacro(MemoryLimit, vtkTypeInt64, 0, vtkTypeInt64(1) << 62);
+  vtkGetMacro(MemoryLimit, vtkTypeInt64);
+  ///@}
+
   /// Loads the file into `environment`; false on failure, with the reason in GetErrorMessage().
   bool Load(vtkMCVolumeEnvironment* environment);
 
   const char* GetErrorMessage() { return this->ErrorMessage.c_str(); }
 
 protected:
+  vtkTypeInt64 MemoryLimit = 0;
   vtkMCVolumeEnvironmentReader() = default;
   ~vtkMCVolumeEnvironmentReader() override;
 

@@ -2,10 +2,10 @@
 
 #include "mcvReaderErrors.h"
 
+#include "mcvScanHeader.h"
+
 #include "vtkImageData.h"
-#include "vtkImageReader2.h"
-#include "vtkMetaImageReader.h"
-#include "vtkNrrdReader.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkXMLImageDataReader.h"
@@ -14,6 +14,7 @@
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 
 vtkStandardNewMacro(vtkMCVolumeScanReader);
 
@@ -37,7 +38,8 @@ bool vtkMCVolumeScanReader::Read()
     this->ErrorMessage = "no volume file name given";
     return false;
   }
-  if (!std::ifstream(path).good())
+  struct stat info;
+  if (!std::ifstream(path).good() || ::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode))
   {
     this->ErrorMessage = "cannot open volume file '" + path + "'";
     return false;
@@ -46,43 +48,65 @@ bool vtkMCVolumeScanReader::Read()
     path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
   std::transform(
     ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  vtkSmartPointer<vtkAlgorithm> reader;
-  if ((ext == ".mhd" || ext == ".mha") && !this->CheckMetaImageHeader(path))
+  std::string why;
+  const bool ok = ext == ".vti" ? this->ReadXML(path, why)
+    : (ext == ".mhd" || ext == ".mha" || ext == ".nrrd" || ext == ".nhdr")
+    ? this->ReadHeaderAndVoxels(path, ext == ".mhd" || ext == ".mha", why)
+    : (why = "unsupported volume format '" + ext + "' (use .mhd, .mha, .nrrd, .nhdr or .vti)",
+        false);
+  if (!ok)
+  {
+    this->ErrorMessage = "cannot read volume '" + path + "': " + why;
+    this->Output = nullptr;
+  }
+  return ok;
+}
+
+// MetaImage and NRRD by the project's own strict parsers (mcvScanHeader.h): no VTK reader sees
+// an unchecked header.
+bool vtkMCVolumeScanReader::ReadHeaderAndVoxels(
+  const std::string& path, bool metaImage, std::string& why)
+{
+  constexpr std::streamsize kMaxHeader = 1 << 20;
+  std::ifstream file(path, std::ios::binary);
+  std::string text(static_cast<size_t>(kMaxHeader), '\0');
+  file.read(&text[0], kMaxHeader);
+  text.resize(static_cast<size_t>(file.gcount()));
+  mcv::ScanHeader header;
+  std::int64_t headerBytes = 0;
+  if (!(metaImage ? mcv::ParseMetaImageHeader(text, path, header, headerBytes, why)
+                  : mcv::ParseNrrdHeader(text, path, header, headerBytes, why)))
   {
     return false;
   }
-  if (ext == ".mhd" || ext == ".mha")
+  std::vector<unsigned char> bytes;
+  if (!mcv::ReadScanVoxels(header, path, this->MemoryLimit, bytes, why))
   {
-    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
-  else if (ext == ".nrrd" || ext == ".nhdr")
-  {
-    auto r = vtkSmartPointer<vtkNrrdReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
-  else if (ext == ".vti")
-  {
-    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
-  else
-  {
-    this->ErrorMessage = "unsupported volume format '" + ext + "' of '" + path +
-      "' (use .mhd, .mha, .nrrd, .nhdr or .vti)";
     return false;
   }
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(header.Dims);
+  image->SetSpacing(header.Spacing);
+  image->SetOrigin(header.Origin);
+  image->SetDirectionMatrix(header.Direction);
+  image->AllocateScalars(header.ScalarType, 1);
+  std::copy(bytes.begin(), bytes.end(), static_cast<unsigned char*>(image->GetScalarPointer()));
+  this->Output = image;
+  return true;
+}
+
+// VTK XML images through VTK's reader; its errors are collected, not printed.
+bool vtkMCVolumeScanReader::ReadXML(const std::string& path, std::string& why)
+{
+  auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
+  reader->SetFileName(path.c_str());
   mcvfilters::ReaderErrors errors(reader);
   reader->Update();
   vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   if (errors.Any() || !image || !image->GetPointData()->GetScalars() ||
     image->GetNumberOfPoints() == 0)
   {
-    this->ErrorMessage = "cannot read volume '" + path + "'" +
-      (errors.Any() ? ": " + errors.First() : std::string(": no voxels in the file"));
+    why = errors.Any() ? errors.First() : std::string("no voxels in the file");
     return false;
   }
   this->Output = vtkSmartPointer<vtkImageData>::New();
@@ -90,64 +114,9 @@ bool vtkMCVolumeScanReader::Read()
   return true;
 }
 
-// VTK's MetaImage reader accepts element types the model does not (and crashes on some, such as
-// MET_LONG_LONG, in VTK 9.1): check the header's type and spacing before handing the file over.
-bool vtkMCVolumeScanReader::CheckMetaImageHeader(const std::string& path)
-{
-  std::ifstream file(path, std::ios::binary);
-  std::string line;
-  static const char* supported[] = { "MET_UCHAR", "MET_CHAR", "MET_USHORT", "MET_SHORT", "MET_INT",
-    "MET_FLOAT", "MET_DOUBLE" };
-  for (int lines = 0; lines < 200 && std::getline(file, line); ++lines)
-  {
-    const size_t eq = line.find('=');
-    if (eq == std::string::npos)
-    {
-      continue;
-    }
-    auto trim = [](const std::string& s)
-    {
-      const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-    };
-    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-    if (key == "ElementType" &&
-      std::none_of(
-        std::begin(supported), std::end(supported), [&](const char* t) { return value == t; }))
-    {
-      std::ostringstream message;
-      message << "cannot read volume '" << path << "': unsupported scalar type " << value
-              << " (uint8, int8, uint16, int16, int32, float or double)";
-      this->ErrorMessage = message.str();
-      return false;
-    }
-    if (key == "ElementSpacing" || key == "ElementSize")
-    {
-      std::istringstream values(value);
-      double s;
-      while (values >> s)
-      {
-        if (!(s > 0.0))
-        {
-          std::ostringstream message;
-          message << "cannot read volume '" << path
-                  << "': the volume's spacing must be positive and finite (" << key << " = "
-                  << value << ")";
-          this->ErrorMessage = message.str();
-          return false;
-        }
-      }
-    }
-    if (key == "ElementDataFile")
-    {
-      break;
-    }
-  }
-  return true;
-}
-
 void vtkMCVolumeScanReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "MemoryLimit: " << this->MemoryLimit << "\n";
 }

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ git pkg-config
   libvtk9-dev python3-vtk9 python3-numpy python3-matplotlib
-  libembree-dev libtbb-dev libopenexr-dev libglm-dev
+  libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
   clang-format clang-tidy
