@@ -32,6 +32,7 @@ bool vtkMCVolumeScanReader::Read()
 {
   this->Output = nullptr;
   this->ErrorMessage.clear();
+  this->DataFile = this->FileName ? this->FileName : "";
   const std::string path = this->FileName ? this->FileName : "";
   if (path.empty())
   {
@@ -90,6 +91,7 @@ bool vtkMCVolumeScanReader::ReadHeaderAndVoxels(
   image->SetOrigin(header.Origin);
   image->SetDirectionMatrix(header.Direction);
   image->AllocateScalars(header.ScalarType, 1);
+  this->DataFile = header.DataFile;
   std::copy(bytes.begin(), bytes.end(), static_cast<unsigned char*>(image->GetScalarPointer()));
   this->Output = image;
   return true;

@@ -46,6 +46,10 @@ public:
   /// The volume read by the last successful Read().
   vtkImageData* GetOutput();
 
+  /// The file the voxels of the last successful Read() came from (a detached data file, or the
+  /// scan itself), so that a caller can refuse to write over it.
+  const char* GetDataFile() { return this->DataFile.c_str(); }
+
   /// Why the last Read() failed.
   const char* GetErrorMessage() { return this->ErrorMessage.c_str(); }
 
@@ -60,6 +64,7 @@ protected:
   vtkTypeInt64 MemoryLimit = 0;
   vtkSmartPointer<vtkImageData> Output;
   std::string ErrorMessage;
+  std::string DataFile;
 
 private:
   vtkMCVolumeScanReader(const vtkMCVolumeScanReader&) = delete;

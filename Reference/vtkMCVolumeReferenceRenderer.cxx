@@ -890,6 +890,12 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   const int* size = this->Scene->GetImageSize();
   I.Width = std::clamp(size[0], 1, 16384);
   I.Height = std::clamp(size[1], 1, 16384);
+  std::string why;
+  if (!mcv::CheckImageMemory(this->Scene->GetSettings(), I.Width, I.Height, why))
+  {
+    vtkErrorMacro(<< why);
+    return 0;
+  }
   const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
   this->UpdateProgress(0.0);
   I.Self = this;
@@ -897,7 +903,6 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   const int threads = this->Scene->GetSettings()->GetNumberOfThreads();
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   I.Arena = &arena;
-  std::string why;
   if (!I.RenderFirstHit(this->Scene->GetCamera(), why))
   {
     vtkErrorMacro(<< why);

@@ -1,4 +1,4 @@
-add_executable(mcvolume-render mcvolume-render.cxx mcvScene.cxx)
+add_executable(mcvolume-render mcvolume-render.cxx mcvOutputs.cxx mcvScene.cxx)
 target_link_libraries(mcvolume-render PRIVATE
   MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore MCVolume::RenderingOpenGL2
   MCVolume::Shading VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 nlohmann_json::nlohmann_json CLI11::CLI11)

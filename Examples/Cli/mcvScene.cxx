@@ -64,25 +64,32 @@ void Number(
   out = x;
 }
 
+// An integer in [lo, hi], refused (as written) rather than wrapped when it does not fit.
+int IntegerIn(const json& v, const std::string& name, int lo, int hi)
+{
+  const std::string range =
+    "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!v.is_number_integer())
+  {
+    Fail(name, range + ", got " + v.dump());
+  }
+  const bool fits = v.is_number_unsigned()
+    ? v.get<unsigned long long>() <= static_cast<unsigned long long>(hi)
+    : v.get<long long>() <= hi;
+  if (!fits || (!v.is_number_unsigned() && v.get<long long>() < lo))
+  {
+    Fail(name, range + ", got " + v.dump());
+  }
+  return static_cast<int>(v.get<long long>());
+}
+
 void Integer(
   const json& j, const std::string& path, const std::string& key, int lo, int hi, int& out)
 {
-  if (!j.contains(key))
+  if (j.contains(key))
   {
-    return;
+    out = IntegerIn(j[key], Join(path, key), lo, hi);
   }
-  if (!j[key].is_number_integer())
-  {
-    Fail(Join(path, key), "must be an integer");
-  }
-  const long long x = j[key].get<long long>();
-  if (x < lo || x > hi)
-  {
-    Fail(Join(path, key),
-      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-        std::to_string(x));
-  }
-  out = static_cast<int>(x);
 }
 
 void Text(const json& j, const std::string& path, const std::string& key,
@@ -181,11 +188,8 @@ void ParseVolume(const json& j, Scene& scene)
     }
     for (int i = 0; i < 3; ++i)
     {
-      if (!d[i].is_number_integer() || d[i].get<int>() < 2 || d[i].get<int>() > 2048)
-      {
-        Fail("volume.dimensions[" + std::to_string(i) + "]", "must be an integer in [2, 2048]");
-      }
-      scene.PhantomDimensions[i] = d[i].get<int>();
+      scene.PhantomDimensions[i] =
+        IntegerIn(d[i], "volume.dimensions[" + std::to_string(i) + "]", 2, 2048);
     }
   }
   Vector(j, "volume", "spacing", 1e-9, 1e9, scene.PhantomSpacing);

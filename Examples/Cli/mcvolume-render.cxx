@@ -4,6 +4,8 @@
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
 #include "mcvLayerTable.h"
+#include "mcvOutputs.h"
+#include "mcvResourceLimits.h"
 #include "mcvScene.h"
 #include "mcvShading.h"
 
@@ -59,20 +61,6 @@ int Fail(int code, const std::string& message)
 {
   std::cerr << "mcvolume-render: error: " << message << "\n";
   return code;
-}
-
-// The folder of a path must exist and be writable, checked before any rendering.
-bool Writable(const std::string& path, std::string& why)
-{
-  const size_t slash = path.find_last_of('/');
-  const std::string dir =
-    slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  if (::access(dir.c_str(), W_OK) != 0)
-  {
-    why = "cannot write '" + path + "': folder '" + dir + "' does not exist or is not writable";
-    return false;
-  }
-  return true;
 }
 
 // Collects the first VTK error an object reports, instead of printing it mid-render.
@@ -168,17 +156,39 @@ vtkSmartPointer<vtkRenderWindow> OpenGPUWindow(int width, int height, std::strin
   return window;
 }
 
-// Writes through a temporary name so that a failure leaves no partial file.
-template<typename WriteFn>
-bool WriteAtomically(const std::string& path, WriteFn write, std::string& why)
-{
-  const std::string temporary = path + ".partial-" + std::to_string(::getpid());
-  if (!write(temporary) || std::rename(temporary.c_str(), path.c_str()) != 0)
+// A number flag as written: finite, nothing trailing (CLI11's own check lets NaN through).
+const CLI::Validator Finite(
+  [](std::string& text)
   {
-    std::remove(temporary.c_str());
-    why = "cannot write '" + path + "'";
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    return end && *end == '\0' && !text.empty() && std::isfinite(v)
+      ? std::string()
+      : "must be a finite number, got '" + text + "'";
+  },
+  "FINITE");
+
+// "16G", "512M", "2000000000": bytes, with an optional K, M, G or T suffix (powers of 1024).
+bool ParseBytes(const std::string& text, std::int64_t& bytes)
+{
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (!end || end == text.c_str() || !std::isfinite(v) || !(v > 0.0))
+  {
     return false;
   }
+  const std::string suffix = end;
+  const double scale = suffix.empty() ? 1.0
+    : suffix == "K"                   ? 1024.0
+    : suffix == "M"                   ? 1048576.0
+    : suffix == "G"                   ? 1073741824.0
+    : suffix == "T"                   ? 1099511627776.0
+                                      : -1.0;
+  if (scale < 0.0 || v * scale >= 4.6e18)
+  {
+    return false;
+  }
+  bytes = static_cast<std::int64_t>(v * scale);
   return true;
 }
 
@@ -208,24 +218,24 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
     rgba->SetTypedTuple(i, px);
   }
   image->GetPointData()->SetScalars(rgba);
-  return WriteAtomically(
-    path,
-    [&](const std::string& file)
-    {
-      vtkNew<vtkPNGWriter> writer;
-      ErrorCatcher errors;
-      errors.Watch(writer);
-      writer->SetFileName(file.c_str());
-      writer->SetInputData(image);
-      writer->Write();
-      return writer->GetErrorCode() == 0 && errors.Message.empty();
-    },
-    why);
+  vtkNew<vtkPNGWriter> writer;
+  ErrorCatcher errors;
+  errors.Watch(writer);
+  writer->SetFileName(path.c_str());
+  writer->SetInputData(image);
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !errors.Message.empty())
+  {
+    why = "cannot write '" + path + "'" + (errors.Message.empty() ? "" : ": " + errors.Message);
+    return false;
+  }
+  return true;
 }
 // What the command line asks for; flags override the scene file.
 struct Options
 {
-  std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator;
+  std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator, MemoryLimitText;
+  std::int64_t MemoryLimit = 0;
   std::string Output = "mcvolume.exr", Png = "mcvolume.png", ReportPath;
   std::vector<double> Isovalues;
   int Spp = 0, Threads = 0;
@@ -242,6 +252,7 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--scene", o.ScenePath, "Scene description (JSON; keys in the README)");
   app.add_option("--input", o.Input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
   app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")
+    ->check(Finite)
     ->expected(1, 4);
   app.add_option(
     "--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
@@ -252,19 +263,20 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--spp", o.Spp, "Progressive iterations, each adding the preset's samples")
     ->check(CLI::Range(1, 1 << 24));
   app.add_option("--time-budget", o.TimeBudget, "Render until this many seconds are spent")
-    ->check(CLI::Range(0.0, 1e9));
+    ->check(Finite & CLI::Range(0.0, 1e9));
   app
     .add_option("--target-error", o.TargetError,
       "Stop once the composite's estimated RMS error (from the variance) reaches this; "
       "needs --time-budget or --spp as the bound")
-    ->check(CLI::Range(0.0, 1e30));
+    ->check(Finite & CLI::Range(0.0, 1e30));
   app.add_option("--size", o.Size, "Image size WxH");
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
   app.add_option("--output", o.Output, "OpenEXR file with every layer");
   app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
-  app.add_option("--exposure", o.Exposure, "Exposure of the PNG")->check(CLI::Range(0.0, 1e9));
+  app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
+    ->check(Finite & CLI::Range(0.0, 1e9));
   app.add_option(
     "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
   app.add_flag(
@@ -272,6 +284,9 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")
     ->check(CLI::Range(0, 4096));
   app.add_flag("--quiet", o.Quiet, "No progress bar or summary");
+  app.add_option("--memory-limit", o.MemoryLimitText,
+    "Memory a volume, a map or an image may take: bytes, or with K, M, G or T (default: half of "
+    "the physical memory)");
   // A flag given twice takes its last value, so a wrapper's defaults can be overridden.
   for (CLI::Option* option : app.get_options())
   {
@@ -284,7 +299,18 @@ int ParseArguments(int argc, char** argv, Options& o)
   }
   catch (const CLI::ParseError& e)
   {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0)
+    {
+      return app.exit(e); // --help
+    }
+    std::cerr << "mcvolume-render: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  if (!o.MemoryLimitText.empty() && !ParseBytes(o.MemoryLimitText, o.MemoryLimit))
+  {
+    std::cerr << "mcvolume-render: error: --memory-limit must be a positive size such as 16G, got '"
+              << o.MemoryLimitText << "'\n";
+    return 2;
   }
   return -1;
 }
@@ -351,14 +377,23 @@ bool OverrideEnvironment(const std::string& env, Scene& scene, std::string& why)
   }
   else if (env.rfind("color:", 0) == 0)
   {
-    double r, g, b;
-    if (std::sscanf(env.c_str() + 6, "%lf,%lf,%lf", &r, &g, &b) != 3 || r < 0 || g < 0 || b < 0)
+    // Three finite non-negative numbers separated by commas, nothing else.
+    const std::string text = env.substr(6);
+    const char* at = text.c_str();
+    for (int c = 0; c < 3; ++c)
     {
-      why = "--env color:R,G,B needs three non-negative numbers";
-      return false;
+      char* end = nullptr;
+      const double v = std::strtod(at, &end);
+      const char expected = c < 2 ? ',' : '\0';
+      if (end == at || !std::isfinite(v) || v < 0.0 || *end != expected)
+      {
+        why = "--env color:R,G,B needs three finite non-negative numbers, got 'color:" + text + "'";
+        return false;
+      }
+      scene.EnvironmentColor[c] = v;
+      at = end + 1;
     }
     scene.EnvironmentKind = "color";
-    scene.EnvironmentColor = { r, g, b };
   }
   else
   {
@@ -368,7 +403,21 @@ bool OverrideEnvironment(const std::string& env, Scene& scene, std::string& why)
   return true;
 }
 
-// The scene file with the flags on top, and the outputs checked writable, before any work.
+std::vector<std::string> Outputs(const Options& o)
+{
+  std::vector<std::string> outputs = { o.Output };
+  if (o.Png != "none")
+  {
+    outputs.push_back(o.Png);
+  }
+  if (!o.ReportPath.empty())
+  {
+    outputs.push_back(o.ReportPath);
+  }
+  return outputs;
+}
+
+// The scene file with the flags on top, and the outputs checked safe, before any work.
 bool LoadScene(const Options& o, Scene& scene, std::string& why)
 {
   if ((!o.ScenePath.empty() && !ReadSceneFile(o.ScenePath, scene, why)) ||
@@ -391,25 +440,35 @@ bool LoadScene(const Options& o, Scene& scene, std::string& why)
     why = "--size must be WxH with each side in [1, 16384], got '" + o.Size + "'";
     return false;
   }
-  return Writable(o.Output, why) && (o.Png == "none" || Writable(o.Png, why)) &&
-    (o.ReportPath.empty() || Writable(o.ReportPath, why));
+  return mcvcli::CheckOutputs(
+    Outputs(o), { o.ScenePath, scene.VolumePath, scene.EnvironmentPath }, why);
 }
 
-bool LoadVolume(
-  const Scene& scene, vtkSmartPointer<vtkImageData>& volume, std::string& name, std::string& why)
+// The scan (its data file checked against the outputs too), or the phantom within the memory limit.
+bool LoadVolume(const Scene& scene, const Options& o, vtkSmartPointer<vtkImageData>& volume,
+  std::string& name, std::string& why)
 {
   if (!scene.VolumePath.empty())
   {
     vtkNew<vtkMCVolumeScanReader> reader;
     reader->SetFileName(scene.VolumePath.c_str());
-    if (!reader->Read())
+    reader->SetMemoryLimit(o.MemoryLimit);
+    if (!reader->Read() || !mcvcli::CheckOutputs(Outputs(o), { reader->GetDataFile() }, why))
     {
-      why = reader->GetErrorMessage();
+      why = why.empty() ? reader->GetErrorMessage() : why;
       return false;
     }
     volume = reader->GetOutput();
     name = scene.VolumePath;
     return true;
+  }
+  const std::array<int, 3>& d = scene.PhantomDimensions;
+  if (!mcv::WithinMemoryLimit(12.0 * d[0] * d[1] * d[2], o.MemoryLimit,
+        "the phantom of " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
+          std::to_string(d[2]) + " voxels",
+        "raise it with --memory-limit", why))
+  {
+    return false;
   }
   vtkNew<vtkMCVolumePhantomSource> phantom;
   phantom->SetPhantomByName(scene.Phantom.c_str());
@@ -520,6 +579,7 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   settings->SetTimeBudget(o.TimeBudget);
   settings->SetTargetError(o.TargetError);
   settings->SetNumberOfThreads(o.Threads);
+  settings->SetMemoryLimit(o.MemoryLimit);
   settings->SetTransmittance(scene.Tau);
   settings->SetAttenuationUnitDistance(scene.UnitDistance);
   if (scene.AttenuationFromOpacity)
@@ -534,7 +594,8 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   }
 }
 
-bool LoadEnvironment(const Scene& scene, vtkMCVolumeEnvironment* environment, std::string& why)
+bool LoadEnvironment(const Scene& scene, std::int64_t memoryLimit,
+  vtkMCVolumeEnvironment* environment, std::string& why)
 {
   if (scene.EnvironmentKind == "color")
   {
@@ -545,6 +606,7 @@ bool LoadEnvironment(const Scene& scene, vtkMCVolumeEnvironment* environment, st
   {
     vtkNew<vtkMCVolumeEnvironmentReader> reader;
     reader->SetFileName(scene.EnvironmentPath.c_str());
+    reader->SetMemoryLimit(memoryLimit);
     if (!reader->Load(environment))
     {
       why = reader->GetErrorMessage();
@@ -590,7 +652,8 @@ vtkSmartPointer<vtkMCVolumeScene> BuildScene(
   const Scene& scene, const Options& o, vtkImageData* volume, std::string& why)
 {
   auto out = vtkSmartPointer<vtkMCVolumeScene>::New();
-  if (!AddSurfaces(scene, o, out, why) || !LoadEnvironment(scene, out->GetEnvironment(), why))
+  if (!AddSurfaces(scene, o, out, why) ||
+    !LoadEnvironment(scene, o.MemoryLimit, out->GetEnvironment(), why))
   {
     return nullptr;
   }
@@ -741,14 +804,16 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   return report;
 }
 
-// The EXR with every layer, the PNG and the report, each written whole or not at all.
+// The EXR with every layer, the PNG and the report, all written under temporary names and renamed
+// only once every one is written: a failure leaves every existing file as it was.
 bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
   const std::string& volumeName, vtkImageData* volume, std::string& why)
 {
+  mcvcli::StagedOutputs staged;
   vtkNew<vtkMCVolumeEXRWriter> exr;
   ErrorCatcher exrErrors;
   exrErrors.Watch(exr);
-  exr->SetFileName(o.Output.c_str());
+  exr->SetFileName(staged.Stage(o.Output).c_str());
   exr->SetInputData(r.Layers);
   exr->AddHeaderString("renderer", r.Statistics->GetRenderer().c_str());
   exr->AddHeaderString("volume", volumeName.c_str());
@@ -760,19 +825,21 @@ bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
     why = exrErrors.Message.empty() ? "cannot write '" + o.Output + "'" : exrErrors.Message;
     return false;
   }
-  if (o.Png != "none" && !WritePNG(r.Layers, o.Png, o.Exposure, why))
+  if (o.Png != "none" && !WritePNG(r.Layers, staged.Stage(o.Png), o.Exposure, why))
   {
-    std::remove(o.Output.c_str());
     return false;
   }
-  const nlohmann::json report = Report(r, scene, o, volumeName, volume);
-  auto writeReport = [&](const std::string& file)
+  if (!o.ReportPath.empty())
   {
-    std::ofstream out(file);
-    out << report.dump(2) << "\n";
-    return static_cast<bool>(out);
-  };
-  return o.ReportPath.empty() || WriteAtomically(o.ReportPath, writeReport, why);
+    std::ofstream out(staged.Stage(o.ReportPath));
+    out << Report(r, scene, o, volumeName, volume).dump(2) << "\n";
+    if (!out.flush())
+    {
+      why = "cannot write '" + o.ReportPath + "'";
+      return false;
+    }
+  }
+  return staged.Commit(why);
 }
 
 // The GPU when a context can be had (or is asked for), else the reference.
@@ -809,7 +876,7 @@ int Run(int argc, char** argv)
   std::string volumeName, why;
   vtkSmartPointer<vtkMCVolumeScene> built;
   vtkSmartPointer<vtkRenderWindow> window;
-  if (!LoadScene(o, scene, why) || !LoadVolume(scene, volume, volumeName, why) ||
+  if (!LoadScene(o, scene, why) || !LoadVolume(scene, o, volume, volumeName, why) ||
     !(built = BuildScene(scene, o, volume, why)) || !ChooseRenderer(o, scene, window, why))
   {
     return Fail(2, why);

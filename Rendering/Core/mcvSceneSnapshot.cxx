@@ -4,6 +4,7 @@
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeScene.h"
+#include "mcvResourceLimits.h"
 #include "mcvShading.h"
 
 #include <algorithm>
@@ -178,6 +179,15 @@ Material MakeMaterial(vtkMCVolumeIsosurface* s)
   return m;
 }
 } // namespace
+
+bool CheckImageMemory(vtkMCVolumeRenderSettings* settings, int width, int height, std::string& why)
+{
+  return WithinMemoryLimit(kRenderBytesPerPixel * width * height, settings->GetMemoryLimit(),
+    "an image of " + std::to_string(width) + "x" + std::to_string(height) + " pixels",
+    "raise it with vtkMCVolumeRenderSettings::SetMemoryLimit, or --memory-limit on the command "
+    "line",
+    why);
+}
 
 ExtinctionTable TabulateExtinction(vtkMCVolumeRenderSettings* settings, const double range[2])
 {

@@ -107,6 +107,14 @@ struct ExtinctionTable
 MCVOLUMERENDERINGCORE_EXPORT ExtinctionTable TabulateExtinction(
   vtkMCVolumeRenderSettings* settings, const double range[2]);
 
+// Bytes a render of width x height pixels keeps per pixel, at most: the reference's hits, running
+// moments and layers (and the EXR writer's planes); the GPU's float targets are about half.
+constexpr double kRenderBytesPerPixel = 800.0;
+// False with the image's size and the limit when width x height pixels exceed the settings'
+// memory limit.
+MCVOLUMERENDERINGCORE_EXPORT bool CheckImageMemory(
+  vtkMCVolumeRenderSettings* settings, int width, int height, std::string& why);
+
 // Checks the scene against the volume (data range, smallest spacing) and fills `snapshot`; the
 // plan's first-hit line is `firstHit`, and `firstHitOnly` leaves every Monte-Carlo step out.
 // False with the reason when the scene cannot be rendered.

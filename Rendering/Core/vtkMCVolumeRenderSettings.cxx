@@ -82,6 +82,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   this->TimeBudget = source->TimeBudget;
   this->TargetError = source->TargetError;
   this->NumberOfThreads = source->NumberOfThreads;
+  this->MemoryLimit = source->MemoryLimit;
   this->Modified();
 }
 
@@ -145,4 +146,5 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TimeBudget: " << this->TimeBudget << "\n";
   os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "MemoryLimit: " << this->MemoryLimit << "\n";
 }

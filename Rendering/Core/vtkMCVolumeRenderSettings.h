@@ -189,6 +189,14 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  ///@{
+  /// Bytes a render may take for its image (the reference's per-pixel hits, running moments and
+  /// layers, about 800 bytes a pixel; the GPU's float targets, 400); a larger image is refused
+  /// with its size. 0 (the default) for half of the physical memory. Range [0, 2^62].
+  vtkSetClampMacro(MemoryLimit, vtkTypeInt64, 0, vtkTypeInt64(1) << 62);
+  vtkGetMacro(MemoryLimit, vtkTypeInt64);
+  ///@}
+
   /// Copies every setting; the scalar opacity function is deep-copied, so the two objects can
   /// then be changed independently (e.g. the reference's settings handed to a GPU mapper).
   void DeepCopy(vtkMCVolumeRenderSettings* source);
@@ -229,6 +237,7 @@ protected:
   double TimeBudget = 0.0;
   double TargetError = 0.0;
   int NumberOfThreads = 0;
+  vtkTypeInt64 MemoryLimit = 0;
 
 private:
   vtkMCVolumeRenderSettings(const vtkMCVolumeRenderSettings&) = delete;

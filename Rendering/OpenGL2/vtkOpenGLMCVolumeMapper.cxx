@@ -489,7 +489,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
 {
   Internals& I = *this->Impl;
   std::string why;
-  if (!mcv::MakeCameraFrame(camera, I.Frame, why))
+  if (!mcv::MakeCameraFrame(camera, I.Frame, why) ||
+    !mcv::CheckImageMemory(I.Settings, width, height, why))
   {
     vtkErrorMacro(<< why);
     return false;

@@ -51,7 +51,7 @@ case "$case_name" in
   unwritable)       args=(--output "$work/no/such/dir/out.exr"); expect="does not exist or is not writable" ;;
   bad-size)         args=(--size 0x64); expect="--size must be WxH" ;;
   missing-env)      args=(--env "$work/nope.hdr"); expect="cannot open environment file" ;;
-  bad-env-color)    args=(--env color:1,2); expect="three non-negative numbers" ;;
+  bad-env-color)    args=(--env color:1,2); expect="three finite non-negative numbers" ;;
   unknown-phantom)  args=(--input phantom:teapot); expect="unknown phantom 'teapot'" ;;
   unbounded-target) args=(--target-error 0.01); expect="--target-error needs a bound" ;;
   *) echo "unknown case $case_name"; exit 1 ;;

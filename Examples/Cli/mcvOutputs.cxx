@@ -1,0 +1,123 @@
+#include "mcvOutputs.h"
+
+#include <cstdio>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace mcvcli
+{
+namespace
+{
+std::string Folder(const std::string& path)
+{
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+bool CheckOne(const std::string& path, std::string& why)
+{
+  if (path.empty() || path.back() == '/')
+  {
+    why = "cannot write '" + path + "': not a file name";
+    return false;
+  }
+  const std::string dir = Folder(path);
+  struct stat folder;
+  if (::stat(dir.c_str(), &folder) != 0 || !S_ISDIR(folder.st_mode) ||
+    ::access(dir.c_str(), W_OK) != 0)
+  {
+    why = "cannot write '" + path + "': folder '" + dir + "' does not exist or is not writable";
+    return false;
+  }
+  struct stat file;
+  if (::lstat(path.c_str(), &file) != 0)
+  {
+    return true; // a new file
+  }
+  if (S_ISDIR(file.st_mode))
+  {
+    why = "cannot write '" + path + "': it is a directory";
+    return false;
+  }
+  if (!S_ISREG(file.st_mode))
+  {
+    why =
+      "cannot write '" + path + "': it exists and is not a regular file (a device, a link, a pipe)";
+    return false;
+  }
+  // By its mode, not access(): root may write anywhere, but a read-only file says "keep me".
+  if ((file.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0 || ::access(path.c_str(), W_OK) != 0)
+  {
+    why = "cannot write '" + path + "': the existing file is read-only";
+    return false;
+  }
+  return true;
+}
+
+bool SameFile(const std::string& a, const std::string& b)
+{
+  struct stat sa, sb;
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+    sa.st_ino == sb.st_ino;
+}
+} // namespace
+
+bool CheckOutputs(
+  const std::vector<std::string>& outputs, const std::vector<std::string>& inputs, std::string& why)
+{
+  for (size_t i = 0; i < outputs.size(); ++i)
+  {
+    if (!CheckOne(outputs[i], why))
+    {
+      return false;
+    }
+    for (const std::string& input : inputs)
+    {
+      if (!input.empty() && (input == outputs[i] || SameFile(input, outputs[i])))
+      {
+        why = "cannot write '" + outputs[i] + "': it is the input '" + input + "'";
+        return false;
+      }
+    }
+    for (size_t j = 0; j < i; ++j)
+    {
+      if (outputs[j] == outputs[i] || SameFile(outputs[j], outputs[i]))
+      {
+        why = "two outputs are the same file '" + outputs[i] + "'";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+StagedOutputs::~StagedOutputs()
+{
+  for (const auto& staged : this->Staged)
+  {
+    std::remove(staged.first.c_str());
+  }
+}
+
+std::string StagedOutputs::Stage(const std::string& target)
+{
+  const std::string temporary = target + ".partial-" + std::to_string(::getpid());
+  this->Staged.emplace_back(temporary, target);
+  return temporary;
+}
+
+bool StagedOutputs::Commit(std::string& why)
+{
+  for (auto& staged : this->Staged)
+  {
+    if (std::rename(staged.first.c_str(), staged.second.c_str()) != 0)
+    {
+      why = "cannot write '" + staged.second + "': renaming the finished file failed";
+      return false;
+    }
+    staged.first.clear();
+  }
+  this->Staged.clear();
+  return true;
+}
+} // namespace mcvcli
