@@ -487,9 +487,9 @@ bool NrrdField(const Field& f, NrrdState& s, ScanHeader& h, std::string& why)
     }
     for (int a = 0; a < s.Dimension; ++a)
     {
-      if (Lower(t[a]) == "nan")
+      if (Lower(t[a]) == "nan" && s.Dimension == 4)
       {
-        s.SpatialAxis[a] = false;
+        s.SpatialAxis[a] = false; // a component axis
       }
       else if (!ToDouble(t[a], s.Spacings[a]) || !(s.Spacings[a] > 0.0))
       {

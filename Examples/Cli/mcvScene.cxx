@@ -73,10 +73,12 @@ int IntegerIn(const json& v, const std::string& name, int lo, int hi)
   {
     Fail(name, range + ", got " + v.dump());
   }
+  // nlohmann keeps non-negative integers unsigned: compare in the type it holds.
   const bool fits = v.is_number_unsigned()
-    ? v.get<unsigned long long>() <= static_cast<unsigned long long>(hi)
-    : v.get<long long>() <= hi;
-  if (!fits || (!v.is_number_unsigned() && v.get<long long>() < lo))
+    ? v.get<unsigned long long>() <= static_cast<unsigned long long>(hi) &&
+      (lo <= 0 || v.get<unsigned long long>() >= static_cast<unsigned long long>(lo))
+    : v.get<long long>() >= lo && v.get<long long>() <= hi;
+  if (!fits)
   {
     Fail(name, range + ", got " + v.dump());
   }

@@ -7,6 +7,7 @@
 #include "mcvOutputs.h"
 #include "mcvResourceLimits.h"
 #include "mcvScene.h"
+#include "mcvVolumeGrid.h"
 #include "mcvShading.h"
 
 #include "vtkMCVolumeScene.h"
@@ -460,6 +461,14 @@ bool LoadVolume(const Scene& scene, const Options& o, vtkSmartPointer<vtkImageDa
     }
     volume = reader->GetOutput();
     name = scene.VolumePath;
+    // The model's checks of the volume (DESIGN 1.1) before the camera frames it: a singular
+    // matrix or a single slice is named as such, not as a camera problem.
+    mcv::VolumeGrid grid;
+    if (!grid.Prepare(volume, nullptr, why))
+    {
+      why = "Input volume: " + why;
+      return false;
+    }
     return true;
   }
   const std::array<int, 3>& d = scene.PhantomDimensions;

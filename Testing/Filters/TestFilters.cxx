@@ -11,6 +11,8 @@
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumePhantomSource.h"
+#include "vtkMCVolumeScanReader.h"
+#include "vtkMatrix3x3.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
@@ -24,10 +26,16 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -416,4 +424,142 @@ TEST(FiltersLayerComparison, CompareHitsMeasuresPositionsNormalsAndMismatches)
   compare->GlobalWarningDisplayOff();
   EXPECT_FALSE(compare->CompareHits());
   compare->GlobalWarningDisplayOn();
+}
+
+namespace
+{
+// Writes `bytes` to a file of a temporary folder (where detached data files are found) and
+// returns its path.
+const std::string& ScanFolder()
+{
+  static const std::string folder = []
+  {
+    const std::string f = TempPath("scans");
+    ::mkdir(f.c_str(), 0755);
+    return f;
+  }();
+  return folder;
+}
+
+std::string WriteFile(const char* name, const std::string& bytes)
+{
+  const std::string path = ScanFolder() + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+vtkSmartPointer<vtkImageData> ReadScan(const std::string& path)
+{
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName(path.c_str());
+  EXPECT_TRUE(reader->Read()) << reader->GetErrorMessage();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  if (reader->GetOutput())
+  {
+    image->ShallowCopy(reader->GetOutput());
+  }
+  return image;
+}
+
+std::string Bytes(const std::vector<std::int16_t>& values, bool bigEndian)
+{
+  std::string out;
+  for (std::int16_t v : values)
+  {
+    const auto u = static_cast<std::uint16_t>(v);
+    const char lo = static_cast<char>(u & 0xff), hi = static_cast<char>(u >> 8);
+    out += bigEndian ? std::string{ hi, lo } : std::string{ lo, hi };
+  }
+  return out;
+}
+
+std::string Gzip(const std::string& data, bool gzipHeader)
+{
+  z_stream z{};
+  deflateInit2(&z, 6, Z_DEFLATED, gzipHeader ? 16 + MAX_WBITS : MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&z, data.size()) + 32, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  z.next_out = reinterpret_cast<Bytef*>(&out[0]);
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+} // namespace
+
+// The strict MetaImage and NRRD readers on every encoding they support: raw and zlib/gzip, both
+// byte orders, attached and detached data, a 4D volume whose component axis has size 1, an
+// 8x8x8 volume (a first axis of at most 8 is not taken for components), spacing from space
+// directions with their direction matrix.
+TEST(FiltersScanReader, ReadsMetaImageAndNrrdInEveryEncoding)
+{
+  std::vector<std::int16_t> values(4 * 3 * 2);
+  for (size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = static_cast<std::int16_t>(100 * static_cast<int>(i) - 900);
+  }
+  auto check = [&](const std::string& path, const double spacing[3])
+  {
+    vtkSmartPointer<vtkImageData> image = ReadScan(path);
+    int dims[3];
+    image->GetDimensions(dims);
+    ASSERT_EQ(dims[0] * 100 + dims[1] * 10 + dims[2], 432) << path;
+    ASSERT_EQ(image->GetScalarType(), VTK_SHORT) << path;
+    for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+    {
+      ASSERT_EQ(image->GetPointData()->GetScalars()->GetTuple1(i), values[i])
+        << path << " voxel " << i;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      EXPECT_DOUBLE_EQ(image->GetSpacing()[a], spacing[a]) << path;
+    }
+  };
+  const double spacing[3] = { 0.5, 1, 2 };
+  const std::string mhdHeader =
+    "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 0.5 1 2\nElementType = MET_SHORT\n";
+  WriteFile("scan-le.raw", Bytes(values, false));
+  check(WriteFile("scan-le.mhd", mhdHeader + "ElementDataFile = scan-le.raw\n"), spacing);
+  WriteFile("scan-be.raw", Bytes(values, true));
+  check(WriteFile(
+          "scan-be.mhd", mhdHeader + "ElementByteOrderMSB = True\nElementDataFile = scan-be.raw\n"),
+    spacing);
+  check(WriteFile("scan-z.mha",
+          mhdHeader + "CompressedData = True\nElementDataFile = LOCAL\n" +
+            Gzip(Bytes(values, false), false)),
+    spacing);
+  const std::string nrrd = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nspacings: 0.5 1 2\n";
+  check(
+    WriteFile("scan.nrrd", nrrd + "encoding: raw\nendian: big\n\n" + Bytes(values, true)), spacing);
+  check(WriteFile("scan-gz.nrrd",
+          nrrd + "encoding: gzip\nendian: little\n\n" + Gzip(Bytes(values, false), true)),
+    spacing);
+  WriteFile("scan-detached.raw", "skip this line\n" + Bytes(values, false));
+  check(
+    WriteFile("scan.nhdr", nrrd + "encoding: raw\nline skip: 1\ndata file: scan-detached.raw\n"),
+    spacing);
+  check(
+    WriteFile("scan-4d.nrrd",
+      "NRRD0004\ntype: int16\ndimension: 4\nsizes: 1 4 3 2\nkinds: scalar domain domain domain\n"
+      "spacings: nan 0.5 1 2\nencoding: raw\n\n" +
+        Bytes(values, false)),
+    spacing);
+  // Space directions give the spacing (their lengths) and the direction matrix.
+  vtkSmartPointer<vtkImageData> turned = ReadScan(WriteFile("scan-dir.nrrd",
+    "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nspace dimension: 3\n"
+    "space directions: (0,0.5,0) (-1,0,0) (0,0,2)\nspace origin: (1,2,3)\nencoding: raw\n\n" +
+      Bytes(values, false)));
+  EXPECT_DOUBLE_EQ(turned->GetSpacing()[0], 0.5);
+  EXPECT_DOUBLE_EQ(turned->GetDirectionMatrix()->GetElement(1, 0), 1.0);
+  EXPECT_DOUBLE_EQ(turned->GetDirectionMatrix()->GetElement(0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(turned->GetOrigin()[2], 3.0);
+  // 8x8x8 bytes: three spatial axes, not eight components.
+  vtkSmartPointer<vtkImageData> cube = ReadScan(WriteFile("scan8.nrrd",
+    "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nencoding: raw\n\n" +
+      std::string(512, '\x07')));
+  EXPECT_EQ(cube->GetNumberOfPoints(), 512);
+  EXPECT_EQ(cube->GetPointData()->GetScalars()->GetNumberOfComponents(), 1);
+  std::filesystem::remove_all(ScanFolder());
 }
