@@ -16,7 +16,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
+#include <cstdint>
 #include <exception>
+#include <fstream>
 #include <sys/stat.h>
 
 vtkStandardNewMacro(vtkMCVolumeEnvironmentReader);
@@ -33,6 +35,74 @@ bool Exists(const std::string& path)
 {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;
+}
+
+// OpenEXR 3.1 allocates an attribute's value at the size the file claims before checking it against
+// the file (a fuzzed 1.9 GB string attribute exhausted the memory): walk the headers' attributes
+// first and refuse one that claims more bytes than the file holds.
+bool ExrHeadersFit(const std::string& path, std::string& why)
+{
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::int64_t size = static_cast<std::int64_t>(in.tellg());
+  in.seekg(0);
+  unsigned char head[8] = {};
+  in.read(reinterpret_cast<char*>(head), 8);
+  if (!in || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01)
+  {
+    why = "not an OpenEXR file";
+    return false;
+  }
+  const bool multipart = (head[5] & 0x10) != 0;
+  auto text = [&in](std::string& out)
+  {
+    out.clear();
+    for (int c = in.get(); in && c != 0; c = in.get())
+    {
+      if (out.size() >= 255)
+      {
+        return false;
+      }
+      out.push_back(static_cast<char>(c));
+    }
+    return static_cast<bool>(in);
+  };
+  for (int header = 0; header < 1024; ++header)
+  {
+    std::string name, type;
+    for (int attribute = 0; attribute < 100000; ++attribute)
+    {
+      if (!text(name))
+      {
+        why = "a truncated OpenEXR header";
+        return false;
+      }
+      if (name.empty())
+      {
+        break;
+      }
+      unsigned char length[4];
+      if (!text(type) || !in.read(reinterpret_cast<char*>(length), 4))
+      {
+        why = "a truncated OpenEXR header";
+        return false;
+      }
+      const std::int64_t bytes =
+        length[0] | (length[1] << 8) | (length[2] << 16) | (std::int64_t(length[3]) << 24);
+      if (bytes < 0 || bytes > size - static_cast<std::int64_t>(in.tellg()))
+      {
+        why = "the OpenEXR attribute '" + name + "' claims " + std::to_string(bytes) +
+          " bytes; the file has " + std::to_string(size);
+        return false;
+      }
+      in.seekg(bytes, std::ios::cur);
+    }
+    if (!multipart || in.peek() == 0)
+    {
+      return true;
+    }
+  }
+  why = "too many OpenEXR headers";
+  return false;
 }
 
 // One image file as float RGB in VTK's row order, or null with `why` set. Read by OpenImageIO,
@@ -54,13 +124,19 @@ vtkSmartPointer<vtkImageData> ReadImage(
     why = "unsupported environment format '" + ext + "' of '" + path + "' (use .hdr or .exr)";
     return nullptr;
   }
-  auto in = OIIO::ImageInput::open(path);
-  if (!in)
+  if (ext == ".exr" && !ExrHeadersFit(path, why))
   {
-    why = "cannot read '" + path + "': " + OIIO::geterror();
+    why = "cannot read '" + path + "': " + why;
     return nullptr;
   }
-  const OIIO::ImageSpec& spec = in->spec();
+  // The format by the extension, not by probing every plugin OpenImageIO has.
+  auto in = OIIO::ImageInput::create(ext == ".hdr" ? "hdr" : "openexr");
+  OIIO::ImageSpec spec;
+  if (!in || !in->open(path, spec))
+  {
+    why = "cannot read '" + path + "': " + (in ? in->geterror() : OIIO::geterror());
+    return nullptr;
+  }
   const int W = spec.width, H = spec.height, channels = spec.nchannels;
   std::int64_t values = 0;
   if (W < 1 || H < 1 || spec.depth > 1 || channels < 1 ||
