@@ -7,7 +7,7 @@ packages=(
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
-  clang-format clang-tidy
+  clang-format clang-tidy clang libclang-rt-14-dev valgrind
 )
 missing=()
 for p in "${packages[@]}"; do
