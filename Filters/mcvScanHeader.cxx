@@ -205,11 +205,13 @@ bool Boolean(const Field& f, bool& value, std::string& why)
   return Fail(why, f.Name, f.Value, "True or False is needed");
 }
 
-bool MetaImageField(const Field& f, ScanHeader& h, std::string& why, bool& hasDims, bool& hasType)
+// The geometry fields: dimensions, sizes, spacing, origin, direction. `handled` says whether the
+// field was one of them.
+bool MetaImageGeometry(const Field& f, const std::string& key, ScanHeader& h, std::string& why,
+  bool& hasDims, bool& handled)
 {
-  const std::string key = Lower(f.Name);
   std::int64_t n = 0;
-  bool flag = false;
+  handled = true;
   if (key == "ndims")
   {
     return ToInteger(f.Value, 0, kMaxAxis, n) && n == 3
@@ -253,6 +255,21 @@ bool MetaImageField(const Field& f, ScanHeader& h, std::string& why, bool& hasDi
     }
     return true;
   }
+  handled = false;
+  return true;
+}
+
+bool MetaImageField(const Field& f, ScanHeader& h, std::string& why, bool& hasDims, bool& hasType)
+{
+  const std::string key = Lower(f.Name);
+  bool handled = false;
+  const bool geometry = MetaImageGeometry(f, key, h, why, hasDims, handled);
+  if (handled)
+  {
+    return geometry;
+  }
+  std::int64_t n = 0;
+  bool flag = false;
   if (key == "elementtype")
   {
     hasType = MetaImageType(f, h, why);
@@ -449,10 +466,13 @@ bool NrrdVectors(const Field& f, NrrdState& s, std::string& why)
   return true;
 }
 
-bool NrrdField(const Field& f, NrrdState& s, ScanHeader& h, std::string& why)
+// The axes' fields: dimension, type, sizes, spacings, space directions and origin, kinds.
+// `handled` says whether the field was one of them.
+bool NrrdAxisField(const Field& f, const std::string& key, NrrdState& s, ScanHeader& h,
+  std::string& why, bool& handled)
 {
-  const std::string key = Lower(f.Name);
   std::int64_t n = 0;
+  handled = true;
   if (key == "dimension")
   {
     if (!ToInteger(f.Value, 0, 100, n) || n < 3 || n > 4)
@@ -512,6 +532,19 @@ bool NrrdField(const Field& f, NrrdState& s, ScanHeader& h, std::string& why)
     s.Kinds = Tokens(Lower(f.Value));
     return static_cast<int>(s.Kinds.size()) == s.Dimension ||
       Fail(why, f.Name, f.Value, std::to_string(s.Dimension) + " kinds are needed");
+  }
+  handled = false;
+  return true;
+}
+
+bool NrrdField(const Field& f, NrrdState& s, ScanHeader& h, std::string& why)
+{
+  const std::string key = Lower(f.Name);
+  bool handled = false;
+  const bool axis = NrrdAxisField(f, key, s, h, why, handled);
+  if (handled)
+  {
+    return axis;
   }
   if (key == "endian")
   {

@@ -101,7 +101,7 @@ StagedOutputs::~StagedOutputs()
 
 std::string StagedOutputs::Stage(const std::string& target)
 {
-  const std::string temporary = target + ".partial-" + std::to_string(::getpid());
+  std::string temporary = target + ".partial-" + std::to_string(::getpid());
   this->Staged.emplace_back(temporary, target);
   return temporary;
 }

@@ -15,7 +15,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
   static const std::string stem = "/tmp/mcv-fuzz-env-" + std::to_string(::getpid());
-  const bool exr = size >= 4 && data[0] == 0x76 && data[1] == 0x2f && data[2] == 0x31 && data[3] == 0x01;
+  const bool exr =
+    size >= 4 && data[0] == 0x76 && data[1] == 0x2f && data[2] == 0x31 && data[3] == 0x01;
   const std::string path = stem + (exr ? ".exr" : ".hdr");
   if (FILE* file = std::fopen(path.c_str(), "wb"))
   {
