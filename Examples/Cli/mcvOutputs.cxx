@@ -1,6 +1,8 @@
 #include "mcvOutputs.h"
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -54,6 +56,50 @@ bool CheckOne(const std::string& path, std::string& why)
   return true;
 }
 
+// The temporary files being written, for the signal handler: an interrupted write (Ctrl-C,
+// SIGTERM, SIGHUP) removes them before the process ends, so no partial file is left.
+constexpr int kMaxStaged = 8;
+char gStaged[kMaxStaged][4096];
+
+extern "C" void RemoveStagedAndExit(int signal)
+{
+  for (auto& path : gStaged)
+  {
+    if (path[0] != '\0')
+    {
+      ::unlink(path);
+    }
+  }
+  ::_exit(128 + signal);
+}
+
+void Register(const std::string& temporary)
+{
+  for (auto& path : gStaged)
+  {
+    if (path[0] == '\0' && temporary.size() < sizeof(path))
+    {
+      std::memcpy(path, temporary.c_str(), temporary.size() + 1);
+      break;
+    }
+  }
+  for (int signal : { SIGINT, SIGTERM, SIGHUP })
+  {
+    std::signal(signal, RemoveStagedAndExit);
+  }
+}
+
+void Unregister(const std::string& temporary)
+{
+  for (auto& path : gStaged)
+  {
+    if (temporary == path)
+    {
+      path[0] = '\0';
+    }
+  }
+}
+
 bool SameFile(const std::string& a, const std::string& b)
 {
   struct stat sa, sb;
@@ -96,12 +142,14 @@ StagedOutputs::~StagedOutputs()
   for (const auto& staged : this->Staged)
   {
     std::remove(staged.first.c_str());
+    Unregister(staged.first);
   }
 }
 
 std::string StagedOutputs::Stage(const std::string& target)
 {
   std::string temporary = target + ".partial-" + std::to_string(::getpid());
+  Register(temporary);
   this->Staged.emplace_back(temporary, target);
   return temporary;
 }
@@ -115,6 +163,7 @@ bool StagedOutputs::Commit(std::string& why)
       why = "cannot write '" + staged.second + "': renaming the finished file failed";
       return false;
     }
+    Unregister(staged.first);
     staged.first.clear();
   }
   this->Staged.clear();
