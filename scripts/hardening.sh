@@ -59,7 +59,9 @@ for target in Scene MetaImage Nrrd Environment; do
   corpus=$(echo "$target" | tr '[:upper:]' '[:lower:]')
   regressions=Testing/Fuzz/regressions/$corpus
   if [ -d "$regressions" ] && [ -n "$(ls -A "$regressions")" ]; then
-    build-fuzz/Fuzz$target "$regressions"/* 2>&1 | tail -1
+    build-fuzz/Fuzz$target "$regressions"/* > "$work/regressions.log" 2>&1 ||
+      { cat "$work/regressions.log"; echo "FAIL: a committed regression input of $target fails again"; exit 1; }
+    echo "$target: $(ls "$regressions" | wc -l) regression input(s) pass"
   fi
   mkdir -p "$work/corpus-$corpus"
   cp Testing/Fuzz/corpus/"$corpus"/* "$work/corpus-$corpus/"
