@@ -86,6 +86,15 @@ bool ToInteger(const std::string& token, std::int64_t lo, std::int64_t hi, std::
   return true;
 }
 
+// The line of `text` that starts at `at` (without its newline); `at` moves past it.
+std::string NextLine(const std::string& text, size_t& at)
+{
+  const size_t eol = text.find('\n', at);
+  std::string line = text.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+  at = eol == std::string::npos ? text.size() : eol + 1;
+  return line;
+}
+
 struct Field
 {
   std::string Name, Value;
@@ -338,10 +347,7 @@ bool ParseMetaImageHeader(const std::string& text, const std::string& headerPath
   size_t at = 0;
   while (at < text.size())
   {
-    const size_t eol = text.find('\n', at);
-    const std::string line =
-      text.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
-    at = eol == std::string::npos ? text.size() : eol + 1;
+    const std::string line = NextLine(text, at);
     if (Trim(line).empty())
     {
       continue;
@@ -661,10 +667,7 @@ bool ParseNrrdHeader(const std::string& text, const std::string& headerPath, Sca
   bool ended = false;
   while (at < text.size())
   {
-    const size_t eol = text.find('\n', at);
-    const std::string line =
-      text.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
-    at = eol == std::string::npos ? text.size() : eol + 1;
+    const std::string line = NextLine(text, at);
     if (Trim(line).empty())
     {
       ended = true; // an attached header ends with an empty line; the voxels follow
