@@ -464,7 +464,7 @@ bool LoadVolume(const Scene& scene, const Options& o, vtkSmartPointer<vtkImageDa
     // The model's checks of the volume (DESIGN 1.1) before the camera frames it: a singular
     // matrix or a single slice is named as such, not as a camera problem.
     mcv::VolumeGrid grid;
-    if (!grid.Prepare(volume, nullptr, why))
+    if (!grid.Check(volume, nullptr, why))
     {
       why = "Input volume: " + why;
       return false;

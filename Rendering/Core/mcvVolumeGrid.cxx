@@ -46,7 +46,18 @@ bool VolumeGrid::Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::str
     why = "no input volume";
     return false;
   }
-  return this->CheckExtent(image, why) && this->CopyValues(image, why) &&
+  return this->CheckExtent(image, why) && this->CopyValues(image, true, why) &&
+    this->MapToWorld(image, userMatrix, why);
+}
+
+bool VolumeGrid::Check(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why)
+{
+  if (!image)
+  {
+    why = "no input volume";
+    return false;
+  }
+  return this->CheckExtent(image, why) && this->CopyValues(image, false, why) &&
     this->MapToWorld(image, userMatrix, why);
 }
 
@@ -107,11 +118,11 @@ bool VolumeGrid::CheckExtent(vtkImageData* image, std::string& why)
 }
 
 // The scalars as floats and their range; a NaN or infinite voxel is refused, naming it.
-bool VolumeGrid::CopyValues(vtkImageData* image, std::string& why)
+bool VolumeGrid::CopyValues(vtkImageData* image, bool keep, std::string& why)
 {
   vtkDataArray* scalars = image->GetPointData()->GetScalars();
   const vtkIdType count = scalars->GetNumberOfTuples();
-  this->Values.resize(static_cast<size_t>(count));
+  this->Values.assign(keep ? static_cast<size_t>(count) : 0, 0.0f);
   this->Range[0] = kInfinity;
   this->Range[1] = -kInfinity;
   for (vtkIdType i = 0; i < count; ++i)
@@ -126,7 +137,10 @@ bool VolumeGrid::CopyValues(vtkImageData* image, std::string& why)
         std::to_string(y) + ", " + std::to_string(z) + ")";
       return false;
     }
-    this->Values[static_cast<size_t>(i)] = static_cast<float>(v);
+    if (keep)
+    {
+      this->Values[static_cast<size_t>(i)] = static_cast<float>(v);
+    }
     this->Range[0] = std::min(this->Range[0], v);
     this->Range[1] = std::max(this->Range[1], v);
   }

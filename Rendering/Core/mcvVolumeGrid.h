@@ -27,6 +27,10 @@ struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
   // along an axis, non-positive spacing, NaN or infinite voxels, a singular matrix.
   bool Prepare(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
 
+  // The same checks, and the range and maps, without keeping the float copy of the voxels (for
+  // a check or a plan before any render).
+  bool Check(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
+
   // The minimum and maximum voxel over the cells with lower corners lo..hi (inclusive voxel
   // range [lo, hi]): every point of the trilinear field in those cells lies between them.
   void CellRange(const int lo[3], const int hi[3], float& minimum, float& maximum) const;
@@ -49,7 +53,7 @@ struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
 private:
   // The steps of Prepare, each false with the reason.
   bool CheckExtent(vtkImageData* image, std::string& why);
-  bool CopyValues(vtkImageData* image, std::string& why);
+  bool CopyValues(vtkImageData* image, bool keep, std::string& why);
   bool MapToWorld(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why);
 };
 } // namespace mcv

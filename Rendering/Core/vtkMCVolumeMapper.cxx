@@ -81,7 +81,7 @@ std::string vtkMCVolumeMapper::ExplainPlan()
   mcv::VolumeGrid grid;
   mcv::SceneSnapshot snapshot;
   if (!mcv::CheckScene(this->Scene, nullptr, why) ||
-    !grid.Prepare(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
+    !grid.Check(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
     !mcv::MakeSnapshot(
       this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, snapshot, why))
   {

@@ -51,6 +51,7 @@ struct MaterialUniforms
   float S[4] = {}, Q[4] = {}, Ior[4] = { 1, 1, 1, 1 }, F0[4] = {}, Opacity[4] = { 1, 1, 1, 1 };
   float GradientScale[4] = {};
 
+  MaterialUniforms() = default;
   explicit MaterialUniforms(const mcv::SceneSnapshot& snap)
   {
     for (int k = 0; k < snap.SurfaceCount; ++k)
@@ -142,6 +143,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   vtkMCVolumeRenderStatistics* PassTimes = nullptr; // set while RenderLayers times its passes
 
   mcv::SceneSnapshot Snap;
+  MaterialUniforms Materials; // the snapshot's, as uniform arrays
   vtkMCVolumeRenderSettings* Settings = nullptr;
   vtkMCVolumeEnvironment* EnvironmentSource = nullptr;
   mcv::CameraFrame Frame;
@@ -222,7 +224,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     const float offset[3] = { static_cast<float>(grid.Offset.x), static_cast<float>(grid.Offset.y),
       static_cast<float>(grid.Offset.z) };
     p->SetUniform3f("uWorldOffset", offset);
-    p->SetUniform1fv("uIsovalues", 4, MaterialUniforms(this->Snap).Value);
+    p->SetUniform1fv("uIsovalues", 4, this->Materials.Value);
     p->SetUniformf("uMinGradient", static_cast<float>(this->Snap.MinGradient));
     p->SetUniformf("uStep", this->Step);
     p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
@@ -278,7 +280,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   // mcvMaterialFS.glsl: the snapshot's materials.
   void SetMaterialShaderParameters(vtkShaderProgram* p)
   {
-    MaterialUniforms m(this->Snap);
+    const MaterialUniforms& m = this->Materials;
     p->SetUniform3fv("uKd", 4, m.Kd);
     p->SetUniform3fv("uKs", 4, m.Ks);
     p->SetUniform3fv("uKt", 4, m.Kt);
@@ -470,6 +472,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
     vtkErrorMacro(<< why);
     return false;
   }
+  I.Materials = MaterialUniforms(I.Snap);
   this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
   this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
   I.Settings = this->Scene->GetSettings();

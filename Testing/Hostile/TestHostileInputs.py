@@ -11,6 +11,7 @@ import gzip
 import hashlib
 import json
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -358,7 +359,6 @@ def run(name, expect, args, files, modes):
             problems.append("crashed (status %d)" % done.returncode)
         elif done.returncode != 2:
             problems.append("exit %d, not 2" % done.returncode)
-        import re
         errors = [line for line in done.stderr.splitlines() if line.startswith("mcvolume-render: error: ")]
         if not errors:
             problems.append("no 'mcvolume-render: error:' line")
