@@ -1,6 +1,7 @@
 #include "mcvOutputs.h"
 
 #include <csignal>
+#include <fcntl.h>
 #include <cstdio>
 #include <cstring>
 #include <sys/stat.h>
@@ -31,6 +32,17 @@ bool CheckOne(const std::string& path, std::string& why)
     why = "cannot write '" + path + "': folder '" + dir + "' does not exist or is not writable";
     return false;
   }
+  // access() says yes to root everywhere (even in /proc): create and remove a probe file, as the
+  // write will.
+  const std::string probe = path + ".probe-" + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+  {
+    why = "cannot write '" + path + "': no file can be created in folder '" + dir + "'";
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
   struct stat file;
   if (::lstat(path.c_str(), &file) != 0)
   {
