@@ -1,6 +1,8 @@
 #include "vtkMCVolumeReferenceRenderer.h"
 
+#include "mcvAdaptiveSampling.h"
 #include "mcvDirectionTable.h"
+#include "mcvEnvironmentDistribution.h"
 #include "mcvEmbreeBrickScene.h"
 #include "mcvLayerStatistics.h"
 #include "mcvMoments.h"
@@ -22,6 +24,7 @@
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
+#include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
@@ -86,7 +89,16 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   std::vector<PixelHit> Hits;
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
-  std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
+  std::vector<Accumulator> Bent;    // mean of (direction if open, else 0)
+  std::vector<std::uint8_t> Active; // adaptive sampling: the pixels this iteration samples
+  std::vector<int> SampledIterations;
+  mcv::EnvironmentDistribution EnvironmentSampling; // when Snap.SamplesEnvironment
+  float EnvironmentRotation = 0.0f;                 // radians
+  // The environment state the distribution was built from (rebuilt on any change of it).
+  const vtkMCVolumeEnvironment* SampledEnvironment = nullptr;
+  vtkMTimeType SampledEnvironmentTime = 0;
+  bool SampledCompensated = false;
+  bool PrepareEnvironmentSampling(vtkMCVolumeEnvironment* environment, std::string& why);
   vtkMCVolumeRenderStatistics* Statistics = nullptr;
 
   int Width = 0, Height = 0;
@@ -111,6 +123,18 @@ struct vtkMCVolumeReferenceRenderer::Internals
     int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
   dvec3 ExitThroughput(const dvec3& x, const mcv::vec3& out, dvec3 throughput) const;
   dvec3 Radiance(const mcv::vec3& direction) const;
+  // The light a lobe gathers from sample `index` at dimension `dim` under the snapshot's
+  // strategy: each sampled direction's weight times light(direction), the radiance arriving there.
+  template<typename Light>
+  dvec3 Gather(const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim, Light&& light) const;
+  // The transmitted direction of an SSS primary ray and its weight (always the lobe's sampler).
+  mcv::vec3 SampleTransmission(
+    const mcv::McvLobe& lobe, int p, unsigned index, mcv::vec3& dir) const;
+  bool Sampled(int p) const
+  {
+    return this->Hits[p].Hit && (this->Active.empty() || this->Active[p]);
+  }
+  void SelectPixels(int iteration);
   // Each pass writes its own layers of the output (the layer table's rows of its step).
   void WriteFirstHitLayers(const mcv::LayerImage& out) const;
   void WriteBeautyLayers(const mcv::LayerImage& out) const;
@@ -145,14 +169,22 @@ struct vtkMCVolumeReferenceRenderer::Internals
   {
     return std::exp(-this->Volume.OpticalDepth(ray, t0, t1));
   }
-  // The uniform direction r_S every sampler starts from: hashed, or from the paper's table.
-  mcv::vec3 Direction(int pixel, unsigned sample, unsigned dim) const
+  // The two uniform numbers of a sampling decision: the sequence's, or the paper's table entry
+  // turned back into the numbers that give it (mcvUniformSphereInverse).
+  mcv::vec2 U2(int pixel, unsigned sample, unsigned dim) const
   {
     const auto key = static_cast<unsigned>(pixel);
     const unsigned seed = this->Snap.Seed;
     return this->DirectionTable
-      ? (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)]
-      : mcv::mcvRandomDirection(key, sample, dim, seed);
+      ? mcv::mcvUniformSphereInverse(
+          (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)])
+      : mcv::mcvSequence2D(this->Snap.Sequence, key, sample, dim, seed);
+  }
+  // The uniform direction r_S the paper's samplers start from.
+  mcv::vec3 Direction(int pixel, unsigned sample, unsigned dim) const
+  {
+    const mcv::vec2 u = this->U2(pixel, sample, dim);
+    return mcv::mcvSampleUniformSphere(u.x, u.y);
   }
   // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
   mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
@@ -199,6 +231,101 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) cons
   double dir[3] = { d.x, d.y, d.z }, rgb[3];
   this->Environment->Radiance(dir, rgb);
   return dvec3(rgb[0], rgb[1], rgb[2]);
+}
+
+template<typename Light>
+dvec3 vtkMCVolumeReferenceRenderer::Internals::Gather(
+  const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim, Light&& light) const
+{
+  const int strategy = this->Snap.Strategy;
+  const float clamp = this->Snap.FireflyClamp;
+  auto term = [&](const mcv::vec3& weight, const mcv::vec3& dir)
+  {
+    return weight.x + weight.y + weight.z > 0.0f
+      ? ToDouble(mcv::mcvClampContribution(ToFloat(ToDouble(weight) * light(dir)), clamp))
+      : dvec3(0.0);
+  };
+  mcv::vec3 dir;
+  if (strategy == MCV_STRATEGY_PAPER)
+  {
+    const mcv::vec2 u = this->U2(p, index, dim);
+    return term(mcv::mcvPaperLobeSample(
+                  lobe, mcv::mcvSampleUniformSphere(u.x, u.y), this->Snap.Estimator, dir),
+      dir);
+  }
+  float pdf = 0.0f;
+  const mcv::vec3 weight =
+    mcv::mcvLobeSample(lobe, this->Snap.LobeSampler, this->U2(p, index, dim), dir, pdf);
+  if (strategy == MCV_STRATEGY_BSDF)
+  {
+    return term(weight, dir);
+  }
+  const float rotation = this->EnvironmentRotation;
+  float envPdf = 0.0f;
+  const mcv::vec3 envDir =
+    this->EnvironmentSampling.Sample(this->U2(p, index, dim + MCV_DIM_LIGHT), rotation, envPdf);
+  const float lobeEnvPdf =
+    strategy == MCV_STRATEGY_MIS ? this->EnvironmentSampling.Pdf(dir, rotation) : 0.0f;
+  mcv::vec3 lobeWeight, envWeight;
+  mcv::mcvStrategyWeights(strategy, this->Snap.LobeSampler, lobe, weight, pdf, lobeEnvPdf, envDir,
+    envPdf, lobeWeight, envWeight);
+  return term(lobeWeight, dir) + term(envWeight, envDir);
+}
+
+mcv::vec3 vtkMCVolumeReferenceRenderer::Internals::SampleTransmission(
+  const mcv::McvLobe& lobe, int p, unsigned index, mcv::vec3& dir) const
+{
+  const mcv::vec2 u = this->U2(p, index, MCV_DIM_SSS_LOBE);
+  if (this->Snap.Strategy == MCV_STRATEGY_PAPER)
+  {
+    return mcv::mcvPaperLobeSample(
+      lobe, mcv::mcvSampleUniformSphere(u.x, u.y), this->Snap.Estimator, dir);
+  }
+  float pdf;
+  return mcv::mcvLobeSample(lobe, this->Snap.LobeSampler, u, dir, pdf);
+}
+
+bool vtkMCVolumeReferenceRenderer::Internals::PrepareEnvironmentSampling(
+  vtkMCVolumeEnvironment* environment, std::string& why)
+{
+  this->EnvironmentRotation =
+    static_cast<float>(vtkMath::RadiansFromDegrees(environment->GetRotation()));
+  if (!this->Snap.SamplesEnvironment ||
+    (environment == this->SampledEnvironment &&
+      environment->GetMTime() == this->SampledEnvironmentTime &&
+      this->Snap.CompensatedEnvironment == this->SampledCompensated))
+  {
+    return true;
+  }
+  this->SampledEnvironment = nullptr;
+  if (!this->EnvironmentSampling.Build(environment, this->Snap.CompensatedEnvironment, why))
+  {
+    return false;
+  }
+  this->SampledEnvironment = environment;
+  this->SampledEnvironmentTime = environment->GetMTime();
+  this->SampledCompensated = this->Snap.CompensatedEnvironment;
+  return true;
+}
+
+// Adaptive sampling (mcvAdaptiveSampling.h): the pixels iteration `it` samples.
+void vtkMCVolumeReferenceRenderer::Internals::SelectPixels(int it)
+{
+  if (!this->Snap.Adaptive || mcv::AdaptiveIterationIsFull(it))
+  {
+    this->Active.clear();
+    return;
+  }
+  std::vector<float> error(this->Hits.size(), -1.0f);
+  for (size_t p = 0; p < this->Hits.size(); ++p)
+  {
+    if (this->Hits[p].Hit)
+    {
+      const dvec3 v = this->Compose(static_cast<int>(p)).Variance;
+      error[p] = static_cast<float>(std::sqrt(v.x + v.y + v.z));
+    }
+  }
+  mcv::SelectAdaptivePixels(error, this->Active);
 }
 
 // First hit: the exact crossing along each pixel-centre ray.
@@ -275,35 +402,32 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
   this->ForPixels(mcv::Pass::Beauty, base, span,
     [&](int p)
     {
-      const PixelHit& hit = this->Hits[p];
-      if (!hit.Hit)
+      if (!this->Sampled(p))
       {
         return;
       }
+      const PixelHit& hit = this->Hits[p];
       const mcv::Material& m = this->MaterialOf(hit.Surface);
       const float s = mcv::mcvGradientScaledExponent(m.S, hit.Gradient, m.GradientScale);
-      // One iteration of a lobe's samples: the specular lobe when `specular`, else the diffuse one.
-      auto lobe = [&](bool specular, int samples, Accumulator& moments)
+      auto environment = [this](const mcv::vec3& dir) { return this->Radiance(dir); };
+      // One iteration of a lobe's samples.
+      auto gather = [&](const mcv::McvLobe& lobe, unsigned dim, int samples, Accumulator& moments)
       {
         for (int j = 0; j < samples; ++j)
         {
-          const unsigned index = static_cast<unsigned>(it * samples + j);
-          mcv::vec3 dir;
-          const mcv::vec3 w = specular
-            ? mcv::mcvSampleSpecular(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold,
-                this->Direction(p, index, MCV_DIM_SPECULAR), this->Snap.Estimator, dir)
-            : mcv::mcvSampleDiffuse(hit.Normal, m.Kd, this->Direction(p, index, MCV_DIM_DIFFUSE),
-                this->Snap.Estimator, dir);
-          moments.Add(w.x + w.y + w.z > 0.0f ? ToDouble(w) * this->Radiance(dir) : dvec3(0.0));
+          moments.Add(
+            this->Gather(lobe, p, static_cast<unsigned>(it * samples + j), dim, environment));
         }
       };
       if (this->Runs(mcv::Step::BeautyDiffuse))
       {
-        lobe(false, this->Snap.DiffuseSamples, this->Diffuse[p]);
+        gather(mcv::mcvDiffuseLobe(hit.Normal, m.Kd), MCV_DIM_DIFFUSE, this->Snap.DiffuseSamples,
+          this->Diffuse[p]);
       }
       if (this->Runs(mcv::Step::BeautySpecular))
       {
-        lobe(true, this->Snap.SpecularSamples, this->Specular[p]);
+        gather(mcv::mcvSpecularLobe(hit.Normal, hit.View, m.Ks, s, this->Snap.LobeThreshold),
+          MCV_DIM_SPECULAR, this->Snap.SpecularSamples, this->Specular[p]);
       }
     });
 }
@@ -315,11 +439,11 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
   this->ForPixels(mcv::Pass::AmbientOcclusion, base, span,
     [&](int p)
     {
-      const PixelHit& hit = this->Hits[p];
-      if (!hit.Hit)
+      if (!this->Sampled(p))
       {
         return;
       }
+      const PixelHit& hit = this->Hits[p];
       for (int j = 0; j < this->Snap.AORays; ++j)
       {
         const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
@@ -342,7 +466,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
     [&](int p)
     {
       const PixelHit& hit = this->Hits[p];
-      if (!hit.Hit || !this->MaterialOf(hit.Surface).Transmissive)
+      if (!this->Sampled(p) || !this->MaterialOf(hit.Surface).Transmissive)
       {
         return;
       }
@@ -367,8 +491,8 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::SubsurfaceSample(
 {
   const mcv::Material& m = this->MaterialOf(hit.Surface);
   mcv::vec3 dir;
-  const mcv::vec3 lobe = mcv::mcvSampleTransmission(axis, m.Kt, m.Q, this->Snap.LobeThreshold,
-    this->Direction(p, index, MCV_DIM_SSS_LOBE), this->Snap.Estimator, dir);
+  const mcv::vec3 lobe = this->SampleTransmission(
+    mcv::mcvTransmissionLobe(axis, m.Kt, m.Q, this->Snap.LobeThreshold), p, index, dir);
   if (lobe.x + lobe.y + lobe.z <= 0.0f)
   {
     return dvec3(0.0);
@@ -399,25 +523,27 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::SecondHitLight(
   const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
   const int secondary = this->Snap.SubsurfaceSecondary;
   dvec3 sum(0.0);
+  const mcv::McvLobe diffuse = mcv::mcvDiffuseLobe(n2, m2.Kd);
+  auto environment = [this](const mcv::vec3& out) { return this->Radiance(out); };
+  // Accurate: the bounce leaves the volume without turning, attenuated on its way.
+  auto leaving = [&](const mcv::vec3& out)
+  {
+    const dvec3 throughput = this->ExitThroughput(x2, out, dvec3(1.0));
+    return throughput.x + throughput.y + throughput.z > 0.0 ? throughput * this->Radiance(out)
+                                                            : dvec3(0.0);
+  };
   for (int k = 0; k < secondary; ++k)
   {
     const unsigned sub = index * static_cast<unsigned>(secondary) + static_cast<unsigned>(k);
-    mcv::vec3 out;
-    const mcv::vec3 wd = mcv::mcvSampleDiffuse(
-      n2, m2.Kd, this->Direction(p, sub, MCV_DIM_SSS_DIFFUSE), this->Snap.Estimator, out);
     if (this->Snap.FastSubsurface)
     {
-      sum += ToDouble(wd) * this->Radiance(out);
-      mcv::vec3 spec;
-      const mcv::vec3 ws = mcv::mcvSampleSpecular(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold,
-        this->Direction(p, sub, MCV_DIM_SSS_SPECULAR), this->Snap.Estimator, spec);
-      sum += ws.x + ws.y + ws.z > 0.0f ? ToDouble(ws) * this->Radiance(spec) : dvec3(0.0);
+      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE, environment);
+      sum += this->Gather(mcv::mcvSpecularLobe(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold), p,
+        sub, MCV_DIM_SSS_SPECULAR, environment);
     }
-    else if (wd.x + wd.y + wd.z > 0.0f)
+    else
     {
-      const dvec3 throughput = this->ExitThroughput(x2, out, ToDouble(wd));
-      sum += throughput.x + throughput.y + throughput.z > 0.0 ? throughput * this->Radiance(out)
-                                                              : dvec3(0.0);
+      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE, leaving);
     }
   }
   return sum / static_cast<double>(secondary);
@@ -612,6 +738,11 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     I.Snap.Plan.Decisions.front().Reason += " (" + std::to_string(this->ActiveBricks) + " of " +
       std::to_string(this->TotalBricks) + " bricks active)";
   }
+  if (!I.PrepareEnvironmentSampling(this->Scene->GetEnvironment(), why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
   I.Volume.SetExtinction(this->Scene->GetSettings());
   I.DirectionTable = I.Snap.DirectionTable ? &mcv::DirectionTable() : nullptr;
   I.UseEmbree = this->UseEmbree;
@@ -803,6 +934,7 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::La
       out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
       continue;
     }
+    out[mcv::Layer::Iterations]->SetValue(p, static_cast<float>(this->SampledIterations[p]));
     const ComposedPixel c = this->Compose(p);
     out[mcv::Layer::BeautyFresnel]->SetValue(p, c.Fresnel);
     const float rgba[4] = { c.Value.x, c.Value.y, c.Value.z, 1.0f };
@@ -844,6 +976,7 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     // Progress runs by iteration when their number is known, by time under a budget.
     const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
     const double span = planned > 0 ? 0.85 / planned : 0.0;
+    I.SelectPixels(it);
     if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
     {
       I.RenderBeauty(it, base, span / 3);
@@ -855,6 +988,10 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     if (I.Runs(mcv::Step::Subsurface))
     {
       I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+    }
+    for (size_t p = 0; p < I.Hits.size(); ++p)
+    {
+      I.SampledIterations[p] += I.Sampled(static_cast<int>(p)) ? 1 : 0;
     }
     this->Statistics->SetIterations(it + 1);
     if (budget > 0.0)
@@ -915,6 +1052,8 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Occlusion);
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Bent);
   resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
+  I.SampledIterations.assign(pixels, 0);
+  I.Active.clear();
 
   this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->Statistics->SetTotalInternalReflectionCount(I.Reflections);

@@ -48,6 +48,9 @@ const std::array<LayerInfo, kLayerCount> kLayers = { {
     "subsurface scattering (accurate or fast variant)" },
   { Layer::Composite, "composite", "RGBA", 0.0f, true, false, 3, Step::Composite,
     "w beauty ao + (1 - w) sss; misses show the environment" },
+  { Layer::Iterations, "iterations", "Y", 0.0f, false, false, 0, Step::Composite,
+    "progressive iterations that sampled the pixel (adaptive sampling skips pixels whose error "
+    "is already small); each adds a layer's samples per iteration" },
 } };
 constexpr const char* kVarianceSuffix = ".var";
 } // namespace

@@ -59,6 +59,7 @@ enum class Layer
   BentNormal,
   Subsurface,
   Composite,
+  Iterations,
   Count
 };
 constexpr int kLayerCount = static_cast<int>(Layer::Count);

@@ -1,6 +1,7 @@
 #include "mcvSceneSnapshot.h"
 
 #include "vtkCamera.h"
+#include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeScene.h"
@@ -203,6 +204,31 @@ ExtinctionTable TabulateExtinction(vtkMCVolumeRenderSettings* settings, const do
   return table;
 }
 
+namespace
+{
+// The sampling options, and whether the environment's distribution is needed: by the
+// environment and MIS strategies where some pass gathers environment light.
+void SetSampling(vtkMCVolumeScene* scene, SceneSnapshot& out)
+{
+  vtkMCVolumeRenderSettings* s = scene->GetSettings();
+  out.Strategy = s->GetSamplingStrategy();
+  if (out.Strategy == MCV_STRATEGY_MIS &&
+    scene->GetEnvironment()->GetMode() == vtkMCVolumeEnvironment::CONSTANT)
+  {
+    out.Strategy = MCV_STRATEGY_BSDF;
+  }
+  out.LobeSampler = s->GetLobeSampler();
+  out.Sequence = s->GetSamplingSequence();
+  out.Adaptive = s->GetAdaptiveSampling();
+  out.CompensatedEnvironment = out.Strategy == MCV_STRATEGY_MIS && s->GetEnvironmentCompensation();
+  out.FireflyClamp = static_cast<float>(s->GetFireflyClamp());
+  const StepSet& runs = out.Plan.Runs;
+  out.SamplesEnvironment =
+    (out.Strategy == MCV_STRATEGY_ENVIRONMENT || out.Strategy == MCV_STRATEGY_MIS) &&
+    (runs[Step::BeautyDiffuse] || runs[Step::BeautySpecular] || runs[Step::Subsurface]);
+}
+} // namespace
+
 bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpacing,
   const std::string& firstHit, bool firstHitOnly, SceneSnapshot& snapshot, std::string& why)
 {
@@ -225,6 +251,7 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   out.LobeThreshold = static_cast<float>(s->GetLobeThreshold());
   out.Seed = s->GetSeed();
   out.DirectionTable = s->GetRandomDirections() == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE;
+  SetSampling(scene, out);
   out.DiffuseSamples = s->GetDiffuseSamples();
   out.SpecularSamples = s->GetSpecularSamples();
   out.AORays = s->GetAmbientOcclusionRays();

@@ -83,6 +83,14 @@ struct SceneSnapshot
   float LobeThreshold = 0.1f; // T of eq 4
   unsigned Seed = 0;
   bool DirectionTable = false; // the paper's pre-computed directions
+  // Sampling (issue 9): MCV_STRATEGY_*, MCV_LOBE_SAMPLER_*, MCV_SEQUENCE_*; under a constant
+  // environment MIS is the bsdf strategy (the light is flat: its distribution adds nothing).
+  int Strategy = 3, LobeSampler = 1, Sequence = 1;
+  bool Adaptive = true;
+  bool CompensatedEnvironment = false; // pbrt-v4's MIS compensation (MIS only)
+  float FireflyClamp = 0.0f;           // 0: off
+  // Whether any pass draws environment samples (so the distribution is built and uploaded).
+  bool SamplesEnvironment = false;
   int DiffuseSamples = 0, SpecularSamples = 0, AORays = 0, SubsurfacePrimary = 0,
       SubsurfaceSecondary = 1;
   double AOStep = 0.0, AORadius = 0.0; // world units

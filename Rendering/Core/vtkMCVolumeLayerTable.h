@@ -37,6 +37,7 @@ public:
     BENT_NORMAL,
     SUBSURFACE,
     COMPOSITE,
+    ITERATIONS,
     NUMBER_OF_LAYERS
   };
 

@@ -55,6 +55,12 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   }
   this->Estimator = source->Estimator;
   this->RandomDirections = source->RandomDirections;
+  this->SamplingStrategy = source->SamplingStrategy;
+  this->LobeSampler = source->LobeSampler;
+  this->SamplingSequence = source->SamplingSequence;
+  this->AdaptiveSampling = source->AdaptiveSampling;
+  this->EnvironmentCompensation = source->EnvironmentCompensation;
+  this->FireflyClamp = source->FireflyClamp;
   this->LobeThreshold = source->LobeThreshold;
   this->StepFactor = source->StepFactor;
   this->BisectionSteps = source->BisectionSteps;
@@ -88,6 +94,13 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
 
 bool vtkMCVolumeRenderSettings::Validate(std::string& why)
 {
+  if (this->Estimator == PAPER && this->SamplingStrategy != STRATEGY_PAPER)
+  {
+    why = std::string("sampling.estimator 'paper' has no pdf to weigh by and needs "
+                      "sampling.strategy 'paper', not '") +
+      StrategyName(this->SamplingStrategy) + "'";
+    return false;
+  }
   if (this->AttenuationMode == ATTENUATION_TRANSFER_FUNCTION &&
     (!this->ScalarOpacity || this->ScalarOpacity->GetSize() == 0))
   {
@@ -100,6 +113,12 @@ bool vtkMCVolumeRenderSettings::Validate(std::string& why)
     return false;
   }
   return true;
+}
+
+const char* vtkMCVolumeRenderSettings::StrategyName(int strategy)
+{
+  static const char* names[] = { "paper", "bsdf", "environment", "mis" };
+  return strategy >= STRATEGY_PAPER && strategy <= STRATEGY_MIS ? names[strategy] : "unknown";
 }
 
 vtkMTimeType vtkMCVolumeRenderSettings::GetMTime()
@@ -119,6 +138,15 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent
      << "RandomDirections: " << (this->RandomDirections == DIRECTIONS_TABLE ? "table" : "hashed")
      << "\n";
+  os << indent << "SamplingStrategy: " << StrategyName(this->SamplingStrategy) << "\n";
+  os << indent << "LobeSampler: " << (this->LobeSampler == LOBE_SAMPLER_FOCUS ? "focus" : "phong")
+     << "\n";
+  os << indent
+     << "SamplingSequence: " << (this->SamplingSequence == SEQUENCE_SOBOL ? "sobol" : "random")
+     << "\n";
+  os << indent << "AdaptiveSampling: " << this->AdaptiveSampling << "\n";
+  os << indent << "EnvironmentCompensation: " << this->EnvironmentCompensation << "\n";
+  os << indent << "FireflyClamp: " << this->FireflyClamp << "\n";
   os << indent << "LobeThreshold: " << this->LobeThreshold << "\n";
   os << indent << "StepFactor: " << this->StepFactor << "\n";
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";

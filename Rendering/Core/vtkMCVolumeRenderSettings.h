@@ -50,6 +50,23 @@ public:
     DIRECTIONS_HASHED = 0, ///< each direction from its own hashed key through the exact warp
     DIRECTIONS_TABLE = 1,  ///< the paper's table of 64^3 pre-computed directions (a 3D texture)
   };
+  enum SamplingStrategyType
+  {
+    STRATEGY_PAPER = 0,       ///< the paper's hemisphere flip and focused lobes (its estimators)
+    STRATEGY_BSDF = 1,        ///< each lobe's own sampler (cosine diffuse, see LobeSampler)
+    STRATEGY_ENVIRONMENT = 2, ///< the environment's radiance (delta lobes by themselves)
+    STRATEGY_MIS = 3,         ///< one of each per sample, combined by the power heuristic
+  };
+  enum LobeSamplerType
+  {
+    LOBE_SAMPLER_FOCUS = 0, ///< the paper's focus warp (eqs 3-6), weighted by its pdf
+    LOBE_SAMPLER_PHONG = 1, ///< the truncated Phong lobe itself: f / pdf = k
+  };
+  enum SamplingSequenceType
+  {
+    SEQUENCE_RANDOM = 0, ///< hashed PCG numbers, independent per sample
+    SEQUENCE_SOBOL = 1,  ///< Owen-scrambled Sobol' (0,2)-sequence per decision (Burley 2020)
+  };
   enum PresetType
   {
     PRESET_PREVIEW = 0, ///< 16 spec + 8 diff, AO 32 x 10, SSS 4 x 4 (paper Table 1)
@@ -73,6 +90,55 @@ public:
   /// Estimator, PAPER or UNBIASED. Default UNBIASED.
   vtkSetClampMacro(Estimator, int, PAPER, UNBIASED);
   vtkGetMacro(Estimator, int);
+  ///@}
+
+  ///@{
+  /// How the light a lobe gathers is sampled (beauty, and SSS's bounce and second hit):
+  /// STRATEGY_PAPER, STRATEGY_BSDF, STRATEGY_ENVIRONMENT or STRATEGY_MIS. Default STRATEGY_MIS.
+  /// The PAPER estimator has no pdf to weigh by and needs STRATEGY_PAPER (Validate says so).
+  vtkSetClampMacro(SamplingStrategy, int, STRATEGY_PAPER, STRATEGY_MIS);
+  vtkGetMacro(SamplingStrategy, int);
+  ///@}
+
+  ///@{
+  /// Sampler of the Phong lobes (specular, transmission) under the BSDF and MIS strategies:
+  /// LOBE_SAMPLER_FOCUS or LOBE_SAMPLER_PHONG. Default LOBE_SAMPLER_PHONG (faster per second:
+  /// Documentation/convergence).
+  vtkSetClampMacro(LobeSampler, int, LOBE_SAMPLER_FOCUS, LOBE_SAMPLER_PHONG);
+  vtkGetMacro(LobeSampler, int);
+  ///@}
+
+  ///@{
+  /// The numbers every sampler draws: SEQUENCE_RANDOM or SEQUENCE_SOBOL. Default SEQUENCE_SOBOL.
+  /// (RandomDirections = DIRECTIONS_TABLE replaces both by the paper's table.)
+  vtkSetClampMacro(SamplingSequence, int, SEQUENCE_RANDOM, SEQUENCE_SOBOL);
+  vtkGetMacro(SamplingSequence, int);
+  ///@}
+
+  ///@{
+  /// Adaptive sampling: after mcv::kAdaptiveWarmup iterations, an iteration samples only the
+  /// pixels whose composite has the largest estimated error of the mean (mcvAdaptiveSampling.h),
+  /// each pixel staying the mean of its own samples (the *.samples layers count them).
+  /// Default on.
+  vtkSetMacro(AdaptiveSampling, bool);
+  vtkGetMacro(AdaptiveSampling, bool);
+  vtkBooleanMacro(AdaptiveSampling, bool);
+  ///@}
+
+  ///@{
+  /// pbrt-v4's MIS compensation of the environment distribution (the mean radiance subtracted
+  /// before sampling); used only under STRATEGY_MIS. Default off (Documentation/convergence).
+  vtkSetMacro(EnvironmentCompensation, bool);
+  vtkGetMacro(EnvironmentCompensation, bool);
+  vtkBooleanMacro(EnvironmentCompensation, bool);
+  ///@}
+
+  ///@{
+  /// Firefly clamp: each light sample's contribution is scaled down so that no channel exceeds
+  /// this value (radiance units). Biased (darker where the light is bright and small); 0 is off.
+  /// Range [0, 1e30]. Default 0.
+  vtkSetClampMacro(FireflyClamp, double, 0.0, 1e30);
+  vtkGetMacro(FireflyClamp, double);
   ///@}
 
   ///@{
@@ -204,6 +270,9 @@ public:
   /// Extinction sigma(s) per unit world length for a data value, by the attenuation mode.
   double Extinction(double scalar);
 
+  /// The scene-file name of a sampling strategy ("paper", "bsdf", "environment", "mis").
+  static const char* StrategyName(int strategy);
+
   /// Checks every parameter; on failure names it in `why` and returns false.
   bool Validate(std::string& why);
 
@@ -215,6 +284,12 @@ protected:
 
   int Estimator = UNBIASED;
   int RandomDirections = DIRECTIONS_HASHED;
+  int SamplingStrategy = STRATEGY_MIS;
+  int LobeSampler = LOBE_SAMPLER_PHONG;
+  int SamplingSequence = SEQUENCE_SOBOL;
+  bool AdaptiveSampling = true;
+  bool EnvironmentCompensation = false;
+  double FireflyClamp = 0.0;
   double LobeThreshold = 0.1;
   double StepFactor = 0.5;
   int BisectionSteps = 6;

@@ -23,6 +23,31 @@ MCV_FN vec3 mcvEquirectToDirection(vec2 uv, float rotation)
   return vec3(st * cos(phi), st * sin(phi), cos(theta));
 }
 
+// Environment importance sampling (mcvEnvironmentDistribution.h): a piecewise-constant density
+// p(u, v) over the equirectangular square, sampled by inverting a marginal cdf over rows and the
+// chosen row's conditional cdf. Both renderers find the cell the same way -- the largest i with
+// cdf[i] <= u, so a cell of zero width is never chosen -- and then place the sample in it:
+//   x = (i + (u - cdf[i]) / (cdf[i + 1] - cdf[i])) / n.
+MCV_FN float mcvCdfCellOffset(float u, float cdfLo, float cdfHi, int i, int n)
+{
+  float t = clamp((u - cdfLo) / (cdfHi - cdfLo), 0.0f, 1.0f);
+  return min((float(i) + t) / float(n), 1.0f - 1.0f / 16777216.0f);
+}
+
+// The cell of (u, v) in a width x height table.
+MCV_FN ivec2 mcvEquirectCell(vec2 uv, ivec2 size)
+{
+  return ivec2(min(int(uv.x * float(size.x)), size.x - 1), min(int(uv.y * float(size.y)), size.y - 1));
+}
+
+// Density in solid angle of a direction whose (u, v) density is pdfUV: with u = phi / 2pi and
+// v = theta / pi, d(omega) = sin(theta) d(theta) d(phi) = 2 pi^2 sin(theta) du dv, so
+// p(omega) = pdfUV / (2 pi^2 sin(theta)); 0 at the poles, which have no area.
+MCV_FN float mcvEquirectSolidAnglePdf(float pdfUV, float sinTheta)
+{
+  return sinTheta > 0.0f ? pdfUV / (2.0f * MCV_PI * MCV_PI * sinTheta) : 0.0f;
+}
+
 // Cube-map face (0..5 = +X, -X, +Y, -Y, +Z, -Z) and face coordinates st in [0, 1]^2, t growing
 // downwards, as OpenGL selects them. The faces are taken in the cube map's own frame, whose +Y is
 // world +Z (cube maps such as the usual px/nx/py/ny/pz/nz sets are Y-up): (x, y, z)_cube =

@@ -142,6 +142,191 @@ MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, vec3 rS, in
   return mcvSamplePhongLobe(t, kt, q, T, rS, estimator, dir);
 }
 
+// Importance sampling of the light a lobe gathers (issue 9; DESIGN 1.7): the lobe's own
+// sampler ("bsdf"), the environment's radiance ("environment"), or both combined by the power
+// heuristic ("mis"). The paper's strategy is the samplers above with their estimators.
+#define MCV_STRATEGY_PAPER 0
+#define MCV_STRATEGY_BSDF 1
+#define MCV_STRATEGY_ENVIRONMENT 2
+#define MCV_STRATEGY_MIS 3
+// How the bsdf strategies sample a Phong lobe: the paper's focus warp, or the lobe itself.
+#define MCV_LOBE_SAMPLER_FOCUS 0
+#define MCV_LOBE_SAMPLER_PHONG 1
+
+#define MCV_LOBE_DIFFUSE 0
+#define MCV_LOBE_SPECULAR 1
+#define MCV_LOBE_TRANSMISSION 2
+
+// One lobe of eqs 10, 11 or 13 at a surface point: k f(omega) about `axis` (n for the diffuse
+// lobe, r or t for the Phong lobes), the specular lobe cut at the horizon of n.
+struct McvLobe
+{
+  int kind;
+  vec3 n;
+  vec3 axis;
+  vec3 k;
+  float exponent;
+  float threshold;
+};
+
+// (GLSL and C++17 share no aggregate constructor syntax, so the fields are assigned.)
+MCV_FN McvLobe mcvMakeLobe(int kind, vec3 n, vec3 axis, vec3 k, float exponent, float threshold)
+{
+  McvLobe lobe;
+  lobe.kind = kind;
+  lobe.n = n;
+  lobe.axis = axis;
+  lobe.k = k;
+  lobe.exponent = exponent;
+  lobe.threshold = threshold;
+  return lobe;
+}
+
+MCV_FN McvLobe mcvDiffuseLobe(vec3 n, vec3 kd)
+{
+  return mcvMakeLobe(MCV_LOBE_DIFFUSE, n, n, kd, 0.0f, 0.0f);
+}
+
+MCV_FN McvLobe mcvSpecularLobe(vec3 n, vec3 v, vec3 ks, float s, float T)
+{
+  return mcvMakeLobe(MCV_LOBE_SPECULAR, n, mcvReflect(n, v), ks, s, T);
+}
+
+MCV_FN McvLobe mcvTransmissionLobe(vec3 t, vec3 kt, float q, float T)
+{
+  return mcvMakeLobe(MCV_LOBE_TRANSMISSION, t, t, kt, q, T);
+}
+
+// A cone narrower than float directions resolve: sampled as its axis with weight k, no pdf.
+MCV_FN bool mcvIsDeltaLobe(McvLobe lobe)
+{
+  return lobe.kind != MCV_LOBE_DIFFUSE && mcvLobeFocusAlpha(lobe.exponent, lobe.threshold) < MCV_DELTA_ALPHA;
+}
+
+// The integrand k f(omega) of the lobe (DESIGN 1.6).
+MCV_FN vec3 mcvLobeEval(McvLobe lobe, vec3 w)
+{
+  if (lobe.kind == MCV_LOBE_DIFFUSE)
+  {
+    return mcvDiffuseEval(lobe.n, lobe.k, w);
+  }
+  if (lobe.kind == MCV_LOBE_SPECULAR && dot(lobe.n, w) <= 0.0f)
+  {
+    return vec3(0.0f);
+  }
+  return lobe.k * mcvPhongLobeEval(lobe.axis, w, lobe.exponent, lobe.threshold);
+}
+
+// pdf in solid angle of the bsdf strategy's sampler of this lobe at w: cosine-weighted for the
+// diffuse lobe, the focus warp or the normalised Phong lobe for the others.
+MCV_FN float mcvLobePdf(McvLobe lobe, int sampler, vec3 w)
+{
+  if (lobe.kind == MCV_LOBE_DIFFUSE)
+  {
+    return mcvCosineHemispherePdf(w, lobe.n);
+  }
+  return sampler == MCV_LOBE_SAMPLER_FOCUS ? mcvFocusPdf(w, lobe.axis, mcvLobeFocusAlpha(lobe.exponent, lobe.threshold))
+                                           : mcvPhongLobeEval(lobe.axis, w, lobe.exponent, lobe.threshold);
+}
+
+// One sample of the lobe's own sampler: the direction, its pdf (MCV_FLOAT_MAX for a delta lobe)
+// and the weight k f / pdf, computed without dividing huge by huge.
+MCV_FN vec3 mcvLobeSample(McvLobe lobe, int sampler, vec2 u, MCV_OUT(vec3) dir, MCV_OUT(float) pdf)
+{
+  if (lobe.kind == MCV_LOBE_DIFFUSE)
+  {
+    dir = mcvSampleCosineHemisphere(u, lobe.n);
+    pdf = mcvCosineHemispherePdf(dir, lobe.n);
+    return pdf > 0.0f ? lobe.k : vec3(0.0f);
+  }
+  vec3 weight = lobe.k;
+  float alpha = mcvLobeFocusAlpha(lobe.exponent, lobe.threshold);
+  if (alpha < MCV_DELTA_ALPHA)
+  {
+    dir = lobe.axis;
+    pdf = MCV_FLOAT_MAX;
+  }
+  else if (sampler == MCV_LOBE_SAMPLER_FOCUS)
+  {
+    vec3 rH;
+    dir = mcvSampleFocus(mcvSampleUniformSphere(u.x, u.y), lobe.axis, alpha, rH);
+    float scaledPdf = mcvFocusPdfScaled(rH, dir, lobe.axis, alpha);
+    weight = mcvLobeWeight(MCV_ESTIMATOR_UNBIASED, lobe.k, mcvPowCos(lobe.axis, dir, lobe.exponent),
+      mcvFocusedLobeScale(lobe.exponent, lobe.threshold, alpha), scaledPdf);
+    pdf = scaledPdf / (MCV_TWO_PI * alpha * alpha);
+  }
+  else
+  {
+    dir = mcvSamplePhongCone(u, lobe.axis, lobe.exponent, lobe.threshold);
+    pdf = mcvPhongNormalization(lobe.exponent, lobe.threshold) * mcvPowCos(lobe.axis, dir, lobe.exponent);
+  }
+  bool below = lobe.kind == MCV_LOBE_SPECULAR && dot(lobe.n, dir) <= 0.0f;
+  return below || !(pdf > 0.0f) ? vec3(0.0f) : weight;
+}
+
+// One sample of the paper's strategy (the hemisphere flip, the focus warp) from the uniform
+// direction rS, weighted by `estimator`.
+MCV_FN vec3 mcvPaperLobeSample(McvLobe lobe, vec3 rS, int estimator, MCV_OUT(vec3) dir)
+{
+  if (lobe.kind == MCV_LOBE_DIFFUSE)
+  {
+    return mcvSampleDiffuse(lobe.n, lobe.k, rS, estimator, dir);
+  }
+  vec3 weight = mcvSamplePhongLobe(lobe.axis, lobe.k, lobe.exponent, lobe.threshold, rS, estimator, dir);
+  return lobe.kind == MCV_LOBE_SPECULAR && dot(lobe.n, dir) <= 0.0f ? vec3(0.0f) : weight;
+}
+
+// The optional firefly clamp: a contribution scaled so that no channel exceeds `limit` (0: off).
+MCV_FN vec3 mcvClampContribution(vec3 c, float limit)
+{
+  float peak = max(c.x, max(c.y, c.z));
+  return limit > 0.0f && peak > limit ? c * (limit / peak) : c;
+}
+
+// The power heuristic (beta = 2) weight of a sample drawn with pdf a, the other strategy's pdf at
+// the same direction being b: a^2 / (a^2 + b^2), evaluated as 1 / (1 + (b / a)^2) so neither
+// square overflows; 1 where b = 0, 0 where a = 0.
+MCV_FN float mcvPowerHeuristic(float a, float b)
+{
+  if (!(a > 0.0f))
+  {
+    return 0.0f;
+  }
+  if (b <= 0.0f || a >= MCV_FLOAT_MAX)
+  {
+    return 1.0f;
+  }
+  float r = b / a;
+  return r > 1e18f ? 0.0f : 1.0f / (1.0f + r * r);
+}
+
+// The weights of the lobe's sample (pdf `lobePdf`, weight `lobeWeight`, the environment's pdf
+// there `lobeEnvPdf`) and of the environment's sample (direction `envDir`, pdf `envPdf`) under a
+// strategy: each weight times the light from its direction is the strategy's estimate of
+// integral k f L. A delta lobe is only ever sampled by itself.
+MCV_FN void mcvStrategyWeights(int strategy, int sampler, McvLobe lobe, vec3 lobeWeight, float lobePdf,
+  float lobeEnvPdf, vec3 envDir, float envPdf, MCV_OUT(vec3) lobeOut, MCV_OUT(vec3) envOut)
+{
+  lobeOut = vec3(0.0f);
+  envOut = vec3(0.0f);
+  bool delta = lobePdf >= MCV_FLOAT_MAX;
+  if (strategy == MCV_STRATEGY_BSDF || delta)
+  {
+    lobeOut = lobeWeight;
+    return;
+  }
+  bool useLobe = strategy == MCV_STRATEGY_MIS;
+  if (useLobe)
+  {
+    lobeOut = lobeWeight * mcvPowerHeuristic(lobePdf, lobeEnvPdf);
+  }
+  if (envPdf > 0.0f)
+  {
+    float other = useLobe ? mcvLobePdf(lobe, sampler, envDir) : 0.0f;
+    envOut = mcvLobeEval(lobe, envDir) * (mcvPowerHeuristic(envPdf, other) / envPdf);
+  }
+}
+
 // eq 8: n = g / |g| turned towards the viewer (v points to the eye); signedMagnitude = -|g| when
 // turned. Scaled by the largest component so neither 1e-30 nor 1e30 data under- or overflows.
 // |g| <= minGradient: n = v and signedMagnitude = 0, which flags the pixel.

@@ -75,6 +75,54 @@ MCV_FN float mcvHemispherePdf(vec3 w, vec3 n)
   return dot(w, n) >= 0.0f ? MCV_INV_TWO_PI : 0.0f;
 }
 
+// An orthonormal basis (t, b) completing unit n (Duff et al. 2017, "Building an Orthonormal
+// Basis, Revisited": branchless, continuous but at n.z = 0's sign change).
+MCV_FN void mcvOrthonormalBasis(vec3 n, MCV_OUT(vec3) t, MCV_OUT(vec3) b)
+{
+  float sign = n.z >= 0.0f ? 1.0f : -1.0f;
+  float a = -1.0f / (sign + n.z);
+  float c = n.x * n.y * a;
+  t = vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+// A direction given by the cosine and the azimuth phi (of u) about axis a, with
+// sin = sqrt((1 - cos)(1 + cos)) from 1 - cos, which stays accurate near the axis.
+MCV_FN vec3 mcvDirectionAbout(vec3 a, float oneMinusCos, float phi)
+{
+  vec3 t;
+  vec3 b;
+  mcvOrthonormalBasis(a, t, b);
+  float c = 1.0f - oneMinusCos;
+  float sine = sqrt(max(0.0f, oneMinusCos * (2.0f - oneMinusCos)));
+  return normalize(sine * cos(phi) * t + sine * sin(phi) * b + c * a);
+}
+
+// Cosine-weighted hemisphere about n (Malley's method): pdf(w) = (n . w) / pi, so Lambert's
+// f_d / pdf = kd.
+MCV_FN vec3 mcvSampleCosineHemisphere(vec2 u, vec3 n)
+{
+  // cos^2 = 1 - u1 (Malley: the disk's r^2 = u1 lifted to the hemisphere).
+  float cosine = sqrt(1.0f - u.x);
+  return mcvDirectionAbout(n, 1.0f - cosine, MCV_TWO_PI * u.y);
+}
+
+MCV_FN float mcvCosineHemispherePdf(vec3 w, vec3 n)
+{
+  return max(dot(w, n), 0.0f) * MCV_INV_PI;
+}
+
+// Inverse of mcvSampleCosineHemisphere (the round trip of the tests): u1 = 1 - cos^2, u2 = phi / 2pi.
+MCV_FN vec2 mcvCosineHemisphereInverse(vec3 w, vec3 n)
+{
+  vec3 t;
+  vec3 b;
+  mcvOrthonormalBasis(n, t, b);
+  float c = dot(w, n);
+  float phi = atan(dot(w, b), dot(w, t));
+  return vec2(1.0f - c * c, fract(phi * MCV_INV_TWO_PI + 1.0f));
+}
+
 // ln T, accurate both for tiny T and for T close to 1 (where 1 - T carries the information).
 MCV_FN float mcvLogThreshold(float T)
 {
@@ -168,6 +216,18 @@ MCV_FN bool mcvFocusWarpInverse(vec3 w, vec3 h, float alpha, MCV_OUT(vec3) rH)
   }
   rH = normalize(r * w - D * h);
   return true;
+}
+
+// The truncated Phong lobe C_s (h . omega)^s on its cone cos >= T^(1/s) sampled exactly (its
+// pdf is the normalised lobe itself, so f / pdf = k): the cosine's cdf over the cone inverts to
+//   cos^(s+1) = 1 - u1 (1 - T^((s+1)/s)),
+// computed as 1 - cos = -expm1(log1p(-u1 (1 - T^((s+1)/s))) / (s + 1)), which neither cancels
+// for huge s nor loses the cone's edge. s = 0 is the hemisphere (uniform).
+MCV_FN vec3 mcvSamplePhongCone(vec2 u, vec3 h, float s, float T)
+{
+  float coneMass = s <= 0.0f || T <= 0.0f ? 1.0f : -mcvExpm1(mcvLogThreshold(T) * (1.0f + 1.0f / s));
+  float oneMinusCos = -mcvExpm1(mcvLog1p(-u.x * coneMass) / (s + 1.0f));
+  return mcvDirectionAbout(h, min(oneMinusCos, 1.0f), MCV_TWO_PI * u.y);
 }
 
 // The focus warp's pdf at any direction omega (for MIS and the tests): the sampler's own

@@ -69,6 +69,51 @@ struct ChiSquareResult
   }
 };
 
+// Pearson's chi-square of observed against expected counts per bin. Bins with an expected count
+// below 5 are pooled, as the test requires; samples in bins of (numerically) zero expectation are
+// counted as outside the support.
+inline ChiSquareResult ChiSquareCounts(
+  const std::vector<double>& observed, const std::vector<double>& expected)
+{
+  ChiSquareResult result;
+  double n = 0.0;
+  for (const double o : observed)
+  {
+    n += o;
+  }
+  const int cells = static_cast<int>(observed.size());
+  double pooledObserved = 0.0, pooledExpected = 0.0;
+  for (int c = 0; c < cells; ++c)
+  {
+    if (expected[c] < 1e-9 * n && observed[c] > 0 && c == cells - 1)
+    {
+      result.SamplesOutside += static_cast<long>(observed[c]);
+    }
+    if (expected[c] < 5.0)
+    {
+      pooledObserved += observed[c];
+      pooledExpected += expected[c];
+      continue;
+    }
+    const double diff = observed[c] - expected[c];
+    result.Statistic += diff * diff / expected[c];
+    ++result.DegreesOfFreedom;
+  }
+  if (pooledExpected >= 5.0)
+  {
+    const double diff = pooledObserved - pooledExpected;
+    result.Statistic += diff * diff / pooledExpected;
+    ++result.DegreesOfFreedom;
+  }
+  else if (pooledObserved > 0.0 && pooledExpected < 1e-6)
+  {
+    result.SamplesOutside += static_cast<long>(pooledObserved);
+  }
+  result.DegreesOfFreedom -= 1;
+  result.PValue = RegularizedGammaQ(0.5 * result.DegreesOfFreedom, 0.5 * result.Statistic);
+  return result;
+}
+
 // Chi-square test of samples of directions, binned in (theta, phi) about the z axis of a frame,
 // with theta in [0, thetaMax] (directions beyond thetaMax fall into one extra bin whose expected
 // count is integrated too). The pdf is integrated per bin by a midpoint rule on a fine sub-grid
@@ -131,37 +176,9 @@ inline ChiSquareResult ChiSquareDirections(const std::vector<double>& cosTheta, 
   }
   result.PdfIntegral = integralInside;
   expected[cells - 1] = std::max(0.0, 1.0 - integralInside) * n;
-  // Pool low-expectation cells; a sample in a cell of (numerically) zero expectation is counted.
-  double pooledObserved = 0.0, pooledExpected = 0.0;
-  for (int c = 0; c < cells; ++c)
-  {
-    if (expected[c] < 1e-9 * n && observed[c] > 0 && c == cells - 1)
-    {
-      result.SamplesOutside += static_cast<long>(observed[c]);
-    }
-    if (expected[c] < 5.0)
-    {
-      pooledObserved += observed[c];
-      pooledExpected += expected[c];
-      continue;
-    }
-    const double diff = observed[c] - expected[c];
-    result.Statistic += diff * diff / expected[c];
-    ++result.DegreesOfFreedom;
-  }
-  if (pooledExpected >= 5.0)
-  {
-    const double diff = pooledObserved - pooledExpected;
-    result.Statistic += diff * diff / pooledExpected;
-    ++result.DegreesOfFreedom;
-  }
-  else if (pooledObserved > 0.0 && pooledExpected < 1e-6)
-  {
-    result.SamplesOutside += static_cast<long>(pooledObserved);
-  }
-  result.DegreesOfFreedom -= 1;
-  result.PValue = RegularizedGammaQ(0.5 * result.DegreesOfFreedom, 0.5 * result.Statistic);
-  return result;
+  ChiSquareResult counted = ChiSquareCounts(observed, expected);
+  counted.PdfIntegral = result.PdfIntegral;
+  return counted;
 }
 
 // Running mean and variance (Welford) of a stream of values.

@@ -15,6 +15,9 @@ TEST(ReferenceAmbientOcclusion, OpenPlaneIsOneAndBentNormalIsTheNormal)
   auto r = Renderer(plane, camera, 40);
   r->GetScene()->AddIsosurface(Surface(0.0));
   r->GetScene()->GetSettings()->SetAmbientOcclusionRays(64);
+  // Independent random directions: the spread of the mean below is theirs (Sobol' points are
+  // stratified, and their mean lies far closer to n / 2: checked after).
+  r->GetScene()->GetSettings()->SetSamplingSequence(vtkMCVolumeRenderSettings::SEQUENCE_RANDOM);
   r->Update();
   vtkImageData* out = r->GetOutput();
   vtkDataArray* ao = Layer(out, "ao");
@@ -42,6 +45,18 @@ TEST(ReferenceAmbientOcclusion, OpenPlaneIsOneAndBentNormalIsTheNormal)
   EXPECT_NEAR(meanBent[0] / hits, 0.0, 0.02);
   EXPECT_NEAR(meanBent[1] / hits, 0.0, 0.02);
   EXPECT_NEAR(meanBent[2] / hits, 0.979, 0.005);
+
+  // Owen-scrambled Sobol' directions: each pixel's 64 rays stratify the hemisphere, so the
+  // bent normals' tangential parts nearly vanish.
+  r->GetScene()->GetSettings()->SetSamplingSequence(vtkMCVolumeRenderSettings::SEQUENCE_SOBOL);
+  r->Update();
+  double sobolZ = 0.0;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    sobolZ +=
+      surface->GetTuple1(p) < 0 ? 0.0 : Layer(r->GetOutput(), "ao.bent")->GetComponent(p, 2);
+  }
+  EXPECT_GT(sobolZ / hits, 0.995);
 }
 
 TEST(ReferenceAmbientOcclusion, ConcaveEdgeMatchesClosedForm)

@@ -1,5 +1,7 @@
-// White furnace of the beauty pass (L_env = 1): the unbiased estimator returns kd and ks at every
-// pixel whose specular cone lies above the horizon; the paper's returns kd / 2. The Fresnel layer
+// White furnace of the beauty pass (L_env = 1), under every sampling strategy and lobe sampler:
+// the unbiased estimator returns kd and ks at every pixel whose specular cone lies above the
+// horizon (also when the light is sampled from a white map's distribution, alone or by MIS); the
+// paper's returns kd / 2. The Fresnel layer
 // is Schlick's formula of n . v.
 #include "mcvTestScene.h"
 
@@ -7,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mcvtest;
@@ -20,22 +23,57 @@ struct Pooled
   double Mean() const { return Sum / N; }
   double StandardError() const { return std::sqrt(Var) / N; }
 };
+
+// One way of sampling the beauty pass's light, and the environment it runs under.
+struct Sampling
+{
+  const char* Name;
+  int Estimator, Strategy, LobeSampler;
+  bool MapEnvironment; // a white 8 x 4 equirectangular map instead of the constant (which turns
+                       // MIS into the bsdf strategy)
+};
+
+// White 8 x 4 equirectangular image: L = 1 everywhere, sampled through the distribution.
+vtkSmartPointer<vtkImageData> WhiteMap()
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(8, 4, 1);
+  image->AllocateScalars(VTK_FLOAT, 3);
+  auto* texels = static_cast<float*>(image->GetScalarPointer());
+  std::fill(texels, texels + 8 * 4 * 3, 1.0f);
+  return image;
+}
+
 } // namespace
 
-TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
+class ReferenceBeautyFurnace : public ::testing::TestWithParam<Sampling>
 {
+};
+
+TEST_P(ReferenceBeautyFurnace, ReturnsKdAndKs)
+{
+  using S = vtkMCVolumeRenderSettings;
+  const Sampling& sampling = GetParam();
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 48);
   auto camera = Camera({ 0.0, -120.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 20.0);
   const double kd = 0.6, ks = 0.3, s = 20.0;
-  for (int estimator : { vtkMCVolumeRenderSettings::UNBIASED, vtkMCVolumeRenderSettings::PAPER })
   {
     auto r = Renderer(sphere, camera, 48);
     auto iso = Surface(500.0, kd, ks, 0.0, s);
     iso->SetFresnelF0(0.05);
     r->GetScene()->AddIsosurface(iso);
-    r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+    if (sampling.MapEnvironment)
+    {
+      ASSERT_TRUE(r->GetScene()->GetEnvironment()->SetEquirectangularMap(WhiteMap()));
+    }
+    else
+    {
+      r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+    }
     vtkMCVolumeRenderSettings* st = r->GetScene()->GetSettings();
-    st->SetEstimator(estimator);
+    st->SetEstimator(sampling.Estimator);
+    st->SetSamplingStrategy(sampling.Strategy);
+    st->SetLobeSampler(sampling.LobeSampler);
     st->SetDiffuseSamples(64);
     st->SetSpecularSamples(64);
     st->SetIterations(2);
@@ -76,7 +114,7 @@ TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
     }
     ASSERT_GT(specular.N, 200);
     EXPECT_LT(worstFresnel, 1e-3);
-    if (estimator == vtkMCVolumeRenderSettings::UNBIASED)
+    if (sampling.Estimator == S::UNBIASED)
     {
       EXPECT_NEAR(diffuse.Mean(), kd, 4.5 * diffuse.StandardError() + 1e-6);
       EXPECT_NEAR(specular.Mean(), ks, 4.5 * specular.StandardError() + 1e-6);
@@ -88,3 +126,15 @@ TEST(ReferenceBeauty, WhiteFurnaceReturnsKdAndKs)
     }
   }
 }
+
+using S = vtkMCVolumeRenderSettings;
+INSTANTIATE_TEST_SUITE_P(Strategies, ReferenceBeautyFurnace,
+  ::testing::Values(Sampling{ "paper", S::PAPER, S::STRATEGY_PAPER, S::LOBE_SAMPLER_FOCUS, false },
+    Sampling{ "paperUnbiased", S::UNBIASED, S::STRATEGY_PAPER, S::LOBE_SAMPLER_FOCUS, false },
+    Sampling{ "bsdfFocus", S::UNBIASED, S::STRATEGY_BSDF, S::LOBE_SAMPLER_FOCUS, false },
+    Sampling{ "bsdfPhong", S::UNBIASED, S::STRATEGY_BSDF, S::LOBE_SAMPLER_PHONG, false },
+    Sampling{ "environment", S::UNBIASED, S::STRATEGY_ENVIRONMENT, S::LOBE_SAMPLER_PHONG, false },
+    Sampling{ "environmentMap", S::UNBIASED, S::STRATEGY_ENVIRONMENT, S::LOBE_SAMPLER_PHONG, true },
+    Sampling{ "misPhongMap", S::UNBIASED, S::STRATEGY_MIS, S::LOBE_SAMPLER_PHONG, true },
+    Sampling{ "misFocusMap", S::UNBIASED, S::STRATEGY_MIS, S::LOBE_SAMPLER_FOCUS, true }),
+  [](const ::testing::TestParamInfo<Sampling>& info) { return std::string(info.param.Name); });

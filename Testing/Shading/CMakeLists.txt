@@ -14,3 +14,12 @@ add_test(NAME Shading.CompilesAsGLSL
     -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/TestShadingGLSL.frag
     -P ${CMAKE_CURRENT_SOURCE_DIR}/CompileGLSL.cmake)
 set_tests_properties(Shading.CompilesAsGLSL PROPERTIES LABELS shading)
+
+# Environment importance sampling on the shared data's probes (skipped without them).
+add_executable(TestEnvironmentSampling TestEnvironmentSampling.cxx)
+target_include_directories(TestEnvironmentSampling PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)
+target_compile_definitions(TestEnvironmentSampling PRIVATE MCV_DATA_DIR="${MCV_DATA_DIR}")
+target_link_libraries(TestEnvironmentSampling PRIVATE MCVolume::RenderingCore MCVolume::Filters
+  MCVolume::Shading GTest::gtest)
+add_test(NAME Shading.EnvironmentSampling COMMAND TestEnvironmentSampling)
+set_tests_properties(Shading.EnvironmentSampling PROPERTIES LABELS "shading;data" SKIP_RETURN_CODE 125)

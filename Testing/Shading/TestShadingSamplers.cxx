@@ -1,10 +1,13 @@
-// Chi-square goodness of fit of every direction sampler of Rendering/Shading against its pdf,
-// and uniformity of the counter-based random numbers.
+// Chi-square goodness of fit of every direction sampler of Rendering/Shading against its pdf
+// (the paper's warps, the cosine-weighted hemisphere, the Phong cone), sample / pdf / inverse
+// round trips, uniformity of the counter-based random numbers, and the Owen-scrambled Sobol'
+// sequence: uniform, a (0,2)-sequence in every aligned block, independent across decisions.
 #include "mcvShading.h"
 #include "mcvStatistics.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,19 +17,14 @@ namespace
 constexpr double kAlpha = 1e-3;
 constexpr int kSamples = 400000;
 
-// An orthonormal frame around unit z (Duff et al. 2017, "Building an Orthonormal Basis,
-// Revisited").
+// An orthonormal frame around unit z: the shared mcvOrthonormalBasis.
 struct Frame
 {
   mcv::vec3 X, Y, Z;
   explicit Frame(mcv::vec3 z)
     : Z(z)
   {
-    const float sign = z.z >= 0.0f ? 1.0f : -1.0f;
-    const float a = -1.0f / (sign + z.z);
-    const float b = z.x * z.y * a;
-    X = mcv::vec3(1.0f + sign * z.x * z.x * a, sign * b, -sign * z.x);
-    Y = mcv::vec3(b, sign + z.y * z.y * a, -z.y);
+    mcv::mcvOrthonormalBasis(z, X, Y);
   }
 };
 
@@ -185,4 +183,178 @@ TEST(ShadingSamplers, PhongLobeConeMatchesThreshold)
     EXPECT_LT(std::acos(std::min(1.0f, minCos)), std::acos(expectedCos) + 1e-3) << "s=" << s;
     EXPECT_GT(std::acos(std::min(1.0f, minCos)), 0.9 * std::acos(expectedCos)) << "s=" << s;
   }
+}
+
+TEST(ShadingSamplers, OrthonormalBasis)
+{
+  for (mcv::uint i = 0; i < 2000u; ++i)
+  {
+    const mcv::vec3 n = mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1));
+    mcv::vec3 t, b;
+    mcv::mcvOrthonormalBasis(n, t, b);
+    EXPECT_NEAR(mcv::dot(t, n), 0.0f, 1e-6f);
+    EXPECT_NEAR(mcv::dot(b, n), 0.0f, 1e-6f);
+    EXPECT_NEAR(mcv::dot(t, b), 0.0f, 1e-6f);
+    EXPECT_NEAR(mcv::length(t), 1.0f, 1e-6f);
+    EXPECT_NEAR(mcv::dot(mcv::cross(t, b), n), 1.0f, 1e-5f) << "right-handed";
+  }
+}
+
+TEST(ShadingSamplers, CosineHemisphere)
+{
+  const mcv::vec3 n = mcv::normalize(mcv::vec3(-0.6f, 0.2f, -0.7f));
+  auto r = RunChiSquare([&](mcv::uint i)
+    { return mcv::mcvSampleCosineHemisphere(mcv::vec2(U(i, 0), U(i, 1)), n); },
+    [&](mcv::vec3 w) { return mcv::mcvCosineHemispherePdf(w, n); }, n, M_PI / 2);
+  EXPECT_NEAR(r.PdfIntegral, 1.0, 1e-3) << r.Describe();
+  EXPECT_EQ(r.SamplesOutside, 0) << r.Describe();
+  EXPECT_GT(r.PValue, kAlpha) << r.Describe();
+  // Round trip: the inverse gives back the numbers (away from the pole, where phi is undefined).
+  for (mcv::uint i = 0; i < 10000u; ++i)
+  {
+    const mcv::vec2 u(U(i, 0) * 0.98f, U(i, 1));
+    const mcv::vec2 back = mcv::mcvCosineHemisphereInverse(mcv::mcvSampleCosineHemisphere(u, n), n);
+    EXPECT_NEAR(back.x, u.x, 2e-5f);
+    EXPECT_NEAR(std::remainder(back.y - u.y, 1.0f), 0.0f, 2e-5f) << u.x;
+  }
+}
+
+class PhongCone : public ::testing::TestWithParam<float>
+{
+};
+
+// The Phong sampler draws exactly the truncated, normalised lobe (its pdf is mcvPhongLobeEval),
+// stays in the cone cos^s >= T, and its pdf integrates to 1 over the cone.
+TEST_P(PhongCone, MatchesTheNormalisedLobe)
+{
+  const float s = GetParam();
+  const float T = 0.1f;
+  const mcv::vec3 h = mcv::normalize(mcv::vec3(0.5f, -0.4f, 0.3f));
+  const double cone = s > 0.0f ? std::acos(std::pow(0.1, 1.0 / s)) : M_PI / 2;
+  auto r = RunChiSquare([&](mcv::uint i)
+    { return mcv::mcvSamplePhongCone(mcv::vec2(U(i, 0), U(i, 1)), h, s, T); },
+    [&](mcv::vec3 w) { return mcv::mcvPhongLobeEval(h, w, s, T); }, h, cone);
+  EXPECT_NEAR(r.PdfIntegral, 1.0, 2e-3) << r.Describe();
+  EXPECT_EQ(r.SamplesOutside, 0) << r.Describe();
+  EXPECT_GT(r.PValue, kAlpha) << r.Describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Exponents, PhongCone, ::testing::Values(0.0f, 1.0f, 8.0f, 64.0f, 1000.0f));
+
+TEST(ShadingSamplers, PhongConeStaysInTheConeForHugeExponents)
+{
+  // Where a float cosine cannot resolve the cone (s = 1e8: half-angle 2e-4 rad), the sampler
+  // still returns unit directions inside it and spreads them over it.
+  const mcv::vec3 h(0, 0, 1);
+  for (float s : { 1e4f, 1e6f, 1e8f })
+  {
+    const double gamma = std::sqrt(-2.0 * std::log(0.1) / s); // small-angle cone half-angle
+    double largest = 0.0;
+    for (mcv::uint i = 0; i < 20000u; ++i)
+    {
+      const mcv::vec3 w = mcv::mcvSamplePhongCone(mcv::vec2(U(i, 0), U(i, 1)), h, s, 0.1f);
+      ASSERT_NEAR(mcv::length(w), 1.0f, 1e-6f);
+      largest = std::max(largest, std::atan2(std::hypot(w.x, w.y), static_cast<double>(w.z)));
+    }
+    EXPECT_LT(largest, gamma * 1.01) << s;
+    EXPECT_GT(largest, gamma * 0.9) << s;
+  }
+}
+
+TEST(ShadingSamplers, PowerHeuristic)
+{
+  for (float a : { 1e-30f, 1e-3f, 0.5f, 1.0f, 7.0f, 1e20f })
+  {
+    for (float b : { 1e-30f, 1e-3f, 0.5f, 1.0f, 7.0f, 1e20f })
+    {
+      const float wa = mcv::mcvPowerHeuristic(a, b), wb = mcv::mcvPowerHeuristic(b, a);
+      EXPECT_NEAR(wa + wb, 1.0f, 1e-6f) << a << " " << b;
+      const double a2 = static_cast<double>(a) * a, b2 = static_cast<double>(b) * b;
+      EXPECT_NEAR(wa, a2 / (a2 + b2), 1e-6);
+    }
+  }
+  EXPECT_EQ(mcv::mcvPowerHeuristic(0.0f, 1.0f), 0.0f);
+  EXPECT_EQ(mcv::mcvPowerHeuristic(1.0f, 0.0f), 1.0f);
+  EXPECT_EQ(mcv::mcvPowerHeuristic(MCV_FLOAT_MAX, MCV_FLOAT_MAX), 1.0f) << "a delta lobe";
+}
+
+namespace
+{
+mcv::vec2 Sobol(mcv::uint index, mcv::uint pixel, mcv::uint dimension)
+{
+  return mcv::mcvSequence2D(MCV_SEQUENCE_SOBOL, pixel, index, dimension, 7u);
+}
+} // namespace
+
+// Every aligned block of 2^k points (what k progressive samples of a pixel are) is a (0, k, 2)-net:
+// each elementary interval [a / 2^i, (a + 1) / 2^i) x [b / 2^j, (b + 1) / 2^j) with i + j = k
+// holds exactly one point. Independent random numbers miss this almost surely.
+TEST(ShadingSobol, AlignedBlocksAreNets)
+{
+  for (mcv::uint pixel : { 0u, 1u, 4321u })
+  {
+    for (int k : { 4, 8, 10 })
+    {
+      const mcv::uint size = 1u << k;
+      for (mcv::uint block : { 0u, 1u, 5u })
+      {
+        for (int i = 0; i <= k; ++i)
+        {
+          const int j = k - i;
+          std::vector<int> count(size, 0);
+          for (mcv::uint n = 0; n < size; ++n)
+          {
+            const mcv::vec2 u = Sobol(block * size + n, pixel, MCV_DIM_DIFFUSE);
+            const int a = static_cast<int>(u.x * static_cast<float>(1 << i));
+            const int b = static_cast<int>(u.y * static_cast<float>(1 << j));
+            ++count[(a << j) + b];
+          }
+          EXPECT_EQ(*std::min_element(count.begin(), count.end()), 1)
+            << "pixel " << pixel << " k " << k << " block " << block << " i " << i;
+          EXPECT_EQ(*std::max_element(count.begin(), count.end()), 1);
+        }
+      }
+    }
+  }
+}
+
+TEST(ShadingSobol, UniformAcrossPixelsAndIndependentAcrossDecisions)
+{
+  // One point per pixel (index 3): over pixels the scrambles make the points uniform, and the
+  // decisions of one sample (diffuse and its environment sample) independent.
+  const int n = 256000;
+  std::vector<double> one(256, 0.0), pair(256, 0.0);
+  for (int p = 0; p < n; ++p)
+  {
+    const mcv::vec2 a = Sobol(3u, static_cast<mcv::uint>(p), MCV_DIM_DIFFUSE);
+    const mcv::vec2 b = Sobol(3u, static_cast<mcv::uint>(p), MCV_DIM_DIFFUSE + MCV_DIM_LIGHT);
+    ASSERT_GE(a.x, 0.0f);
+    ASSERT_LT(a.y, 1.0f);
+    ++one[static_cast<int>(a.x * 16) * 16 + static_cast<int>(a.y * 16)];
+    ++pair[static_cast<int>(a.x * 16) * 16 + static_cast<int>(b.x * 16)];
+  }
+  const std::vector<double> expected(256, n / 256.0);
+  EXPECT_GT(mcvtest::ChiSquareCounts(one, expected).PValue, kAlpha);
+  EXPECT_GT(mcvtest::ChiSquareCounts(pair, expected).PValue, kAlpha);
+}
+
+TEST(ShadingSobol, ConvergesFasterThanRandom)
+{
+  // The mean of a smooth integrand over 256 points of one pixel: the scrambled (0,2)-sequence's
+  // error, RMS over pixels, is far below independent sampling's (1/N^1.5 against 1/N^0.5).
+  auto f = [](mcv::vec2 u) { return std::cos(3.0 * u.x) * (0.5 + u.y * u.y); };
+  const double exact = std::sin(3.0) / 3.0 * (0.5 + 1.0 / 3.0);
+  double sobol2 = 0.0, random2 = 0.0;
+  for (mcv::uint p = 0; p < 200u; ++p)
+  {
+    double s = 0.0, r = 0.0;
+    for (mcv::uint i = 0; i < 256u; ++i)
+    {
+      s += f(Sobol(i, p, MCV_DIM_SPECULAR));
+      r += f(mcv::mcvSequence2D(MCV_SEQUENCE_RANDOM, p, i, MCV_DIM_SPECULAR, 7u));
+    }
+    sobol2 += (s / 256 - exact) * (s / 256 - exact);
+    random2 += (r / 256 - exact) * (r / 256 - exact);
+  }
+  EXPECT_LT(std::sqrt(sobol2), 0.1 * std::sqrt(random2));
 }
