@@ -91,7 +91,6 @@ struct vtkMCVolumeReferenceRenderer::Internals
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
   std::vector<Accumulator> Bent;    // mean of (direction if open, else 0)
   std::vector<std::uint8_t> Active; // adaptive sampling: the pixels this iteration samples
-  std::vector<int> SampledIterations;
   mcv::EnvironmentDistribution EnvironmentSampling; // when Snap.SamplesEnvironment
   float EnvironmentRotation = 0.0f;                 // radians
   // The environment state the distribution was built from (rebuilt on any change of it).
@@ -153,6 +152,19 @@ struct vtkMCVolumeReferenceRenderer::Internals
     dvec3 Variance{ 0.0 };
   };
   ComposedPixel Compose(int p) const;
+  // The iterations that sampled pixel p (mcv::IterationsCountedBy's layer's count).
+  float IterationsOf(int p) const
+  {
+    const mcv::Layer counted = mcv::IterationsCountedBy(this->Snap);
+    const std::vector<Accumulator>* moments = counted == mcv::Layer::BeautyDiffuse ? &this->Diffuse
+      : counted == mcv::Layer::BeautySpecular                                      ? &this->Specular
+      : counted == mcv::Layer::AmbientOcclusion ? &this->Occlusion
+      : counted == mcv::Layer::Subsurface       ? &this->Subsurface
+                                                : nullptr;
+    return moments ? static_cast<float>((*moments)[p].Count /
+                       this->Snap.SamplesPerIteration[static_cast<int>(counted)])
+                   : 0.0f;
+  }
 
   bool Nearest(const mcvref::Ray& ray, double tNear, double tFar, mcvref::Crossing& c) const
   {
@@ -179,12 +191,6 @@ struct vtkMCVolumeReferenceRenderer::Internals
       ? mcv::mcvUniformSphereInverse(
           (*this->DirectionTable)[mcv::mcvDirectionTableIndex(key, sample, dim, seed)])
       : mcv::mcvSequence2D(this->Snap.Sequence, key, sample, dim, seed);
-  }
-  // The uniform direction r_S the paper's samplers start from.
-  mcv::vec3 Direction(int pixel, unsigned sample, unsigned dim) const
-  {
-    const mcv::vec2 u = this->U2(pixel, sample, dim);
-    return mcv::mcvSampleUniformSphere(u.x, u.y);
   }
   // Shading normal at a world point, turned towards `towards` (eq 8), with the signed magnitude.
   mcv::vec3 NormalAt(const dvec3& world, const mcv::vec3& towards, float& signedGradient) const
@@ -246,17 +252,10 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::Gather(
       : dvec3(0.0);
   };
   mcv::vec3 dir;
-  if (strategy == MCV_STRATEGY_PAPER)
-  {
-    const mcv::vec2 u = this->U2(p, index, dim);
-    return term(mcv::mcvPaperLobeSample(
-                  lobe, mcv::mcvSampleUniformSphere(u.x, u.y), this->Snap.Estimator, dir),
-      dir);
-  }
   float pdf = 0.0f;
-  const mcv::vec3 weight =
-    mcv::mcvLobeSample(lobe, this->Snap.LobeSampler, this->U2(p, index, dim), dir, pdf);
-  if (strategy == MCV_STRATEGY_BSDF)
+  const mcv::vec3 weight = mcv::mcvStrategyLobeSample(strategy, this->Snap.LobeSampler,
+    this->Snap.Estimator, lobe, this->U2(p, index, dim), dir, pdf);
+  if (strategy == MCV_STRATEGY_PAPER || strategy == MCV_STRATEGY_BSDF)
   {
     return term(weight, dir);
   }
@@ -275,14 +274,9 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::Gather(
 mcv::vec3 vtkMCVolumeReferenceRenderer::Internals::SampleTransmission(
   const mcv::McvLobe& lobe, int p, unsigned index, mcv::vec3& dir) const
 {
-  const mcv::vec2 u = this->U2(p, index, MCV_DIM_SSS_LOBE);
-  if (this->Snap.Strategy == MCV_STRATEGY_PAPER)
-  {
-    return mcv::mcvPaperLobeSample(
-      lobe, mcv::mcvSampleUniformSphere(u.x, u.y), this->Snap.Estimator, dir);
-  }
   float pdf;
-  return mcv::mcvLobeSample(lobe, this->Snap.LobeSampler, u, dir, pdf);
+  return mcv::mcvStrategyLobeSample(this->Snap.Strategy, this->Snap.LobeSampler,
+    this->Snap.Estimator, lobe, this->U2(p, index, MCV_DIM_SSS_LOBE), dir, pdf);
 }
 
 bool vtkMCVolumeReferenceRenderer::Internals::PrepareEnvironmentSampling(
@@ -447,8 +441,8 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
       for (int j = 0; j < this->Snap.AORays; ++j)
       {
         const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
-        const mcv::vec3 dir =
-          mcv::mcvFlipToHemisphere(this->Direction(p, index, MCV_DIM_AO), hit.Normal);
+        const mcv::vec3 dir = mcv::mcvSampleOcclusionRay(
+          this->Snap.Strategy, this->U2(p, index, MCV_DIM_AO), hit.Normal);
         const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
         const bool open = !this->Occluded(ray, this->Snap.RayOffset, this->Snap.AORadius);
         this->Occlusion[p].Add(dvec3(open ? 1.0 : 0.0));
@@ -934,7 +928,7 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::La
       out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
       continue;
     }
-    out[mcv::Layer::Iterations]->SetValue(p, static_cast<float>(this->SampledIterations[p]));
+    out[mcv::Layer::Iterations]->SetValue(p, this->IterationsOf(p));
     const ComposedPixel c = this->Compose(p);
     out[mcv::Layer::BeautyFresnel]->SetValue(p, c.Fresnel);
     const float rgba[4] = { c.Value.x, c.Value.y, c.Value.z, 1.0f };
@@ -988,10 +982,6 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     if (I.Runs(mcv::Step::Subsurface))
     {
       I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
-    }
-    for (size_t p = 0; p < I.Hits.size(); ++p)
-    {
-      I.SampledIterations[p] += I.Sampled(static_cast<int>(p)) ? 1 : 0;
     }
     this->Statistics->SetIterations(it + 1);
     if (budget > 0.0)
@@ -1052,7 +1042,6 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Occlusion);
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Bent);
   resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
-  I.SampledIterations.assign(pixels, 0);
   I.Active.clear();
 
   this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());

@@ -369,9 +369,16 @@ void ParsePasses(const json& j, Scene& scene)
 void ParseSampling(const json& j, Scene& scene)
 {
   Keys(j, "sampling",
-    { "estimator", "directions", "lobe_threshold", "step_factor", "bisection", "seed",
+    { "estimator", "strategy", "sequence", "adaptive", "lobe_sampler", "environment_compensation",
+      "firefly_clamp", "directions", "lobe_threshold", "step_factor", "bisection", "seed",
       "iterations" });
   Text(j, "sampling", "estimator", { "paper", "unbiased" }, scene.Estimator);
+  Text(j, "sampling", "strategy", { "paper", "bsdf", "environment", "mis" }, scene.Strategy);
+  Text(j, "sampling", "sequence", { "random", "sobol" }, scene.Sequence);
+  Boolean(j, "sampling", "adaptive", scene.Adaptive);
+  Text(j, "sampling", "lobe_sampler", { "focus", "phong" }, scene.LobeSampler);
+  Boolean(j, "sampling", "environment_compensation", scene.EnvironmentCompensation);
+  Number(j, "sampling", "firefly_clamp", 0.0, 1e30, scene.FireflyClamp);
   Text(j, "sampling", "directions", { "hashed", "table" }, scene.Directions);
   Number(j, "sampling", "lobe_threshold", 0.0, 1.0, scene.LobeThreshold);
   Number(j, "sampling", "step_factor", 1e-3, 4.0, scene.StepFactor);
@@ -437,6 +444,14 @@ bool ParseScene(const json& document, Scene& scene, std::string& error)
     return false;
   }
   return true;
+}
+
+void FinishSampling(Scene& scene)
+{
+  if (scene.Strategy.empty())
+  {
+    scene.Strategy = scene.Estimator == "paper" ? "paper" : "mis";
+  }
 }
 
 bool ParseSize(const std::string& text, int& width, int& height)

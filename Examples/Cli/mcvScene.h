@@ -59,6 +59,11 @@ struct Scene
   bool Background = true;
   // sampling
   std::string Estimator = "unbiased";
+  // "" until given: then "paper" for the paper estimator, else "mis" (FinishSampling).
+  std::string Strategy;
+  std::string Sequence = "sobol", LobeSampler = "phong";
+  bool Adaptive = true, EnvironmentCompensation = false;
+  double FireflyClamp = 0.0;
   std::string Directions = "hashed";
   double LobeThreshold = 0.1, StepFactor = 0.5;
   int Bisection = 6;
@@ -69,6 +74,10 @@ struct Scene
 
 // Fills `scene` from a JSON document; false with a message naming the offending key.
 bool ParseScene(const nlohmann::json& document, Scene& scene, std::string& error);
+
+// The sampling strategy once every source is read: the one given, or the default for the
+// estimator ("paper" keeps the paper's samplers, which have no pdf to weigh by).
+void FinishSampling(Scene& scene);
 
 // Parses "WxH".
 bool ParseSize(const std::string& text, int& width, int& height);

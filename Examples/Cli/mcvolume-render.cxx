@@ -236,6 +236,8 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
 struct Options
 {
   std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator, MemoryLimitText;
+  std::string Strategy, Sequence, Adaptive, LobeSampler, Compensation;
+  double FireflyClamp = -1.0;
   std::int64_t MemoryLimit = 0;
   std::string Output = "mcvolume.exr", Png = "mcvolume.png", ReportPath;
   std::vector<double> Isovalues;
@@ -244,6 +246,31 @@ struct Options
   double TimeBudget = 0.0, TargetError = 0.0, Exposure = 1.0;
   bool Explain = false, Quiet = false;
 };
+
+// The sampling options (issue 9): strategy, sequence, adaptive sampling, lobe sampler, MIS
+// compensation, firefly clamp.
+void AddSamplingOptions(CLI::App& app, Options& o)
+{
+  app
+    .add_option("--strategy", o.Strategy,
+      "How lobes gather light: paper, bsdf, environment or mis (default; paper with "
+      "--estimator paper)")
+    ->check(CLI::IsMember({ "paper", "bsdf", "environment", "mis" }));
+  app.add_option("--sequence", o.Sequence, "random or sobol (default)")
+    ->check(CLI::IsMember({ "random", "sobol" }));
+  app.add_option("--adaptive", o.Adaptive, "Adaptive sampling: on (default) or off")
+    ->check(CLI::IsMember({ "on", "off" }));
+  app.add_option("--lobe-sampler", o.LobeSampler, "Phong lobes by focus (the paper's) or phong")
+    ->check(CLI::IsMember({ "focus", "phong" }));
+  app
+    .add_option("--env-compensation", o.Compensation,
+      "MIS compensation of the environment distribution: on or off (default)")
+    ->check(CLI::IsMember({ "on", "off" }));
+  app
+    .add_option("--firefly-clamp", o.FireflyClamp,
+      "Largest contribution of one light sample (biased; 0, the default, is off)")
+    ->check(Finite & CLI::Range(0.0, 1e30));
+}
 
 // -1 to go on, else the exit status (help, or 2 for bad arguments).
 int ParseArguments(int argc, char** argv, Options& o)
@@ -274,6 +301,7 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
+  AddSamplingOptions(app, o);
   app.add_option("--output", o.Output, "OpenEXR file with every layer");
   app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
   app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
@@ -429,6 +457,14 @@ bool LoadScene(const Options& o, Scene& scene, std::string& why)
   }
   scene.Preset = o.Preset.empty() ? scene.Preset : o.Preset;
   scene.Estimator = o.Estimator.empty() ? scene.Estimator : o.Estimator;
+  scene.Strategy = o.Strategy.empty() ? scene.Strategy : o.Strategy;
+  scene.Sequence = o.Sequence.empty() ? scene.Sequence : o.Sequence;
+  scene.Adaptive = o.Adaptive.empty() ? scene.Adaptive : o.Adaptive == "on";
+  scene.LobeSampler = o.LobeSampler.empty() ? scene.LobeSampler : o.LobeSampler;
+  scene.EnvironmentCompensation =
+    o.Compensation.empty() ? scene.EnvironmentCompensation : o.Compensation == "on";
+  scene.FireflyClamp = o.FireflyClamp >= 0.0 ? o.FireflyClamp : scene.FireflyClamp;
+  mcvcli::FinishSampling(scene);
   scene.Seed = o.Seed >= 0 ? static_cast<unsigned>(o.Seed) : scene.Seed;
   scene.Iterations = o.Spp > 0 ? o.Spp : scene.Iterations;
   if (o.TargetError > 0.0 && o.TimeBudget <= 0.0 && o.Spp <= 0)
@@ -580,6 +616,17 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   settings->SetRandomDirections(
     scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
   settings->SetEstimator(scene.Estimator == "paper" ? S::PAPER : S::UNBIASED);
+  static const std::map<std::string, int> strategies = { { "paper", S::STRATEGY_PAPER },
+    { "bsdf", S::STRATEGY_BSDF }, { "environment", S::STRATEGY_ENVIRONMENT },
+    { "mis", S::STRATEGY_MIS } };
+  settings->SetSamplingStrategy(strategies.at(scene.Strategy));
+  settings->SetSamplingSequence(
+    scene.Sequence == "random" ? S::SEQUENCE_RANDOM : S::SEQUENCE_SOBOL);
+  settings->SetAdaptiveSampling(scene.Adaptive);
+  settings->SetLobeSampler(
+    scene.LobeSampler == "focus" ? S::LOBE_SAMPLER_FOCUS : S::LOBE_SAMPLER_PHONG);
+  settings->SetEnvironmentCompensation(scene.EnvironmentCompensation);
+  settings->SetFireflyClamp(scene.FireflyClamp);
   settings->SetLobeThreshold(scene.LobeThreshold);
   settings->SetStepFactor(scene.StepFactor);
   settings->SetBisectionSteps(scene.Bisection);
@@ -755,6 +802,10 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   report["volume"] = volumeName;
   report["image"] = { { "width", scene.Width }, { "height", scene.Height } };
   report["estimator"] = scene.Estimator;
+  report["sampling"] = { { "strategy", scene.Strategy }, { "sequence", scene.Sequence },
+    { "adaptive", scene.Adaptive }, { "lobe_sampler", scene.LobeSampler },
+    { "environment_compensation", scene.EnvironmentCompensation },
+    { "firefly_clamp", scene.FireflyClamp } };
   report["preset"] = scene.Preset;
   report["iterations"] = stats->GetIterations();
   report["stopped_by"] = stats->GetStopReason();
@@ -827,6 +878,10 @@ bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
   exr->AddHeaderString("renderer", r.Statistics->GetRenderer().c_str());
   exr->AddHeaderString("volume", volumeName.c_str());
   exr->AddHeaderString("estimator", scene.Estimator.c_str());
+  const std::string sampling = scene.Strategy + ", " + scene.Sequence +
+    (scene.Adaptive ? ", adaptive" : "") +
+    (scene.FireflyClamp > 0.0 ? ", firefly clamp " + std::to_string(scene.FireflyClamp) : "");
+  exr->AddHeaderString("sampling", sampling.c_str());
   exr->AddHeaderString("plan", r.Statistics->GetPlanDescription().c_str());
   exr->Write();
   if (!exrErrors.Message.empty() || exr->GetErrorCode() != 0)

@@ -1,14 +1,23 @@
 #!/usr/bin/env python3
-"""Error against run time of both renderers and both estimators on one scene.
+"""Error against run time of both renderers and several sampling configurations on one scene.
 
     mcvolume-convergence [--scene S.json] --name NAME --out DIR [--size N] [--max-iterations N]
                          [--reference-iterations N] [--renderers reference,gpu]
-                         [--estimators unbiased,paper]
+                         [--configs paper-random,mis-sobol-adaptive,paper] [--gpu-configs ...]
 
-1. A converged reference: the CPU reference, `unbiased`, --reference-iterations progressive
-   iterations of the scene's preset (default 4x the largest count measured).
-2. Every renderer and estimator at 1, 2, 4, ... --max-iterations iterations, each an independent
-   render (its own seed) through mcvolume-render, timed by the renderer (RenderTime).
+A configuration is `paper` (the paper's estimator and samplers, its look) or
+STRATEGY-SEQUENCE[-adaptive][-focus][-compensated]: STRATEGY paper, bsdf, environment or mis
+(with the unbiased estimator), SEQUENCE random or sobol, `adaptive` for adaptive sampling,
+`focus` for the paper's focus warp as the lobe sampler (else the Phong lobe), `compensated` for
+pbrt-v4's MIS compensation. `paper-random` is the unbiased estimator with the paper's samplers:
+what every ratio is measured against ("speed-up").
+
+1. A converged reference: the CPU reference, mis-random (independent samples, so its variance
+   estimate, subtracted below, is exact), --reference-iterations progressive iterations of the
+   scene's preset (default 4x the largest count measured).
+2. Every renderer and configuration (--gpu-configs for the GPU, default --configs) at 1, 2, 4, ...
+   --max-iterations iterations, each an independent render (its own seed) through
+   mcvolume-render, timed by the renderer (RenderTime).
 3. For every layer, over the pixels where the run and the reference hit the same surface: RMSE
    against the converged reference, with the reference's own noise (its variance of the mean)
    subtracted; relative RMSE (RMSE / RMS of the reference layer); relative MSE
@@ -45,18 +54,41 @@ POSITION = TABLE.GetLayerName(TABLE.HIT_POSITION)
 SURFACE = TABLE.GetLayerName(TABLE.HIT_SURFACE)
 # The composite and every layer with its own sample count (the bent normal is AO's by-product).
 MC_LAYERS = [COMPOSITE] + [name for name in NAMES if TABLE.HasSampleCount(name)]
-CSV_COLUMNS = ["scene", "renderer", "estimator", "iterations", "seconds", "layer", "rmse", "rmse_raw",
+CSV_COLUMNS = ["scene", "renderer", "config", "iterations", "seconds", "layer", "rmse", "rmse_raw",
                "rel_rmse", "rel_mse", "predicted_rmse", "rms_ref", "mismatched_pixels"]
-COLORS = {("reference", "unbiased"): "tab:blue", ("reference", "paper"): "tab:cyan",
-          ("gpu", "unbiased"): "tab:red", ("gpu", "paper"): "tab:orange"}
+BASELINE = "paper-random"
+STRATEGIES = ("paper", "bsdf", "environment", "mis")
+SEQUENCES = ("random", "sobol")
 
 
-def render(tool, scene, out_dir, tag, renderer, estimator, iterations, seed, size):
+def config_flags(config):
+    """mcvolume-render's flags for a configuration name (module docstring); ValueError if bad."""
+    if config == "paper":
+        return ["--estimator", "paper", "--strategy", "paper", "--sequence", "random", "--adaptive", "off"]
+    parts = config.split("-")
+    extras = set(parts[2:])
+    if len(parts) < 2 or parts[0] not in STRATEGIES or parts[1] not in SEQUENCES or \
+            not extras <= {"adaptive", "focus", "compensated"}:
+        raise ValueError("unknown configuration '%s'" % config)
+    return ["--estimator", "unbiased", "--strategy", parts[0], "--sequence", parts[1],
+            "--adaptive", "on" if "adaptive" in extras else "off",
+            "--lobe-sampler", "focus" if "focus" in extras else "phong",
+            "--env-compensation", "on" if "compensated" in extras else "off"]
+
+
+def color(renderer, config, configs):
+    """One colour per configuration; the GPU's series dashed-dotted in the same colour."""
+    import matplotlib
+    palette = matplotlib.colormaps["tab10"]
+    return palette(configs.index(config) % 10) if config in configs else "black"
+
+
+def render(tool, scene, out_dir, tag, renderer, config, iterations, seed, size):
     """One mcvolume-render run; returns (layers as numpy arrays, report) or (None, message)."""
     exr = os.path.join(out_dir, tag + ".exr")
     report = os.path.join(out_dir, tag + ".json")
-    command = [tool, "--quiet", "--renderer", renderer, "--estimator", estimator, "--spp",
-               str(iterations), "--seed", str(seed), "--size", "%dx%d" % (size, size),
+    command = [tool, "--quiet", "--renderer", renderer] + config_flags(config) + [
+               "--spp", str(iterations), "--seed", str(seed), "--size", "%dx%d" % (size, size),
                "--output", exr, "--png", "none", "--report", report]
     if scene:
         command += ["--scene", scene]
@@ -148,16 +180,18 @@ def plot(name, layer, series, out_dir):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=110)
     guide = None
-    for (renderer, estimator), rows in series.items():
+    configs = sorted({config for _, config in series})
+    for (renderer, config), rows in series.items():
         pts = [(r["seconds"], r[layer]["rmse"]) for r in rows if layer in r and r[layer]["rmse"] > 0]
         if not pts:
             continue
-        color = COLORS.get((renderer, estimator), "black")
+        c = color(renderer, config, configs)
         t, e = zip(*pts)
-        ax.loglog(t, e, "o-", color=color, label="%s, %s" % (renderer, estimator))
+        ax.loglog(t, e, "o-" if renderer == "reference" else "s-.", color=c,
+                  label="%s, %s" % (renderer, config))
         if layer != POSITION:
             p = [r[layer]["predicted"] for r in rows if layer in r and r[layer]["rmse"] > 0]
-            ax.loglog(t, p, "--", color=color, alpha=0.6)
+            ax.loglog(t, p, "--", color=c, alpha=0.4)
         if guide is None and layer != POSITION:
             guide = (t[0], e[0], t[-1])
     if guide:
@@ -168,7 +202,7 @@ def plot(name, layer, series, out_dir):
     ax.set_ylabel("RMSE in voxels" if layer == POSITION else "RMSE against converged reference")
     ax.set_title("%s: %s (dashed: predicted from the variance)" % (name, layer), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
     path = os.path.join(out_dir, "%s-%s.png" % (name, layer.replace(".", "-")))
     fig.savefig(path)
@@ -185,7 +219,8 @@ def main(argv):
     parser.add_argument("--max-iterations", type=int, default=64)
     parser.add_argument("--reference-iterations", type=int, default=0)
     parser.add_argument("--renderers", default="reference,gpu")
-    parser.add_argument("--estimators", default="unbiased,paper")
+    parser.add_argument("--configs", default="%s,mis-sobol-adaptive,paper" % BASELINE)
+    parser.add_argument("--gpu-configs", help="the GPU's configurations (default: --configs)")
     parser.add_argument("--render", default="mcvolume-render", help="path to mcvolume-render")
     parser.add_argument("--summarize", action="store_true",
                         help="only redo the plots and the summary from DIR/NAME.csv and NAME-meta.json")
@@ -195,6 +230,13 @@ def main(argv):
         return
     if args.max_iterations < 1 or args.size < 4:
         sys.exit("mcvolume-convergence: error: --max-iterations must be >= 1 and --size >= 4")
+    configs = {"reference": args.configs.split(","),
+               "gpu": (args.gpu_configs or args.configs).split(",")}
+    try:
+        for config in configs["reference"] + configs["gpu"]:
+            config_flags(config)
+    except ValueError as e:
+        sys.exit("mcvolume-convergence: error: %s" % e)
     if args.scene and not os.path.isfile(args.scene):
         sys.exit("mcvolume-convergence: error: cannot open scene file '%s'" % args.scene)
     os.makedirs(args.out, exist_ok=True)
@@ -203,7 +245,7 @@ def main(argv):
     ref_iterations = args.reference_iterations or 4 * counts[-1]
 
     print("converged reference: %d iterations ..." % ref_iterations, flush=True)
-    ref, ref_info = render(args.render, args.scene, work, "converged", "reference", "unbiased",
+    ref, ref_info = render(args.render, args.scene, work, "converged", "reference", "mis-random",
                            ref_iterations, 100003, args.size)
     if ref is None:
         sys.exit("mcvolume-convergence: error: the converged reference failed: " + ref_info)
@@ -211,21 +253,21 @@ def main(argv):
     notes = []
     table = []
     for renderer in args.renderers.split(","):
-        for estimator in args.estimators.split(","):
+        for config in configs.get(renderer, []):
             for n in counts:
-                run, info = render(args.render, args.scene, work, "run", renderer, estimator, n, n, args.size)
+                run, info = render(args.render, args.scene, work, "run", renderer, config, n, n, args.size)
                 if run is None:
-                    notes.append("%s, %s: not measured (%s)" % (renderer, estimator, info))
+                    notes.append("%s, %s: not measured (%s)" % (renderer, config, info))
                     break
                 if info["renderer"] != renderer:
-                    notes.append("%s, %s: not measured (fell back to %s)" % (renderer, estimator, info["renderer"]))
+                    notes.append("%s, %s: not measured (fell back to %s)" % (renderer, config, info["renderer"]))
                     break
                 errors, mismatched = layer_errors(run, ref, voxel)
-                print("%-9s %-8s %4d it %8.3f s  composite rmse %.5f (predicted %.5f)" % (
-                    renderer, estimator, n, info["seconds"], errors[COMPOSITE]["rmse"],
-                    errors[COMPOSITE]["predicted"]), flush=True)
+                print("%-9s %-28s %4d it %8.3f s  composite rel. rmse %.4f (predicted %.4f)" % (
+                    renderer, config, n, info["seconds"], errors[COMPOSITE]["rel_rmse"],
+                    errors[COMPOSITE]["predicted"] / max(errors[COMPOSITE]["rms_ref"], 1e-30)), flush=True)
                 for layer, e in errors.items():
-                    table.append([args.name, renderer, estimator, n, "%.6g" % info["seconds"], layer,
+                    table.append([args.name, renderer, config, n, "%.6g" % info["seconds"], layer,
                                   "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
                                   "%.6g" % e["rel_mse"], "%.6g" % e["predicted"],
                                   "%.6g" % e.get("rms_ref", float("nan")), mismatched])
@@ -246,11 +288,11 @@ def main(argv):
 
 
 def load_series(csv_path):
-    """The CSV back as {(renderer, estimator): [row per iteration count]}, rows by layer."""
+    """The CSV back as {(renderer, config): [row per iteration count]}, rows by layer."""
     series = {}
     with open(csv_path) as f:
         for r in csv.DictReader(f):
-            rows = series.setdefault((r["renderer"], r["estimator"]), [])
+            rows = series.setdefault((r["renderer"], r["config"]), [])
             n = int(r["iterations"])
             if not rows or rows[-1]["iterations"] != n:
                 rows.append({"iterations": n, "seconds": float(r["seconds"]),
@@ -279,44 +321,51 @@ def summarize(out, name):
     plots = [plot(name, layer, series, out) for layer in MC_LAYERS + [POSITION]
              if any(layer in r for rows in series.values() for r in rows)]
     md = ["# Error against run time: %s" % name, "",
-          "%dx%d pixels, %s; converged reference: CPU reference, unbiased, %d iterations "
+          "%dx%d pixels, %s; converged reference: CPU reference, mis-random, %d iterations "
           "(its own estimated composite error %.2g, subtracted from every MSE). Errors are over the "
           "pixels where a run and the reference hit the same surface; relative RMSE is RMSE over "
           "the RMS of the reference layer. Times are the renderer's own (RenderTime). Each run is "
           "an independent render with seed = its iteration count, the same for both renderers, "
-          "which therefore draw the same directions." % (
+          "which therefore draw the same numbers. Speed-up: the time the reference's `%s` takes to "
+          "5 %% over this series' time (both interpolated, or extrapolated at 1/sqrt(t))." % (
               meta["size"], meta["size"], ("scene " + meta["scene"]) if meta["scene"] else "the built-in scene",
-              meta["reference_iterations"], meta["reference_error"]),
+              meta["reference_iterations"], meta["reference_error"], BASELINE),
           "",
-          "| renderer | estimator | composite slope (log RMSE / log t) | time to 1 % | time to 0.1 % | "
-          "bias floor (rel.) | noise meets floor at | hit position RMSE (voxels) | mismatched pixels |",
-          "|---|---|---|---|---|---|---|---|---|"]
-    for (renderer, estimator), rows in series.items():
+          "| renderer | configuration | composite slope (log RMSE / log t) | time to 5 % | speed-up at 5 % | "
+          "time to 1 % | time to 0.1 % | bias floor (rel.) | hit position RMSE (voxels) | mismatched pixels |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+
+    def reach(rows, target):
         rel = [(r["seconds"], r[COMPOSITE]["rel_rmse"]) for r in rows]
+        return time_to_reach(rel, target, bias_floor(rows[-1], COMPOSITE))
+
+    base = series.get(("reference", BASELINE))
+    base5 = reach(base, 0.05)[0] if base else None
+    for (renderer, config), rows in series.items():
         last = rows[-1]
         floor = bias_floor(last, COMPOSITE)
-        meets = None
-        if floor is not None and last[COMPOSITE]["predicted"] > 0:
-            meets = last["seconds"] * (last[COMPOSITE]["predicted"] / (floor * last[COMPOSITE]["rms_ref"])) ** 2
 
         def fmt_time(target):
-            t, extrapolated = time_to_reach(rel, target, floor)
+            t, extrapolated = reach(rows, target)
             if t is None:
                 return "never (floor)" if floor is not None and floor >= target else "—"
-            return ("~%.3g s (1/sqrt(t) from the last run)" if extrapolated else "%.3g s") % t
+            return ("~%.3g s" if extrapolated else "%.3g s") % t
 
-        md.append("| %s | %s | %.2f | %s | %s | %s | %s | %.4f | %d |" % (
-            renderer, estimator, slope([(r["seconds"], r[COMPOSITE]["rmse"]) for r in rows]),
-            fmt_time(0.01), fmt_time(0.001),
+        t5 = reach(rows, 0.05)[0]
+        speedup = "%.3g×" % (base5 / t5) if base5 and t5 else "—"
+        md.append("| %s | %s | %.2f | %s | %s | %s | %s | %s | %.4f | %d |" % (
+            renderer, config, slope([(r["seconds"], r[COMPOSITE]["rmse"]) for r in rows]),
+            fmt_time(0.05), speedup, fmt_time(0.01), fmt_time(0.001),
             ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise",
-            "—" if meets is None else ("before the first run" if meets < rows[0]["seconds"] else "%.3g s" % meets),
             last[POSITION]["rmse"], last["mismatched"]))
+    md += ["", "~: extrapolated from the last run at 1/sqrt(t) (the asymptote of any estimator with "
+           "a finite variance, where a slope fitted to a few heavy-tailed points is not)."]
     md += ["", "Per layer at the largest count: relative RMSE, and the bias floor where the error "
            "exceeds the predicted noise by more than sqrt(2) (sqrt(MSE - predicted^2) over the "
            "reference's RMS).", "",
-           "| renderer | estimator | " + " | ".join(MC_LAYERS) + " |",
+           "| renderer | configuration | " + " | ".join(MC_LAYERS) + " |",
            "|---|---|" + "---|" * len(MC_LAYERS)]
-    for (renderer, estimator), rows in series.items():
+    for (renderer, config), rows in series.items():
         cells = []
         for layer in MC_LAYERS:
             if layer not in rows[-1]:
@@ -331,9 +380,11 @@ def summarize(out, name):
                 where = ", floor %.2g %% (noise below it from %s)" % (
                     100 * floor, "the first run" if meets < rows[0]["seconds"] else "%.2g s" % meets)
             cells.append("%.2g %%%s" % (100 * last[layer]["rel_rmse"], where))
-        md.append("| %s | %s | %s |" % (renderer, estimator, " | ".join(cells)))
+        md.append("| %s | %s | %s |" % (renderer, config, " | ".join(cells)))
     md += ["", "A slope of -0.5 is Monte-Carlo convergence (error ~ 1/sqrt(t)); the curve flattens "
-           "where the predicted noise falls to the floor. The `paper` estimator is biased by design "
+           "where the predicted noise falls to the floor. Under the Sobol' sequence the error falls "
+           "below the one predicted from the variance (stratified samples are not independent: the "
+           "sample variance over-estimates the error of their mean). The `paper` estimator is biased by design "
            "(unnormalised lobes). The GPU's floors come from its march: the first hit's step and "
            "bisections (hit position), and above all the AO pass's few large steps (10 x 2 voxels "
            "by default), which miss occluders the reference's exact test finds.", ""]

@@ -278,6 +278,20 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   return true;
 }
 
+Layer IterationsCountedBy(const SceneSnapshot& snapshot)
+{
+  const StepSet& runs = snapshot.Plan.Runs;
+  for (const Layer layer :
+    { Layer::BeautyDiffuse, Layer::BeautySpecular, Layer::AmbientOcclusion, Layer::Subsurface })
+  {
+    if (runs[Info(layer).WrittenBy])
+    {
+      return layer;
+    }
+  }
+  return Layer::Count;
+}
+
 std::string PassPlan::Text() const
 {
   std::ostringstream text;

@@ -102,6 +102,11 @@ struct SceneSnapshot
   std::array<int, kLayerCount> SamplesPerIteration{};
 };
 
+// The layer whose per-pixel sample count, over its samples per iteration, is the `iterations`
+// layer: the first of beauty.diffuse, beauty.specular and ao that runs (each samples every hit
+// pixel), else sss; Layer::Count when no Monte-Carlo step runs.
+MCVOLUMERENDERINGCORE_EXPORT Layer IterationsCountedBy(const SceneSnapshot& snapshot);
+
 // sigma(s) of the scalar-opacity transfer function (DESIGN 1.4) tabulated over the data range,
 // read by both renderers with linear interpolation: the table makes the lookups thread-safe and
 // cheap, and gives the GPU (a float texture) and the reference the same sigma(s).

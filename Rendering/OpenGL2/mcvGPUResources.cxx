@@ -1,6 +1,7 @@
 #include "mcvGPUResources.h"
 
 #include "mcvDirectionTable.h"
+#include "mcvEnvironmentDistribution.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
 
@@ -260,6 +261,58 @@ void EnvironmentResource::Release(vtkWindow* window)
 void EnvironmentResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
 {
   bindings.Add(program, "uEnvMap", this->Map);
+}
+
+bool EnvironmentSamplingResource::Update(vtkOpenGLRenderWindow* window,
+  vtkMCVolumeEnvironment* environment, bool wanted, bool compensated, std::string& why)
+{
+  if (!wanted)
+  {
+    this->Release(window);
+    return true;
+  }
+  if (this->Table && environment == this->Source && environment->GetMTime() == this->Time &&
+    compensated == this->Compensated)
+  {
+    return true;
+  }
+  EnvironmentDistribution distribution;
+  if (!distribution.Build(environment, compensated, why))
+  {
+    return false;
+  }
+  const std::vector<float> texels = distribution.Texels();
+  this->Table = NewTexture(window);
+  if (!this->Table->Create2DFromRaw(static_cast<unsigned int>(distribution.TableWidth()),
+        static_cast<unsigned int>(distribution.Height() + 1), 2, VTK_FLOAT,
+        const_cast<float*>(texels.data())))
+  {
+    why = "the environment's sampling table could not be created.";
+    this->Table = nullptr;
+    return false;
+  }
+  this->Size[0] = distribution.Width();
+  this->Size[1] = distribution.Height();
+  this->Source = environment;
+  this->Time = environment->GetMTime();
+  this->Compensated = compensated;
+  return true;
+}
+
+void EnvironmentSamplingResource::Release(vtkWindow* window)
+{
+  ReleaseTexture(this->Table, window);
+  this->Source = nullptr;
+}
+
+void EnvironmentSamplingResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
+{
+  bindings.Add(program, "uEnvSampling", this->Table);
+}
+
+void EnvironmentSamplingResource::SetUniforms(vtkShaderProgram* program) const
+{
+  program->SetUniform2i("uEnvSamplingSize", this->Size);
 }
 
 bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,

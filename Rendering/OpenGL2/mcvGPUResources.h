@@ -101,6 +101,26 @@ private:
   int Size_[2] = { 1, 1 };
 };
 
+// The environment's importance-sampling tables (mcv::EnvironmentDistribution, the reference's
+// numbers) as one RG32F texture, built and uploaded again when the environment or the choice of
+// compensation changes; nothing while no pass samples the environment.
+class EnvironmentSamplingResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeEnvironment* environment, bool wanted,
+    bool compensated, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  void SetUniforms(vtkShaderProgram* program) const;
+
+private:
+  vtkSmartPointer<vtkTextureObject> Table;
+  vtkMCVolumeEnvironment* Source = nullptr;
+  vtkMTimeType Time = 0;
+  bool Compensated = false;
+  int Size[2] = { 1, 1 };
+};
+
 // sigma(s) of the scalar-opacity transfer function tabulated over the data range, uploaded again
 // when the settings or the range change; nothing for a constant extinction.
 class ExtinctionResource

@@ -15,14 +15,15 @@
 namespace mcv
 {
 // Each include with the mapper's helper that sets its uniforms.
-inline const std::array<std::pair<const char*, const char*>, 7>& ShaderIncludes()
+inline const std::array<std::pair<const char*, const char*>, 8>& ShaderIncludes()
 {
-  static const std::array<std::pair<const char*, const char*>, 7> includes = { {
+  static const std::array<std::pair<const char*, const char*>, 8> includes = { {
     { "//MCV::Quad::Dec", mcvglsl::mcvQuadFS },
     { "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS },           // SetVolumeShaderParameters
     { "//MCV::Camera::Dec", mcvglsl::mcvCameraFS },           // SetCameraShaderParameters
     { "//MCV::Environment::Dec", mcvglsl::mcvEnvironmentFS }, // SetEnvironmentShaderParameters
     { "//MCV::Sampling::Dec", mcvglsl::mcvSamplingFS },       // SetSamplingShaderParameters
+    { "//MCV::Light::Dec", mcvglsl::mcvLightFS },             // (environment's and sampling's)
     { "//MCV::Material::Dec", mcvglsl::mcvMaterialFS },       // SetMaterialShaderParameters
     { "//MCV::PassInputs::Dec", mcvglsl::mcvPassInputsFS },   // BindPassInputs
   } };

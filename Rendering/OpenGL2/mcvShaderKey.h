@@ -27,6 +27,10 @@ struct ShaderKey
   int Texel = TEXEL_FLOAT;
   bool SkipEmpty = true;
   bool DirectionTexture = false; // the paper's pre-computed random directions
+  int Strategy = 3;              // MCV_STRATEGY_* (the light a lobe gathers)
+  int LobeSampler = 1;           // MCV_LOBE_SAMPLER_*
+  int Sequence = 1;              // MCV_SEQUENCE_*
+  bool Adaptive = false;         // adaptive sampling reads a mask of the pixels to sample
 
   std::string Defines() const
   {
@@ -38,7 +42,10 @@ struct ShaderKey
         << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
         << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
         << "\n#define MCV_VOLUME_SAMPLER " << samplers[this->Texel] << "\n#define MCV_SKIP_EMPTY "
-        << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture << "\n";
+        << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture
+        << "\n#define MCV_STRATEGY " << this->Strategy << "\n#define MCV_LOBE_SAMPLER "
+        << this->LobeSampler << "\n#define MCV_SEQUENCE " << this->Sequence
+        << "\n#define MCV_ADAPTIVE " << this->Adaptive << "\n";
     return key.str();
   }
 };

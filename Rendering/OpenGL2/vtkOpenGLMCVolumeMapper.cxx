@@ -1,5 +1,6 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
+#include "mcvAdaptiveSampling.h"
 #include "mcvGPUResources.h"
 #include "mcvLayerStatistics.h"
 #include "mcvLayerTable.h"
@@ -134,6 +135,11 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::EnvironmentResource Environment;
   mcv::ExtinctionResource Extinction;
   mcv::DirectionResource Directions;
+  mcv::EnvironmentSamplingResource EnvironmentSampling;
+  // Adaptive sampling: the pixels an iteration samples (an R8 mask), and which are hits.
+  vtkSmartPointer<vtkTextureObject> ActivePixels;
+  bool AdaptiveIteration = false;
+  std::vector<float> HitSurfaces; // hit.surface per pixel, read once after the first hit
   mcv::Targets FirstHit, Composite;
   int Current = 0; // which of each pass's moments holds the running estimate
   int Width = 0, Height = 0;
@@ -264,6 +270,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniform3f("uEnvColor", env->GetConstantColor());
     p->SetUniform2i("uEnvSize", this->Environment.Size());
     this->Environment.Bind(p, b);
+    this->EnvironmentSampling.SetUniforms(p);
+    this->EnvironmentSampling.Bind(p, b);
   }
 
   // mcvSamplingFS.glsl: the random-number key, estimator, threshold, iteration, direction table.
@@ -274,6 +282,12 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformi("uIteration", this->Iteration);
     p->SetUniformi("uEstimator", this->Snap.Estimator);
     p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
+    p->SetUniformf("uFireflyClamp", this->Snap.FireflyClamp);
+    if (this->Snap.Adaptive)
+    {
+      p->SetUniformi("uAdaptive", this->AdaptiveIteration ? 1 : 0);
+      b.Add(p, "uActivePixels", this->ActivePixels);
+    }
     this->Directions.Bind(p, b);
   }
 
@@ -419,6 +433,12 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   I.Environment.Release(window);
   I.Extinction.Release(window);
   I.Directions.Release(window);
+  I.EnvironmentSampling.Release(window);
+  if (I.ActivePixels)
+  {
+    I.ActivePixels->ReleaseGraphicsResources(window);
+    I.ActivePixels = nullptr;
+  }
   I.SceneKey.clear();
   I.Window = nullptr;
 }
@@ -479,7 +499,9 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
   I.EnvironmentSource = this->Scene->GetEnvironment();
   if (!I.Environment.Update(I.Window, I.EnvironmentSource, why) ||
     !I.Extinction.Update(I.Window, I.Settings, grid.Range, why) ||
-    !I.Directions.Update(I.Window, I.Snap.DirectionTable, why))
+    !I.Directions.Update(I.Window, I.Snap.DirectionTable, why) ||
+    !I.EnvironmentSampling.Update(
+      I.Window, I.EnvironmentSource, I.Snap.SamplesEnvironment, I.Snap.CompensatedEnvironment, why))
   {
     vtkErrorMacro("Could not upload the scene: " << why);
     return false;
@@ -523,6 +545,10 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.Texel = I.Volume.Texel();
   key.SkipEmpty = this->EmptySpaceSkipping;
   key.DirectionTexture = I.Snap.DirectionTable;
+  key.Strategy = I.Snap.Strategy;
+  key.LobeSampler = I.Snap.LobeSampler;
+  key.Sequence = I.Snap.Sequence;
+  key.Adaptive = I.Snap.Adaptive;
   I.ShaderKey = key.Defines();
   // Targets; those of passes the plan leaves out are not allocated (or released).
   bool ok =
@@ -587,6 +613,7 @@ void vtkOpenGLMCVolumeMapper::RestartAccumulation()
   Internals& I = *this->Impl;
   this->Statistics->SetIterations(0);
   I.Timed(mcv::PassName(mcv::Pass::FirstHit), [&] { I.RenderFirstHit(); });
+  I.HitSurfaces.clear();
   I.Current = 0;
   for (auto& pass : I.Passes)
   {
@@ -602,6 +629,7 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
 {
   Internals& I = *this->Impl;
   I.Iteration = this->Statistics->GetIterations();
+  this->SelectPixels();
   for (auto& pass : I.Passes)
   {
     if (I.Runs(pass))
@@ -611,6 +639,57 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
   }
   I.Current = 1 - I.Current;
   this->Statistics->SetIterations(I.Iteration + 1);
+}
+
+// Adaptive sampling (mcvAdaptiveSampling.h, the reference's rule): after the warm-up, the mask of
+// the pixels whose composite has the largest estimated error, from the composite read back.
+void vtkOpenGLMCVolumeMapper::SelectPixels()
+{
+  Internals& I = *this->Impl;
+  I.AdaptiveIteration = I.Snap.Adaptive && !mcv::AdaptiveIterationIsFull(I.Iteration);
+  if (!I.Snap.Adaptive)
+  {
+    return;
+  }
+  if (!I.ActivePixels)
+  {
+    I.ActivePixels = vtkSmartPointer<vtkTextureObject>::New();
+    I.ActivePixels->SetContext(I.Window);
+  }
+  if (!I.AdaptiveIteration)
+  {
+    // The mask stays bound (a sampler must have a texture), unread.
+    if (static_cast<int>(I.ActivePixels->GetWidth()) != I.Width ||
+      static_cast<int>(I.ActivePixels->GetHeight()) != I.Height)
+    {
+      const std::vector<std::uint8_t> all(static_cast<size_t>(I.Width) * I.Height, 255);
+      I.ActivePixels->Create2DFromRaw(
+        I.Width, I.Height, 1, VTK_UNSIGNED_CHAR, const_cast<std::uint8_t*>(all.data()));
+    }
+    return;
+  }
+  if (I.HitSurfaces.empty())
+  {
+    I.HitSurfaces = I.FirstHit.Read(0);
+  }
+  I.Timed("adaptive", [&] { I.RenderComposite(); });
+  const std::vector<float> variance = I.Composite.Read(1);
+  const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
+  std::vector<float> error(pixels, -1.0f);
+  for (size_t i = 0; i < pixels; ++i)
+  {
+    if (I.HitSurfaces[4 * i + 3] >= 0.0f)
+    {
+      error[i] = std::sqrt(variance[4 * i] + variance[4 * i + 1] + variance[4 * i + 2]);
+    }
+  }
+  std::vector<std::uint8_t> active;
+  mcv::SelectAdaptivePixels(error, active);
+  for (std::uint8_t& a : active)
+  {
+    a = a ? 255 : 0;
+  }
+  I.ActivePixels->Create2DFromRaw(I.Width, I.Height, 1, VTK_UNSIGNED_CHAR, active.data());
 }
 
 bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)
@@ -727,6 +806,7 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
     PutMoments(
       out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
   }
+  this->ReadIterations(out, hits);
   // The composite target holds the composite, and its variance with the Fresnel term in alpha.
   const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
   vtkFloatArray* variance = out.VarianceOf(mcv::Layer::Composite);
@@ -740,6 +820,33 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
     }
   }
   this->Layers = layers;
+}
+
+// The iterations that sampled each hit pixel: a running layer's sample count (its moments' alpha)
+// over the samples one iteration adds.
+void vtkOpenGLMCVolumeMapper::ReadIterations(
+  const mcv::LayerImage& out, const std::vector<float>& hits)
+{
+  Internals& I = *this->Impl;
+  const mcv::Layer counted = mcv::IterationsCountedBy(I.Snap);
+  if (counted == mcv::Layer::Count)
+  {
+    return;
+  }
+  const int pass = counted == mcv::Layer::AmbientOcclusion
+    ? Internals::AMBIENT_OCCLUSION
+    : (counted == mcv::Layer::Subsurface ? Internals::SUBSURFACE : Internals::BEAUTY);
+  const std::vector<float> mean =
+    I.Passes[pass].Moments[I.Current].Read(counted == mcv::Layer::BeautySpecular ? 2 : 0);
+  const float perIteration =
+    static_cast<float>(I.Snap.SamplesPerIteration[static_cast<int>(counted)]);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(I.Width) * I.Height; ++i)
+  {
+    if (hits[4 * i + 3] >= 0.0f)
+    {
+      out[mcv::Layer::Iterations]->SetValue(i, std::round(mean[4 * i + 3] / perIteration));
+    }
+  }
 }
 
 // Position and surface, the turned normal and signed |g|, depth; and the albedo of the surface hit.

@@ -64,10 +64,12 @@ protected:
   // (the passes are a table of the implementation: name, GLSL template, moments, parameters).
   void RestartAccumulation();
   void RenderIteration();
+  void SelectPixels();
   void Display(vtkRenderer* renderer);
   void ReadLayers();
   void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);
+  void ReadIterations(const mcv::LayerImage& out, const std::vector<float>& hits);
 
 private:
   vtkOpenGLMCVolumeMapper(const vtkOpenGLMCVolumeMapper&) = delete;

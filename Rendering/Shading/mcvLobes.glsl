@@ -145,13 +145,7 @@ MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, vec3 rS, in
 // Importance sampling of the light a lobe gathers (issue 9; DESIGN 1.7): the lobe's own
 // sampler ("bsdf"), the environment's radiance ("environment"), or both combined by the power
 // heuristic ("mis"). The paper's strategy is the samplers above with their estimators.
-#define MCV_STRATEGY_PAPER 0
-#define MCV_STRATEGY_BSDF 1
-#define MCV_STRATEGY_ENVIRONMENT 2
-#define MCV_STRATEGY_MIS 3
-// How the bsdf strategies sample a Phong lobe: the paper's focus warp, or the lobe itself.
-#define MCV_LOBE_SAMPLER_FOCUS 0
-#define MCV_LOBE_SAMPLER_PHONG 1
+// (The strategies' and lobe samplers' names are in mcvSampling.glsl.)
 
 #define MCV_LOBE_DIFFUSE 0
 #define MCV_LOBE_SPECULAR 1
@@ -274,6 +268,19 @@ MCV_FN vec3 mcvPaperLobeSample(McvLobe lobe, vec3 rS, int estimator, MCV_OUT(vec
   }
   vec3 weight = mcvSamplePhongLobe(lobe.axis, lobe.k, lobe.exponent, lobe.threshold, rS, estimator, dir);
   return lobe.kind == MCV_LOBE_SPECULAR && dot(lobe.n, dir) <= 0.0f ? vec3(0.0f) : weight;
+}
+
+// The lobe's own sample under a strategy, from the uniform numbers u: the paper's samplers
+// (weighted by `estimator`; pdf 0, unused) or the lobe sampler of the others.
+MCV_FN vec3 mcvStrategyLobeSample(int strategy, int sampler, int estimator, McvLobe lobe, vec2 u,
+  MCV_OUT(vec3) dir, MCV_OUT(float) pdf)
+{
+  if (strategy == MCV_STRATEGY_PAPER)
+  {
+    pdf = 0.0f;
+    return mcvPaperLobeSample(lobe, mcvSampleUniformSphere(u.x, u.y), estimator, dir);
+  }
+  return mcvLobeSample(lobe, sampler, u, dir, pdf);
 }
 
 // The optional firefly clamp: a contribution scaled so that no channel exceeds `limit` (0: off).

@@ -2,6 +2,15 @@
 #ifndef MCV_SAMPLING_GLSL
 #define MCV_SAMPLING_GLSL
 
+// The sampling strategies of the light a lobe gathers (mcvLobes.glsl: mcvStrategyWeights).
+#define MCV_STRATEGY_PAPER 0
+#define MCV_STRATEGY_BSDF 1
+#define MCV_STRATEGY_ENVIRONMENT 2
+#define MCV_STRATEGY_MIS 3
+// How the bsdf strategies sample a Phong lobe: the paper's focus warp, or the lobe itself.
+#define MCV_LOBE_SAMPLER_FOCUS 0
+#define MCV_LOBE_SAMPLER_PHONG 1
+
 // Uniform direction on the unit sphere by the exact area-preserving warp (the paper's rejection
 // sampler has the same distribution but a random number of draws): z = 1 - 2 u1, phi = 2 pi u2.
 MCV_FN vec3 mcvSampleUniformSphere(float u1, float u2)
@@ -96,6 +105,22 @@ MCV_FN vec3 mcvDirectionAbout(vec3 a, float oneMinusCos, float phi)
   float c = 1.0f - oneMinusCos;
   float sine = sqrt(max(0.0f, oneMinusCos * (2.0f - oneMinusCos)));
   return normalize(sine * cos(phi) * t + sine * sin(phi) * b + c * a);
+}
+
+// Uniform on the hemisphere about n by the exact warp cos = 1 - u1 (pdf 1 / 2pi, as the flip's):
+// a stratified sequence stays stratified, where the paper's flip folds the sphere onto the
+// hemisphere and mixes its two halves.
+MCV_FN vec3 mcvSampleUniformHemisphere(vec2 u, vec3 n)
+{
+  return mcvDirectionAbout(n, u.x, MCV_TWO_PI * u.y);
+}
+
+// An ambient-occlusion ray: uniform on the hemisphere, by the paper's flip of a uniform sphere
+// direction under the paper's strategy, else by the warp above.
+MCV_FN vec3 mcvSampleOcclusionRay(int strategy, vec2 u, vec3 n)
+{
+  return strategy == MCV_STRATEGY_PAPER ? mcvFlipToHemisphere(mcvSampleUniformSphere(u.x, u.y), n)
+                                        : mcvSampleUniformHemisphere(u, n);
 }
 
 // Cosine-weighted hemisphere about n (Malley's method): pdf(w) = (n . w) / pi, so Lambert's

@@ -70,7 +70,9 @@ class PythonPipeline(unittest.TestCase):
         self.assertGreater(ao[hit].mean(), 0.98)
         diffuse = vtk_to_numpy(pd.GetArray("beauty.diffuse"))[hit, 0]
         se = math.sqrt(vtk_to_numpy(pd.GetArray("beauty.diffuse.var"))[hit, 0].sum()) / hit.sum()
-        self.assertAlmostEqual(diffuse.mean(), 0.8, delta=4.5 * se)
+        # (Cosine-weighted sampling is exact in a white furnace, f / pdf = kd: no variance at all,
+        # so the tolerance has a float-rounding floor.)
+        self.assertAlmostEqual(diffuse.mean(), 0.8, delta=4.5 * se + 1e-5)
         composite = vtk_to_numpy(pd.GetArray("composite"))
         self.assertTrue(np.all(np.isfinite(composite)))
         self.assertGreater(renderer.GetStatistics().GetEstimatedRMSError("composite"), 0.0)

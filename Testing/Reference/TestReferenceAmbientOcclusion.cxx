@@ -46,15 +46,17 @@ TEST(ReferenceAmbientOcclusion, OpenPlaneIsOneAndBentNormalIsTheNormal)
   EXPECT_NEAR(meanBent[1] / hits, 0.0, 0.02);
   EXPECT_NEAR(meanBent[2] / hits, 0.979, 0.005);
 
-  // Owen-scrambled Sobol' directions: each pixel's 64 rays stratify the hemisphere, so the
-  // bent normals' tangential parts nearly vanish.
+  // Owen-scrambled Sobol' directions through the exact hemisphere warp: each pixel's 64 rays
+  // stratify the hemisphere, so the bent normals' tangential parts nearly vanish.
   r->GetScene()->GetSettings()->SetSamplingSequence(vtkMCVolumeRenderSettings::SEQUENCE_SOBOL);
   r->Update();
   double sobolZ = 0.0;
-  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  vtkImageData* sobol = r->GetOutput();
+  for (vtkIdType p = 0; p < sobol->GetNumberOfPoints(); ++p)
   {
-    sobolZ +=
-      surface->GetTuple1(p) < 0 ? 0.0 : Layer(r->GetOutput(), "ao.bent")->GetComponent(p, 2);
+    sobolZ += Layer(sobol, "hit.surface")->GetTuple1(p) < 0
+      ? 0.0
+      : Layer(sobol, "ao.bent")->GetComponent(p, 2);
   }
   EXPECT_GT(sobolZ / hits, 0.995);
 }

@@ -200,6 +200,17 @@ TEST(ShadingSamplers, OrthonormalBasis)
   }
 }
 
+TEST(ShadingSamplers, UniformHemisphere)
+{
+  const mcv::vec3 n = mcv::normalize(mcv::vec3(0.1f, 0.9f, -0.3f));
+  auto r = RunChiSquare([&](mcv::uint i)
+    { return mcv::mcvSampleUniformHemisphere(mcv::vec2(U(i, 0), U(i, 1)), n); },
+    [&](mcv::vec3 w) { return mcv::mcvHemispherePdf(w, n); }, n, M_PI / 2);
+  EXPECT_NEAR(r.PdfIntegral, 1.0, 1e-3) << r.Describe();
+  EXPECT_EQ(r.SamplesOutside, 0) << r.Describe();
+  EXPECT_GT(r.PValue, kAlpha) << r.Describe();
+}
+
 TEST(ShadingSamplers, CosineHemisphere)
 {
   const mcv::vec3 n = mcv::normalize(mcv::vec3(-0.6f, 0.2f, -0.7f));

@@ -90,8 +90,8 @@ Pair RenderBoth(vtkSmartPointer<vtkMCVolumeReferenceRenderer> ref, int iteration
 
 // The GPU's layers against the reference's: Monte-Carlo layers by their noise, deterministic
 // layers by `tolerance` (relative to max(1, |value|)) with up to `mismatch` of them beyond it.
-bool WithinTolerance(
-  const Pair& pair, double tolerance, double mismatch, std::string* report = nullptr)
+bool WithinTolerance(const Pair& pair, double tolerance, double mismatch,
+  std::string* report = nullptr, double outliers = 0.01)
 {
   if (!pair.GPU)
   {
@@ -102,6 +102,7 @@ bool WithinTolerance(
   compare->SetBaselineData(pair.Reference);
   compare->SetAbsoluteTolerance(tolerance);
   compare->SetMismatchFraction(mismatch);
+  compare->SetOutlierFraction(outliers);
   const bool same = compare->Compare();
   if (report)
   {
@@ -177,7 +178,13 @@ void CheckSpecular(double s, double T, unsigned seed)
   ref->GetScene()->GetSettings()->SetSpecularSamples(8);
   ref->GetScene()->GetSettings()->SetLobeThreshold(T);
   Pair pair = RenderBoth(ref, 2, seed);
-  EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "s = " << s << ", T = " << T;
+  // A cone narrower than the two renderers' normals agree (T = 1 - 1e-6 at s = 32: 0.014 degrees
+  // against their 0.03) is sampled by the Phong sampler with weight ks exactly: the layer is then
+  // the sky in the mirror direction of each one's normal, a deterministic layer, whose
+  // differences are bounded as the deterministic layers' are (3 % of the pixels).
+  const double coneDegrees = std::acos(std::pow(T, 1.0 / s)) * 180.0 / M_PI;
+  EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03, nullptr, coneDegrees < 0.03 ? 0.03 : 0.01))
+    << "s = " << s << ", T = " << T;
   std::cout << "FIGURE Specular: s = " << s << ", T = " << T << ": mean specular ref "
             << MeanOverHits(pair.Reference, "beauty.specular") << ", GPU "
             << MeanOverHits(pair.GPU, "beauty.specular") << "\n";

@@ -1,6 +1,7 @@
 //VTK::System::Dec
 //VTK::Output::Dec
-// Ambient occlusion pass (paper 6.2): uniform hemisphere rays around the normal, traced a few
+// Ambient occlusion pass (paper 6.2): uniform hemisphere rays around the normal (the paper's flip
+// under its strategy, else the exact warp, which keeps the sequence stratified), traced a few
 // large steps (uAOStep up to the radius uAORadius); a ray is open when no surface is crossed.
 // The bent normal is the mean of (direction if open, else 0).
 // Moments: 0 open fraction mean and count, 1 its M2, 2 bent-normal mean and count, 3 its M2.
@@ -26,7 +27,7 @@ void main()
   vec4 bentMean;
   vec4 bentM2;
   mcvKeepPreviousMoments(px, aoMean, aoM2, bentMean, bentM2);
-  if (int(hitP.w) < 0)
+  if (int(hitP.w) < 0 || !mcvPixelActive(px))
   {
     return;
   }
@@ -42,7 +43,7 @@ void main()
   for (int j = 0; j < uRays; ++j)
   {
     uint index = uint(uIteration * uRays + j);
-    vec3 dir = mcvFlipToHemisphere(mcvUniformDirection(pixel, index, MCV_DIM_AO), n);
+    vec3 dir = mcvSampleOcclusionRay(MCV_STRATEGY, mcvSample2D(pixel, index, MCV_DIM_AO), n);
     vec3 d = uWorldToIndex * dir;
     float tHit;
     float depth = 0.0f;

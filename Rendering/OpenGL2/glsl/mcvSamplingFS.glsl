@@ -1,6 +1,7 @@
 // mcvSamplingFS.glsl -- the sampling concern of the GPU passes, paired with the mapper's
-// SetSamplingShaderParameters(): the random-number key of a pixel, the estimator, the lobe
-// threshold, the progressive iteration, and the paper's direction table.
+// SetSamplingShaderParameters(): the random-number key of a pixel, the sequence (MCV_SEQUENCE in
+// the key), the estimator, the lobe threshold, the progressive iteration, the firefly clamp, the
+// adaptive-sampling mask and the paper's direction table.
 #ifndef MCV_SAMPLING_FS_GLSL
 #define MCV_SAMPLING_FS_GLSL
 
@@ -9,6 +10,13 @@ uniform int uWidth;
 uniform int uIteration;
 uniform int uEstimator;
 uniform float uLobeThreshold;
+uniform float uFireflyClamp;
+// Adaptive sampling (MCV_ADAPTIVE): R > 0.5 where this iteration samples the pixel (uAdaptive =
+// 1), else all.
+#if MCV_ADAPTIVE
+uniform int uAdaptive;
+uniform sampler2D uActivePixels;
+#endif
 // The paper's pre-computed random directions (MCV_DIRECTION_TABLE_EDGE^3 texels, x fastest).
 uniform sampler3D uDirections;
 
@@ -23,16 +31,28 @@ uint mcvPixelKey(ivec2 px)
   return uint(px.x) + uint(uWidth) * uint(px.y);
 }
 
-// The uniform direction r_S a sampler starts from, for key (pixel, sample, dimension): hashed, or
-// read from the paper's table at the hashed entry, as the reference's Direction().
-vec3 mcvUniformDirection(uint pixel, uint sampleIndex, uint dimension)
+// The two uniform numbers of a sampling decision (pixel, sample, dimension): the sequence's, or
+// the paper's table entry at the hashed index turned back into the numbers that give it, as the
+// reference's U2().
+vec2 mcvSample2D(uint pixel, uint sampleIndex, uint dimension)
 {
 #if MCV_DIRECTION_TEXTURE
   uint i = mcvDirectionTableIndex(pixel, sampleIndex, dimension, mcvSeed());
   uint edge = MCV_DIRECTION_TABLE_EDGE;
-  return texelFetch(uDirections, ivec3(int(i % edge), int((i / edge) % edge), int(i / (edge * edge))), 0).xyz;
+  return mcvUniformSphereInverse(
+    texelFetch(uDirections, ivec3(int(i % edge), int((i / edge) % edge), int(i / (edge * edge))), 0).xyz);
 #else
-  return mcvRandomDirection(pixel, sampleIndex, dimension, mcvSeed());
+  return mcvSequence2D(MCV_SEQUENCE, pixel, sampleIndex, dimension, mcvSeed());
+#endif
+}
+
+// Whether this iteration samples pixel px (adaptive sampling's mask).
+bool mcvPixelActive(ivec2 px)
+{
+#if MCV_ADAPTIVE
+  return uAdaptive == 0 || texelFetch(uActivePixels, px, 0).r > 0.5f;
+#else
+  return true;
 #endif
 }
 

@@ -3,7 +3,8 @@
 // Subsurface scattering pass (paper 6.3). Accurate: transmit in the f_t lobe, march with
 // attenuation to the next crossing, bounce diffusely there and march out without turning, each
 // crossed surface filtering by its kt. Fast (MCV_SSS_FAST): light the second hit directly, the
-// way back costing what the way in did.
+// way back costing what the way in did. The light at the second hit is gathered under the
+// sampling strategy (mcvLightFS.glsl).
 // Moments: 0 mean and count, 1 M2.
 //MCV::Shading::Dec
 //MCV::Quad::Dec
@@ -11,10 +12,78 @@
 //MCV::Camera::Dec
 //MCV::Environment::Dec
 //MCV::Sampling::Dec
+//MCV::Light::Dec
 //MCV::Material::Dec
 //MCV::PassInputs::Dec
 uniform int uPrimary;
 uniform int uSecondary;
+
+// Accurate variant: the throughput of leaving the volume from x2 (index space) along world
+// direction outDir without turning: the medium attenuates, each crossed surface filters by its kt;
+// a path of MCV_MAX_EXIT_CROSSINGS crossings is absorbed.
+vec3 mcvExitThroughput(vec3 x2, vec3 outDir)
+{
+  vec3 e = uWorldToIndex * outDir;
+  float e0;
+  float e1;
+  vec3 throughput = vec3(1.0f);
+  if (!mcvClipBox(x2, e, e0, e1))
+  {
+    return throughput;
+  }
+  float t = 0.0f;
+  float exitDepth = 0.0f;
+  for (int c = 0; c < MCV_MAX_EXIT_CROSSINGS; ++c)
+  {
+    float tc;
+    int crossed = mcvMarch(x2, e, t + uRayOffset, e1, uStep, mcvInsideMask(mcvSampleField(x2 + (t + uRayOffset) * e)), tc, exitDepth);
+    if (crossed < 0)
+    {
+      return throughput * exp(-exitDepth);
+    }
+    throughput *= uKt[crossed];
+    t = tc;
+    if (!mcvPositive(throughput))
+    {
+      return vec3(0.0f);
+    }
+  }
+  return vec3(0.0f);
+}
+
+// The mean light of the secondary samples at the second crossing x2 (index space, surface
+// `second`, reached along dir): the bounce that leaves the volume (accurate), or the diffuse and
+// specular lobes lit directly (fast).
+vec3 mcvSecondHitLight(uint pixel, uint index, vec3 x2, vec3 dir, int second)
+{
+  float g2;
+  vec3 n2 = mcvShadingNormal(mcvWorldGradient(x2), -dir, uMinGradient, g2);
+  McvLobe diffuse = mcvDiffuseLobe(n2, uKd[second]);
+  vec3 sum = vec3(0.0f);
+  for (int m = 0; m < uSecondary; ++m)
+  {
+    uint sub = index * uint(uSecondary) + uint(m);
+#if MCV_SSS_FAST
+    sum += mcvGatherEnvironment(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE);
+    sum += mcvGatherEnvironment(mcvSpecularLobe(n2, -dir, uKs[second], uExponent[second], uLobeThreshold), pixel, sub, MCV_DIM_SSS_SPECULAR);
+#else
+    vec3 dirA;
+    vec3 wA;
+    vec3 dirB;
+    vec3 wB;
+    mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE, dirA, wA, dirB, wB);
+    if (mcvPositive(wA))
+    {
+      sum += mcvLightTerm(wA, mcvExitThroughput(x2, dirA) * mcvEnvironment(dirA));
+    }
+    if (mcvPositive(wB))
+    {
+      sum += mcvLightTerm(wB, mcvExitThroughput(x2, dirB) * mcvEnvironment(dirB));
+    }
+#endif
+  }
+  return sum / float(uSecondary);
+}
 
 void main()
 {
@@ -28,7 +97,7 @@ void main()
   vec4 unused3;
   mcvKeepPreviousMoments(px, prevMean, prevM2, unused2, unused3);
   int k = int(hitP.w);
-  if (k < 0 || !mcvTransmissive(k))
+  if (k < 0 || !mcvTransmissive(k) || !mcvPixelActive(px))
   {
     return;
   }
@@ -37,6 +106,7 @@ void main()
   vec3 v = mcvViewDirection(hitP.xyz);
   vec3 axis;
   mcvTransmissionAxis(v, n, hitN.w, uIor[k], axis); // total internal reflection takes t = r
+  McvLobe transmission = mcvTransmissionLobe(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold);
   vec3 o = mcvToIndex(hitP.xyz);
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
@@ -45,10 +115,11 @@ void main()
   {
     uint index = uint(uIteration * uPrimary + j);
     vec3 dir;
-    vec3 lobe = mcvSampleTransmission(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold,
-      mcvUniformDirection(pixel, index, MCV_DIM_SSS_LOBE), uEstimator, dir);
+    float pdf;
+    vec3 lobe = mcvStrategyLobeSample(MCV_STRATEGY, MCV_LOBE_SAMPLER, uEstimator, transmission,
+      mcvSample2D(pixel, index, MCV_DIM_SSS_LOBE), dir, pdf);
     vec3 value = vec3(0.0f);
-    if (lobe.x + lobe.y + lobe.z > 0.0f)
+    if (mcvPositive(lobe))
     {
       vec3 d = uWorldToIndex * dir;
       float t0;
@@ -67,70 +138,12 @@ void main()
       else
       {
         float t1In = exp(-depth);
-        vec3 x2 = o + tSecond * d;
-        float g2;
-        vec3 n2 = mcvShadingNormal(mcvWorldGradient(x2), -dir, uMinGradient, g2);
-        vec3 sum = vec3(0.0f);
-        for (int m = 0; m < uSecondary; ++m)
-        {
-          uint sub = index * uint(uSecondary) + uint(m);
-          vec3 outDir;
-          vec3 wd = mcvSampleDiffuse(n2, uKd[second], mcvUniformDirection(pixel, sub, MCV_DIM_SSS_DIFFUSE), uEstimator, outDir);
-#if MCV_SSS_FAST
-          sum += wd * mcvEnvironment(outDir);
-          vec3 specDir;
-          vec3 ws = mcvSampleSpecular(n2, -dir, uKs[second], uExponent[second], uLobeThreshold,
-            mcvUniformDirection(pixel, sub, MCV_DIM_SSS_SPECULAR), uEstimator, specDir);
-          if (ws.x + ws.y + ws.z > 0.0f)
-          {
-            sum += ws * mcvEnvironment(specDir);
-          }
-#else
-          if (wd.x + wd.y + wd.z <= 0.0f)
-          {
-            continue;
-          }
-          // Leave the volume without turning; crossed surfaces filter by their kt.
-          vec3 e = uWorldToIndex * outDir;
-          float e0;
-          float e1;
-          vec3 throughput = wd;
-          if (mcvClipBox(x2, e, e0, e1))
-          {
-            float t = 0.0f;
-            float exitDepth = 0.0f;
-            for (int c = 0; c <= MCV_MAX_EXIT_CROSSINGS; ++c)
-            {
-              if (c == MCV_MAX_EXIT_CROSSINGS)
-              {
-                throughput = vec3(0.0f);
-                break;
-              }
-              float tc;
-              int crossed = mcvMarch(x2, e, t + uRayOffset, e1, uStep,
-                mcvInsideMask(mcvSampleField(x2 + (t + uRayOffset) * e)), tc, exitDepth);
-              if (crossed < 0)
-              {
-                break;
-              }
-              throughput *= uKt[crossed];
-              t = tc;
-              if (throughput.x + throughput.y + throughput.z <= 0.0f)
-              {
-                break;
-              }
-            }
-            throughput *= exp(-exitDepth);
-          }
-          sum += throughput * mcvEnvironment(outDir);
-#endif
-        }
 #if MCV_SSS_FAST
         vec3 back = mcvFastSubsurfaceReturn(t1In, uKt[k]);
 #else
         vec3 back = vec3(1.0f);
 #endif
-        value = lobe * t1In * back * sum / float(uSecondary);
+        value = lobe * t1In * back * mcvSecondHitLight(pixel, index, o + tSecond * d, dir, second);
       }
     }
     mcvWelford(value, count, mean, m2);
