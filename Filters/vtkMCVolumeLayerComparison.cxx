@@ -229,6 +229,34 @@ bool vtkMCVolumeLayerComparison::CompareLayer(
   return !failed;
 }
 
+// Adaptive sampling picks each pixel's iterations by that render's own noise, so two renders
+// differ pixel by pixel; the work they spent, the mean over the pixels, agrees (to the mismatch
+// fraction).
+bool vtkMCVolumeLayerComparison::CompareIterations(std::string& line)
+{
+  const char* name = mcv::Name(mcv::Layer::Iterations);
+  vtkDataArray* t = this->Test->GetPointData()->GetArray(name);
+  vtkDataArray* b = this->Baseline->GetPointData()->GetArray(name);
+  if (!t || t->GetNumberOfTuples() != b->GetNumberOfTuples())
+  {
+    line = std::string(name) + ": missing from the test -- FAILED";
+    return false;
+  }
+  double sumT = 0.0, sumB = 0.0;
+  for (vtkIdType i = 0; i < b->GetNumberOfTuples(); ++i)
+  {
+    sumT += t->GetComponent(i, 0);
+    sumB += b->GetComponent(i, 0);
+  }
+  const double relative = std::abs(sumT - sumB) / std::max(sumB, 1.0);
+  const bool failed = relative > this->MismatchFraction;
+  char text[256];
+  std::snprintf(text, sizeof(text), "%s: total, test %.6g, baseline %.6g (%.3g %% apart)%s", name,
+    sumT, sumB, 100.0 * relative, failed ? " -- FAILED" : "");
+  line = text;
+  return !failed;
+}
+
 bool vtkMCVolumeLayerComparison::Compare()
 {
   std::ostringstream report;
@@ -274,7 +302,9 @@ bool vtkMCVolumeLayerComparison::Compare()
       continue; // variance layers are read with their layer
     }
     std::string line;
-    const bool passed = this->CompareLayer(text, silhouette, line);
+    const bool passed = text == mcv::Name(mcv::Layer::Iterations)
+      ? this->CompareIterations(line)
+      : this->CompareLayer(text, silhouette, line);
     record(passed, line);
   }
   this->Report = report.str();

@@ -17,6 +17,8 @@
  * - Deterministic layers (no `.var`, e.g. hit.depth): the layer fails when more than
  *   MismatchFraction of the values differ by more than AbsoluteTolerance times max(1, the
  *   baseline layer's largest magnitude).
+ * - The `iterations` layer (adaptive sampling's per-pixel count, chosen by each render's own
+ *   noise) by its total: the work spent, within MismatchFraction.
  * Pixels whose `hit.surface` differs between the two (silhouettes that a last-bit change can
  * flip) are left out of the Monte-Carlo tests and counted against MismatchFraction. A layer
  * missing from the test, or images of different sizes, fail.
@@ -141,6 +143,7 @@ protected:
   // Pixels whose hit.surface differs between the two sets, and their count.
   std::vector<bool> Silhouettes(vtkIdType& count);
   // One line of the report for a layer of the baseline; false when it fails.
+  bool CompareIterations(std::string& line);
   bool CompareLayer(
     const std::string& name, const std::vector<bool>& silhouette, std::string& line);
 

@@ -258,6 +258,14 @@ for doc, expect in [
         ({"attenuation": {"tau": 0}}, "tau"),
         ({"attenuation": {"opacity": [[0, 2]]}}, "opacity"),
         ({"sampling": {"lobe_threshold": 1.5}}, "lobe_threshold"),
+        ({"sampling": {"strategy": "best"}}, "'sampling.strategy': must be one of"),
+        ({"sampling": {"strategy": 3}}, "'sampling.strategy': must be a string"),
+        ({"sampling": {"sequence": "halton"}}, "'sampling.sequence': must be one of"),
+        ({"sampling": {"adaptive": "yes"}}, "'sampling.adaptive': must be true or false"),
+        ({"sampling": {"lobe_sampler": "ggx"}}, "sampling.lobe_sampler"),
+        ({"sampling": {"environment_compensation": 1}}, "sampling.environment_compensation"),
+        ({"sampling": {"firefly_clamp": -1}}, "sampling.firefly_clamp"),
+        ({"sampling": {"estimator": "paper", "strategy": "mis"}}, "sampling.estimator 'paper'.*sampling.strategy 'paper', not 'mis'"),
         ({"camera": {"fov": 30}}, "unknown key"),
         ({"volume": {"path": "v.mhd", "phantom": "sphere"}}, "not both")]:
     name = "json-" + hashlib.sha1(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:8]
@@ -281,11 +289,19 @@ for flag, values, expect in [
         ("--iso", ["nan", "inf", "x"], "--iso"),
         ("--preset", ["fast", ""], "--preset"),
         ("--renderer", ["cuda"], "--renderer"),
-        ("--estimator", ["biased"], "--estimator")]:
+        ("--estimator", ["biased"], "--estimator"),
+        ("--strategy", ["best", ""], "--strategy"),
+        ("--sequence", ["halton"], "--sequence"),
+        ("--adaptive", ["yes", "1"], "--adaptive"),
+        ("--lobe-sampler", ["ggx"], "--lobe-sampler"),
+        ("--env-compensation", ["true"], "--env-compensation"),
+        ("--firefly-clamp", ["nan", "inf", "-1", "1e99", "x"], "--firefly-clamp")]:
     for v in values:
         args = [a for a in BASE if flag != "--iso" or a not in ("--iso", "500")] + [flag, v]
         case("flag%s-%s" % (flag, v or "empty"), expect, args)
 case("flag-unknown", "not expected", BASE + ["--bogus"])
+case("flag-paper-estimator-with-mis", "sampling.estimator 'paper'.*not 'environment'",
+     BASE + ["--estimator", "paper", "--strategy", "environment"])
 case("flag--size-memory-bomb", "an image of 16384x16384 pixels would need", BASE + ["--size", "16384x16384"])
 case("flag--memory-limit-tiny", "more than the memory limit of 1.0 KB", BASE + ["--memory-limit", "1K"])
 case("phantom-unknown", "unknown phantom 'teapot'", ["--input", "phantom:teapot"])

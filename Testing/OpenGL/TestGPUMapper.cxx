@@ -79,44 +79,72 @@ TEST(GPUMapper, FirstHitAgainstExactRoots)
   }
 }
 
-// Every Monte-Carlo layer within the noise of the reference's, with independent seeds, for both
-// sources of directions (hashed, and the paper's table that both renderers share).
-TEST(GPUMapper, MonteCarloLayersWithinTheirNoise)
+// Every Monte-Carlo layer within the noise of the reference's, with independent seeds, under
+// every sampling strategy and sequence (the GPU samples the environment from the reference's
+// tables), the paper's table of directions that both renderers share, and adaptive sampling past
+// its warm-up (each renderer selects from its own variances).
+struct Sampling
 {
-  for (int directions :
-    { vtkMCVolumeRenderSettings::DIRECTIONS_HASHED, vtkMCVolumeRenderSettings::DIRECTIONS_TABLE })
-  {
-    auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
-    auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
-    auto ref = Renderer(volume, camera, 40);
-    ref->GetScene()->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
-    ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
-    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
-    s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
-    // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
-    s->SetAmbientOcclusionSteps(40);
-    s->SetAmbientOcclusionStepSize(0.5);
-    s->SetIterations(3);
-    s->SetSeed(1);
-    s->SetRandomDirections(directions);
-    ref->Update();
-    std::string error;
-    auto gpu = RenderOnGPU(ref, 3, 2, error);
-    ASSERT_TRUE(gpu) << error;
-    vtkNew<vtkMCVolumeLayerComparison> compare;
-    compare->SetTestData(gpu);
-    compare->SetBaselineData(ref->GetOutput());
-    // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
-    // bound relative to the scene's scale, normals and gradients by the hit error's effect.
-    compare->SetAbsoluteTolerance(2e-3);
-    compare->SetMismatchFraction(0.03);
-    const bool same = compare->Compare();
-    std::cout << (directions == vtkMCVolumeRenderSettings::DIRECTIONS_TABLE ? "table" : "hashed")
-              << " directions:\n"
-              << compare->GetReport();
-    EXPECT_TRUE(same) << compare->GetReport();
-  }
+  const char* Name;
+  int Directions, Strategy, Sequence;
+  bool Adaptive;
+  int Iterations;
+};
+
+class GPUMapperSampling : public ::testing::TestWithParam<Sampling>
+{
+};
+
+TEST_P(GPUMapperSampling, MonteCarloLayersWithinTheirNoise)
+{
+  const Sampling& sampling = GetParam();
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  auto camera = Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0);
+  auto ref = Renderer(volume, camera, 40);
+  ref->GetScene()->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+  ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  // AO with small steps so that the GPU's march resolves what the reference's exact test finds.
+  s->SetAmbientOcclusionSteps(40);
+  s->SetAmbientOcclusionStepSize(0.5);
+  s->SetIterations(sampling.Iterations);
+  s->SetSeed(1);
+  s->SetRandomDirections(sampling.Directions);
+  s->SetSamplingStrategy(sampling.Strategy);
+  s->SetSamplingSequence(sampling.Sequence);
+  s->SetAdaptiveSampling(sampling.Adaptive);
+  ref->Update();
+  std::string error;
+  auto gpu = RenderOnGPU(ref, sampling.Iterations, 2, error);
+  ASSERT_TRUE(gpu) << error;
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(gpu);
+  compare->SetBaselineData(ref->GetOutput());
+  // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
+  // bound relative to the scene's scale, normals and gradients by the hit error's effect.
+  compare->SetAbsoluteTolerance(2e-3);
+  compare->SetMismatchFraction(0.03);
+  const bool same = compare->Compare();
+  std::cout << sampling.Name << ":\n" << compare->GetReport();
+  EXPECT_TRUE(same) << compare->GetReport();
 }
+
+using S = vtkMCVolumeRenderSettings;
+constexpr int kHashed = S::DIRECTIONS_HASHED;
+INSTANTIATE_TEST_SUITE_P(Strategies, GPUMapperSampling,
+  ::testing::Values(
+    Sampling{ "paperRandom", kHashed, S::STRATEGY_PAPER, S::SEQUENCE_RANDOM, false, 3 },
+    Sampling{ "paperSobol", kHashed, S::STRATEGY_PAPER, S::SEQUENCE_SOBOL, false, 3 },
+    Sampling{ "bsdfRandom", kHashed, S::STRATEGY_BSDF, S::SEQUENCE_RANDOM, false, 3 },
+    Sampling{ "bsdfSobol", kHashed, S::STRATEGY_BSDF, S::SEQUENCE_SOBOL, false, 3 },
+    Sampling{ "environmentRandom", kHashed, S::STRATEGY_ENVIRONMENT, S::SEQUENCE_RANDOM, false, 3 },
+    Sampling{ "environmentSobol", kHashed, S::STRATEGY_ENVIRONMENT, S::SEQUENCE_SOBOL, false, 3 },
+    Sampling{ "misRandom", kHashed, S::STRATEGY_MIS, S::SEQUENCE_RANDOM, false, 3 },
+    Sampling{ "misSobol", kHashed, S::STRATEGY_MIS, S::SEQUENCE_SOBOL, false, 3 },
+    Sampling{ "misSobolAdaptive", kHashed, S::STRATEGY_MIS, S::SEQUENCE_SOBOL, true, 7 },
+    Sampling{ "table", S::DIRECTIONS_TABLE, S::STRATEGY_PAPER, S::SEQUENCE_RANDOM, false, 3 }),
+  [](const ::testing::TestParamInfo<Sampling>& info) { return std::string(info.param.Name); });
 
 // Real scans from ../shared/data: hit depths against the exact roots and the beauty and AO layers
 // within their noise, on CThead (skin 700, bone 1700) and engine (80, 190).

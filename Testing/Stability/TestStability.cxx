@@ -659,6 +659,46 @@ TEST(Stability, BrightSun)
   EXPECT_GT(error[1], 10 * error[0]) << "the variance must show the fireflies";
 }
 
+// Environments that a radiance distribution must survive (issue 9), each sampled by MIS in both
+// renderers: an all-black map (the distribution falls back to uniform; the image is black), a
+// 1 x 1 map, and a single texel of 1e6 in a black map (nearly all the light in one texel). No
+// NaN, no infinity, the GPU within the reference's noise.
+TEST(Stability, HostileEnvironments)
+{
+  struct Map
+  {
+    const char* Name;
+    int Width, Height;
+    float Background, Peak;
+  };
+  for (const Map& m : { Map{ "black", 64, 32, 0.0f, 0.0f }, Map{ "1x1", 1, 1, 2.0f, 2.0f },
+         Map{ "one bright texel", 64, 32, 0.0f, 1e6f } })
+  {
+    vtkNew<vtkImageData> map;
+    map->SetDimensions(m.Width, m.Height, 1);
+    map->AllocateScalars(VTK_FLOAT, 3);
+    auto* texels = static_cast<float*>(map->GetScalarPointer());
+    std::fill(texels, texels + 3 * m.Width * m.Height, m.Background);
+    std::fill(
+      texels + 3 * (m.Width * m.Height / 3), texels + 3 * (m.Width * m.Height / 3) + 3, m.Peak);
+    auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
+    auto ref = Renderer(sphere, SideCamera(), 24);
+    ref->GetScene()->AddIsosurface(Surface(500.0, 0.7, 0.2, 0.0, 8.0));
+    ASSERT_TRUE(ref->GetScene()->GetEnvironment()->SetEquirectangularMap(map));
+    ref->GetScene()->GetSettings()->SetDiffuseSamples(16);
+    ref->GetScene()->GetSettings()->SetSpecularSamples(16);
+    Pair pair = RenderBoth(ref, 2, 29);
+    std::string report;
+    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03, &report)) << m.Name << "\n" << report;
+    const double mean = MeanOverHits(pair.Reference, "composite", 0);
+    std::cout << "FIGURE HostileEnvironments: " << m.Name << ": composite mean " << mean << "\n";
+    if (m.Peak == 0.0f)
+    {
+      EXPECT_EQ(mean, 0.0) << "a black environment lights nothing";
+    }
+  }
+}
+
 // 100 000 samples on each of 16 pixels: the GPU's float32 running moments (Chan merges of
 // per-iteration batches) against the reference's double-precision Welford sums over the same
 // samples (same seed, the same hashed directions, a constant environment so each sample is
