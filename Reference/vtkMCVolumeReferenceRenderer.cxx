@@ -62,6 +62,14 @@ dvec3 ToDouble(const mcv::vec3& v)
 // Per-pixel running moments of an RGB estimate, in double so that long accumulations do not drift.
 using Accumulator = mcv::RunningMoments<dvec3>;
 
+// The index of a pixel's next sample: the samples its moments hold, so that every pixel's samples
+// are a prefix of its sequence even when adaptive sampling skipped iterations (a Sobol' prefix
+// stays stratified); without skipping it is iteration * samples. The GPU's mcvFirstSample().
+unsigned FirstSample(const Accumulator& moments)
+{
+  return static_cast<unsigned>(moments.Count);
+}
+
 struct PixelHit
 {
   bool Hit = false;
@@ -114,9 +122,9 @@ struct vtkMCVolumeReferenceRenderer::Internals
   bool RenderFirstHit(vtkCamera* camera, std::string& why);
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
   const mcv::Material& MaterialOf(int surface) const { return this->Snap.Materials[surface]; }
-  void RenderBeauty(int iteration, double progressBase, double progressSpan);
-  void RenderAmbientOcclusion(int iteration, double progressBase, double progressSpan);
-  void RenderSubsurface(int iteration, double progressBase, double progressSpan);
+  void RenderBeauty(double progressBase, double progressSpan);
+  void RenderAmbientOcclusion(double progressBase, double progressSpan);
+  void RenderSubsurface(double progressBase, double progressSpan);
   dvec3 SubsurfaceSample(int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const;
   dvec3 SecondHitLight(
     int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
@@ -310,6 +318,7 @@ void vtkMCVolumeReferenceRenderer::Internals::SelectPixels(int it)
     this->Active.clear();
     return;
   }
+  const auto start = Clock::now();
   std::vector<float> error(this->Hits.size(), -1.0f);
   for (size_t p = 0; p < this->Hits.size(); ++p)
   {
@@ -320,6 +329,8 @@ void vtkMCVolumeReferenceRenderer::Internals::SelectPixels(int it)
     }
   }
   mcv::SelectAdaptivePixels(error, this->Active);
+  this->Statistics->AddPassTime(
+    mcv::kAdaptiveSelectionTime, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 // First hit: the exact crossing along each pixel-centre ray.
@@ -391,7 +402,7 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
 }
 
 // Beauty: unshadowed environment lighting of the first hit, diffuse and specular lobes.
-void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, double span)
+void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(double base, double span)
 {
   this->ForPixels(mcv::Pass::Beauty, base, span,
     [&](int p)
@@ -404,13 +415,13 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
       const mcv::Material& m = this->MaterialOf(hit.Surface);
       const float s = mcv::mcvGradientScaledExponent(m.S, hit.Gradient, m.GradientScale);
       auto environment = [this](const mcv::vec3& dir) { return this->Radiance(dir); };
-      // One iteration of a lobe's samples.
+      // One iteration of a lobe's samples, continuing the pixel's own sequence (FirstSample).
       auto gather = [&](const mcv::McvLobe& lobe, unsigned dim, int samples, Accumulator& moments)
       {
+        const unsigned first = FirstSample(moments);
         for (int j = 0; j < samples; ++j)
         {
-          moments.Add(
-            this->Gather(lobe, p, static_cast<unsigned>(it * samples + j), dim, environment));
+          moments.Add(this->Gather(lobe, p, first + static_cast<unsigned>(j), dim, environment));
         }
       };
       if (this->Runs(mcv::Step::BeautyDiffuse))
@@ -427,8 +438,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(int it, double base, 
 }
 
 // Ambient occlusion: uniform hemisphere rays that cross no surface within the radius.
-void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
-  int it, double base, double span)
+void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(double base, double span)
 {
   this->ForPixels(mcv::Pass::AmbientOcclusion, base, span,
     [&](int p)
@@ -438,9 +448,10 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
         return;
       }
       const PixelHit& hit = this->Hits[p];
+      const unsigned first = FirstSample(this->Occlusion[p]);
       for (int j = 0; j < this->Snap.AORays; ++j)
       {
-        const unsigned index = static_cast<unsigned>(it * this->Snap.AORays + j);
+        const unsigned index = first + static_cast<unsigned>(j);
         const mcv::vec3 dir = mcv::mcvSampleOcclusionRay(
           this->Snap.Strategy, this->U2(p, index, MCV_DIM_AO), hit.Normal);
         const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
@@ -454,7 +465,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(
 // Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
 // bounce diffusely there, and leave the volume (accurate), or square the attenuation to the
 // second hit and light it from the environment directly (fast).
-void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double base, double span)
+void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(double base, double span)
 {
   this->ForPixels(mcv::Pass::Subsurface, base, span,
     [&](int p)
@@ -470,9 +481,10 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(int it, double ba
       {
         ++this->Reflections;
       }
+      const unsigned first = FirstSample(this->Subsurface[p]);
       for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
       {
-        const unsigned index = static_cast<unsigned>(it * this->Snap.SubsurfacePrimary + j);
+        const unsigned index = first + static_cast<unsigned>(j);
         this->Subsurface[p].Add(this->SubsurfaceSample(p, index, hit, axis));
       }
     });
@@ -973,15 +985,15 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     I.SelectPixels(it);
     if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
     {
-      I.RenderBeauty(it, base, span / 3);
+      I.RenderBeauty(base, span / 3);
     }
     if (I.Runs(mcv::Step::AmbientOcclusion))
     {
-      I.RenderAmbientOcclusion(it, base + span / 3, span / 3);
+      I.RenderAmbientOcclusion(base + span / 3, span / 3);
     }
     if (I.Runs(mcv::Step::Subsurface))
     {
-      I.RenderSubsurface(it, base + 2 * span / 3, span / 3);
+      I.RenderSubsurface(base + 2 * span / 3, span / 3);
     }
     this->Statistics->SetIterations(it + 1);
     if (budget > 0.0)

@@ -3,6 +3,7 @@
 // mcvolume.exr (every layer) and mcvolume.png (the tone-mapped composite).
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
+#include "mcvAdaptiveSampling.h"
 #include "mcvLayerTable.h"
 #include "mcvOutputs.h"
 #include "mcvResourceLimits.h"
@@ -834,6 +835,11 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
     samples(mcv::Layer::Subsurface);
   report["passes"] = passes;
+  if (scene.Adaptive)
+  {
+    // Choosing the pixels of adaptive iterations (and, on the GPU, reading the variance back).
+    report["adaptive_selection_seconds"] = stats->GetPassTime(mcv::kAdaptiveSelectionTime);
+  }
   nlohmann::json errors = nlohmann::json::object();
   for (const mcv::LayerInfo& info : mcv::Layers())
   {

@@ -18,6 +18,9 @@ namespace mcv
 {
 constexpr int kAdaptiveWarmup = 4;
 constexpr int kAdaptiveRefresh = 8;
+// The statistics' name for the time both renderers spend selecting pixels (the GPU's includes
+// reading the composite's variance back).
+constexpr const char* kAdaptiveSelectionTime = "adaptive";
 
 // Whether iteration `iteration` (0-based) samples every pixel.
 MCVOLUMERENDERINGCORE_EXPORT bool AdaptiveIterationIsFull(int iteration);

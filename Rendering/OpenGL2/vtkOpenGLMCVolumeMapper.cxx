@@ -279,7 +279,6 @@ struct vtkOpenGLMCVolumeMapper::Internals
   {
     p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
     p->SetUniformi("uWidth", this->Width);
-    p->SetUniformi("uIteration", this->Iteration);
     p->SetUniformi("uEstimator", this->Snap.Estimator);
     p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
     p->SetUniformf("uFireflyClamp", this->Snap.FireflyClamp);
@@ -672,7 +671,8 @@ void vtkOpenGLMCVolumeMapper::SelectPixels()
   {
     I.HitSurfaces = I.FirstHit.Read(0);
   }
-  I.Timed("adaptive", [&] { I.RenderComposite(); });
+  const auto start = Clock::now();
+  I.RenderComposite();
   const std::vector<float> variance = I.Composite.Read(1);
   const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
   std::vector<float> error(pixels, -1.0f);
@@ -690,6 +690,8 @@ void vtkOpenGLMCVolumeMapper::SelectPixels()
     a = a ? 255 : 0;
   }
   I.ActivePixels->Create2DFromRaw(I.Width, I.Height, 1, VTK_UNSIGNED_CHAR, active.data());
+  this->Statistics->AddPassTime(
+    mcv::kAdaptiveSelectionTime, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)

@@ -42,7 +42,7 @@ void main()
   vec3 bM2 = vec3(0.0f);
   for (int j = 0; j < uRays; ++j)
   {
-    uint index = uint(uIteration * uRays + j);
+    uint index = mcvFirstSample(aoMean) + uint(j);
     vec3 dir = mcvSampleOcclusionRay(MCV_STRATEGY, mcvSample2D(pixel, index, MCV_DIM_AO), n);
     vec3 d = uWorldToIndex * dir;
     float tHit;

@@ -16,15 +16,17 @@ uniform int uDiffuseSamples;
 uniform int uSpecularSamples;
 
 // One iteration of a lobe's samples (drawn at dimension dim) merged into its running moments.
+// The samples continue the pixel's own sequence (mcvFirstSample).
 void mcvBeautyLobe(McvLobe lobe, uint dim, int samples, uint pixel, vec4 prevMean, vec4 prevM2,
   MCV_OUT(vec4) outMean, MCV_OUT(vec4) outM2)
 {
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
   vec3 m2 = vec3(0.0f);
+  uint first = mcvFirstSample(prevMean);
   for (int j = 0; j < samples; ++j)
   {
-    mcvWelford(mcvGatherEnvironment(lobe, pixel, uint(uIteration * samples + j), dim), count, mean, m2);
+    mcvWelford(mcvGatherEnvironment(lobe, pixel, first + uint(j), dim), count, mean, m2);
   }
   vec3 merged;
   mcvMergeMoments(prevMean, prevM2.xyz, mean, m2, count, outMean, merged);

@@ -13,6 +13,14 @@ uniform sampler2D uPrevMoments3;
 
 // The pass's previous moments at px (MCV_PASS_MOMENTS targets, 2 or 4, defined before the
 // include), written through unchanged, so that a pixel that adds no sample keeps them.
+// The index of a pixel's next sample: the count its moments hold (their alpha), so that every
+// pixel's samples are a prefix of its sequence even when adaptive sampling skipped iterations
+// (a Sobol' prefix stays stratified); without skipping it is iteration * samples.
+uint mcvFirstSample(vec4 mean)
+{
+  return uint(mean.w + 0.5f);
+}
+
 #if !defined(MCV_PASS_MOMENTS)
 #define MCV_PASS_MOMENTS 2
 #endif

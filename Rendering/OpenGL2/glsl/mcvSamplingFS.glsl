@@ -1,13 +1,12 @@
 // mcvSamplingFS.glsl -- the sampling concern of the GPU passes, paired with the mapper's
 // SetSamplingShaderParameters(): the random-number key of a pixel, the sequence (MCV_SEQUENCE in
-// the key), the estimator, the lobe threshold, the progressive iteration, the firefly clamp, the
-// adaptive-sampling mask and the paper's direction table.
+// the key), the estimator, the lobe threshold, the firefly clamp, the adaptive-sampling mask and
+// the paper's direction table.
 #ifndef MCV_SAMPLING_FS_GLSL
 #define MCV_SAMPLING_FS_GLSL
 
 uniform int uSeedValue; // GLSL 1.50 has no unsigned uniforms in VTK's setters
 uniform int uWidth;
-uniform int uIteration;
 uniform int uEstimator;
 uniform float uLobeThreshold;
 uniform float uFireflyClamp;

@@ -113,7 +113,7 @@ void main()
   vec3 m2 = vec3(0.0f);
   for (int j = 0; j < uPrimary; ++j)
   {
-    uint index = uint(uIteration * uPrimary + j);
+    uint index = mcvFirstSample(prevMean) + uint(j);
     vec3 dir;
     float pdf;
     vec3 lobe = mcvStrategyLobeSample(MCV_STRATEGY, MCV_LOBE_SAMPLER, uEstimator, transmission,

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Regenerates Documentation/convergence: error against run time of every sampling configuration
+# on the three scenes (the reference: each strategy x sequence x adaptive, the paper's estimator,
+# the focus-warp lobe sampler and MIS compensation; the GPU: the paper's unbiased samplers and
+# the default). About an hour on two cores; run from the repository root after a build.
+set -euo pipefail
+tool="xvfb-run -a build/bin/mcvolume-convergence"
+out=Documentation/convergence
+configs=paper
+for strategy in paper bsdf environment mis; do
+  for sequence in random sobol; do
+    configs+=",$strategy-$sequence,$strategy-$sequence-adaptive"
+  done
+done
+configs+=",mis-sobol-adaptive-focus,mis-sobol-adaptive-compensated"
+gpu=paper-random,mis-sobol-adaptive
+$tool --name skin-and-bone --out $out --size 128 --max-iterations 32 --reference-iterations 512 \
+  --configs "$configs" --gpu-configs "$gpu"
+$tool --scene Examples/Scenes/cthead-grace.json --name cthead-grace --out $out --size 128 \
+  --max-iterations 16 --reference-iterations 128 --configs "$configs" --gpu-configs "$gpu"
+$tool --scene Examples/Scenes/engine-venice.json --name engine-venice --out $out --size 128 \
+  --max-iterations 16 --reference-iterations 192 --configs "$configs" --gpu-configs "$gpu"
