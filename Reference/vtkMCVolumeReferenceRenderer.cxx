@@ -70,6 +70,11 @@ unsigned FirstSample(const Accumulator& moments)
   return static_cast<unsigned>(moments.Count);
 }
 
+bool Positive(const mcv::vec3& w)
+{
+  return w.x + w.y + w.z > 0.0f;
+}
+
 struct PixelHit
 {
   bool Hit = false;
@@ -130,13 +135,25 @@ struct vtkMCVolumeReferenceRenderer::Internals
     int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
   dvec3 ExitThroughput(const dvec3& x, const mcv::vec3& out, dvec3 throughput) const;
   dvec3 Radiance(const mcv::vec3& direction) const;
-  // The light a lobe gathers from sample `index` at dimension `dim` under the snapshot's
-  // strategy: each sampled direction's weight times light(direction), the radiance arriving there.
+  // The directions sample `index` of a lobe (at dimension `dim`) gathers light from under the
+  // snapshot's strategy, each with its weight: the lobe's own sample (LobeOwn, its f / pdf, for a
+  // part of the integrand only the lobe samples) and, under the environment and MIS strategies,
+  // the environment's. The GPU's mcvGatherDirections().
+  struct LightSample
+  {
+    mcv::vec3 LobeDirection{ 0.0f }, LobeOwn{ 0.0f }, LobeWeight{ 0.0f };
+    mcv::vec3 EnvironmentDirection{ 0.0f }, EnvironmentWeight{ 0.0f };
+  };
+  LightSample SampleLight(const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim) const;
+  // weight * light under the optional firefly clamp.
+  dvec3 LightTerm(const mcv::vec3& weight, const dvec3& light) const;
+  // The light a lobe gathers from one sample: each direction's weight times light(direction),
+  // the radiance arriving there.
   template<typename Light>
   dvec3 Gather(const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim, Light&& light) const;
-  // The transmitted direction of an SSS primary ray and its weight (always the lobe's sampler).
-  mcv::vec3 SampleTransmission(
-    const mcv::McvLobe& lobe, int p, unsigned index, mcv::vec3& dir) const;
+  // The environment's radiance reaching world point `from` along dir through the medium, or
+  // nothing where a surface is crossed first.
+  dvec3 EscapingLight(const dvec3& from, const mcv::vec3& dir) const;
   bool Sampled(int p) const
   {
     return this->Hits[p].Hit && (this->Active.empty() || this->Active[p]);
@@ -247,44 +264,54 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::Radiance(const mcv::vec3& d) cons
   return dvec3(rgb[0], rgb[1], rgb[2]);
 }
 
+vtkMCVolumeReferenceRenderer::Internals::LightSample
+vtkMCVolumeReferenceRenderer::Internals::SampleLight(
+  const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim) const
+{
+  const int strategy = this->Snap.Strategy;
+  LightSample s;
+  float pdf = 0.0f;
+  s.LobeOwn = mcv::mcvStrategyLobeSample(strategy, this->Snap.LobeSampler, this->Snap.Estimator,
+    lobe, this->U2(p, index, dim), s.LobeDirection, pdf);
+  s.LobeWeight = s.LobeOwn;
+  s.EnvironmentDirection = s.LobeDirection;
+  if (strategy != MCV_STRATEGY_ENVIRONMENT && strategy != MCV_STRATEGY_MIS)
+  {
+    return s;
+  }
+  const float rotation = this->EnvironmentRotation;
+  float envPdf = 0.0f;
+  s.EnvironmentDirection =
+    this->EnvironmentSampling.Sample(this->U2(p, index, dim + MCV_DIM_LIGHT), rotation, envPdf);
+  const float lobeEnvPdf =
+    strategy == MCV_STRATEGY_MIS ? this->EnvironmentSampling.Pdf(s.LobeDirection, rotation) : 0.0f;
+  mcv::mcvStrategyWeights(strategy, this->Snap.LobeSampler, lobe, s.LobeOwn, pdf, lobeEnvPdf,
+    s.EnvironmentDirection, envPdf, s.LobeWeight, s.EnvironmentWeight);
+  return s;
+}
+
+dvec3 vtkMCVolumeReferenceRenderer::Internals::LightTerm(
+  const mcv::vec3& weight, const dvec3& light) const
+{
+  return ToDouble(
+    mcv::mcvClampContribution(ToFloat(ToDouble(weight) * light), this->Snap.FireflyClamp));
+}
+
 template<typename Light>
 dvec3 vtkMCVolumeReferenceRenderer::Internals::Gather(
   const mcv::McvLobe& lobe, int p, unsigned index, unsigned dim, Light&& light) const
 {
-  const int strategy = this->Snap.Strategy;
-  const float clamp = this->Snap.FireflyClamp;
-  auto term = [&](const mcv::vec3& weight, const mcv::vec3& dir)
+  const LightSample s = this->SampleLight(lobe, p, index, dim);
+  dvec3 sum(0.0);
+  if (Positive(s.LobeWeight))
   {
-    return weight.x + weight.y + weight.z > 0.0f
-      ? ToDouble(mcv::mcvClampContribution(ToFloat(ToDouble(weight) * light(dir)), clamp))
-      : dvec3(0.0);
-  };
-  mcv::vec3 dir;
-  float pdf = 0.0f;
-  const mcv::vec3 weight = mcv::mcvStrategyLobeSample(strategy, this->Snap.LobeSampler,
-    this->Snap.Estimator, lobe, this->U2(p, index, dim), dir, pdf);
-  if (strategy == MCV_STRATEGY_PAPER || strategy == MCV_STRATEGY_BSDF)
-  {
-    return term(weight, dir);
+    sum += this->LightTerm(s.LobeWeight, light(s.LobeDirection));
   }
-  const float rotation = this->EnvironmentRotation;
-  float envPdf = 0.0f;
-  const mcv::vec3 envDir =
-    this->EnvironmentSampling.Sample(this->U2(p, index, dim + MCV_DIM_LIGHT), rotation, envPdf);
-  const float lobeEnvPdf =
-    strategy == MCV_STRATEGY_MIS ? this->EnvironmentSampling.Pdf(dir, rotation) : 0.0f;
-  mcv::vec3 lobeWeight, envWeight;
-  mcv::mcvStrategyWeights(strategy, this->Snap.LobeSampler, lobe, weight, pdf, lobeEnvPdf, envDir,
-    envPdf, lobeWeight, envWeight);
-  return term(lobeWeight, dir) + term(envWeight, envDir);
-}
-
-mcv::vec3 vtkMCVolumeReferenceRenderer::Internals::SampleTransmission(
-  const mcv::McvLobe& lobe, int p, unsigned index, mcv::vec3& dir) const
-{
-  float pdf;
-  return mcv::mcvStrategyLobeSample(this->Snap.Strategy, this->Snap.LobeSampler,
-    this->Snap.Estimator, lobe, this->U2(p, index, MCV_DIM_SSS_LOBE), dir, pdf);
+  if (Positive(s.EnvironmentWeight))
+  {
+    sum += this->LightTerm(s.EnvironmentWeight, light(s.EnvironmentDirection));
+  }
+  return sum;
 }
 
 bool vtkMCVolumeReferenceRenderer::Internals::PrepareEnvironmentSampling(
@@ -496,26 +523,50 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::SubsurfaceSample(
   int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const
 {
   const mcv::Material& m = this->MaterialOf(hit.Surface);
-  mcv::vec3 dir;
-  const mcv::vec3 lobe = this->SampleTransmission(
-    mcv::mcvTransmissionLobe(axis, m.Kt, m.Q, this->Snap.LobeThreshold), p, index, dir);
-  if (lobe.x + lobe.y + lobe.z <= 0.0f)
+  // The transmitted light splits in two: what escapes the volume straight to the environment (an
+  // integrand of environment light, sampled by the strategy: MIS against a probe's windows), and
+  // what reaches another crossing and scatters back (sampled by the lobe alone).
+  const LightSample s =
+    this->SampleLight(mcv::mcvTransmissionLobe(axis, m.Kt, m.Q, this->Snap.LobeThreshold), p, index,
+      MCV_DIM_SSS_LOBE);
+  dvec3 value(0.0);
+  if (Positive(s.EnvironmentWeight))
   {
-    return dvec3(0.0);
+    value += this->LightTerm(
+      s.EnvironmentWeight, this->EscapingLight(hit.Position, s.EnvironmentDirection));
+  }
+  if (!Positive(s.LobeOwn))
+  {
+    return value;
   }
   constexpr double kFar = std::numeric_limits<double>::infinity();
+  const mcv::vec3& dir = s.LobeDirection;
   const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.Position, ToDouble(dir));
   mcvref::Crossing second;
   if (!this->Nearest(ray, this->Snap.RayOffset, kFar, second))
   {
-    return ToDouble(lobe) * this->Transmittance(ray, 0.0, kFar) * this->Radiance(dir);
+    return Positive(s.LobeWeight) ? value +
+        this->LightTerm(s.LobeWeight, this->Transmittance(ray, 0.0, kFar) * this->Radiance(dir))
+                                  : value;
   }
   const double t1 = this->Transmittance(ray, 0.0, second.T);
   const dvec3 x2 = hit.Position + second.T * ToDouble(dir);
   const dvec3 back = this->Snap.FastSubsurface
     ? ToDouble(mcv::mcvFastSubsurfaceReturn(static_cast<float>(t1), m.Kt))
     : dvec3(1.0);
-  return ToDouble(lobe) * t1 * back * this->SecondHitLight(p, index, x2, dir, second.Surface);
+  return value +
+    ToDouble(s.LobeOwn) * t1 * back * this->SecondHitLight(p, index, x2, dir, second.Surface);
+}
+
+dvec3 vtkMCVolumeReferenceRenderer::Internals::EscapingLight(
+  const dvec3& from, const mcv::vec3& dir) const
+{
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  const mcvref::Ray ray = this->Volume.WorldToIndexRay(from, ToDouble(dir));
+  mcvref::Crossing crossing;
+  return this->Nearest(ray, this->Snap.RayOffset, kFar, crossing)
+    ? dvec3(0.0)
+    : this->Transmittance(ray, 0.0, kFar) * this->Radiance(dir);
 }
 
 // The mean light of the secondary samples at the second crossing x2 reached along dir: a

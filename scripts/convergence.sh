@@ -2,7 +2,7 @@
 # Regenerates Documentation/convergence: error against run time of every sampling configuration
 # on the three scenes (the reference: each strategy x sequence x adaptive, the paper's estimator,
 # the focus-warp lobe sampler and MIS compensation; the GPU: the paper's unbiased samplers and
-# the default). About an hour on two cores; run from the repository root after a build.
+# the default). About half an hour on two cores; run from the repository root after a build.
 set -euo pipefail
 tool="xvfb-run -a build/bin/mcvolume-convergence"
 out=Documentation/convergence
@@ -17,6 +17,6 @@ gpu=paper-random,mis-sobol-adaptive
 $tool --name skin-and-bone --out $out --size 128 --max-iterations 32 --reference-iterations 512 \
   --configs "$configs" --gpu-configs "$gpu"
 $tool --scene Examples/Scenes/cthead-grace.json --name cthead-grace --out $out --size 128 \
-  --max-iterations 16 --reference-iterations 128 --configs "$configs" --gpu-configs "$gpu"
+  --max-iterations 8 --reference-iterations 128 --configs "$configs" --gpu-configs "$gpu"
 $tool --scene Examples/Scenes/engine-venice.json --name engine-venice --out $out --size 128 \
-  --max-iterations 16 --reference-iterations 192 --configs "$configs" --gpu-configs "$gpu"
+  --max-iterations 8 --reference-iterations 160 --configs "$configs" --gpu-configs "$gpu"

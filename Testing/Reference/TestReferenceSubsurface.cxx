@@ -4,11 +4,16 @@
 // where the transmitted rays meet the inner shell obliquely is measured and reported.
 #include "mcvTestScene.h"
 
+#include "mcvLayerTable.h"
+#include "vtkImageData.h"
+#include "vtkPointData.h"
+#include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkPiecewiseFunction.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mcvtest;
@@ -81,4 +86,59 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
   // Near the centre the way out mirrors the way in: agreement within 5 % plus the noise.
   EXPECT_LT(std::abs(centreDiff), 0.05 + 4.5 * (centreErr[0] + centreErr[1]) / centre[0]);
   EXPECT_GT(centre[0], 0.05);
+}
+
+// Every strategy estimates the same subsurface light: a translucent shell whose transmitted rays
+// partly escape straight to a map with a bright window (the escaping part sampled by the
+// strategy, the scattered part by the lobe alone), both variants; each strategy's sss layer within
+// the noise of a converged MIS render (independent seeds). The window is 60 times the sky, so the
+// lobe's own samplers find it often enough for their variance to be an honest one.
+TEST(ReferenceSubsurface, StrategiesAgree)
+{
+  vtkNew<vtkImageData> map;
+  map->SetDimensions(32, 16, 1);
+  map->AllocateScalars(VTK_FLOAT, 3);
+  auto* texels = static_cast<float*>(map->GetScalarPointer());
+  for (int i = 0; i < 32 * 16; ++i)
+  {
+    const bool window = i % 32 >= 10 && i % 32 < 18 && i / 32 >= 5 && i / 32 < 11;
+    std::fill(texels + 3 * i, texels + 3 * i + 3, window ? 20.0f : 0.3f);
+  }
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 48);
+  auto camera = Camera({ 0.0, -120.0, 10.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 22.0);
+  using S = vtkMCVolumeRenderSettings;
+  auto render = [&](int mode, int strategy, int iterations, unsigned seed)
+  {
+    auto r = Renderer(sphere, camera, 32);
+    // A thin translucent outer shell (wide transmission lobe) around a diffuse core.
+    r->GetScene()->AddIsosurface(Surface(100.0, 0.0, 0.0, 0.9, 16.0, 1.0));
+    r->GetScene()->AddIsosurface(Surface(900.0, 0.8, 0.1, 0.0, 16.0));
+    EXPECT_TRUE(r->GetScene()->GetEnvironment()->SetEquirectangularMap(map));
+    vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+    s->SetSubsurfaceMode(mode);
+    s->SetSubsurfacePrimarySamples(16);
+    s->SetSubsurfaceSecondarySamples(4);
+    s->SetSamplingStrategy(strategy);
+    s->SetIterations(iterations);
+    s->SetSeed(seed);
+    r->Update();
+    auto out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(r->GetOutput());
+    return out;
+  };
+  for (int mode : { S::SUBSURFACE_ACCURATE, S::SUBSURFACE_FAST })
+  {
+    auto converged = render(mode, S::STRATEGY_MIS, 128, 1000u);
+    // (Its iterations are not the test's: the comparison would take them as a difference of work.)
+    converged->GetPointData()->RemoveArray(mcv::Name(mcv::Layer::Iterations));
+    for (int strategy :
+      { S::STRATEGY_PAPER, S::STRATEGY_BSDF, S::STRATEGY_ENVIRONMENT, S::STRATEGY_MIS })
+    {
+      vtkNew<vtkMCVolumeLayerComparison> compare;
+      compare->SetTestData(render(mode, strategy, 24, static_cast<unsigned>(11 + strategy)));
+      compare->SetBaselineData(converged);
+      EXPECT_TRUE(compare->Compare()) << "mode " << mode << " strategy " << strategy << "\n"
+                                      << compare->GetReport();
+    }
+  }
 }

@@ -51,6 +51,20 @@ vec3 mcvExitThroughput(vec3 x2, vec3 outDir)
   return vec3(0.0f);
 }
 
+// The environment's light reaching index-space point o along world direction dir through the
+// medium, or nothing where a surface is crossed first (the reference's EscapingLight()).
+vec3 mcvEscapingLight(vec3 o, vec3 dir)
+{
+  vec3 d = uWorldToIndex * dir;
+  float t0;
+  float t1;
+  float depth = 0.0f;
+  float tHit;
+  bool crossed = mcvClipBox(o, d, t0, t1) &&
+    mcvMarch(o, d, uRayOffset, t1, uStep, mcvInsideMask(mcvSampleField(o + uRayOffset * d)), tHit, depth) >= 0;
+  return crossed ? vec3(0.0f) : exp(-depth) * mcvEnvironment(dir);
+}
+
 // The mean light of the secondary samples at the second crossing x2 (index space, surface
 // `second`, reached along dir): the bounce that leaves the volume (accurate), or the diffuse and
 // specular lobes lit directly (fast).
@@ -68,10 +82,11 @@ vec3 mcvSecondHitLight(uint pixel, uint index, vec3 x2, vec3 dir, int second)
     sum += mcvGatherEnvironment(mcvSpecularLobe(n2, -dir, uKs[second], uExponent[second], uLobeThreshold), pixel, sub, MCV_DIM_SSS_SPECULAR);
 #else
     vec3 dirA;
+    vec3 ownA;
     vec3 wA;
     vec3 dirB;
     vec3 wB;
-    mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE, dirA, wA, dirB, wB);
+    mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE, dirA, ownA, wA, dirB, wB);
     if (mcvPositive(wA))
     {
       sum += mcvLightTerm(wA, mcvExitThroughput(x2, dirA) * mcvEnvironment(dirA));
@@ -114,11 +129,16 @@ void main()
   for (int j = 0; j < uPrimary; ++j)
   {
     uint index = mcvFirstSample(prevMean) + uint(j);
+    // The transmitted light splits in two: what escapes the volume straight to the environment
+    // (environment light, sampled by the strategy: MIS against a probe's windows), and what
+    // reaches another crossing and scatters back (sampled by the lobe alone).
     vec3 dir;
-    float pdf;
-    vec3 lobe = mcvStrategyLobeSample(MCV_STRATEGY, MCV_LOBE_SAMPLER, uEstimator, transmission,
-      mcvSample2D(pixel, index, MCV_DIM_SSS_LOBE), dir, pdf);
-    vec3 value = vec3(0.0f);
+    vec3 lobe;
+    vec3 escapeWeight;
+    vec3 envDir;
+    vec3 envWeight;
+    mcvGatherDirections(transmission, pixel, index, MCV_DIM_SSS_LOBE, dir, lobe, escapeWeight, envDir, envWeight);
+    vec3 value = mcvPositive(envWeight) ? mcvLightTerm(envWeight, mcvEscapingLight(o, envDir)) : vec3(0.0f);
     if (mcvPositive(lobe))
     {
       vec3 d = uWorldToIndex * dir;
@@ -133,7 +153,7 @@ void main()
       if (second < 0)
       {
         // Nothing more to scatter from: the light shines straight through.
-        value = lobe * exp(-depth) * mcvEnvironment(dir);
+        value += mcvPositive(escapeWeight) ? mcvLightTerm(escapeWeight, exp(-depth) * mcvEnvironment(dir)) : vec3(0.0f);
       }
       else
       {
@@ -143,7 +163,7 @@ void main()
 #else
         vec3 back = vec3(1.0f);
 #endif
-        value = lobe * t1In * back * mcvSecondHitLight(pixel, index, o + tSecond * d, dir, second);
+        value += lobe * t1In * back * mcvSecondHitLight(pixel, index, o + tSecond * d, dir, second);
       }
     }
     mcvWelford(value, count, mean, m2);
