@@ -62,7 +62,7 @@ struct Scene
   // "" until given: then "paper" for the paper estimator, else "mis" (FinishSampling).
   std::string Strategy;
   std::string Sequence = "sobol", LobeSampler = "phong";
-  bool Adaptive = true, EnvironmentCompensation = false;
+  bool Adaptive = true, EnvironmentCompensation = true;
   double FireflyClamp = 0.0;
   std::string Directions = "hashed";
   double LobeThreshold = 0.1, StepFactor = 0.5;

@@ -265,7 +265,7 @@ void AddSamplingOptions(CLI::App& app, Options& o)
     ->check(CLI::IsMember({ "focus", "phong" }));
   app
     .add_option("--env-compensation", o.Compensation,
-      "MIS compensation of the environment distribution: on or off (default)")
+      "MIS compensation of the environment distribution: on (default) or off")
     ->check(CLI::IsMember({ "on", "off" }));
   app
     .add_option("--firefly-clamp", o.FireflyClamp,

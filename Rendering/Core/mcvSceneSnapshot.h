@@ -87,8 +87,8 @@ struct SceneSnapshot
   // environment MIS is the bsdf strategy (the light is flat: its distribution adds nothing).
   int Strategy = 3, LobeSampler = 1, Sequence = 1;
   bool Adaptive = true;
-  bool CompensatedEnvironment = false; // pbrt-v4's MIS compensation (MIS only)
-  float FireflyClamp = 0.0f;           // 0: off
+  bool CompensatedEnvironment = true; // pbrt-v4's MIS compensation (MIS only)
+  float FireflyClamp = 0.0f;          // 0: off
   // Whether any pass draws environment samples (so the distribution is built and uploaded).
   bool SamplesEnvironment = false;
   int DiffuseSamples = 0, SpecularSamples = 0, AORays = 0, SubsurfacePrimary = 0,

@@ -116,10 +116,11 @@ public:
   ///@}
 
   ///@{
-  /// Adaptive sampling: after mcv::kAdaptiveWarmup iterations, an iteration samples only the
+  /// Adaptive sampling: after mcv::kAdaptiveWarmup iterations, most iterations sample only the
   /// pixels whose composite has the largest estimated error of the mean (mcvAdaptiveSampling.h),
-  /// each pixel staying the mean of its own samples (the *.samples layers count them).
-  /// Default on.
+  /// each pixel staying the mean of its own samples (the `iterations` layer counts them).
+  /// Default on: it reaches 5 % 1.1-1.2x sooner on CThead and engine under HDR probes, though
+  /// 1.4x later on the built-in phantom under the smooth sky (Documentation/convergence).
   vtkSetMacro(AdaptiveSampling, bool);
   vtkGetMacro(AdaptiveSampling, bool);
   vtkBooleanMacro(AdaptiveSampling, bool);
@@ -127,7 +128,8 @@ public:
 
   ///@{
   /// pbrt-v4's MIS compensation of the environment distribution (the mean radiance subtracted
-  /// before sampling); used only under STRATEGY_MIS. Default off (Documentation/convergence).
+  /// before sampling); used only under STRATEGY_MIS. Default on: 1.07-1.16x sooner to 5 % under
+  /// the HDR probes, no change under the sky (Documentation/convergence).
   vtkSetMacro(EnvironmentCompensation, bool);
   vtkGetMacro(EnvironmentCompensation, bool);
   vtkBooleanMacro(EnvironmentCompensation, bool);
@@ -288,7 +290,7 @@ protected:
   int LobeSampler = LOBE_SAMPLER_PHONG;
   int SamplingSequence = SEQUENCE_SOBOL;
   bool AdaptiveSampling = true;
-  bool EnvironmentCompensation = false;
+  bool EnvironmentCompensation = true;
   double FireflyClamp = 0.0;
   double LobeThreshold = 0.1;
   double StepFactor = 0.5;
