@@ -127,24 +127,9 @@ MCV_FN vec3 mcvSampleDiffuse(vec3 n, vec3 kd, vec3 rS, int estimator, MCV_OUT(ve
   return estimator == MCV_ESTIMATOR_PAPER ? kd * c : mcvDiffuseEval(n, kd, dir) / mcvHemispherePdf(dir, n);
 }
 
-// Specular lobe (eq 11) around r = reflect(v) (eq 12); zero below the horizon of n.
-MCV_FN vec3 mcvSampleSpecular(vec3 n, vec3 v, vec3 ks, float s, float T, vec3 rS, int estimator,
-  MCV_OUT(vec3) dir)
-{
-  vec3 weight = mcvSamplePhongLobe(mcvReflect(n, v), ks, s, T, rS, estimator, dir);
-  return dot(n, dir) > 0.0f ? weight : vec3(0.0f);
-}
-
-// Transmission lobe (eq 13) around t (-v, or the refracted direction).
-MCV_FN vec3 mcvSampleTransmission(vec3 t, vec3 kt, float q, float T, vec3 rS, int estimator,
-  MCV_OUT(vec3) dir)
-{
-  return mcvSamplePhongLobe(t, kt, q, T, rS, estimator, dir);
-}
-
 // Importance sampling of the light a lobe gathers (issue 9; DESIGN 1.7): the lobe's own
 // sampler ("bsdf"), the environment's radiance ("environment"), or both combined by the power
-// heuristic ("mis"). The paper's strategy is the samplers above with their estimators.
+// heuristic ("mis"). The paper's strategy is mcvPaperLobeSample below.
 // (The strategies' and lobe samplers' names are in mcvSampling.glsl.)
 
 #define MCV_LOBE_DIFFUSE 0
@@ -259,7 +244,8 @@ MCV_FN vec3 mcvLobeSample(McvLobe lobe, int sampler, vec2 u, MCV_OUT(vec3) dir, 
 }
 
 // One sample of the paper's strategy (the hemisphere flip, the focus warp) from the uniform
-// direction rS, weighted by `estimator`.
+// direction rS, weighted by `estimator`: the specular lobe (eq 11) about r = reflect(v) (eq 12)
+// zero below the horizon of n, the transmission lobe (eq 13) about t not cut.
 MCV_FN vec3 mcvPaperLobeSample(McvLobe lobe, vec3 rS, int estimator, MCV_OUT(vec3) dir)
 {
   if (lobe.kind == MCV_LOBE_DIFFUSE)

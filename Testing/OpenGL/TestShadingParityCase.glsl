@@ -14,7 +14,7 @@ MCV_FN void mcvParityCase(uint pixel, float s, MCV_OUT(vec4) o0, MCV_OUT(vec4) o
   vec3 dd;
   vec3 wd = mcvSampleDiffuse(n, vec3(0.7f), mcvSampleUniformSphere(u1, u2), MCV_ESTIMATOR_UNBIASED, dd);
   vec3 ds;
-  vec3 ws = mcvSampleSpecular(n, v, vec3(1.0f), s, 0.1f, mcvSampleUniformSphere(u1, u2), MCV_ESTIMATOR_UNBIASED, ds);
+  vec3 ws = mcvPaperLobeSample(mcvSpecularLobe(n, v, vec3(1.0f), s, 0.1f), mcvSampleUniformSphere(u1, u2), MCV_ESTIMATOR_UNBIASED, ds);
   float oneMinusCos = mcvLobeOneMinusCos(s, 0.1f);
   float alpha = mcvLobeFocusAlpha(s, 0.1f);
   vec3 t;

@@ -3,6 +3,7 @@
 // horizon (also when the light is sampled from a white map's distribution, alone or by MIS); the
 // paper's returns kd / 2. The Fresnel layer
 // is Schlick's formula of n . v.
+#include "mcvTestMaps.h"
 #include "mcvTestScene.h"
 
 #include "mcvShading.h"
@@ -33,17 +34,6 @@ struct Sampling
                        // MIS into the bsdf strategy)
 };
 
-// White 8 x 4 equirectangular image: L = 1 everywhere, sampled through the distribution.
-vtkSmartPointer<vtkImageData> WhiteMap()
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(8, 4, 1);
-  image->AllocateScalars(VTK_FLOAT, 3);
-  auto* texels = static_cast<float*>(image->GetScalarPointer());
-  std::fill(texels, texels + 8 * 4 * 3, 1.0f);
-  return image;
-}
-
 } // namespace
 
 class ReferenceBeautyFurnace : public ::testing::TestWithParam<Sampling>
@@ -64,7 +54,7 @@ TEST_P(ReferenceBeautyFurnace, ReturnsKdAndKs)
     r->GetScene()->AddIsosurface(iso);
     if (sampling.MapEnvironment)
     {
-      ASSERT_TRUE(r->GetScene()->GetEnvironment()->SetEquirectangularMap(WhiteMap()));
+      ASSERT_TRUE(r->GetScene()->GetEnvironment()->SetEquirectangularMap(UniformMap(8, 4, 1.0f)));
     }
     else
     {

@@ -2,6 +2,7 @@
 // close to the accurate one), attenuating inside the outer shell only: the two agree near the
 // centre of the view, where the diffuse way out mirrors the way in; the difference in the band
 // where the transmitted rays meet the inner shell obliquely is measured and reported.
+#include "mcvTestMaps.h"
 #include "mcvTestScene.h"
 
 #include "mcvLayerTable.h"
@@ -95,14 +96,13 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
 // lobe's own samplers find it often enough for their variance to be an honest one.
 TEST(ReferenceSubsurface, StrategiesAgree)
 {
-  vtkNew<vtkImageData> map;
-  map->SetDimensions(32, 16, 1);
-  map->AllocateScalars(VTK_FLOAT, 3);
-  auto* texels = static_cast<float*>(map->GetScalarPointer());
-  for (int i = 0; i < 32 * 16; ++i)
+  auto map = UniformMap(32, 16, 0.3f);
+  for (int y = 5; y < 11; ++y)
   {
-    const bool window = i % 32 >= 10 && i % 32 < 18 && i / 32 >= 5 && i / 32 < 11;
-    std::fill(texels + 3 * i, texels + 3 * i + 3, window ? 20.0f : 0.3f);
+    for (int x = 10; x < 18; ++x)
+    {
+      SetTexel(map, x, y, 20.0f);
+    }
   }
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 48);
   auto camera = Camera({ 0.0, -120.0, 10.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 22.0);

@@ -4,6 +4,7 @@
 // strategy's estimate of a lobe's light is unbiased against quadrature (and MIS beats the lobe's
 // own sampler under a probe with bright windows), and hostile maps give no NaN. Exits 125
 // (ctest's skip) when the data folder is missing.
+#include "mcvTestMaps.h"
 #include "mcvEnvironmentDistribution.h"
 #include "mcvShading.h"
 #include "mcvStatistics.h"
@@ -217,16 +218,6 @@ INSTANTIATE_TEST_SUITE_P(Probes, EnvironmentSampling,
 
 namespace
 {
-vtkSmartPointer<vtkImageData> Map(int w, int h, float value)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(w, h, 1);
-  image->AllocateScalars(VTK_FLOAT, 3);
-  auto* texels = static_cast<float*>(image->GetScalarPointer());
-  std::fill(texels, texels + static_cast<size_t>(w) * h * 3, value);
-  return image;
-}
-
 // Samples a distribution and checks every direction and pdf is finite; returns the fraction of
 // samples within `radius` radians of `towards`.
 double SampleFinite(const mcv::EnvironmentDistribution& dist, mcv::vec3 towards, double radius)
@@ -255,7 +246,7 @@ TEST(EnvironmentSamplingHostile, BlackOneTexelAndOneBrightTexel)
   {
     for (float value : { 0.0f, 3.0f })
     {
-      ASSERT_TRUE(env->SetEquirectangularMap(Map(w, h, value)));
+      ASSERT_TRUE(env->SetEquirectangularMap(mcvtest::UniformMap(w, h, value)));
       for (bool compensate : { false, true })
       {
         ASSERT_TRUE(dist.Build(env, compensate, why));
@@ -268,7 +259,7 @@ TEST(EnvironmentSamplingHostile, BlackOneTexelAndOneBrightTexel)
   }
   // One texel of 1e6 in a black 64 x 32 map: nearly every sample goes to it (the density floor
   // and the bilinear footprint keep a little elsewhere).
-  auto image = Map(64, 32, 0.0f);
+  auto image = mcvtest::UniformMap(64, 32, 0.0f);
   static_cast<float*>(image->GetScalarPointer(20, 10, 0))[0] = 1e6f;
   ASSERT_TRUE(env->SetEquirectangularMap(image));
   ASSERT_TRUE(dist.Build(env, false, why));
@@ -284,7 +275,7 @@ TEST(EnvironmentSamplingHostile, NonFiniteTexelsAreRefusedByName)
   env->GlobalWarningDisplayOff();
   for (float bad : { NAN, INFINITY })
   {
-    auto image = Map(8, 4, 1.0f);
+    auto image = mcvtest::UniformMap(8, 4, 1.0f);
     static_cast<float*>(image->GetScalarPointer(3, 2, 0))[1] = bad;
     EXPECT_FALSE(env->SetEquirectangularMap(image));
     EXPECT_EQ(env->GetMode(), vtkMCVolumeEnvironment::SKY) << "the previous environment stays";

@@ -15,10 +15,10 @@ void main()
   vec3 d2;
   vec3 d3;
   vec3 wd = mcvSampleDiffuse(sn, vec3(0.8f), mcvSampleUniformSphere(u1, u2), uEstimator, d1);
-  vec3 ws = mcvSampleSpecular(sn, n, vec3(0.2f), uS, 0.1f, mcvSampleUniformSphere(u1, u2), uEstimator, d2);
+  vec3 ws = mcvPaperLobeSample(mcvSpecularLobe(sn, n, vec3(0.2f), uS, 0.1f), mcvSampleUniformSphere(u1, u2), uEstimator, d2);
   vec3 t;
   bool refracted = mcvRefract(n, sn, 1.0f / 1.5f, t);
-  vec3 wt = mcvSampleTransmission(t, vec3(0.5f), uS, 0.1f, mcvSampleUniformSphere(u1, u2), uEstimator, d3);
+  vec3 wt = mcvPaperLobeSample(mcvTransmissionLobe(t, vec3(0.5f), uS, 0.1f), mcvSampleUniformSphere(u1, u2), uEstimator, d3);
   float pdf = mcvFocusPdf(d2, n, 0.3f) + mcvHemispherePdf(d1, sn) + mcvUniformSpherePdf();
   vec2 uv = mcvDirectionToEquirect(d1, 0.5f);
   vec3 back = mcvEquirectToDirection(uv, 0.5f);

@@ -98,7 +98,7 @@ TEST_P(SpecularFurnace, UnbiasedReturnsKs)
   auto m = Furnace(
     [&](mcv::uint i, mcv::vec3& d)
     {
-      return mcv::mcvSampleSpecular(n, n, mcv::vec3(0.5f), s, T,
+      return mcv::mcvPaperLobeSample(mcv::mcvSpecularLobe(n, n, mcv::vec3(0.5f), s, T),
         mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
     });
   ExpectWithinNoise(m, 0.5, "s=" + std::to_string(s) + " T=" + std::to_string(T));
@@ -116,7 +116,7 @@ TEST(ShadingFurnace, TransmissionReturnsKtForAnyDirection)
     auto m = Furnace(
       [&](mcv::uint i, mcv::vec3& d)
       {
-        return mcv::mcvSampleTransmission(t, mcv::vec3(0.25f), q, 0.1f,
+        return mcv::mcvPaperLobeSample(mcv::mcvTransmissionLobe(t, mcv::vec3(0.25f), q, 0.1f),
           mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
       });
     ExpectWithinNoise(m, 0.25, "q=" + std::to_string(q));
@@ -146,7 +146,7 @@ TEST(ShadingFurnace, PaperSpecularIsTheLobeMeanUnderTheFocusPdf)
     auto m = Furnace(
       [&](mcv::uint i, mcv::vec3& d)
       {
-        return mcv::mcvSampleSpecular(n, n, mcv::vec3(1.0f), s, T,
+        return mcv::mcvPaperLobeSample(mcv::mcvSpecularLobe(n, n, mcv::vec3(1.0f), s, T),
           mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_PAPER, d);
       });
     EXPECT_NEAR(m.Mean, expected, 4.5 * m.StandardError() + 1e-3) << "s=" << s;
@@ -194,8 +194,9 @@ TEST(ShadingCorners, DeltaLobeTakesTheMirrorDirection)
     for (int est : { MCV_ESTIMATOR_PAPER, MCV_ESTIMATOR_UNBIASED })
     {
       mcv::vec3 d;
-      const mcv::vec3 w = mcv::mcvSampleSpecular(
-        n, v, mcv::vec3(0.6f), s, 0.1f, mcv::mcvSampleUniformSphere(0.3f, 0.8f), est, d);
+      const mcv::vec3 w =
+        mcv::mcvPaperLobeSample(mcv::mcvSpecularLobe(n, v, mcv::vec3(0.6f), s, 0.1f),
+          mcv::mcvSampleUniformSphere(0.3f, 0.8f), est, d);
       EXPECT_FLOAT_EQ(w.x, 0.6f);
       EXPECT_NEAR(mcv::dot(d, r), 1.0f, 1e-6f);
     }
@@ -213,8 +214,9 @@ TEST(ShadingCorners, GrazingViewsStayFinite)
       for (mcv::uint i = 0; i < 2000u; ++i)
       {
         mcv::vec3 d;
-        const mcv::vec3 w = mcv::mcvSampleSpecular(n, v, mcv::vec3(1.0f), s, 0.1f,
-          mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
+        const mcv::vec3 w =
+          mcv::mcvPaperLobeSample(mcv::mcvSpecularLobe(n, v, mcv::vec3(1.0f), s, 0.1f),
+            mcv::mcvSampleUniformSphere(U(i, 0), U(i, 1)), MCV_ESTIMATOR_UNBIASED, d);
         ASSERT_TRUE(std::isfinite(w.x) && w.x >= 0.0f) << "s=" << s << " cos=" << cosView;
         if (mcv::dot(d, n) <= 0.0f)
         {

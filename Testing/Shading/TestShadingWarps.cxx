@@ -114,8 +114,8 @@ TEST(ShadingWarps, UnbiasedWeightIsEvalOverPdf)
     for (mcv::uint i = 0; i < 5000u; ++i)
     {
       mcv::vec3 dir;
-      const mcv::vec3 w =
-        mcv::mcvSampleSpecular(n, v, k, s, T, UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
+      const mcv::vec3 w = mcv::mcvPaperLobeSample(
+        mcv::mcvSpecularLobe(n, v, k, s, T), UniformDirection(i), MCV_ESTIMATOR_UNBIASED, dir);
       const float lobe = mcv::mcvPowCos(r, dir, s);
       if (lobe < 1.01f * T || mcv::dot(n, dir) <= 0.0f)
       {

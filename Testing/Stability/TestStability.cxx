@@ -4,6 +4,7 @@
 // the march's resolution for hits), or the documented behaviour where the two must differ.
 // Every case prints "FIGURE <case>: ..." lines; Documentation/Stability.md tabulates them.
 // Needs an OpenGL 3.2 context (xvfb-run); exits 125 without a display.
+#include "mcvTestMaps.h"
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
@@ -616,19 +617,12 @@ TEST(Stability, Cameras)
 // the variance says how noisy the layers are, and the GPU agrees with the reference within it.
 TEST(Stability, BrightSun)
 {
-  vtkNew<vtkImageData> map;
-  map->SetDimensions(64, 32, 1);
-  map->AllocateScalars(VTK_FLOAT, 3);
-  auto* texels = static_cast<float*>(map->GetScalarPointer());
-  for (int y = 0; y < 32; ++y)
+  auto map = UniformMap(64, 32, 0.5f);
+  for (int y : { 24, 25 })
   {
-    for (int x = 0; x < 64; ++x)
+    for (int x : { 20, 21 })
     {
-      const bool sun = (x == 20 || x == 21) && (y == 24 || y == 25);
-      for (int c = 0; c < 3; ++c)
-      {
-        texels[3 * (y * 64 + x) + c] = sun ? 1e5f : 0.5f;
-      }
+      SetTexel(map, x, y, 1e5f);
     }
   }
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
@@ -674,13 +668,9 @@ TEST(Stability, HostileEnvironments)
   for (const Map& m : { Map{ "black", 64, 32, 0.0f, 0.0f }, Map{ "1x1", 1, 1, 2.0f, 2.0f },
          Map{ "one bright texel", 64, 32, 0.0f, 1e6f } })
   {
-    vtkNew<vtkImageData> map;
-    map->SetDimensions(m.Width, m.Height, 1);
-    map->AllocateScalars(VTK_FLOAT, 3);
-    auto* texels = static_cast<float*>(map->GetScalarPointer());
-    std::fill(texels, texels + 3 * m.Width * m.Height, m.Background);
-    std::fill(
-      texels + 3 * (m.Width * m.Height / 3), texels + 3 * (m.Width * m.Height / 3) + 3, m.Peak);
+    auto map = UniformMap(m.Width, m.Height, m.Background);
+    const int peak = m.Width * m.Height / 3;
+    SetTexel(map, peak % m.Width, peak / m.Width, m.Peak);
     auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
     auto ref = Renderer(sphere, SideCamera(), 24);
     ref->GetScene()->AddIsosurface(Surface(500.0, 0.7, 0.2, 0.0, 8.0));
