@@ -226,6 +226,18 @@ void SetSampling(vtkMCVolumeScene* scene, SceneSnapshot& out)
   out.SamplesEnvironment =
     (out.Strategy == MCV_STRATEGY_ENVIRONMENT || out.Strategy == MCV_STRATEGY_MIS) &&
     (runs[Step::BeautyDiffuse] || runs[Step::BeautySpecular] || runs[Step::Subsurface]);
+  // The plan says how the passes that gather light sample it, and why MIS was dropped.
+  const std::string light = std::string("; light by ") +
+    vtkMCVolumeRenderSettings::StrategyName(out.Strategy) +
+    (out.Strategy != s->GetSamplingStrategy()
+        ? ": a constant environment has nothing to importance-sample"
+        : "");
+  for (PassPlan::Decision& d : out.Plan.Decisions)
+  {
+    const bool gathers = d.Which == Step::BeautyDiffuse || d.Which == Step::BeautySpecular ||
+      d.Which == Step::Subsurface;
+    d.Reason += d.Runs && gathers ? light : "";
+  }
 }
 } // namespace
 

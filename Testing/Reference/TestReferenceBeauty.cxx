@@ -128,3 +128,22 @@ INSTANTIATE_TEST_SUITE_P(Strategies, ReferenceBeautyFurnace,
     Sampling{ "misPhongMap", S::UNBIASED, S::STRATEGY_MIS, S::LOBE_SAMPLER_PHONG, true },
     Sampling{ "misFocusMap", S::UNBIASED, S::STRATEGY_MIS, S::LOBE_SAMPLER_FOCUS, true }),
   [](const ::testing::TestParamInfo<Sampling>& info) { return std::string(info.param.Name); });
+
+// The plan says how the passes gather light, and why MIS is dropped under a constant environment
+// (nothing to importance-sample: no distribution is built).
+TEST(ReferenceBeauty, PlanSaysHowLightIsSampled)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 16);
+  auto r = Renderer(sphere, Camera({ 0.0, -60.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 20.0), 8);
+  r->GetScene()->AddIsosurface(Surface(500.0));
+  r->GetScene()->GetSettings()->SetDiffuseSamples(1);
+  r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+  EXPECT_NE(std::string(r->ExplainPlan())
+              .find("beauty.diffuse: runs (1 samples per iteration; light by bsdf: a constant "
+                    "environment has nothing to importance-sample)"),
+    std::string::npos)
+    << r->ExplainPlan();
+  ASSERT_TRUE(r->GetScene()->GetEnvironment()->SetEquirectangularMap(UniformMap(8, 4, 1.0f)));
+  EXPECT_NE(std::string(r->ExplainPlan()).find("light by mis)"), std::string::npos)
+    << r->ExplainPlan();
+}
