@@ -61,6 +61,17 @@ bool CheckScene(vtkMCVolumeScene* scene, const double* range, std::string& why)
     why = "Environment: none (SetEnvironment(nullptr)); keep the default sky or give one.";
     return false;
   }
+  const double peak = environment->GetMaximumRadiance() * environment->GetIntensity();
+  if (!(peak <= kMaxRadiance))
+  {
+    std::ostringstream text;
+    text << "Environment: its brightest radiance is " << peak << " (the map's peak "
+         << environment->GetMaximumRadiance() << " times intensity " << environment->GetIntensity()
+         << "), above " << kMaxRadiance
+         << ", where a sample's square overflows the float variance; scale the map down.";
+    why = text.str();
+    return false;
+  }
   return true;
 }
 bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why)

@@ -28,6 +28,9 @@ constexpr double kRayOffsetVoxels = 1e-3;
 // A gradient below this fraction of the data range per voxel (of a millionth of the data's
 // magnitude where the range is smaller) is numerically flat: eq 8 flags it.
 constexpr double kMinGradientRelative = 1e-9;
+// The brightest environment radiance (map peak times intensity) a render accepts: samples and
+// their squares (the running variances, float on the GPU and in the layers) stay finite below it.
+constexpr double kMaxRadiance = 1e15;
 
 // False with the reason in `why`, naming the surface, setting or missing environment. `range` may
 // be null to skip the isovalue check (before the volume is known).

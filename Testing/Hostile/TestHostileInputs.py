@@ -212,6 +212,9 @@ case("nrrd-nan-voxel", "NaN or infinite voxel", NRRD_ARGS,
 ENV_ARGS = ["--input", "phantom:sphere", "--iso", "500", "--env"]
 HDR = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n"
 case("hdr-zero-size", "not a 2D image", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 0 +X 0\n"})
+# A finite texel whose square overflows float (RGBE exponent 200: about 1.8e19).
+case("hdr-too-bright", "brightest radiance is", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 2 +X 4\n" + bytes([128, 128, 128, 128]) * 7 + bytes([255, 255, 255, 200])})
 case("hdr-negative-size", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y -5 +X 8\n"})
 case("hdr-huge", "memory limit", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 100000 +X 100000\n" + bytes(4000)})
 case("hdr-no-size-line", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR})
@@ -251,6 +254,7 @@ for doc, expect in [
         ({"isosurfaces": [{"value": 500, "kd": -1}]}, "kd"),
         ({"isosurfaces": [{"value": 500, "ior": 0}]}, "ior"),
         ({"environment": {"intensity": -1}}, "intensity"),
+        ({"environment": {"intensity": 1e20}}, "brightest radiance is"),
         ({"environment": {"color": [1, 1]}}, "color"),
         ({"camera": {"view_angle": 0}}, "view_angle"),
         ({"camera": {"view_angle": 180}}, "view_angle"),
