@@ -237,7 +237,7 @@ bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, st
 struct Options
 {
   std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator, MemoryLimitText;
-  std::string Strategy, Sequence, Adaptive, LobeSampler, Compensation;
+  std::string Strategy, Sequence, Adaptive, LobeSampler, Compensation, March = "filtered";
   double FireflyClamp = -1.0;
   std::int64_t MemoryLimit = 0;
   std::string Output = "mcvolume.exr", Png = "mcvolume.png", ReportPath;
@@ -287,6 +287,10 @@ int ParseArguments(int argc, char** argv, Options& o)
     "--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
   app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
     ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
+  app
+    .add_option("--march", o.March,
+      "GPU march: filtered (default; the texture unit's filter, exact crossings) or exact")
+    ->check(CLI::IsMember({ "filtered", "exact" }));
   app.add_option("--preset", o.Preset, "preview or final (the paper's Table 1)")
     ->check(CLI::IsMember({ "preview", "final" }));
   app.add_option("--spp", o.Spp, "Progressive iterations, each adding the preset's samples")
@@ -729,7 +733,7 @@ struct Rendered
 };
 
 bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* scene,
-  bool explain, Rendered& out, std::string& why)
+  const Options& o, Rendered& out, std::string& why)
 {
   vtkNew<vtkRenderer> viewport;
   window->AddRenderer(viewport);
@@ -740,7 +744,8 @@ bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene
   errors.Watch(mapper);
   mapper->SetInputData(volume);
   mapper->SetScene(scene);
-  if (explain)
+  mapper->SetFilteredMarching(o.March == "filtered");
+  if (o.Explain)
   {
     why = mapper->ExplainPlan();
     return !why.empty() || (why = errors.Message, false);
@@ -952,7 +957,7 @@ int Run(int argc, char** argv)
     return Fail(2, why);
   }
   Rendered rendered;
-  const bool ok = window ? RenderOnGPU(window, volume, built, o.Explain, rendered, why)
+  const bool ok = window ? RenderOnGPU(window, volume, built, o, rendered, why)
                          : RenderOnReference(volume, built, o.Explain, o.Quiet, rendered, why);
   if (o.Explain && ok)
   {

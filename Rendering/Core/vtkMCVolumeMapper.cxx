@@ -97,6 +97,8 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Scene: " << this->Scene.GetPointer() << "\n";
   os << indent << "DisplayLayer: " << this->DisplayLayer << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
+  os << indent << "FilteredMarching: " << this->FilteredMarching << "\n";
+  os << indent << "FetchCounting: " << this->FetchCounting << "\n";
   os << indent << "Statistics:\n";
   this->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

@@ -44,11 +44,30 @@ public:
   ///@}
 
   ///@{
-  /// Jump over bricks of 8^3 cells whose value range holds no change of inside-ness (default on).
-  /// The hits are those of the plain march; off only to measure what skipping saves.
+  /// Jump over bricks of 32^3, then 8^3 cells whose value range holds no change of inside-ness
+  /// (default on). The hits are those of the plain march; off only to measure what skipping saves.
   vtkSetMacro(EmptySpaceSkipping, bool);
   vtkGetMacro(EmptySpaceSkipping, bool);
   vtkBooleanMacro(EmptySpaceSkipping, bool);
+  ///@}
+
+  ///@{
+  /// March on the texture unit's trilinear filter (one fetch per step) and locate crossings and
+  /// gradients with exact weights (eight fetches each), default on. Off: every step reads the
+  /// exact field, as the reference does (slower; the crossings differ only where the field grazes
+  /// an isovalue within the filter's rounding, see Documentation/Performance.md).
+  vtkSetMacro(FilteredMarching, bool);
+  vtkGetMacro(FilteredMarching, bool);
+  vtkBooleanMacro(FilteredMarching, bool);
+  ///@}
+
+  ///@{
+  /// Count each marching pass's texture fetches into the statistics (GetPassFetches), default
+  /// off: a debug variant of the shaders that stores per-pixel counts in a shader storage buffer
+  /// (needs OpenGL 4.3 or ARB_shader_storage_buffer_object) and is slower; for benchmarks.
+  vtkSetMacro(FetchCounting, bool);
+  vtkGetMacro(FetchCounting, bool);
+  vtkBooleanMacro(FetchCounting, bool);
   ///@}
 
   /// What Render() shows in the viewport.
@@ -102,6 +121,8 @@ protected:
   vtkSmartPointer<vtkImageData> Layers;
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   bool EmptySpaceSkipping = true;
+  bool FilteredMarching = true;
+  bool FetchCounting = false;
   int DisplayLayer = DISPLAY_COMPOSITE;
 
 private:

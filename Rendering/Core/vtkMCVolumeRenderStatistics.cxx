@@ -21,6 +21,19 @@ void vtkMCVolumeRenderStatistics::AddPassTime(const std::string& pass, double se
   this->PassTimes[pass] += seconds;
 }
 
+double vtkMCVolumeRenderStatistics::GetPassFetches(
+  const std::string& pass, const std::string& kind) const
+{
+  auto it = this->PassFetches.find(pass + "|" + kind);
+  return it == this->PassFetches.end() ? 0.0 : it->second;
+}
+
+void vtkMCVolumeRenderStatistics::AddPassFetches(
+  const std::string& pass, const std::string& kind, double fetches)
+{
+  this->PassFetches[pass + "|" + kind] += fetches;
+}
+
 double vtkMCVolumeRenderStatistics::GetEstimatedRMSError(const std::string& layer) const
 {
   auto it = this->Errors.find(layer);
@@ -33,6 +46,7 @@ void vtkMCVolumeRenderStatistics::Reset()
   this->StopReason.clear();
   this->RenderTime = 0.0;
   this->PassTimes.clear();
+  this->PassFetches.clear();
   this->Errors.clear();
   this->HitPixelCount = 0;
   this->FlaggedPixelCount = 0;
@@ -75,6 +89,10 @@ void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   for (const auto& kv : this->PassTimes)
   {
     os << indent << "PassTime(" << kv.first << "): " << kv.second << "\n";
+  }
+  for (const auto& kv : this->PassFetches)
+  {
+    os << indent << "PassFetches(" << kv.first << "): " << kv.second << "\n";
   }
   for (const auto& kv : this->Errors)
   {

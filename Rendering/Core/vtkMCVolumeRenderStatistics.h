@@ -54,6 +54,13 @@ public:
   double GetPassTime(const std::string& pass) const;
   void AddPassTime(const std::string& pass, double seconds);
 
+  /// Texture fetches a marching pass made, summed over its iterations and pixels, by kind:
+  /// "texel" (one voxel read exactly; a trilinear sample is eight), "filtered" (one trilinear
+  /// fetch by the texture unit) and "map" (one lookup of the empty-space map). Counted only by
+  /// the GPU mapper with FetchCounting on (a slower debug variant of its shaders); 0 otherwise.
+  double GetPassFetches(const std::string& pass, const std::string& kind) const;
+  void AddPassFetches(const std::string& pass, const std::string& kind, double fetches);
+
   /// Pixels that hit a surface, and those among them whose gradient was flagged as zero.
   vtkGetMacro(HitPixelCount, vtkIdType);
   vtkGetMacro(FlaggedPixelCount, vtkIdType);
@@ -82,6 +89,7 @@ protected:
   std::string PlanDescription;
   std::string PlanJSON;
   std::map<std::string, double> PassTimes;
+  std::map<std::string, double> PassFetches; // "<pass>|<kind>"
   std::map<std::string, double> Errors;
   vtkIdType HitPixelCount = 0;
   vtkIdType FlaggedPixelCount = 0;

@@ -1,6 +1,7 @@
 #include "mcvGPUResources.h"
 
 #include "mcvDirectionTable.h"
+#include "mcvEmptySpace.h"
 #include "mcvEnvironmentDistribution.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 namespace mcv
 {
@@ -155,58 +157,65 @@ bool VolumeResource::Update(
   return true;
 }
 
+// 8/16-bit scalars are stored as unsigned normalised codes c = v - offset (signed types shifted
+// by their minimum, so -32768 keeps its own code: SNORM would merge it with -32767), which serve
+// both reads: texelFetch returns c / (2^b - 1) and round() gives c back exactly, and the texture
+// unit's trilinear filter interpolates the codes (the filtered march). Float data is R32F.
 bool VolumeResource::Upload(vtkOpenGLRenderWindow* window, std::string& why)
 {
   this->Volume = NewTexture(window);
   const int* dims = this->GridData.Dims;
   const std::vector<float>& values = this->GridData.Values;
   bool ok = false;
-  auto integers = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType)
+  auto codes = [&](auto typed, int vtkType, GLenum internalFormat, GLenum glType, float offset)
   {
-    std::vector<decltype(typed)> texels(values.size());
+    using Code = decltype(typed);
+    std::vector<Code> texels(values.size());
     std::transform(values.begin(), values.end(), texels.begin(),
-      [](float v) { return static_cast<decltype(typed)>(v); });
+      [offset](float v) { return static_cast<Code>(v - offset); });
     this->Volume->SetInternalFormat(internalFormat);
-    this->Volume->SetFormat(GL_RED_INTEGER);
+    this->Volume->SetFormat(GL_RED);
     this->Volume->SetDataType(glType);
     ok = this->Volume->Create3DFromRaw(dims[0], dims[1], dims[2], 1, vtkType, texels.data());
+    this->TexelScale = static_cast<float>(std::numeric_limits<Code>::max());
+    this->TexelOffset = offset;
   };
   const int type = this->GridData.ScalarType;
-  const bool byte = type == VTK_UNSIGNED_CHAR || type == VTK_SIGNED_CHAR || type == VTK_CHAR;
-  const bool isSigned = type == VTK_SIGNED_CHAR || type == VTK_CHAR || type == VTK_SHORT;
-  this->Texel_ = (byte || type == VTK_UNSIGNED_SHORT || type == VTK_SHORT)
-    ? (isSigned ? ShaderKey::TEXEL_SIGNED : ShaderKey::TEXEL_UNSIGNED)
-    : ShaderKey::TEXEL_FLOAT;
+  this->Texel_ = ShaderKey::TEXEL_INTEGER;
   switch (type)
   {
     case VTK_UNSIGNED_CHAR:
-      integers(std::uint8_t(), VTK_UNSIGNED_CHAR, GL_R8UI, GL_UNSIGNED_BYTE);
+      codes(std::uint8_t(), VTK_UNSIGNED_CHAR, GL_R8, GL_UNSIGNED_BYTE, 0.0f);
       break;
     case VTK_SIGNED_CHAR:
     case VTK_CHAR:
-      integers(std::int8_t(), VTK_SIGNED_CHAR, GL_R8I, GL_BYTE);
+      codes(std::uint8_t(), VTK_UNSIGNED_CHAR, GL_R8, GL_UNSIGNED_BYTE, -128.0f);
       break;
     case VTK_UNSIGNED_SHORT:
-      integers(std::uint16_t(), VTK_UNSIGNED_SHORT, GL_R16UI, GL_UNSIGNED_SHORT);
+      codes(std::uint16_t(), VTK_UNSIGNED_SHORT, GL_R16, GL_UNSIGNED_SHORT, 0.0f);
       break;
     case VTK_SHORT:
-      integers(std::int16_t(), VTK_SHORT, GL_R16I, GL_SHORT);
+      codes(std::uint16_t(), VTK_UNSIGNED_SHORT, GL_R16, GL_UNSIGNED_SHORT, -32768.0f);
       break;
     default:
+      this->Texel_ = ShaderKey::TEXEL_FLOAT;
+      this->TexelScale = 1.0f;
+      this->TexelOffset = 0.0f;
       ok = this->Volume->Create3DFromRaw(
         dims[0], dims[1], dims[2], 1, VTK_FLOAT, const_cast<float*>(values.data()));
   }
-  int bricks[3];
-  std::vector<float> ranges;
-  this->GridData.BrickRanges(kBrickCells, bricks, ranges);
-  this->Bricks = NewTexture(window);
-  ok = ok &&
-    this->Bricks->Create3DFromRaw(bricks[0], bricks[1], bricks[2], 2, VTK_FLOAT, ranges.data());
+  if (ok)
+  {
+    this->Volume->SetWrapS(vtkTextureObject::ClampToEdge);
+    this->Volume->SetWrapT(vtkTextureObject::ClampToEdge);
+    this->Volume->SetWrapR(vtkTextureObject::ClampToEdge);
+    this->Volume->SetMinificationFilter(vtkTextureObject::Linear);
+    this->Volume->SetMagnificationFilter(vtkTextureObject::Linear);
+  }
   if (!ok)
   {
-    why = "the 3D textures could not be created (out of GPU memory?)";
+    why = "the 3D texture could not be created (out of GPU memory?)";
     this->Volume = nullptr;
-    this->Bricks = nullptr;
   }
   return ok;
 }
@@ -214,14 +223,58 @@ bool VolumeResource::Upload(vtkOpenGLRenderWindow* window, std::string& why)
 void VolumeResource::Release(vtkWindow* window)
 {
   ReleaseTexture(this->Volume, window);
-  ReleaseTexture(this->Bricks, window);
   this->Input = nullptr;
 }
 
 void VolumeResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
 {
   bindings.Add(program, "uVolume", this->Volume);
-  bindings.Add(program, "uBrickRange", this->Bricks);
+  program->SetUniformf("uTexelScale", this->TexelScale);
+  program->SetUniformf("uTexelOffset", this->TexelOffset);
+}
+
+bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& volume,
+  const std::vector<float>& isovalues, const ExtinctionResource& extinction, std::string& why)
+{
+  const ExtinctionTable* sigma = extinction.Tabulated() ? &extinction.Table() : nullptr;
+  const vtkMTimeType sigmaTime = sigma ? extinction.Time() : 0;
+  if (this->Map && volume.Time() == this->VolumeTime && isovalues == this->Isovalues &&
+    sigmaTime == this->SigmaTime)
+  {
+    return true;
+  }
+  const SkipDistanceMap map =
+    BuildSkipDistanceMap(volume.Grid(), kSkipBrickCells, isovalues, sigma);
+  this->Map = NewTexture(window);
+  this->Map->SetInternalFormat(GL_R8UI);
+  this->Map->SetFormat(GL_RED_INTEGER);
+  this->Map->SetDataType(GL_UNSIGNED_BYTE);
+  if (!this->Map->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2] * map.Slabs, 1,
+        VTK_UNSIGNED_CHAR, const_cast<std::uint8_t*>(map.Distance.data())))
+  {
+    why = "the empty-space map could not be created (out of GPU memory?)";
+    this->Map = nullptr;
+    return false;
+  }
+  std::copy(map.Bricks, map.Bricks + 3, this->Bricks);
+  this->VolumeTime = volume.Time();
+  this->Isovalues = isovalues;
+  this->SigmaTime = sigmaTime;
+  return true;
+}
+
+void SkipResource::Release(vtkWindow* window)
+{
+  ReleaseTexture(this->Map, window);
+}
+
+void SkipResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
+{
+  bindings.Add(program, "uSkipDistance", this->Map);
+  program->SetUniformi("uSkipCells", kSkipBrickCells);
+  const float bricks[3] = { static_cast<float>(this->Bricks[0]),
+    static_cast<float>(this->Bricks[1]), static_cast<float>(this->Bricks[2]) };
+  program->SetUniform3f("uSkipBricks", bricks);
 }
 
 bool EnvironmentResource::Update(
@@ -321,28 +374,29 @@ bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRender
   this->Sigma = static_cast<float>(settings->Extinction(0.0));
   if (settings->GetAttenuationMode() != vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION)
   {
-    ReleaseTexture(this->Table, window);
+    ReleaseTexture(this->Table_, window);
     return true;
   }
-  if (this->Table && settings->GetMTime() == this->Time && range[0] == this->Range[0] &&
+  if (this->Table_ && settings->GetMTime() == this->Time_ && range[0] == this->Range[0] &&
     range[1] == this->Range[1])
   {
     return true;
   }
-  const mcv::ExtinctionTable sigma = mcv::TabulateExtinction(settings, range);
+  this->Sigma_ = mcv::TabulateExtinction(settings, range);
+  const mcv::ExtinctionTable& sigma = this->Sigma_;
   std::vector<float> table(sigma.Sigma.begin(), sigma.Sigma.end());
-  this->Table = NewTexture(window);
-  if (!this->Table->Create2DFromRaw(
+  this->Table_ = NewTexture(window);
+  if (!this->Table_->Create2DFromRaw(
         static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data()))
   {
     why = "the extinction table could not be created.";
-    this->Table = nullptr;
+    this->Table_ = nullptr;
     return false;
   }
   this->Size = static_cast<int>(table.size());
   this->Minimum = static_cast<float>(sigma.Minimum);
   this->Scale = static_cast<float>(sigma.Scale);
-  this->Time = settings->GetMTime();
+  this->Time_ = settings->GetMTime();
   this->Range[0] = range[0];
   this->Range[1] = range[1];
   return true;
@@ -350,12 +404,12 @@ bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRender
 
 void ExtinctionResource::Release(vtkWindow* window)
 {
-  ReleaseTexture(this->Table, window);
+  ReleaseTexture(this->Table_, window);
 }
 
 void ExtinctionResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
 {
-  bindings.Add(program, "uSigmaTable", this->Table);
+  bindings.Add(program, "uSigmaTable", this->Table_);
 }
 
 void ExtinctionResource::SetUniforms(vtkShaderProgram* program) const
@@ -364,6 +418,50 @@ void ExtinctionResource::SetUniforms(vtkShaderProgram* program) const
   program->SetUniformi("uSigmaSize", this->Size);
   program->SetUniformf("uSigmaMin", this->Minimum);
   program->SetUniformf("uSigmaScale", this->Scale);
+}
+
+bool FetchCounter::Begin(int width, int height)
+{
+  if (!GLEW_ARB_shader_storage_buffer_object && !GLEW_VERSION_4_3)
+  {
+    return false;
+  }
+  this->Count = 3 * static_cast<std::size_t>(width) * height;
+  if (!this->Buffer)
+  {
+    glGenBuffers(1, &this->Buffer);
+  }
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffer);
+  const std::vector<GLuint> zeros(this->Count, 0u);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(this->Count * sizeof(GLuint)),
+    zeros.data(), GL_DYNAMIC_READ);
+  // Binding point 0: a storage block without a binding qualifier reads that one.
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, this->Buffer);
+  return true;
+}
+
+void FetchCounter::End(double totals[3])
+{
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  std::vector<GLuint> counts(this->Count);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffer);
+  glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0,
+    static_cast<GLsizeiptr>(this->Count * sizeof(GLuint)), counts.data());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+  totals[0] = totals[1] = totals[2] = 0.0;
+  for (std::size_t i = 0; i < counts.size(); ++i)
+  {
+    totals[i % 3] += counts[i];
+  }
+}
+
+void FetchCounter::Release()
+{
+  if (this->Buffer)
+  {
+    glDeleteBuffers(1, &this->Buffer);
+    this->Buffer = 0;
+  }
 }
 
 bool DirectionResource::Update(vtkOpenGLRenderWindow* window, bool wanted, std::string& why)

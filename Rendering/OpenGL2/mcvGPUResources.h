@@ -5,12 +5,14 @@
 #ifndef mcvGPUResources_h
 #define mcvGPUResources_h
 
+#include "mcvSceneSnapshot.h"
 #include "mcvShaderKey.h"
 #include "mcvVolumeGrid.h"
 
 #include "vtkSmartPointer.h"
 #include "vtkType.h"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -59,9 +61,10 @@ private:
   std::vector<vtkTextureObject*> Bound;
 };
 
-// The volume as a 3D texture of its native precision (8/16-bit integers as exact integer texels,
-// float otherwise) and the bricks' value ranges for empty-space skipping. Uploaded again when the
-// input, its modification time or the volume's matrix changes.
+// The volume as a 3D texture of its native precision (8/16-bit integers as normalised codes that
+// give the integers back exactly, float otherwise), filtered by the texture unit for the march and
+// read texel by texel for exact values. Uploaded again when the input, its modification time or
+// the volume's matrix changes.
 class VolumeResource
 {
 public:
@@ -80,7 +83,8 @@ private:
   vtkImageData* Input = nullptr;
   vtkMTimeType InputTime = 0;
   int Texel_ = ShaderKey::TEXEL_FLOAT;
-  vtkSmartPointer<vtkTextureObject> Volume, Bricks;
+  float TexelScale = 1.0f, TexelOffset = 0.0f; // scalar = code * scale + offset
+  vtkSmartPointer<vtkTextureObject> Volume;
 };
 
 // The environment as the shaders read it: the sky, a constant, or an equirectangular float
@@ -131,14 +135,51 @@ public:
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   void SetUniforms(vtkShaderProgram* program) const;
-  bool Tabulated() const { return this->Table != nullptr; }
+  bool Tabulated() const { return this->Table_ != nullptr; }
+  const ExtinctionTable& Table() const { return this->Sigma_; }
+  vtkMTimeType Time() const { return this->Time_; }
 
 private:
-  vtkSmartPointer<vtkTextureObject> Table;
-  vtkMTimeType Time = 0;
+  vtkSmartPointer<vtkTextureObject> Table_;
+  ExtinctionTable Sigma_;
+  vtkMTimeType Time_ = 0;
   double Range[2] = { 0.0, 0.0 };
   float Sigma = 0.0f, Minimum = 0.0f, Scale = 0.0f;
   int Size = 2;
+};
+
+// The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
+// volume, the isovalues or the extinction table change.
+class SkipResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, const VolumeResource& volume,
+    const std::vector<float>& isovalues, const ExtinctionResource& extinction, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+
+private:
+  vtkSmartPointer<vtkTextureObject> Map;
+  vtkMTimeType VolumeTime = 0, SigmaTime = 0;
+  std::vector<float> Isovalues;
+  int Bricks[3] = { 1, 1, 1 };
+};
+
+// The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage
+// buffer of three counts per pixel, zeroed before a pass and summed after it.
+class FetchCounter
+{
+public:
+  // False where the context has no shader storage buffers.
+  bool Begin(int width, int height);
+  // The pass's totals: texel, filtered and map fetches.
+  void End(double totals[3]);
+  void Release();
+  ~FetchCounter() { this->Release(); }
+
+private:
+  unsigned int Buffer = 0;
+  std::size_t Count = 0;
 };
 
 // The paper's random-direction table as a 3D texture, uploaded once while it is chosen.

@@ -2,9 +2,14 @@
 // with the shader key's #defines and the shared model in front (//MCV::Shading::Dec) and one
 // include per concern substituted at its //MCV::<Concern>::Dec tag. The mapper and the variant
 // test assemble with it. Internal; not wrapped.
+//
+// The fetch-counting variant (ShaderKey::CountFetches) of a pass that marches enables shader
+// storage buffers and wraps the pass's main() so that every fragment stores its counts
+// (mcvStoreFetchCounts in mcvVolumeFS.glsl) however the pass returns.
 #ifndef mcvShaderAssembly_h
 #define mcvShaderAssembly_h
 
+#include "mcvShaderKey.h"
 #include "mcvShaderSources.h"
 #include "vtkShaderProgram.h"
 
@@ -30,10 +35,17 @@ inline const std::array<std::pair<const char*, const char*>, 8>& ShaderIncludes(
   return includes;
 }
 
-inline std::string AssembleShader(const char* passTemplate, const std::string& keyDefines)
+inline std::string AssembleShader(const char* passTemplate, const ShaderKey& key)
 {
   std::string fs = passTemplate;
-  vtkShaderProgram::Substitute(fs, "//MCV::Shading::Dec", keyDefines + mcvglsl::SharedModel);
+  if (key.CountFetches && fs.find("//MCV::Volume::Dec") != std::string::npos)
+  {
+    vtkShaderProgram::Substitute(fs, "//VTK::Output::Dec",
+      "#extension GL_ARB_shader_storage_buffer_object : require\n//VTK::Output::Dec");
+    vtkShaderProgram::Substitute(fs, "void main()", "void mcvCountedMain()");
+    fs += "\nvoid main()\n{\n  mcvCountedMain();\n  mcvStoreFetchCounts();\n}\n";
+  }
+  vtkShaderProgram::Substitute(fs, "//MCV::Shading::Dec", key.Defines() + mcvglsl::SharedModel);
   for (const auto& include : ShaderIncludes())
   {
     vtkShaderProgram::Substitute(fs, include.first, include.second);

@@ -11,12 +11,12 @@ namespace mcv
 {
 struct ShaderKey
 {
-  // How the volume texture is read: float, unsigned or signed integer texels (native precision).
+  // What the volume texture holds: float scalars, or normalised codes of 8/16-bit integers (exact
+  // reads round them back to integers).
   enum VolumeTexel
   {
     TEXEL_FLOAT = 0,
-    TEXEL_UNSIGNED = 1,
-    TEXEL_SIGNED = 2
+    TEXEL_INTEGER = 1
   };
 
   int Surfaces = 1;    // 1..4
@@ -26,26 +26,29 @@ struct ShaderKey
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
   int Texel = TEXEL_FLOAT;
   bool SkipEmpty = true;
+  bool FilteredMarch = true;     // march on the texture unit's filter, refine with exact weights
   bool DirectionTexture = false; // the paper's pre-computed random directions
   int Strategy = 3;              // MCV_STRATEGY_* (the light a lobe gathers)
   int LobeSampler = 1;           // MCV_LOBE_SAMPLER_*
   int Sequence = 1;              // MCV_SEQUENCE_*
   bool Adaptive = false;         // adaptive sampling reads a mask of the pixels to sample
+  bool CountFetches = false;     // debug variant: the marching passes count their fetches
 
   std::string Defines() const
   {
-    static const char* const samplers[] = { "sampler3D", "usampler3D", "isampler3D" };
     std::ostringstream key;
     key << "#define MCV_SURFACES " << this->Surfaces << "\n#define MCV_ENVIRONMENT "
         << this->Environment << "\n#define MCV_ATTENUATION_TF " << this->AttenuationTF
         << "\n#define MCV_SSS_FAST " << this->FastSSS << "\n#define MCV_RUN_DIFFUSE "
         << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
         << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
-        << "\n#define MCV_VOLUME_SAMPLER " << samplers[this->Texel] << "\n#define MCV_SKIP_EMPTY "
-        << this->SkipEmpty << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture
+        << "\n#define MCV_TEXEL_INTEGER " << (this->Texel == TEXEL_INTEGER)
+        << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty << "\n#define MCV_FILTERED_MARCH "
+        << this->FilteredMarch << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture
         << "\n#define MCV_STRATEGY " << this->Strategy << "\n#define MCV_LOBE_SAMPLER "
         << this->LobeSampler << "\n#define MCV_SEQUENCE " << this->Sequence
-        << "\n#define MCV_ADAPTIVE " << this->Adaptive << "\n";
+        << "\n#define MCV_ADAPTIVE " << this->Adaptive << "\n#define MCV_COUNT_FETCHES "
+        << this->CountFetches << "\n";
     return key.str();
   }
 };

@@ -134,6 +134,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::VolumeResource Volume;
   mcv::EnvironmentResource Environment;
   mcv::ExtinctionResource Extinction;
+  mcv::SkipResource Skip;
   mcv::DirectionResource Directions;
   mcv::EnvironmentSamplingResource EnvironmentSampling;
   // Adaptive sampling: the pixels an iteration samples (an R8 mask), and which are hits.
@@ -144,7 +145,9 @@ struct vtkOpenGLMCVolumeMapper::Internals
   int Current = 0; // which of each pass's moments holds the running estimate
   int Width = 0, Height = 0;
   std::string SceneKey;
-  std::string ShaderKey;
+  mcv::ShaderKey Key;
+  std::string ShaderKey; // Key.Defines()
+  mcv::FetchCounter Counter;
   std::map<std::string, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
   vtkMCVolumeRenderStatistics* PassTimes = nullptr; // set while RenderLayers times its passes
 
@@ -171,11 +174,22 @@ struct vtkOpenGLMCVolumeMapper::Internals
       pass();
       return;
     }
+    const bool counting = this->Key.CountFetches && this->Counter.Begin(this->Width, this->Height);
     glFinish();
     const auto start = Clock::now();
     pass();
     glFinish();
     this->PassTimes->AddPassTime(name, std::chrono::duration<double>(Clock::now() - start).count());
+    if (counting)
+    {
+      double totals[3];
+      this->Counter.End(totals);
+      const char* const kinds[3] = { "texel", "filtered", "map" };
+      for (int k = 0; k < 3; ++k)
+      {
+        this->PassTimes->AddPassFetches(name, kinds[k], totals[k]);
+      }
+    }
   }
 
   // The pass's program for the current shader key (mcv::AssembleShader).
@@ -185,7 +199,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     auto it = this->Quads.find(key);
     if (it == this->Quads.end())
     {
-      const std::string fs = mcv::AssembleShader(source, this->ShaderKey);
+      const std::string fs = mcv::AssembleShader(source, this->Key);
       it = this->Quads
              .emplace(
                key, std::make_unique<vtkOpenGLQuadHelper>(this->Window, nullptr, fs.c_str(), ""))
@@ -215,7 +229,6 @@ struct vtkOpenGLMCVolumeMapper::Internals
     const float dims[3] = { static_cast<float>(grid.Dims[0]), static_cast<float>(grid.Dims[1]),
       static_cast<float>(grid.Dims[2]) };
     p->SetUniform3f("uDimensions", dims);
-    p->SetUniformi("uBrickCells", mcv::kBrickCells);
     vtkNew<vtkMatrix3x3> worldToIndex, gradientToWorld;
     for (int r = 0; r < 3; ++r)
     {
@@ -236,9 +249,11 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
     p->SetUniformi("uMaxSteps", this->MaxSteps);
     p->SetUniformf("uRayOffset", this->RayOffset);
+    p->SetUniformi("uFetchCountWidth", this->Width);
     this->Extinction.SetUniforms(p);
     this->Volume.Bind(p, b);
     this->Extinction.Bind(p, b);
+    this->Skip.Bind(p, b);
   }
 
   // mcvCameraFS.glsl: the camera frame of mcv::MakeCameraFrame and the image size.
@@ -431,6 +446,8 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   I.Volume.Release(window);
   I.Environment.Release(window);
   I.Extinction.Release(window);
+  I.Skip.Release(window);
+  I.Counter.Release();
   I.Directions.Release(window);
   I.EnvironmentSampling.Release(window);
   if (I.ActivePixels)
@@ -498,6 +515,9 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
   I.EnvironmentSource = this->Scene->GetEnvironment();
   if (!I.Environment.Update(I.Window, I.EnvironmentSource, why) ||
     !I.Extinction.Update(I.Window, I.Settings, grid.Range, why) ||
+    !I.Skip.Update(I.Window, I.Volume,
+      std::vector<float>(I.Materials.Value, I.Materials.Value + I.Snap.SurfaceCount), I.Extinction,
+      why) ||
     !I.Directions.Update(I.Window, I.Snap.DirectionTable, why) ||
     !I.EnvironmentSampling.Update(
       I.Window, I.EnvironmentSource, I.Snap.SamplesEnvironment, I.Snap.CompensatedEnvironment, why))
@@ -543,11 +563,14 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.RunSSS = I.Runs(mcv::Step::Subsurface);
   key.Texel = I.Volume.Texel();
   key.SkipEmpty = this->EmptySpaceSkipping;
+  key.FilteredMarch = this->FilteredMarching;
   key.DirectionTexture = I.Snap.DirectionTable;
   key.Strategy = I.Snap.Strategy;
   key.LobeSampler = I.Snap.LobeSampler;
   key.Sequence = I.Snap.Sequence;
   key.Adaptive = I.Snap.Adaptive;
+  key.CountFetches = this->FetchCounting;
+  I.Key = key;
   I.ShaderKey = key.Defines();
   // Targets; those of passes the plan leaves out are not allocated (or released).
   bool ok =

@@ -289,6 +289,93 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   }
 }
 
+// The filtered march (the texture unit's trilinear filter for the steps, exact weights for the
+// bisection and the gradient) against the exact march, on the phantoms and CThead (skin 700, bone
+// 1700): the crossings may differ only where the field grazes an isovalue within the filter's
+// rounding at a lattice point, so the depth difference stays within the bisection's bound
+// (0.5 / 2^7 = 0.0039 voxel) at the 99th percentile; and the filtered march reads fewer texels
+// (the counting variant's totals: a filtered fetch is one fetch, an exact sample eight).
+TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
+{
+  const char* env = std::getenv("MCV_DATA_DIR");
+  const std::string data = env ? env : MCV_DATA_DIR;
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName((data + "/volumes/CThead.mhd").c_str());
+  const bool haveScan = reader->Read();
+  std::vector<vtkSmartPointer<vtkMCVolumeReferenceRenderer>> scenes;
+  for (int phantom : { vtkMCVolumePhantomSource::SPHERE, vtkMCVolumePhantomSource::SKIN_AND_BONE })
+  {
+    auto ref = Renderer(
+      Phantom(phantom, 41), Camera({ 25.0, -70.0, 20.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 35.0), 96);
+    ref->GetScene()->AddIsosurface(Surface(500.0));
+    if (phantom == vtkMCVolumePhantomSource::SKIN_AND_BONE)
+    {
+      ref->GetScene()->AddIsosurface(Surface(1500.0));
+    }
+    scenes.push_back(ref);
+  }
+  vtkNew<vtkTrivialProducer> producer;
+  if (haveScan)
+  {
+    producer->SetOutput(reader->GetOutput());
+    double b[6];
+    reader->GetOutput()->GetBounds(b);
+    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]),
+      0.5 * (b[4] + b[5]) };
+    auto ref =
+      Renderer(producer, Camera({ c[0] + 170, c[1] - 500, c[2] - 90 }, c, { 0, 0, -1 }, 35.0), 128);
+    ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
+    ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
+    scenes.push_back(ref);
+  }
+  for (auto& ref : scenes)
+  {
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+    s->SetDiffuseSamples(0);
+    s->SetSpecularSamples(0);
+    s->SetAmbientOcclusionRays(0);
+    s->SetSubsurfacePrimarySamples(0);
+    std::string error;
+    double fetches[2][2];
+    vtkSmartPointer<vtkImageData> hits[2];
+    for (int filtered = 0; filtered < 2; ++filtered)
+    {
+      vtkMCVolumeMapper* mapper = nullptr;
+      hits[filtered] = RenderOnGPU(ref, 1, 0, error, &mapper,
+        [filtered](vtkMCVolumeMapper* m)
+        {
+          m->SetFilteredMarching(filtered != 0);
+          m->FetchCountingOn();
+        });
+      ASSERT_TRUE(hits[filtered]) << error;
+      const char* pass = "first-hit";
+      fetches[filtered][0] = mapper->GetStatistics()->GetPassFetches(pass, "texel");
+      fetches[filtered][1] = mapper->GetStatistics()->GetPassFetches(pass, "filtered");
+    }
+    auto e = CompareHits(hits[1], hits[0], 1.0);
+    ref->Update();
+    auto exact = CompareHits(hits[1], ref->GetOutput(), 1.0);
+    std::cout << (ref == scenes.back() && haveScan ? "CThead" : "phantom")
+              << ": filtered against exact march: depth difference p99 "
+              << e->GetPositionErrorQuantile(0.99) << " max " << e->GetPositionErrorQuantile(1.0)
+              << " voxel, " << e->GetNumberOfMismatchedPixels() << " of "
+              << e->GetNumberOfComparedPixels() << " pixels hit another surface; against the exact "
+              << "roots p99 " << exact->GetPositionErrorQuantile(0.99) << " voxel; texel fetches "
+              << fetches[0][0] << " (exact march) against " << fetches[1][0] << " + "
+              << fetches[1][1] << " filtered\n";
+    ASSERT_GT(e->GetNumberOfComparedPixels(), 1000);
+    EXPECT_LE(e->GetPositionErrorQuantile(0.99), 0.0039);
+    EXPECT_LE(e->GetNumberOfMismatchedPixels(), e->GetNumberOfComparedPixels() / 1000);
+    EXPECT_EQ(fetches[0][1], 0.0);
+    EXPECT_GT(fetches[1][1], 0.0);
+    EXPECT_LT(fetches[1][0] + fetches[1][1], 0.5 * fetches[0][0]);
+  }
+  if (!haveScan)
+  {
+    GTEST_SKIP() << "CThead missing (phantoms checked): " << reader->GetErrorMessage();
+  }
+}
+
 // RenderLayers(..., 0) follows the settings' stopping rules as the reference does: a target error
 // stops it once the composite's estimate (read back from the GPU) reaches the target.
 TEST(GPUMapper, RenderLayersStopsAtTheTargetError)

@@ -59,7 +59,8 @@ TEST(ShaderVariants, EveryKeyCompiles)
   // switches (beauty and composite).
   int compiled = 0;
   auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
-                   int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false)
+                   int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false,
+                   bool filtered = true)
   {
     mcv::ShaderKey key;
     key.Surfaces = surfaces;
@@ -72,7 +73,8 @@ TEST(ShaderVariants, EveryKeyCompiles)
     key.RunSSS = (runs & 8) != 0;
     key.Texel = texel;
     key.DirectionTexture = directions;
-    const std::string fs = mcv::AssembleShader(source, key.Defines());
+    key.FilteredMarch = filtered;
+    const std::string fs = mcv::AssembleShader(source, key);
     const std::string file = dir + "/variant.frag";
     std::ofstream(file) << AsVTKWould(fs);
     const std::string command =
@@ -109,11 +111,14 @@ TEST(ShaderVariants, EveryKeyCompiles)
       }
     }
   }
-  // The volume's texel kinds and the random-direction texture, on every pass that reads them.
-  for (int texel : { mcv::ShaderKey::TEXEL_UNSIGNED, mcv::ShaderKey::TEXEL_SIGNED })
+  // The volume's texel kinds, the exact march and the random-direction texture, on every pass
+  // that reads them.
+  for (bool filtered : { true, false })
   {
-    ASSERT_TRUE(compile("first-hit", mcvglsl::mcvFirstHitFS, 2, 0, 0, 0, 0xF, texel));
-    ASSERT_TRUE(compile("sss", mcvglsl::mcvSubsurfaceFS, 2, 2, 1, 0, 0xF, texel));
+    const int texel = mcv::ShaderKey::TEXEL_INTEGER;
+    ASSERT_TRUE(
+      compile("first-hit", mcvglsl::mcvFirstHitFS, 2, 0, 0, 0, 0xF, texel, false, filtered));
+    ASSERT_TRUE(compile("sss", mcvglsl::mcvSubsurfaceFS, 2, 2, 1, 0, 0xF, texel, false, filtered));
   }
   for (const auto& pass : { std::make_pair("beauty", mcvglsl::mcvBeautyFS),
          std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),

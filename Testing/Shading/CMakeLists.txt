@@ -23,3 +23,9 @@ target_link_libraries(TestEnvironmentSampling PRIVATE MCVolume::RenderingCore MC
   MCVolume::Shading GTest::gtest)
 add_test(NAME Shading.EnvironmentSampling COMMAND TestEnvironmentSampling)
 set_tests_properties(Shading.EnvironmentSampling PROPERTIES LABELS "shading;data" SKIP_RETURN_CODE 125)
+
+# The GPU march's empty-space map against brute force, on a phantom.
+add_executable(TestEmptySpace TestEmptySpace.cxx)
+target_link_libraries(TestEmptySpace PRIVATE MCVolume::RenderingCore MCVolume::Filters
+  GTest::gtest GTest::gtest_main)
+gtest_discover_tests(TestEmptySpace TEST_PREFIX "Shading." PROPERTIES LABELS shading)

@@ -1,0 +1,128 @@
+#include "mcvEmptySpace.h"
+
+#include "mcvSceneSnapshot.h"
+#include "mcvVolumeGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace mcv
+{
+namespace
+{
+// One axis of the separable L-infinity transform: g(x) = min over x' of max(|x - x'|, f(x')),
+// scanning outwards from x only while |x - x'| can still improve the best.
+void TransformAxis(std::vector<int>& d, const int counts[3], int axis)
+{
+  const int n = counts[axis];
+  const std::size_t stride =
+    axis == 0 ? 1 : (axis == 1 ? counts[0] : std::size_t(counts[0]) * counts[1]);
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  std::vector<int> line(n);
+  for (int a = 0; a < counts[u]; ++a)
+  {
+    for (int b = 0; b < counts[v]; ++b)
+    {
+      int at[3] = { 0, 0, 0 };
+      at[u] = a;
+      at[v] = b;
+      const std::size_t base = at[0] + counts[0] * (at[1] + std::size_t(counts[1]) * at[2]);
+      for (int x = 0; x < n; ++x)
+      {
+        int best = d[base + x * stride];
+        for (int r = 1; r < best; ++r)
+        {
+          for (const int y : { x - r, x + r })
+          {
+            if (y >= 0 && y < n)
+            {
+              best = std::min(best, std::max(r, d[base + y * stride]));
+            }
+          }
+        }
+        line[x] = best;
+      }
+      for (int x = 0; x < n; ++x)
+      {
+        d[base + x * stride] = line[x];
+      }
+    }
+  }
+}
+
+// The inside mask of s as the shaders compute it: bit k set where s >= c_k.
+int InsideMask(float s, const std::vector<float>& isovalues)
+{
+  int mask = 0;
+  for (std::size_t k = 0; k < isovalues.size(); ++k)
+  {
+    mask |= s >= isovalues[k] ? 1 << k : 0;
+  }
+  return mask;
+}
+
+int BitCount(int mask)
+{
+  int n = 0;
+  for (; mask; mask &= mask - 1)
+  {
+    ++n;
+  }
+  return n;
+}
+
+// Whether the shaders' interpolated sigma(s) is zero everywhere on [lo, hi]: every table entry
+// the linear interpolation can touch there is zero.
+bool SigmaZero(const ExtinctionTable& table, float lo, float hi)
+{
+  const double last = static_cast<double>(table.Sigma.size() - 1);
+  const double x0 = std::clamp((lo - table.Minimum) * table.Scale, 0.0, last);
+  const double x1 = std::clamp((hi - table.Minimum) * table.Scale, 0.0, last);
+  const auto first = table.Sigma.begin() + static_cast<std::ptrdiff_t>(std::floor(x0));
+  const auto end = table.Sigma.begin() + static_cast<std::ptrdiff_t>(std::ceil(x1)) + 1;
+  return std::all_of(first, end, [](double s) { return s == 0.0; });
+}
+} // namespace
+
+std::vector<std::uint8_t> ChebyshevDistance(const std::vector<bool>& blocked, const int counts[3])
+{
+  std::vector<int> d(blocked.size());
+  std::transform(
+    blocked.begin(), blocked.end(), d.begin(), [](bool b) { return b ? 0 : kMaxSkipDistance; });
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    TransformAxis(d, counts, axis);
+  }
+  return std::vector<std::uint8_t>(d.begin(), d.end());
+}
+
+SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
+  const std::vector<float>& isovalues, const ExtinctionTable* sigma)
+{
+  SkipDistanceMap map;
+  std::vector<float> ranges;
+  grid.BrickRanges(cells, map.Bricks, ranges);
+  const int states = static_cast<int>(isovalues.size()) + 1;
+  map.Slabs = sigma ? 2 * states : states;
+  const std::size_t bricks = ranges.size() / 2;
+  map.Distance.reserve(bricks * map.Slabs);
+  std::vector<bool> blocked(bricks);
+  for (int slab = 0; slab < map.Slabs; ++slab)
+  {
+    const int state = slab % states;
+    const bool carriesDepth = slab >= states;
+    for (std::size_t b = 0; b < bricks; ++b)
+    {
+      const float lo = ranges[2 * b], hi = ranges[2 * b + 1];
+      const int mask = InsideMask(lo, isovalues);
+      const bool free = mask == InsideMask(hi, isovalues) && BitCount(mask) == state &&
+        (!carriesDepth || SigmaZero(*sigma, lo, hi));
+      blocked[b] = !free;
+    }
+    const std::vector<std::uint8_t> d = ChebyshevDistance(blocked, map.Bricks);
+    map.Distance.insert(map.Distance.end(), d.begin(), d.end());
+  }
+  return map;
+}
+} // namespace mcv

@@ -1,0 +1,48 @@
+// mcvEmptySpace.h -- the GPU march's empty-space skipping map: for each brick and each inside
+// state, the Chebyshev distance (in bricks) to the nearest brick where the state can change, so a
+// ray jumps over the whole cube of bricks that distance allows in one lookup (sphere tracing on
+// bricks) and a long empty span costs a few steps. Internal to MCVolume; not wrapped.
+#ifndef mcvEmptySpace_h
+#define mcvEmptySpace_h
+
+#include "MCVolumeRenderingCoreModule.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace mcv
+{
+struct ExtinctionTable;
+struct VolumeGrid;
+
+// Cells per brick edge of the GPU's skipping map: a ray steps through the bricks next to a
+// surface, so small bricks hug it closely; the distances make the count of bricks cheap.
+constexpr int kSkipBrickCells = 4;
+// Distances are stored in 8 bits.
+constexpr int kMaxSkipDistance = 255;
+
+// The L-infinity distance transform of a brick grid (x fastest): for each brick the smallest
+// max(|dx|, |dy|, |dz|) to a blocked brick, 0 on blocked bricks, capped at kMaxSkipDistance
+// (also where nothing is blocked). Bricks outside the grid count as free: rays are clipped to the
+// volume's box before they march.
+MCVOLUMERENDERINGCORE_EXPORT std::vector<std::uint8_t> ChebyshevDistance(
+  const std::vector<bool>& blocked, const int counts[3]);
+
+struct SkipDistanceMap
+{
+  int Bricks[3] = { 0, 0, 0 };
+  // Slab j (0..surfaces) is the map of inside state j, the number of isovalues at or below the
+  // scalar (the count of bits of the shaders' inside mask; the mask is monotone in s). With a
+  // sigma table, slabs surfaces+1 .. 2 surfaces+1 repeat them for marches that carry the optical
+  // depth: there a brick is free only where sigma is zero over its range as well.
+  int Slabs = 0;
+  std::vector<std::uint8_t> Distance; // Bricks[0] x Bricks[1] x (Bricks[2] * Slabs), x fastest
+};
+
+// The map of `grid` for `isovalues` (float, as the shaders compare), bricks of `cells` cells;
+// `sigma` adds the slabs of a tabulated extinction (nullptr for a constant one).
+MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
+  const std::vector<float>& isovalues, const ExtinctionTable* sigma);
+} // namespace mcv
+
+#endif

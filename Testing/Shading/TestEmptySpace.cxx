@@ -1,0 +1,147 @@
+// The GPU march's empty-space map (mcvEmptySpace.h): the separable L-infinity transform against
+// brute force, and the map of a real phantom checked brick by brick: every brick inside the cube a
+// distance allows is free of a change of the state (conservative: skipping it loses no crossing),
+// the distance is the largest such cube (tight: it skips all it may), and the depth-carrying slabs
+// of a tabulated extinction free only bricks where sigma is zero.
+#include "mcvEmptySpace.h"
+#include "mcvSceneSnapshot.h"
+#include "mcvVolumeGrid.h"
+
+#include "vtkImageData.h"
+#include "vtkMCVolumePhantomSource.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+namespace
+{
+int BruteForce(const std::vector<bool>& blocked, const int n[3], int x, int y, int z)
+{
+  int best = mcv::kMaxSkipDistance;
+  for (int k = 0; k < n[2]; ++k)
+  {
+    for (int j = 0; j < n[1]; ++j)
+    {
+      for (int i = 0; i < n[0]; ++i)
+      {
+        if (blocked[i + n[0] * (j + n[1] * k)])
+        {
+          best = std::min(best, std::max({ std::abs(i - x), std::abs(j - y), std::abs(k - z) }));
+        }
+      }
+    }
+  }
+  return best;
+}
+} // namespace
+
+TEST(EmptySpace, ChebyshevDistanceIsTheBruteForceOne)
+{
+  std::mt19937 random(7);
+  for (const auto& dims : { std::array<int, 3>{ 9, 7, 5 }, std::array<int, 3>{ 1, 13, 4 },
+         std::array<int, 3>{ 16, 1, 1 }, std::array<int, 3>{ 6, 6, 6 } })
+  {
+    for (double density : { 0.0, 0.02, 0.3 })
+    {
+      const int n[3] = { dims[0], dims[1], dims[2] };
+      std::vector<bool> blocked(static_cast<size_t>(n[0]) * n[1] * n[2]);
+      std::bernoulli_distribution pick(density);
+      std::generate(blocked.begin(), blocked.end(), [&] { return pick(random); });
+      const std::vector<std::uint8_t> d = mcv::ChebyshevDistance(blocked, n);
+      for (int z = 0; z < n[2]; ++z)
+      {
+        for (int y = 0; y < n[1]; ++y)
+        {
+          for (int x = 0; x < n[0]; ++x)
+          {
+            ASSERT_EQ(d[x + n[0] * (y + n[1] * z)], BruteForce(blocked, n, x, y, z))
+              << n[0] << "x" << n[1] << "x" << n[2] << " density " << density;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(EmptySpace, MapOfAPhantomIsConservativeAndTight)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  phantom->SetPhantom(vtkMCVolumePhantomSource::SKIN_AND_BONE);
+  phantom->SetDimensions(45, 38, 41);
+  phantom->Update();
+  mcv::VolumeGrid grid;
+  std::string why;
+  ASSERT_TRUE(grid.Prepare(phantom->GetOutput(), nullptr, why)) << why;
+  const std::vector<float> isovalues = { 1500.0f, 500.0f }; // unsorted, as a user may give them
+  vtkNew<vtkMCVolumeRenderSettings> settings;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(300.0, 0.0);
+  opacity->AddPoint(1200.0, 0.05);
+  settings->SetScalarOpacity(opacity);
+  settings->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+  const mcv::ExtinctionTable sigma = mcv::TabulateExtinction(settings, grid.Range);
+  const int cells = mcv::kSkipBrickCells;
+  const mcv::SkipDistanceMap map = mcv::BuildSkipDistanceMap(grid, cells, isovalues, &sigma);
+  int b[3];
+  std::vector<float> ranges;
+  grid.BrickRanges(cells, b, ranges);
+  ASSERT_TRUE(std::equal(b, b + 3, map.Bricks));
+  ASSERT_EQ(map.Slabs, 6);
+  const size_t bricks = ranges.size() / 2;
+  ASSERT_EQ(map.Distance.size(), bricks * map.Slabs);
+  // Free for state j: the brick's range lies in [c_(j-1), c_j) of the sorted isovalues, and in
+  // the depth-carrying slabs sigma is zero over it (the table's entries are zero below 300).
+  auto freeOf = [&](size_t brick, int slab)
+  {
+    const float lo = ranges[2 * brick], hi = ranges[2 * brick + 1];
+    const int state = slab % 3;
+    const float below = state == 0 ? -1e30f : (state == 1 ? 500.0f : 1500.0f);
+    const float above = state == 0 ? 500.0f : (state == 1 ? 1500.0f : 1e30f);
+    const bool zeroSigma = hi < 299.0f;
+    return lo >= below && hi < above && (slab < 3 || zeroSigma);
+  };
+  int skipping = 0;
+  for (int slab = 0; slab < map.Slabs; ++slab)
+  {
+    for (int z = 0; z < b[2]; ++z)
+    {
+      for (int y = 0; y < b[1]; ++y)
+      {
+        for (int x = 0; x < b[0]; ++x)
+        {
+          const size_t at = x + b[0] * (y + static_cast<size_t>(b[1]) * z);
+          const int d = map.Distance[at + bricks * slab];
+          skipping += d > 1;
+          // The cube of radius d - 1 is free; the cube of radius d holds a blocked brick.
+          bool cubeFree = true, shellBlocked = false;
+          for (int k = std::max(0, z - d); k <= std::min(b[2] - 1, z + d); ++k)
+          {
+            for (int j = std::max(0, y - d); j <= std::min(b[1] - 1, y + d); ++j)
+            {
+              for (int i = std::max(0, x - d); i <= std::min(b[0] - 1, x + d); ++i)
+              {
+                const bool inner =
+                  std::max({ std::abs(i - x), std::abs(j - y), std::abs(k - z) }) < d;
+                const bool f = freeOf(i + b[0] * (j + static_cast<size_t>(b[1]) * k), slab);
+                cubeFree = cubeFree && (!inner || f);
+                shellBlocked = shellBlocked || (!inner && !f);
+              }
+            }
+          }
+          ASSERT_TRUE(cubeFree) << "slab " << slab << " brick " << x << "," << y << "," << z;
+          ASSERT_TRUE(shellBlocked || d == mcv::kMaxSkipDistance)
+            << "slab " << slab << " brick " << x << "," << y << "," << z << " distance " << d;
+        }
+      }
+    }
+  }
+  EXPECT_GT(skipping, 0);
+}
