@@ -840,6 +840,10 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
     samples(mcv::Layer::Subsurface);
   report["passes"] = passes;
+  if (stats->GetRenderer() == "gpu")
+  {
+    report["gpu_memory_bytes"] = nlohmann::json::parse(stats->GetGPUMemoryJSON());
+  }
   if (scene.Adaptive)
   {
     // Choosing the pixels of adaptive iterations (and, on the GPU, reading the variance back).

@@ -97,6 +97,50 @@ std::vector<std::uint8_t> ChebyshevDistance(const std::vector<bool>& blocked, co
   return std::vector<std::uint8_t>(d.begin(), d.end());
 }
 
+std::vector<float> BrickSlopes(const VolumeGrid& grid, int cells)
+{
+  int counts[3];
+  std::vector<float> ranges;
+  grid.BrickRanges(cells, counts, ranges);
+  std::vector<float> slopes(2 * ranges.size(), 0.0f);
+  const int* dims = grid.Dims;
+  auto voxel = [&](int i, int j, int k)
+  { return grid.Values[i + dims[0] * (j + static_cast<std::size_t>(dims[1]) * k)]; };
+  std::size_t n = 0;
+  for (int bz = 0; bz < counts[2]; ++bz)
+  {
+    for (int by = 0; by < counts[1]; ++by)
+    {
+      for (int bx = 0; bx < counts[0]; ++bx, ++n)
+      {
+        const int b[3] = { bx, by, bz };
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = b[a] * cells;
+          hi[a] = std::min(lo[a] + cells, dims[a] - 1);
+        }
+        float* out = slopes.data() + 4 * n;
+        for (int k = lo[2]; k <= hi[2]; ++k)
+        {
+          for (int j = lo[1]; j <= hi[1]; ++j)
+          {
+            for (int i = lo[0]; i <= hi[0]; ++i)
+            {
+              const float v = voxel(i, j, k);
+              out[0] = i < hi[0] ? std::max(out[0], std::abs(voxel(i + 1, j, k) - v)) : out[0];
+              out[1] = j < hi[1] ? std::max(out[1], std::abs(voxel(i, j + 1, k) - v)) : out[1];
+              out[2] = k < hi[2] ? std::max(out[2], std::abs(voxel(i, j, k + 1) - v)) : out[2];
+            }
+          }
+        }
+        out[3] = (ranges[2 * n + 1] - ranges[2 * n]) / 128.0f;
+      }
+    }
+  }
+  return slopes;
+}
+
 SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
   const std::vector<float>& isovalues, const ExtinctionTable* sigma)
 {

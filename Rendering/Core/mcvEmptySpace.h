@@ -43,6 +43,14 @@ struct SkipDistanceMap
 // `sigma` adds the slabs of a tabulated extinction (nullptr for a constant one).
 MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
   const std::vector<float>& isovalues, const ExtinctionTable* sigma);
+// Per brick of `cells` cells (the map's bricks, x fastest), four floats: bounds on |ds/dx_a|
+// anywhere in the brick for each index axis a (the largest difference of neighbouring voxels along
+// a over the brick's cells: a trilinear cell's partial derivative blends its four edges' ones),
+// and a bound on how far a filtered sample may stray from the exact field there (the brick's value
+// span times 2^-7, covering 8-bit fractional filter weights on three axes). Along an index ray d,
+// |ds/dt| <= dot(bounds, |d|): a march that reads s at t cannot meet an isovalue c before
+// t + (|s - c| - stray) / dot(bounds, |d|) inside the brick.
+MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(const VolumeGrid& grid, int cells);
 } // namespace mcv
 
 #endif

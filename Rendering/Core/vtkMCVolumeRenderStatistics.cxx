@@ -34,6 +34,27 @@ void vtkMCVolumeRenderStatistics::AddPassFetches(
   this->PassFetches[pass + "|" + kind] += fetches;
 }
 
+double vtkMCVolumeRenderStatistics::GetGPUMemory(const std::string& resource) const
+{
+  auto it = this->GPUMemory.find(resource);
+  return it == this->GPUMemory.end() ? 0.0 : it->second;
+}
+
+void vtkMCVolumeRenderStatistics::SetGPUMemory(const std::string& resource, double bytes)
+{
+  this->GPUMemory[resource] = bytes;
+}
+
+std::string vtkMCVolumeRenderStatistics::GetGPUMemoryJSON() const
+{
+  std::string json = "{";
+  for (const auto& kv : this->GPUMemory)
+  {
+    json += (json.size() > 1 ? ", \"" : "\"") + kv.first + "\": " + std::to_string(kv.second);
+  }
+  return json + "}";
+}
+
 double vtkMCVolumeRenderStatistics::GetEstimatedRMSError(const std::string& layer) const
 {
   auto it = this->Errors.find(layer);
@@ -47,6 +68,7 @@ void vtkMCVolumeRenderStatistics::Reset()
   this->RenderTime = 0.0;
   this->PassTimes.clear();
   this->PassFetches.clear();
+  this->GPUMemory.clear();
   this->Errors.clear();
   this->HitPixelCount = 0;
   this->FlaggedPixelCount = 0;
@@ -89,6 +111,10 @@ void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   for (const auto& kv : this->PassTimes)
   {
     os << indent << "PassTime(" << kv.first << "): " << kv.second << "\n";
+  }
+  for (const auto& kv : this->GPUMemory)
+  {
+    os << indent << "GPUMemory(" << kv.first << "): " << kv.second << "\n";
   }
   for (const auto& kv : this->PassFetches)
   {

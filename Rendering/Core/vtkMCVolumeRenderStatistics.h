@@ -61,6 +61,13 @@ public:
   double GetPassFetches(const std::string& pass, const std::string& kind) const;
   void AddPassFetches(const std::string& pass, const std::string& kind, double fetches);
 
+  /// GPU texture memory the render holds, in bytes, per resource: "volume", "skipping" (the
+  /// empty-space map and slope bounds), "environment" (map and sampling tables), "targets" (the
+  /// float render targets); empty for the reference. As a JSON object of all of them too.
+  double GetGPUMemory(const std::string& resource) const;
+  void SetGPUMemory(const std::string& resource, double bytes);
+  std::string GetGPUMemoryJSON() const;
+
   /// Pixels that hit a surface, and those among them whose gradient was flagged as zero.
   vtkGetMacro(HitPixelCount, vtkIdType);
   vtkGetMacro(FlaggedPixelCount, vtkIdType);
@@ -90,6 +97,7 @@ protected:
   std::string PlanJSON;
   std::map<std::string, double> PassTimes;
   std::map<std::string, double> PassFetches; // "<pass>|<kind>"
+  std::map<std::string, double> GPUMemory;
   std::map<std::string, double> Errors;
   vtkIdType HitPixelCount = 0;
   vtkIdType FlaggedPixelCount = 0;

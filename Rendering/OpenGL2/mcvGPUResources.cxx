@@ -3,6 +3,7 @@
 #include "mcvDirectionTable.h"
 #include "mcvEmptySpace.h"
 #include "mcvEnvironmentDistribution.h"
+#include "mcvResourceLimits.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
 
@@ -41,6 +42,74 @@ vtkSmartPointer<vtkTextureObject> NewTexture(vtkOpenGLRenderWindow* window)
   return texture;
 }
 } // namespace
+
+std::int64_t QueryGPUMemory()
+{
+  GLint kilobytes[4] = { 0, 0, 0, 0 };
+  if (GLEW_NVX_gpu_memory_info)
+  {
+    glGetIntegerv(GL_GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX, kilobytes);
+  }
+  else if (GLEW_ATI_meminfo)
+  {
+    glGetIntegerv(GL_TEXTURE_FREE_MEMORY_ATI, kilobytes);
+  }
+  return std::int64_t(1024) * kilobytes[0];
+}
+
+namespace
+{
+// The skipping map's bricks along one axis (mcvEmptySpace.h).
+double SkipBricks(int dims)
+{
+  return static_cast<double>((dims - 1 + kSkipBrickCells - 1) / kSkipBrickCells);
+}
+} // namespace
+
+GPUMemoryPlan PlanGPUMemory(
+  vtkImageData* input, int surfaces, bool tabulatedSigma, int width, int height)
+{
+  GPUMemoryPlan plan;
+  int dims[3] = { 0, 0, 0 };
+  if (input)
+  {
+    input->GetDimensions(dims);
+    const int type = input->GetScalarType();
+    const double texel = (type == VTK_UNSIGNED_CHAR || type == VTK_SIGNED_CHAR || type == VTK_CHAR)
+      ? 1.0
+      : ((type == VTK_UNSIGNED_SHORT || type == VTK_SHORT) ? 2.0 : 4.0);
+    plan.Volume = texel * dims[0] * dims[1] * static_cast<double>(dims[2]);
+    const double bricks = SkipBricks(dims[0]) * SkipBricks(dims[1]) * SkipBricks(dims[2]);
+    const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
+    plan.Skipping = bricks * (slabs + 16.0);
+  }
+  // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2: RGBA32F each.
+  plan.Targets = 16.0 * width * static_cast<double>(height) * (3 + 2 + 8 + 8 + 4);
+  return plan;
+}
+
+bool CheckGPUMemory(const GPUMemoryPlan& plan, std::int64_t memoryLimit, std::string& why)
+{
+  const std::int64_t offered = QueryGPUMemory();
+  const std::string what = "the GPU render (volume " + FormatBytes(plan.Volume) +
+    ", empty-space map " + FormatBytes(plan.Skipping) + ", render targets " +
+    FormatBytes(plan.Targets) + ")";
+  if (offered > 0)
+  {
+    if (plan.Total() <= static_cast<double>(offered))
+    {
+      return true;
+    }
+    why = what + " would need " + FormatBytes(plan.Total()) + ", more than the " +
+      FormatBytes(static_cast<double>(offered)) +
+      " of texture memory this GPU offers (use a smaller image, or crop or downsample the volume)";
+    return false;
+  }
+  return WithinMemoryLimit(plan.Total(), memoryLimit, what,
+    "this driver keeps textures in system memory; raise the limit with "
+    "vtkMCVolumeRenderSettings::SetMemoryLimit, or --memory-limit on the command line",
+    why);
+}
 
 bool Targets::Make(vtkOpenGLRenderWindow* window, int width, int height, int count)
 {
@@ -220,6 +289,20 @@ bool VolumeResource::Upload(vtkOpenGLRenderWindow* window, std::string& why)
   return ok;
 }
 
+double VolumeResource::Bytes() const
+{
+  if (!this->Volume)
+  {
+    return 0.0;
+  }
+  const int* dims = this->GridData.Dims;
+  const int type = this->GridData.ScalarType;
+  const double texel = this->Texel_ == ShaderKey::TEXEL_FLOAT
+    ? 4.0
+    : ((type == VTK_UNSIGNED_SHORT || type == VTK_SHORT) ? 2.0 : 1.0);
+  return texel * dims[0] * dims[1] * static_cast<double>(dims[2]);
+}
+
 void VolumeResource::Release(vtkWindow* window)
 {
   ReleaseTexture(this->Volume, window);
@@ -243,8 +326,30 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   {
     return true;
   }
-  const SkipDistanceMap map =
-    BuildSkipDistanceMap(volume.Grid(), kSkipBrickCells, isovalues, sigma);
+  // Bricks of kSkipBrickCells cells, larger where the slabs stacked along z would pass the 3D
+  // texture size (a tall volume with many surfaces).
+  GLint max3D = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+  const int* dims = volume.Grid().Dims;
+  const int slabs = (static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1);
+  int cells = kSkipBrickCells;
+  while ((dims[2] - 1 + cells - 1) / cells * slabs > max3D)
+  {
+    cells *= 2;
+  }
+  const SkipDistanceMap map = BuildSkipDistanceMap(volume.Grid(), cells, isovalues, sigma);
+  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Cells)
+  {
+    const std::vector<float> slopes = BrickSlopes(volume.Grid(), cells);
+    this->Slopes = NewTexture(window);
+    if (!this->Slopes->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2], 4, VTK_FLOAT,
+          const_cast<float*>(slopes.data())))
+    {
+      why = "the bricks' slope bounds could not be created (out of GPU memory?)";
+      this->Slopes = nullptr;
+      return false;
+    }
+  }
   this->Map = NewTexture(window);
   this->Map->SetInternalFormat(GL_R8UI);
   this->Map->SetFormat(GL_RED_INTEGER);
@@ -257,21 +362,31 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
     return false;
   }
   std::copy(map.Bricks, map.Bricks + 3, this->Bricks);
+  this->Slabs = map.Slabs;
+  this->Cells = cells;
   this->VolumeTime = volume.Time();
   this->Isovalues = isovalues;
   this->SigmaTime = sigmaTime;
   return true;
 }
 
+double SkipResource::Bytes() const
+{
+  const double bricks = double(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
+  return this->Map ? bricks * (this->Slabs + 16.0) : 0.0;
+}
+
 void SkipResource::Release(vtkWindow* window)
 {
   ReleaseTexture(this->Map, window);
+  ReleaseTexture(this->Slopes, window);
 }
 
 void SkipResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
 {
   bindings.Add(program, "uSkipDistance", this->Map);
-  program->SetUniformi("uSkipCells", kSkipBrickCells);
+  bindings.Add(program, "uBrickSlopes", this->Slopes);
+  program->SetUniformi("uSkipCells", this->Cells);
   const float bricks[3] = { static_cast<float>(this->Bricks[0]),
     static_cast<float>(this->Bricks[1]), static_cast<float>(this->Bricks[2]) };
   program->SetUniform3f("uSkipBricks", bricks);

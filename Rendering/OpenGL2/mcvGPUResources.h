@@ -13,6 +13,7 @@
 #include "vtkType.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,24 @@ class vtkWindow;
 
 namespace mcv
 {
+// Texture memory the context offers, in bytes: the dedicated video memory (NVX_gpu_memory_info)
+// or the free texture memory (ATI_meminfo) where the driver tells; 0 where it does not (Mesa's
+// software rasterisers keep textures in system memory, under the settings' memory limit).
+std::int64_t QueryGPUMemory();
+
+// Texture memory a render will take before any of it is allocated (an upper bound: every pass's
+// targets), per resource, and the check against what the context offers.
+struct GPUMemoryPlan
+{
+  double Volume = 0, Skipping = 0, Targets = 0;
+  double Total() const { return this->Volume + this->Skipping + this->Targets; }
+};
+GPUMemoryPlan PlanGPUMemory(
+  vtkImageData* input, int surfaces, bool tabulatedSigma, int width, int height);
+// False, naming each resource's size, where the plan exceeds the context's memory (or, where the
+// driver does not tell, the settings' memory limit).
+bool CheckGPUMemory(const GPUMemoryPlan& plan, std::int64_t memoryLimit, std::string& why);
+
 // A framebuffer with `count` RGBA32F texture attachments, (re)made when its size or count changes.
 class Targets
 {
@@ -44,6 +63,7 @@ public:
   void Clear(vtkOpenGLState* state);
   // Attachment i as float RGBA, rows bottom to top (VTK's order).
   std::vector<float> Read(int i);
+  double Bytes() const { return 16.0 * this->W * this->H * this->Count; }
 
 private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> Fbo;
@@ -74,6 +94,7 @@ public:
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   const VolumeGrid& Grid() const { return this->GridData; }
+  double Bytes() const;
   int Texel() const { return this->Texel_; }
   vtkMTimeType Time() const { return this->InputTime; }
 
@@ -96,6 +117,7 @@ public:
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   int Mode() const { return this->Mode_; } // 0 sky, 1 constant, 2 map (the shader key's)
+  double Bytes() const { return this->Map ? 12.0 * this->Size_[0] * this->Size_[1] : 0.0; }
   const int* Size() const { return this->Size_; }
 
 private:
@@ -116,6 +138,10 @@ public:
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   void SetUniforms(vtkShaderProgram* program) const;
+  double Bytes() const
+  {
+    return this->Table ? 8.0 * (this->Size[0] + 1) * (this->Size[1] + 1) : 0.0;
+  }
 
 private:
   vtkSmartPointer<vtkTextureObject> Table;
@@ -149,7 +175,8 @@ private:
 };
 
 // The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
-// volume, the isovalues or the extinction table change.
+// volume, the isovalues or the extinction table change, and the bricks' slope bounds
+// (mcv::BrickSlopes) as an RGBA32F one, built again with the volume.
 class SkipResource
 {
 public:
@@ -157,12 +184,15 @@ public:
     const std::vector<float>& isovalues, const ExtinctionResource& extinction, std::string& why);
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  double Bytes() const;
 
 private:
-  vtkSmartPointer<vtkTextureObject> Map;
+  vtkSmartPointer<vtkTextureObject> Map, Slopes;
   vtkMTimeType VolumeTime = 0, SigmaTime = 0;
   std::vector<float> Isovalues;
   int Bricks[3] = { 1, 1, 1 };
+  int Slabs = 1;
+  int Cells = 1;
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage

@@ -620,11 +620,36 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
 bool vtkOpenGLMCVolumeMapper::Prepare(
   vtkRenderer* renderer, vtkVolume* volume, int width, int height)
 {
-  if (!this->PrepareContext(renderer) || !this->PrepareScene(volume) ||
-    !this->PrepareView(renderer->GetActiveCamera(), width, height))
+  if (!this->PrepareContext(renderer))
   {
     return false;
   }
+  // Refused before anything is allocated when the context cannot hold it.
+  std::string why;
+  const bool tabulated = this->Scene->GetSettings()->GetAttenuationMode() ==
+    vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
+  const mcv::GPUMemoryPlan plan = mcv::PlanGPUMemory(vtkImageData::SafeDownCast(this->GetInput()),
+    this->Scene->GetNumberOfIsosurfaces(), tabulated, width, height);
+  if (!mcv::CheckGPUMemory(plan, this->Scene->GetSettings()->GetMemoryLimit(), why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
+  if (!this->PrepareScene(volume) || !this->PrepareView(renderer->GetActiveCamera(), width, height))
+  {
+    return false;
+  }
+  Internals& I = *this->Impl;
+  double targets = I.FirstHit.Bytes() + I.Composite.Bytes();
+  for (auto& pass : I.Passes)
+  {
+    targets += pass.Moments[0].Bytes() + pass.Moments[1].Bytes();
+  }
+  this->Statistics->SetGPUMemory("volume", I.Volume.Bytes());
+  this->Statistics->SetGPUMemory("skipping", I.Skip.Bytes());
+  this->Statistics->SetGPUMemory(
+    "environment", I.Environment.Bytes() + I.EnvironmentSampling.Bytes());
+  this->Statistics->SetGPUMemory("targets", targets);
   this->RestartOnChange(renderer->GetActiveCamera(), volume);
   return true;
 }

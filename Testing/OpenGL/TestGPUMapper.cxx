@@ -434,6 +434,44 @@ TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
   EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
 }
 
+// The texture memory of each resource is in the statistics, and a render the context cannot
+// hold is refused before anything is allocated, with each resource's size in the message (here
+// under the settings' memory limit, as on drivers that keep textures in system memory).
+TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 33);
+  phantom->Update();
+  vtkImageData* image = vtkImageData::SafeDownCast(phantom->GetOutputDataObject(0));
+  vtkRenderWindow* window = SharedWindow(48, 40);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  renderer->GetActiveCamera()->SetPosition(20, -60, 15);
+  window->Render();
+  vtkNew<vtkMCVolumeMapper> mapper;
+  mapper->SetInputData(image);
+  mapper->GetScene()->AddIsosurface(Surface(500.0));
+  mapper->GetScene()->AddIsosurface(Surface(1500.0));
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  ASSERT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+  vtkMCVolumeRenderStatistics* stats = mapper->GetStatistics();
+  int dims[3];
+  image->GetDimensions(dims);
+  const double bytes = image->GetScalarSize() * double(dims[0]) * dims[1] * dims[2];
+  EXPECT_EQ(stats->GetGPUMemory("volume"), bytes);
+  EXPECT_GT(stats->GetGPUMemory("skipping"), 0.0);
+  EXPECT_GE(stats->GetGPUMemory("targets"), 16.0 * 48 * 40 * 5); // first hit and composite
+  EXPECT_NE(stats->GetGPUMemoryJSON().find("\"targets\""), std::string::npos);
+  ErrorMessages errors;
+  errors.Watch(mapper);
+  mapper->GetScene()->GetSettings()->SetMemoryLimit(64 * 1024);
+  EXPECT_FALSE(mapper->RenderLayers(renderer, volume, 1));
+  EXPECT_NE(errors.Text.find("render targets"), std::string::npos) << errors.Text;
+  EXPECT_NE(errors.Text.find("memory limit"), std::string::npos) << errors.Text;
+  mapper->GetScene()->GetSettings()->SetMemoryLimit(0);
+  EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+}
+
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
 {
   auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 32);

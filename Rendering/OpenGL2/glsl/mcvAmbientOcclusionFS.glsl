@@ -48,7 +48,7 @@ void main()
     float tHit;
     float depth = 0.0f;
     int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
-    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uAOStep, mask, tHit, depth) < 0;
+    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uAOStep, mask, 0, tHit, depth) < 0;
     mcvWelford(vec3(open ? 1.0f : 0.0f), count, openMean, openM2);
     mcvWelford(open ? dir : vec3(0.0f), bentCount, bMean, bM2);
   }

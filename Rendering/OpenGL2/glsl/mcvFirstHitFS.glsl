@@ -40,7 +40,8 @@ void main()
   if (surface < 0)
   {
     float start = max(t0, 0.0f);
-    surface = mcvMarch(o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), tHit, depth);
+    surface = mcvMarch(
+      o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), uBisection, tHit, depth);
   }
   if (surface < 0)
   {

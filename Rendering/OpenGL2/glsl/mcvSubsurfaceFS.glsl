@@ -18,6 +18,12 @@
 uniform int uPrimary;
 uniform int uSecondary;
 
+// kt^n by channel (pow(0, 0) is undefined in GLSL).
+vec3 mcvPower(vec3 kt, int n)
+{
+  return n == 0 ? vec3(1.0f) : pow(kt, vec3(float(n)));
+}
+
 // Accurate variant: the throughput of leaving the volume from x2 (index space) along world
 // direction outDir without turning: the medium attenuates, each crossed surface filters by its kt;
 // a path of MCV_MAX_EXIT_CROSSINGS crossings is absorbed.
@@ -31,24 +37,25 @@ vec3 mcvExitThroughput(vec3 x2, vec3 outDir)
   {
     return throughput;
   }
-  float t = 0.0f;
-  float exitDepth = 0.0f;
-  for (int c = 0; c < MCV_MAX_EXIT_CROSSINGS; ++c)
+  // Past the offset that leaves x2's surface, one march through every crossing (the steps tile
+  // the path); a surface that transmits nothing ends it.
+  float depth = mcvExtinction(mcvMarchSample(x2 + 0.5f * uRayOffset * e)) * uRayOffset;
+  int opaque = 0;
+  for (int k = 0; k < MCV_SURFACES; ++k)
   {
-    float tc;
-    int crossed = mcvMarch(x2, e, t + uRayOffset, e1, uStep, mcvInsideMask(mcvSampleField(x2 + (t + uRayOffset) * e)), tc, exitDepth);
-    if (crossed < 0)
-    {
-      return throughput * exp(-exitDepth);
-    }
-    throughput *= uKt[crossed];
-    t = tc;
-    if (!mcvPositive(throughput))
-    {
-      return vec3(0.0f);
-    }
+    opaque |= mcvPositive(uKt[k]) ? 0 : 1 << k;
   }
-  return vec3(0.0f);
+  ivec4 crossings;
+  if (mcvMarchThrough(x2, e, uRayOffset, e1, uStep,
+        mcvInsideMask(mcvSampleField(x2 + uRayOffset * e)), opaque, crossings, depth) >= 0)
+  {
+    return vec3(0.0f);
+  }
+  for (int k = 0; k < MCV_SURFACES; ++k)
+  {
+    throughput *= mcvPower(uKt[k], crossings[k]);
+  }
+  return throughput * exp(-depth);
 }
 
 // The environment's light reaching index-space point o along world direction dir through the
@@ -61,7 +68,7 @@ vec3 mcvEscapingLight(vec3 o, vec3 dir)
   float depth = 0.0f;
   float tHit;
   bool crossed = mcvClipBox(o, d, t0, t1) &&
-    mcvMarch(o, d, uRayOffset, t1, uStep, mcvInsideMask(mcvSampleField(o + uRayOffset * d)), tHit, depth) >= 0;
+    mcvMarch(o, d, uRayOffset, t1, uStep, mcvInsideMask(mcvSampleField(o + uRayOffset * d)), 0, tHit, depth) >= 0;
   return crossed ? vec3(0.0f) : exp(-depth) * mcvEnvironment(dir);
 }
 
@@ -148,7 +155,7 @@ void main()
       float depth = 0.0f;
       float tSecond;
       int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep,
-                             mcvInsideMask(mcvSampleField(o + uRayOffset * d)), tSecond, depth)
+                             mcvInsideMask(mcvSampleField(o + uRayOffset * d)), uBisection, tSecond, depth)
                          : -1;
       if (second < 0)
       {

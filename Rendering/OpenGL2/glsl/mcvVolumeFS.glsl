@@ -17,6 +17,8 @@ uniform vec3 uDimensions;
 // axis; slab j along z holds, per brick, the Chebyshev distance in bricks to the nearest brick
 // where inside state j can change (slabs MCV_SURFACES+1... the same where sigma must be zero too).
 uniform usampler3D uSkipDistance;
+// Per brick: bounds on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes).
+uniform sampler3D uBrickSlopes;
 uniform int uSkipCells;
 uniform vec3 uSkipBricks; // integers
 uniform mat3 uWorldToIndex;
@@ -203,10 +205,35 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free)
   return max(exit, t);
 }
 
+// The bound on |ds/dt| along the index ray d in the brick holding o + t d, and the stray of a
+// filtered sample there.
+vec2 mcvBrickSlope(vec3 o, vec3 d, float t)
+{
+  ivec3 bricks = ivec3(uSkipBricks);
+  ivec3 b = clamp(ivec3(floor((o + t * d) / float(uSkipCells))), ivec3(0), bricks - ivec3(1));
+  MCV_COUNT_FETCH(2);
+  vec4 g = texelFetch(uBrickSlopes, b, 0);
+  return vec2(dot(g.xyz, abs(d)), g.w);
+}
+
+// How far s is from the nearest isovalue.
+float mcvIsovalueDistance(float s)
+{
+  float distance = MCV_FLOAT_MAX;
+  for (int k = 0; k < MCV_SURFACES; ++k)
+  {
+    distance = min(distance, abs(s - uIsovalues[k]));
+  }
+  return distance;
+}
+
 // Marches the index ray from tStart to tEnd with the given step until inside-ness differs from
-// `mask`, refines the step by uBisection bisections, and returns the surface whose state changed
-// first (or -1) with the crossing's parameter. Accumulates the optical depth of the path
-// (midpoint rule in log space, DESIGN 1.4) into `depth`.
+// `mask`, refines the step by `bisections` bisections, and returns the surface whose state changed
+// first (or -1) with the crossing's parameter: the midpoint of the refined bracket, or without
+// bisections the bracket's far end, the first sample in the new state (for rays that need only
+// which surfaces they cross: the next march starts there, exactly, and the depths of the pieces
+// tile the path). Accumulates the optical depth of the path up to the crossing (midpoint rule in
+// log space, DESIGN 1.4) into `depth`.
 //
 // The steps read the filtered field (MCV_FILTERED_MARCH); a change it shows is confirmed and
 // bisected on the exact field, so a crossing's position is the exact march's wherever both see
@@ -218,7 +245,11 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free)
 // is a convex combination of its cell's voxels too), so the hits are those of the plain march. A
 // skipped span adds the constant extinction exactly; with a tabulated sigma(s) a march that
 // carries the depth reads the slabs where sigma is zero as well (passes that ignore the depth
-// define MCV_MARCH_IGNORES_DEPTH and skip wherever the state cannot change).
+// define MCV_MARCH_IGNORES_DEPTH and skip wherever the state cannot change). Inside a brick that
+// may hold a change, each sample also bounds how soon the field can meet an isovalue (its
+// distance to the nearest one over the brick's slope bound, less the filter's stray), and the
+// lattice points before that are skipped too (where the skipped depth is exact: not for a
+// tabulated sigma that the march carries).
 #if !defined(MCV_MARCH_IGNORES_DEPTH)
 #define MCV_MARCH_IGNORES_DEPTH 0
 #endif
@@ -229,14 +260,104 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free)
 #define MCV_SKIP_SLAB_OFFSET 0
 #define MCV_SKIPPED_SIGMA uSigma
 #endif
-int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV_OUT(float) tHit,
-  MCV_INOUT(float) depth)
+#define MCV_SAFE_STEPS (MCV_SKIP_EMPTY && (MCV_MARCH_IGNORES_DEPTH || !MCV_ATTENUATION_TF))
+// The state of one march: the index ray, its lattice, the inside mask it is in, and what the
+// skipping knows about where it is.
+struct McvMarch
 {
-  int slab = mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET;
-  int i = 0;
-  // A brick found to hold a possible change is not looked up again until the ray leaves it (the
-  // mask cannot change before the march returns).
-  float recheck = -MCV_FLOAT_MAX;
+  vec3 o;
+  vec3 d;
+  float tStart;
+  float tEnd;
+  float step;
+  int mask;
+  int slab;      // the skipping map's slab of the mask's state
+  int i;         // the lattice point the march stands on
+  float recheck; // no lookup before this parameter: the blocked brick's exit (or a free landing)
+  vec2 slope;    // the blocked brick's slope bound and filter stray, valid until recheck
+};
+
+McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask)
+{
+  return McvMarch(o, d, tStart, tEnd, step, mask, mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0,
+    -MCV_FLOAT_MAX, vec2(0.0f));
+}
+
+// The march entered a new inside state at its current lattice point.
+void mcvChangeState(MCV_INOUT(McvMarch) m, int mask)
+{
+  m.mask = mask;
+  m.slab = mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET;
+  m.recheck = -MCV_FLOAT_MAX;
+}
+
+// Jumps over the free cube of bricks around the current lattice point, if the map shows one, and
+// returns the parameter the march stands on.
+float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
+{
+  float t = m.tStart + float(m.i) * m.step;
+#if MCV_SKIP_EMPTY
+  if (t >= m.recheck && t < m.tEnd)
+  {
+    bool free;
+    float exit = mcvSkipExit(m.o, m.d, t, m.slab, free);
+    // The 1e-4 step margin keeps the landing point inside the cube despite rounding.
+    int last = int(floor((min(exit, m.tEnd) - m.tStart) / m.step - 1e-4f));
+    if (free && last > m.i)
+    {
+      depth += MCV_SKIPPED_SIGMA * float(last - m.i) * m.step;
+      m.i = last;
+      t = m.tStart + float(m.i) * m.step;
+    }
+    m.recheck = free ? t : exit;
+#if MCV_SAFE_STEPS
+    if (!free)
+    {
+      m.slope = mcvBrickSlope(m.o, m.d, t);
+    }
+#endif
+  }
+#endif
+  return t;
+}
+
+// After a step that read s at tn without a change (the march now stands at tn): the lattice
+// points before tn + margin / slope cannot see one either, within the blocked brick.
+void mcvSkipByTheSlope(MCV_INOUT(McvMarch) m, float s, float tn, MCV_INOUT(float) depth)
+{
+#if MCV_SAFE_STEPS
+  float margin = mcvIsovalueDistance(s) - m.slope.y;
+  if (margin > m.slope.x * m.step)
+  {
+    float reach = min(min(tn + margin / max(m.slope.x, 1e-30f), m.recheck), m.tEnd);
+    int last = int(floor((reach - m.tStart) / m.step - 1e-4f));
+    if (last > m.i)
+    {
+      depth += uSigma * float(last - m.i) * m.step;
+      m.i = last;
+    }
+  }
+#endif
+}
+
+// The lowest surface whose bit is set.
+int mcvFirstSurface(int bits)
+{
+  int surface = 0;
+  for (int k = MCV_SURFACES - 1; k >= 0; --k)
+  {
+    if ((bits & (1 << k)) != 0)
+    {
+      surface = k;
+    }
+  }
+  return surface;
+}
+
+int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int bisections,
+  MCV_OUT(float) tHit, MCV_INOUT(float) depth)
+{
+  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
   // The inner loop only brackets the first change the march samples show; confirming it on the
   // exact field and the bisection run outside, where all the rays of a SIMD batch do them
   // together instead of each ray's crossing stalling the others (a change the exact field does
@@ -245,28 +366,12 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
   float lo = tStart;
   float hi = tStart;
   int n = 0;
-  while (n < uMaxSteps && i < uMaxSteps)
+  while (n < uMaxSteps && m.i < uMaxSteps)
   {
     bool bracketed = false;
-    for (; n < uMaxSteps && i < uMaxSteps; ++n)
+    for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
     {
-      float t = tStart + float(i) * step;
-#if MCV_SKIP_EMPTY
-      if (t >= recheck && t < tEnd)
-      {
-        bool free;
-        float exit = mcvSkipExit(o, d, t, slab, free);
-        // The 1e-4 step margin keeps the landing point inside the cube despite rounding.
-        int last = int(floor((min(exit, tEnd) - tStart) / step - 1e-4f));
-        if (free && last > i)
-        {
-          depth += MCV_SKIPPED_SIGMA * float(last - i) * step;
-          i = last;
-          t = tStart + float(i) * step;
-        }
-        recheck = free ? t : exit;
-      }
-#endif
+      float t = mcvSkipFreeBricks(m, depth);
       if (t >= tEnd)
       {
         break;
@@ -274,14 +379,16 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
       float tn = min(t + step, tEnd);
       lo = t;
       hi = tn;
-      changed = mcvInsideMask(mcvMarchSample(o + tn * d)) ^ mask;
+      float s = mcvMarchSample(o + tn * d);
+      changed = mcvInsideMask(s) ^ mask;
       if (changed != 0)
       {
         bracketed = true;
         break;
       }
       depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tn) * d)) * (tn - t);
-      ++i;
+      ++m.i;
+      mcvSkipByTheSlope(m, s, tn, depth);
     }
     if (!bracketed)
     {
@@ -295,7 +402,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
       break;
     }
     depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + hi) * d)) * (hi - lo);
-    ++i;
+    ++m.i;
     ++n;
   }
   if (changed == 0)
@@ -304,7 +411,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
     return -1;
   }
   float t = lo;
-  for (int b = 0; b < uBisection; ++b)
+  for (int b = 0; b < bisections; ++b)
   {
     float mid = 0.5f * (lo + hi);
     if (((mcvInsideMask(mcvSampleField(o + mid * d)) ^ mask) & changed) != 0)
@@ -317,18 +424,73 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, MCV
     }
   }
   int atHi = (mcvInsideMask(mcvSampleField(o + hi * d)) ^ mask) & changed;
-  atHi = atHi != 0 ? atHi : changed;
-  int surface = 0;
-  for (int k = MCV_SURFACES - 1; k >= 0; --k)
-  {
-    if ((atHi & (1 << k)) != 0)
-    {
-      surface = k;
-    }
-  }
-  tHit = 0.5f * (lo + hi);
+  tHit = bisections > 0 ? 0.5f * (lo + hi) : hi;
   depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tHit) * d)) * (tHit - t);
-  return surface;
+  return mcvFirstSurface(atHi != 0 ? atHi : changed);
+}
+
+// Marches through every crossing from tStart to tEnd (a transmitted ray on its way out),
+// counting the crossings of each surface and accumulating the depth of the whole path, which the
+// steps tile. Stops at the first crossing of a surface in `stopMask` (one that absorbs) or after
+// MCV_MAX_EXIT_CROSSINGS crossings and returns that surface; -1 when the ray reaches tEnd. As in
+// mcvMarch, the inner loop only brackets, and the confirmation runs outside it.
+int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int stopMask,
+  MCV_OUT(ivec4) crossings, MCV_INOUT(float) depth)
+{
+  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
+  crossings = ivec4(0);
+  int total = 0;
+  int n = 0;
+  while (n < uMaxSteps && m.i < uMaxSteps)
+  {
+    bool bracketed = false;
+    float tn = tEnd;
+    int sampled = m.mask;
+    for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
+    {
+      float t = mcvSkipFreeBricks(m, depth);
+      if (t >= tEnd)
+      {
+        break;
+      }
+      tn = min(t + step, tEnd);
+      float s = mcvMarchSample(o + tn * d);
+      depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tn) * d)) * (tn - t);
+      ++m.i;
+      sampled = mcvInsideMask(s);
+      if (sampled != m.mask)
+      {
+        bracketed = true;
+        break;
+      }
+      mcvSkipByTheSlope(m, s, tn, depth);
+    }
+    if (!bracketed)
+    {
+      break;
+    }
+    ++n;
+#if MCV_FILTERED_MARCH
+    sampled = mcvInsideMask(mcvSampleField(o + tn * d));
+#endif
+    int changed = sampled ^ m.mask;
+    if (changed == 0)
+    {
+      continue;
+    }
+    for (int k = 0; k < MCV_SURFACES; ++k)
+    {
+      int crossed = (changed >> k) & 1;
+      crossings[k] += crossed;
+      total += crossed;
+    }
+    if ((changed & stopMask) != 0 || total >= MCV_MAX_EXIT_CROSSINGS)
+    {
+      return mcvFirstSurface(changed);
+    }
+    mcvChangeState(m, m.mask ^ changed);
+  }
+  return -1;
 }
 
 #endif

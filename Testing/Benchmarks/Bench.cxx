@@ -1,0 +1,460 @@
+// mcvolume-bench -- speed of both renderers on a real scan, printed with ratios against a peer
+// measured in the same run (never asserted: machines are noisy).
+//
+//   1. First-hit pass of CThead (skin 700, bone 1700) at 512 x 512: Embree's brick grid against
+//      plain marching through every cell with the same exact intersector.
+//   2. The paper's preview and final presets (Table 1) on CThead under grace.hdr at 512 x 512:
+//      seconds per pass, samples per second, and the composite's estimated RMS error.
+//   3. With a display: the GPU mapper's first hit + composite against vtkGPUVolumeRayCastMapper
+//      (isosurface, shaded) on the same context, at VTK's default sample distance and at our step,
+//      from the scene's camera and an oblique one, with the filtered and the exact march and
+//      without skipping; the same presets pass by pass (GPU SSS against the reference's); each
+//      marching pass's texture fetches per hit pixel (the counting variant) and its fraction of
+//      the fetch-rate limit measured in the same run (a shader that only fetches).
+//
+// Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final] [--json FILE]
+#include "mcvLayerTable.h"
+#include "vtkMCVolumeRenderStatistics.h"
+#include "vtkMCVolumeScene.h"
+#include "vtkCamera.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkMCVolumeEnvironment.h"
+#include "vtkMCVolumeEnvironmentReader.h"
+#include "vtkMCVolumeIsosurface.h"
+#include "vtkMCVolumeReferenceRenderer.h"
+#include "vtkMCVolumeRenderSettings.h"
+#include "vtkMCVolumeScanReader.h"
+#include "vtkNew.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
+#include "vtkDataArray.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkMCVolumeMapper.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkTrivialProducer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include "mcvFetchLimit.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace
+{
+double Median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Seconds of one window->Render(), median of `repeat`, after a warm-up render.
+double TimeRenders(vtkRenderWindow* window, int repeat, const std::function<void()>& beforeEach)
+{
+  window->Render();
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r)
+  {
+    beforeEach();
+    const auto start = std::chrono::steady_clock::now();
+    window->Render();
+    glFinish();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return Median(t);
+}
+
+// One preset's passes: seconds and samples per second, for either renderer.
+void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
+  const std::function<double(const char*)>& passTime, double total, double rms)
+{
+  std::printf("%s, one iteration, %.0f hit pixels\n", title, hits);
+  struct Row
+  {
+    const char* Pass;
+    double PerPixel;
+  };
+  const Row rows[] = { { mcv::PassName(mcv::Pass::FirstHit), 1 },
+    { mcv::PassName(mcv::Pass::Beauty),
+      static_cast<double>(s->GetDiffuseSamples() + s->GetSpecularSamples()) },
+    { mcv::PassName(mcv::Pass::AmbientOcclusion),
+      static_cast<double>(s->GetAmbientOcclusionRays()) },
+    { mcv::PassName(mcv::Pass::Subsurface),
+      static_cast<double>(s->GetSubsurfacePrimarySamples() * s->GetSubsurfaceSecondarySamples()) },
+    { mcv::PassName(mcv::Pass::Composite), 0 } };
+  for (const Row& row : rows)
+  {
+    const double t = passTime(row.Pass);
+    if (row.PerPixel > 0 && t > 0)
+    {
+      std::printf(
+        "  %-10s %8.3f s  %8.2f M samples/s\n", row.Pass, t, hits * row.PerPixel / t / 1e6);
+    }
+    else
+    {
+      std::printf("  %-10s %8.3f s\n", row.Pass, t);
+    }
+  }
+  std::printf("  %-10s %8.3f s   composite RMS error ~ %.4f (estimated from the variance)\n\n",
+    "total", total, rms);
+}
+
+using Json = nlohmann::json;
+
+// The peer a VTK user would pick: vtkGPUVolumeRayCastMapper in isosurface blend mode with shading
+// on the scene's two isovalues.
+vtkSmartPointer<vtkVolume> MakePeer(vtkImageData* data, vtkMCVolumeScene* scene)
+{
+  vtkNew<vtkGPUVolumeRayCastMapper> peer;
+  peer->SetInputData(data);
+  peer->SetBlendModeToIsoSurface();
+  vtkNew<vtkVolumeProperty> property;
+  property->ShadeOn();
+  for (int k = 0; k < scene->GetNumberOfIsosurfaces(); ++k)
+  {
+    property->GetIsoSurfaceValues()->SetValue(k, scene->GetIsosurface(k)->GetValue());
+  }
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0, 0.8, 0.6, 0.5);
+  color->AddRGBPoint(3272, 0.9, 0.9, 0.8);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0, 1.0);
+  opacity->AddPoint(3272, 1.0);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  auto actor = vtkSmartPointer<vtkVolume>::New();
+  actor->SetMapper(peer);
+  actor->SetProperty(property);
+  return actor;
+}
+
+// 3a. From each camera, on the same context and data: the peer at VTK's default sample distance
+// and at our step, and our first hit + composite (every Monte-Carlo pass off) with the filtered
+// march, the exact march and without skipping.
+void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
+  vtkVolume* ourActor, vtkVolume* peerActor, double step, int repeat, Json& out)
+{
+  auto* peer = vtkGPUVolumeRayCastMapper::SafeDownCast(peerActor->GetMapper());
+  vtkCamera* sceneCamera = renderer->GetActiveCamera();
+  vtkNew<vtkCamera> oblique;
+  oblique->DeepCopy(sceneCamera);
+  oblique->Azimuth(30);
+  oblique->Elevation(20);
+  oblique->OrthogonalizeViewUp();
+  std::printf("GPU first hit, %dx%d (median of %d frames, %s)\n", window->GetSize()[0],
+    window->GetSize()[1], repeat, reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  for (vtkCamera* camera : { sceneCamera, oblique.GetPointer() })
+  {
+    const bool isOblique = camera == oblique.GetPointer();
+    renderer->SetActiveCamera(camera);
+    renderer->AddVolume(peerActor);
+    peer->AutoAdjustSampleDistancesOn();
+    const double peerDefault = TimeRenders(window, repeat, [] {});
+    peer->AutoAdjustSampleDistancesOff();
+    peer->SetSampleDistance(static_cast<float>(step));
+    const double peerEqual = TimeRenders(window, repeat, [] {});
+    renderer->RemoveVolume(peerActor);
+    renderer->AddVolume(ourActor);
+    // Each frame starts over (a modified mapper), so that every frame runs the first-hit pass.
+    auto timeOurs = [&](bool filtered, bool skipping)
+    {
+      ours->SetFilteredMarching(filtered);
+      ours->SetEmptySpaceSkipping(skipping);
+      return TimeRenders(window, repeat, [&] { ours->Modified(); });
+    };
+    const double filtered = timeOurs(true, true);
+    const double exact = timeOurs(false, true);
+    const double marching = timeOurs(true, false);
+    ours->FilteredMarchingOn();
+    ours->EmptySpaceSkippingOn();
+    renderer->RemoveVolume(ourActor);
+    std::printf("  %s camera\n", isOblique ? "oblique (azimuth 30, elevation 20)" : "scene's");
+    std::printf("    %-62s %8.3f s\n",
+      "vtkGPUVolumeRayCastMapper, isosurface, shaded, default step", peerDefault);
+    std::printf("    %-62s %8.3f s\n", "vtkGPUVolumeRayCastMapper at our step (peer)", peerEqual);
+    std::printf("    %-62s %8.3f s  (%.1fx faster than the peer; %.1fx at its default)\n",
+      "vtkMCVolumeMapper first hit + composite, filtered march", filtered, peerEqual / filtered,
+      peerDefault / filtered);
+    std::printf("    %-62s %8.3f s\n", "  the same with the exact march", exact);
+    std::printf("    %-62s %8.3f s  (skipping saves %.1fx)\n", "  the same without skipping",
+      marching, marching / filtered);
+    const std::string suffix = isOblique ? "_oblique" : "";
+    out["first_hit_vs_peer" + suffix] = filtered / peerEqual;
+    out["first_hit_vs_peer_default_step" + suffix] = filtered / peerDefault;
+    out["seconds"]["first_hit" + suffix] = { { "peer_default_step", peerDefault },
+      { "peer_equal_step", peerEqual }, { "filtered", filtered }, { "exact", exact },
+      { "no_skipping", marching } };
+  }
+  renderer->SetActiveCamera(sceneCamera);
+  std::printf("\n");
+}
+
+// 3c. Each marching pass's fetches (the counting variant, one iteration of the preset) against
+// the fetch-rate limit of a shader that only fetches, measured on the same context.
+void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
+  vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
+{
+  const mcvbench::FetchRates limit = mcvbench::MeasureFetchRates(window, data, repeat);
+  vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
+  std::map<std::string, double> seconds;
+  for (const char* pass : { "first-hit", "ao", "sss" })
+  {
+    seconds[pass] = stats->GetPassTime(pass);
+  }
+  ours->FetchCountingOn();
+  const bool ok = ours->RenderLayers(renderer, ourActor, 1);
+  ours->FetchCountingOff();
+  if (!ok || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
+  {
+    std::printf("GPU fetch counts: not available on this context\n\n");
+    return;
+  }
+  const double hits = std::max<double>(1.0, static_cast<double>(stats->GetHitPixelCount()));
+  std::printf("GPU fetches (counting variant) against the fetch-rate limit of a shader that only "
+              "fetches:\n  limit %.0f M texel fetches/s, %.0f M filtered fetches/s\n",
+    limit.Texel / 1e6, limit.Filtered / 1e6);
+  out["fetch_rates"] = { { "texel", limit.Texel }, { "filtered", limit.Filtered } };
+  for (const char* pass : { "first-hit", "ao", "sss" })
+  {
+    const double texel = stats->GetPassFetches(pass, "texel");
+    const double filtered = stats->GetPassFetches(pass, "filtered");
+    const double map = stats->GetPassFetches(pass, "map");
+    if (seconds[pass] <= 0.0)
+    {
+      continue;
+    }
+    // The time these fetches take at the limit, over the time the pass took.
+    const double fraction =
+      ((texel + map) / limit.Texel + filtered / limit.Filtered) / seconds[pass];
+    std::printf("  %-10s per hit pixel: %7.0f texel + %6.0f filtered + %5.0f map fetches; "
+                "%5.1f %% of the limit\n",
+      pass, texel / hits, filtered / hits, map / hits, 100.0 * fraction);
+    out["fetch_limit_fraction"][pass] = fraction;
+    out["fetches_per_hit_pixel"][pass] = { { "texel", texel / hits },
+      { "filtered", filtered / hits }, { "map", map / hits } };
+  }
+  std::printf("\n");
+}
+
+// 3. The GPU mapper on the reference's scene: first hit against the peer, the presets pass by
+// pass (SSS against the reference's), and the fetch counts.
+void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size,
+  int repeat, double referenceSSS, Json& out)
+{
+  vtkImageData* data = vtkImageData::SafeDownCast(scene->GetInputDataObject(0, 0));
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(size, size);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  renderer->SetActiveCamera(scene->GetScene()->GetCamera());
+  window->Render();
+  out["device"] = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+
+  vtkNew<vtkMCVolumeMapper> ours;
+  ours->SetInputData(data);
+  ours->SetScene(scene->GetScene());
+  vtkMCVolumeRenderSettings* s = ours->GetScene()->GetSettings();
+  s->SetDiffuseSamples(0);
+  s->SetSpecularSamples(0);
+  s->SetAmbientOcclusionRays(0);
+  s->SetSubsurfacePrimarySamples(0);
+  vtkNew<vtkVolume> ourActor;
+  ourActor->SetMapper(ours);
+  double spacing[3];
+  data->GetSpacing(spacing);
+  const double step = s->GetStepFactor() * std::min({ spacing[0], spacing[1], spacing[2] });
+  BenchFirstHit(
+    window, renderer, ours, ourActor, MakePeer(data, scene->GetScene()), step, repeat, out);
+
+  renderer->AddVolume(ourActor);
+  for (int preset : presets)
+  {
+    s->ApplyPreset(preset);
+    // The first render of a preset compiles its shader variants; time the second.
+    if (!ours->RenderLayers(renderer, ourActor, 1) || !ours->RenderLayers(renderer, ourActor, 1))
+    {
+      std::printf("GPU preset: RenderLayers failed\n");
+      return;
+    }
+    const bool final = preset == vtkMCVolumeRenderSettings::PRESET_FINAL;
+    const double hits = static_cast<double>(ours->GetStatistics()->GetHitPixelCount());
+    PrintPasses(
+      final ? "GPU final preset (paper Table 1)" : "GPU preview preset (paper Table 1)", s, hits,
+      [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); },
+      ours->GetStatistics()->GetRenderTime(),
+      ours->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
+    if (!final)
+    {
+      const double gpuSSS = ours->GetStatistics()->GetPassTime("sss");
+      std::printf("GPU accurate SSS %.3f s against the reference's %.3f s: %.2fx its time\n\n",
+        gpuSSS, referenceSSS, gpuSSS / referenceSSS);
+      out["sss_gpu_vs_reference"] = gpuSSS / referenceSSS;
+      out["seconds"]["sss"] = { { "gpu", gpuSSS }, { "reference", referenceSSS } };
+      BenchFetches(window, renderer, ours, ourActor, data, repeat, out);
+    }
+  }
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  std::string data = MCV_DATA_DIR;
+  int size = 512, repeat = 3;
+  bool final = false;
+  std::string jsonPath;
+  for (int i = 1; i < argc; ++i)
+  {
+    if (!std::strcmp(argv[i], "--size") && i + 1 < argc)
+    {
+      size = std::atoi(argv[++i]);
+    }
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+    {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    }
+    else if (!std::strcmp(argv[i], "--final"))
+    {
+      final = true;
+    }
+    else if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
+    {
+      jsonPath = argv[++i];
+    }
+    else
+    {
+      data = argv[i];
+    }
+  }
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName((data + "/volumes/CThead.mhd").c_str());
+  if (!reader->Read())
+  {
+    std::fprintf(stderr, "mcvolume-bench: %s\n", reader->GetErrorMessage());
+    return 1;
+  }
+  vtkNew<vtkTrivialProducer> volume;
+  volume->SetOutput(reader->GetOutput());
+  double b[6];
+  reader->GetOutput()->GetBounds(b);
+  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  vtkNew<vtkCamera> camera;
+  camera->SetFocalPoint(c);
+  // CThead's slice 0 is the top of the head: anatomical up is -z.
+  camera->SetPosition(c[0] + 170, c[1] - 510, c[2] - 80);
+  camera->SetViewUp(0, 0, -1);
+  camera->SetViewAngle(33);
+  vtkNew<vtkMCVolumeReferenceRenderer> renderer;
+  renderer->SetInputConnection(volume->GetOutputPort());
+  renderer->GetScene()->SetCamera(camera);
+  renderer->GetScene()->SetImageSize(size, size);
+  // The library's presets (the skin's F0 0.03 and opacity 0.6 do not enter these passes' cost).
+  vtkNew<vtkMCVolumeIsosurface> skin, bone;
+  skin->ApplyPreset(vtkMCVolumeIsosurface::PRESET_SKIN);
+  skin->SetValue(700);
+  bone->ApplyPreset(vtkMCVolumeIsosurface::PRESET_BONE);
+  bone->SetValue(1700);
+  renderer->GetScene()->AddIsosurface(skin);
+  renderer->GetScene()->AddIsosurface(bone);
+  vtkNew<vtkMCVolumeEnvironmentReader> env;
+  env->SetFileName((data + "/envmaps/grace.hdr").c_str());
+  if (!env->Load(renderer->GetScene()->GetEnvironment()))
+  {
+    std::fprintf(stderr, "mcvolume-bench: %s\n", env->GetErrorMessage());
+    return 1;
+  }
+  std::printf("CThead 256x256x113 (skin 700, bone 1700), %dx%d pixels, %u hardware threads\n\n",
+    size, size, std::thread::hardware_concurrency());
+
+  // 1. First hit: Embree brick grid vs plain marching of the same exact intersector.
+  renderer->FirstHitOnlyOn();
+  double times[2];
+  for (int embree = 1; embree >= 0; --embree)
+  {
+    renderer->SetUseEmbree(embree);
+    std::vector<double> t;
+    for (int r = 0; r < repeat; ++r)
+    {
+      renderer->Modified();
+      renderer->Update();
+      t.push_back(renderer->GetStatistics()->GetPassTime(mcv::PassName(mcv::Pass::FirstHit)));
+    }
+    times[embree] = Median(t);
+  }
+  std::printf("first-hit pass (median of %d)\n", repeat);
+  std::printf("  %-44s %8.3f s  %7.2f Mrays/s\n", "plain marching, exact cell roots (peer)",
+    times[0], size * size / times[0] / 1e6);
+  std::printf("  %-44s %8.3f s  %7.2f Mrays/s\n", "Embree brick grid, exact cell roots", times[1],
+    size * size / times[1] / 1e6);
+  std::printf("  speed-up of the brick grid: %.2fx (%ld of %ld bricks active)\n\n",
+    times[0] / times[1], renderer->GetActiveBrickCount(), renderer->GetBrickCount());
+  Json json;
+  json["image"] = { size, size };
+  json["seconds"]["reference_first_hit"] = { { "plain", times[0] }, { "embree", times[1] } };
+
+  // 2. The paper's presets, whole renders.
+  renderer->FirstHitOnlyOff();
+  renderer->SetUseEmbree(true);
+  std::vector<int> presets = { vtkMCVolumeRenderSettings::PRESET_PREVIEW };
+  if (final)
+  {
+    presets.push_back(vtkMCVolumeRenderSettings::PRESET_FINAL);
+  }
+  double referenceSSS = 0.0;
+  for (int preset : presets)
+  {
+    vtkMCVolumeRenderSettings* s = renderer->GetScene()->GetSettings();
+    s->ApplyPreset(preset);
+    renderer->Modified();
+    renderer->Update();
+    PrintPasses(
+      preset == vtkMCVolumeRenderSettings::PRESET_FINAL
+        ? "reference final preset (paper Table 1)"
+        : "reference preview preset (paper Table 1)",
+      s, static_cast<double>(renderer->GetStatistics()->GetHitPixelCount()),
+      [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); },
+      renderer->GetStatistics()->GetRenderTime(),
+      renderer->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
+    if (preset == vtkMCVolumeRenderSettings::PRESET_PREVIEW)
+    {
+      referenceSSS = renderer->GetStatistics()->GetPassTime("sss");
+      json["seconds"]["reference_preview"] = renderer->GetStatistics()->GetRenderTime();
+    }
+  }
+  if (std::getenv("DISPLAY"))
+  {
+    BenchGPU(renderer, presets, size, repeat, referenceSSS, json);
+  }
+  else
+  {
+    std::printf("GPU: skipped (no DISPLAY; run under xvfb-run -a or on a display)\n");
+  }
+  if (!jsonPath.empty())
+  {
+    std::ofstream file(jsonPath);
+    file << json.dump(2) << "\n";
+    if (!file)
+    {
+      std::fprintf(stderr, "mcvolume-bench: cannot write %s\n", jsonPath.c_str());
+      return 1;
+    }
+    std::printf("figures written to %s\n", jsonPath.c_str());
+  }
+  return 0;
+}

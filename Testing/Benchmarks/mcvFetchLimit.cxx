@@ -1,0 +1,128 @@
+#include "mcvFetchLimit.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkShaderProgram.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mcvbench
+{
+namespace
+{
+// Each fragment walks a ray through the volume (x, y from the pixel, z along the depth, 0.5 voxel
+// apart, as the march steps) and sums what it reads so that no fetch can be optimised away.
+const char* const kFetchShader = R"(//VTK::System::Dec
+//VTK::Output::Dec
+uniform sampler3D uVolume;
+uniform vec3 uDimensions;
+uniform vec2 uViewport;
+uniform int uFetches;
+void main()
+{
+  vec2 f = gl_FragCoord.xy / uViewport;
+  vec3 p = vec3(f * (uDimensions.xy - 1.0f), 0.0f);
+  vec3 d = normalize(vec3(0.3f, 0.2f, 1.0f)) * 0.5f;
+  float sum = 0.0f;
+  for (int k = 0; k < uFetches; ++k)
+  {
+    vec3 q = p + float(k) * d;
+    q.z = mod(q.z, uDimensions.z - 1.0f);
+#if FILTERED
+    sum += textureLod(uVolume, (q + 0.5f) / uDimensions, 0.0f).r;
+#else
+    sum += texelFetch(uVolume, ivec3(q), 0).r;
+#endif
+  }
+  gl_FragData[0] = vec4(sum * 1e-9f);
+}
+)";
+
+double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, const int dims[3],
+  bool filtered, int fetches, int repeat)
+{
+  std::string fs = kFetchShader;
+  fs.insert(
+    fs.find("uniform sampler3D"), filtered ? "#define FILTERED 1\n" : "#define FILTERED 0\n");
+  vtkOpenGLQuadHelper quad(window, nullptr, fs.c_str(), "");
+  if (!quad.Program || !quad.Program->GetCompiled())
+  {
+    return 0.0;
+  }
+  window->GetShaderCache()->ReadyShaderProgram(quad.Program);
+  int* size = window->GetSize();
+  texture->Activate();
+  quad.Program->SetUniformi("uVolume", texture->GetTextureUnit());
+  const float d[3] = { float(dims[0]), float(dims[1]), float(dims[2]) };
+  quad.Program->SetUniform3f("uDimensions", d);
+  const float viewport[2] = { float(size[0]), float(size[1]) };
+  quad.Program->SetUniform2f("uViewport", viewport);
+  quad.Program->SetUniformi("uFetches", fetches);
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, size[0], size[1]);
+  quad.Render();
+  glFinish();
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    quad.Render();
+    glFinish();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  texture->Deactivate();
+  std::sort(t.begin(), t.end());
+  return double(size[0]) * size[1] * fetches / t[t.size() / 2];
+}
+} // namespace
+
+FetchRates MeasureFetchRates(vtkRenderWindow* renderWindow, vtkImageData* volume, int repeat)
+{
+  FetchRates rates;
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderWindow);
+  vtkDataArray* scalars = volume->GetPointData()->GetScalars();
+  if (!window || !scalars)
+  {
+    return rates;
+  }
+  window->MakeCurrent();
+  int dims[3];
+  volume->GetDimensions(dims);
+  std::vector<std::uint16_t> codes(static_cast<size_t>(scalars->GetNumberOfTuples()));
+  for (size_t i = 0; i < codes.size(); ++i)
+  {
+    codes[i] = static_cast<std::uint16_t>(std::clamp(scalars->GetTuple1(i), 0.0, 65535.0));
+  }
+  vtkNew<vtkTextureObject> texture;
+  texture->SetContext(window);
+  texture->SetInternalFormat(GL_R16);
+  texture->SetFormat(GL_RED);
+  texture->SetDataType(GL_UNSIGNED_SHORT);
+  if (!texture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_SHORT, codes.data()))
+  {
+    return rates;
+  }
+  texture->SetMinificationFilter(vtkTextureObject::Linear);
+  texture->SetMagnificationFilter(vtkTextureObject::Linear);
+  texture->SetWrapS(vtkTextureObject::ClampToEdge);
+  texture->SetWrapT(vtkTextureObject::ClampToEdge);
+  texture->SetWrapR(vtkTextureObject::ClampToEdge);
+  constexpr int kFetches = 256;
+  rates.Texel = TimeFetches(window, texture, dims, false, kFetches, repeat);
+  rates.Filtered = TimeFetches(window, texture, dims, true, kFetches, repeat);
+  texture->ReleaseGraphicsResources(window);
+  return rates;
+}
+} // namespace mcvbench

@@ -1,0 +1,24 @@
+// mcvFetchLimit.h -- the benchmark's fetch-rate limit: a full-screen shader that does nothing but
+// read a 3D texture of the volume's size and format (16-bit normalised, as the mapper stores
+// CThead), along coherent rays as a march does, once texel by texel (texelFetch) and once through
+// the texture unit's trilinear filter. A pass's fraction of the limit is the time its counted
+// fetches would take at these rates over the time it took.
+#ifndef mcvFetchLimit_h
+#define mcvFetchLimit_h
+
+class vtkImageData;
+class vtkRenderWindow;
+
+namespace mcvbench
+{
+struct FetchRates
+{
+  double Texel = 0.0;    // texelFetch per second
+  double Filtered = 0.0; // trilinear fetches per second
+};
+
+// Measured on `window`'s context with `volume`'s dimensions and scalars (median of `repeat`).
+FetchRates MeasureFetchRates(vtkRenderWindow* window, vtkImageData* volume, int repeat);
+} // namespace mcvbench
+
+#endif
