@@ -56,7 +56,8 @@ public:
 
   /// Texture fetches a marching pass made, summed over its iterations and pixels, by kind:
   /// "texel" (one voxel read exactly; a trilinear sample is eight), "filtered" (one trilinear
-  /// fetch by the texture unit) and "map" (one lookup of the empty-space map). Counted only by
+  /// fetch by the texture unit), "map" (one lookup of the empty-space map or its slope bounds) and
+  /// "environment" (one texel of the environment map or its sampling tables). Counted only by
   /// the GPU mapper with FetchCounting on (a slower debug variant of its shaders); 0 otherwise.
   double GetPassFetches(const std::string& pass, const std::string& kind) const;
   void AddPassFetches(const std::string& pass, const std::string& kind, double fetches);

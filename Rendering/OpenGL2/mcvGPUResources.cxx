@@ -541,7 +541,7 @@ bool FetchCounter::Begin(int width, int height)
   {
     return false;
   }
-  this->Count = 3 * static_cast<std::size_t>(width) * height;
+  this->Count = 4 * static_cast<std::size_t>(width) * height;
   if (!this->Buffer)
   {
     glGenBuffers(1, &this->Buffer);
@@ -555,7 +555,7 @@ bool FetchCounter::Begin(int width, int height)
   return true;
 }
 
-void FetchCounter::End(double totals[3])
+void FetchCounter::End(double totals[4])
 {
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
   std::vector<GLuint> counts(this->Count);
@@ -563,10 +563,10 @@ void FetchCounter::End(double totals[3])
   glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0,
     static_cast<GLsizeiptr>(this->Count * sizeof(GLuint)), counts.data());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
-  totals[0] = totals[1] = totals[2] = 0.0;
+  std::fill_n(totals, 4, 0.0);
   for (std::size_t i = 0; i < counts.size(); ++i)
   {
-    totals[i % 3] += counts[i];
+    totals[i % 4] += counts[i];
   }
 }
 

@@ -196,14 +196,14 @@ private:
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage
-// buffer of three counts per pixel, zeroed before a pass and summed after it.
+// buffer of four counts per pixel, zeroed before a pass and summed after it.
 class FetchCounter
 {
 public:
   // False where the context has no shader storage buffers.
   bool Begin(int width, int height);
-  // The pass's totals: texel, filtered and map fetches.
-  void End(double totals[3]);
+  // The pass's totals: texel, filtered, map and environment fetches.
+  void End(double totals[4]);
   void Release();
   ~FetchCounter() { this->Release(); }
 

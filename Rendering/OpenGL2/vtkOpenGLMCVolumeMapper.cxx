@@ -182,10 +182,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->PassTimes->AddPassTime(name, std::chrono::duration<double>(Clock::now() - start).count());
     if (counting)
     {
-      double totals[3];
+      double totals[4];
       this->Counter.End(totals);
-      const char* const kinds[3] = { "texel", "filtered", "map" };
-      for (int k = 0; k < 3; ++k)
+      const char* const kinds[4] = { "texel", "filtered", "map", "environment" };
+      for (int k = 0; k < 4; ++k)
       {
         this->PassTimes->AddPassFetches(name, kinds[k], totals[k]);
       }

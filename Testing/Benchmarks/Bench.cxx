@@ -235,19 +235,21 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     const double texel = stats->GetPassFetches(pass, "texel");
     const double filtered = stats->GetPassFetches(pass, "filtered");
     const double map = stats->GetPassFetches(pass, "map");
+    const double environment = stats->GetPassFetches(pass, "environment");
     if (seconds[pass] <= 0.0)
     {
       continue;
     }
     // The time these fetches take at the limit, over the time the pass took.
     const double fraction =
-      ((texel + map) / limit.Texel + filtered / limit.Filtered) / seconds[pass];
-    std::printf("  %-10s per hit pixel: %7.0f texel + %6.0f filtered + %5.0f map fetches; "
-                "%5.1f %% of the limit\n",
-      pass, texel / hits, filtered / hits, map / hits, 100.0 * fraction);
+      ((texel + map + environment) / limit.Texel + filtered / limit.Filtered) / seconds[pass];
+    std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map + %4.0f "
+                "environment fetches; %5.1f %% of the limit\n",
+      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * fraction);
     out["fetch_limit_fraction"][pass] = fraction;
     out["fetches_per_hit_pixel"][pass] = { { "texel", texel / hits },
-      { "filtered", filtered / hits }, { "map", map / hits } };
+      { "filtered", filtered / hits }, { "map", map / hits },
+      { "environment", environment / hits } };
   }
   std::printf("\n");
 }

@@ -2,9 +2,11 @@
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkShaderProgram.h"
@@ -26,13 +28,13 @@ namespace
 // apart, as the march steps) and sums what it reads so that no fetch can be optimised away.
 const char* const kFetchShader = R"(//VTK::System::Dec
 //VTK::Output::Dec
+in vec2 texCoord;
 uniform sampler3D uVolume;
 uniform vec3 uDimensions;
-uniform vec2 uViewport;
 uniform int uFetches;
 void main()
 {
-  vec2 f = gl_FragCoord.xy / uViewport;
+  vec2 f = texCoord;
   vec3 p = vec3(f * (uDimensions.xy - 1.0f), 0.0f);
   vec3 d = normalize(vec3(0.3f, 0.2f, 1.0f)) * 0.5f;
   float sum = 0.0f;
@@ -63,12 +65,17 @@ double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, con
   }
   window->GetShaderCache()->ReadyShaderProgram(quad.Program);
   int* size = window->GetSize();
+  // Drawn into a framebuffer of its own, whatever the window has bound.
+  vtkNew<vtkOpenGLFramebufferObject> target;
+  target->SetContext(window);
+  window->GetState()->PushFramebufferBindings();
+  target->PopulateFramebuffer(size[0], size[1], true, 1, VTK_FLOAT, false, 0, 0);
+  target->Bind();
+  target->ActivateDrawBuffers(1);
   texture->Activate();
   quad.Program->SetUniformi("uVolume", texture->GetTextureUnit());
   const float d[3] = { float(dims[0]), float(dims[1]), float(dims[2]) };
   quad.Program->SetUniform3f("uDimensions", d);
-  const float viewport[2] = { float(size[0]), float(size[1]) };
-  quad.Program->SetUniform2f("uViewport", viewport);
   quad.Program->SetUniformi("uFetches", fetches);
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, size[0], size[1]);
@@ -83,6 +90,8 @@ double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, con
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   texture->Deactivate();
+  window->GetState()->PopFramebufferBindings();
+  target->ReleaseGraphicsResources(window);
   std::sort(t.begin(), t.end());
   return double(size[0]) * size[1] * fetches / t[t.size() / 2];
 }

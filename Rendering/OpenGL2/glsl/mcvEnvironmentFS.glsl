@@ -4,6 +4,11 @@
 #ifndef MCV_ENVIRONMENT_FS_GLSL
 #define MCV_ENVIRONMENT_FS_GLSL
 
+// Environment texture fetches count as kind 3 in the fetch-counting variant (mcvVolumeFS.glsl).
+#ifndef MCV_COUNT_FETCHES_OF
+#define MCV_COUNT_FETCHES_OF(kind, n)
+#endif
+
 uniform float uEnvIntensity;
 uniform float uEnvRotation;
 uniform vec3 uEnvColor;
@@ -37,6 +42,7 @@ vec3 mcvEnvironment(vec3 w)
   x1 -= uEnvSize.x * int(floor(float(x1) / float(uEnvSize.x)));
   int y0 = int(y0f);
   int y1 = min(y0 + 1, uEnvSize.y - 1);
+  MCV_COUNT_FETCHES_OF(3, 4);
   vec3 a = mix(texelFetch(uEnvMap, ivec2(x0, y0), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y0), 0).rgb, fx);
   vec3 b = mix(texelFetch(uEnvMap, ivec2(x0, y1), 0).rgb, texelFetch(uEnvMap, ivec2(x1, y1), 0).rgb, fx);
   return uEnvIntensity * mix(a, b, fy);
@@ -45,6 +51,7 @@ vec3 mcvEnvironment(vec3 w)
 
 float mcvEnvironmentCdf(int i, int row)
 {
+  MCV_COUNT_FETCHES_OF(3, 1);
   return texelFetch(uEnvSampling, ivec2(i, row), 0).r;
 }
 
@@ -78,6 +85,7 @@ vec3 mcvSampleEnvironment(vec2 u, MCV_OUT(float) pdf)
   float v = mcvCdfCellOffset(u.y, mcvEnvironmentCdf(row, h), mcvEnvironmentCdf(row + 1, h), row, h);
   int column = mcvEnvironmentCell(row, w, u.x);
   float x = mcvCdfCellOffset(u.x, mcvEnvironmentCdf(column, row), mcvEnvironmentCdf(column + 1, row), column, w);
+  MCV_COUNT_FETCHES_OF(3, 1);
   pdf = mcvEquirectSolidAnglePdf(texelFetch(uEnvSampling, ivec2(column, row), 0).g, sin(MCV_PI * v));
   return mcvEquirectToDirection(vec2(x, v), uEnvRotation);
 }
@@ -86,6 +94,7 @@ vec3 mcvSampleEnvironment(vec2 u, MCV_OUT(float) pdf)
 float mcvEnvironmentPdf(vec3 w)
 {
   ivec2 cell = mcvEquirectCell(mcvDirectionToEquirect(w, uEnvRotation), uEnvSamplingSize);
+  MCV_COUNT_FETCHES_OF(3, 1);
   return mcvEquirectSolidAnglePdf(texelFetch(uEnvSampling, cell, 0).g, sqrt(max(0.0f, 1.0f - w.z * w.z)));
 }
 

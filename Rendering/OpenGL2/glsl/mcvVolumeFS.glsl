@@ -37,25 +37,28 @@ uniform float uSigmaMin;
 uniform float uSigmaScale;
 
 #if MCV_COUNT_FETCHES
-// Debug variant: each fragment's fetches of the volume (texel by texel, filtered) and of the
-// skipping map, stored per pixel (three counts each, rows of uFetchCountWidth pixels).
+// Debug variant: each fragment's fetches of the volume (texel by texel, filtered), of the
+// skipping map and of the environment (map and sampling tables), stored per pixel (four counts
+// each, rows of uFetchCountWidth pixels).
 layout(std430) buffer McvFetchCounts
 {
   uint mcvFetchCounts[];
 };
 uniform int uFetchCountWidth;
-uvec3 mcvFetches = uvec3(0u);
-#define MCV_COUNT_FETCH(kind) mcvFetches[kind] += 1u
+uvec4 mcvFetches = uvec4(0u);
+#define MCV_COUNT_FETCHES_OF(kind, n) mcvFetches[kind] += uint(n)
 void mcvStoreFetchCounts()
 {
-  int i = 3 * (int(gl_FragCoord.y) * uFetchCountWidth + int(gl_FragCoord.x));
-  mcvFetchCounts[i] = mcvFetches.x;
-  mcvFetchCounts[i + 1] = mcvFetches.y;
-  mcvFetchCounts[i + 2] = mcvFetches.z;
+  int i = 4 * (int(gl_FragCoord.y) * uFetchCountWidth + int(gl_FragCoord.x));
+  for (int k = 0; k < 4; ++k)
+  {
+    mcvFetchCounts[i + k] = mcvFetches[k];
+  }
 }
 #else
-#define MCV_COUNT_FETCH(kind)
+#define MCV_COUNT_FETCHES_OF(kind, n)
 #endif
+#define MCV_COUNT_FETCH(kind) MCV_COUNT_FETCHES_OF(kind, 1)
 
 ivec3 mcvDims()
 {
@@ -182,8 +185,9 @@ int mcvInsideState(int mask)
 
 // Where the ray o + t d leaves the cube of bricks around the brick holding o + t d that the
 // skipping map's slab `slab` declares free of any change (radius distance - 1), and whether there
-// is such a cube; without one, where the ray leaves the brick itself.
-float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free)
+// is such a cube; without one, where the ray leaves the brick itself, and that brick's bound on
+// |ds/dt| along d with the stray of a filtered sample there (BrickSlopes).
+float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT(vec2) slope)
 {
   vec3 p = o + t * d;
   ivec3 bricks = ivec3(uSkipBricks);
@@ -191,29 +195,20 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free)
   MCV_COUNT_FETCH(2);
   int distance = int(texelFetch(uSkipDistance, ivec3(b.xy, b.z + slab * bricks.z), 0).r);
   free = distance > 0;
-  int reach = max(distance, 1);
-  vec3 lo = vec3((b - ivec3(reach - 1)) * uSkipCells);
-  vec3 hi = vec3((b + ivec3(reach)) * uSkipCells);
-  float exit = MCV_FLOAT_MAX;
-  for (int a = 0; a < 3; ++a)
+  slope = vec2(0.0f);
+  if (!free)
   {
-    if (d[a] != 0.0f)
-    {
-      exit = min(exit, max((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]));
-    }
+    MCV_COUNT_FETCH(2);
+    vec4 g = texelFetch(uBrickSlopes, b, 0);
+    slope = vec2(dot(g.xyz, abs(d)), g.w);
   }
-  return max(exit, t);
-}
-
-// The bound on |ds/dt| along the index ray d in the brick holding o + t d, and the stray of a
-// filtered sample there.
-vec2 mcvBrickSlope(vec3 o, vec3 d, float t)
-{
-  ivec3 bricks = ivec3(uSkipBricks);
-  ivec3 b = clamp(ivec3(floor((o + t * d) / float(uSkipCells))), ivec3(0), bricks - ivec3(1));
-  MCV_COUNT_FETCH(2);
-  vec4 g = texelFetch(uBrickSlopes, b, 0);
-  return vec2(dot(g.xyz, abs(d)), g.w);
+  int reach = max(distance, 1);
+  // The far face of the cube on each axis; an axis the ray runs parallel to bounds nothing.
+  vec3 far = vec3((b + ivec3(greaterThan(d, vec3(0.0f))) * (2 * reach - 1) - ivec3(reach - 1)) * uSkipCells);
+  bvec3 parallel = equal(d, vec3(0.0f));
+  vec3 tFar = (far - o) / mix(d, vec3(1.0f), parallel);
+  tFar = mix(tFar, vec3(MCV_FLOAT_MAX), parallel);
+  return max(min(tFar.x, min(tFar.y, tFar.z)), t);
 }
 
 // How far s is from the nearest isovalue.
@@ -300,7 +295,8 @@ float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
   if (t >= m.recheck && t < m.tEnd)
   {
     bool free;
-    float exit = mcvSkipExit(m.o, m.d, t, m.slab, free);
+    vec2 slope;
+    float exit = mcvSkipExit(m.o, m.d, t, m.slab, free, slope);
     // The 1e-4 step margin keeps the landing point inside the cube despite rounding.
     int last = int(floor((min(exit, m.tEnd) - m.tStart) / m.step - 1e-4f));
     if (free && last > m.i)
@@ -310,12 +306,7 @@ float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
       t = m.tStart + float(m.i) * m.step;
     }
     m.recheck = free ? t : exit;
-#if MCV_SAFE_STEPS
-    if (!free)
-    {
-      m.slope = mcvBrickSlope(m.o, m.d, t);
-    }
-#endif
+    m.slope = slope;
   }
 #endif
   return t;
