@@ -1,8 +1,11 @@
 //VTK::System::Dec
 //VTK::Output::Dec
 // Ambient occlusion pass (paper 6.2): uniform hemisphere rays around the normal (the paper's flip
-// under its strategy, else the exact warp, which keeps the sequence stratified), traced a few
-// large steps (uAOStep up to the radius uAORadius); a ray is open when no surface is crossed.
+// under its strategy, else the exact warp, which keeps the sequence stratified), marched to the
+// radius uAORadius (the settings' steps x step size) at the march's own step: the paper's few
+// large steps miss thin occluders that the reference's exact test finds (AO bias of 0.3-7 % on
+// the shared scans), and skipping makes the fine step cheap. A ray is open when no surface is
+// crossed.
 // The bent normal is the mean of (direction if open, else 0).
 // Moments: 0 open fraction mean and count, 1 its M2, 2 bent-normal mean and count, 3 its M2.
 //MCV::Shading::Dec
@@ -48,7 +51,7 @@ void main()
     float tHit;
     float depth = 0.0f;
     int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
-    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uAOStep, mask, 0, tHit, depth) < 0;
+    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uStep, mask, 0, tHit, depth) < 0;
     mcvWelford(vec3(open ? 1.0f : 0.0f), count, openMean, openM2);
     mcvWelford(open ? dir : vec3(0.0f), bentCount, bMean, bM2);
   }
