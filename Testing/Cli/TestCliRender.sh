@@ -79,7 +79,12 @@ if [ -n "${DISPLAY:-}" ]; then
 import json; r = json.load(open('gpu.json'))
 assert r['renderer'] == 'gpu', r['renderer']
 assert r['estimated_rms_error']['composite'] > 0
+memory = r['gpu_memory_bytes']
+assert memory['targets'] >= 16 * 40 * 32 * 5 and memory['volume'] > 0 and memory['skipping'] > 0, memory
 print('gpu report ok')"
+  # --march exact renders the same hits as the default filtered march.
+  "$render" --quiet --renderer gpu --march exact --size 40x32 --output gpu-exact.exr --png none
+  "$compare" gpu-exact.exr gpu.exr > /dev/null || fail "--march exact should render what the filtered march does"
 else
   echo "no DISPLAY: the GPU part of this test is skipped"
   set +e; "$render" --quiet --renderer gpu --size 8x8 --output none.exr --png none 2> gpu.err; status=$?; set -e
