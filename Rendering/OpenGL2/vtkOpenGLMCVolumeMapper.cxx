@@ -349,7 +349,6 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->SetVolumeShaderParameters(p, b);
     this->SetSamplingShaderParameters(p, b);
     p->SetUniformi("uRays", this->Snap.AORays);
-    p->SetUniformf("uAOStep", static_cast<float>(this->Snap.AOStep));
     p->SetUniformf("uAORadius", static_cast<float>(this->Snap.AORadius));
   }
 
@@ -546,9 +545,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   I.Step = static_cast<float>(I.Settings->GetStepFactor() * grid.MinSpacing);
   const double diagonal =
     glm::length(grid.Linear * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1));
-  I.MaxSteps =
-    static_cast<int>(std::ceil(diagonal / std::min(static_cast<double>(I.Step), I.Snap.AOStep))) +
-    4;
+  // Every march, AO's included, steps by Step.
+  I.MaxSteps = static_cast<int>(std::ceil(diagonal / static_cast<double>(I.Step))) + 4;
   I.RayOffset = static_cast<float>(
     std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
   // Shader key: booleans and small enums only; continuous values are uniforms.

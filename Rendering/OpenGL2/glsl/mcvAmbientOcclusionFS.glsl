@@ -17,7 +17,6 @@
 #define MCV_PASS_MOMENTS 4
 //MCV::PassInputs::Dec
 uniform int uRays;
-uniform float uAOStep;
 uniform float uAORadius;
 
 void main()
