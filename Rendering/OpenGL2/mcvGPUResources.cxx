@@ -60,9 +60,9 @@ std::int64_t QueryGPUMemory()
 namespace
 {
 // The skipping map's bricks along one axis (mcvEmptySpace.h).
-double SkipBricks(int dims)
+int SkipBricks(int dims)
 {
-  return static_cast<double>((dims - 1 + kSkipBrickCells - 1) / kSkipBrickCells);
+  return (dims - 1 + kSkipBrickCells - 1) / kSkipBrickCells;
 }
 } // namespace
 
@@ -79,7 +79,8 @@ GPUMemoryPlan PlanGPUMemory(
       ? 1.0
       : ((type == VTK_UNSIGNED_SHORT || type == VTK_SHORT) ? 2.0 : 4.0);
     plan.Volume = texel * dims[0] * dims[1] * static_cast<double>(dims[2]);
-    const double bricks = SkipBricks(dims[0]) * SkipBricks(dims[1]) * SkipBricks(dims[2]);
+    const double bricks = static_cast<double>(SkipBricks(dims[0])) * SkipBricks(dims[1]) *
+      static_cast<double>(SkipBricks(dims[2]));
     const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
     plan.Skipping = bricks * (slabs + 16.0);
   }

@@ -12,7 +12,12 @@
 //      marching pass's texture fetches per hit pixel (the counting variant) and its fraction of
 //      the fetch-rate limit measured in the same run (a shader that only fetches).
 //
+//   4. --scaling FILE.csv instead: how each pass's time grows with the volume, the image, the
+//      iterations and the surfaces, on both renderers (mcvScaling.h; scripts/performance.sh
+//      plots it into Documentation/performance).
+//
 // Usage: mcvolume-bench [DATA_DIR] [--size N] [--repeat N] [--final] [--json FILE]
+//                       [--scaling FILE.csv]
 #include "mcvLayerTable.h"
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
@@ -41,6 +46,7 @@
 #include "vtk_glew.h"
 
 #include "mcvFetchLimit.h"
+#include "mcvScaling.h"
 
 #include <nlohmann/json.hpp>
 
@@ -320,7 +326,7 @@ int main(int argc, char** argv)
   std::string data = MCV_DATA_DIR;
   int size = 512, repeat = 3;
   bool final = false;
-  std::string jsonPath;
+  std::string jsonPath, scalingPath;
   for (int i = 1; i < argc; ++i)
   {
     if (!std::strcmp(argv[i], "--size") && i + 1 < argc)
@@ -338,6 +344,10 @@ int main(int argc, char** argv)
     else if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
     {
       jsonPath = argv[++i];
+    }
+    else if (!std::strcmp(argv[i], "--scaling") && i + 1 < argc)
+    {
+      scalingPath = argv[++i];
     }
     else
     {
@@ -383,6 +393,11 @@ int main(int argc, char** argv)
   }
   std::printf("CThead 256x256x113 (skin 700, bone 1700), %dx%d pixels, %u hardware threads\n\n",
     size, size, std::thread::hardware_concurrency());
+  if (!scalingPath.empty())
+  {
+    renderer->Update(); // the scan as the renderer's input
+    return mcvbench::RunScaling(renderer, scalingPath, std::getenv("DISPLAY") != nullptr) ? 0 : 1;
+  }
 
   // 1. First hit: Embree brick grid vs plain marching of the same exact intersector.
   renderer->FirstHitOnlyOn();
