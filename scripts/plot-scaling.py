@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Plots mcvolume-bench --scaling's CSV: one PNG per series (each pass's seconds against what
-grows, both renderers, log-log), and scaling.md, a table with the growth exponent of each pass
+grows, both renderers, log-log: a colour per pass, solid the reference, dashed the GPU), and
+scaling.md, a table with the growth exponent of each pass
 (the slope of log time against log size between the series' first and last points).
 
     /usr/bin/python3 scripts/plot-scaling.py scaling.csv OUT_DIR
@@ -36,18 +37,27 @@ def main(argv):
             if not passes:
                 continue
             exponents = []
-            for name in PASSES:
+            for colour, name in enumerate(PASSES):
                 points = sorted(passes.get(name, []))
                 if not points:
                     exponents.append("")
                     continue
                 xs, ts = zip(*points)
                 if min(ts) > 0:
-                    ax.plot(xs, ts, style, marker="o", label="%s %s" % (renderer, name))
+                    ax.plot(xs, ts, style, marker="o", color="C%d" % colour,
+                            label="%s %s" % (renderer, name))
                 (x0, t0), (x1, t1) = points[0], points[-1]
                 exponents.append("%.2f" % (math.log(t1 / t0) / math.log(x1 / x0))
                                  if t0 > 0 and t1 > 0 and x1 > x0 else "")
             lines.append("| %s | %s | %s |" % (series, renderer, " | ".join(exponents)))
+        slab = data.get(("slab", "reference")), data.get(("slab", "gpu"))
+        if series == "voxels":
+            # The 1024 x 1024 x 8 slab beside the cubes: its fine in-plane spacing sets the step.
+            for renderer, passes, marker in (("reference", slab[0], "s"), ("gpu", slab[1], "D")):
+                if passes:
+                    for (x, t) in passes["total"]:
+                        ax.plot([x], [t], marker, color="black", markerfacecolor="none",
+                                label="%s total, 1024x1024x8 slab" % renderer)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(LABELS[series])

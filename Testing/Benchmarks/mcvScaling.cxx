@@ -84,6 +84,7 @@ struct Study
     vtkMCVolumeScene* scene = this->Reference->GetScene();
     const int* size = scene->GetImageSize();
     this->Window->SetSize(size[0], size[1]);
+    this->Window->Render(); // the context, at this size
     vtkNew<vtkMCVolumeMapper> mapper;
     mapper->SetInputData(volume);
     mapper->SetScene(scene);
@@ -130,7 +131,8 @@ bool RunScaling(vtkMCVolumeReferenceRenderer* reference, const std::string& csvP
   {
     ok = ok && study.Measure("voxels", double(n) * n * n, Resampled(scan, n, n, n));
   }
-  ok = ok && study.Measure("voxels", 1024.0 * 1024 * 8, Resampled(scan, 1024, 1024, 8));
+  // The wide slab: few voxels, but a fine in-plane spacing, which sets the march's step.
+  ok = ok && study.Measure("slab", 1024.0 * 1024 * 8, Resampled(scan, 1024, 1024, 8));
   for (int pixels : { 128, 256, 512, 1024 })
   {
     scene->SetImageSize(pixels, pixels);
