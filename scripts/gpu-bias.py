@@ -34,10 +34,16 @@ def layers(mcvolume, path):
             for i in range(data.GetNumberOfArrays())}
 
 
-def bias(gpu, ref, name):
+def bias(gpu, ref, name, matched):
     """Relative bias and its standard error; a direction layer (ao.bent) relative to the
-    reference's mean length, since its components cancel."""
+    reference's mean length, since its components cancel. Over the pixels where both hit the same
+    surface or, `matched`, only where they also hit it at the same place (depths within 1e-4 of
+    each other, a small fraction of a voxel at these distances): that leaves out what the first
+    hit's step bias passes on to the layer."""
     both = (gpu["hit.surface"] >= 0) & (gpu["hit.surface"] == ref["hit.surface"])
+    if matched:
+        depth = np.abs(gpu["hit.depth"] - ref["hit.depth"]) <= 1e-4 * np.abs(ref["hit.depth"])
+        both &= depth.reshape(both.shape)
     g, r = gpu[name][both], ref[name][both]
     gv, rv = gpu[name + ".var"][both], ref[name + ".var"][both]
     if name == "ao.bent":
@@ -82,17 +88,20 @@ def main(argv):
                 subprocess.run(command, check=True)
                 outputs[renderer] = layers(mcvolume, out)
             for name in LAYERS:
-                b = bias(outputs["gpu"], outputs["reference"], name)
-                if b:
-                    rows.append((scan, name, b[0], b[1]))
-                    print("%-13s %-16s bias %+7.3f %% +- %.3f %%%s" % (
-                        scan, name, 100 * b[0], 100 * b[1],
-                        "  significant" if abs(b[0]) > 3 * b[1] else ""), flush=True)
+                b = bias(outputs["gpu"], outputs["reference"], name, False)
+                m = bias(outputs["gpu"], outputs["reference"], name, True)
+                if b and m:
+                    rows.append((scan, name, b, m))
+                    print("%-13s %-16s bias %+7.3f %% +- %.3f %%; same hit place %+7.3f %% +- %.3f %%"
+                          % (scan, name, 100 * b[0], 100 * b[1], 100 * m[0], 100 * m[1]), flush=True)
     with open(args.out, "w") as f:
-        f.write("| scan | layer | relative bias | standard error | beyond 3 s.e. |\n|---|---|---|---|---|\n")
-        for scan, name, b, se in rows:
-            f.write("| %s | %s | %+.3f %% | %.3f %% | %s |\n" % (
-                scan, name, 100 * b, 100 * se, "yes" if abs(b) > 3 * se else "no"))
+        f.write("| scan | layer | relative bias | standard error | beyond 3 s.e. | "
+                "at the same hit place | standard error | beyond 3 s.e. |\n"
+                "|---|---|---|---|---|---|---|---|\n")
+        for scan, name, b, m in rows:
+            f.write("| %s | %s | %+.3f %% | %.3f %% | %s | %+.3f %% | %.3f %% | %s |\n" % (
+                scan, name, 100 * b[0], 100 * b[1], "yes" if abs(b[0]) > 3 * b[1] else "no",
+                100 * m[0], 100 * m[1], "yes" if abs(m[0]) > 3 * m[1] else "no"))
 
 
 if __name__ == "__main__":
