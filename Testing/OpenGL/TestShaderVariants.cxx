@@ -60,7 +60,7 @@ TEST(ShaderVariants, EveryKeyCompiles)
   int compiled = 0;
   auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
                    int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false,
-                   bool filtered = true)
+                   bool filtered = true, bool counting = false)
   {
     mcv::ShaderKey key;
     key.Surfaces = surfaces;
@@ -74,6 +74,7 @@ TEST(ShaderVariants, EveryKeyCompiles)
     key.Texel = texel;
     key.DirectionTexture = directions;
     key.FilteredMarch = filtered;
+    key.CountFetches = counting;
     const std::string fs = mcv::AssembleShader(source, key);
     const std::string file = dir + "/variant.frag";
     std::ofstream(file) << AsVTKWould(fs);
@@ -126,6 +127,15 @@ TEST(ShaderVariants, EveryKeyCompiles)
   {
     ASSERT_TRUE(
       compile(pass.first, pass.second, 2, 2, 0, 0, 0xF, mcv::ShaderKey::TEXEL_FLOAT, true));
+  }
+  // The fetch-counting variant of the passes that march (and of one that does not).
+  for (const auto& pass : { std::make_pair("first-hit", mcvglsl::mcvFirstHitFS),
+         std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),
+         std::make_pair("sss", mcvglsl::mcvSubsurfaceFS),
+         std::make_pair("beauty", mcvglsl::mcvBeautyFS) })
+  {
+    ASSERT_TRUE(compile(
+      pass.first, pass.second, 2, 2, 1, 0, 0xF, mcv::ShaderKey::TEXEL_INTEGER, false, true, true));
   }
   ASSERT_TRUE(compile("display", mcvglsl::mcvDisplayFS, 1, 0, 0, 0, 0xF));
   std::system(("rm -rf " + dir).c_str());

@@ -345,49 +345,63 @@ int mcvFirstSurface(int bits)
   return surface;
 }
 
+// Steps the march until a sample's inside mask differs from the march's (true, with the step's
+// ends lo and hi and the mask sampled at hi) or the march ends (false). Each step without a
+// change adds its depth and moves the march on; `n` counts iterations against uMaxSteps. The
+// loop only brackets: what a change leads to runs in the callers, after it, where all the rays of
+// a SIMD batch do it together instead of each ray's change stalling the others.
+bool mcvBracket(MCV_INOUT(McvMarch) m, MCV_INOUT(int) n, MCV_INOUT(float) depth,
+  MCV_OUT(float) lo, MCV_OUT(float) hi, MCV_OUT(int) sampled)
+{
+  lo = m.tEnd;
+  hi = m.tEnd;
+  sampled = m.mask;
+  for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
+  {
+    float t = mcvSkipFreeBricks(m, depth);
+    if (t >= m.tEnd)
+    {
+      return false;
+    }
+    float tn = min(t + m.step, m.tEnd);
+    lo = t;
+    hi = tn;
+    float s = mcvMarchSample(m.o + tn * m.d);
+    sampled = mcvInsideMask(s);
+    if (sampled != m.mask)
+    {
+      return true;
+    }
+    depth += mcvExtinction(mcvMarchSample(m.o + 0.5f * (t + tn) * m.d)) * (tn - t);
+    ++m.i;
+    mcvSkipByTheSlope(m, s, tn, depth);
+  }
+  return false;
+}
+
+// The inside mask at the far end of a bracketed step: on the exact field where the march reads
+// the filtered one (a change the exact field does not confirm resumes the march).
+int mcvConfirmedMask(vec3 o, vec3 d, float hi, int sampled)
+{
+#if MCV_FILTERED_MARCH
+  return mcvInsideMask(mcvSampleField(o + hi * d));
+#else
+  return sampled;
+#endif
+}
+
 int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int bisections,
   MCV_OUT(float) tHit, MCV_INOUT(float) depth)
 {
   McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
-  // The inner loop only brackets the first change the march samples show; confirming it on the
-  // exact field and the bisection run outside, where all the rays of a SIMD batch do them
-  // together instead of each ray's crossing stalling the others (a change the exact field does
-  // not confirm resumes the march).
   int changed = 0;
-  float lo = tStart;
-  float hi = tStart;
+  float lo;
+  float hi;
+  int sampled;
   int n = 0;
-  while (n < uMaxSteps && m.i < uMaxSteps)
+  while (mcvBracket(m, n, depth, lo, hi, sampled))
   {
-    bool bracketed = false;
-    for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
-    {
-      float t = mcvSkipFreeBricks(m, depth);
-      if (t >= tEnd)
-      {
-        break;
-      }
-      float tn = min(t + step, tEnd);
-      lo = t;
-      hi = tn;
-      float s = mcvMarchSample(o + tn * d);
-      changed = mcvInsideMask(s) ^ mask;
-      if (changed != 0)
-      {
-        bracketed = true;
-        break;
-      }
-      depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tn) * d)) * (tn - t);
-      ++m.i;
-      mcvSkipByTheSlope(m, s, tn, depth);
-    }
-    if (!bracketed)
-    {
-      break;
-    }
-#if MCV_FILTERED_MARCH
-    changed = mcvInsideMask(mcvSampleField(o + hi * d)) ^ mask;
-#endif
+    changed = mcvConfirmedMask(o, d, hi, sampled) ^ mask;
     if (changed != 0)
     {
       break;
@@ -423,48 +437,23 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int
 // Marches through every crossing from tStart to tEnd (a transmitted ray on its way out),
 // counting the crossings of each surface and accumulating the depth of the whole path, which the
 // steps tile. Stops at the first crossing of a surface in `stopMask` (one that absorbs) or after
-// MCV_MAX_EXIT_CROSSINGS crossings and returns that surface; -1 when the ray reaches tEnd. As in
-// mcvMarch, the inner loop only brackets, and the confirmation runs outside it.
+// MCV_MAX_EXIT_CROSSINGS crossings and returns that surface; -1 when the ray reaches tEnd.
 int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int stopMask,
   MCV_OUT(ivec4) crossings, MCV_INOUT(float) depth)
 {
   McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
   crossings = ivec4(0);
   int total = 0;
+  float lo;
+  float hi;
+  int sampled;
   int n = 0;
-  while (n < uMaxSteps && m.i < uMaxSteps)
+  while (mcvBracket(m, n, depth, lo, hi, sampled))
   {
-    bool bracketed = false;
-    float tn = tEnd;
-    int sampled = m.mask;
-    for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
-    {
-      float t = mcvSkipFreeBricks(m, depth);
-      if (t >= tEnd)
-      {
-        break;
-      }
-      tn = min(t + step, tEnd);
-      float s = mcvMarchSample(o + tn * d);
-      depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tn) * d)) * (tn - t);
-      ++m.i;
-      sampled = mcvInsideMask(s);
-      if (sampled != m.mask)
-      {
-        bracketed = true;
-        break;
-      }
-      mcvSkipByTheSlope(m, s, tn, depth);
-    }
-    if (!bracketed)
-    {
-      break;
-    }
+    depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + hi) * d)) * (hi - lo);
+    ++m.i;
     ++n;
-#if MCV_FILTERED_MARCH
-    sampled = mcvInsideMask(mcvSampleField(o + tn * d));
-#endif
-    int changed = sampled ^ m.mask;
+    int changed = mcvConfirmedMask(o, d, hi, sampled) ^ m.mask;
     if (changed == 0)
     {
       continue;
