@@ -2,7 +2,7 @@
 """GPU bias against the reference on every scan of ../shared/data (issue 10).
 
     /usr/bin/python3 scripts/gpu-bias.py BUILD_DIR DATA_DIR OUT.md [--spp N] [--size N]
-                                         [--ao STEPS:STEP]
+                                         [--scene JSON]
 
 Renders each scan with both renderers through mcvolume-render at default settings (preview
 preset, Grace Cathedral, independent seeds), and for every Monte-Carlo layer prints its relative
@@ -63,7 +63,8 @@ def main(argv):
     parser.add_argument("out")
     parser.add_argument("--spp", type=int, default=32)
     parser.add_argument("--size", type=int, default=128)
-    parser.add_argument("--ao", help="AO march steps and step size (voxels), e.g. 40:0.5")
+    parser.add_argument("--scene", help='scene keys for both renders, e.g. '
+                        '\'{"sampling": {"step_factor": 0.25}}\'')
     args = parser.parse_args(argv)
     sys.path.insert(0, os.path.join(args.build, "lib", "python3", "site-packages"))
     import mcvolume
@@ -79,11 +80,10 @@ def main(argv):
                            os.path.join(args.data, "envmaps", "grace.hdr"), "--renderer", renderer,
                            "--size", "%dx%d" % (args.size, args.size), "--spp", str(args.spp),
                            "--seed", str(seed), "--output", out, "--png", "none", "--quiet"]
-                if args.ao:
-                    steps, step = args.ao.split(":")
-                    scene = os.path.join(tmp, "ao.json")
+                if args.scene:
+                    scene = os.path.join(tmp, "scene.json")
                     with open(scene, "w") as f:
-                        f.write('{"passes": {"ao": {"steps": %s, "step": %s}}}' % (steps, step))
+                        f.write(args.scene)
                     command += ["--scene", scene]
                 subprocess.run(command, check=True)
                 outputs[renderer] = layers(mcvolume, out)
