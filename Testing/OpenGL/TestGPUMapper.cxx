@@ -15,6 +15,8 @@
 #include "vtkFloatArray.h"
 #include "vtkPointData.h"
 #include "vtkMath.h"
+#include "vtkShortArray.h"
+#include "vtkSignedCharArray.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtk_glew.h"
 
@@ -373,6 +375,76 @@ TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
   if (!haveScan)
   {
     GTEST_SKIP() << "CThead missing (phantoms checked): " << reader->GetErrorMessage();
+  }
+}
+
+// Signed 8- and 16-bit scans (CT in Hounsfield units is signed short) are stored as codes shifted
+// by the type's minimum, which give every value back exactly: the skin-and-bone phantom in
+// integers, shifted into the signed range (a corner voxel at the type's minimum, which must not
+// upset the texture), renders the same hits as its float copy with the exact march (the filtered
+// one rounds codes and floats differently, within its bound).
+TEST(GPUMapper, SignedTexelsKeepTheirValues)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  vtkImageData* source = vtkImageData::SafeDownCast(phantom->GetOutputDataObject(0));
+  struct Kind
+  {
+    vtkSmartPointer<vtkDataArray> Values;
+    double Scale, Offset, Minimum;
+  };
+  const Kind kinds[] = { { vtkSmartPointer<vtkShortArray>::New(), 1.0, -1000.0, -32768.0 },
+    { vtkSmartPointer<vtkSignedCharArray>::New(), 20.0, -50.0, -128.0 } };
+  for (const Kind& kind : kinds)
+  {
+    vtkDataArray* in = source->GetPointData()->GetScalars();
+    kind.Values->SetNumberOfTuples(in->GetNumberOfTuples());
+    vtkNew<vtkFloatArray> floats;
+    floats->SetNumberOfTuples(in->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
+    {
+      const double v =
+        i == 0 ? kind.Minimum : std::round(in->GetTuple1(i) / kind.Scale) + kind.Offset;
+      kind.Values->SetTuple1(i, v);
+      floats->SetTuple1(i, v);
+    }
+    vtkSmartPointer<vtkImageData> images[2];
+    vtkSmartPointer<vtkImageData> hits[2];
+    for (int asFloat = 0; asFloat < 2; ++asFloat)
+    {
+      images[asFloat] = vtkSmartPointer<vtkImageData>::New();
+      images[asFloat]->CopyStructure(source);
+      images[asFloat]->GetPointData()->SetScalars(asFloat ? floats.GetPointer() : kind.Values);
+      vtkNew<vtkTrivialProducer> producer;
+      producer->SetOutput(images[asFloat]);
+      auto ref =
+        Renderer(producer, Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0), 64);
+      ref->GetScene()->AddIsosurface(Surface(500.0 / kind.Scale + kind.Offset));
+      ref->GetScene()->AddIsosurface(Surface(1500.0 / kind.Scale + kind.Offset));
+      vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+      s->SetDiffuseSamples(0);
+      s->SetSpecularSamples(0);
+      s->SetAmbientOcclusionRays(0);
+      s->SetSubsurfacePrimarySamples(0);
+      std::string error;
+      hits[asFloat] = RenderOnGPU(
+        ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->FilteredMarchingOff(); });
+      ASSERT_TRUE(hits[asFloat]) << error;
+    }
+    int hit = 0;
+    for (vtkIdType p = 0; p < hits[0]->GetNumberOfPoints(); ++p)
+    {
+      hit += Layer(hits[0], "hit.surface")->GetTuple1(p) >= 0;
+    }
+    ASSERT_GT(hit, 500) << kind.Values->GetClassName();
+    EXPECT_EQ(LayerDifference(hits[0], hits[1], "hit.surface").second, 0);
+    // Integer data and isovalues make exact ties (s == c at a sample), where the two shader
+    // variants' rounding of the same arithmetic may decide differently: a pixel in a few hundred
+    // may move, by one bisection bracket (0.5 / 2^6 voxel) at most.
+    const auto d = LayerDifference(hits[0], hits[1], "hit.position");
+    std::cout << kind.Values->GetClassName() << ": " << d.second << " position values of "
+              << 3 * hit << " differ, by at most " << d.first << " voxel\n";
+    EXPECT_LE(d.first, 0.5 / 64.0 + 1e-5) << kind.Values->GetClassName();
+    EXPECT_LE(d.second, 3 * hit / 200) << kind.Values->GetClassName();
   }
 }
 
