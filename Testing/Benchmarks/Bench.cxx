@@ -233,9 +233,13 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
   }
   const double hits = std::max<double>(1.0, static_cast<double>(stats->GetHitPixelCount()));
   std::printf("GPU fetches (counting variant) against the fetch-rate limit of a shader that only "
-              "fetches:\n  limit %.0f M texel fetches/s, %.0f M filtered fetches/s\n",
-    limit.Texel / 1e6, limit.Filtered / 1e6);
-  out["fetch_rates"] = { { "texel", limit.Texel }, { "filtered", limit.Filtered } };
+              "fetches:\n  limit %.0f M texel, %.0f M filtered fetches/s along coherent rays; "
+              "%.0f M, %.0f M along incoherent ones\n",
+    limit.Texel / 1e6, limit.Filtered / 1e6, limit.IncoherentTexel / 1e6,
+    limit.IncoherentFiltered / 1e6);
+  out["fetch_rates"] = { { "texel", limit.Texel }, { "filtered", limit.Filtered },
+    { "incoherent_texel", limit.IncoherentTexel },
+    { "incoherent_filtered", limit.IncoherentFiltered } };
   for (const char* pass : { "first-hit", "ao", "sss" })
   {
     const double texel = stats->GetPassFetches(pass, "texel");
@@ -246,13 +250,18 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     {
       continue;
     }
-    // The time these fetches take at the limit, over the time the pass took.
-    const double fraction =
-      ((texel + map + environment) / limit.Texel + filtered / limit.Filtered) / seconds[pass];
+    // The time these fetches take at the limit, over the time the pass took: against the
+    // coherent limit (the target's measure) and the incoherent one (what scattered rays can reach).
+    auto fractionAt = [&](double texelRate, double filteredRate)
+    { return ((texel + map + environment) / texelRate + filtered / filteredRate) / seconds[pass]; };
+    const double fraction = fractionAt(limit.Texel, limit.Filtered);
+    const double incoherent = fractionAt(limit.IncoherentTexel, limit.IncoherentFiltered);
     std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map + %4.0f "
-                "environment fetches; %5.1f %% of the limit\n",
-      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * fraction);
+                "environment fetches; %5.1f %% of the limit (%5.1f %% of the incoherent one)\n",
+      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * fraction,
+      100.0 * incoherent);
     out["fetch_limit_fraction"][pass] = fraction;
+    out["fetch_limit_fraction_incoherent"][pass] = incoherent;
     out["fetches_per_hit_pixel"][pass] = { { "texel", texel / hits },
       { "filtered", filtered / hits }, { "map", map / hits },
       { "environment", environment / hits } };

@@ -24,8 +24,10 @@ namespace mcvbench
 {
 namespace
 {
-// Each fragment walks a ray through the volume (x, y from the pixel, z along the depth, 0.5 voxel
-// apart, as the march steps) and sums what it reads so that no fetch can be optimised away.
+// Each fragment walks a ray through the volume (from its pixel's point of the bottom slice, 0.5
+// voxel apart, as the march steps, wrapping around the box) and sums what it reads so that no
+// fetch can be optimised away: all rays parallel (coherent, as primary rays), or each in its own
+// hashed direction (incoherent, as the secondary rays of AO and SSS).
 const char* const kFetchShader = R"(//VTK::System::Dec
 //VTK::Output::Dec
 in vec2 texCoord;
@@ -36,12 +38,18 @@ void main()
 {
   vec2 f = texCoord;
   vec3 p = vec3(f * (uDimensions.xy - 1.0f), 0.0f);
+#if INCOHERENT
+  uvec2 px = uvec2(gl_FragCoord.xy);
+  uvec3 h = uvec3(px.x * 1664525u + px.y * 22695477u, px.y * 1013904223u ^ px.x, px.x ^ (px.y << 16));
+  h = (h ^ (h >> 15u)) * 2246822519u;
+  vec3 d = normalize(vec3(h & 0xFFFFu) / 32768.0f - 1.0f + 1e-3f) * 0.5f;
+#else
   vec3 d = normalize(vec3(0.3f, 0.2f, 1.0f)) * 0.5f;
+#endif
   float sum = 0.0f;
   for (int k = 0; k < uFetches; ++k)
   {
-    vec3 q = p + float(k) * d;
-    q.z = mod(q.z, uDimensions.z - 1.0f);
+    vec3 q = mod(p + float(k) * d, uDimensions - 1.0f);
 #if FILTERED
     sum += textureLod(uVolume, (q + 0.5f) / uDimensions, 0.0f).r;
 #else
@@ -53,11 +61,12 @@ void main()
 )";
 
 double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, const int dims[3],
-  bool filtered, int fetches, int repeat)
+  bool filtered, bool incoherent, int fetches, int repeat)
 {
   std::string fs = kFetchShader;
-  fs.insert(
-    fs.find("uniform sampler3D"), filtered ? "#define FILTERED 1\n" : "#define FILTERED 0\n");
+  fs.insert(fs.find("uniform sampler3D"),
+    std::string(filtered ? "#define FILTERED 1\n" : "#define FILTERED 0\n") +
+      (incoherent ? "#define INCOHERENT 1\n" : "#define INCOHERENT 0\n"));
   vtkOpenGLQuadHelper quad(window, nullptr, fs.c_str(), "");
   if (!quad.Program || !quad.Program->GetCompiled())
   {
@@ -129,8 +138,10 @@ FetchRates MeasureFetchRates(vtkRenderWindow* renderWindow, vtkImageData* volume
   texture->SetWrapT(vtkTextureObject::ClampToEdge);
   texture->SetWrapR(vtkTextureObject::ClampToEdge);
   constexpr int kFetches = 256;
-  rates.Texel = TimeFetches(window, texture, dims, false, kFetches, repeat);
-  rates.Filtered = TimeFetches(window, texture, dims, true, kFetches, repeat);
+  rates.Texel = TimeFetches(window, texture, dims, false, false, kFetches, repeat);
+  rates.Filtered = TimeFetches(window, texture, dims, true, false, kFetches, repeat);
+  rates.IncoherentTexel = TimeFetches(window, texture, dims, false, true, kFetches, repeat);
+  rates.IncoherentFiltered = TimeFetches(window, texture, dims, true, true, kFetches, repeat);
   texture->ReleaseGraphicsResources(window);
   return rates;
 }

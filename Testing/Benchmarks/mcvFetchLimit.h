@@ -1,7 +1,8 @@
 // mcvFetchLimit.h -- the benchmark's fetch-rate limit: a full-screen shader that does nothing but
 // read a 3D texture of the volume's size and format (16-bit normalised, as the mapper stores
-// CThead), along coherent rays as a march does, once texel by texel (texelFetch) and once through
-// the texture unit's trilinear filter. A pass's fraction of the limit is the time its counted
+// CThead), along rays as a march does, texel by texel (texelFetch) and through the texture unit's
+// trilinear filter, all rays parallel (coherent, the best case) and each in its own direction
+// (incoherent, as scattered rays read). A pass's fraction of the limit is the time its counted
 // fetches would take at these rates over the time it took.
 #ifndef mcvFetchLimit_h
 #define mcvFetchLimit_h
@@ -13,8 +14,9 @@ namespace mcvbench
 {
 struct FetchRates
 {
-  double Texel = 0.0;    // texelFetch per second
-  double Filtered = 0.0; // trilinear fetches per second
+  double Texel = 0.0;    // texelFetch per second, coherent rays
+  double Filtered = 0.0; // trilinear fetches per second, coherent rays
+  double IncoherentTexel = 0.0, IncoherentFiltered = 0.0;
 };
 
 // Measured on `window`'s context with `volume`'s dimensions and scalars (median of `repeat`).
