@@ -97,11 +97,19 @@ std::vector<std::uint8_t> ChebyshevDistance(const std::vector<bool>& blocked, co
   return std::vector<std::uint8_t>(d.begin(), d.end());
 }
 
-std::vector<float> BrickSlopes(const VolumeGrid& grid, int cells)
+BrickGrid MakeBrickGrid(const VolumeGrid& grid, int cells)
 {
-  int counts[3];
-  std::vector<float> ranges;
-  grid.BrickRanges(cells, counts, ranges);
+  BrickGrid bricks;
+  bricks.Cells = cells;
+  grid.BrickRanges(cells, bricks.Counts, bricks.MinMax);
+  return bricks;
+}
+
+std::vector<float> BrickSlopes(const VolumeGrid& grid, const BrickGrid& bricks)
+{
+  const int* counts = bricks.Counts;
+  const int cells = bricks.Cells;
+  const std::vector<float>& ranges = bricks.MinMax;
   std::vector<float> slopes(2 * ranges.size(), 0.0f);
   const int* dims = grid.Dims;
   auto voxel = [&](int i, int j, int k)
@@ -141,12 +149,12 @@ std::vector<float> BrickSlopes(const VolumeGrid& grid, int cells)
   return slopes;
 }
 
-SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
-  const std::vector<float>& isovalues, const ExtinctionTable* sigma)
+SkipDistanceMap BuildSkipDistanceMap(
+  const BrickGrid& grid, const std::vector<float>& isovalues, const ExtinctionTable* sigma)
 {
   SkipDistanceMap map;
-  std::vector<float> ranges;
-  grid.BrickRanges(cells, map.Bricks, ranges);
+  std::copy(grid.Counts, grid.Counts + 3, map.Bricks);
+  const std::vector<float>& ranges = grid.MinMax;
   const int states = static_cast<int>(isovalues.size()) + 1;
   map.Slabs = sigma ? 2 * states : states;
   const std::size_t bricks = ranges.size() / 2;

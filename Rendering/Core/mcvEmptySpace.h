@@ -28,6 +28,16 @@ constexpr int kMaxSkipDistance = 255;
 MCVOLUMERENDERINGCORE_EXPORT std::vector<std::uint8_t> ChebyshevDistance(
   const std::vector<bool>& blocked, const int counts[3]);
 
+// The value ranges of bricks of `Cells` cells (VolumeGrid::BrickRanges), which depend on the
+// volume alone: computed once per volume, they serve every map and the slope bounds.
+struct BrickGrid
+{
+  int Cells = 1;
+  int Counts[3] = { 0, 0, 0 };
+  std::vector<float> MinMax; // two floats a brick, x fastest
+};
+MCVOLUMERENDERINGCORE_EXPORT BrickGrid MakeBrickGrid(const VolumeGrid& grid, int cells);
+
 struct SkipDistanceMap
 {
   int Bricks[3] = { 0, 0, 0 };
@@ -39,18 +49,20 @@ struct SkipDistanceMap
   std::vector<std::uint8_t> Distance; // Bricks[0] x Bricks[1] x (Bricks[2] * Slabs), x fastest
 };
 
-// The map of `grid` for `isovalues` (float, as the shaders compare), bricks of `cells` cells;
-// `sigma` adds the slabs of a tabulated extinction (nullptr for a constant one).
-MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(const VolumeGrid& grid, int cells,
-  const std::vector<float>& isovalues, const ExtinctionTable* sigma);
-// Per brick of `cells` cells (the map's bricks, x fastest), four floats: bounds on |ds/dx_a|
+// The map of `bricks` for `isovalues` (float, as the shaders compare); `sigma` adds the slabs of
+// a tabulated extinction (nullptr for a constant one). Rebuilt when the isovalues change, from the
+// same brick ranges.
+MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(
+  const BrickGrid& bricks, const std::vector<float>& isovalues, const ExtinctionTable* sigma);
+// Per brick of `bricks` (the map's, x fastest), four floats: bounds on |ds/dx_a|
 // anywhere in the brick for each index axis a (the largest difference of neighbouring voxels along
 // a over the brick's cells: a trilinear cell's partial derivative blends its four edges' ones),
 // and a bound on how far a filtered sample may stray from the exact field there (the brick's value
 // span times 2^-7, covering 8-bit fractional filter weights on three axes). Along an index ray d,
 // |ds/dt| <= dot(bounds, |d|): a march that reads s at t cannot meet an isovalue c before
 // t + (|s - c| - stray) / dot(bounds, |d|) inside the brick.
-MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(const VolumeGrid& grid, int cells);
+MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(
+  const VolumeGrid& grid, const BrickGrid& bricks);
 } // namespace mcv
 
 #endif

@@ -91,18 +91,21 @@ GPUMemoryPlan PlanGPUMemory(
 
 bool CheckGPUMemory(const GPUMemoryPlan& plan, std::int64_t memoryLimit, std::string& why)
 {
+  // Checked every frame: the message is made only for a refusal.
   const std::int64_t offered = QueryGPUMemory();
+  const double allowed = static_cast<double>(
+    offered > 0 ? offered : (memoryLimit > 0 ? memoryLimit : DefaultMemoryLimit()));
+  if (plan.Total() <= allowed)
+  {
+    return true;
+  }
   const std::string what = "the GPU render (volume " + FormatBytes(plan.Volume) +
     ", empty-space map " + FormatBytes(plan.Skipping) + ", render targets " +
     FormatBytes(plan.Targets) + ")";
   if (offered > 0)
   {
-    if (plan.Total() <= static_cast<double>(offered))
-    {
-      return true;
-    }
     why = what + " would need " + FormatBytes(plan.Total()) + ", more than the " +
-      FormatBytes(static_cast<double>(offered)) +
+      FormatBytes(allowed) +
       " of texture memory this GPU offers (use a smaller image, or crop or downsample the volume)";
     return false;
   }
@@ -338,19 +341,23 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   {
     cells *= 2;
   }
-  const SkipDistanceMap map = BuildSkipDistanceMap(volume.Grid(), cells, isovalues, sigma);
-  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Cells)
+  // The brick ranges and slope bounds depend on the volume alone; a new isovalue rebuilds only the
+  // map.
+  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Ranges.Cells)
   {
-    const std::vector<float> slopes = BrickSlopes(volume.Grid(), cells);
+    this->Ranges = MakeBrickGrid(volume.Grid(), cells);
+    const std::vector<float> slopes = BrickSlopes(volume.Grid(), this->Ranges);
     this->Slopes = NewTexture(window);
-    if (!this->Slopes->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2], 4, VTK_FLOAT,
-          const_cast<float*>(slopes.data())))
+    const int* counts = this->Ranges.Counts;
+    if (!this->Slopes->Create3DFromRaw(
+          counts[0], counts[1], counts[2], 4, VTK_FLOAT, const_cast<float*>(slopes.data())))
     {
       why = "the bricks' slope bounds could not be created (out of GPU memory?)";
       this->Slopes = nullptr;
       return false;
     }
   }
+  const SkipDistanceMap map = BuildSkipDistanceMap(this->Ranges, isovalues, sigma);
   this->Map = NewTexture(window);
   this->Map->SetInternalFormat(GL_R8UI);
   this->Map->SetFormat(GL_RED_INTEGER);
@@ -364,7 +371,6 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   }
   std::copy(map.Bricks, map.Bricks + 3, this->Bricks);
   this->Slabs = map.Slabs;
-  this->Cells = cells;
   this->VolumeTime = volume.Time();
   this->Isovalues = isovalues;
   this->SigmaTime = sigmaTime;
@@ -387,7 +393,7 @@ void SkipResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) co
 {
   bindings.Add(program, "uSkipDistance", this->Map);
   bindings.Add(program, "uBrickSlopes", this->Slopes);
-  program->SetUniformi("uSkipCells", this->Cells);
+  program->SetUniformi("uSkipCells", this->Ranges.Cells);
   const float bricks[3] = { static_cast<float>(this->Bricks[0]),
     static_cast<float>(this->Bricks[1]), static_cast<float>(this->Bricks[2]) };
   program->SetUniform3f("uSkipBricks", bricks);

@@ -5,6 +5,7 @@
 #ifndef mcvGPUResources_h
 #define mcvGPUResources_h
 
+#include "mcvEmptySpace.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvShaderKey.h"
 #include "mcvVolumeGrid.h"
@@ -192,7 +193,7 @@ private:
   std::vector<float> Isovalues;
   int Bricks[3] = { 1, 1, 1 };
   int Slabs = 1;
-  int Cells = 1;
+  BrickGrid Ranges; // of the volume, rebuilt with it
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage

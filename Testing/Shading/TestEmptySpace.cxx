@@ -89,7 +89,8 @@ TEST(EmptySpace, MapOfAPhantomIsConservativeAndTight)
   settings->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
   const mcv::ExtinctionTable sigma = mcv::TabulateExtinction(settings, grid.Range);
   const int cells = mcv::kSkipBrickCells;
-  const mcv::SkipDistanceMap map = mcv::BuildSkipDistanceMap(grid, cells, isovalues, &sigma);
+  const mcv::SkipDistanceMap map =
+    mcv::BuildSkipDistanceMap(mcv::MakeBrickGrid(grid, cells), isovalues, &sigma);
   int b[3];
   std::vector<float> ranges;
   grid.BrickRanges(cells, b, ranges);
