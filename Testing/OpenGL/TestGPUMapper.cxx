@@ -33,6 +33,15 @@ using namespace mcvtest;
 
 namespace
 {
+// A scan seen from the front and a little above (anatomical up is z * up), 35 degrees.
+vtkSmartPointer<vtkCamera> ScanCamera(vtkImageData* scan, double up)
+{
+  double b[6];
+  scan->GetBounds(b);
+  const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  return Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * up }, c, { 0, 0, up }, 35.0);
+}
+
 // The GPU's hits against the reference's where both hit the same surface (positions in voxels).
 vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(
   vtkImageData* gpu, vtkImageData* ref, double voxel)
@@ -171,13 +180,7 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     }
     vtkNew<vtkTrivialProducer> producer;
     producer->SetOutput(reader->GetOutput());
-    double b[6];
-    reader->GetOutput()->GetBounds(b);
-    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]),
-      0.5 * (b[4] + b[5]) };
-    auto camera =
-      Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * scan.Up }, c, { 0, 0, scan.Up }, 35.0);
-    auto ref = Renderer(producer, camera, 40);
+    auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), scan.Up), 40);
     ref->GetScene()->AddIsosurface(Surface(scan.Iso[0], 0.8, 0.1));
     ref->GetScene()->AddIsosurface(Surface(scan.Iso[1], 0.9, 0.3));
     vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
@@ -245,11 +248,7 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   ASSERT_EQ(reader->GetOutput()->GetScalarType(), VTK_UNSIGNED_SHORT);
   vtkNew<vtkTrivialProducer> producer;
   producer->SetOutput(reader->GetOutput());
-  double b[6];
-  reader->GetOutput()->GetBounds(b);
-  const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  auto camera = Camera({ c[0] + 170, c[1] - 500, c[2] - 90 }, c, { 0, 0, -1 }, 35.0);
-  auto ref = Renderer(producer, camera, 96);
+  auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), -1.0), 96);
   ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
   ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
   ref->GetScene()->GetSettings()->SetDiffuseSamples(0);
@@ -320,12 +319,7 @@ TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
   if (haveScan)
   {
     producer->SetOutput(reader->GetOutput());
-    double b[6];
-    reader->GetOutput()->GetBounds(b);
-    const std::array<double, 3> c = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]),
-      0.5 * (b[4] + b[5]) };
-    auto ref =
-      Renderer(producer, Camera({ c[0] + 170, c[1] - 500, c[2] - 90 }, c, { 0, 0, -1 }, 35.0), 128);
+    auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), -1.0), 128);
     ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
     ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
     scenes.push_back(ref);
