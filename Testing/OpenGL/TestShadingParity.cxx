@@ -17,6 +17,7 @@
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
 #include "vtkRenderWindow.h"
+#include "vtkSmartPointer.h"
 #include "vtkShaderProgram.h"
 #include "vtk_glew.h"
 
@@ -66,8 +67,14 @@ using Outputs = std::array<std::vector<float>, kTargets>;
 // driver: VTK's version line, the shared model, the case, a main writing the eight targets.
 Outputs RenderOnDriver(const std::string& caseFile, const std::string& call)
 {
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
+  // One window, so one X connection, for the process: a busy Xvfb can refuse a second one
+  // (seen as "bad X server connection" when the GL tests run in parallel).
+  static vtkSmartPointer<vtkRenderWindow> window;
+  if (!window)
+  {
+    window = vtkSmartPointer<vtkRenderWindow>::New();
+    window->SetOffScreenRendering(1);
+  }
   window->SetSize(kSize, kSize);
   window->Render();
   auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
