@@ -19,8 +19,6 @@ namespace mcv
 // Cells per brick edge of the empty-space grids (the reference's Embree bricks, the GPU's
 // min/max texture): small enough to hug a skull, large enough that a ray crosses few bricks.
 constexpr int kBrickCells = 8;
-// The GPU's second, coarser level (4^3 bricks): a long empty span costs a few lookups.
-constexpr int kCoarseBrickCells = 32;
 
 struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
 {
