@@ -16,8 +16,8 @@ class vtkMatrix4x4;
 
 namespace mcv
 {
-// Cells per brick edge of the empty-space grids (the reference's Embree bricks, the GPU's
-// min/max texture): small enough to hug a skull, large enough that a ray crosses few bricks.
+// Cells per brick edge of the reference's Embree bricks: small enough to hug a skull, large
+// enough that a ray crosses few bricks (the GPU's distance maps use kSkipBrickCells).
 constexpr int kBrickCells = 8;
 
 struct MCVOLUMERENDERINGCORE_EXPORT VolumeGrid
