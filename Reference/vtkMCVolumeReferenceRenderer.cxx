@@ -1024,7 +1024,9 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
   const double budget = settings->GetTimeBudget();
   const int planned =
-    budget > 0.0 || settings->GetTargetError() > 0.0 ? 0 : settings->GetIterations();
+    budget > 0.0 || settings->GetTargetError() > 0.0 || settings->GetTargetRelativeError() > 0.0
+    ? 0
+    : settings->GetIterations();
   const auto start = Clock::now();
   auto elapsed = [&]
   { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -1055,7 +1057,7 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   auto estimate = [&]
   {
     this->WriteLayers(output);
-    return mcv::EstimatedRMSError(output, mcv::Name(mcv::Layer::Composite));
+    return mcv::ErrorOverTarget(output, settings);
   };
   std::string reason;
   mcv::RunProgressive(

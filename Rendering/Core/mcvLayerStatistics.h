@@ -6,6 +6,7 @@
 #include "MCVolumeRenderingCoreModule.h"
 
 class vtkImageData;
+class vtkMCVolumeRenderSettings;
 
 namespace mcv
 {
@@ -13,6 +14,15 @@ namespace mcv
 // component of "<layer>.var"), the variance of the mean. -1 when the set has no such layer or
 // no hit pixel.
 MCVOLUMERENDERINGCORE_EXPORT double EstimatedRMSError(vtkImageData* layers, const char* layer);
+
+// Mean of a layer over hit pixels (mean component); 0 when the set has no such layer or no hit.
+MCVOLUMERENDERINGCORE_EXPORT double HitMean(vtkImageData* layers, const char* layer);
+
+// How far the composite's estimated error is from the settings' targets: the largest of
+// error / TargetError and (error / mean) / TargetRelativeError over the targets set, so the
+// render is done at <= 1; -1 when no target is set or the error is unknown.
+MCVOLUMERENDERINGCORE_EXPORT double ErrorOverTarget(
+  vtkImageData* layers, vtkMCVolumeRenderSettings* settings);
 } // namespace mcv
 
 #endif

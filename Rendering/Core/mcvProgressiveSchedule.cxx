@@ -15,18 +15,18 @@ constexpr int kUnlimited = 1 << 24;
 ProgressiveSchedule::ProgressiveSchedule(vtkMCVolumeRenderSettings* settings)
   : MaxIterations(settings->GetTimeBudget() > 0.0 ? kUnlimited : settings->GetIterations())
   , Budget(settings->GetTimeBudget())
-  , Target(settings->GetTargetError())
+  , HasTarget(settings->GetTargetError() > 0.0 || settings->GetTargetRelativeError() > 0.0)
 {
 }
 
 int ProgressiveSchedule::NextBatch(
-  int done, double elapsed, double perIteration, double estimatedError)
+  int done, double elapsed, double perIteration, double errorOverTarget)
 {
   if (done == 0)
   {
     return 1;
   }
-  if (this->Target > 0.0 && estimatedError >= 0.0 && estimatedError <= this->Target)
+  if (this->HasTarget && errorOverTarget >= 0.0 && errorOverTarget <= 1.0)
   {
     this->Reason = "target error";
     return 0;
@@ -42,9 +42,9 @@ int ProgressiveSchedule::NextBatch(
     this->Reason = this->Budget > 0.0 ? "time budget" : "iterations";
     return 0;
   }
-  if (this->Target > 0.0 && estimatedError > 0.0)
+  if (this->HasTarget && errorOverTarget > 0.0)
   {
-    const double ratio = estimatedError / this->Target;
+    const double ratio = std::min(errorOverTarget, 1e6);
     const double needed = std::ceil(done * ratio * ratio * 1.05) - done;
     return static_cast<int>(std::clamp<double>(needed, 1.0, allowed));
   }

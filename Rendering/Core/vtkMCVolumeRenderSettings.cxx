@@ -87,6 +87,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   this->Iterations = source->Iterations;
   this->TimeBudget = source->TimeBudget;
   this->TargetError = source->TargetError;
+  this->TargetRelativeError = source->TargetRelativeError;
   this->NumberOfThreads = source->NumberOfThreads;
   this->MemoryLimit = source->MemoryLimit;
   this->Modified();
@@ -173,6 +174,7 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Iterations: " << this->Iterations << "\n";
   os << indent << "TimeBudget: " << this->TimeBudget << "\n";
   os << indent << "TargetError: " << this->TargetError << "\n";
+  os << indent << "TargetRelativeError: " << this->TargetRelativeError << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "MemoryLimit: " << this->MemoryLimit << "\n";
 }

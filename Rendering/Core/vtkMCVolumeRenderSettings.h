@@ -252,6 +252,15 @@ public:
   ///@}
 
   ///@{
+  /// Target for the same estimate as a fraction of the composite's mean over hit pixels (0.05:
+  /// the noise is 5 % of the object's brightness), the figure that means the same on a dark scan
+  /// and a bright one. With TargetError also set, a render stops when both are reached. Default 0
+  /// (off).
+  vtkSetClampMacro(TargetRelativeError, double, 0.0, 1e30);
+  vtkGetMacro(TargetRelativeError, double);
+  ///@}
+
+  ///@{
   /// Worker threads of the CPU reference; 0 uses every core. Results do not depend on it.
   vtkSetClampMacro(NumberOfThreads, int, 0, 4096);
   vtkGetMacro(NumberOfThreads, int);
@@ -313,6 +322,7 @@ protected:
   int Iterations = 1;
   double TimeBudget = 0.0;
   double TargetError = 0.0;
+  double TargetRelativeError = 0.0;
   int NumberOfThreads = 0;
   vtkTypeInt64 MemoryLimit = 0;
 

@@ -766,7 +766,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
       // The estimate the user gets afterwards, from the layers read back.
       I.RenderComposite();
       this->ReadLayers();
-      return mcv::EstimatedRMSError(this->Layers, mcv::Name(mcv::Layer::Composite));
+      return mcv::ErrorOverTarget(this->Layers, I.Settings);
     };
     auto elapsed = [&]
     {

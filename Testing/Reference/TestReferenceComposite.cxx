@@ -2,6 +2,7 @@
 // layers, with w the Fresnel term or the opacity of a transmissive first surface and 1 on an
 // opaque one; misses show the environment, or transparent black without background; the
 // composite's variance is the delta-method combination of the passes' variances.
+#include "mcvLayerStatistics.h"
 #include "mcvTestScene.h"
 
 #include <gtest/gtest.h>
@@ -133,4 +134,35 @@ TEST(ReferenceComposite, StopsAtTheTargetError)
   r->Update();
   EXPECT_EQ(r->GetStatistics()->GetStopReason(), "time budget");
   EXPECT_GE(r->GetStatistics()->GetIterations(), 1);
+}
+
+// A relative target is the same rule on error / mean over the hit pixels (mcv::HitMean); with an
+// absolute target as well, the render goes on until both are met.
+TEST(ReferenceComposite, StopsAtTheRelativeTargetError)
+{
+  auto r = ProgressiveScene(24);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+  s->SetIterations(8);
+  r->Update();
+  const double error = r->GetStatistics()->GetEstimatedRMSError("composite");
+  const double mean = mcv::HitMean(r->GetOutput(), "composite");
+  ASSERT_GT(error, 0.0);
+  ASSERT_GT(mean, 0.0);
+  const double relative = error / mean / 2.0;
+  s->SetTargetRelativeError(relative);
+  s->SetIterations(200);
+  r->Update();
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
+  const double reached = r->GetStatistics()->GetEstimatedRMSError("composite") /
+    mcv::HitMean(r->GetOutput(), "composite");
+  EXPECT_LE(reached, relative);
+  EXPECT_GT(reached, 0.75 * relative);
+  const int relativeOnly = r->GetStatistics()->GetIterations();
+
+  // The absolute target a third lower than what the relative one reached holds the render longer.
+  s->SetTargetError(0.66 * reached * mean);
+  r->Update();
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
+  EXPECT_GT(r->GetStatistics()->GetIterations(), relativeOnly);
+  EXPECT_LE(r->GetStatistics()->GetEstimatedRMSError("composite"), 0.66 * reached * mean);
 }
