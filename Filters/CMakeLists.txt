@@ -4,7 +4,8 @@ set(classes
   vtkMCVolumeLayerComparison
   vtkMCVolumeEnvironmentReader
   vtkMCVolumePhantomSource
-  vtkMCVolumeScanReader)
+  vtkMCVolumeScanReader
+  vtkMCVolumeStudioEnvironmentSource)
 vtk_module_add_module(MCVolume::Filters CLASSES ${classes}
   SOURCES mcvScanHeader.cxx
   PRIVATE_HEADERS mcvScanHeader.h)

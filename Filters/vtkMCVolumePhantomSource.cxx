@@ -4,6 +4,7 @@
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -16,8 +17,8 @@ vtkStandardNewMacro(vtkMCVolumePhantomSource);
 
 namespace
 {
-const char* const kNames[] = { "sphere", "skin-and-bone", "trilinear", "plane", "corner",
-  "uniform" };
+const char* const kNames[] = { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform",
+  "trabecular" };
 
 double Logistic(double x)
 {
@@ -32,7 +33,7 @@ vtkMCVolumePhantomSource::vtkMCVolumePhantomSource()
 
 bool vtkMCVolumePhantomSource::SetPhantomByName(const char* name)
 {
-  for (int i = SPHERE; i <= UNIFORM; ++i)
+  for (int i = SPHERE; i <= TRABECULAR; ++i)
   {
     if (name && std::strcmp(name, kNames[i]) == 0)
     {
@@ -45,7 +46,7 @@ bool vtkMCVolumePhantomSource::SetPhantomByName(const char* name)
 
 const char* vtkMCVolumePhantomSource::GetPhantomName(int phantom)
 {
-  return phantom >= SPHERE && phantom <= UNIFORM ? kNames[phantom] : "unknown";
+  return phantom >= SPHERE && phantom <= TRABECULAR ? kNames[phantom] : "unknown";
 }
 
 double vtkMCVolumePhantomSource::GetRadius()
@@ -73,6 +74,22 @@ double vtkMCVolumePhantomSource::Evaluate(double x, double y, double z)
       return std::max(-x, -z);
     case UNIFORM:
       return 1.0;
+    case TRABECULAR:
+    {
+      const double u = x / R, v = y / R, w = z / R;
+      const double k = 2.0 * vtkMath::Pi() * 1.6;
+      const double gyroid = std::sin(k * u) * std::cos(k * v) + std::sin(k * v) * std::cos(k * w) +
+        std::sin(k * w) * std::cos(k * u);
+      const double r = std::sqrt(u * u + v * v + w * w);
+      const double lumps =
+        std::sin(3.1 * u + 1.3) * std::sin(2.7 * v + 0.4) * std::sin(3.3 * w + 2.1);
+      const double skin = Logistic((0.95 - r * (1.0 + 0.03 * lumps)) / 0.015);
+      const double bone = Logistic((0.38 - std::abs(gyroid)) / 0.06) * Logistic((0.8 - r) / 0.015);
+      // Where the tissue is cut away the bare bone rises to 2000 on its own, so it still crosses
+      // both isovalues.
+      const double cut = Logistic((-0.25 - u) / 0.02);
+      return (1.0 - cut) * (1000.0 * skin + 1000.0 * bone) + cut * 2000.0 * bone;
+    }
     default:
     {
       // A head-like scan (face towards -y, top +z): an ellipsoidal skin with a nose and a few

@@ -6,13 +6,17 @@
  * centred on the world origin. Evaluate() gives the analytic field anywhere, so tests compare
  * against closed forms. With L the smallest extent, (dims - 1) * spacing, and R = 0.4 L:
  *
- * | phantom | field s(x) | surfaces |
- * |---|---|---|
- * | SPHERE | 1000 (1 - abs(x)^2 / R^2) | sphere of radius R sqrt(1 - c / 1000) |
- * | SKIN_AND_BONE | air 0, tissue 1000, a skull shell 2000 with eye sockets, lumpy, head-shaped |
- * skin 500, bone 1500 | | TRILINEAR | x y / R + z (exactly reproduced by trilinear interpolation) |
- * saddle | | PLANE | -z | plane z = -c | | CORNER | max(-x, -z) (solid where x <= 0 or z <= 0) |
- * concave edge along y | | UNIFORM | 1 | none (attenuation tests) |
+ * - SPHERE: 1000 (1 - |x|^2 / R^2); a sphere of radius R sqrt(1 - c / 1000) at isovalue c.
+ * - SKIN_AND_BONE: air 0, tissue 1000, a skull shell 2000 with eye sockets, lumpy and
+ *   head-shaped; skin at 500, bone at 1500.
+ * - TRILINEAR: x y / R + z (exactly reproduced by trilinear interpolation); a saddle.
+ * - PLANE: -z; the plane z = -c.
+ * - CORNER: max(-x, -z) (solid where x <= 0 or z <= 0); a concave edge along y.
+ * - UNIFORM: 1; no surface (attenuation tests).
+ * - TRABECULAR: a ball of tissue 1000 (skin at 500, radius 0.95 R, lumpy) around a core of
+ *   trabecular bone 2000 (bone at 1500: a gyroid lattice, |sin x cos y + sin y cos z +
+ *   sin z cos x| < 0.38 at 1.6 cells per R, inside 0.8 R), the tissue cut away for x < -0.25 R
+ *   so the lattice shows bare: the main job's scene (translucent skin, bone, cavities for AO).
  */
 #ifndef vtkMCVolumePhantomSource_h
 #define vtkMCVolumePhantomSource_h
@@ -35,15 +39,17 @@ public:
     PLANE = 3,
     CORNER = 4,
     UNIFORM = 5,
+    TRABECULAR = 6,
   };
 
   ///@{
   /// Which phantom. Default SKIN_AND_BONE.
-  vtkSetClampMacro(Phantom, int, SPHERE, UNIFORM);
+  vtkSetClampMacro(Phantom, int, SPHERE, TRABECULAR);
   vtkGetMacro(Phantom, int);
   ///@}
 
-  /// Phantom by name ("sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform");
+  /// Phantom by name ("sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform",
+  /// "trabecular");
   /// returns false for an unknown name.
   bool SetPhantomByName(const char* name);
   static const char* GetPhantomName(int phantom);

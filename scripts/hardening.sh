@@ -46,7 +46,7 @@ PY
 for input in "--input phantom:skin-and-bone" "--input $work/v.nrrd --iso 100" "--input $work/v.mhd --iso 100"; do
   # shellcheck disable=SC2086
   valgrind --quiet --error-exitcode=3 --leak-check=full --errors-for-leak-kinds=definite \
-    build/bin/mcvolume-render --renderer reference --quiet --size 24x24 $input \
+    build/bin/mcvolume-render --renderer reference --quiet --size 24x24 --spp 1 $input \
     --output "$work/out.exr" --png "$work/out.png" --report "$work/out.json"
   echo "valgrind: clean ($input)"
 done

@@ -69,11 +69,17 @@ struct Scene
   int Bisection = 6;
   unsigned Seed = 0;
   int Iterations = 1;
+  bool IterationsGiven = false; // sampling.iterations set: the scene's own stopping rule
   std::string Preset = "preview";
 };
 
 // Fills `scene` from a JSON document; false with a message naming the offending key.
 bool ParseScene(const nlohmann::json& document, Scene& scene, std::string& error);
+
+// The main job's scene, rendered when neither a scene file nor an input is given: translucent
+// skin over trabecular bone (the "trabecular" phantom, cut away on the camera's side) in the
+// studio environment, so that one picture shows SSS, the highlights, AO and the light probe.
+Scene BuiltInScene();
 
 // The sampling strategy once every source is read: the one given, or the default for the
 // estimator ("paper" keeps the paper's samplers, which have no pdf to weigh by).

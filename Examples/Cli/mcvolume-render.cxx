@@ -4,6 +4,7 @@
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
 #include "mcvAdaptiveSampling.h"
+#include "mcvLayerStatistics.h"
 #include "mcvLayerTable.h"
 #include "mcvOutputs.h"
 #include "mcvResourceLimits.h"
@@ -24,6 +25,7 @@
 #include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeMapper.h"
 #include "vtkMCVolumePhantomSource.h"
+#include "vtkMCVolumeStudioEnvironmentSource.h"
 #include "vtkMCVolumeReferenceRenderer.h"
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeRenderStatistics.h"
@@ -45,6 +47,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -244,7 +247,8 @@ struct Options
   std::vector<double> Isovalues;
   int Spp = 0, Threads = 0;
   long long Seed = -1;
-  double TimeBudget = 0.0, TargetError = 0.0, Exposure = 1.0;
+  double TimeBudget = 0.0, TargetError = 0.0, TargetRelativeError = 0.0, Exposure = 1.0;
+  std::string TargetErrorText;
   bool Explain = false, Quiet = false;
 };
 
@@ -273,6 +277,23 @@ void AddSamplingOptions(CLI::App& app, Options& o)
     ->check(Finite & CLI::Range(0.0, 1e30));
 }
 
+// The stopping rule when none is given.
+constexpr double kDefaultRelativeError = 0.05, kDefaultTimeBudget = 30.0;
+
+// "0.01" (radiance) or "5%" (of the composite's mean over the object's pixels).
+bool ParseTargetError(const std::string& text, Options& o)
+{
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  const bool percent = end && *end == '%' && end[1] == '\0';
+  if (end == text.c_str() || !(percent || *end == '\0') || !std::isfinite(value) || value <= 0.0)
+  {
+    return false;
+  }
+  (percent ? o.TargetRelativeError : o.TargetError) = percent ? value / 100.0 : value;
+  return true;
+}
+
 // -1 to go on, else the exit status (help, or 2 for bad arguments).
 int ParseArguments(int argc, char** argv, Options& o)
 {
@@ -283,8 +304,8 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")
     ->check(Finite)
     ->expected(1, 4);
-  app.add_option(
-    "--env", o.Env, "Environment: an .hdr/.exr file, a cube-map folder, 'sky' or 'color:R,G,B'");
+  app.add_option("--env", o.Env,
+    "Environment: an .hdr/.exr file, a cube-map folder, 'sky', 'studio' or 'color:R,G,B'");
   app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
     ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
   app
@@ -297,11 +318,10 @@ int ParseArguments(int argc, char** argv, Options& o)
     ->check(CLI::Range(1, 1 << 24));
   app.add_option("--time-budget", o.TimeBudget, "Render until this many seconds are spent")
     ->check(Finite & CLI::Range(0.0, 1e9));
-  app
-    .add_option("--target-error", o.TargetError,
-      "Stop once the composite's estimated RMS error (from the variance) reaches this; "
-      "needs --time-budget or --spp as the bound")
-    ->check(Finite & CLI::Range(0.0, 1e30));
+  app.add_option("--target-error", o.TargetErrorText,
+    "Stop once the composite's estimated RMS error (from the variance) reaches this: a "
+    "radiance, or a percentage of the object's mean (5%); needs --time-budget or --spp as the "
+    "bound");
   app.add_option("--size", o.Size, "Image size WxH");
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
@@ -338,6 +358,13 @@ int ParseArguments(int argc, char** argv, Options& o)
       return app.exit(e); // --help
     }
     std::cerr << "mcvolume-render: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  if (!o.TargetErrorText.empty() && !ParseTargetError(o.TargetErrorText, o))
+  {
+    std::cerr << "mcvolume-render: error: --target-error must be a positive number or percentage "
+                 "such as 0.01 or 5%, got '"
+              << o.TargetErrorText << "'\n";
     return 2;
   }
   if (!o.MemoryLimitText.empty() && !ParseBytes(o.MemoryLimitText, o.MemoryLimit))
@@ -396,8 +423,8 @@ bool OverrideInput(const std::string& input, Scene& scene, std::string& why)
   vtkNew<vtkMCVolumePhantomSource> probe;
   if (!probe->SetPhantomByName(scene.Phantom.c_str()) || scene.Phantom == "uniform")
   {
-    why =
-      "unknown phantom '" + scene.Phantom + "' (sphere, skin-and-bone, trilinear, plane, corner)";
+    why = "unknown phantom '" + scene.Phantom +
+      "' (sphere, skin-and-bone, trilinear, plane, corner, trabecular)";
     return false;
   }
   return true;
@@ -405,9 +432,9 @@ bool OverrideInput(const std::string& input, Scene& scene, std::string& why)
 
 bool OverrideEnvironment(const std::string& env, Scene& scene, std::string& why)
 {
-  if (env == "sky")
+  if (env == "sky" || env == "studio")
   {
-    scene.EnvironmentKind = "sky";
+    scene.EnvironmentKind = env;
   }
   else if (env.rfind("color:", 0) == 0)
   {
@@ -452,7 +479,7 @@ std::vector<std::string> Outputs(const Options& o)
 }
 
 // The scene file with the flags on top, and the outputs checked safe, before any work.
-bool LoadScene(const Options& o, Scene& scene, std::string& why)
+bool LoadScene(Options& o, Scene& scene, std::string& why)
 {
   if ((!o.ScenePath.empty() && !ReadSceneFile(o.ScenePath, scene, why)) ||
     (!o.Input.empty() && !OverrideInput(o.Input, scene, why)) ||
@@ -472,10 +499,17 @@ bool LoadScene(const Options& o, Scene& scene, std::string& why)
   mcvcli::FinishSampling(scene);
   scene.Seed = o.Seed >= 0 ? static_cast<unsigned>(o.Seed) : scene.Seed;
   scene.Iterations = o.Spp > 0 ? o.Spp : scene.Iterations;
-  if (o.TargetError > 0.0 && o.TimeBudget <= 0.0 && o.Spp <= 0)
+  if (!o.TargetErrorText.empty() && o.TimeBudget <= 0.0 && o.Spp <= 0)
   {
     why = "--target-error needs a bound: give --time-budget S or --spp N as well";
     return false;
+  }
+  if (o.TargetErrorText.empty() && o.TimeBudget <= 0.0 && o.Spp <= 0 && !scene.IterationsGiven)
+  {
+    // No stopping rule given: render until the noise is 5 % of the object's brightness, a picture
+    // that looks finished, but never much longer than the main job's 10 s.
+    o.TargetRelativeError = kDefaultRelativeError;
+    o.TimeBudget = kDefaultTimeBudget;
   }
   if (!o.Size.empty() && !mcvcli::ParseSize(o.Size, scene.Width, scene.Height))
   {
@@ -639,6 +673,7 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   settings->SetIterations(scene.Iterations);
   settings->SetTimeBudget(o.TimeBudget);
   settings->SetTargetError(o.TargetError);
+  settings->SetTargetRelativeError(o.TargetRelativeError);
   settings->SetNumberOfThreads(o.Threads);
   settings->SetMemoryLimit(o.MemoryLimit);
   settings->SetTransmittance(scene.Tau);
@@ -662,6 +697,12 @@ bool LoadEnvironment(const Scene& scene, std::int64_t memoryLimit,
   {
     environment->SetConstantColor(
       scene.EnvironmentColor[0], scene.EnvironmentColor[1], scene.EnvironmentColor[2]);
+  }
+  else if (scene.EnvironmentKind == "studio")
+  {
+    vtkNew<vtkMCVolumeStudioEnvironmentSource> studio;
+    studio->Update();
+    environment->SetEquirectangularMap(studio->GetOutput());
   }
   else if (scene.EnvironmentKind == "file")
   {
@@ -819,6 +860,10 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   {
     report["target_error"] = o.TargetError;
   }
+  if (o.TargetRelativeError > 0.0)
+  {
+    report["target_relative_error"] = o.TargetRelativeError;
+  }
   report["seconds"] = stats->GetRenderTime();
   report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());
   nlohmann::json passes;
@@ -863,6 +908,13 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
     errors[mcv::Name(mcv::Layer::Composite)] = 0.0;
   }
   report["estimated_rms_error"] = errors;
+  const char* composite = mcv::Name(mcv::Layer::Composite);
+  const double mean = mcv::HitMean(r.Layers, composite);
+  if (mean > 0.0 && errors.contains(composite))
+  {
+    // The figure --target-error P% compares with: the error as a fraction of the object's mean.
+    report["estimated_relative_error"] = errors[composite].get<double>() / mean;
+  }
   report["hit_pixels"] = stats->GetHitPixelCount();
   double spacing[3];
   volume->GetSpacing(spacing);
@@ -950,7 +1002,7 @@ int Run(int argc, char** argv)
   {
     return parsed;
   }
-  Scene scene;
+  Scene scene = o.ScenePath.empty() && o.Input.empty() ? mcvcli::BuiltInScene() : Scene{};
   vtkSmartPointer<vtkImageData> volume;
   std::string volumeName, why;
   vtkSmartPointer<vtkMCVolumeScene> built;
@@ -980,13 +1032,20 @@ int Run(int argc, char** argv)
   }
   if (!o.Quiet)
   {
+    vtkMCVolumeRenderStatistics* stats = rendered.Statistics;
+    const char* composite = mcv::Name(mcv::Layer::Composite);
+    const double error = std::max(0.0, stats->GetEstimatedRMSError(composite));
+    const double mean = mcv::HitMean(rendered.Layers, composite);
     std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the "
-              << rendered.Statistics->GetRenderer() << " renderer in "
-              << rendered.Statistics->GetRenderTime() << " s ("
-              << rendered.Statistics->GetIterations() << " iteration(s)); composite RMS error ~ "
-              << std::max(
-                   0.0, rendered.Statistics->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)))
-              << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
+              << stats->GetRenderer() << " renderer in " << stats->GetRenderTime() << " s ("
+              << stats->GetIterations() << " iteration(s), stopped by " << stats->GetStopReason()
+              << "); composite RMS error ~ " << error;
+    if (mean > 0.0)
+    {
+      std::cout << " (" << std::setprecision(2) << 100.0 * error / mean
+                << " % of the object's mean)";
+    }
+    std::cout << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
               << "\n";
   }
   return 0;

@@ -9,7 +9,7 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-"$render" --quiet --renderer reference --size 48x40 --report report.json
+"$render" --quiet --renderer reference --size 48x40 --spp 1 --report report.json
 [ -s mcvolume.exr ] || fail "no mcvolume.exr"
 [ -s mcvolume.png ] || fail "no mcvolume.png"
 info=$(oiiotool --info -v mcvolume.exr)
@@ -20,7 +20,7 @@ for channel in hit.position.X hit.normal.Z hit.gradient.Y hit.depth.Z hit.surfac
     beauty.diffuse.var.R ao.var.Y sss.var.B composite.var.R R G B A; do
   echo "$info" | grep -Eq "(: |, )$channel(,|$)" || fail "channel $channel missing"
 done
-echo "$info" | grep -q "mcvolume/ao.samples: 32" || fail "sample count attribute missing"
+echo "$info" | grep -q "mcvolume/ao.samples: 4" || fail "sample count attribute missing (the main job's 4 AO rays)"
 /usr/bin/python3 - <<'PY'
 import json, math
 r = json.load(open("report.json"))
@@ -30,10 +30,21 @@ assert all(runs[p] for p in ("first-hit", "beauty.diffuse", "beauty.specular", "
 for layer in ("beauty.diffuse", "ao", "sss", "composite"):
     e = r["estimated_rms_error"][layer]
     assert math.isfinite(e) and e > 0, (layer, e)
-assert r["passes"]["ao"]["samples_per_pixel"] == 32
+assert r["passes"]["ao"]["samples_per_pixel"] == 4
 assert r["hit_pixels"] > 0
 print("report ok:", r["estimated_rms_error"]["composite"])
 PY
+
+# The main job: with no stopping rule the built-in scene renders until its estimated error is 5 %
+# of the object's mean, well inside the 30 s bound (the full-size run takes about 12 s).
+"$render" --quiet --size 96x96 --report main.json --output main.exr --png main.png
+/usr/bin/python3 -c "
+import json; r = json.load(open('main.json'))
+assert r['volume'] == 'phantom:trabecular', r['volume']
+assert r['stopped_by'] == 'target error', r['stopped_by']
+assert r['target_relative_error'] == 0.05 and r['estimated_relative_error'] <= 0.05, r
+assert r['iterations'] > 1, r['iterations']
+print('main job: %.1f %% after %d iterations in %.1f s' % (100 * r['estimated_relative_error'], r['iterations'], r['seconds']))"
 
 # A time budget renders whole iterations until it is spent (at least one) and reports them.
 "$render" --quiet --size 24x24 --time-budget 0.3 --report budget.json --output budget.exr --png none

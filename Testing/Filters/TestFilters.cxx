@@ -12,6 +12,8 @@
 #include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumePhantomSource.h"
 #include "vtkMCVolumeScanReader.h"
+#include "vtkMCVolumeStudioEnvironmentSource.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -238,7 +240,8 @@ TEST(FiltersEnvironment, ReaderErrorsNameTheProblem)
 TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
 {
   vtkNew<vtkMCVolumePhantomSource> phantom;
-  for (const char* name : { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform" })
+  for (const char* name :
+    { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "uniform", "trabecular" })
   {
     ASSERT_TRUE(phantom->SetPhantomByName(name)) << name;
     EXPECT_STREQ(vtkMCVolumePhantomSource::GetPhantomName(phantom->GetPhantom()), name);
@@ -256,6 +259,78 @@ TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
       << name;
   }
   EXPECT_FALSE(phantom->SetPhantomByName("teapot"));
+}
+
+// The main job's phantom: tissue around a bone lattice, the tissue gone for x < -0.25 R, bone
+// crossing both isovalues on either side.
+TEST(FiltersPhantom, TrabecularBoneShowsBareWhereTheTissueIsCutAway)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  phantom->SetPhantom(vtkMCVolumePhantomSource::TRABECULAR);
+  phantom->SetDimensions(101, 101, 101);
+  const double R = phantom->GetRadius();
+  int pores[2] = { 0, 0 }, bones[2] = { 0, 0 };
+  for (int i = 0; i < 20000; ++i)
+  {
+    // Points inside 0.7 R on a fixed lattice-incommensurate walk.
+    const double u = 0.7 * std::sin(1.7 * i), v = 0.7 * std::sin(2.3 * i + 1.0),
+                 w = 0.7 * std::sin(3.1 * i + 2.0);
+    if (u * u + v * v + w * w > 0.49 || std::abs(u + 0.25) < 0.15)
+    {
+      continue;
+    }
+    const double s = phantom->Evaluate(u * R, v * R, w * R);
+    const int side = u < -0.25 ? 0 : 1;
+    const double k = 2.0 * vtkMath::Pi() * 1.6;
+    const double gyroid = std::sin(k * u) * std::cos(k * v) + std::sin(k * v) * std::cos(k * w) +
+      std::sin(k * w) * std::cos(k * u);
+    if (std::abs(gyroid) > 0.9)
+    {
+      ++pores[side];
+      EXPECT_NEAR(s, side == 0 ? 0.0 : 1000.0, 1.0) << "a pore holds air where cut, else tissue";
+    }
+    else if (std::abs(gyroid) < 0.15)
+    {
+      ++bones[side];
+      EXPECT_GT(s, 1500.0) << "the lattice is bone on both sides";
+    }
+  }
+  EXPECT_GT(pores[0], 50);
+  EXPECT_GT(pores[1], 50);
+  EXPECT_GT(bones[0], 20);
+  EXPECT_GT(bones[1], 20);
+}
+
+// The studio probe's map is the radiance function at its pixel centres, in the environment's
+// orientation: read back through vtkMCVolumeEnvironment, the key light is where it is defined.
+TEST(FiltersEnvironment, StudioProbeHasItsLightsWhereTheyAreDefined)
+{
+  vtkNew<vtkMCVolumeStudioEnvironmentSource> studio;
+  studio->Update();
+  vtkNew<vtkMCVolumeEnvironment> env;
+  ASSERT_TRUE(env->SetEquirectangularMap(studio->GetOutput()));
+  const double key[3] = { -0.3, -1.0, 0.8 }, rim[3] = { 0.9, 0.6, 0.3 },
+               backdrop[3] = { 0.0, 1.0, 0.2 }, floor[3] = { 0.3, 0.2, -0.9 };
+  double rgb[3], expected[3];
+  for (const double* direction : { key, rim, backdrop, floor })
+  {
+    double w[3] = { direction[0], direction[1], direction[2] };
+    vtkMath::Normalize(w);
+    env->Radiance(w, rgb);
+    vtkMCVolumeStudioEnvironmentSource::Radiance(w, expected);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(rgb[c], expected[c], 0.02 * expected[c] + 1e-3) << "channel " << c;
+    }
+  }
+  vtkMCVolumeStudioEnvironmentSource::Radiance(key, rgb);
+  EXPECT_GT(rgb[0], 8.0) << "the key light's centre";
+  vtkMCVolumeStudioEnvironmentSource::Radiance(rim, rgb);
+  EXPECT_GT(rgb[2], rgb[0]) << "the rim light is cool";
+  vtkMCVolumeStudioEnvironmentSource::Radiance(backdrop, rgb);
+  EXPECT_LT(rgb[0], 0.2) << "a dark backdrop away from the lights";
+  vtkMCVolumeStudioEnvironmentSource::Radiance(floor, rgb);
+  EXPECT_LT(rgb[2], rgb[0]) << "a warm floor";
 }
 
 TEST(FiltersEXRReader, RoundTripsTheWriter)
