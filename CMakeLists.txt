@@ -74,9 +74,29 @@ if(MCV_WRAP_PYTHON)
     endif()
     string(APPEND mcv_python_imports "from .${lib} import *\n")
   endforeach()
+  # Pure-Python pieces of the package (Filters/Python), importable without their optional needs.
+  string(APPEND mcv_python_imports "from .denoising import denoise\n")
+  configure_file(Filters/Python/denoising.py ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/denoising.py COPYONLY)
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
     CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\nimport vtkmodules.vtkRenderingOpenGL2\n${mcv_python_imports}")
   set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
+
+  # Denoising runs Intel Open Image Denoise from PyPI's pyoidn, which scripts/setup.sh installs in
+  # a virtual environment made with --system-site-packages (so Debian's VTK stays importable).
+  set(MCV_DENOISE_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python with pyoidn (Open Image Denoise) and Debian's VTK")
+  set(MCV_HAVE_OIDN OFF)
+  if(EXISTS "${MCV_DENOISE_PYTHON}")
+    execute_process(COMMAND "${MCV_DENOISE_PYTHON}" -c "import pyoidn, vtkmodules.vtkCommonCore"
+      RESULT_VARIABLE mcv_oidn_status OUTPUT_QUIET ERROR_QUIET)
+    if(mcv_oidn_status EQUAL 0)
+      set(MCV_HAVE_OIDN ON)
+    endif()
+  endif()
+  if(NOT MCV_HAVE_OIDN)
+    message(STATUS "MCVolume: no pyoidn under ${MCV_DENOISE_PYTHON}: denoising and its tests are off "
+      "(scripts/setup.sh installs it)")
+  endif()
 endif()
 
 add_subdirectory(Examples)

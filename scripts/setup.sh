@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ git pkg-config
-  libvtk9-dev python3-vtk9 python3-numpy python3-matplotlib
+  libvtk9-dev python3-vtk9 python3-numpy python3-matplotlib python3-venv
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
@@ -18,4 +18,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
   $sudo_cmd apt-get update
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# Intel Open Image Denoise for mcvolume-denoise / --denoise, from PyPI (Debian has no package):
+# a virtual environment of Debian's Python that still sees Debian's VTK (--system-site-packages).
+root="$(cd "$(dirname "$0")/.." && pwd)"
+venv="$root/.venv"
+if ! "$venv/bin/python" -c "import pyoidn" 2>/dev/null; then
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check pyoidn==2.5.1.0
 fi

@@ -19,6 +19,7 @@
 #include "vtkExecutive.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkMCVolumeEXRReader.h"
 #include "vtkMCVolumeEXRWriter.h"
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeEnvironmentReader.h"
@@ -55,6 +56,8 @@
 #include <iostream>
 #include <new>
 #include <map>
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace
@@ -197,10 +200,10 @@ bool ParseBytes(const std::string& text, std::int64_t& bytes)
   return true;
 }
 
-bool WritePNG(vtkImageData* layers, const std::string& path, double exposure, std::string& why)
+bool WritePNG(vtkImageData* layers, const char* layer, const std::string& path, double exposure,
+  std::string& why)
 {
-  vtkFloatArray* composite =
-    vtkFloatArray::SafeDownCast(layers->GetPointData()->GetArray(mcv::Name(mcv::Layer::Composite)));
+  vtkFloatArray* composite = vtkFloatArray::SafeDownCast(layers->GetPointData()->GetArray(layer));
   int dims[3];
   layers->GetDimensions(dims);
   vtkNew<vtkImageData> image;
@@ -249,6 +252,7 @@ struct Options
   long long Seed = -1;
   double TimeBudget = 0.0, TargetError = 0.0, TargetRelativeError = 0.0, Exposure = 1.0;
   std::string TargetErrorText;
+  std::string Denoise; // "on", "off", or "" for the default (auto on the built-in scene, else off)
   bool Explain = false, Quiet = false;
 };
 
@@ -327,6 +331,11 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
   AddSamplingOptions(app, o);
+  app
+    .add_option("--denoise", o.Denoise,
+      "Add composite.denoised and beauty.denoised (Open Image Denoise) and make the PNG from them: "
+      "on or off (default: on for the built-in scene where OIDN is installed, else off)")
+    ->check(CLI::IsMember({ "on", "off" }));
   app.add_option("--output", o.Output, "OpenEXR file with every layer");
   app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
   app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
@@ -771,7 +780,73 @@ struct Rendered
   vtkSmartPointer<vtkImageData> Layers;
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   long ActiveBricks = -1, Bricks = -1;
+  double DenoiseSeconds = -1.0; // >= 0 once denoised
 };
+
+// mcvolume-denoise beside this executable (the build's bin/ or the install's), "" when absent.
+std::string DenoiserPath()
+{
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  const auto tool = exe.parent_path() / "mcvolume-denoise";
+  return !error && std::filesystem::exists(tool, error) ? tool.string() : std::string();
+}
+
+// Runs a program (no shell), its output on ours or, when quiet, nowhere; its exit status, or -1
+// when it could not be started or died by a signal.
+int RunProgram(const std::vector<std::string>& arguments, bool quiet)
+{
+  std::vector<char*> argv;
+  for (const std::string& a : arguments)
+  {
+    argv.push_back(const_cast<char*>(a.c_str()));
+  }
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    if (quiet)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  if (child < 0 || ::waitpid(child, &status, 0) != child || !WIFEXITED(status))
+  {
+    return -1;
+  }
+  return WEXITSTATUS(status);
+}
+
+// The denoiser this render runs, "" for none: --denoise on needs it (an error names what is
+// missing); by default only the built-in scene is denoised, where OIDN is installed.
+bool ResolveDenoiser(const Options& o, std::string& denoiser, std::string& why)
+{
+  const bool builtIn = o.ScenePath.empty() && o.Input.empty();
+  if (!(o.Denoise == "on" || (o.Denoise.empty() && builtIn)))
+  {
+    return true;
+  }
+  denoiser = DenoiserPath();
+  const bool usable = !denoiser.empty() && RunProgram({ denoiser, "--check" }, true) == 0;
+  if (!usable && o.Denoise == "on")
+  {
+    why = denoiser.empty()
+      ? "--denoise on: no mcvolume-denoise beside mcvolume-render (a build without Python)"
+      : "--denoise on: Open Image Denoise is not installed (scripts/setup.sh installs pyoidn in "
+        ".venv; or set MCVOLUME_PYTHON to a Python that has it)";
+    return false;
+  }
+  if (!usable)
+  {
+    denoiser.clear();
+  }
+  return true;
+}
 
 bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* scene,
   const Options& o, Rendered& out, std::string& why)
@@ -885,6 +960,11 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
     samples(mcv::Layer::Subsurface);
   report["passes"] = passes;
+  if (r.DenoiseSeconds >= 0.0)
+  {
+    report["denoised"] = { { "denoiser", "Open Image Denoise (RT, HDR, albedo + normal)" },
+      { "layers", { "composite.denoised", "beauty.denoised" } }, { "seconds", r.DenoiseSeconds } };
+  }
   if (stats->GetRenderer() == "gpu")
   {
     report["gpu_memory_bytes"] = nlohmann::json::parse(stats->GetGPUMemoryJSON());
@@ -933,14 +1013,15 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
 
 // The EXR with every layer, the PNG and the report, all written under temporary names and renamed
 // only once every one is written: a failure leaves every existing file as it was.
-bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
+bool WriteOutputs(Rendered& r, const Scene& scene, const Options& o, const std::string& denoiser,
   const std::string& volumeName, vtkImageData* volume, std::string& why)
 {
   mcvcli::StagedOutputs staged;
   vtkNew<vtkMCVolumeEXRWriter> exr;
   ErrorCatcher exrErrors;
   exrErrors.Watch(exr);
-  exr->SetFileName(staged.Stage(o.Output).c_str());
+  const std::string exrPath = staged.Stage(o.Output);
+  exr->SetFileName(exrPath.c_str());
   exr->SetInputData(r.Layers);
   exr->AddHeaderString("renderer", r.Statistics->GetRenderer().c_str());
   exr->AddHeaderString("volume", volumeName.c_str());
@@ -956,7 +1037,27 @@ bool WriteOutputs(const Rendered& r, const Scene& scene, const Options& o,
     why = exrErrors.Message.empty() ? "cannot write '" + o.Output + "'" : exrErrors.Message;
     return false;
   }
-  if (o.Png != "none" && !WritePNG(r.Layers, staged.Stage(o.Png), o.Exposure, why))
+  vtkSmartPointer<vtkImageData> shown = r.Layers;
+  const char* picture = mcv::Name(mcv::Layer::Composite);
+  if (!denoiser.empty())
+  {
+    // The denoiser adds its layers to the staged EXR in place; the PNG then shows them.
+    const auto start = std::chrono::steady_clock::now();
+    const int status = RunProgram({ denoiser, exrPath, exrPath }, false);
+    vtkNew<vtkMCVolumeEXRReader> reader;
+    reader->SetFileName(exrPath.c_str());
+    reader->Update();
+    if (status != 0 || *reader->GetErrorMessage())
+    {
+      why = "denoising failed (mcvolume-denoise exit status " + std::to_string(status) + ")";
+      return false;
+    }
+    r.DenoiseSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    shown = reader->GetOutput();
+    picture = "composite.denoised";
+  }
+  if (o.Png != "none" && !WritePNG(shown, picture, staged.Stage(o.Png), o.Exposure, why))
   {
     return false;
   }
@@ -1007,7 +1108,9 @@ int Run(int argc, char** argv)
   std::string volumeName, why;
   vtkSmartPointer<vtkMCVolumeScene> built;
   vtkSmartPointer<vtkRenderWindow> window;
-  if (!LoadScene(o, scene, why) || !LoadVolume(scene, o, volume, volumeName, why) ||
+  std::string denoiser;
+  if (!LoadScene(o, scene, why) || !ResolveDenoiser(o, denoiser, why) ||
+    !LoadVolume(scene, o, volume, volumeName, why) ||
     !(built = BuildScene(scene, o, volume, why)) || !ChooseRenderer(o, scene, window, why))
   {
     return Fail(2, why);
@@ -1026,7 +1129,7 @@ int Run(int argc, char** argv)
   {
     return Fail(o.Explain || !window ? 2 : 1, why.empty() ? "the scene is invalid" : why);
   }
-  if (!WriteOutputs(rendered, scene, o, volumeName, volume, why))
+  if (!WriteOutputs(rendered, scene, o, denoiser, volumeName, volume, why))
   {
     return Fail(1, why);
   }
@@ -1044,6 +1147,12 @@ int Run(int argc, char** argv)
     {
       std::cout << " (" << std::setprecision(2) << 100.0 * error / mean
                 << " % of the object's mean)";
+    }
+    if (rendered.DenoiseSeconds >= 0.0)
+    {
+      std::cout << "\ndenoised with Open Image Denoise in " << std::setprecision(3)
+                << rendered.DenoiseSeconds << " s (composite.denoised"
+                << (o.Png != "none" ? ", in the PNG)" : ")");
     }
     std::cout << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
               << "\n";

@@ -6,3 +6,10 @@ if(MCV_WRAP_PYTHON)
     INPUT ${CMAKE_CURRENT_BINARY_DIR}/mcvolume-convergence.configured
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 endif()
+
+# mcvolume-denoise: the denoiser (Filters/Python/denoising.py) run by the Python that has pyoidn.
+# Paths are relative to the script, so it works from the build tree and from an install.
+if(MCV_WRAP_PYTHON)
+  configure_file(mcvolume-denoise.in ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-denoise @ONLY
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endif()
