@@ -298,6 +298,22 @@ bool ParseTargetError(const std::string& text, Options& o)
   return true;
 }
 
+// What is written: the EXR, the PNG, the report, and the denoised layers.
+void AddOutputOptions(CLI::App& app, Options& o)
+{
+  app
+    .add_option("--denoise", o.Denoise,
+      "Add composite.denoised and beauty.denoised (Open Image Denoise) and make the PNG from them: "
+      "on or off (default: on for the built-in scene where OIDN is installed, else off)")
+    ->check(CLI::IsMember({ "on", "off" }));
+  app.add_option("--output", o.Output, "OpenEXR file with every layer");
+  app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
+  app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
+    ->check(Finite & CLI::Range(0.0, 1e9));
+  app.add_option(
+    "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
+}
+
 // -1 to go on, else the exit status (help, or 2 for bad arguments).
 int ParseArguments(int argc, char** argv, Options& o)
 {
@@ -331,17 +347,7 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
   AddSamplingOptions(app, o);
-  app
-    .add_option("--denoise", o.Denoise,
-      "Add composite.denoised and beauty.denoised (Open Image Denoise) and make the PNG from them: "
-      "on or off (default: on for the built-in scene where OIDN is installed, else off)")
-    ->check(CLI::IsMember({ "on", "off" }));
-  app.add_option("--output", o.Output, "OpenEXR file with every layer");
-  app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
-  app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
-    ->check(Finite & CLI::Range(0.0, 1e9));
-  app.add_option(
-    "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
+  AddOutputOptions(app, o);
   app.add_flag(
     "--explain", o.Explain, "Print the render plan (what runs, what is left out, why) and exit");
   app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")
@@ -797,6 +803,7 @@ std::string DenoiserPath()
 int RunProgram(const std::vector<std::string>& arguments, bool quiet)
 {
   std::vector<char*> argv;
+  argv.reserve(arguments.size() + 1);
   for (const std::string& a : arguments)
   {
     argv.push_back(const_cast<char*>(a.c_str()));
@@ -915,6 +922,31 @@ bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool expla
   return true;
 }
 
+// Seconds and samples per pixel of every pass.
+nlohmann::json PassesReport(const Rendered& r)
+{
+  vtkMCVolumeRenderStatistics* stats = r.Statistics;
+  nlohmann::json passes;
+  for (int pass = 0; pass < mcv::kPassCount; ++pass)
+  {
+    const char* name = mcv::PassName(static_cast<mcv::Pass>(pass));
+    passes[name] = { { "seconds", stats->GetPassTime(name) } };
+  }
+  auto samples = [&](mcv::Layer layer)
+  {
+    vtkDataArray* count = r.Layers->GetFieldData()->GetArray(mcv::SamplesName(layer).c_str());
+    return count ? count->GetTuple1(0) : 0.0;
+  };
+  const char* beauty = mcv::PassName(mcv::Pass::Beauty);
+  passes[beauty]["diffuse_samples_per_pixel"] = samples(mcv::Layer::BeautyDiffuse);
+  passes[beauty]["specular_samples_per_pixel"] = samples(mcv::Layer::BeautySpecular);
+  passes[mcv::PassName(mcv::Pass::AmbientOcclusion)]["samples_per_pixel"] =
+    samples(mcv::Layer::AmbientOcclusion);
+  passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
+    samples(mcv::Layer::Subsurface);
+  return passes;
+}
+
 nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   const std::string& volumeName, vtkImageData* volume)
 {
@@ -941,25 +973,7 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   }
   report["seconds"] = stats->GetRenderTime();
   report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());
-  nlohmann::json passes;
-  for (int pass = 0; pass < mcv::kPassCount; ++pass)
-  {
-    const char* name = mcv::PassName(static_cast<mcv::Pass>(pass));
-    passes[name] = { { "seconds", stats->GetPassTime(name) } };
-  }
-  auto samples = [&](mcv::Layer layer)
-  {
-    vtkDataArray* count = r.Layers->GetFieldData()->GetArray(mcv::SamplesName(layer).c_str());
-    return count ? count->GetTuple1(0) : 0.0;
-  };
-  const char* beauty = mcv::PassName(mcv::Pass::Beauty);
-  passes[beauty]["diffuse_samples_per_pixel"] = samples(mcv::Layer::BeautyDiffuse);
-  passes[beauty]["specular_samples_per_pixel"] = samples(mcv::Layer::BeautySpecular);
-  passes[mcv::PassName(mcv::Pass::AmbientOcclusion)]["samples_per_pixel"] =
-    samples(mcv::Layer::AmbientOcclusion);
-  passes[mcv::PassName(mcv::Pass::Subsurface)]["samples_per_pixel"] =
-    samples(mcv::Layer::Subsurface);
-  report["passes"] = passes;
+  report["passes"] = PassesReport(r);
   if (r.DenoiseSeconds >= 0.0)
   {
     report["denoised"] = { { "denoiser", "Open Image Denoise (RT, HDR, albedo + normal)" },
