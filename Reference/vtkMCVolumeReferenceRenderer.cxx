@@ -7,6 +7,8 @@
 #include "mcvLayerStatistics.h"
 #include "mcvMoments.h"
 #include "mcvProgressiveSchedule.h"
+#include "mcvPropertyScene.h"
+#include "vtkVolumeProperty.h"
 #include "mcvReferenceVolume.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvShading.h"
@@ -90,6 +92,8 @@ struct PixelHit
 
 struct vtkMCVolumeReferenceRenderer::Internals
 {
+  // The scene of the render in progress: Scene, or the volume property's (SceneForProperty).
+  vtkMCVolumeScene* Scene = nullptr;
   mcvref::ReferenceVolume Volume;
   mcvref::EmbreeBrickScene Embree;
   mcvref::Isovalues Isovalues;
@@ -654,6 +658,18 @@ vtkMCVolumeScene* vtkMCVolumeReferenceRenderer::GetScene()
 {
   return this->Scene;
 }
+void vtkMCVolumeReferenceRenderer::SetVolumeProperty(vtkVolumeProperty* property)
+{
+  if (this->VolumeProperty != property)
+  {
+    this->VolumeProperty = property;
+    this->Modified();
+  }
+}
+vtkVolumeProperty* vtkMCVolumeReferenceRenderer::GetVolumeProperty()
+{
+  return this->VolumeProperty;
+}
 void vtkMCVolumeReferenceRenderer::SetVolumeMatrix(vtkMatrix4x4* matrix)
 {
   if (this->VolumeMatrix != matrix)
@@ -670,7 +686,8 @@ vtkMatrix4x4* vtkMCVolumeReferenceRenderer::GetVolumeMatrix()
 vtkMTimeType vtkMCVolumeReferenceRenderer::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();
-  for (vtkObject* o : std::initializer_list<vtkObject*>{ this->Scene, this->VolumeMatrix })
+  for (vtkObject* o :
+    std::initializer_list<vtkObject*>{ this->Scene, this->VolumeMatrix, this->VolumeProperty })
   {
     if (o)
     {
@@ -751,8 +768,8 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   // ---- validate everything before any work -------------------------------------------------
   std::string why;
   mcv::CameraFrame frame;
-  if (!mcv::CheckScene(this->Scene, nullptr, why) ||
-    !mcv::MakeCameraFrame(this->Scene->GetCamera(), frame, why))
+  if (!mcv::CheckScene(I.Scene, nullptr, why) ||
+    !mcv::MakeCameraFrame(I.Scene->GetCamera(), frame, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -761,9 +778,9 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   {
     return false;
   }
-  const std::string firstHit = std::to_string(this->Scene->GetNumberOfIsosurfaces()) +
+  const std::string firstHit = std::to_string(I.Scene->GetNumberOfIsosurfaces()) +
     " surface(s), " + (this->UseEmbree ? "Embree brick grid" : "plain cell marching");
-  if (!mcv::MakeSnapshot(this->Scene, I.Volume.DataRange(), I.Volume.MinimumSpacing(), firstHit,
+  if (!mcv::MakeSnapshot(I.Scene, I.Volume.DataRange(), I.Volume.MinimumSpacing(), firstHit,
         this->FirstHitOnly, I.Snap, why))
   {
     vtkErrorMacro(<< why);
@@ -795,12 +812,12 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     I.Snap.Plan.Decisions.front().Reason += " (" + std::to_string(this->ActiveBricks) + " of " +
       std::to_string(this->TotalBricks) + " bricks active)";
   }
-  if (!I.PrepareEnvironmentSampling(this->Scene->GetEnvironment(), why))
+  if (!I.PrepareEnvironmentSampling(I.Scene->GetEnvironment(), why))
   {
     vtkErrorMacro(<< why);
     return false;
   }
-  I.Volume.SetExtinction(this->Scene->GetSettings());
+  I.Volume.SetExtinction(I.Scene->GetSettings());
   I.DirectionTable = I.Snap.DirectionTable ? &mcv::DirectionTable() : nullptr;
   I.UseEmbree = this->UseEmbree;
   I.Reflections = 0;
@@ -1021,7 +1038,7 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
 void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)
 {
   Internals& I = *this->Impl;
-  vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
+  vtkMCVolumeRenderSettings* settings = I.Scene->GetSettings();
   const double budget = settings->GetTimeBudget();
   const int planned =
     budget > 0.0 || settings->GetTargetError() > 0.0 || settings->GetTargetRelativeError() > 0.0
@@ -1075,15 +1092,20 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->Reset();
   this->Statistics->SetRenderer("reference");
   I.Statistics = this->Statistics;
+  if (!this->PropertyScene)
+  {
+    this->PropertyScene = vtkSmartPointer<vtkMCVolumeScene>::New();
+  }
+  I.Scene = mcv::SceneForProperty(this->Scene, this->VolumeProperty, this->PropertyScene);
   if (!this->Prepare(input))
   {
     return 0;
   }
-  const int* size = this->Scene->GetImageSize();
+  const int* size = I.Scene->GetImageSize();
   I.Width = std::clamp(size[0], 1, 16384);
   I.Height = std::clamp(size[1], 1, 16384);
   std::string why;
-  if (!mcv::CheckImageMemory(this->Scene->GetSettings(), I.Width, I.Height, why))
+  if (!mcv::CheckImageMemory(I.Scene->GetSettings(), I.Width, I.Height, why))
   {
     vtkErrorMacro(<< why);
     return 0;
@@ -1091,11 +1113,11 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
   this->UpdateProgress(0.0);
   I.Self = this;
-  I.Environment = this->Scene->GetEnvironment();
-  const int threads = this->Scene->GetSettings()->GetNumberOfThreads();
+  I.Environment = I.Scene->GetEnvironment();
+  const int threads = I.Scene->GetSettings()->GetNumberOfThreads();
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   I.Arena = &arena;
-  if (!I.RenderFirstHit(this->Scene->GetCamera(), why))
+  if (!I.RenderFirstHit(I.Scene->GetCamera(), why))
   {
     vtkErrorMacro(<< why);
     return 0;

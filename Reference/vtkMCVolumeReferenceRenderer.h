@@ -47,6 +47,7 @@
 class vtkMatrix4x4;
 class vtkMCVolumeRenderStatistics;
 class vtkMCVolumeScene;
+class vtkVolumeProperty;
 
 class MCVOLUMEREFERENCE_EXPORT vtkMCVolumeReferenceRenderer : public vtkImageAlgorithm
 {
@@ -68,6 +69,15 @@ public:
   /// user matrix). Default none.
   void SetVolumeMatrix(vtkMatrix4x4* matrix);
   vtkMatrix4x4* GetVolumeMatrix();
+  ///@}
+
+  ///@{
+  /// Optional vtkVolumeProperty read as VTK's isosurface blend mode reads it, when the scene has
+  /// no isosurface of its own: its isosurface values, the colour transfer function's kd at each,
+  /// the scalar opacity's alpha (kt = 1 - alpha) and attenuation with ScalarOpacityUnitDistance
+  /// (mcvPropertyScene.h), what vtkMCVolumeMapper reads from its vtkVolume. Default none.
+  void SetVolumeProperty(vtkVolumeProperty* property);
+  vtkVolumeProperty* GetVolumeProperty();
   ///@}
 
   ///@{
@@ -126,6 +136,8 @@ protected:
 
   vtkSmartPointer<vtkMCVolumeScene> Scene;
   vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
+  vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
+  vtkSmartPointer<vtkMCVolumeScene> PropertyScene; // the property's scene (SceneForProperty)
   bool UseEmbree = true;
   bool FirstHitOnly = false;
 

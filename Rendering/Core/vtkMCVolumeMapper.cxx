@@ -1,5 +1,6 @@
 #include "vtkMCVolumeMapper.h"
 
+#include "mcvPropertyScene.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
 
@@ -8,6 +9,8 @@
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkObjectFactory.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <sstream>
@@ -66,11 +69,27 @@ vtkMCVolumeRenderStatistics* vtkMCVolumeMapper::GetStatistics()
   return this->Statistics;
 }
 
-std::string vtkMCVolumeMapper::FirstHitDescription()
+vtkMCVolumeScene* vtkMCVolumeMapper::RenderScene(vtkVolume* volume)
 {
-  vtkMCVolumeRenderSettings* settings = this->Scene->GetSettings();
+  vtkVolumeProperty* property = volume ? volume->GetProperty() : nullptr;
+  if (!this->Scene || this->Scene->GetNumberOfIsosurfaces() > 0 || !property)
+  {
+    return this->Scene;
+  }
+  const vtkMTimeType changed = std::max(this->Scene->GetMTime(), property->GetMTime());
+  if (!this->PropertyScene || changed > this->PropertySceneTime)
+  {
+    this->PropertyScene = vtkSmartPointer<vtkMCVolumeScene>::New();
+    this->PropertySceneTime = changed;
+  }
+  return mcv::SceneForProperty(this->Scene, property, this->PropertyScene);
+}
+
+std::string vtkMCVolumeMapper::FirstHitDescription(vtkMCVolumeScene* scene)
+{
+  vtkMCVolumeRenderSettings* settings = scene->GetSettings();
   std::ostringstream text;
-  text << this->Scene->GetNumberOfIsosurfaces() << " surface(s), march step "
+  text << scene->GetNumberOfIsosurfaces() << " surface(s), march step "
        << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections";
   return text.str();
 }
@@ -83,7 +102,8 @@ std::string vtkMCVolumeMapper::ExplainPlan()
   if (!mcv::CheckScene(this->Scene, nullptr, why) ||
     !grid.Check(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
     !mcv::MakeSnapshot(
-      this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, snapshot, why))
+      this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(this->Scene), false,
+      snapshot, why))
   {
     vtkErrorMacro(<< why);
     return std::string();

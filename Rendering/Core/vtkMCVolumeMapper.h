@@ -115,8 +115,13 @@ protected:
   ~vtkMCVolumeMapper() override;
 
   vtkSmartPointer<vtkMCVolumeScene> Scene;
-  // How this backend finds the first hit, for the plan's first line.
-  std::string FirstHitDescription();
+  // How this backend finds the first hit in `scene`, for the plan's first line.
+  std::string FirstHitDescription(vtkMCVolumeScene* scene);
+  // The scene a render of `volume` uses: Scene, or when it has no isosurface the one the
+  // volume's vtkVolumeProperty describes (mcv::SceneForProperty), rebuilt when either changes.
+  vtkMCVolumeScene* RenderScene(vtkVolume* volume);
+  vtkSmartPointer<vtkMCVolumeScene> PropertyScene;
+  vtkMTimeType PropertySceneTime = 0;
 
   vtkSmartPointer<vtkImageData> Layers;
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;

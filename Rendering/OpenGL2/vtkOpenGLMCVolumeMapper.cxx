@@ -102,6 +102,9 @@ struct vtkOpenGLMCVolumeMapper::Internals
 {
   using Bindings = mcv::TextureBindings;
 
+  // The scene of the render in progress (RenderScene(): ours, or the volume property's).
+  vtkMCVolumeScene* Scene = nullptr;
+
   // A Monte-Carlo pass: its name (the reference's, for timings), template, the step of the plan
   // that runs it, its running moments (ping-pong targets of `Attachments` RGBA planes) and the
   // setter of its shader parameters.
@@ -229,13 +232,17 @@ struct vtkOpenGLMCVolumeMapper::Internals
     const float dims[3] = { static_cast<float>(grid.Dims[0]), static_cast<float>(grid.Dims[1]),
       static_cast<float>(grid.Dims[2]) };
     p->SetUniform3f("uDimensions", dims);
+    // vtkShaderProgram sends a vtkMatrix3x3 row by row to glUniformMatrix3fv, which reads
+    // columns: element (r, c) must hold the GLSL matrix's M[r][c] (column r, row c), which is
+    // glm's m[r][c] too. (Storing the mathematical M(r, c) sends the transpose: invisible on the
+    // diagonal grids of axis-aligned scans, wrong for a rotated direction or user matrix.)
     vtkNew<vtkMatrix3x3> worldToIndex, gradientToWorld;
     for (int r = 0; r < 3; ++r)
     {
       for (int c = 0; c < 3; ++c)
       {
-        worldToIndex->SetElement(r, c, grid.InverseLinear[c][r]);
-        gradientToWorld->SetElement(r, c, grid.GradientToWorld[c][r]);
+        worldToIndex->SetElement(r, c, grid.InverseLinear[r][c]);
+        gradientToWorld->SetElement(r, c, grid.GradientToWorld[r][c]);
       }
     }
     p->SetUniformMatrix("uWorldToIndex", worldToIndex);
@@ -489,7 +496,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
 {
   Internals& I = *this->Impl;
   std::string why;
-  if (!mcv::CheckScene(this->Scene, nullptr, why))
+  if (!mcv::CheckScene(I.Scene, nullptr, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -502,7 +509,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
   }
   const mcv::VolumeGrid& grid = I.Volume.Grid();
   if (!mcv::MakeSnapshot(
-        this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(), false, I.Snap, why))
+        I.Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(I.Scene), false, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -510,8 +517,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
   I.Materials = MaterialUniforms(I.Snap);
   this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
   this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
-  I.Settings = this->Scene->GetSettings();
-  I.EnvironmentSource = this->Scene->GetEnvironment();
+  I.Settings = I.Scene->GetSettings();
+  I.EnvironmentSource = I.Scene->GetEnvironment();
   if (!I.Environment.Update(I.Window, I.EnvironmentSource, why) ||
     !I.Extinction.Update(I.Window, I.Settings, grid.Range, why) ||
     !I.Skip.Update(I.Window, I.Volume,
@@ -622,13 +629,20 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   {
     return false;
   }
+  Internals& I = *this->Impl;
+  I.Scene = this->RenderScene(volume);
+  if (!I.Scene)
+  {
+    vtkErrorMacro("No scene.");
+    return false;
+  }
   // Refused before anything is allocated when the context cannot hold it.
   std::string why;
-  const bool tabulated = this->Scene->GetSettings()->GetAttenuationMode() ==
+  const bool tabulated = I.Scene->GetSettings()->GetAttenuationMode() ==
     vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
   const mcv::GPUMemoryPlan plan = mcv::PlanGPUMemory(vtkImageData::SafeDownCast(this->GetInput()),
-    this->Scene->GetNumberOfIsosurfaces(), tabulated, width, height);
-  if (!mcv::CheckGPUMemory(plan, this->Scene->GetSettings()->GetMemoryLimit(), why))
+    I.Scene->GetNumberOfIsosurfaces(), tabulated, width, height);
+  if (!mcv::CheckGPUMemory(plan, I.Scene->GetSettings()->GetMemoryLimit(), why))
   {
     vtkErrorMacro(<< why);
     return false;
@@ -637,7 +651,6 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   {
     return false;
   }
-  Internals& I = *this->Impl;
   double targets = I.FirstHit.Bytes() + I.Composite.Bytes();
   for (auto& pass : I.Passes)
   {

@@ -13,8 +13,9 @@ add_executable(TestGPUMapper TestGPUMapper.cxx)
 target_compile_definitions(TestGPUMapper PRIVATE MCV_DATA_DIR="${MCV_DATA_DIR}")
 target_include_directories(TestGPUMapper PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(TestGPUMapper PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
-  VTK::RenderingOpenGL2 VTK::CommonExecutionModel VTK::opengl GTest::gtest)
-vtk_module_autoinit(TARGETS TestGPUMapper MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::CommonExecutionModel VTK::opengl GTest::gtest)
+vtk_module_autoinit(TARGETS TestGPUMapper
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 MCVolume::RenderingOpenGL2)
 add_test(NAME OpenGL.GPUMapper COMMAND TestGPUMapper)
 set_tests_properties(OpenGL.GPUMapper PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)
 

@@ -11,6 +11,12 @@
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeScanReader.h"
 #include "vtkTrivialProducer.h"
+#include "vtkVolumeProperty.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkMatrix4x4.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkContourValues.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCamera.h"
 #include "vtkFloatArray.h"
 #include "vtkPointData.h"
@@ -536,6 +542,173 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
   EXPECT_NE(errors.Text.find("memory limit"), std::string::npos) << errors.Text;
   mapper->GetScene()->GetSettings()->SetMemoryLimit(0);
   EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+}
+
+// The vtkVolume's user matrix moves the volume for the GPU as the volume matrix does for the
+// reference: the same hits where both see the moved phantom, and not the unmoved one's.
+TEST(GPUMapper, UserMatrixMovesTheVolume)
+{
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 41);
+  // 90 degrees about x, then 10 along x: the face (-y) turns to -z.
+  vtkNew<vtkMatrix4x4> user;
+  user->Zero();
+  user->SetElement(0, 0, 1);
+  user->SetElement(1, 2, -1);
+  user->SetElement(2, 1, 1);
+  user->SetElement(0, 3, 10);
+  user->SetElement(3, 3, 1);
+  auto camera = Camera({ 35.0, -70.0, -30.0 }, { 10.0, 0.0, 0.0 }, { 0, 0, 1 }, 35.0);
+  auto ref = Renderer(volume, camera, 48);
+  ref->GetScene()->AddIsosurface(Surface(500.0));
+  ref->SetVolumeMatrix(user);
+  ref->Update();
+  std::string error;
+  auto moved = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(moved) << error;
+  auto e = CompareHits(moved, ref->GetOutput(), 1.0);
+  auto hits = [](vtkImageData* layers)
+  {
+    int n = 0;
+    vtkDataArray* s = layers->GetPointData()->GetArray("hit.surface");
+    for (vtkIdType p = 0; p < s->GetNumberOfTuples(); ++p)
+    {
+      n += s->GetTuple1(p) >= 0;
+    }
+    return n;
+  };
+  std::cout << "hits: gpu " << hits(moved) << " reference " << hits(ref->GetOutput()) << "\n";
+  std::cout << "user matrix: " << e->GetNumberOfComparedPixels() << " hits, p99 position error "
+            << e->GetPositionErrorQuantile(0.99) << " voxel, " << e->GetNumberOfMismatchedPixels()
+            << " mismatched\n";
+  EXPECT_GT(e->GetNumberOfComparedPixels(), 500);
+  EXPECT_LT(e->GetPositionErrorQuantile(0.99), 0.01);
+  EXPECT_LE(e->GetNumberOfMismatchedPixels(), e->GetNumberOfComparedPixels() / 100);
+  ref->SetVolumeMatrix(nullptr);
+  ref->Update();
+  auto unmoved = CompareHits(moved, ref->GetOutput(), 1.0);
+  EXPECT_GT(unmoved->GetPositionErrorQuantile(0.5), 1.0) << "the matrix was ignored";
+}
+
+// VTK's conventions: one vtkVolume whose vtkVolumeProperty holds an isovalue, a colour transfer
+// function and a scalar opacity renders the same surface with vtkGPUVolumeRayCastMapper in
+// isosurface mode and with ours, swapping only the mapper: hit.depth agrees with VTK's depth
+// image where both hit, and albedo is the colour function's kd at the isovalue plus ks.
+TEST(GPUMapper, SwappedInForVTKsIsosurfaceMapperRendersThePropertysSurface)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 64);
+  phantom->Update();
+  const int size = 64;
+  vtkRenderWindow* window = SharedWindow(size, size);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetPosition(40, -110, 30);
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetViewUp(0, 0, 1);
+  camera->SetViewAngle(30);
+  vtkNew<vtkColorTransferFunction> colour;
+  colour->AddRGBPoint(0.0, 0.2, 0.2, 0.2);
+  colour->AddRGBPoint(500.0, 0.9, 0.6, 0.5);
+  colour->AddRGBPoint(2000.0, 1.0, 1.0, 0.9);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(400.0, 1.0);
+  opacity->AddPoint(2000.0, 1.0);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(colour);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(2.0);
+  property->SetSpecular(0.3);
+  property->SetSpecularPower(20.0);
+  property->ShadeOn();
+  property->SetInterpolationTypeToLinear();
+  property->GetIsoSurfaceValues()->SetValue(0, 500.0);
+  vtkNew<vtkVolume> volume;
+  volume->SetProperty(property);
+  renderer->AddVolume(volume);
+
+  // VTK's mapper, its depth image of the first crossing.
+  vtkNew<vtkGPUVolumeRayCastMapper> vtkMapper;
+  vtkMapper->SetInputConnection(phantom->GetOutputPort());
+  vtkMapper->SetBlendModeToIsoSurface();
+  vtkMapper->AutoAdjustSampleDistancesOff();
+  vtkMapper->SetSampleDistance(0.1);
+  vtkMapper->RenderToImageOn();
+  vtkMapper->SetDepthImageScalarTypeToFloat();
+  volume->SetMapper(vtkMapper);
+  renderer->ResetCameraClippingRange();
+  window->Render();
+  vtkNew<vtkImageData> depthImage;
+  vtkMapper->GetDepthImage(depthImage);
+  ASSERT_EQ(depthImage->GetNumberOfPoints(), size * size);
+  // Window depth back to camera-space depth, through the renderer's own inverse projection.
+  std::vector<double> vtkDepth(size * size, -1.0);
+  double direction[3];
+  camera->GetDirectionOfProjection(direction);
+  const double* eye = camera->GetPosition();
+  for (int y = 0; y < size; ++y)
+  {
+    for (int x = 0; x < size; ++x)
+    {
+      const double d = depthImage->GetScalarComponentAsDouble(x, y, 0, 0);
+      if (d >= 1.0)
+      {
+        continue;
+      }
+      renderer->SetDisplayPoint(x + 0.5, y + 0.5, d);
+      renderer->DisplayToWorld();
+      const double* w = renderer->GetWorldPoint();
+      const double p[3] = { w[0] / w[3] - eye[0], w[1] / w[3] - eye[1], w[2] / w[3] - eye[2] };
+      vtkDepth[y * size + x] = vtkMath::Dot(p, direction);
+    }
+  }
+
+  // Ours, in the same vtkVolume, with no isosurface of its own.
+  vtkNew<vtkMCVolumeMapper> ours;
+  ours->SetInputConnection(phantom->GetOutputPort());
+  ours->GetScene()->GetSettings()->SetDiffuseSamples(1);
+  ours->GetScene()->GetSettings()->SetSpecularSamples(1);
+  ours->GetScene()->GetSettings()->SetAmbientOcclusionRays(1);
+  ours->GetScene()->GetSettings()->SetSubsurfacePrimarySamples(1);
+  volume->SetMapper(ours);
+  ASSERT_TRUE(ours->RenderLayers(renderer, volume, 1));
+  vtkImageData* layers = ours->GetLayers();
+  vtkDataArray* depth = layers->GetPointData()->GetArray("hit.depth");
+  vtkDataArray* surface = layers->GetPointData()->GetArray("hit.surface");
+  vtkDataArray* albedo = layers->GetPointData()->GetArray("albedo");
+  ASSERT_TRUE(depth && surface && albedo);
+  std::vector<double> differences;
+  int onlyOne = 0, albedoOff = 0;
+  for (vtkIdType p = 0; p < size * size; ++p)
+  {
+    const bool ourHit = surface->GetTuple1(p) >= 0, theirHit = vtkDepth[p] >= 0.0;
+    if (ourHit != theirHit)
+    {
+      ++onlyOne;
+      continue;
+    }
+    if (!ourHit)
+    {
+      continue;
+    }
+    differences.push_back(std::abs(depth->GetTuple1(p) - vtkDepth[p]));
+    const double* a = albedo->GetTuple3(p);
+    albedoOff += std::abs(a[0] - (0.9 + 0.3)) > 1e-3 || std::abs(a[2] - (0.5 + 0.3)) > 1e-3;
+  }
+  ASSERT_GT(differences.size(), 1000U);
+  std::sort(differences.begin(), differences.end());
+  const double median = differences[differences.size() / 2];
+  const double p90 = differences[differences.size() * 9 / 10];
+  std::cout << "mapper swap: " << differences.size() << " pixels hit by both, " << onlyOne
+            << " by one; |depth difference| median " << median << " p90 " << p90 << " voxel\n";
+  // VTK steps 0.1 voxel without refinement and writes a float depth image.
+  EXPECT_LT(median, 0.1);
+  EXPECT_LT(p90, 0.3);
+  EXPECT_LT(onlyOne, static_cast<int>(differences.size() / 50)) << "silhouettes only";
+  EXPECT_EQ(albedoOff, 0) << "kd from the colour function at 500, ks from the property";
+  // The property's opacity makes the surface opaque here: no SSS in the plan.
+  EXPECT_NE(ours->GetStatistics()->GetPlanDescription().find("sss: left out"), std::string::npos)
+    << ours->GetStatistics()->GetPlanDescription();
 }
 
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)

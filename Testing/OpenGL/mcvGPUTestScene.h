@@ -33,7 +33,8 @@ inline vtkRenderWindow* SharedWindow(int width, int height)
 }
 
 // The GPU mapper's layers for the reference renderer `ref`'s scene (input, camera, surfaces,
-// settings and environment shared), rendered in a window of the reference's image size.
+// settings, environment and volume matrix shared), rendered in a window of the reference's image
+// size.
 inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* ref, int iterations,
   unsigned seed, std::string& error, vtkMCVolumeMapper** mapperOut = nullptr,
   const std::function<void(vtkMCVolumeMapper*)>& configure = {})
@@ -62,6 +63,8 @@ inline vtkSmartPointer<vtkImageData> RenderOnGPU(vtkMCVolumeReferenceRenderer* r
   }
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
+  // The reference's volume matrix is the vtkVolume's user matrix.
+  volume->SetUserMatrix(ref->GetVolumeMatrix());
   if (!mapper->RenderLayers(renderer, volume, iterations))
   {
     error = "RenderLayers failed";
