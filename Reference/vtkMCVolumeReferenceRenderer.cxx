@@ -778,8 +778,8 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   {
     return false;
   }
-  const std::string firstHit = std::to_string(I.Scene->GetNumberOfIsosurfaces()) +
-    " surface(s), " + (this->UseEmbree ? "Embree brick grid" : "plain cell marching");
+  const std::string firstHit = std::to_string(I.Scene->GetNumberOfIsosurfaces()) + " surface(s), " +
+    (this->UseEmbree ? "Embree brick grid" : "plain cell marching");
   if (!mcv::MakeSnapshot(I.Scene, I.Volume.DataRange(), I.Volume.MinimumSpacing(), firstHit,
         this->FirstHitOnly, I.Snap, why))
   {

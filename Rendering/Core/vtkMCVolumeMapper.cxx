@@ -89,8 +89,8 @@ std::string vtkMCVolumeMapper::FirstHitDescription(vtkMCVolumeScene* scene)
 {
   vtkMCVolumeRenderSettings* settings = scene->GetSettings();
   std::ostringstream text;
-  text << scene->GetNumberOfIsosurfaces() << " surface(s), march step "
-       << settings->GetStepFactor() << " voxel, " << settings->GetBisectionSteps() << " bisections";
+  text << scene->GetNumberOfIsosurfaces() << " surface(s), march step " << settings->GetStepFactor()
+       << " voxel, " << settings->GetBisectionSteps() << " bisections";
   return text.str();
 }
 
@@ -101,9 +101,8 @@ std::string vtkMCVolumeMapper::ExplainPlan()
   mcv::SceneSnapshot snapshot;
   if (!mcv::CheckScene(this->Scene, nullptr, why) ||
     !grid.Check(vtkImageData::SafeDownCast(this->GetInput()), nullptr, why) ||
-    !mcv::MakeSnapshot(
-      this->Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(this->Scene), false,
-      snapshot, why))
+    !mcv::MakeSnapshot(this->Scene, grid.Range, grid.MinSpacing,
+      this->FirstHitDescription(this->Scene), false, snapshot, why))
   {
     vtkErrorMacro(<< why);
     return std::string();

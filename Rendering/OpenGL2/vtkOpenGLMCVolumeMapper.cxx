@@ -508,8 +508,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
     return false;
   }
   const mcv::VolumeGrid& grid = I.Volume.Grid();
-  if (!mcv::MakeSnapshot(
-        I.Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(I.Scene), false, I.Snap, why))
+  if (!mcv::MakeSnapshot(I.Scene, grid.Range, grid.MinSpacing, this->FirstHitDescription(I.Scene),
+        false, I.Snap, why))
   {
     vtkErrorMacro(<< why);
     return false;

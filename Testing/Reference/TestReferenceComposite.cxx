@@ -5,6 +5,11 @@
 #include "mcvLayerStatistics.h"
 #include "mcvTestScene.h"
 
+#include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkVolumeProperty.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -165,4 +170,57 @@ TEST(ReferenceComposite, StopsAtTheRelativeTargetError)
   EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
   EXPECT_GT(r->GetStatistics()->GetIterations(), relativeOnly);
   EXPECT_LE(r->GetStatistics()->GetEstimatedRMSError("composite"), 0.66 * reached * mean);
+}
+
+// VTK's conventions on the reference: with no isosurface in the scene, a vtkVolumeProperty's
+// isovalues render as the surfaces mcvPropertyScene derives (kd from the colour function, alpha
+// from the scalar opacity, kt = 1 - alpha), the same layers as those surfaces given explicitly.
+TEST(ReferenceComposite, ReadsTheVolumePropertysIsosurfaces)
+{
+  auto r = ProgressiveScene(24);
+  r->GetScene()->RemoveAllIsosurfaces();
+  vtkNew<vtkColorTransferFunction> colour;
+  colour->AddRGBPoint(0.0, 0.1, 0.1, 0.1);
+  colour->AddRGBPoint(1000.0, 0.9, 0.7, 0.5);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(1000.0, 0.8);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(colour);
+  property->SetScalarOpacity(opacity);
+  property->SetSpecular(0.25);
+  property->SetSpecularPower(16.0);
+  property->GetIsoSurfaceValues()->SetValue(0, 500.0);
+  r->SetVolumeProperty(property);
+  r->GetScene()->GetSettings()->SetIterations(2);
+  r->Update();
+  vtkNew<vtkImageData> fromProperty;
+  fromProperty->DeepCopy(r->GetOutput());
+  EXPECT_NE(r->GetStatistics()->GetPlanDescription().find("sss: runs"), std::string::npos)
+    << "alpha 0.4 at 500: a transmissive surface\n"
+    << r->GetStatistics()->GetPlanDescription();
+  EXPECT_EQ(r->GetScene()->GetNumberOfIsosurfaces(), 0) << "the user's scene is left as it was";
+
+  auto explicitSurface = Surface(500.0, 0.5, 0.25, 0.6, 16.0, 16.0);
+  explicitSurface->SetDiffuse(0.5, 0.4, 0.3);
+  explicitSurface->SetOpacity(0.4);
+  r->GetScene()->AddIsosurface(explicitSurface);
+  r->GetScene()->GetSettings()->SetScalarOpacity(opacity);
+  r->GetScene()->GetSettings()->SetAttenuationMode(
+    vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+  r->GetScene()->GetSettings()->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+  r->Update();
+  for (const char* layer : { "hit.depth", "albedo", "beauty.diffuse", "sss", "composite" })
+  {
+    vtkDataArray* a = fromProperty->GetPointData()->GetArray(layer);
+    vtkDataArray* b = r->GetOutput()->GetPointData()->GetArray(layer);
+    ASSERT_TRUE(a && b) << layer;
+    double worst = 0.0;
+    for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+    {
+      worst = std::max(
+        worst, std::abs(a->GetVariantValue(i).ToDouble() - b->GetVariantValue(i).ToDouble()));
+    }
+    EXPECT_LT(worst, 1e-6) << layer;
+  }
 }
