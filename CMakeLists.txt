@@ -21,6 +21,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+# Installed binaries find our libraries relative to themselves: bin/ and lib/ (../lib, .) and the
+# Python modules in lib/python3/site-packages/mcvolume (../../..), so an install can be moved.
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../../..")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+set(MCV_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/MCVolume)
 
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
@@ -45,7 +50,11 @@ vtk_module_scan(
   ENABLE_TESTS OFF)
 vtk_module_build(
   MODULES ${mcv_modules}
-  INSTALL_HEADERS OFF
+  PACKAGE MCVolume
+  INSTALL_EXPORT MCVolume
+  INSTALL_HEADERS ON
+  HEADERS_DESTINATION include/mcvolume
+  CMAKE_DESTINATION ${MCV_CMAKE_DESTINATION}
   LIBRARY_DESTINATION lib
   RUNTIME_DESTINATION bin
   VERSION ${PROJECT_VERSION}
@@ -80,6 +89,9 @@ if(MCV_WRAP_PYTHON)
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
     CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\nimport vtkmodules.vtkRenderingOpenGL2\n${mcv_python_imports}")
   set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
+  install(FILES ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
+    ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/denoising.py
+    DESTINATION ${MCV_PYTHON_SITE}/mcvolume)
 
   # Denoising runs Intel Open Image Denoise from PyPI's pyoidn, which scripts/setup.sh installs in
   # a virtual environment made with --system-site-packages (so Debian's VTK stays importable).
@@ -100,5 +112,19 @@ if(MCV_WRAP_PYTHON)
 endif()
 
 add_subdirectory(Examples)
+
+# find_package(MCVolume): the module targets (MCVolume::RenderingCore, ::RenderingOpenGL2,
+# ::Reference, ::Filters, ::Shading), the tools (MCVolume::mcvolume-render, ...) and their
+# dependencies (MCVolumeConfig.cmake.in).
+include(CMakePackageConfigHelpers)
+configure_package_config_file(CMake/MCVolumeConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/${MCV_CMAKE_DESTINATION}/MCVolumeConfig.cmake
+  INSTALL_DESTINATION ${MCV_CMAKE_DESTINATION})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/${MCV_CMAKE_DESTINATION}/MCVolumeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/${MCV_CMAKE_DESTINATION}/MCVolumeConfig.cmake
+  ${CMAKE_BINARY_DIR}/${MCV_CMAKE_DESTINATION}/MCVolumeConfigVersion.cmake
+  DESTINATION ${MCV_CMAKE_DESTINATION})
+
 enable_testing()
 add_subdirectory(Testing)

@@ -6,3 +6,5 @@ vtk_module_autoinit(TARGETS mcvolume-render MODULES VTK::RenderingOpenGL2 MCVolu
 
 add_executable(mcvolume-compare mcvolume-compare.cxx)
 target_link_libraries(mcvolume-compare PRIVATE MCVolume::Filters VTK::CommonExecutionModel CLI11::CLI11)
+
+install(TARGETS mcvolume-render mcvolume-compare EXPORT MCVolume RUNTIME DESTINATION bin)
