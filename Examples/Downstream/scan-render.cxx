@@ -4,6 +4,7 @@
 //
 //   scan-render [--seed N] [--intensity X] OUT.exr
 #include "vtkCamera.h"
+#include "vtkImageData.h"
 #include "vtkMCVolumeEXRWriter.h"
 #include "vtkMCVolumeEnvironment.h"
 #include "vtkMCVolumeIsosurface.h"
@@ -16,6 +17,7 @@
 #include "vtkNew.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
 #include "vtkVolume.h"
 
 #include <cstdlib>
@@ -23,36 +25,39 @@
 #include <iostream>
 #include <string>
 
-int main(int argc, char** argv)
+namespace
 {
-  unsigned seed = 1;
-  double intensity = 1.0;
-  std::string output;
+struct Options
+{
+  unsigned Seed = 1;
+  double Intensity = 1.0;
+  std::string Output;
+};
+
+bool ParseArguments(int argc, char** argv, Options& o)
+{
   for (int i = 1; i < argc; ++i)
   {
     if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
     {
-      seed = static_cast<unsigned>(std::strtoul(argv[++i], nullptr, 10));
+      o.Seed = static_cast<unsigned>(std::strtoul(argv[++i], nullptr, 10));
     }
     else if (!std::strcmp(argv[i], "--intensity") && i + 1 < argc)
     {
-      intensity = std::strtod(argv[++i], nullptr);
+      o.Intensity = std::strtod(argv[++i], nullptr);
     }
     else
     {
-      output = argv[i];
+      o.Output = argv[i];
     }
   }
-  if (output.empty())
-  {
-    std::cerr << "usage: scan-render [--seed N] [--intensity X] OUT.exr\n";
-    return 2;
-  }
-  vtkNew<vtkMCVolumePhantomSource> scan;
-  scan->SetDimensions(48, 48, 48);
+  return !o.Output.empty();
+}
 
-  // One scene, shared by both renderers: skin over bone under the built-in sky.
-  vtkNew<vtkMCVolumeScene> scene;
+// One scene, shared by both renderers: skin over bone under the built-in sky.
+vtkSmartPointer<vtkMCVolumeScene> MakeScene(const Options& o)
+{
+  auto scene = vtkSmartPointer<vtkMCVolumeScene>::New();
   vtkNew<vtkMCVolumeIsosurface> skin, bone;
   skin->ApplyPreset(vtkMCVolumeIsosurface::PRESET_SKIN);
   skin->SetValue(500.0);
@@ -60,8 +65,8 @@ int main(int argc, char** argv)
   bone->SetValue(1500.0);
   scene->AddIsosurface(skin);
   scene->AddIsosurface(bone);
-  scene->GetEnvironment()->SetIntensity(intensity);
-  scene->GetSettings()->SetSeed(seed);
+  scene->GetEnvironment()->SetIntensity(o.Intensity);
+  scene->GetSettings()->SetSeed(o.Seed);
   scene->GetSettings()->SetIterations(4);
   scene->SetImageSize(64, 64);
   vtkCamera* camera = scene->GetCamera();
@@ -69,32 +74,18 @@ int main(int argc, char** argv)
   camera->SetFocalPoint(0, 0, 0);
   camera->SetViewUp(0, 0, 1);
   camera->SetViewAngle(30);
+  return scene;
+}
 
-  vtkNew<vtkMCVolumeReferenceRenderer> reference;
-  reference->SetInputConnection(scan->GetOutputPort());
-  reference->SetScene(scene);
-  vtkNew<vtkMCVolumeEXRWriter> writer;
-  writer->SetInputConnection(reference->GetOutputPort());
-  writer->SetFileName(output.c_str());
-  writer->Write();
-  if (writer->GetErrorCode() != 0)
-  {
-    std::cerr << "scan-render: cannot write " << output << "\n";
-    return 1;
-  }
-  std::cout << "wrote " << output << "\n";
-
-  if (!std::getenv("DISPLAY"))
-  {
-    std::cout << "no display: the GPU check is skipped\n";
-    return 0;
-  }
-  // The GPU mapper in a VTK pipeline, the same scene, checked against the reference.
+// The GPU mapper in a VTK pipeline on the same scene; its hits must be the reference's: within
+// 0.01 voxel (p99), the same surface in all but the silhouette's pixels.
+bool CheckOnGPU(vtkAlgorithm* scan, vtkMCVolumeScene* scene, vtkImageData* reference)
+{
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
-  window->SetSize(64, 64);
+  window->SetSize(scene->GetImageSize());
   vtkNew<vtkRenderer> renderer;
-  renderer->SetActiveCamera(camera);
+  renderer->SetActiveCamera(scene->GetCamera());
   window->AddRenderer(renderer);
   window->Render(); // makes the OpenGL context
   vtkNew<vtkMCVolumeMapper> mapper;
@@ -106,13 +97,11 @@ int main(int argc, char** argv)
   if (!mapper->RenderLayers(renderer, volume, 4))
   {
     std::cerr << "scan-render: the GPU mapper failed\n";
-    return 1;
+    return false;
   }
-  // The two backends find the same surfaces: hit positions within 0.01 voxel (p99), and the
-  // same surface hit in all but the silhouette's pixels.
   vtkNew<vtkMCVolumeLayerComparison> comparison;
   comparison->SetTestData(mapper->GetLayers());
-  comparison->SetBaselineData(reference->GetOutput());
+  comparison->SetBaselineData(reference);
   comparison->SetVoxelSize(1.0);
   const bool compared = comparison->CompareHits();
   const double p99 = comparison->GetPositionErrorQuantile(0.99);
@@ -120,5 +109,38 @@ int main(int argc, char** argv)
   const vtkIdType mismatched = comparison->GetNumberOfMismatchedPixels();
   std::cout << "GPU against the reference: " << pixels << " pixels, hit position p99 " << p99
             << " voxel, " << mismatched << " on another surface\n";
-  return compared && pixels > 500 && p99 < 0.01 && mismatched * 50 < pixels ? 0 : 1;
+  return compared && pixels > 500 && p99 < 0.01 && mismatched * 50 < pixels;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  if (!ParseArguments(argc, argv, o))
+  {
+    std::cerr << "usage: scan-render [--seed N] [--intensity X] OUT.exr\n";
+    return 2;
+  }
+  vtkNew<vtkMCVolumePhantomSource> scan;
+  scan->SetDimensions(48, 48, 48);
+  auto scene = MakeScene(o);
+  vtkNew<vtkMCVolumeReferenceRenderer> reference;
+  reference->SetInputConnection(scan->GetOutputPort());
+  reference->SetScene(scene);
+  vtkNew<vtkMCVolumeEXRWriter> writer;
+  writer->SetInputConnection(reference->GetOutputPort());
+  writer->SetFileName(o.Output.c_str());
+  writer->Write();
+  if (writer->GetErrorCode() != 0)
+  {
+    std::cerr << "scan-render: cannot write " << o.Output << "\n";
+    return 1;
+  }
+  std::cout << "wrote " << o.Output << "\n";
+  if (!std::getenv("DISPLAY"))
+  {
+    std::cout << "no display: the GPU check is skipped\n";
+    return 0;
+  }
+  return CheckOnGPU(scan, scene, reference->GetOutput()) ? 0 : 1;
 }
