@@ -1,6 +1,10 @@
 # mcvolume-convergence: the error-against-run-time study, a Python driver of mcvolume-render.
 if(MCV_WRAP_PYTHON)
   set(MCV_RENDER $<TARGET_FILE:mcvolume-render>)
+  set(MCV_CONVERGENCE_PYTHON /usr/bin/python3)
+  if(MCV_HAVE_OIDN)
+    set(MCV_CONVERGENCE_PYTHON ${MCV_DENOISE_PYTHON})
+  endif()
   configure_file(mcvolume-convergence.in ${CMAKE_CURRENT_BINARY_DIR}/mcvolume-convergence.configured @ONLY)
   file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-convergence
     INPUT ${CMAKE_CURRENT_BINARY_DIR}/mcvolume-convergence.configured

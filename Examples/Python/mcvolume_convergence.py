@@ -4,6 +4,7 @@
     mcvolume-convergence [--scene S.json] --name NAME --out DIR [--size N] [--max-iterations N]
                          [--reference-iterations N] [--renderers reference,gpu]
                          [--configs paper-random,mis-sobol-adaptive,paper] [--gpu-configs ...]
+                         [--denoise CONFIG,...]
 
 A configuration is `paper` (the paper's estimator and samplers, its look) or
 STRATEGY-SEQUENCE[-adaptive][-focus][-compensated]: STRATEGY paper, bsdf, environment or mis
@@ -18,11 +19,16 @@ what every ratio is measured against ("speed-up").
 2. Every renderer and configuration (--gpu-configs for the GPU, default --configs) at 1, 2, 4, ...
    --max-iterations iterations, each an independent render (its own seed) through
    mcvolume-render, timed by the renderer (RenderTime).
+   With --denoise, every run of those configurations is also denoised (mcvolume.denoise, Open
+   Image Denoise) and its composite.denoised measured as the series CONFIG+oidn, timed as the
+   render plus the denoiser.
 3. For every layer, over the pixels where the run and the reference hit the same surface: RMSE
    against the converged reference, with the reference's own noise (its variance of the mean)
    subtracted; relative RMSE (RMSE / RMS of the reference layer); relative MSE
-   (mean of (x - r)^2 / (r^2 + 0.01)); the RMSE predicted from the run's own variance; and the
-   hit position error in voxels.
+   (mean of (x - r)^2 / (r^2 + 0.01)); the RMSE predicted from the run's own variance; the mean
+   shift (mean(x - r) / mean(r), a denoiser's brightness bias); and the hit position error in
+   voxels. Without --scene the scene is the skin-and-bone phantom under the analytic sky
+   (`--input phantom:skin-and-bone`).
 
 Writes DIR/NAME.csv and NAME-meta.json, one log-log plot per layer DIR/NAME-LAYER.png (error
 against seconds, the predicted error dashed, a 1/sqrt(t) guide), and DIR/NAME.md: the slope of
@@ -55,7 +61,8 @@ SURFACE = TABLE.GetLayerName(TABLE.HIT_SURFACE)
 # The composite and every layer with its own sample count (the bent normal is AO's by-product).
 MC_LAYERS = [COMPOSITE] + [name for name in NAMES if TABLE.HasSampleCount(name)]
 CSV_COLUMNS = ["scene", "renderer", "config", "iterations", "seconds", "layer", "rmse", "rmse_raw",
-               "rel_rmse", "rel_mse", "predicted_rmse", "rms_ref", "mismatched_pixels"]
+               "rel_rmse", "rel_mse", "predicted_rmse", "rms_ref", "mismatched_pixels", "mean_shift"]
+DENOISED = "+oidn"
 BASELINE = "paper-random"
 STRATEGIES = ("paper", "bsdf", "environment", "mis")
 SEQUENCES = ("random", "sobol")
@@ -90,8 +97,7 @@ def render(tool, scene, out_dir, tag, renderer, config, iterations, seed, size):
     command = [tool, "--quiet", "--renderer", renderer] + config_flags(config) + [
                "--spp", str(iterations), "--seed", str(seed), "--size", "%dx%d" % (size, size),
                "--output", exr, "--png", "none", "--report", report]
-    if scene:
-        command += ["--scene", scene]
+    command += ["--scene", scene] if scene else ["--input", "phantom:skin-and-bone"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         return None, (done.stderr or done.stdout).strip()
@@ -110,11 +116,25 @@ def render(tool, scene, out_dir, tag, renderer, config, iterations, seed, size):
     return layers, info
 
 
-def layer_errors(run, ref, voxel):
-    """Error figures of every layer present in both, over pixels hit on the same surface."""
+def denoised(run):
+    """The run with its composite replaced by the denoiser's (no variance: nothing predicted), and
+    the denoiser's seconds."""
+    import time
+    start = time.perf_counter()
+    image = mcvolume.denoise(run["image"])
+    seconds = time.perf_counter() - start
+    out = {k: v for k, v in run.items() if k != TABLE.GetVarianceName(COMPOSITE)}
+    out[COMPOSITE] = vtk_to_numpy(image.GetPointData().GetArray(COMPOSITE + ".denoised")).astype(
+        np.float64).reshape(image.GetNumberOfPoints(), -1)
+    return out, seconds
+
+
+def layer_errors(run, ref, voxel, layers=None):
+    """Error figures of every layer present in both (or of `layers`), over pixels hit on the same
+    surface."""
     same = (run[SURFACE][:, 0] == ref[SURFACE][:, 0]) & (ref[SURFACE][:, 0] >= 0)
     rows = {}
-    for layer in MC_LAYERS:
+    for layer in layers or MC_LAYERS:
         if layer not in run or layer not in ref:
             continue
         x = run[layer][same, :3]
@@ -132,6 +152,7 @@ def layer_errors(run, ref, voxel):
             "rel_rmse": math.sqrt(corrected) / rms_ref if rms_ref > 0 else float("nan"),
             "rel_mse": float(np.mean((x - r) ** 2 / (r ** 2 + 0.01))),
             "predicted": predicted,
+            "mean_shift": float(np.mean(x - r) / np.mean(r)) if np.mean(r) > 0 else float("nan"),
         }
     hits = mcvolume.vtkMCVolumeLayerComparison()
     hits.SetTestData(run["image"])
@@ -139,7 +160,8 @@ def layer_errors(run, ref, voxel):
     hits.SetVoxelSize(voxel)
     hits.CompareHits()
     rows[POSITION] = {"rmse": hits.GetPositionRMSError(), "rmse_raw": hits.GetPositionErrorQuantile(1.0),
-                      "rel_rmse": float("nan"), "rel_mse": float("nan"), "predicted": 0.0}
+                      "rel_rmse": float("nan"), "rel_mse": float("nan"), "predicted": 0.0,
+                      "mean_shift": float("nan")}
     mismatched = int(hits.GetNumberOfMismatchedPixels())
     return rows, mismatched
 
@@ -189,7 +211,7 @@ def plot(name, layer, series, out_dir):
         t, e = zip(*pts)
         ax.loglog(t, e, "o-" if renderer == "reference" else "s-.", color=c,
                   label="%s, %s" % (renderer, config))
-        if layer != POSITION:
+        if layer != POSITION and not config.endswith(DENOISED):
             p = [r[layer]["predicted"] for r in rows if layer in r and r[layer]["rmse"] > 0]
             ax.loglog(t, p, "--", color=c, alpha=0.4)
         if guide is None and layer != POSITION:
@@ -221,6 +243,8 @@ def main(argv):
     parser.add_argument("--renderers", default="reference,gpu")
     parser.add_argument("--configs", default="%s,mis-sobol-adaptive,paper" % BASELINE)
     parser.add_argument("--gpu-configs", help="the GPU's configurations (default: --configs)")
+    parser.add_argument("--denoise", default="",
+                        help="configurations whose runs are also measured denoised (CONFIG+oidn)")
     parser.add_argument("--render", default="mcvolume-render", help="path to mcvolume-render")
     parser.add_argument("--summarize", action="store_true",
                         help="only redo the plots and the summary from DIR/NAME.csv and NAME-meta.json")
@@ -262,15 +286,21 @@ def main(argv):
                 if info["renderer"] != renderer:
                     notes.append("%s, %s: not measured (fell back to %s)" % (renderer, config, info["renderer"]))
                     break
-                errors, mismatched = layer_errors(run, ref, voxel)
-                print("%-9s %-28s %4d it %8.3f s  composite rel. rmse %.4f (predicted %.4f)" % (
-                    renderer, config, n, info["seconds"], errors[COMPOSITE]["rel_rmse"],
-                    errors[COMPOSITE]["predicted"] / max(errors[COMPOSITE]["rms_ref"], 1e-30)), flush=True)
-                for layer, e in errors.items():
-                    table.append([args.name, renderer, config, n, "%.6g" % info["seconds"], layer,
-                                  "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
-                                  "%.6g" % e["rel_mse"], "%.6g" % e["predicted"],
-                                  "%.6g" % e.get("rms_ref", float("nan")), mismatched])
+                measured = [(config, info["seconds"], run, None)]
+                if config in args.denoise.split(","):
+                    clean, seconds = denoised(run)
+                    measured.append((config + DENOISED, info["seconds"] + seconds, clean, [COMPOSITE, POSITION]))
+                for name, seconds, layers, which in measured:
+                    errors, mismatched = layer_errors(layers, ref, voxel, which)
+                    print("%-9s %-33s %4d it %8.3f s  composite rel. rmse %.4f (predicted %.4f)" % (
+                        renderer, name, n, seconds, errors[COMPOSITE]["rel_rmse"],
+                        errors[COMPOSITE]["predicted"] / max(errors[COMPOSITE]["rms_ref"], 1e-30)), flush=True)
+                    for layer, e in errors.items():
+                        table.append([args.name, renderer, name, n, "%.6g" % seconds, layer,
+                                      "%.6g" % e["rmse"], "%.6g" % e["rmse_raw"], "%.6g" % e["rel_rmse"],
+                                      "%.6g" % e["rel_mse"], "%.6g" % e["predicted"],
+                                      "%.6g" % e.get("rms_ref", float("nan")), mismatched,
+                                      "%.6g" % e["mean_shift"]])
 
     csv_path = os.path.join(args.out, args.name + ".csv")
     with open(csv_path, "w", newline="") as f:
@@ -299,7 +329,8 @@ def load_series(csv_path):
                              "mismatched": int(r["mismatched_pixels"])})
             rows[-1][r["layer"]] = {"rmse": float(r["rmse"]), "rmse_raw": float(r["rmse_raw"]),
                                     "rel_rmse": float(r["rel_rmse"]), "rel_mse": float(r["rel_mse"]),
-                                    "predicted": float(r["predicted_rmse"]), "rms_ref": float(r["rms_ref"])}
+                                    "predicted": float(r["predicted_rmse"]), "rms_ref": float(r["rms_ref"]),
+                                    "mean_shift": float(r.get("mean_shift") or "nan")}
     return series
 
 
@@ -311,6 +342,44 @@ def bias_floor(row, layer):
     if bias2 > e["predicted"] ** 2 and e["rms_ref"] > 0:
         return math.sqrt(bias2) / e["rms_ref"]
     return None
+
+
+def denoiser_summary(series, reach):
+    """The denoiser judged as a sampler: for each configuration measured raw and CONFIG+oidn, the
+    error at the smallest count (about equal time: the denoiser adds well under a second), the
+    times to 5 % and 1 % and the seconds of sampling the denoiser saves there, and its mean shift
+    (brightness bias) and error at the largest count."""
+    pairs = [(key, (key[0], key[1] + DENOISED)) for key in series
+             if not key[1].endswith(DENOISED) and (key[0], key[1] + DENOISED) in series]
+    if not pairs:
+        return []
+    md = ["", "Denoised (Open Image Denoise, RT filter, albedo and normal guides) against raw: the "
+          "error of the first run (denoiser's seconds added), the times to 5 % and 1 % and the "
+          "sampling seconds the denoiser saves there, and at the largest count its relative error "
+          "and mean shift (mean(x - r) / mean(r)).", "",
+          "| renderer | configuration | first run: raw / denoised | 5 %: raw / denoised (saved) | "
+          "1 %: raw / denoised (saved) | largest count: raw / denoised | denoised mean shift |",
+          "|---|---|---|---|---|---|---|"]
+
+    def fmt(t):
+        return "—" if t[0] is None else ("~%.3g s" if t[1] else "%.3g s") % t[0]
+
+    def saved(raw, clean):
+        return "" if raw[0] is None or clean[0] is None else " (%.3g s)" % (raw[0] - clean[0])
+
+    for raw_key, clean_key in pairs:
+        raw, clean = series[raw_key], series[clean_key]
+        cells = ["%.2g %% at %.3g s / %.2g %% at %.3g s" % (
+            100 * raw[0][COMPOSITE]["rel_rmse"], raw[0]["seconds"],
+            100 * clean[0][COMPOSITE]["rel_rmse"], clean[0]["seconds"])]
+        for target in (0.05, 0.01):
+            r, c = reach(raw, target, raw_key[1]), reach(clean, target, clean_key[1])
+            cells.append("%s / %s%s" % (fmt(r), fmt(c), saved(r, c)))
+        cells.append("%.2g %% / %.2g %%" % (100 * raw[-1][COMPOSITE]["rel_rmse"],
+                                            100 * clean[-1][COMPOSITE]["rel_rmse"]))
+        cells.append("%+.2g %%" % (100 * clean[-1][COMPOSITE]["mean_shift"]))
+        md.append("| %s | %s | %s |" % (raw_key[0], raw_key[1], " | ".join(cells)))
+    return md
 
 
 def summarize(out, name):
@@ -335,37 +404,46 @@ def summarize(out, name):
           "time to 1 % | time to 0.1 % | bias floor (rel.) | hit position RMSE (voxels) | mismatched pixels |",
           "|---|---|---|---|---|---|---|---|---|---|"]
 
-    def reach(rows, target):
+    def reach(rows, target, config=""):
+        # A denoised composite has no variance to split its error into noise and bias: its times
+        # are those its measured error reaches (its brightness bias is the mean shift).
         rel = [(r["seconds"], r[COMPOSITE]["rel_rmse"]) for r in rows]
-        return time_to_reach(rel, target, bias_floor(rows[-1], COMPOSITE))
+        floor = None if config.endswith(DENOISED) else bias_floor(rows[-1], COMPOSITE)
+        return time_to_reach(rel, target, floor)
 
     base = series.get(("reference", BASELINE))
     base5 = reach(base, 0.05)[0] if base else None
     for (renderer, config), rows in series.items():
         last = rows[-1]
-        floor = bias_floor(last, COMPOSITE)
+        floor = None if config.endswith(DENOISED) else bias_floor(last, COMPOSITE)
 
         def fmt_time(target):
-            t, extrapolated = reach(rows, target)
+            t, extrapolated = reach(rows, target, config)
             if t is None:
                 return "never (floor)" if floor is not None and floor >= target else "—"
             return ("~%.3g s" if extrapolated else "%.3g s") % t
 
-        t5 = reach(rows, 0.05)[0]
+        t5 = reach(rows, 0.05, config)[0]
         speedup = "%.3g×" % (base5 / t5) if base5 and t5 else "—"
+        if config.endswith(DENOISED):
+            bias = "mean shift %+.2g %%" % (100 * last[COMPOSITE]["mean_shift"])
+        else:
+            bias = ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise"
         md.append("| %s | %s | %.2f | %s | %s | %s | %s | %s | %.4f | %d |" % (
             renderer, config, slope([(r["seconds"], r[COMPOSITE]["rmse"]) for r in rows]),
-            fmt_time(0.05), speedup, fmt_time(0.01), fmt_time(0.001),
-            ("%.2g %%" % (100 * floor)) if floor is not None else "below the noise",
+            fmt_time(0.05), speedup, fmt_time(0.01), fmt_time(0.001), bias,
             last[POSITION]["rmse"], last["mismatched"]))
     md += ["", "~: extrapolated from the last run at 1/sqrt(t) (the asymptote of any estimator with "
            "a finite variance, where a slope fitted to a few heavy-tailed points is not)."]
+    md += denoiser_summary(series, reach)
     md += ["", "Per layer at the largest count: relative RMSE, and the bias floor where the error "
            "exceeds the predicted noise by more than sqrt(2) (sqrt(MSE - predicted^2) over the "
            "reference's RMS).", "",
            "| renderer | configuration | " + " | ".join(MC_LAYERS) + " |",
            "|---|---|" + "---|" * len(MC_LAYERS)]
     for (renderer, config), rows in series.items():
+        if config.endswith(DENOISED):
+            continue  # its composite only, in the denoiser's table above
         cells = []
         for layer in MC_LAYERS:
             if layer not in rows[-1]:

@@ -12,6 +12,6 @@ endforeach()
 
 if(MCV_WRAP_PYTHON)
   add_test(NAME Cli.Convergence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestConvergence.sh
-    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-convergence)
+    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/mcvolume-convergence ${MCV_HAVE_OIDN})
   set_tests_properties(Cli.Convergence PROPERTIES LABELS "cli;python")
 endif()

@@ -2,13 +2,16 @@
 # mcvolume-convergence end to end on the built-in scene (reference only, small): it writes the CSV,
 # a plot per layer and the summary; the unbiased error falls with the sample count and agrees
 # with the error predicted from the variance (independent samples), stays below it under Sobol'
-# (stratified samples), and the paper estimator shows a bias floor.
+# (stratified samples), and the paper estimator shows a bias floor. With OIDN ($2 = ON), the
+# denoised series: below the raw error at one iteration, and its rows in the summary.
 set -eu
-tool=$1
+tool=$1 oidn=${2:-OFF}
+denoise=()
+[ "$oidn" = ON ] && denoise=(--denoise mis-sobol-adaptive)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$tool" --name smoke --out "$work" --size 24 --max-iterations 8 --reference-iterations 64 \
-  --renderers reference --configs paper-random,mis-random,mis-sobol-adaptive,paper
+  --renderers reference --configs paper-random,mis-random,mis-sobol-adaptive,paper "${denoise[@]}"
 for f in smoke.csv smoke.md smoke-composite.png smoke-ao.png smoke-hit-position.png; do
   [ -s "$work/$f" ] || { echo "FAIL: $f missing"; exit 1; }
 done
@@ -16,7 +19,7 @@ done
 rm "$work/smoke.md" "$work/smoke-ao.png"
 "$tool" --name smoke --out "$work" --summarize
 [ -s "$work/smoke.md" ] && [ -s "$work/smoke-ao.png" ] || { echo "FAIL: --summarize wrote nothing"; exit 1; }
-/usr/bin/python3 - "$work/smoke.csv" "$work/smoke.md" <<'PY'
+/usr/bin/python3 - "$work/smoke.csv" "$work/smoke.md" "$oidn" <<'PY'
 import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["layer"] == "composite"]
 def series(config):
@@ -38,5 +41,12 @@ summary = open(sys.argv[2]).read()
 assert "| reference | paper |" in summary and "never (floor)" in summary, summary
 assert "speed-up at 5 %" in summary, summary
 assert "Per layer at the largest count" in summary, summary
+if sys.argv[3] == "ON":
+    d = series("mis-sobol-adaptive+oidn")
+    assert sorted(d) == [1, 2, 4, 8], sorted(d)
+    assert float(d[1]["rel_rmse"]) < float(s[1]["rel_rmse"]), (d[1], s[1])
+    assert float(d[1]["seconds"]) > float(s[1]["seconds"]), "the denoiser's time is added"
+    assert "Denoised (Open Image Denoise" in summary and "| reference | mis-sobol-adaptive | " in summary, summary
+    print("denoised: %.3f against raw %.3f after one iteration" % (float(d[1]["rel_rmse"]), float(s[1]["rel_rmse"])))
 print("convergence ok: predicted ratio %.2f, measured ratio %.2f" % (ratio, measured))
 PY
