@@ -198,9 +198,21 @@ bool vtkMCVolumeLayerComparison::CompareLayer(
     return false;
   }
   const int nc = b->GetNumberOfComponents();
-  vtkDataArray* tv = tp->GetArray((name + ".var").c_str());
-  vtkDataArray* bv = bp->GetArray((name + ".var").c_str());
+  // A denoised layer (X.denoised) is judged by its raw layer's variance: more than its own
+  // noise, so the z-test is lenient, while the bias test still catches a changed picture.
+  const std::string denoised = ".denoised";
+  const bool isDenoised = name.size() > denoised.size() &&
+    name.compare(name.size() - denoised.size(), denoised.size(), denoised) == 0;
+  const std::string variance =
+    (isDenoised ? name.substr(0, name.size() - denoised.size()) : name) + ".var";
+  vtkDataArray* tv = tp->GetArray(variance.c_str());
+  vtkDataArray* bv = bp->GetArray(variance.c_str());
   const bool monteCarlo = tv && bv && tv->GetNumberOfComponents() >= std::min(nc, 3);
+  if (isDenoised && !monteCarlo)
+  {
+    line = name + ": not compared (no raw variance to judge a denoised layer by)";
+    return true;
+  }
   const LayerFigures f = Measure(t, b, monteCarlo ? tv : nullptr, monteCarlo ? bv : nullptr,
     silhouette, this->ZLimit, this->AbsoluteTolerance);
   const double bias = f.Bias();

@@ -17,6 +17,9 @@
  * - Deterministic layers (no `.var`, e.g. hit.depth): the layer fails when more than
  *   MismatchFraction of the values differ by more than AbsoluteTolerance times max(1, the
  *   baseline layer's largest magnitude).
+ * - Denoised layers (`X.denoised`, mcvolume.denoise) by the z-test with the raw layer's `X.var`
+ *   (more than the denoised noise: lenient per pixel, while the bias test catches a change); one
+ *   without a raw variance (beauty.denoised) is not compared.
  * - The `iterations` layer (adaptive sampling's per-pixel count, chosen by each render's own
  *   noise) by its total: the work spent, within MismatchFraction.
  * Pixels whose `hit.surface` differs between the two (silhouettes that a last-bit change can

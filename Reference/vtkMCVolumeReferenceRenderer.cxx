@@ -765,6 +765,11 @@ double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], cons
 bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
 {
   Internals& I = *this->Impl;
+  if (!this->PropertyScene)
+  {
+    this->PropertyScene = vtkSmartPointer<vtkMCVolumeScene>::New();
+  }
+  I.Scene = mcv::SceneForProperty(this->Scene, this->VolumeProperty, this->PropertyScene);
   // ---- validate everything before any work -------------------------------------------------
   std::string why;
   mcv::CameraFrame frame;
@@ -1092,11 +1097,6 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->Reset();
   this->Statistics->SetRenderer("reference");
   I.Statistics = this->Statistics;
-  if (!this->PropertyScene)
-  {
-    this->PropertyScene = vtkSmartPointer<vtkMCVolumeScene>::New();
-  }
-  I.Scene = mcv::SceneForProperty(this->Scene, this->VolumeProperty, this->PropertyScene);
   if (!this->Prepare(input))
   {
     return 0;

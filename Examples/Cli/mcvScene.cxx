@@ -1,6 +1,9 @@
 #include "mcvScene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -339,6 +342,59 @@ void ParseCamera(const json& j, Scene& scene)
   }
 }
 
+void ParseAnimation(const json& j, Scene& scene)
+{
+  Keys(j, "animation", { "frames", "orbit", "keyframes" });
+  if (j.contains("orbit") == j.contains("keyframes"))
+  {
+    Fail("animation", "give either 'orbit' (degrees about the focal point) or 'keyframes'");
+  }
+  Integer(j, "animation", "frames", 1, 1000000, scene.Frames);
+  if (j.contains("orbit"))
+  {
+    Number(j, "animation", "orbit", -1e6, 1e6, scene.OrbitDegrees);
+    if (!j.contains("frames"))
+    {
+      Fail("animation.frames", "an orbit needs its number of frames");
+    }
+    return;
+  }
+  const json& keys = j["keyframes"];
+  if (!keys.is_array() || keys.size() < 2)
+  {
+    Fail("animation.keyframes", "must be an array of at least 2 keyframes");
+  }
+  const double big = 1e30;
+  for (size_t i = 0; i < keys.size(); ++i)
+  {
+    const std::string path = "animation.keyframes[" + std::to_string(i) + "]";
+    Keys(keys[i], path, { "frame", "position", "focal_point", "view_up" });
+    CameraKey key;
+    key.ViewUp = scene.ViewUp;
+    if (!keys[i].contains("frame") || !keys[i].contains("position") ||
+      !keys[i].contains("focal_point"))
+    {
+      Fail(path, "needs 'frame', 'position' and 'focal_point'");
+    }
+    Integer(keys[i], path, "frame", 0, 999999, key.Frame);
+    Vector(keys[i], path, "position", -big, big, key.Position);
+    Vector(keys[i], path, "focal_point", -big, big, key.FocalPoint);
+    Vector(keys[i], path, "view_up", -big, big, key.ViewUp);
+    if (i > 0 && key.Frame <= scene.Keyframes.back().Frame)
+    {
+      Fail(path + ".frame", "keyframes must be in increasing frame order");
+    }
+    scene.Keyframes.push_back(key);
+  }
+  const int last = scene.Keyframes.back().Frame + 1;
+  if (j.contains("frames") && scene.Frames < last)
+  {
+    Fail("animation.frames",
+      "is less than the last keyframe's frame + 1 (" + std::to_string(last) + ")");
+  }
+  scene.Frames = std::max(scene.Frames, last);
+}
+
 void ParsePasses(const json& j, Scene& scene)
 {
   Keys(j, "passes", { "beauty", "ao", "sss", "composite" });
@@ -402,7 +458,7 @@ bool ParseScene(const json& document, Scene& scene, std::string& error)
   {
     Keys(document, "",
       { "volume", "isosurfaces", "attenuation", "environment", "camera", "image", "passes",
-        "sampling", "preset" });
+        "sampling", "preset", "animation" });
     if (document.contains("volume"))
     {
       ParseVolume(document["volume"], scene);
@@ -422,6 +478,10 @@ bool ParseScene(const json& document, Scene& scene, std::string& error)
     if (document.contains("camera"))
     {
       ParseCamera(document["camera"], scene);
+    }
+    if (document.contains("animation"))
+    {
+      ParseAnimation(document["animation"], scene);
     }
     if (document.contains("image"))
     {
@@ -487,6 +547,120 @@ Scene BuiltInScene()
   scene.SSSPrimary = 12;
   scene.SSSSecondary = 1;
   return scene;
+}
+
+namespace
+{
+Vec3 Lerp(const Vec3& a, const Vec3& b, double t)
+{
+  return { a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]) };
+}
+
+// Uniform Catmull-Rom between p1 and p2 at t in [0, 1]:
+// 0.5 (2 p1 + (p2 - p0) t + (2 p0 - 5 p1 + 4 p2 - p3) t^2 + (3 p1 - p0 - 3 p2 + p3) t^3).
+Vec3 CatmullRom(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3, double t)
+{
+  Vec3 out;
+  for (int a = 0; a < 3; ++a)
+  {
+    out[a] = 0.5 *
+      (2.0 * p1[a] + (p2[a] - p0[a]) * t +
+        (2.0 * p0[a] - 5.0 * p1[a] + 4.0 * p2[a] - p3[a]) * t * t +
+        (3.0 * p1[a] - p0[a] - 3.0 * p2[a] + p3[a]) * t * t * t);
+  }
+  return out;
+}
+
+// Rodrigues' rotation of v by `degrees` about the unit axis k.
+Vec3 Rotate(const Vec3& v, const Vec3& k, double degrees)
+{
+  const double a = degrees * 3.14159265358979323846 / 180.0, c = std::cos(a), s = std::sin(a);
+  const double dot = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+  const Vec3 cross{ k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2],
+    k[0] * v[1] - k[1] * v[0] };
+  Vec3 out;
+  for (int i = 0; i < 3; ++i)
+  {
+    out[i] = v[i] * c + cross[i] * s + k[i] * dot * (1.0 - c);
+  }
+  return out;
+}
+
+Vec3 Normalised(const Vec3& v)
+{
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return n > 0.0 ? Vec3{ v[0] / n, v[1] / n, v[2] / n } : v;
+}
+} // namespace
+
+void AnimationCamera(const Scene& scene, int frame, const Vec3& position, const Vec3& focalPoint,
+  const Vec3& viewUp, Vec3& outPosition, Vec3& outFocalPoint, Vec3& outViewUp)
+{
+  if (scene.Keyframes.empty())
+  {
+    // An orbit of the still camera about its focal point, around its view up.
+    const Vec3 axis = Normalised(viewUp);
+    const double degrees = scene.OrbitDegrees * frame / std::max(scene.Frames, 1);
+    const Vec3 offset{ position[0] - focalPoint[0], position[1] - focalPoint[1],
+      position[2] - focalPoint[2] };
+    const Vec3 turned = Rotate(offset, axis, degrees);
+    outPosition = { focalPoint[0] + turned[0], focalPoint[1] + turned[1],
+      focalPoint[2] + turned[2] };
+    outFocalPoint = focalPoint;
+    outViewUp = viewUp;
+    return;
+  }
+  const auto& keys = scene.Keyframes;
+  size_t i = 0;
+  while (i + 2 < keys.size() && frame >= keys[i + 1].Frame)
+  {
+    ++i;
+  }
+  const CameraKey& a = keys[i];
+  const CameraKey& b = keys[i + 1];
+  const double t = std::clamp(
+    static_cast<double>(frame - a.Frame) / static_cast<double>(b.Frame - a.Frame), 0.0, 1.0);
+  const CameraKey& before = keys[i > 0 ? i - 1 : i];
+  const CameraKey& after = keys[std::min(i + 2, keys.size() - 1)];
+  outPosition = CatmullRom(before.Position, a.Position, b.Position, after.Position, t);
+  outFocalPoint = CatmullRom(before.FocalPoint, a.FocalPoint, b.FocalPoint, after.FocalPoint, t);
+  outViewUp = Normalised(Lerp(a.ViewUp, b.ViewUp, t));
+}
+
+bool ParseFrameRange(const std::string& text, int frames, int& first, int& end)
+{
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos)
+  {
+    return false;
+  }
+  auto number = [](const std::string& part, int fallback, int& out)
+  {
+    if (part.empty())
+    {
+      out = fallback;
+      return true;
+    }
+    char* stop = nullptr;
+    const long v = std::strtol(part.c_str(), &stop, 10);
+    out = static_cast<int>(v);
+    return *stop == '\0' && v >= 0 && v <= 1000000;
+  };
+  return number(text.substr(0, colon), 0, first) && number(text.substr(colon + 1), frames, end) &&
+    first < end && end <= frames;
+}
+
+std::string FramePath(const std::string& path, int frame)
+{
+  char digits[16];
+  std::snprintf(digits, sizeof(digits), ".%04d", frame);
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+  {
+    return path + digits;
+  }
+  return path.substr(0, dot) + digits + path.substr(dot);
 }
 
 void FinishSampling(Scene& scene)

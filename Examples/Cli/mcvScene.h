@@ -23,6 +23,13 @@ struct SurfaceSpec
   double S = 32.0, Q = 8.0, Ior = 1.0, F0 = 0.04, Opacity = 1.0, SGradientScale = 0.0;
 };
 
+// One camera keyframe of an animation: where the camera is at a frame.
+struct CameraKey
+{
+  int Frame = 0;
+  Vec3 Position{ 0, 0, 0 }, FocalPoint{ 0, 0, 0 }, ViewUp{ 0, 0, 1 };
+};
+
 struct Scene
 {
   // volume
@@ -68,6 +75,11 @@ struct Scene
   double LobeThreshold = 0.1, StepFactor = 0.5;
   int Bisection = 6;
   unsigned Seed = 0;
+  // animation: Frames > 0 renders a sequence, an orbit of OrbitDegrees about the focal point
+  // (around the view up) or a path through Keyframes (sorted by frame)
+  int Frames = 0;
+  double OrbitDegrees = 0.0;
+  std::vector<CameraKey> Keyframes;
   int Iterations = 1;
   bool IterationsGiven = false; // sampling.iterations set: the scene's own stopping rule
   std::string Preset = "preview";
@@ -80,6 +92,18 @@ bool ParseScene(const nlohmann::json& document, Scene& scene, std::string& error
 // skin over trabecular bone (the "trabecular" phantom, cut away on the camera's side) in the
 // studio environment, so that one picture shows SSS, the highlights, AO and the light probe.
 Scene BuiltInScene();
+
+// The camera of frame f of the scene's animation, given the still camera: the orbit's rotation
+// of it, or the keyframes' path -- Catmull-Rom through positions and focal points (a smooth
+// fly-through that passes every key), the view up interpolated linearly and normalised.
+void AnimationCamera(const Scene& scene, int frame, const Vec3& position, const Vec3& focalPoint,
+  const Vec3& viewUp, Vec3& outPosition, Vec3& outFocalPoint, Vec3& outViewUp);
+
+// "A:B" (frames A to B - 1), "A:" or ":B" within [0, frames); false when malformed or empty.
+bool ParseFrameRange(const std::string& text, int frames, int& first, int& end);
+
+// The path of frame f: NAME.0007.EXT (four digits, what Nuke and Blender read as a sequence).
+std::string FramePath(const std::string& path, int frame);
 
 // The sampling strategy once every source is read: the one given, or the default for the
 // estimator ("paper" keeps the paper's samplers, which have no pdf to weigh by).

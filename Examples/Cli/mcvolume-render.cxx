@@ -107,10 +107,12 @@ struct ProgressBar
   double LastDrawn = -1.0;
   bool Shown = false;
   bool Enabled = ::isatty(2) != 0;
+  // A sequence is one bar: Done of Total frames finished, the current one's fraction on top.
+  int Done = 0, Total = 1;
   static void Update(vtkObject*, unsigned long, void* client, void* call)
   {
     auto* self = static_cast<ProgressBar*>(client);
-    const double fraction = *static_cast<double*>(call);
+    const double fraction = (self->Done + *static_cast<double*>(call)) / self->Total;
     const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - self->Start).count();
     // Shown from one second on, redrawn at most ten times a second and at the end.
@@ -124,6 +126,10 @@ struct ProgressBar
     const int width = 40, filled = static_cast<int>(fraction * width);
     std::fprintf(stderr, "\r[%s%s] %3d%% %6.1f s", std::string(filled, '#').c_str(),
       std::string(width - filled, ' ').c_str(), static_cast<int>(100 * fraction), elapsed);
+    if (self->Total > 1)
+    {
+      std::fprintf(stderr, "  frame %d/%d", std::min(self->Done + 1, self->Total), self->Total);
+    }
     std::fflush(stderr);
   }
   void Finish()
@@ -253,6 +259,9 @@ struct Options
   double TimeBudget = 0.0, TargetError = 0.0, TargetRelativeError = 0.0, Exposure = 1.0;
   std::string TargetErrorText;
   std::string Denoise; // "on", "off", or "" for the default (auto on the built-in scene, else off)
+  // animation: --orbit N frames of a turn, --frames A:B of the sequence; Frame is the one rendered
+  std::string Frames;
+  int Orbit = 0, FirstFrame = 0, EndFrame = 0, Frame = -1;
   bool Explain = false, Quiet = false;
 };
 
@@ -343,6 +352,13 @@ int ParseArguments(int argc, char** argv, Options& o)
     "radiance, or a percentage of the object's mean (5%); needs --time-budget or --spp as the "
     "bound");
   app.add_option("--size", o.Size, "Image size WxH");
+  app
+    .add_option(
+      "--orbit", o.Orbit, "Render a turntable: N frames of a full turn about the focal point")
+    ->check(CLI::Range(1, 1000000));
+  app.add_option("--frames", o.Frames,
+    "Frames A:B (A to B - 1; A: or :B) of the scene's animation or the orbit, to spread a "
+    "sequence over processes");
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
@@ -493,6 +509,44 @@ std::vector<std::string> Outputs(const Options& o)
   return outputs;
 }
 
+// --orbit and --frames on top of the scene's animation: the frames to render, [FirstFrame,
+// EndFrame).
+bool ResolveFrames(Options& o, Scene& scene, std::string& why)
+{
+  if (o.Orbit > 0)
+  {
+    scene.Frames = o.Orbit;
+    scene.OrbitDegrees = 360.0;
+    scene.Keyframes.clear();
+  }
+  if (!o.Frames.empty() && scene.Frames == 0)
+  {
+    why = "--frames needs an animation: 'animation' in the scene, or --orbit N";
+    return false;
+  }
+  o.FirstFrame = 0;
+  o.EndFrame = scene.Frames;
+  if (!o.Frames.empty() &&
+    !mcvcli::ParseFrameRange(o.Frames, scene.Frames, o.FirstFrame, o.EndFrame))
+  {
+    why = "--frames must be A:B with 0 <= A < B <= " + std::to_string(scene.Frames) +
+      " (the animation's frames), got '" + o.Frames + "'";
+    return false;
+  }
+  return true;
+}
+
+// The options of frame f: its outputs NAME.ffff.EXT.
+Options FrameOptions(const Options& o, int f)
+{
+  Options frame = o;
+  frame.Frame = f;
+  frame.Output = mcvcli::FramePath(o.Output, f);
+  frame.Png = o.Png == "none" ? o.Png : mcvcli::FramePath(o.Png, f);
+  frame.ReportPath = o.ReportPath.empty() ? o.ReportPath : mcvcli::FramePath(o.ReportPath, f);
+  return frame;
+}
+
 // The scene file with the flags on top, and the outputs checked safe, before any work.
 bool LoadScene(Options& o, Scene& scene, std::string& why)
 {
@@ -531,8 +585,24 @@ bool LoadScene(Options& o, Scene& scene, std::string& why)
     why = "--size must be WxH with each side in [1, 16384], got '" + o.Size + "'";
     return false;
   }
-  return mcvcli::CheckOutputs(
-    Outputs(o), { o.ScenePath, scene.VolumePath, scene.EnvironmentPath }, why);
+  if (!ResolveFrames(o, scene, why))
+  {
+    return false;
+  }
+  // Every frame's outputs are checked before the first is rendered.
+  const std::vector<std::string> inputs = { o.ScenePath, scene.VolumePath, scene.EnvironmentPath };
+  if (scene.Frames == 0)
+  {
+    return mcvcli::CheckOutputs(Outputs(o), inputs, why);
+  }
+  for (int f = o.FirstFrame; f < o.EndFrame; ++f)
+  {
+    if (!mcvcli::CheckOutputs(Outputs(FrameOptions(o, f)), inputs, why))
+    {
+      return false;
+    }
+  }
+  return true;
 }
 
 // The scan (its data file checked against the outputs too), or the phantom within the memory limit.
@@ -787,6 +857,7 @@ struct Rendered
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   long ActiveBricks = -1, Bricks = -1;
   double DenoiseSeconds = -1.0; // >= 0 once denoised
+  vtkCamera* Camera = nullptr;  // the scene's, as rendered
 };
 
 // mcvolume-denoise beside this executable (the build's bin/ or the install's), "" when absent.
@@ -883,11 +954,12 @@ bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene
   }
   out.Layers = mapper->GetLayers();
   out.Statistics = mapper->GetStatistics();
+  window->RemoveRenderer(viewport);
   return true;
 }
 
-bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool explain, bool quiet,
-  Rendered& out, std::string& why)
+bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool explain,
+  ProgressBar* progress, Rendered& out, std::string& why)
 {
   auto render = vtkSmartPointer<vtkMCVolumeReferenceRenderer>::New();
   ErrorCatcher errors;
@@ -900,16 +972,14 @@ bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool expla
     why = render->ExplainPlan();
     return !why.empty() || (why = errors.Message, false);
   }
-  ProgressBar progress;
   vtkNew<vtkCallbackCommand> progressCallback;
   progressCallback->SetCallback(&ProgressBar::Update);
-  progressCallback->SetClientData(&progress);
-  if (!quiet)
+  progressCallback->SetClientData(progress);
+  if (progress)
   {
     render->AddObserver(vtkCommand::ProgressEvent, progressCallback);
   }
   render->Update();
-  progress.Finish();
   if (!errors.Message.empty())
   {
     why = errors.Message;
@@ -920,6 +990,16 @@ bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool expla
   out.ActiveBricks = render->GetActiveBrickCount();
   out.Bricks = render->GetBrickCount();
   return true;
+}
+
+// Where the camera was (a frame of an animation is placed by its path).
+nlohmann::json CameraReport(vtkCamera* camera)
+{
+  const double* p = camera->GetPosition();
+  const double* f = camera->GetFocalPoint();
+  const double* u = camera->GetViewUp();
+  return { { "position", { p[0], p[1], p[2] } }, { "focal_point", { f[0], f[1], f[2] } },
+    { "view_up", { u[0], u[1], u[2] } } };
 }
 
 // Seconds and samples per pixel of every pass.
@@ -955,12 +1035,20 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   report["renderer"] = stats->GetRenderer();
   report["volume"] = volumeName;
   report["image"] = { { "width", scene.Width }, { "height", scene.Height } };
+  if (r.Camera)
+  {
+    report["camera"] = CameraReport(r.Camera);
+  }
   report["estimator"] = scene.Estimator;
   report["sampling"] = { { "strategy", scene.Strategy }, { "sequence", scene.Sequence },
     { "adaptive", scene.Adaptive }, { "lobe_sampler", scene.LobeSampler },
     { "environment_compensation", scene.EnvironmentCompensation },
     { "firefly_clamp", scene.FireflyClamp } };
   report["preset"] = scene.Preset;
+  if (o.Frame >= 0)
+  {
+    report["frame"] = o.Frame;
+  }
   report["iterations"] = stats->GetIterations();
   report["stopped_by"] = stats->GetStopReason();
   if (o.TargetError > 0.0)
@@ -1109,6 +1197,92 @@ bool ChooseRenderer(
 
 namespace
 {
+// What a finished render prints: size, renderer, time, iterations, why it stopped, its error
+// (also as a fraction of the object's mean), the denoiser's time, and what was written.
+void PrintSummary(const Rendered& rendered, const Scene& scene, const Options& o)
+{
+  vtkMCVolumeRenderStatistics* stats = rendered.Statistics;
+  const char* composite = mcv::Name(mcv::Layer::Composite);
+  const double error = std::max(0.0, stats->GetEstimatedRMSError(composite));
+  const double mean = mcv::HitMean(rendered.Layers, composite);
+  std::cout << (o.Frame >= 0 ? "frame " + std::to_string(o.Frame) + ": " : std::string())
+            << "rendered " << scene.Width << "x" << scene.Height << " with the "
+            << stats->GetRenderer() << " renderer in " << stats->GetRenderTime() << " s ("
+            << stats->GetIterations() << " iteration(s), stopped by " << stats->GetStopReason()
+            << "); composite RMS error ~ " << error;
+  if (mean > 0.0)
+  {
+    std::cout << " (" << std::setprecision(2) << 100.0 * error / mean << " % of the object's mean)"
+              << std::setprecision(6);
+  }
+  if (rendered.DenoiseSeconds >= 0.0)
+  {
+    std::cout << "\ndenoised with Open Image Denoise in " << std::setprecision(3)
+              << rendered.DenoiseSeconds << " s (composite.denoised"
+              << (o.Png != "none" ? ", in the PNG)" : ")") << std::setprecision(6);
+  }
+  std::cout << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
+            << "\n";
+}
+
+// Renders and writes one frame (or the still, o.Frame < 0); the exit status, 0 on success.
+int RenderFrame(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built,
+  const Scene& scene, const Options& o, const std::string& denoiser, const std::string& volumeName,
+  ProgressBar* progress)
+{
+  Rendered rendered;
+  rendered.Camera = built->GetCamera();
+  std::string why;
+  const bool ok = window ? RenderOnGPU(window, volume, built, o, rendered, why)
+                         : RenderOnReference(volume, built, false, progress, rendered, why);
+  if (!ok)
+  {
+    return Fail(window ? 1 : 2, why.empty() ? "the scene is invalid" : why);
+  }
+  if (!WriteOutputs(rendered, scene, o, denoiser, volumeName, volume, why))
+  {
+    return Fail(1, why);
+  }
+  if (!o.Quiet)
+  {
+    PrintSummary(rendered, scene, o);
+  }
+  return 0;
+}
+
+// The frames [FirstFrame, EndFrame) of the animation: each its camera on the path, its own seed
+// (the scene's + the frame, so frames are independent and any slice renders the same frames),
+// the same stopping rule, its outputs NAME.ffff.EXT; one progress bar over the sequence.
+int RenderSequence(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built,
+  const Scene& scene, const Options& o, const std::string& denoiser, const std::string& volumeName)
+{
+  vtkCamera* camera = built->GetCamera();
+  const mcvcli::Vec3 position{ camera->GetPosition()[0], camera->GetPosition()[1],
+    camera->GetPosition()[2] };
+  const mcvcli::Vec3 focal{ camera->GetFocalPoint()[0], camera->GetFocalPoint()[1],
+    camera->GetFocalPoint()[2] };
+  const mcvcli::Vec3 up{ camera->GetViewUp()[0], camera->GetViewUp()[1], camera->GetViewUp()[2] };
+  ProgressBar progress;
+  progress.Total = o.EndFrame - o.FirstFrame;
+  for (int f = o.FirstFrame; f < o.EndFrame; ++f, ++progress.Done)
+  {
+    mcvcli::Vec3 p, fp, u;
+    mcvcli::AnimationCamera(scene, f, position, focal, up, p, fp, u);
+    camera->SetPosition(p.data());
+    camera->SetFocalPoint(fp.data());
+    camera->SetViewUp(u.data());
+    built->GetSettings()->SetSeed(scene.Seed + static_cast<unsigned>(f));
+    const int status = RenderFrame(window, volume, built, scene, FrameOptions(o, f), denoiser,
+      volumeName, o.Quiet ? nullptr : &progress);
+    if (status != 0)
+    {
+      return status;
+    }
+  }
+  progress.Finish();
+  return 0;
+}
+
 int Run(int argc, char** argv)
 {
   Options o;
@@ -1129,49 +1303,28 @@ int Run(int argc, char** argv)
   {
     return Fail(2, why);
   }
-  Rendered rendered;
-  const bool ok = window ? RenderOnGPU(window, volume, built, o, rendered, why)
-                         : RenderOnReference(volume, built, o.Explain, o.Quiet, rendered, why);
-  if (o.Explain && ok)
+  if (o.Explain)
   {
+    Rendered unused;
+    if (!(window ? RenderOnGPU(window, volume, built, o, unused, why)
+                 : RenderOnReference(volume, built, true, nullptr, unused, why)))
+    {
+      return Fail(2, why.empty() ? "the scene is invalid" : why);
+    }
     std::cout << "renderer: " << (window ? "gpu (OpenGL)" : "reference (CPU, Embree)")
               << "\nvolume: " << volumeName << "\nplan:\n"
               << why;
     return 0;
   }
-  if (!ok)
+  if (scene.Frames > 0)
   {
-    return Fail(o.Explain || !window ? 2 : 1, why.empty() ? "the scene is invalid" : why);
+    return RenderSequence(window, volume, built, scene, o, denoiser, volumeName);
   }
-  if (!WriteOutputs(rendered, scene, o, denoiser, volumeName, volume, why))
-  {
-    return Fail(1, why);
-  }
-  if (!o.Quiet)
-  {
-    vtkMCVolumeRenderStatistics* stats = rendered.Statistics;
-    const char* composite = mcv::Name(mcv::Layer::Composite);
-    const double error = std::max(0.0, stats->GetEstimatedRMSError(composite));
-    const double mean = mcv::HitMean(rendered.Layers, composite);
-    std::cout << "rendered " << scene.Width << "x" << scene.Height << " with the "
-              << stats->GetRenderer() << " renderer in " << stats->GetRenderTime() << " s ("
-              << stats->GetIterations() << " iteration(s), stopped by " << stats->GetStopReason()
-              << "); composite RMS error ~ " << error;
-    if (mean > 0.0)
-    {
-      std::cout << " (" << std::setprecision(2) << 100.0 * error / mean
-                << " % of the object's mean)";
-    }
-    if (rendered.DenoiseSeconds >= 0.0)
-    {
-      std::cout << "\ndenoised with Open Image Denoise in " << std::setprecision(3)
-                << rendered.DenoiseSeconds << " s (composite.denoised"
-                << (o.Png != "none" ? ", in the PNG)" : ")");
-    }
-    std::cout << "\nwrote " << o.Output << (o.Png != "none" ? " and " + o.Png : std::string())
-              << "\n";
-  }
-  return 0;
+  ProgressBar progress;
+  const int status = RenderFrame(
+    window, volume, built, scene, o, denoiser, volumeName, o.Quiet ? nullptr : &progress);
+  progress.Finish();
+  return status;
 }
 } // namespace
 

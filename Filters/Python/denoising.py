@@ -6,7 +6,8 @@
 
 The composite (and the beauty, diffuse + specular) is filtered by OIDN's "RT" filter in HDR mode,
 guided by the first hit's `albedo` and `hit.normal` layers, which are noise-free in both renderers
-(deterministic per pixel), so they are passed as clean auxiliary images. The denoised layers are
+(deterministic per pixel), so they are passed as clean auxiliary images; pixels that miss the
+volume (`hit.surface` < 0) show the environment, which has no noise, and keep it exactly. The denoised layers are
 added beside the originals -- `composite.denoised` (RGBA, alpha kept) and `beauty.denoised` (RGB)
 -- so a compositor can choose, and the raw layers and their variances keep their meaning. A
 denoiser trades noise for bias: Documentation/convergence measures both.
@@ -20,7 +21,7 @@ import sys
 
 import numpy as np
 
-COMPOSITE, ALBEDO, NORMAL = "composite", "albedo", "hit.normal"
+COMPOSITE, ALBEDO, NORMAL, SURFACE = "composite", "albedo", "hit.normal", "hit.surface"
 DIFFUSE, SPECULAR = "beauty.diffuse", "beauty.specular"
 SUFFIX = ".denoised"
 
@@ -84,8 +85,11 @@ def denoise(layers, quality="high"):
     out = vtkImageData()
     out.ShallowCopy(layers)
     composite = _plane(layers, COMPOSITE, 4)
+    # Misses show the environment, which has no noise: kept exactly as rendered.
+    miss = _plane(layers, SURFACE, 1)[..., 0] < 0
     result = composite.copy()
     result[..., :3] = _filter(composite[..., :3], albedo, normal, quality)
+    result[miss] = composite[miss]
     _add(out, COMPOSITE + SUFFIX, result)
     pd = layers.GetPointData()
     if pd.GetArray(DIFFUSE) is not None and pd.GetArray(SPECULAR) is not None:

@@ -54,6 +54,12 @@ case "$case_name" in
   bad-env-color)    args=(--env color:1,2); expect="three finite non-negative numbers" ;;
   unknown-phantom)  args=(--input phantom:teapot); expect="unknown phantom 'teapot'" ;;
   unbounded-target) args=(--target-error 0.01); expect="--target-error needs a bound" ;;
+  bad-target)       args=(--target-error 5%x --spp 2); expect="--target-error must be a positive number or percentage" ;;
+  bad-frames)       args=(--orbit 4 --frames 3:9); expect="--frames must be A:B with 0 <= A < B <= 4" ;;
+  frames-no-animation) args=(--frames 0:1); expect="--frames needs an animation" ;;
+  keyframe-order)   printf '{"animation": {"keyframes": [{"frame": 3, "position": [0,-90,0], "focal_point": [0,0,0]}, {"frame": 1, "position": [90,0,0], "focal_point": [0,0,0]}]}}' > s.json
+                    args=(--scene s.json); expect="'animation.keyframes\\[1\\].frame': keyframes must be in increasing frame order" ;;
+  orbit-no-frames)  printf '{"animation": {"orbit": 360}}' > s.json; args=(--scene s.json); expect="'animation.frames': an orbit needs its number of frames" ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac
 

@@ -46,6 +46,38 @@ assert r['target_relative_error'] == 0.05 and r['estimated_relative_error'] <= 0
 assert r['iterations'] > 1, r['iterations']
 print('main job: %.1f %% after %d iterations in %.1f s' % (100 * r['estimated_relative_error'], r['iterations'], r['seconds']))"
 
+# Animations: an orbit writes numbered frames with their own seeds and cameras; a slice of the
+# sequence renders the same frames; keyframes are passed through exactly.
+"$render" --quiet --orbit 3 --size 16x16 --spp 1 --output orbit.exr --png orbit.png --report orbit.json --denoise off
+for f in 0000 0001 0002; do
+  [ -s orbit.$f.exr ] && [ -s orbit.$f.png ] && [ -s orbit.$f.json ] || fail "frame $f of the orbit missing"
+done
+[ ! -e orbit.0003.exr ] || fail "an orbit of 3 frames wrote a fourth"
+"$render" --quiet --orbit 3 --frames 1:2 --size 16x16 --spp 1 --output slice.exr --png none --denoise off
+[ -s slice.0001.exr ] && [ ! -e slice.0000.exr ] && [ ! -e slice.0002.exr ] || fail "--frames 1:2 rendered other frames"
+idiff -fail 0 -warn 0 slice.0001.exr orbit.0001.exr > /dev/null || fail "a slice's frame differs from the sequence's"
+cat > path.json <<'JSON'
+{"volume": {"phantom": "sphere", "dimensions": [24, 24, 24]},
+ "isosurfaces": [{"value": 500, "kd": 0.7}],
+ "animation": {"keyframes": [
+   {"frame": 0, "position": [0, -60, 0], "focal_point": [0, 0, 0]},
+   {"frame": 2, "position": [60, 0, 10], "focal_point": [1, 0, 0], "view_up": [0, 0, 1]},
+   {"frame": 4, "position": [0, 60, 20], "focal_point": [0, 0, 0]}]},
+ "sampling": {"iterations": 1}}
+JSON
+"$render" --quiet --scene path.json --size 12x12 --output path.exr --png none --report path.json.r --denoise off
+/usr/bin/python3 - <<'PY'
+import json
+frames = [json.load(open("path.json.%04d.r" % f)) for f in range(5)]
+assert [r["frame"] for r in frames] == list(range(5))
+for f, key in ((0, [0, -60, 0]), (2, [60, 0, 10]), (4, [0, 60, 20])):
+    p = frames[f]["camera"]["position"]
+    assert max(abs(a - b) for a, b in zip(p, key)) < 1e-9, (f, p, key)
+p1, p3 = frames[1]["camera"]["position"], frames[3]["camera"]["position"]
+assert p1[0] > 0 and p1[1] < 0 and p3[0] > 0 and p3[1] > 0, (p1, p3)  # between its keys
+print("keyframes ok:", [r["camera"]["position"] for r in frames])
+PY
+
 # A time budget renders whole iterations until it is spent (at least one) and reports them.
 "$render" --quiet --size 24x24 --time-budget 0.3 --report budget.json --output budget.exr --png none
 /usr/bin/python3 -c "
