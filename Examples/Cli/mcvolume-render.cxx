@@ -1027,6 +1027,32 @@ nlohmann::json PassesReport(const Rendered& r)
   return passes;
 }
 
+// The estimated RMS error of every Monte-Carlo layer, and the composite's relative to its mean.
+void ErrorReport(const Rendered& r, nlohmann::json& report)
+{
+  nlohmann::json errors = nlohmann::json::object();
+  for (const mcv::LayerInfo& info : mcv::Layers())
+  {
+    const double e = r.Statistics->GetEstimatedRMSError(info.Name);
+    if (e >= 0.0 && (info.CountsSamples || info.Id == mcv::Layer::Composite))
+    {
+      errors[info.Name] = e;
+    }
+  }
+  const char* composite = mcv::Name(mcv::Layer::Composite);
+  if (!errors.contains(composite))
+  {
+    errors[composite] = 0.0;
+  }
+  report["estimated_rms_error"] = errors;
+  const double mean = mcv::HitMean(r.Layers, composite);
+  if (mean > 0.0)
+  {
+    // The figure --target-error P% compares with: the error as a fraction of the object's mean.
+    report["estimated_relative_error"] = errors[composite].get<double>() / mean;
+  }
+}
+
 nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   const std::string& volumeName, vtkImageData* volume)
 {
@@ -1076,27 +1102,7 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
     // Choosing the pixels of adaptive iterations (and, on the GPU, reading the variance back).
     report["adaptive_selection_seconds"] = stats->GetPassTime(mcv::kAdaptiveSelectionTime);
   }
-  nlohmann::json errors = nlohmann::json::object();
-  for (const mcv::LayerInfo& info : mcv::Layers())
-  {
-    const double e = stats->GetEstimatedRMSError(info.Name);
-    if (e >= 0.0 && (info.CountsSamples || info.Id == mcv::Layer::Composite))
-    {
-      errors[info.Name] = e;
-    }
-  }
-  if (!errors.contains(mcv::Name(mcv::Layer::Composite)))
-  {
-    errors[mcv::Name(mcv::Layer::Composite)] = 0.0;
-  }
-  report["estimated_rms_error"] = errors;
-  const char* composite = mcv::Name(mcv::Layer::Composite);
-  const double mean = mcv::HitMean(r.Layers, composite);
-  if (mean > 0.0 && errors.contains(composite))
-  {
-    // The figure --target-error P% compares with: the error as a fraction of the object's mean.
-    report["estimated_relative_error"] = errors[composite].get<double>() / mean;
-  }
+  ErrorReport(r, report);
   report["hit_pixels"] = stats->GetHitPixelCount();
   double spacing[3];
   volume->GetSpacing(spacing);
