@@ -89,6 +89,14 @@ if(MCV_WRAP_PYTHON)
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
     CONTENT "\"\"\"MCVolume: Monte-Carlo volume raycasting of isosurfaces for VTK.\"\"\"\nimport vtkmodules.vtkCommonCore\nimport vtkmodules.vtkCommonDataModel\nimport vtkmodules.vtkRenderingCore\nimport vtkmodules.vtkRenderingOpenGL2\n${mcv_python_imports}")
   set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
+  # A VTK of its own prefix (scripts/build-vtk-osmesa.sh) has its Python modules there, before
+  # Debian's: the tests and tools put them on the path too.
+  get_filename_component(mcv_vtk_prefix "${VTK_DIR}/../../.." ABSOLUTE)
+  set(MCV_VTK_PYTHONPATH "")
+  if(NOT mcv_vtk_prefix STREQUAL "/usr" AND VTK_PYTHONPATH)
+    set(MCV_VTK_PYTHONPATH "${mcv_vtk_prefix}/${VTK_PYTHONPATH}")
+    string(APPEND MCV_PYTHONPATH ":${MCV_VTK_PYTHONPATH}")
+  endif()
   install(FILES ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
     ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/denoising.py
     DESTINATION ${MCV_PYTHON_SITE}/mcvolume)

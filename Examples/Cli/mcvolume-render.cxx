@@ -4,6 +4,7 @@
 //
 // Exit status: 0 success, 1 a render or output failure, 2 bad arguments or scene.
 #include "mcvAdaptiveSampling.h"
+#include "mcvInteract.h"
 #include "mcvLayerStatistics.h"
 #include "mcvLayerTable.h"
 #include "mcvOutputs.h"
@@ -262,6 +263,7 @@ struct Options
   // animation: --orbit N frames of a turn, --frames A:B of the sequence; Frame is the one rendered
   std::string Frames;
   int Orbit = 0, FirstFrame = 0, EndFrame = 0, Frame = -1;
+  bool View = false;
   bool Explain = false, Quiet = false;
 };
 
@@ -305,6 +307,21 @@ bool ParseTargetError(const std::string& text, Options& o)
   }
   (percent ? o.TargetRelativeError : o.TargetError) = percent ? value / 100.0 : value;
   return true;
+}
+
+// Animations and the viewer: what is rendered besides one still.
+void AddSequenceOptions(CLI::App& app, Options& o)
+{
+  app
+    .add_option(
+      "--orbit", o.Orbit, "Render a turntable: N frames of a full turn about the focal point")
+    ->check(CLI::Range(1, 1000000));
+  app.add_option("--frames", o.Frames,
+    "Frames A:B (A to B - 1; A: or :B) of the scene's animation or the orbit, to spread a "
+    "sequence over processes");
+  app.add_flag("--view", o.View,
+    "Open the progressive viewer on the scene instead (the GPU mapper in a window; refines while "
+    "idle, restarts when the camera moves)");
 }
 
 // What is written: the EXR, the PNG, the report, and the denoised layers.
@@ -352,13 +369,6 @@ int ParseArguments(int argc, char** argv, Options& o)
     "radiance, or a percentage of the object's mean (5%); needs --time-budget or --spp as the "
     "bound");
   app.add_option("--size", o.Size, "Image size WxH");
-  app
-    .add_option(
-      "--orbit", o.Orbit, "Render a turntable: N frames of a full turn about the focal point")
-    ->check(CLI::Range(1, 1000000));
-  app.add_option("--frames", o.Frames,
-    "Frames A:B (A to B - 1; A: or :B) of the scene's animation or the orbit, to spread a "
-    "sequence over processes");
   app.add_option("--seed", o.Seed, "Random seed")->check(CLI::Range(0LL, 2147483647LL));
   app.add_option("--estimator", o.Estimator, "paper or unbiased")
     ->check(CLI::IsMember({ "paper", "unbiased" }));
@@ -369,6 +379,7 @@ int ParseArguments(int argc, char** argv, Options& o)
   app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")
     ->check(CLI::Range(0, 4096));
   app.add_flag("--quiet", o.Quiet, "No progress bar or summary");
+  AddSequenceOptions(app, o);
   app.add_option("--memory-limit", o.MemoryLimitText,
     "Memory a volume, a map or an image may take: bytes, or with K, M, G or T (default: half of "
     "the physical memory)");
@@ -1289,6 +1300,28 @@ int RenderSequence(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeSce
   return 0;
 }
 
+// The scene in the progressive viewer: the GPU's window shown on screen, refined while idle.
+int View(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built)
+{
+  if (!window)
+  {
+    return Fail(2, "--view needs the GPU mapper (an OpenGL context), not --renderer reference");
+  }
+  vtkNew<vtkMCVolumeMapper> mapper;
+  mapper->SetInputData(volume);
+  mapper->SetScene(built);
+  vtkNew<vtkVolume> actor;
+  actor->SetMapper(mapper);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(actor);
+  renderer->SetActiveCamera(built->GetCamera());
+  window->AddRenderer(renderer);
+  window->SetOffScreenRendering(0);
+  window->SetWindowName("mcvolume-render --view");
+  mcvcli::Interact(window);
+  return 0;
+}
+
 int Run(int argc, char** argv)
 {
   Options o;
@@ -1321,6 +1354,10 @@ int Run(int argc, char** argv)
               << "\nvolume: " << volumeName << "\nplan:\n"
               << why;
     return 0;
+  }
+  if (o.View)
+  {
+    return View(window, volume, built);
   }
   if (scene.Frames > 0)
   {

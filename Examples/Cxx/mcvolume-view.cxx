@@ -4,9 +4,10 @@
 //
 //   mcvolume-view [VOLUME.mhd ISO [ISO ...]]        (a window; needs a display)
 //   mcvolume-view --offscreen N OUT.png [VOLUME ISO...]  (N iterations, the window's image to PNG)
+#include "mcvInteract.h"
+
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
-#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkImageData.h"
 #include "vtkMCVolumeIsosurface.h"
@@ -17,7 +18,6 @@
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkRenderWindow.h"
-#include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkVolume.h"
@@ -99,20 +99,6 @@ int RenderOffscreen(
   return writer->GetErrorCode() == 0 ? 0 : 1;
 }
 
-// Keeps refining while the window is idle: each render adds one iteration.
-void Interact(vtkRenderWindow* window)
-{
-  vtkNew<vtkRenderWindowInteractor> interactor;
-  interactor->SetRenderWindow(window);
-  interactor->Initialize();
-  vtkNew<vtkCallbackCommand> refine;
-  refine->SetClientData(window);
-  refine->SetCallback([](vtkObject*, unsigned long, void* client, void*)
-    { static_cast<vtkRenderWindow*>(client)->Render(); });
-  interactor->AddObserver(vtkCommand::TimerEvent, refine);
-  interactor->CreateRepeatingTimer(30);
-  interactor->Start();
-}
 } // namespace
 
 int main(int argc, char** argv)
@@ -147,6 +133,6 @@ int main(int argc, char** argv)
   {
     return RenderOffscreen(window, mapper, offscreenIterations, png);
   }
-  Interact(window);
+  mcvcli::Interact(window);
   return 0;
 }

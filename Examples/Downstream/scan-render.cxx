@@ -137,9 +137,10 @@ int main(int argc, char** argv)
     return 1;
   }
   std::cout << "wrote " << o.Output << "\n";
-  if (!std::getenv("DISPLAY"))
+  vtkNew<vtkRenderWindow> probe;
+  if (std::string(probe->GetClassName()) == "vtkXOpenGLRenderWindow" && !std::getenv("DISPLAY"))
   {
-    std::cout << "no display: the GPU check is skipped\n";
+    std::cout << "no display for VTK's X render window: the GPU check is skipped\n";
     return 0;
   }
   return CheckOnGPU(scan, scene, reference->GetOutput()) ? 0 : 1;

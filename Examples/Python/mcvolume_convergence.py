@@ -397,7 +397,7 @@ def summarize(out, name):
           "an independent render with seed = its iteration count, the same for both renderers, "
           "which therefore draw the same numbers. Speed-up: the time the reference's `%s` takes to "
           "5 %% over this series' time (both interpolated, or extrapolated at 1/sqrt(t))." % (
-              meta["size"], meta["size"], ("scene " + meta["scene"]) if meta["scene"] else "the built-in scene",
+              meta["size"], meta["size"], ("scene " + meta["scene"]) if meta["scene"] else "the skin-and-bone phantom under the analytic sky",
               meta["reference_iterations"], meta["reference_error"], BASELINE),
           "",
           "| renderer | configuration | composite slope (log RMSE / log t) | time to 5 % | speed-up at 5 % | "

@@ -111,7 +111,8 @@ if "$compare" s1.exr s3.exr > /dev/null; then fail "another environment should d
 set +e; "$compare" s1.exr nope.exr > /dev/null 2>&1; status=$?; set -e
 [ $status -eq 2 ] || fail "an unreadable baseline should exit 2, not $status"
 # The GPU mapper, where an OpenGL context can be made: the same layers, and its report.
-if [ -n "${DISPLAY:-}" ]; then
+# (An X-only VTK needs a display for it; a VTK built with OSMesa does not.)
+if "$render" --quiet --renderer gpu --size 8x8 --explain > /dev/null 2>&1; then
   "$render" --quiet --renderer gpu --size 40x32 --report gpu.json --output gpu.exr --png gpu.png
   info=$(oiiotool --info -v gpu.exr)
   for channel in hit.depth.Z hit.normal.X beauty.diffuse.R beauty.fresnel.Y ao.Y ao.bent.var.X sss.B \
@@ -125,11 +126,16 @@ assert r['estimated_rms_error']['composite'] > 0
 memory = r['gpu_memory_bytes']
 assert memory['targets'] >= 16 * 40 * 32 * 5 and memory['volume'] > 0 and memory['skipping'] > 0, memory
 print('gpu report ok')"
+  # --view opens the progressive viewer on the scene and keeps refining until closed.
+  if [ -n "${DISPLAY:-}" ]; then
+    set +e; timeout 4 "$render" --view --size 32x32 > view.log 2>&1; status=$?; set -e
+    [ $status -eq 124 ] || { cat view.log; fail "--view should keep refining until closed, exited $status"; }
+  fi
   # --march exact renders the same hits as the default filtered march.
   "$render" --quiet --renderer gpu --march exact --size 40x32 --output gpu-exact.exr --png none
   "$compare" gpu-exact.exr gpu.exr > /dev/null || fail "--march exact should render what the filtered march does"
 else
-  echo "no DISPLAY: the GPU part of this test is skipped"
+  echo "no OpenGL context (an X-only VTK without DISPLAY): the GPU part of this test is skipped"
   set +e; "$render" --quiet --renderer gpu --size 8x8 --output none.exr --png none 2> gpu.err; status=$?; set -e
   [ $status -ne 0 ] && grep -q "no X display" gpu.err || fail "--renderer gpu without a display must fail clearly"
 fi

@@ -25,9 +25,10 @@
 
 int main(int argc, char* argv[])
 {
-  if (!std::getenv("DISPLAY"))
+  vtkNew<vtkRenderWindow> probe;
+  if (std::string(probe->GetClassName()) == "vtkXOpenGLRenderWindow" && !std::getenv("DISPLAY"))
   {
-    std::cout << "SKIPPED: no DISPLAY for an OpenGL context; run under xvfb-run -a\n";
+    std::cout << "SKIPPED: no DISPLAY for VTK's X render window; run under xvfb-run -a\n";
     return 125;
   }
   const std::map<std::string, int> layers = { { "first-hit", vtkMCVolumeMapper::DISPLAY_NORMAL },

@@ -17,6 +17,13 @@ from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkRenderingCore import vtkCamera
 
 
+def can_make_opengl_context():
+    """An X-only VTK needs a display; one built with OSMesa or EGL does not."""
+    from vtkmodules.vtkRenderingCore import vtkRenderWindow
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401 (the platform's window class)
+    return vtkRenderWindow().GetClassName() != "vtkXOpenGLRenderWindow" or bool(os.environ.get("DISPLAY"))
+
+
 def camera(position, focal=(0, 0, 0), up=(0, 0, 1), angle=25.0):
     c = vtkCamera()
     c.SetPosition(position)
@@ -107,7 +114,7 @@ class PythonPipeline(unittest.TestCase):
         self.assertTrue(errors, "a negative spacing must be reported")
         self.assertEqual(renderer.GetOutput().GetNumberOfPoints(), 0)
 
-    @unittest.skipUnless(os.environ.get("DISPLAY"), "the GPU mapper needs an OpenGL context (xvfb-run)")
+    @unittest.skipUnless(can_make_opengl_context(), "the GPU mapper needs an OpenGL context (xvfb-run)")
     def test_gpu_pipeline(self):
         from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderer, vtkVolume
         phantom = mcvolume.vtkMCVolumePhantomSource()
