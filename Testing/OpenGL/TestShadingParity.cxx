@@ -8,6 +8,7 @@
 // Needs an OpenGL 3.2 context: under X run it through xvfb-run (the README's test command does);
 // without a display it exits 125 (skipped) and says so.
 #include "mcvGPUTestMain.h"
+#include "mcvTestWindow.h"
 #include "mcvShading.h"
 
 #include "vtkNew.h"
@@ -67,15 +68,7 @@ using Outputs = std::array<std::vector<float>, kTargets>;
 // driver: VTK's version line, the shared model, the case, a main writing the eight targets.
 Outputs RenderOnDriver(const std::string& caseFile, const std::string& call)
 {
-  // One window, so one X connection, for the process: a busy Xvfb can refuse a second one
-  // (seen as "bad X server connection" when the GL tests run in parallel).
-  static vtkSmartPointer<vtkRenderWindow> window;
-  if (!window)
-  {
-    window = vtkSmartPointer<vtkRenderWindow>::New();
-    window->SetOffScreenRendering(1);
-  }
-  window->SetSize(kSize, kSize);
+  vtkRenderWindow* window = mcvtest::ProcessWindow(kSize, kSize);
   window->Render();
   auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
   EXPECT_NE(gl, nullptr);

@@ -5,6 +5,8 @@
 #ifndef mcvGPUTestMain_h
 #define mcvGPUTestMain_h
 
+#include "mcvTestWindow.h"
+
 #include "vtkNew.h"
 #include "vtkRenderWindow.h"
 
@@ -33,7 +35,9 @@ int main(int argc, char** argv)
     return 125;
   }
   ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
+  const int status = RUN_ALL_TESTS();
+  mcvtest::ProcessWindowSlot() = nullptr;
+  return status;
 }
 
 #endif

@@ -4,6 +4,7 @@
 #define mcvGPUTestScene_h
 
 #include "mcvTestScene.h"
+#include "mcvTestWindow.h"
 
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
@@ -17,18 +18,11 @@
 
 namespace mcvtest
 {
-// One offscreen window for the whole test process, resized per use: opening a second X
-// connection right after closing one has failed under Xvfb, and VTK aborts when it does.
+// The process's window without renderers, at the given size.
 inline vtkRenderWindow* SharedWindow(int width, int height)
 {
-  static vtkSmartPointer<vtkRenderWindow> window;
-  if (!window)
-  {
-    window = vtkSmartPointer<vtkRenderWindow>::New();
-    window->SetOffScreenRendering(1);
-  }
+  vtkRenderWindow* window = ProcessWindow(width, height);
   window->GetRenderers()->RemoveAllItems();
-  window->SetSize(width, height);
   return window;
 }
 
