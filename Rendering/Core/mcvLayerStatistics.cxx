@@ -13,52 +13,18 @@
 
 namespace mcv
 {
-double EstimatedRMSError(vtkImageData* layers, const char* layer)
+namespace
 {
-  if (!layers || !layer)
-  {
-    return -1.0;
-  }
-  const LayerInfo* info = Find(layer);
-  if (!info || !info->MonteCarlo)
-  {
-    return -1.0;
-  }
+// Mean over hit pixels of a non-negative array's mean component (a variance, a radiance); -1
+// without the array, hit.surface or a hit.
+double MeanOverHits(vtkImageData* layers, const std::string& array)
+{
   vtkPointData* pd = layers->GetPointData();
-  vtkDataArray* variance = pd->GetArray(VarianceName(info->Id).c_str());
+  vtkDataArray* values = pd->GetArray(array.c_str());
   vtkDataArray* surface = pd->GetArray(Name(Layer::HitSurface));
-  if (!variance || !surface)
-  {
-    return -1.0;
-  }
-  const int components = variance->GetNumberOfComponents();
-  double sum = 0.0;
-  vtkIdType hits = 0;
-  for (vtkIdType p = 0; p < variance->GetNumberOfTuples(); ++p)
-  {
-    if (surface->GetComponent(p, 0) < 0)
-    {
-      continue;
-    }
-    ++hits;
-    double mean = 0.0;
-    for (int c = 0; c < components; ++c)
-    {
-      mean += variance->GetComponent(p, c);
-    }
-    sum += mean / components;
-  }
-  return hits > 0 ? std::sqrt(sum / static_cast<double>(hits)) : -1.0;
-}
-
-double HitMean(vtkImageData* layers, const char* layer)
-{
-  vtkDataArray* values = layers && layer ? layers->GetPointData()->GetArray(layer) : nullptr;
-  vtkDataArray* surface =
-    layers ? layers->GetPointData()->GetArray(Name(Layer::HitSurface)) : nullptr;
   if (!values || !surface)
   {
-    return 0.0;
+    return -1.0;
   }
   const int components = values->GetNumberOfComponents();
   double sum = 0.0;
@@ -75,7 +41,24 @@ double HitMean(vtkImageData* layers, const char* layer)
       sum += values->GetComponent(p, c) / components;
     }
   }
-  return hits > 0 ? sum / static_cast<double>(hits) : 0.0;
+  return hits > 0 ? sum / static_cast<double>(hits) : -1.0;
+}
+} // namespace
+
+double EstimatedRMSError(vtkImageData* layers, const char* layer)
+{
+  const LayerInfo* info = layers && layer ? Find(layer) : nullptr;
+  if (!info || !info->MonteCarlo)
+  {
+    return -1.0;
+  }
+  const double variance = MeanOverHits(layers, VarianceName(info->Id));
+  return variance >= 0.0 ? std::sqrt(variance) : -1.0;
+}
+
+double HitMean(vtkImageData* layers, const char* layer)
+{
+  return layers && layer ? std::max(0.0, MeanOverHits(layers, layer)) : 0.0;
 }
 
 double ErrorOverTarget(vtkImageData* layers, vtkMCVolumeRenderSettings* settings)

@@ -7,6 +7,7 @@
 #include "vtkMCVolumeScene.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
+#include "vtkMatrix4x4.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -51,6 +52,19 @@ inline vtkSmartPointer<vtkCamera> Camera(std::array<double, 3> position,
     c->SetParallelScale(parallelScale);
   }
   return c;
+}
+
+// A volume (user) matrix: 90 degrees about x, (x, y, z) -> (x, -z, y), then `dx` along x.
+inline vtkSmartPointer<vtkMatrix4x4> QuarterTurnAboutX(double dx)
+{
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  m->Zero();
+  m->SetElement(0, 0, 1);
+  m->SetElement(1, 2, -1);
+  m->SetElement(2, 1, 1);
+  m->SetElement(0, 3, dx);
+  m->SetElement(3, 3, 1);
+  return m;
 }
 
 inline vtkSmartPointer<vtkMCVolumeIsosurface> Surface(

@@ -549,14 +549,8 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
 TEST(GPUMapper, UserMatrixMovesTheVolume)
 {
   auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 41);
-  // 90 degrees about x, then 10 along x: the face (-y) turns to -z.
-  vtkNew<vtkMatrix4x4> user;
-  user->Zero();
-  user->SetElement(0, 0, 1);
-  user->SetElement(1, 2, -1);
-  user->SetElement(2, 1, 1);
-  user->SetElement(0, 3, 10);
-  user->SetElement(3, 3, 1);
+  // Volume matrix: a rotation of 90 degrees about x and a translation of 10 along x.
+  auto user = QuarterTurnAboutX(10.0);
   auto camera = Camera({ 35.0, -70.0, -30.0 }, { 10.0, 0.0, 0.0 }, { 0, 0, 1 }, 35.0);
   auto ref = Renderer(volume, camera, 48);
   ref->GetScene()->AddIsosurface(Surface(500.0));

@@ -335,14 +335,8 @@ TEST(ReferenceFirstHit, RespectsSpacingDirectionMatrixAndVolumeMatrix)
   image->GetPointData()->SetScalars(values);
   vtkNew<vtkTrivialProducer> producer;
   producer->SetOutput(image);
-  // Volume matrix: a rotation of 90 degrees about x and a translation.
-  vtkNew<vtkMatrix4x4> user;
-  user->Zero();
-  user->SetElement(0, 0, 1);
-  user->SetElement(1, 2, -1);
-  user->SetElement(2, 1, 1);
-  user->SetElement(0, 3, 10);
-  user->SetElement(3, 3, 1);
+  // Volume matrix: a rotation of 90 degrees about x and a translation of 10 along x.
+  auto user = QuarterTurnAboutX(10.0);
   const double moved[3] = { c[0] + 10.0, -c[2], c[1] };
   auto camera = Camera({ moved[0] + 30, moved[1] - 80, moved[2] + 20 },
     { moved[0], moved[1], moved[2] }, { 0, 0, 1 }, 30.0);
