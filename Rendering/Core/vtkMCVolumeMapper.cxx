@@ -76,13 +76,20 @@ vtkMCVolumeScene* vtkMCVolumeMapper::RenderScene(vtkVolume* volume)
   {
     return this->Scene;
   }
+  // Derived again only when the scene or the property changed, so a progressive render keeps
+  // its resources (the extinction table, the snapshot's inputs) from frame to frame.
   const vtkMTimeType changed = std::max(this->Scene->GetMTime(), property->GetMTime());
   if (!this->PropertyScene || changed > this->PropertySceneTime)
   {
     this->PropertyScene = vtkSmartPointer<vtkMCVolumeScene>::New();
     this->PropertySceneTime = changed;
+    if (mcv::SceneForProperty(this->Scene, property, this->PropertyScene) != this->PropertyScene)
+    {
+      this->PropertyScene->RemoveAllIsosurfaces();
+    }
   }
-  return mcv::SceneForProperty(this->Scene, property, this->PropertyScene);
+  return this->PropertyScene->GetNumberOfIsosurfaces() > 0 ? this->PropertyScene.Get()
+                                                           : this->Scene.Get();
 }
 
 std::string vtkMCVolumeMapper::FirstHitDescription(vtkMCVolumeScene* scene)

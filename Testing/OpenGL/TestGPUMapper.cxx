@@ -714,6 +714,19 @@ TEST(GPUMapper, SwappedInForVTKsIsosurfaceMapperRendersThePropertysSurface)
   // The property's opacity makes the surface opaque here: no SSS in the plan.
   EXPECT_NE(ours->GetStatistics()->GetPlanDescription().find("sss: left out"), std::string::npos)
     << ours->GetStatistics()->GetPlanDescription();
+  // A change of the property is a change of the scene: the next render reads the new colour.
+  colour->AddRGBPoint(500.0, 0.2, 0.9, 0.2);
+  ASSERT_TRUE(ours->RenderLayers(renderer, volume, 1));
+  albedo = ours->GetLayers()->GetPointData()->GetArray("albedo");
+  surface = ours->GetLayers()->GetPointData()->GetArray("hit.surface");
+  for (vtkIdType p = 0; p < size * size; ++p)
+  {
+    if (surface->GetTuple1(p) >= 0)
+    {
+      EXPECT_NEAR(albedo->GetTuple3(p)[1], 0.9 + 0.3, 1e-3) << "pixel " << p;
+      break;
+    }
+  }
 }
 
 TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
