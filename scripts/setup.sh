@@ -24,7 +24,10 @@ fi
 # a virtual environment of Debian's Python that still sees Debian's VTK (--system-site-packages).
 root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$root/.venv"
+# Optional: without PyPI (an offline machine) everything else still builds and passes, with
+# denoising and its tests off (CMake says so).
 if ! "$venv/bin/python" -c "import pyoidn" 2>/dev/null; then
   /usr/bin/python3 -m venv --system-site-packages "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check pyoidn==2.5.1.0
+  "$venv/bin/pip" install --quiet --disable-pip-version-check pyoidn==2.5.1.0 ||
+    echo "setup.sh: warning: could not install pyoidn from PyPI; denoising is off" >&2
 fi
