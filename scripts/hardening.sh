@@ -26,7 +26,7 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 gl_labels="opengl|regression|stability"
 step "sanitized suite, leak checking on (no OpenGL)"
 ASAN_OPTIONS=detect_leaks=1 xvfb-run -a ctest --test-dir build-asan --output-on-failure -j "$jobs" \
-  -LE "habits|$gl_labels" -E '^Cli\.Render$'
+  -LE "habits|install|$gl_labels" -E '^Cli\.Render$'
 step "sanitized suite, OpenGL tests (leak checking off)"
 ASAN_OPTIONS=detect_leaks=0 xvfb-run -a ctest --test-dir build-asan --output-on-failure -j "$jobs" \
   -L "$gl_labels"

@@ -32,8 +32,7 @@ set_tests_properties(downstream.baseline downstream.baseline.catches PROPERTIES
 # The installed command-line renderer and Python package.
 add_test(NAME downstream.cli COMMAND MCVolume::mcvolume-render --quiet --renderer reference
   --size 32x32 --spp 1 --output cli.exr --png none)
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_FOUND)
+if(MCVolume_PYTHONPATH)
   add_test(NAME downstream.python COMMAND /usr/bin/python3 -c
     "import mcvolume; r = mcvolume.vtkMCVolumeReferenceRenderer(); print(r.GetClassName())")
   set_tests_properties(downstream.python PROPERTIES ENVIRONMENT "PYTHONPATH=${MCVolume_PYTHONPATH}")

@@ -4,13 +4,14 @@
 # tests run -- the app's renders, the installed tools' baseline comparison, the installed Python
 # package. Also checks that the install needs nothing from the source or build tree.
 set -euo pipefail
-build=$1 source=$2
+build=$1 source=$2 python=${3:-ON}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in include/mcvolume/vtkMCVolumeMapper.h include/mcvolume/mcvShading.h \
-    lib/cmake/MCVolume/MCVolumeConfig.cmake bin/mcvolume-render bin/mcvolume-denoise \
-    lib/python3/site-packages/mcvolume/__init__.py; do
+installed=(include/mcvolume/vtkMCVolumeMapper.h include/mcvolume/mcvShading.h
+  lib/cmake/MCVolume/MCVolumeConfig.cmake bin/mcvolume-render bin/mcvolume-compare)
+[ "$python" = ON ] && installed+=(bin/mcvolume-denoise lib/python3/site-packages/mcvolume/__init__.py)
+for f in "${installed[@]}"; do
   [ -e "$work/prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
 # Nothing installed points back into the build tree (RPATHs are relative).
