@@ -871,6 +871,9 @@ struct Rendered
   vtkCamera* Camera = nullptr;  // the scene's, as rendered
 };
 
+// mcvolume-denoise's exit status when Open Image Denoise cannot be loaded.
+constexpr int kDenoiserUnavailable = 3;
+
 // mcvolume-denoise beside this executable (the build's bin/ or the install's), "" when absent.
 std::string DenoiserPath()
 {
@@ -921,8 +924,12 @@ bool ResolveDenoiser(const Options& o, std::string& denoiser, std::string& why)
     return true;
   }
   denoiser = DenoiserPath();
-  const bool usable = !denoiser.empty() && RunProgram({ denoiser, "--check" }, true) == 0;
-  if (!usable && o.Denoise == "on")
+  if (o.Denoise.empty())
+  {
+    return true; // by default the denoiser itself says after the render whether OIDN is there
+  }
+  // Asked for: checked before any work, so a render is not spent on a failure.
+  if (denoiser.empty() || RunProgram({ denoiser, "--check" }, true) != 0)
   {
     why = denoiser.empty()
       ? "--denoise on: no mcvolume-denoise beside mcvolume-render (a build without Python)"
@@ -930,10 +937,36 @@ bool ResolveDenoiser(const Options& o, std::string& denoiser, std::string& why)
         ".venv; or set MCVOLUME_PYTHON to a Python that has it)";
     return false;
   }
-  if (!usable)
+  return true;
+}
+
+// Runs the denoiser on the staged EXR in place (it adds its layers); `shown` becomes the layers
+// read back with them. By default (no --denoise) a missing OIDN leaves the render as it is.
+bool DenoiseStaged(Rendered& r, const Options& o, const std::string& denoiser,
+  const std::string& exrPath, vtkSmartPointer<vtkImageData>& shown, std::string& why)
+{
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> command = { denoiser, exrPath, exrPath };
+  if (o.Denoise.empty())
   {
-    denoiser.clear();
+    command.insert(command.begin() + 1, "--if-available");
   }
+  const int status = RunProgram(command, false);
+  if (status == kDenoiserUnavailable && o.Denoise.empty())
+  {
+    return true;
+  }
+  vtkNew<vtkMCVolumeEXRReader> reader;
+  reader->SetFileName(exrPath.c_str());
+  reader->Update();
+  if (status != 0 || *reader->GetErrorMessage())
+  {
+    why = "denoising failed (mcvolume-denoise exit status " + std::to_string(status) + ")";
+    return false;
+  }
+  r.DenoiseSeconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  shown = reader->GetOutput();
   return true;
 }
 
@@ -1157,25 +1190,12 @@ bool WriteOutputs(Rendered& r, const Scene& scene, const Options& o, const std::
     return false;
   }
   vtkSmartPointer<vtkImageData> shown = r.Layers;
-  const char* picture = mcv::Name(mcv::Layer::Composite);
-  if (!denoiser.empty())
+  if (!denoiser.empty() && !DenoiseStaged(r, o, denoiser, exrPath, shown, why))
   {
-    // The denoiser adds its layers to the staged EXR in place; the PNG then shows them.
-    const auto start = std::chrono::steady_clock::now();
-    const int status = RunProgram({ denoiser, exrPath, exrPath }, false);
-    vtkNew<vtkMCVolumeEXRReader> reader;
-    reader->SetFileName(exrPath.c_str());
-    reader->Update();
-    if (status != 0 || *reader->GetErrorMessage())
-    {
-      why = "denoising failed (mcvolume-denoise exit status " + std::to_string(status) + ")";
-      return false;
-    }
-    r.DenoiseSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    shown = reader->GetOutput();
-    picture = "composite.denoised";
+    return false;
   }
+  const char* picture =
+    r.DenoiseSeconds >= 0.0 ? "composite.denoised" : mcv::Name(mcv::Layer::Composite);
   if (o.Png != "none" && !WritePNG(shown, picture, staged.Stage(o.Png), o.Exposure, why))
   {
     return false;

@@ -107,13 +107,16 @@ def main(argv=None):
     parser.add_argument("output", nargs="?", help="EXR to write: every input layer plus the denoised ones")
     parser.add_argument("--check", action="store_true",
                         help="only check that OIDN can be loaded (exit 0) or not (exit 3)")
+    parser.add_argument("--if-available", action="store_true",
+                        help="without OIDN, exit 3 quietly and write nothing (mcvolume-render's default)")
     parser.add_argument("--quality", default="high", choices=("high", "balanced", "fast"))
     args = parser.parse_args(argv)
-    if args.check:
+    if args.check or (args.if_available and not available()):
         if available():
             return 0
-        print("mcvolume-denoise: Open Image Denoise (pyoidn) is not installed for %s" % sys.executable,
-              file=sys.stderr)
+        if args.check:
+            print("mcvolume-denoise: Open Image Denoise (pyoidn) is not installed for %s"
+                  % sys.executable, file=sys.stderr)
         return 3
     if not args.input or not args.output:
         parser.error("give the input and output EXR files")

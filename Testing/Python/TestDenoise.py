@@ -104,6 +104,13 @@ class Denoise(unittest.TestCase):
         self.assertEqual(done.returncode, 2, done.stderr)
         self.assertIn("Open Image Denoise is not installed", done.stderr)
         self.assertFalse(os.path.exists(out))
+        # By default the built-in scene is denoised only where OIDN is: without it, the render
+        # is written as it is, with no denoised layer and no complaint.
+        done = subprocess.run([RENDER, "--quiet", "--size", "8x8", "--spp", "1", "--output", out,
+                               "--png", "none"], capture_output=True, text=True, env=env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stderr, "")
+        self.assertIsNone(read(out).GetPointData().GetArray("composite.denoised"))
 
 
 if __name__ == "__main__":
