@@ -1,5 +1,8 @@
 #include "mcvScene.h"
 
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -551,45 +554,24 @@ Scene BuiltInScene()
 
 namespace
 {
-Vec3 Lerp(const Vec3& a, const Vec3& b, double t)
+glm::dvec3 Glm(const Vec3& v)
 {
-  return { a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]) };
+  return { v[0], v[1], v[2] };
+}
+
+Vec3 Array(const glm::dvec3& v)
+{
+  return { v.x, v.y, v.z };
 }
 
 // Uniform Catmull-Rom between p1 and p2 at t in [0, 1]:
 // 0.5 (2 p1 + (p2 - p0) t + (2 p0 - 5 p1 + 4 p2 - p3) t^2 + (3 p1 - p0 - 3 p2 + p3) t^3).
-Vec3 CatmullRom(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3, double t)
+glm::dvec3 CatmullRom(
+  const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& p3, double t)
 {
-  Vec3 out;
-  for (int a = 0; a < 3; ++a)
-  {
-    out[a] = 0.5 *
-      (2.0 * p1[a] + (p2[a] - p0[a]) * t +
-        (2.0 * p0[a] - 5.0 * p1[a] + 4.0 * p2[a] - p3[a]) * t * t +
-        (3.0 * p1[a] - p0[a] - 3.0 * p2[a] + p3[a]) * t * t * t);
-  }
-  return out;
-}
-
-// Rodrigues' rotation of v by `degrees` about the unit axis k.
-Vec3 Rotate(const Vec3& v, const Vec3& k, double degrees)
-{
-  const double a = degrees * 3.14159265358979323846 / 180.0, c = std::cos(a), s = std::sin(a);
-  const double dot = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-  const Vec3 cross{ k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2],
-    k[0] * v[1] - k[1] * v[0] };
-  Vec3 out;
-  for (int i = 0; i < 3; ++i)
-  {
-    out[i] = v[i] * c + cross[i] * s + k[i] * dot * (1.0 - c);
-  }
-  return out;
-}
-
-Vec3 Normalised(const Vec3& v)
-{
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  return n > 0.0 ? Vec3{ v[0] / n, v[1] / n, v[2] / n } : v;
+  return 0.5 *
+    (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t +
+      (3.0 * p1 - p0 - 3.0 * p2 + p3) * t * t * t);
 }
 } // namespace
 
@@ -598,14 +580,11 @@ void AnimationCamera(const Scene& scene, int frame, const Vec3& position, const 
 {
   if (scene.Keyframes.empty())
   {
-    // An orbit of the still camera about its focal point, around its view up.
-    const Vec3 axis = Normalised(viewUp);
+    // An orbit of the still camera about its focal point, around its view up (vtkCamera's
+    // Azimuth, in steps of OrbitDegrees / Frames).
     const double degrees = scene.OrbitDegrees * frame / std::max(scene.Frames, 1);
-    const Vec3 offset{ position[0] - focalPoint[0], position[1] - focalPoint[1],
-      position[2] - focalPoint[2] };
-    const Vec3 turned = Rotate(offset, axis, degrees);
-    outPosition = { focalPoint[0] + turned[0], focalPoint[1] + turned[1],
-      focalPoint[2] + turned[2] };
+    const glm::dquat turn = glm::angleAxis(glm::radians(degrees), glm::normalize(Glm(viewUp)));
+    outPosition = Array(Glm(focalPoint) + turn * (Glm(position) - Glm(focalPoint)));
     outFocalPoint = focalPoint;
     outViewUp = viewUp;
     return;
@@ -622,9 +601,11 @@ void AnimationCamera(const Scene& scene, int frame, const Vec3& position, const 
     static_cast<double>(frame - a.Frame) / static_cast<double>(b.Frame - a.Frame), 0.0, 1.0);
   const CameraKey& before = keys[i > 0 ? i - 1 : i];
   const CameraKey& after = keys[std::min(i + 2, keys.size() - 1)];
-  outPosition = CatmullRom(before.Position, a.Position, b.Position, after.Position, t);
-  outFocalPoint = CatmullRom(before.FocalPoint, a.FocalPoint, b.FocalPoint, after.FocalPoint, t);
-  outViewUp = Normalised(Lerp(a.ViewUp, b.ViewUp, t));
+  outPosition = Array(
+    CatmullRom(Glm(before.Position), Glm(a.Position), Glm(b.Position), Glm(after.Position), t));
+  outFocalPoint = Array(CatmullRom(
+    Glm(before.FocalPoint), Glm(a.FocalPoint), Glm(b.FocalPoint), Glm(after.FocalPoint), t));
+  outViewUp = Array(glm::normalize(glm::mix(Glm(a.ViewUp), Glm(b.ViewUp), t)));
 }
 
 bool ParseFrameRange(const std::string& text, int frames, int& first, int& end)

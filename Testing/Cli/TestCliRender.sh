@@ -53,6 +53,18 @@ for f in 0000 0001 0002; do
   [ -s orbit.$f.exr ] && [ -s orbit.$f.png ] && [ -s orbit.$f.json ] || fail "frame $f of the orbit missing"
 done
 [ ! -e orbit.0003.exr ] || fail "an orbit of 3 frames wrote a fourth"
+/usr/bin/python3 - <<'PY'
+import json, math
+cams = [json.load(open("orbit.%04d.json" % f))["camera"] for f in range(3)]
+x0, y0, z0 = cams[0]["position"]
+for f in (1, 2):  # a third of a turn about the view up (+z) through the focal point (the origin)
+    a = 2 * math.pi * f / 3
+    want = (x0 * math.cos(a) - y0 * math.sin(a), x0 * math.sin(a) + y0 * math.cos(a), z0)
+    got = cams[f]["position"]
+    assert max(abs(g - w) for g, w in zip(got, want)) < 1e-9, (f, got, want)
+    assert cams[f]["focal_point"] == cams[0]["focal_point"]
+print("orbit ok")
+PY
 "$render" --quiet --orbit 3 --frames 1:2 --size 16x16 --spp 1 --output slice.exr --png none --denoise off
 [ -s slice.0001.exr ] && [ ! -e slice.0000.exr ] && [ ! -e slice.0002.exr ] || fail "--frames 1:2 rendered other frames"
 idiff -fail 0 -warn 0 slice.0001.exr orbit.0001.exr > /dev/null || fail "a slice's frame differs from the sequence's"
