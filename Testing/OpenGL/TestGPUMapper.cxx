@@ -257,9 +257,6 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
   auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), -1.0), 96);
   ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
   ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
-  ref->GetScene()->GetSettings()->SetDiffuseSamples(0);
-  ref->GetScene()->GetSettings()->SetSpecularSamples(0);
-  ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(0);
   std::string error;
   auto skipping = RenderOnGPU(ref, 1, 0, error);
   ASSERT_TRUE(skipping) << error;
@@ -332,11 +329,6 @@ TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
   }
   for (auto& ref : scenes)
   {
-    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
-    s->SetDiffuseSamples(0);
-    s->SetSpecularSamples(0);
-    s->SetAmbientOcclusionRays(0);
-    s->SetSubsurfacePrimarySamples(0);
     std::string error;
     double fetches[2][2];
     vtkSmartPointer<vtkImageData> hits[2];
@@ -420,11 +412,6 @@ TEST(GPUMapper, SignedTexelsKeepTheirValues)
         Renderer(producer, Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0), 64);
       ref->GetScene()->AddIsosurface(Surface(500.0 / kind.Scale + kind.Offset));
       ref->GetScene()->AddIsosurface(Surface(1500.0 / kind.Scale + kind.Offset));
-      vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
-      s->SetDiffuseSamples(0);
-      s->SetSpecularSamples(0);
-      s->SetAmbientOcclusionRays(0);
-      s->SetSubsurfacePrimarySamples(0);
       std::string error;
       hits[asFloat] = RenderOnGPU(
         ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->FilteredMarchingOff(); });
@@ -595,11 +582,8 @@ TEST(GPUMapper, SwappedInForVTKsIsosurfaceMapperRendersThePropertysSurface)
   vtkRenderWindow* window = SharedWindow(size, size);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->SetPosition(40, -110, 30);
-  camera->SetFocalPoint(0, 0, 0);
-  camera->SetViewUp(0, 0, 1);
-  camera->SetViewAngle(30);
+  auto camera = Camera({ 40.0, -110.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
+  renderer->SetActiveCamera(camera);
   vtkNew<vtkColorTransferFunction> colour;
   colour->AddRGBPoint(0.0, 0.2, 0.2, 0.2);
   colour->AddRGBPoint(500.0, 0.9, 0.6, 0.5);
