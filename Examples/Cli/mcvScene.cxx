@@ -383,6 +383,10 @@ void ParseAnimation(const json& j, Scene& scene)
     Vector(keys[i], path, "position", -big, big, key.Position);
     Vector(keys[i], path, "focal_point", -big, big, key.FocalPoint);
     Vector(keys[i], path, "view_up", -big, big, key.ViewUp);
+    if (key.Position == key.FocalPoint)
+    {
+      Fail(path, "position and focal_point must differ (the camera needs a view direction)");
+    }
     if (i > 0 && key.Frame <= scene.Keyframes.back().Frame)
     {
       Fail(path + ".frame", "keyframes must be in increasing frame order");

@@ -1218,10 +1218,15 @@ bool ChooseRenderer(
   const Options& o, const Scene& scene, vtkSmartPointer<vtkRenderWindow>& window, std::string& why)
 {
   std::string noGPU;
-  window = o.Renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
-  if (o.Renderer == "gpu" && !window)
+  if (o.View && o.Renderer == "reference")
   {
-    why = "--renderer gpu: " + noGPU;
+    why = "--view needs the GPU mapper, not --renderer reference";
+    return false;
+  }
+  window = o.Renderer != "reference" ? OpenGPUWindow(scene.Width, scene.Height, noGPU) : nullptr;
+  if ((o.Renderer == "gpu" || o.View) && !window)
+  {
+    why = (o.View ? "--view: " : "--renderer gpu: ") + noGPU;
     return false;
   }
   if (o.Renderer == "auto" && !window && !o.Quiet)
@@ -1323,10 +1328,6 @@ int RenderSequence(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeSce
 // The scene in the progressive viewer: the GPU's window shown on screen, refined while idle.
 int View(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built)
 {
-  if (!window)
-  {
-    return Fail(2, "--view needs the GPU mapper (an OpenGL context), not --renderer reference");
-  }
   vtkNew<vtkMCVolumeMapper> mapper;
   mapper->SetInputData(volume);
   mapper->SetScene(built);

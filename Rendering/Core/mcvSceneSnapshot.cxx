@@ -93,7 +93,14 @@ bool MakeCameraFrame(vtkCamera* camera, CameraFrame& frame, std::string& why)
   camera->GetFocalPoint(focal);
   camera->GetViewUp(up);
   frame.Eye = glm::dvec3(pos[0], pos[1], pos[2]);
-  frame.Forward = glm::normalize(glm::dvec3(focal[0], focal[1], focal[2]) - frame.Eye);
+  const glm::dvec3 view = glm::dvec3(focal[0], focal[1], focal[2]) - frame.Eye;
+  if (!(glm::length(view) > 0.0) || !std::isfinite(glm::length(view)))
+  {
+    why = "Camera: the position and the focal point coincide or are not finite, so there is no "
+          "view direction.";
+    return false;
+  }
+  frame.Forward = glm::normalize(view);
   const glm::dvec3 right = glm::cross(frame.Forward, glm::dvec3(up[0], up[1], up[2]));
   if (!(glm::length(right) > 1e-12))
   {

@@ -59,6 +59,10 @@ case "$case_name" in
   frames-no-animation) args=(--frames 0:1); expect="--frames needs an animation" ;;
   keyframe-order)   printf '{"animation": {"keyframes": [{"frame": 3, "position": [0,-90,0], "focal_point": [0,0,0]}, {"frame": 1, "position": [90,0,0], "focal_point": [0,0,0]}]}}' > s.json
                     args=(--scene s.json); expect="'animation.keyframes\\[1\\].frame': keyframes must be in increasing frame order" ;;
+  keyframe-no-direction) printf '{"animation": {"keyframes": [{"frame": 0, "position": [5,5,5], "focal_point": [5,5,5]}, {"frame": 1, "position": [90,0,0], "focal_point": [0,0,0]}]}}' > s.json
+                    args=(--scene s.json); expect="'animation.keyframes\\[0\\]': position and focal_point must differ" ;;
+  camera-no-direction) printf '{"camera": {"position": [1,2,3], "focal_point": [1,2,3]}, "sampling": {"iterations": 1}}' > s.json
+                    args=(--scene s.json); expect="the position and the focal point coincide" ;;
   orbit-no-frames)  printf '{"animation": {"orbit": 360}}' > s.json; args=(--scene s.json); expect="'animation.frames': an orbit needs its number of frames" ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac
