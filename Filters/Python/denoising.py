@@ -75,8 +75,9 @@ def _filter(color, albedo, normal, quality):
 
 
 def denoise(layers, quality="high"):
-    """A shallow copy of the layer image (vtkImageData) with composite.denoised and, when the beauty
-    layers are present, beauty.denoised added. quality: "high", "balanced" or "fast"."""
+    """A shallow copy of the layer image (vtkImageData) with composite.denoised and, when a beauty
+    layer is present, beauty.denoised (diffuse + specular, those the plan rendered) added.
+    quality: "high", "balanced" or "fast"."""
     from vtkmodules.vtkCommonDataModel import vtkImageData
     if quality not in ("high", "balanced", "fast"):
         raise ValueError("quality must be high, balanced or fast, not '%s'" % quality)
@@ -91,10 +92,11 @@ def denoise(layers, quality="high"):
     result[..., :3] = _filter(composite[..., :3], albedo, normal, quality)
     result[miss] = composite[miss]
     _add(out, COMPOSITE + SUFFIX, result)
-    pd = layers.GetPointData()
-    if pd.GetArray(DIFFUSE) is not None and pd.GetArray(SPECULAR) is not None:
-        beauty = _plane(layers, DIFFUSE, 3) + _plane(layers, SPECULAR, 3)
-        _add(out, "beauty" + SUFFIX, _filter(beauty, albedo, normal, quality))
+    # The beauty is what the plan rendered of it: diffuse, specular, or both.
+    lobes = [_plane(layers, name, 3) for name in (DIFFUSE, SPECULAR)
+             if layers.GetPointData().GetArray(name) is not None]
+    if lobes:
+        _add(out, "beauty" + SUFFIX, _filter(sum(lobes), albedo, normal, quality))
     return out
 
 

@@ -84,6 +84,11 @@ class Denoise(unittest.TestCase):
             mcvolume.denoise(bare)
         with self.assertRaisesRegex(ValueError, "quality"):
             mcvolume.denoise(layers, quality="best")
+        # A plan without specular still gets its beauty denoised (the diffuse it has).
+        diffuse_only = vtkImageData()
+        diffuse_only.ShallowCopy(layers)
+        diffuse_only.GetPointData().RemoveArray("beauty.specular")
+        self.assertIsNotNone(mcvolume.denoise(diffuse_only, quality="fast").GetPointData().GetArray("beauty.denoised"))
 
     def test_tools_fail_clearly(self):
         out = os.path.join(self.work.name, "out.exr")
