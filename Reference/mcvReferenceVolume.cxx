@@ -343,33 +343,59 @@ void ReferenceVolume::SetExtinctionTable(
   this->SigmaScale = scalarMax > scalarMin ? (table.size() - 1) / (scalarMax - scalarMin) : 0.0;
 }
 
+namespace
+{
+// Linear interpolation in a table of `components` values per entry, clamped at its ends.
+double Interpolate(const std::vector<double>& table, int components, double minimum, double scale,
+  double s, int component)
+{
+  const size_t entries = table.size() / components;
+  const double x = std::clamp((s - minimum) * scale, 0.0, static_cast<double>(entries - 1));
+  const size_t i = std::min(static_cast<size_t>(x), entries - 2);
+  const double f = x - i;
+  return (1.0 - f) * table[i * components + component] +
+    f * table[(i + 1) * components + component];
+}
+} // namespace
+
 double ReferenceVolume::Extinction(double s) const
 {
-  const double x = std::clamp(
-    (s - this->SigmaMin) * this->SigmaScale, 0.0, static_cast<double>(this->SigmaTable.size() - 1));
-  const size_t i = std::min(static_cast<size_t>(x), this->SigmaTable.size() - 2);
-  const double f = x - i;
-  return (1.0 - f) * this->SigmaTable[i] + f * this->SigmaTable[i + 1];
+  return this->ConstantSigma
+    ? this->Sigma
+    : Interpolate(this->SigmaTable, 1, this->SigmaMin, this->SigmaScale, s, 0);
 }
 
-double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
+void ReferenceVolume::SetEmission(vtkMCVolumeRenderSettings* settings)
+{
+  this->EmissionTable = mcv::TabulateEmission(settings, this->Range);
+}
+
+dvec3 ReferenceVolume::Emission(double s) const
+{
+  const mcv::EmissionTable& e = this->EmissionTable;
+  if (e.Rgb.empty())
+  {
+    return dvec3(0.0);
+  }
+  return dvec3(Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 0),
+    Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 1),
+    Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 2));
+}
+
+template<typename Piece>
+void ReferenceVolume::ForPieces(const Ray& ray, double t0, double t1, Piece&& piece) const
 {
   double b0, b1;
   if (!this->ClipToBox(ray, b0, b1))
   {
-    return 0.0;
+    return;
   }
   t0 = std::max(t0, b0);
   t1 = std::min(t1, b1);
   if (!(t0 < t1))
   {
-    return 0.0;
+    return;
   }
-  if (this->ConstantSigma)
-  {
-    return this->Sigma * (t1 - t0);
-  }
-  // Integrate each cell segment on its exact cubic.
   static const double nodes[3] = { -0.7745966692414834, 0.0, 0.7745966692414834 };
   static const double weights[3] = { 5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0 };
   const double indexLength = glm::length(ray.Direction);
@@ -378,7 +404,6 @@ double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
   CellWalk walk(ray, t0, t1, lo, hi);
   int cell[3];
   double t, tExit;
-  double depth = 0.0;
   while (walk.Next(cell, t, tExit))
   {
     if (!(tExit > t))
@@ -392,16 +417,61 @@ double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
     const double length = tExit - t;
     const int pieces = std::max(1, static_cast<int>(std::ceil(length * indexLength / 0.25)));
     const double h = length / pieces;
-    for (int piece = 0; piece < pieces; ++piece)
+    for (int k = 0; k < pieces; ++k)
     {
-      const double mid = (piece + 0.5) * h;
+      const double mid = (k + 0.5) * h;
+      double s[3];
       for (int q = 0; q < 3; ++q)
       {
-        depth += 0.5 * h * weights[q] * this->Extinction(f(mid + 0.5 * h * nodes[q]));
+        s[q] = f(mid + 0.5 * h * nodes[q]);
       }
+      piece(h, s, weights);
     }
   }
+}
+
+double ReferenceVolume::OpticalDepth(const Ray& ray, double t0, double t1) const
+{
+  if (this->ConstantSigma)
+  {
+    double b0, b1;
+    return this->ClipToBox(ray, b0, b1)
+      ? this->Sigma * std::max(0.0, std::min(t1, b1) - std::max(t0, b0))
+      : 0.0;
+  }
+  // Integrate each cell segment on its exact cubic.
+  double depth = 0.0;
+  this->ForPieces(ray, t0, t1,
+    [&](double h, const double s[3], const double w[3])
+    {
+      for (int q = 0; q < 3; ++q)
+      {
+        depth += 0.5 * h * w[q] * this->Extinction(s[q]);
+      }
+    });
   return depth;
+}
+
+void ReferenceVolume::AddPath(
+  const Ray& ray, double t0, double t1, dvec3& emission, double& depth) const
+{
+  this->ForPieces(ray, t0, t1,
+    [&](double h, const double s[3], const double w[3])
+    {
+      double sigma = 0.0;
+      dvec3 epsilon(0.0);
+      for (int q = 0; q < 3; ++q)
+      {
+        sigma += 0.5 * w[q] * this->Extinction(s[q]);
+        epsilon += 0.5 * w[q] * this->Emission(s[q]);
+      }
+      // The piece's mean sigma and epsilon, integrated in closed form (mcvEmissionFactor, in
+      // double): exact for a constant medium, sigma -> 0 included.
+      const double x = sigma * h;
+      const double factor = x > 0.0 ? -std::expm1(-x) / x : 1.0;
+      emission += std::exp(-depth) * epsilon * h * factor;
+      depth += x;
+    });
 }
 
 } // namespace mcvref

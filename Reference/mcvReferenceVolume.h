@@ -91,8 +91,23 @@ public:
   void SetExtinction(vtkMCVolumeRenderSettings* settings);
   double OpticalDepth(const Ray& ray, double t0, double t1) const;
 
+  // The emission transfer function (tabulated as the GPU reads it), 0 where none is set.
+  void SetEmission(vtkMCVolumeRenderSettings* settings);
+  // A piece of an eye path, [t0, t1] clipped to the box, seen from t0 through a medium of optical
+  // depth `depth` in front of it: adds the light emitted on it that reaches the eye (times
+  // e^-depth) to `emission` and its optical depth to `depth`. Per cell on the exact cubic s(t),
+  // in pieces of at most a quarter voxel: each piece's mean sigma and epsilon (3-point
+  // Gauss-Legendre) integrated in closed form, epsilon h (1 - e^(-sigma h)) / (sigma h).
+  void AddPath(const Ray& ray, double t0, double t1, dvec3& emission, double& depth) const;
+
 private:
   double Extinction(double s) const;
+  dvec3 Emission(double s) const;
+  // Calls piece(h, s[3], weights[3]) for each piece of [t0, t1] in the box: its length and the
+  // field at its 3 Gauss-Legendre nodes.
+  template<typename Piece>
+  void ForPieces(const Ray& ray, double t0, double t1, Piece&& piece) const;
+  mcv::EmissionTable EmissionTable;
 
   bool ConstantSigma = true;
   double Sigma = 0.0;

@@ -82,6 +82,7 @@ struct PixelHit
   bool Hit = false;
   int Surface = -1;
   dvec3 Position{ 0.0 };
+  dvec3 RayOrigin{ 0.0 };
   dvec3 RayDirection{ 0.0 };
   mcv::vec3 Normal{ 0.0f };
   mcv::vec3 View{ 0.0f };
@@ -106,7 +107,9 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   std::vector<PixelHit> Hits;
   std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
-  std::vector<Accumulator> Bent;    // mean of (direction if open, else 0)
+  std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
+  // The eye path's layers (deterministic: once per render), where the plan runs them.
+  std::vector<dvec3> Translucency, Emission;
   std::vector<std::uint8_t> Active; // adaptive sampling: the pixels this iteration samples
   mcv::EnvironmentDistribution EnvironmentSampling; // when Snap.SamplesEnvironment
   float EnvironmentRotation = 0.0f;                 // radians
@@ -134,6 +137,10 @@ struct vtkMCVolumeReferenceRenderer::Internals
   void RenderBeauty(double progressBase, double progressSpan);
   void RenderAmbientOcclusion(double progressBase, double progressSpan);
   void RenderSubsurface(double progressBase, double progressSpan);
+  void RenderEyePath(double progressBase, double progressSpan);
+  // The path behind a transmissive first hit: the environment it reaches (translucency) and, in
+  // `emission`, the light emitted along it, both before the first surface's weight.
+  dvec3 PathBehind(const PixelHit& hit, dvec3& emission) const;
   dvec3 SubsurfaceSample(int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const;
   dvec3 SecondHitLight(
     int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
@@ -158,6 +165,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // The environment's radiance reaching world point `from` along dir through the medium, or
   // nothing where a surface is crossed first.
   dvec3 EscapingLight(const dvec3& from, const mcv::vec3& dir) const;
+  dvec3 EmissionOf(int p) const { return this->Emission.empty() ? dvec3(0.0) : this->Emission[p]; }
   bool Sampled(int p) const
   {
     return this->Hits[p].Hit && (this->Active.empty() || this->Active[p]);
@@ -168,6 +176,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   void WriteBeautyLayers(const mcv::LayerImage& out) const;
   void WriteAmbientOcclusionLayers(const mcv::LayerImage& out) const;
   void WriteSubsurfaceLayers(const mcv::LayerImage& out) const;
+  void WriteEyePathLayers(const mcv::LayerImage& out) const;
   void WriteCompositeLayers(const mcv::LayerImage& out) const;
 
   // One hit pixel of the composite (DESIGN 1.8) from the running means, with the delta-method
@@ -396,6 +405,7 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
         dir = glm::normalize(forward + sx * right + sy * trueUp);
       }
       PixelHit& hit = this->Hits[p];
+      hit.RayOrigin = origin;
       hit.RayDirection = dir;
       const mcvref::Ray ray = this->Volume.WorldToIndexRay(origin, dir);
       double b0, b1;
@@ -635,6 +645,103 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::ExitThroughput(
   return dvec3(0.0);
 }
 
+// The eye path (section 7): backlit translucency, the eye ray continued through every transmissive
+// surface behind the first hit, and the volume's emission reaching the eye in front of the first
+// hit (the whole ray on a miss) and, weighted by 1 - w of the first surface, behind it. The GPU's
+// mcvEyePathFS.glsl; exact crossings and per-cell quadrature instead of marching.
+void vtkMCVolumeReferenceRenderer::Internals::RenderEyePath(double base, double span)
+{
+  const bool translucency = this->Runs(mcv::Step::Translucency);
+  const bool emission = this->Runs(mcv::Step::Emission);
+  this->Translucency.assign(translucency ? this->Hits.size() : 0, dvec3(0.0));
+  this->Emission.assign(emission ? this->Hits.size() : 0, dvec3(0.0));
+  this->ForPixels(mcv::Pass::EyePath, base, span,
+    [&](int p)
+    {
+      const PixelHit& hit = this->Hits[p];
+      dvec3 light(0.0);
+      double depth = 0.0;
+      if (emission)
+      {
+        const mcvref::Ray ray = this->Volume.WorldToIndexRay(hit.RayOrigin, hit.RayDirection);
+        const double tEnd = hit.Hit ? glm::dot(hit.Position - hit.RayOrigin, hit.RayDirection)
+                                    : std::numeric_limits<double>::infinity();
+        this->Volume.AddPath(ray, 0.0, tEnd, light, depth);
+      }
+      if (!hit.Hit || !this->MaterialOf(hit.Surface).Transmissive)
+      {
+        if (emission)
+        {
+          this->Emission[p] = light;
+        }
+        return;
+      }
+      const mcv::Material& m = this->MaterialOf(hit.Surface);
+      dvec3 behind(0.0);
+      const dvec3 through = this->PathBehind(hit, behind);
+      if (translucency)
+      {
+        this->Translucency[p] = through;
+      }
+      if (emission)
+      {
+        const float fresnel =
+          mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
+        const double w =
+          mcv::mcvCompositeWeight(true, this->Snap.OpacityWeight, m.Opacity, fresnel);
+        this->Emission[p] = light + (1.0 - w) * behind;
+      }
+    });
+}
+
+dvec3 vtkMCVolumeReferenceRenderer::Internals::PathBehind(
+  const PixelHit& hit, dvec3& emission) const
+{
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  dvec3 throughput = ToDouble(this->MaterialOf(hit.Surface).Kt);
+  dvec3 x = hit.Position;
+  mcv::vec3 n = hit.Normal, v = hit.View;
+  float g = hit.Gradient;
+  int surface = hit.Surface;
+  for (int crossings = 0; crossings < MCV_MAX_EXIT_CROSSINGS; ++crossings)
+  {
+    mcv::vec3 out;
+    mcv::mcvTransmissionAxis(v, n, g, this->MaterialOf(surface).Ior, out); // TIR turns the path
+    const mcvref::Ray ray = this->Volume.WorldToIndexRay(x, ToDouble(out));
+    mcvref::Crossing c;
+    const bool found = this->Nearest(ray, this->Snap.RayOffset, kFar, c);
+    dvec3 light(0.0);
+    double depth = 0.0;
+    if (this->Runs(mcv::Step::Emission))
+    {
+      this->Volume.AddPath(ray, 0.0, found ? c.T : kFar, light, depth);
+    }
+    else
+    {
+      depth = this->Volume.OpticalDepth(ray, 0.0, found ? c.T : kFar);
+    }
+    emission += throughput * light;
+    throughput *= std::exp(-depth);
+    if (!found)
+    {
+      return throughput * this->Radiance(out);
+    }
+    const mcv::Material& m = this->MaterialOf(c.Surface);
+    x += c.T * ToDouble(out);
+    v = -out;
+    n = this->NormalAt(x, v, g);
+    surface = c.Surface;
+    throughput *= m.Transmissive
+      ? ToDouble(mcv::mcvPathFilter(m.Kt, n, v, m.Ior, m.F0, this->Snap.OpacityWeight, m.Opacity))
+      : dvec3(0.0);
+    if (throughput.x + throughput.y + throughput.z <= 0.0)
+    {
+      return dvec3(0.0);
+    }
+  }
+  return dvec3(0.0); // a path of more crossings is absorbed, as exit paths are
+}
+
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
   : Scene(vtkSmartPointer<vtkMCVolumeScene>::New())
   , Statistics(vtkSmartPointer<vtkMCVolumeRenderStatistics>::New())
@@ -823,6 +930,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     return false;
   }
   I.Volume.SetExtinction(I.Scene->GetSettings());
+  I.Volume.SetEmission(I.Scene->GetSettings());
   I.DirectionTable = I.Snap.DirectionTable ? &mcv::DirectionTable() : nullptr;
   I.UseEmbree = this->UseEmbree;
   I.Reflections = 0;
@@ -901,7 +1009,10 @@ vtkMCVolumeReferenceRenderer::Internals::Compose(int p) const
   const float w =
     mcv::mcvCompositeWeight(m.Transmissive, this->Snap.OpacityWeight, m.Opacity, c.Fresnel);
   const float ao = static_cast<float>(c.Occlusion);
-  c.Value = mcv::mcvComposite(ToFloat(c.Beauty), ao, ToFloat(c.Subsurface), w);
+  const dvec3 below =
+    c.Subsurface + (this->Translucency.empty() ? dvec3(0.0) : this->Translucency[p]);
+  c.Value =
+    mcv::mcvComposite(ToFloat(c.Beauty), ao, ToFloat(below), w, ToFloat(this->EmissionOf(p)));
   c.Variance = ToDouble(mcv::mcvCompositeVariance(ToFloat(c.Beauty), ToFloat(c.BeautyVariance), ao,
     static_cast<float>(c.OcclusionVariance), ToFloat(c.SubsurfaceVariance), w));
   return c;
@@ -997,6 +1108,18 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteSubsurfaceLayers(
   }
 }
 
+void vtkMCVolumeReferenceRenderer::Internals::WriteEyePathLayers(const mcv::LayerImage& out) const
+{
+  for (int p = 0; p < static_cast<int>(this->Translucency.size()); ++p)
+  {
+    Put(out[mcv::Layer::Translucency], p, this->Translucency[p]);
+  }
+  for (int p = 0; p < static_cast<int>(this->Emission.size()); ++p)
+  {
+    Put(out[mcv::Layer::Emission], p, this->Emission[p]);
+  }
+}
+
 // Composite (paper 6.4) with its variance and the Fresnel layer; misses show the environment.
 void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::LayerImage& out) const
 {
@@ -1006,8 +1129,8 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteCompositeLayers(const mcv::La
     const PixelHit& hit = this->Hits[p];
     if (!hit.Hit)
     {
-      const dvec3 background =
-        this->Snap.ShowBackground ? this->Radiance(ToFloat(hit.RayDirection)) : dvec3(0.0);
+      const dvec3 background = this->EmissionOf(p) +
+        (this->Snap.ShowBackground ? this->Radiance(ToFloat(hit.RayDirection)) : dvec3(0.0));
       const float rgba[4] = { static_cast<float>(background.x), static_cast<float>(background.y),
         static_cast<float>(background.z), this->Snap.ShowBackground ? 1.0f : 0.0f };
       out[mcv::Layer::Composite]->SetTypedTuple(p, rgba);
@@ -1035,6 +1158,7 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
   I.WriteBeautyLayers(out);
   I.WriteAmbientOcclusionLayers(out);
   I.WriteSubsurfaceLayers(out);
+  I.WriteEyePathLayers(out);
   I.WriteCompositeLayers(out);
   this->Statistics->AddPassTime(mcv::PassName(mcv::Pass::Composite),
     std::chrono::duration<double>(Clock::now() - start).count());
@@ -1130,6 +1254,12 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Bent);
   resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
   I.Active.clear();
+  I.Translucency.clear();
+  I.Emission.clear();
+  if (I.Runs(mcv::Step::Translucency) || I.Runs(mcv::Step::Emission))
+  {
+    I.RenderEyePath(0.1, 0.0);
+  }
 
   this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->Statistics->SetTotalInternalReflectionCount(I.Reflections);

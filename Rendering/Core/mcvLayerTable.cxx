@@ -17,9 +17,12 @@ static_assert(kMissDepth == MCV_MISS_DEPTH, "one miss depth");
 
 namespace
 {
-const char* const kPassNames[] = { "first-hit", "beauty", "ao", "sss", "composite" };
+const char* const kPassNames[] = { "first-hit", "beauty", "ao", "sss", "eye-path", "composite" };
 const char* const kStepNames[] = { "first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss",
-  "composite" };
+  "translucency", "emission", "composite" };
+static_assert(sizeof(kPassNames) / sizeof(*kPassNames) == kPassCount, "a name per pass");
+static_assert(
+  sizeof(kStepNames) / sizeof(*kStepNames) == static_cast<int>(Step::Count), "a name per step");
 
 const std::array<LayerInfo, kLayerCount> kLayers = { {
   { Layer::HitPosition, "hit.position", "XYZ", 0.0f, false, false, 0, Step::FirstHit,
@@ -46,8 +49,14 @@ const std::array<LayerInfo, kLayerCount> kLayers = { {
     "bent normal (normalised mean of the open directions)" },
   { Layer::Subsurface, "sss", "RGB", 0.0f, true, true, 3, Step::Subsurface,
     "subsurface scattering (accurate or fast variant)" },
+  { Layer::Translucency, "translucency", "RGB", 0.0f, false, false, 0, Step::Translucency,
+    "environment seen through every transmissive surface behind the first hit (each filtering "
+    "by its kt and weight, refracting where eta != 1) and the medium" },
+  { Layer::Emission, "emission", "RGB", 0.0f, false, false, 0, Step::Emission,
+    "light the volume emits (epsilon(s)) that reaches the eye through the medium, in front of "
+    "the first hit (the whole ray on a miss) and along the path through transmissive surfaces" },
   { Layer::Composite, "composite", "RGBA", 0.0f, true, false, 3, Step::Composite,
-    "w beauty ao + (1 - w) sss; misses show the environment" },
+    "w beauty ao + (1 - w) (sss + translucency) + emission; misses show the environment" },
   { Layer::Iterations, "iterations", "Y", 0.0f, false, false, 0, Step::Composite,
     "progressive iterations that sampled the pixel (adaptive sampling skips pixels whose error "
     "is already small); each adds a layer's samples per iteration" },

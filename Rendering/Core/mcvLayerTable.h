@@ -25,19 +25,22 @@ enum class Step
   BeautySpecular,
   AmbientOcclusion,
   Subsurface,
+  Translucency,
+  Emission,
   Composite,
   Count
 };
 MCVOLUMERENDERINGCORE_EXPORT const char* StepName(Step step);
 
 // The renderers' passes, by which their times are reported (a pass may serve several steps:
-// beauty runs the diffuse and the specular one).
+// beauty runs the diffuse and the specular one; the eye path, translucency and emission).
 enum class Pass
 {
   FirstHit,
   Beauty,
   AmbientOcclusion,
   Subsurface,
+  EyePath,
   Composite,
   Count
 };
@@ -58,6 +61,8 @@ enum class Layer
   AmbientOcclusion,
   BentNormal,
   Subsurface,
+  Translucency,
+  Emission,
   Composite,
   Iterations,
   Count

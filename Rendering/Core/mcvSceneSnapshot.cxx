@@ -163,6 +163,10 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
     std::string(fast ? "fast" : "accurate") + ", " +
       std::to_string(settings->GetSubsurfacePrimarySamples()) + " x " +
       std::to_string(settings->GetSubsurfaceSecondarySamples()) + " samples per iteration");
+  decide(Step::Translucency, settings->GetTranslucency(), anyKt, "off (passes.translucency)",
+    "kt = 0 on every surface", "eye rays continue through every transmissive surface");
+  decide(Step::Emission, settings->HasEmission(), true, "no emission transfer function (or 0)", "",
+    "epsilon(s) integrated along the eye path");
   record(Step::Composite, true,
     settings->GetCompositeWeight() == vtkMCVolumeRenderSettings::WEIGHT_OPACITY
       ? "w = opacity of transmissive first surfaces, 1 on opaque ones"
@@ -216,6 +220,20 @@ ExtinctionTable TabulateExtinction(vtkMCVolumeRenderSettings* settings, const do
   for (int i = 0; i < kExtinctionTableSize; ++i)
   {
     table.Sigma[i] = settings->Extinction(range[0] + width * i / (kExtinctionTableSize - 1.0));
+  }
+  table.Minimum = range[0];
+  table.Scale = width > 0.0 ? (kExtinctionTableSize - 1) / width : 0.0;
+  return table;
+}
+
+EmissionTable TabulateEmission(vtkMCVolumeRenderSettings* settings, const double range[2])
+{
+  EmissionTable table;
+  table.Rgb.resize(3 * kExtinctionTableSize);
+  const double width = range[1] - range[0];
+  for (int i = 0; i < kExtinctionTableSize; ++i)
+  {
+    settings->EmissionAt(range[0] + width * i / (kExtinctionTableSize - 1.0), &table.Rgb[3 * i]);
   }
   table.Minimum = range[0];
   table.Scale = width > 0.0 ? (kExtinctionTableSize - 1) / width : 0.0;

@@ -123,6 +123,17 @@ struct ExtinctionTable
 MCVOLUMERENDERINGCORE_EXPORT ExtinctionTable TabulateExtinction(
   vtkMCVolumeRenderSettings* settings, const double range[2]);
 
+// epsilon(s) of the emission transfer function (vtkMCVolumeRenderSettings::SetEmission), RGB per
+// entry, tabulated and read as the extinction table is.
+struct EmissionTable
+{
+  std::vector<double> Rgb; // 3 per entry
+  double Minimum = 0.0;
+  double Scale = 0.0;
+};
+MCVOLUMERENDERINGCORE_EXPORT EmissionTable TabulateEmission(
+  vtkMCVolumeRenderSettings* settings, const double range[2]);
+
 // Bytes a render of width x height pixels keeps per pixel, at most: the reference's hits, running
 // moments and layers (and the EXR writer's planes); the GPU's float targets are about half.
 constexpr double kRenderBytesPerPixel = 800.0;

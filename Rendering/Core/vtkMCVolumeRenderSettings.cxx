@@ -1,5 +1,6 @@
 #include "vtkMCVolumeRenderSettings.h"
 
+#include "vtkColorTransferFunction.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 
@@ -34,6 +35,44 @@ void vtkMCVolumeRenderSettings::SetScalarOpacity(vtkPiecewiseFunction* function)
 vtkPiecewiseFunction* vtkMCVolumeRenderSettings::GetScalarOpacity()
 {
   return this->ScalarOpacity;
+}
+
+void vtkMCVolumeRenderSettings::SetEmission(vtkColorTransferFunction* function)
+{
+  if (this->Emission != function)
+  {
+    this->Emission = function;
+    this->Modified();
+  }
+}
+
+vtkColorTransferFunction* vtkMCVolumeRenderSettings::GetEmission()
+{
+  return this->Emission;
+}
+
+bool vtkMCVolumeRenderSettings::HasEmission()
+{
+  const int n = this->Emission ? this->Emission->GetSize() : 0;
+  for (int i = 0; i < n; ++i)
+  {
+    double node[6];
+    this->Emission->GetNodeValue(i, node);
+    if (node[1] > 0.0 || node[2] > 0.0 || node[3] > 0.0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+void vtkMCVolumeRenderSettings::EmissionAt(double scalar, double rgb[3])
+{
+  rgb[0] = rgb[1] = rgb[2] = 0.0;
+  if (this->Emission && this->Emission->GetSize() > 0)
+  {
+    this->Emission->GetColor(scalar, rgb);
+  }
 }
 
 double vtkMCVolumeRenderSettings::Extinction(double scalar)
@@ -84,6 +123,13 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
     this->ScalarOpacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
     this->ScalarOpacity->DeepCopy(source->ScalarOpacity);
   }
+  this->Emission = nullptr;
+  if (source->Emission)
+  {
+    this->Emission = vtkSmartPointer<vtkColorTransferFunction>::New();
+    this->Emission->DeepCopy(source->Emission);
+  }
+  this->Translucency = source->Translucency;
   this->Iterations = source->Iterations;
   this->TimeBudget = source->TimeBudget;
   this->TargetError = source->TargetError;
@@ -108,6 +154,20 @@ bool vtkMCVolumeRenderSettings::Validate(std::string& why)
     why = "attenuation: the transfer-function mode needs a scalar opacity function with points";
     return false;
   }
+  for (int i = 0; this->Emission && i < this->Emission->GetSize(); ++i)
+  {
+    double node[6];
+    this->Emission->GetNodeValue(i, node);
+    for (int c = 1; c <= 3; ++c)
+    {
+      if (!(node[c] >= 0.0 && node[c] <= 1e15))
+      {
+        why = "attenuation.emission: point " + std::to_string(i) +
+          " has a component outside [0, 1e15] (emitted radiance per unit length)";
+        return false;
+      }
+    }
+  }
   if (!(this->Transmittance > 0.0))
   {
     why = "attenuation.tau must be in (0, 1]";
@@ -128,6 +188,10 @@ vtkMTimeType vtkMCVolumeRenderSettings::GetMTime()
   if (this->ScalarOpacity)
   {
     t = std::max(t, this->ScalarOpacity->GetMTime());
+  }
+  if (this->Emission)
+  {
+    t = std::max(t, this->Emission->GetMTime());
   }
   return t;
 }
@@ -171,6 +235,8 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Transmittance: " << this->Transmittance << "\n";
   os << indent << "AttenuationUnitDistance: " << this->AttenuationUnitDistance << "\n";
   os << indent << "ScalarOpacity: " << this->ScalarOpacity.GetPointer() << "\n";
+  os << indent << "Emission: " << this->Emission.GetPointer() << "\n";
+  os << indent << "Translucency: " << this->Translucency << "\n";
   os << indent << "Iterations: " << this->Iterations << "\n";
   os << indent << "TimeBudget: " << this->TimeBudget << "\n";
   os << indent << "TargetError: " << this->TargetError << "\n";

@@ -16,6 +16,7 @@
 
 #include <string>
 
+class vtkColorTransferFunction;
 class vtkPiecewiseFunction;
 
 class MCVOLUMERENDERINGCORE_EXPORT vtkMCVolumeRenderSettings : public vtkObject
@@ -228,6 +229,32 @@ public:
   ///@}
 
   ///@{
+  /// Volume emission (the paper's future work, section 7): epsilon(s), RGB radiance emitted per
+  /// unit world length, piecewise linear in the data value and held at its end points outside
+  /// them; components >= 0, any magnitude. The emitted light is attenuated by the medium on its
+  /// way to the eye, along the eye ray in front of the first hit and along the path through
+  /// transmissive surfaces behind it (layer "emission", added to the composite). Default none
+  /// (null, or a function that is 0 everywhere, leaves the step out).
+  void SetEmission(vtkColorTransferFunction* function);
+  vtkColorTransferFunction* GetEmission();
+  /// Whether the emission function is set and positive somewhere.
+  bool HasEmission();
+  /// epsilon(s) for a data value (0 without an emission function).
+  void EmissionAt(double scalar, double rgb[3]);
+  ///@}
+
+  ///@{
+  /// Backlit translucency (section 7): eye rays continue through every transmissive surface
+  /// behind the first hit, each filtering by its kt (and its compositing weight), refracting
+  /// where its index of refraction is not 1, through the medium to the environment behind
+  /// (layer "translucency", composited with the first surface's weight). Runs only where some
+  /// surface transmits. Default off.
+  vtkSetMacro(Translucency, bool);
+  vtkGetMacro(Translucency, bool);
+  vtkBooleanMacro(Translucency, bool);
+  ///@}
+
+  ///@{
   /// Progressive iterations of a render, at least 1. Default 1.
   vtkSetClampMacro(Iterations, int, 1, 1 << 24);
   vtkGetMacro(Iterations, int);
@@ -319,6 +346,8 @@ protected:
   double Transmittance = 0.99;
   double AttenuationUnitDistance = 1.0;
   vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacity;
+  vtkSmartPointer<vtkColorTransferFunction> Emission;
+  bool Translucency = false;
   int Iterations = 1;
   double TimeBudget = 0.0;
   double TargetError = 0.0;

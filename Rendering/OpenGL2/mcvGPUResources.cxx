@@ -84,8 +84,9 @@ GPUMemoryPlan PlanGPUMemory(
     const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
     plan.Skipping = bricks * (slabs + 16.0);
   }
-  // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2: RGBA32F each.
-  plan.Targets = 16.0 * width * static_cast<double>(height) * (3 + 2 + 8 + 8 + 4);
+  // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2, the eye path 2:
+  // RGBA32F each.
+  plan.Targets = 16.0 * width * static_cast<double>(height) * (3 + 2 + 8 + 8 + 4 + 2);
   return plan;
 }
 
@@ -540,6 +541,60 @@ void ExtinctionResource::SetUniforms(vtkShaderProgram* program) const
   program->SetUniformi("uSigmaSize", this->Size);
   program->SetUniformf("uSigmaMin", this->Minimum);
   program->SetUniformf("uSigmaScale", this->Scale);
+}
+
+bool EmissionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
+  const double range[2], bool needed, std::string& why)
+{
+  if (!needed)
+  {
+    ReleaseTexture(this->Table_, window);
+    return true;
+  }
+  if (this->Table_ && settings->GetMTime() == this->Time_ && range[0] == this->Range[0] &&
+    range[1] == this->Range[1])
+  {
+    return true;
+  }
+  const mcv::EmissionTable emission = mcv::TabulateEmission(settings, range);
+  const std::vector<float> table(emission.Rgb.begin(), emission.Rgb.end());
+  this->Table_ = NewTexture(window);
+  if (!this->Table_->Create2DFromRaw(static_cast<unsigned int>(table.size() / 3), 1, 3, VTK_FLOAT,
+        const_cast<float*>(table.data())))
+  {
+    why = "the emission table could not be created.";
+    this->Table_ = nullptr;
+    return false;
+  }
+  this->Size = static_cast<int>(table.size() / 3);
+  this->Minimum = static_cast<float>(emission.Minimum);
+  this->Scale = static_cast<float>(emission.Scale);
+  this->Time_ = settings->GetMTime();
+  this->Range[0] = range[0];
+  this->Range[1] = range[1];
+  return true;
+}
+
+void EmissionResource::Release(vtkWindow* window)
+{
+  ReleaseTexture(this->Table_, window);
+}
+
+void EmissionResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
+{
+  bindings.Add(program, "uEmissionTable", this->Table_);
+}
+
+void EmissionResource::SetUniforms(vtkShaderProgram* program) const
+{
+  program->SetUniformi("uEmissionSize", this->Size);
+  program->SetUniformf("uEmissionMin", this->Minimum);
+  program->SetUniformf("uEmissionScale", this->Scale);
+}
+
+double EmissionResource::Bytes() const
+{
+  return this->Table_ ? 12.0 * this->Size : 0.0;
 }
 
 bool FetchCounter::Begin(int width, int height)

@@ -175,6 +175,26 @@ private:
   int Size = 2;
 };
 
+// epsilon(s) (mcv::TabulateEmission) as an RGB32F table, built again when the settings or the data
+// range change; released where the plan leaves emission out.
+class EmissionResource
+{
+public:
+  bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
+    const double range[2], bool needed, std::string& why);
+  void Release(vtkWindow* window);
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  void SetUniforms(vtkShaderProgram* program) const;
+  double Bytes() const;
+
+private:
+  vtkSmartPointer<vtkTextureObject> Table_;
+  vtkMTimeType Time_ = 0;
+  double Range[2] = { 0.0, 0.0 };
+  float Minimum = 0.0f, Scale = 0.0f;
+  int Size = 2;
+};
+
 // The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
 // volume, the isovalues or the extinction table change, and the bricks' slope bounds
 // (mcv::BrickSlopes) as an RGBA32F one, built again with the volume.

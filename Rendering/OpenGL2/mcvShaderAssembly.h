@@ -20,9 +20,9 @@
 namespace mcv
 {
 // Each include with the mapper's helper that sets its uniforms.
-inline const std::array<std::pair<const char*, const char*>, 8>& ShaderIncludes()
+inline const std::array<std::pair<const char*, const char*>, 9>& ShaderIncludes()
 {
-  static const std::array<std::pair<const char*, const char*>, 8> includes = { {
+  static const std::array<std::pair<const char*, const char*>, 9> includes = { {
     { "//MCV::Quad::Dec", mcvglsl::mcvQuadFS },
     { "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS },           // SetVolumeShaderParameters
     { "//MCV::Camera::Dec", mcvglsl::mcvCameraFS },           // SetCameraShaderParameters
@@ -30,7 +30,8 @@ inline const std::array<std::pair<const char*, const char*>, 8>& ShaderIncludes(
     { "//MCV::Sampling::Dec", mcvglsl::mcvSamplingFS },       // SetSamplingShaderParameters
     { "//MCV::Light::Dec", mcvglsl::mcvLightFS },             // (environment's and sampling's)
     { "//MCV::Material::Dec", mcvglsl::mcvMaterialFS },       // SetMaterialShaderParameters
-    { "//MCV::PassInputs::Dec", mcvglsl::mcvPassInputsFS },   // BindPassInputs
+    { "//MCV::Path::Dec", mcvglsl::mcvPathFS },             // (volume's, material's, environment's)
+    { "//MCV::PassInputs::Dec", mcvglsl::mcvPassInputsFS }, // BindPassInputs
   } };
   return includes;
 }

@@ -24,6 +24,7 @@ struct ShaderKey
   bool AttenuationTF = false;
   bool FastSSS = false;
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
+  bool RunTranslucency = false, RunEmission = false;
   int Texel = TEXEL_FLOAT;
   bool SkipEmpty = true;
   bool FilteredMarch = true;     // march on the texture unit's filter, refine with exact weights
@@ -42,13 +43,14 @@ struct ShaderKey
         << "\n#define MCV_SSS_FAST " << this->FastSSS << "\n#define MCV_RUN_DIFFUSE "
         << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
         << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
-        << "\n#define MCV_TEXEL_INTEGER " << (this->Texel == TEXEL_INTEGER)
-        << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty << "\n#define MCV_FILTERED_MARCH "
-        << this->FilteredMarch << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture
-        << "\n#define MCV_STRATEGY " << this->Strategy << "\n#define MCV_LOBE_SAMPLER "
-        << this->LobeSampler << "\n#define MCV_SEQUENCE " << this->Sequence
-        << "\n#define MCV_ADAPTIVE " << this->Adaptive << "\n#define MCV_COUNT_FETCHES "
-        << this->CountFetches << "\n";
+        << "\n#define MCV_RUN_TRANSLUCENCY " << this->RunTranslucency
+        << "\n#define MCV_RUN_EMISSION " << this->RunEmission << "\n#define MCV_TEXEL_INTEGER "
+        << (this->Texel == TEXEL_INTEGER) << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty
+        << "\n#define MCV_FILTERED_MARCH " << this->FilteredMarch
+        << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture << "\n#define MCV_STRATEGY "
+        << this->Strategy << "\n#define MCV_LOBE_SAMPLER " << this->LobeSampler
+        << "\n#define MCV_SEQUENCE " << this->Sequence << "\n#define MCV_ADAPTIVE "
+        << this->Adaptive << "\n#define MCV_COUNT_FETCHES " << this->CountFetches << "\n";
     return key.str();
   }
 };

@@ -137,6 +137,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::VolumeResource Volume;
   mcv::EnvironmentResource Environment;
   mcv::ExtinctionResource Extinction;
+  mcv::EmissionResource Emission;
   mcv::SkipResource Skip;
   mcv::DirectionResource Directions;
   mcv::EnvironmentSamplingResource EnvironmentSampling;
@@ -145,7 +146,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   bool AdaptiveIteration = false;
   std::vector<float> HitSurfaces; // hit.surface per pixel, read once after the first hit
   mcv::Targets FirstHit, Composite;
-  int Current = 0; // which of each pass's moments holds the running estimate
+  mcv::Targets EyePath; // translucency, emission: once per view, where the plan runs either
+  int Current = 0;      // which of each pass's moments holds the running estimate
   int Width = 0, Height = 0;
   std::string SceneKey;
   mcv::ShaderKey Key;
@@ -258,8 +260,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformf("uRayOffset", this->RayOffset);
     p->SetUniformi("uFetchCountWidth", this->Width);
     this->Extinction.SetUniforms(p);
+    this->Emission.SetUniforms(p);
     this->Volume.Bind(p, b);
     this->Extinction.Bind(p, b);
+    this->Emission.Bind(p, b);
     this->Skip.Bind(p, b);
   }
 
@@ -325,6 +329,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniform1fv("uIor", 4, m.Ior);
     p->SetUniform1fv("uF0", 4, m.F0);
     p->SetUniform1fv("uOpacity", 4, m.Opacity);
+    p->SetUniformi("uOpacityWeight", this->Snap.OpacityWeight ? 1 : 0);
   }
 
   // mcvPassInputsFS.glsl: the first hit and a pass's previous moments.
@@ -384,6 +389,28 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->Draw(this->FirstHit, mcv::PassName(mcv::Pass::FirstHit));
   }
 
+  bool RunsEyePath() const
+  {
+    return this->Runs(mcv::Step::Translucency) || this->Runs(mcv::Step::Emission);
+  }
+
+  // The eye path behind the first hit (translucency) and the emission along it, once per view.
+  void RenderEyePath()
+  {
+    vtkShaderProgram* p = this->Program(mcv::PassName(mcv::Pass::EyePath), mcvglsl::mcvEyePathFS);
+    if (!p)
+    {
+      return;
+    }
+    Bindings b;
+    this->SetVolumeShaderParameters(p, b);
+    this->SetCameraShaderParameters(p);
+    this->SetEnvironmentShaderParameters(p, b);
+    this->SetMaterialShaderParameters(p);
+    this->BindPassInputs(p, b, nullptr, 0);
+    this->Draw(this->EyePath, mcv::PassName(mcv::Pass::EyePath));
+  }
+
   // One iteration of a Monte-Carlo pass: its batch merged into the running moments.
   void RenderMonteCarloPass(MonteCarloPass& pass)
   {
@@ -412,7 +439,11 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->SetMaterialShaderParameters(p);
     this->BindPassInputs(p, b, nullptr, 0);
     p->SetUniformi("uShowBackground", this->Snap.ShowBackground ? 1 : 0);
-    p->SetUniformi("uOpacityWeight", this->Snap.OpacityWeight ? 1 : 0);
+    if (this->RunsEyePath())
+    {
+      b.Add(p, "uTranslucency", this->EyePath.Texture(0));
+      b.Add(p, "uEmission", this->EyePath.Texture(1));
+    }
     static const char* const moments[3][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean",
                                                  "uSpecularM2" },
       { "uAOMean", "uAOM2", nullptr, nullptr }, { "uSSSMean", "uSSSM2", nullptr, nullptr } };
@@ -443,6 +474,7 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   }
   I.Quads.clear();
   I.FirstHit.Release(window);
+  I.EyePath.Release(window);
   I.Composite.Release(window);
   for (auto& pass : I.Passes)
   {
@@ -452,6 +484,7 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   I.Volume.Release(window);
   I.Environment.Release(window);
   I.Extinction.Release(window);
+  I.Emission.Release(window);
   I.Skip.Release(window);
   I.Counter.Release();
   I.Directions.Release(window);
@@ -521,6 +554,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
   I.EnvironmentSource = I.Scene->GetEnvironment();
   if (!I.Environment.Update(I.Window, I.EnvironmentSource, why) ||
     !I.Extinction.Update(I.Window, I.Settings, grid.Range, why) ||
+    !I.Emission.Update(I.Window, I.Settings, grid.Range, I.Runs(mcv::Step::Emission), why) ||
     !I.Skip.Update(I.Window, I.Volume,
       std::vector<float>(I.Materials.Value, I.Materials.Value + I.Snap.SurfaceCount), I.Extinction,
       why) ||
@@ -566,6 +600,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.RunSpecular = I.Runs(mcv::Step::BeautySpecular);
   key.RunAO = I.Runs(mcv::Step::AmbientOcclusion);
   key.RunSSS = I.Runs(mcv::Step::Subsurface);
+  key.RunTranslucency = I.Runs(mcv::Step::Translucency);
+  key.RunEmission = I.Runs(mcv::Step::Emission);
   key.Texel = I.Volume.Texel();
   key.SkipEmpty = this->EmptySpaceSkipping;
   key.FilteredMarch = this->FilteredMarching;
@@ -580,6 +616,11 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   // Targets; those of passes the plan leaves out are not allocated (or released).
   bool ok =
     I.FirstHit.Make(I.Window, width, height, 3) && I.Composite.Make(I.Window, width, height, 2);
+  if (!I.RunsEyePath())
+  {
+    I.EyePath.Release(I.Window);
+  }
+  ok = (!I.RunsEyePath() || I.EyePath.Make(I.Window, width, height, 2)) && ok;
   for (auto& pass : I.Passes)
   {
     for (mcv::Targets& t : pass.Moments)
@@ -651,7 +692,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   {
     return false;
   }
-  double targets = I.FirstHit.Bytes() + I.Composite.Bytes();
+  double targets = I.FirstHit.Bytes() + I.Composite.Bytes() + I.EyePath.Bytes();
   for (auto& pass : I.Passes)
   {
     targets += pass.Moments[0].Bytes() + pass.Moments[1].Bytes();
@@ -671,6 +712,10 @@ void vtkOpenGLMCVolumeMapper::RestartAccumulation()
   Internals& I = *this->Impl;
   this->Statistics->SetIterations(0);
   I.Timed(mcv::PassName(mcv::Pass::FirstHit), [&] { I.RenderFirstHit(); });
+  if (I.RunsEyePath())
+  {
+    I.Timed(mcv::PassName(mcv::Pass::EyePath), [&] { I.RenderEyePath(); });
+  }
   I.HitSurfaces.clear();
   I.Current = 0;
   for (auto& pass : I.Passes)
@@ -868,6 +913,7 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
       out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
   }
   this->ReadIterations(out, hits);
+  this->ReadEyePathLayers(out);
   // The composite target holds the composite, and its variance with the Fresnel term in alpha.
   const std::vector<float> c0 = I.Composite.Read(0), c1 = I.Composite.Read(1);
   vtkFloatArray* variance = out.VarianceOf(mcv::Layer::Composite);
@@ -881,6 +927,26 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
     }
   }
   this->Layers = layers;
+}
+
+// Translucency and emission (every pixel: the emission reaches misses too).
+void vtkOpenGLMCVolumeMapper::ReadEyePathLayers(const mcv::LayerImage& out)
+{
+  Internals& I = *this->Impl;
+  const mcv::Layer layers[2] = { mcv::Layer::Translucency, mcv::Layer::Emission };
+  for (int a = 0; a < 2; ++a)
+  {
+    vtkFloatArray* layer = out[layers[a]];
+    if (!layer)
+    {
+      continue;
+    }
+    const std::vector<float> values = I.EyePath.Read(a);
+    for (vtkIdType i = 0; i < layer->GetNumberOfTuples(); ++i)
+    {
+      layer->SetTypedTuple(i, &values[4 * i]);
+    }
+  }
 }
 
 // The iterations that sampled each hit pixel: a running layer's sample count (its moments' alpha)

@@ -70,6 +70,7 @@ protected:
   void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadIterations(const mcv::LayerImage& out, const std::vector<float>& hits);
+  void ReadEyePathLayers(const mcv::LayerImage& out);
 
 private:
   vtkOpenGLMCVolumeMapper(const vtkOpenGLMCVolumeMapper&) = delete;

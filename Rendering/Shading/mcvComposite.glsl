@@ -2,11 +2,13 @@
 #ifndef MCV_COMPOSITE_GLSL
 #define MCV_COMPOSITE_GLSL
 
-// composite = w (beauty . ao) + (1 - w) sss, with w the Fresnel term or the first surface's
-// opacity (DESIGN 1.8).
-MCV_FN vec3 mcvComposite(vec3 beauty, float ao, vec3 sss, float w)
+// composite = w (beauty . ao) + (1 - w) below + emission, with w the Fresnel term or the first
+// surface's opacity (DESIGN 1.8), `below` what shows through the first surface (sss and, where
+// the plan runs it, translucency) and the volume's emission reaching the eye, already attenuated
+// and weighted on its way.
+MCV_FN vec3 mcvComposite(vec3 beauty, float ao, vec3 below, float w, vec3 emission)
 {
-  return w * ao * beauty + (1.0f - w) * sss;
+  return w * ao * beauty + (1.0f - w) * below + emission;
 }
 
 // Display encoding of linear radiance: clamped to [0, 1], then the sRGB transfer curve (IEC

@@ -1,7 +1,8 @@
 // mcvModel.glsl -- the model's decisions where the paper is silent (Documentation/Model.md),
 // each written once for both renderers: the image plane, the cap at the box entry, the
 // transmission axis, the fast subsurface return, the composite weight and its variance, the
-// environment's rotation, and the constants they share.
+// filter of a crossing along the eye path, the emission of a piece of path, the environment's
+// rotation, and the constants they share.
 #ifndef MCV_MODEL_GLSL
 #define MCV_MODEL_GLSL
 
@@ -71,6 +72,32 @@ MCV_FN float mcvGradientScaledExponent(float s, float signedGradient, float scal
 MCV_FN float mcvCompositeWeight(bool transmissive, bool opacityWeight, float opacity, float fresnel)
 {
   return transmissive ? (opacityWeight ? opacity : fresnel) : 1.0f;
+}
+
+// What a transmissive crossing behind the first hit passes on along the eye path, from below it
+// towards the eye (backlit translucency, layered compositing, section 7): (1 - w) kt, with w its
+// compositing weight for the normal n turned towards v, the direction the path came from. The
+// first hit's own weight is the composite's, applied there.
+MCV_FN vec3 mcvPathFilter(vec3 kt, vec3 n, vec3 v, float ior, float f0, bool opacityWeight,
+  float opacity)
+{
+  float fresnel = mcvFresnelSchlick(dot(n, v), mcvFresnelF0(ior, f0));
+  return (1.0f - mcvCompositeWeight(true, opacityWeight, opacity, fresnel)) * kt;
+}
+
+// Volume emission over one piece of a path of length h where the extinction sigma and the
+// emission epsilon are constant: what reaches the piece's near end is
+//   integral_0^h epsilon e^(-sigma t) dt = epsilon h E(sigma h),  E(x) = (1 - e^-x) / x,
+// i.e. epsilon / sigma (1 - e^(-sigma h)), and epsilon h as sigma -> 0. Below x = 0.2 the series
+// to x^5 (truncation x^6 / 5040 < 2e-8; the closed form there would lose 1 - e^-x to rounding:
+// no 0/0, no cancellation); E -> 1 / x in a stiff medium.
+MCV_FN float mcvEmissionFactor(float x)
+{
+  if (x < 0.2f)
+  {
+    return 1.0f - x * (1.0f / 2.0f - x * (1.0f / 6.0f - x * (1.0f / 24.0f - x * (1.0f / 120.0f - x / 720.0f))));
+  }
+  return (1.0f - exp(-x)) / x;
 }
 
 // Variance of w (beauty ao) + (1 - w) sss by the delta method, for independent passes:

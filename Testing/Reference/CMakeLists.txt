@@ -6,7 +6,8 @@ set(reference_tests
   TestReferenceBeauty
   TestReferenceComposite
   TestReferenceRegression
-  TestReferenceSubsurface)
+  TestReferenceSubsurface
+  TestReferenceEyePath)
 foreach(test IN LISTS reference_tests)
   add_executable(${test} ${test}.cxx)
   target_include_directories(${test} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common)

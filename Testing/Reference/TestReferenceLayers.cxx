@@ -5,6 +5,7 @@
 #include "mcvLayerTable.h"
 #include "mcvTestScene.h"
 
+#include "vtkColorTransferFunction.h"
 #include "vtkFieldData.h"
 #include "vtkMCVolumeLayerTable.h"
 
@@ -29,6 +30,12 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> TwoShells(double kt, int aoRays)
   s->SetSubsurfacePrimarySamples(2);
   s->SetSubsurfaceSecondarySamples(1);
   s->SetIterations(3);
+  // The eye path's steps with the transmissive shell; left out with it.
+  s->SetTranslucency(kt > 0.0);
+  vtkNew<vtkColorTransferFunction> emission;
+  emission->AddRGBPoint(0.0, 0.0, 0.0, 0.0);
+  emission->AddRGBPoint(1000.0, kt, 0.5 * kt, 0.0);
+  s->SetEmission(emission);
   return r;
 }
 } // namespace
@@ -37,7 +44,7 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
 {
   for (bool leaveOut : { false, true })
   {
-    // Left out: SSS (kt = 0 everywhere) and AO (no rays).
+    // Left out: SSS and translucency (kt = 0 everywhere), emission (epsilon = 0) and AO (no rays).
     auto r = TwoShells(leaveOut ? 0.0 : 0.5, leaveOut ? 0 : 4);
     r->Update();
     vtkImageData* out = r->GetOutput();
@@ -45,7 +52,8 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
     for (const mcv::LayerInfo& info : mcv::Layers())
     {
       const bool absent = leaveOut &&
-        (info.WrittenBy == mcv::Step::AmbientOcclusion || info.WrittenBy == mcv::Step::Subsurface);
+        (info.WrittenBy == mcv::Step::AmbientOcclusion || info.WrittenBy == mcv::Step::Subsurface ||
+          info.WrittenBy == mcv::Step::Translucency || info.WrittenBy == mcv::Step::Emission);
       vtkDataArray* a = out->GetPointData()->GetArray(info.Name);
       vtkDataArray* var = out->GetPointData()->GetArray(mcv::VarianceName(info.Id).c_str());
       vtkDataArray* samples = out->GetFieldData()->GetArray(mcv::SamplesName(info.Id).c_str());
@@ -71,8 +79,11 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
           samples->GetTuple1(0), 3 * 2 * 1.0 * (info.Id == mcv::Layer::AmbientOcclusion ? 2 : 1))
           << info.Name;
       }
-      // Misses hold the table's miss value (the composite's show the environment).
-      for (vtkIdType p = 0; p < out->GetNumberOfPoints() && info.Id != mcv::Layer::Composite; ++p)
+      // Misses hold the table's miss value (the composite's show the environment, and the
+      // emission reaches them too).
+      const bool reachesMisses =
+        info.Id == mcv::Layer::Composite || info.Id == mcv::Layer::Emission;
+      for (vtkIdType p = 0; p < out->GetNumberOfPoints() && !reachesMisses; ++p)
       {
         if (Layer(out, "hit.surface")->GetTuple1(p) < 0)
         {

@@ -26,7 +26,7 @@ void main()
   int face = mcvCubeFace(back, st);
   float f = mcvFresnelSchlick(dot(sn, n), mcvFresnelF0(1.5f, 0.04f));
   vec3 sky = mcvSkyRadiance(d2);
-  vec3 c = mcvComposite(wd + ws, f, wt * sky, 0.5f);
+  vec3 c = mcvComposite(wd + ws, f, wt * sky, 0.5f, vec3(mcvEmissionFactor(f)));
   vec3 rH;
   bool inCone = mcvFocusWarpInverse(d2, n, 0.3f, rH);
   vec2 u = mcvUniformSphereInverse(d1);

@@ -325,8 +325,29 @@ TEST(ShadingEnvironment, EquirectangularRoundTripAndCubeFaces)
 
 TEST(ShadingComposite, Blend)
 {
-  const mcv::vec3 c = mcv::mcvComposite(mcv::vec3(1.0f), 0.5f, mcv::vec3(0.2f), 0.25f);
+  const mcv::vec3 c =
+    mcv::mcvComposite(mcv::vec3(1.0f), 0.5f, mcv::vec3(0.2f), 0.25f, mcv::vec3(0.0f, 0.0f, 3.0f));
   EXPECT_FLOAT_EQ(c.x, 0.25f * 0.5f + 0.75f * 0.2f);
+  EXPECT_FLOAT_EQ(c.z, 0.25f * 0.5f + 0.75f * 0.2f + 3.0f) << "emission is added";
+}
+
+// E(x) = (1 - e^-x) / x: the closed form where it is well conditioned, its series near 0 (no
+// 0/0: E(0) = 1, so a transparent emitter gives epsilon h), continuous across the switch, and
+// 1 / x in a stiff medium (never NaN or Inf).
+TEST(ShadingComposite, EmissionFactorFromTransparentToStiff)
+{
+  EXPECT_FLOAT_EQ(mcv::mcvEmissionFactor(0.0f), 1.0f);
+  EXPECT_FLOAT_EQ(mcv::mcvEmissionFactor(1e-30f), 1.0f);
+  for (double x : { 1e-6, 1e-4, 1e-3, 0.05, 0.1999, 0.2, 0.2001, 1.0, 10.0 })
+  {
+    const double exact = -std::expm1(-static_cast<double>(static_cast<float>(x))) /
+      static_cast<double>(static_cast<float>(x));
+    EXPECT_NEAR(mcv::mcvEmissionFactor(static_cast<float>(x)), exact, 5e-7 * exact) << x;
+  }
+  for (float x : { 1e4f, 1e20f, 3e38f })
+  {
+    EXPECT_FLOAT_EQ(mcv::mcvEmissionFactor(x), 1.0f / x);
+  }
 }
 
 // Display encoding: the sRGB curve's fixed points, its continuous join at 0.0031308, clamping.

@@ -1,7 +1,8 @@
 //VTK::System::Dec
 //VTK::Output::Dec
-// Composite pass (paper 6.4): w (beauty ao) + (1 - w) sss, w the Fresnel term or the opacity of a
-// transmissive first surface and 1 on an opaque one; misses show the environment (or alpha 0).
+// Composite pass (paper 6.4): w (beauty ao) + (1 - w) (sss + translucency) + emission, w the
+// Fresnel term or the opacity of a transmissive first surface and 1 on an opaque one; misses show
+// the environment (or alpha 0) and the emission.
 // Also writes the composite's delta-method variance and the Fresnel layer.
 //MCV::Shading::Dec
 //MCV::Quad::Dec
@@ -18,7 +19,9 @@ uniform sampler2D uAOM2;
 uniform sampler2D uSSSMean;
 uniform sampler2D uSSSM2;
 uniform int uShowBackground;
-uniform int uOpacityWeight;
+// The eye path (translucency, emission), where the plan runs it.
+uniform sampler2D uTranslucency;
+uniform sampler2D uEmission;
 
 void main()
 {
@@ -26,12 +29,16 @@ void main()
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 hitP = texelFetch(uHitPosition, px, 0);
   int k = int(hitP.w);
+  vec3 emission = vec3(0.0f);
+#if MCV_RUN_EMISSION
+  emission = texelFetch(uEmission, px, 0).rgb;
+#endif
   if (k < 0)
   {
     vec3 origin;
     vec3 dir;
     mcvCameraRay(gl_FragCoord.xy, origin, dir);
-    gl_FragData[0] = uShowBackground != 0 ? vec4(mcvEnvironment(dir), 1.0f) : vec4(0.0f);
+    gl_FragData[0] = uShowBackground != 0 ? vec4(mcvEnvironment(dir) + emission, 1.0f) : vec4(emission, 0.0f);
     gl_FragData[1] = vec4(0.0f);
     return;
   }
@@ -64,7 +71,10 @@ void main()
   sss = ssm.xyz;
   sssVar = mcvVarianceOfMean(texelFetch(uSSSM2, px, 0).xyz, ssm.w);
 #endif
+#if MCV_RUN_TRANSLUCENCY
+  sss += texelFetch(uTranslucency, px, 0).rgb;
+#endif
   float w = mcvCompositeWeight(mcvTransmissive(k), uOpacityWeight != 0, uOpacity[k], F);
-  gl_FragData[0] = vec4(mcvComposite(beauty, ao, sss, w), 1.0f);
+  gl_FragData[0] = vec4(mcvComposite(beauty, ao, sss, w, emission), 1.0f);
   gl_FragData[1] = vec4(mcvCompositeVariance(beauty, beautyVar, ao, aoVar, sssVar, w), F);
 }

@@ -12,6 +12,8 @@ uniform float uExponentGradientScale[4];
 uniform float uIor[4];
 uniform float uF0[4];
 uniform float uOpacity[4];
+// Composite weights: the opacity (1) or the Fresnel term (0).
+uniform int uOpacityWeight;
 
 bool mcvTransmissive(int k)
 {

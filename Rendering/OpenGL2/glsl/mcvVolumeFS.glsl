@@ -35,6 +35,11 @@ uniform sampler2D uSigmaTable;
 uniform int uSigmaSize;
 uniform float uSigmaMin;
 uniform float uSigmaScale;
+// epsilon(s), RGB (mcv::TabulateEmission), where the plan runs the emission step.
+uniform sampler2D uEmissionTable;
+uniform int uEmissionSize;
+uniform float uEmissionMin;
+uniform float uEmissionScale;
 
 #if MCV_COUNT_FETCHES
 // Debug variant: each fragment's fetches of the volume (texel by texel, filtered), of the
@@ -171,6 +176,15 @@ float mcvExtinction(float s)
   return uSigma;
 #endif
 }
+
+#if MCV_RUN_EMISSION
+vec3 mcvEmission(float s)
+{
+  float x = clamp((s - uEmissionMin) * uEmissionScale, 0.0f, float(uEmissionSize - 1));
+  int i = min(int(x), uEmissionSize - 2);
+  return mix(texelFetch(uEmissionTable, ivec2(i, 0), 0).rgb, texelFetch(uEmissionTable, ivec2(i + 1, 0), 0).rgb, x - float(i));
+}
+#endif
 
 // The inside state: how many isovalues lie at or below the scalar (the mask is monotone in s).
 int mcvInsideState(int mask)
