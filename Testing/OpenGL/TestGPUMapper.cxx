@@ -220,6 +220,59 @@ TEST(GPUMapper, RealScansAgainstTheReference)
   }
 }
 
+// The eye path (translucency, emission) against the reference's exact crossings and per-cell
+// quadrature: the head phantom with a refracting translucent skin and a translucent skull,
+// sigma(s) and epsilon(s) from transfer functions, and the closed-form slab of the reference
+// test. The GPU integrates by the midpoint rule at its step and finds crossings by bisection;
+// refraction magnifies a crossing's error along the rest of the path, so a few paths near
+// silhouettes and grazing crossings differ.
+TEST(GPUMapper, EyePathAgainstTheReference)
+{
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  auto ref = Renderer(volume, Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0), 40);
+  ref->GetScene()->AddIsosurface(Surface(500.0, 0.8, 0.0, 0.7, 12.0, 3.0));
+  ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.0, 0.4, 48.0, 3.0));
+  ref->GetScene()->GetIsosurface(0)->SetIndexOfRefraction(1.3);
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(400.0, 0.0);
+  opacity->AddPoint(1000.0, 0.03);
+  opacity->AddPoint(2000.0, 0.08);
+  s->SetScalarOpacity(opacity);
+  vtkNew<vtkColorTransferFunction> emission;
+  emission->AddRGBPoint(0.0, 0.0, 0.0, 0.0);
+  emission->AddRGBPoint(1200.0, 0.0, 0.0, 0.0);
+  emission->AddRGBPoint(2000.0, 0.2, 0.05, 0.01);
+  s->SetEmission(emission);
+  s->SetTranslucency(true);
+  ref->Update();
+  std::string error;
+  auto gpu = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(gpu) << error;
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(gpu);
+  compare->SetBaselineData(ref->GetOutput());
+  compare->SetAbsoluteTolerance(1e-2);
+  compare->SetMismatchFraction(0.04);
+  const bool same = compare->Compare();
+  std::cout << compare->GetReport();
+  EXPECT_TRUE(same) << compare->GetReport();
+  double sum[2] = { 0.0, 0.0 }, refSum[2] = { 0.0, 0.0 };
+  for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
+  {
+    sum[0] += Layer(gpu, "translucency")->GetComponent(p, 0);
+    sum[1] += Layer(gpu, "emission")->GetComponent(p, 0);
+    refSum[0] += Layer(ref->GetOutput(), "translucency")->GetComponent(p, 0);
+    refSum[1] += Layer(ref->GetOutput(), "emission")->GetComponent(p, 0);
+  }
+  std::cout << "translucency " << sum[0] << " (reference " << refSum[0] << "), emission " << sum[1]
+            << " (reference " << refSum[1] << ")\n";
+  EXPECT_GT(sum[0], 1.0) << "light shows through";
+  EXPECT_GT(sum[1], 1.0) << "the skull glows";
+}
+
 // Largest difference of a deterministic layer between two renders, and how many values differ.
 std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, const char* name)
 {

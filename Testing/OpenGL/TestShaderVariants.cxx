@@ -48,15 +48,11 @@ std::string AsVTKWould(std::string fs)
 
 TEST(ShaderVariants, EveryKeyCompiles)
 {
-  const char* passes[][2] = { { "first-hit", mcvglsl::mcvFirstHitFS },
-    { "beauty", mcvglsl::mcvBeautyFS }, { "ao", mcvglsl::mcvAmbientOcclusionFS },
-    { "sss", mcvglsl::mcvSubsurfaceFS }, { "composite", mcvglsl::mcvCompositeFS },
-    { "display", mcvglsl::mcvDisplayFS } };
   const std::string dir = "/tmp/mcv-variants-" + std::to_string(::getpid());
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   // The key's parts and which passes read them: the surface count (loop bounds; 1 and 4 cover
   // 2 and 3), environment and attenuation kinds (every pass), the SSS variant (sss), and the run
-  // switches (beauty and composite).
+  // switches (beauty, composite and the eye path's translucency and emission).
   int compiled = 0;
   auto compile = [&](const char* name, const char* source, int surfaces, int env, int tf, int fast,
                    int runs, int texel = mcv::ShaderKey::TEXEL_FLOAT, bool directions = false,
@@ -71,6 +67,8 @@ TEST(ShaderVariants, EveryKeyCompiles)
     key.RunSpecular = (runs & 2) != 0;
     key.RunAO = (runs & 4) != 0;
     key.RunSSS = (runs & 8) != 0;
+    key.RunTranslucency = (runs & 0x10) != 0;
+    key.RunEmission = (runs & 0x20) != 0;
     key.Texel = texel;
     key.DirectionTexture = directions;
     key.FilteredMarch = filtered;
@@ -103,10 +101,14 @@ TEST(ShaderVariants, EveryKeyCompiles)
         {
           ok = compile("sss", mcvglsl::mcvSubsurfaceFS, surfaces, env, tf, fast, 0xF);
         }
-        for (int runs : { 0xF, 0x1, 0x2, 0x0, 0x5, 0xA })
+        for (int runs : { 0xF, 0x1, 0x2, 0x0, 0x5, 0xA, 0x3F })
         {
           ok = ok && compile("beauty", mcvglsl::mcvBeautyFS, surfaces, env, tf, 0, runs) &&
             compile("composite", mcvglsl::mcvCompositeFS, surfaces, env, tf, 0, runs);
+        }
+        for (int runs : { 0x10, 0x20, 0x30 })
+        {
+          ok = ok && compile("eye-path", mcvglsl::mcvEyePathFS, surfaces, env, tf, 0, runs);
         }
         ASSERT_TRUE(ok);
       }
@@ -132,10 +134,11 @@ TEST(ShaderVariants, EveryKeyCompiles)
   for (const auto& pass : { std::make_pair("first-hit", mcvglsl::mcvFirstHitFS),
          std::make_pair("ao", mcvglsl::mcvAmbientOcclusionFS),
          std::make_pair("sss", mcvglsl::mcvSubsurfaceFS),
+         std::make_pair("eye-path", mcvglsl::mcvEyePathFS),
          std::make_pair("beauty", mcvglsl::mcvBeautyFS) })
   {
     ASSERT_TRUE(compile(
-      pass.first, pass.second, 2, 2, 1, 0, 0xF, mcv::ShaderKey::TEXEL_INTEGER, false, true, true));
+      pass.first, pass.second, 2, 2, 1, 0, 0x3F, mcv::ShaderKey::TEXEL_INTEGER, false, true, true));
   }
   ASSERT_TRUE(compile("display", mcvglsl::mcvDisplayFS, 1, 0, 0, 0, 0xF));
   std::system(("rm -rf " + dir).c_str());

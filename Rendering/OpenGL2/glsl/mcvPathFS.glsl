@@ -48,13 +48,13 @@ struct McvPathVertex
 // Follows the path from vertex p to the next crossing: adds the emission on the way (times the
 // throughput so far) to `emission`, attenuates `throughput` by the medium, and returns the next
 // surface (p becomes its vertex, the throughput filtered by it) or -1 when the path leaves the
-// volume along `out`. An opaque surface returns its index with a zero throughput.
+// volume along `leaving`. An opaque surface returns its index with a zero throughput.
 int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MCV_INOUT(vec3) emission,
-  MCV_OUT(vec3) out)
+  MCV_OUT(vec3) leaving)
 {
-  mcvTransmissionAxis(p.v, p.n, p.g, uIor[p.k], out); // total internal reflection turns the path
+  mcvTransmissionAxis(p.v, p.n, p.g, uIor[p.k], leaving); // total internal reflection turns the path
   vec3 o = mcvToIndex(p.x);
-  vec3 d = uWorldToIndex * out;
+  vec3 d = uWorldToIndex * leaving;
   float b0;
   float b1;
   if (!mcvClipBox(o, d, b0, b1))
@@ -77,8 +77,8 @@ int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MC
   {
     return -1;
   }
-  p.x += tHit * out;
-  p.v = -out;
+  p.x += tHit * leaving;
+  p.v = -leaving;
   p.n = mcvShadingNormal(mcvWorldGradient(o + tHit * d), p.v, uMinGradient, p.g);
   p.k = next;
   throughput *= mcvTransmissive(next)
@@ -96,10 +96,10 @@ vec3 mcvPathBehind(McvPathVertex p, MCV_OUT(vec3) emission)
   emission = vec3(0.0f);
   for (int c = 0; c < MCV_MAX_EXIT_CROSSINGS; ++c)
   {
-    vec3 out;
-    if (mcvNextPathVertex(p, throughput, emission, out) < 0)
+    vec3 leaving;
+    if (mcvNextPathVertex(p, throughput, emission, leaving) < 0)
     {
-      return throughput * mcvEnvironment(out);
+      return throughput * mcvEnvironment(leaving);
     }
     if (throughput.x + throughput.y + throughput.z <= 0.0f)
     {
