@@ -236,9 +236,45 @@ void ParseSurfaces(const json& j, Scene& scene)
   scene.SurfacesGiven = true;
 }
 
+// attenuation.emission: epsilon(s) as [scalar, r, g, b] points, radiance per unit length >= 0.
+void ParseEmission(const json& e, Scene& scene)
+{
+  if (!e.is_array() || e.empty())
+  {
+    Fail("attenuation.emission", "must be a non-empty array of [scalar, r, g, b] points");
+  }
+  for (size_t i = 0; i < e.size(); ++i)
+  {
+    const std::string path = "attenuation.emission[" + std::to_string(i) + "]";
+    const json& p = e[i];
+    if (!p.is_array() || p.size() != 4 ||
+      !std::all_of(p.begin(), p.end(), [](const json& x) { return x.is_number(); }))
+    {
+      Fail(path, "must be a [scalar, r, g, b] point of numbers");
+    }
+    std::array<double, 4> point;
+    for (int c = 0; c < 4; ++c)
+    {
+      point[c] = p[c].get<double>();
+    }
+    if (!std::isfinite(point[0]))
+    {
+      Fail(path, "the scalar must be finite");
+    }
+    for (int c = 1; c < 4; ++c)
+    {
+      if (!(point[c] >= 0.0 && point[c] <= 1e15))
+      {
+        Fail(path, "r, g and b must be in [0, 1e15] (emitted radiance per unit length)");
+      }
+    }
+    scene.EmissionPoints.push_back(point);
+  }
+}
+
 void ParseAttenuation(const json& j, Scene& scene)
 {
-  Keys(j, "attenuation", { "tau", "opacity", "unit_distance" });
+  Keys(j, "attenuation", { "tau", "opacity", "unit_distance", "emission" });
   if (j.contains("tau") && j.contains("opacity"))
   {
     Fail("attenuation", "give either 'tau' or 'opacity', not both");
@@ -271,6 +307,10 @@ void ParseAttenuation(const json& j, Scene& scene)
       scene.OpacityPoints.emplace_back(o[i][0].get<double>(), a);
     }
     scene.AttenuationFromOpacity = true;
+  }
+  if (j.contains("emission"))
+  {
+    ParseEmission(j["emission"], scene);
   }
 }
 
@@ -404,7 +444,15 @@ void ParseAnimation(const json& j, Scene& scene)
 
 void ParsePasses(const json& j, Scene& scene)
 {
-  Keys(j, "passes", { "beauty", "ao", "sss", "composite" });
+  Keys(j, "passes", { "beauty", "ao", "sss", "translucency", "composite" });
+  if (j.contains("translucency"))
+  {
+    if (!j["translucency"].is_boolean())
+    {
+      Fail("passes.translucency", "must be true or false");
+    }
+    scene.Translucency = j["translucency"].get<bool>();
+  }
   if (j.contains("beauty"))
   {
     Keys(j["beauty"], "passes.beauty", { "diffuse", "specular" });

@@ -45,6 +45,8 @@ struct Scene
   double Tau = 0.99;
   double UnitDistance = 1.0;
   std::vector<std::pair<double, double>> OpacityPoints;
+  // emission epsilon(s): [scalar, r, g, b] points (empty: none)
+  std::vector<std::array<double, 4>> EmissionPoints;
   // environment: "sky", "color", "file" (equirectangular or cube folder)
   std::string EnvironmentKind = "sky";
   std::string EnvironmentPath;
@@ -64,6 +66,7 @@ struct Scene
   std::string SSSMode = "accurate";
   std::string CompositeWeight = "fresnel";
   bool Background = true;
+  bool Translucency = false;
   // sampling
   std::string Estimator = "unbiased";
   // "" until given: then "paper" for the paper estimator, else "mis" (FinishSampling).

@@ -34,6 +34,7 @@
 #include "vtkMCVolumeScanReader.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -748,6 +749,7 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   settings->SetCompositeWeight(
     scene.CompositeWeight == "opacity" ? S::WEIGHT_OPACITY : S::WEIGHT_FRESNEL);
   settings->SetShowBackground(scene.Background);
+  settings->SetTranslucency(scene.Translucency);
   settings->SetRandomDirections(
     scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
   settings->SetEstimator(scene.Estimator == "paper" ? S::PAPER : S::UNBIASED);
@@ -783,6 +785,15 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
     }
     settings->SetScalarOpacity(opacity);
     settings->SetAttenuationMode(S::ATTENUATION_TRANSFER_FUNCTION);
+  }
+  if (!scene.EmissionPoints.empty())
+  {
+    vtkNew<vtkColorTransferFunction> emission;
+    for (const auto& p : scene.EmissionPoints)
+    {
+      emission->AddRGBPoint(p[0], p[1], p[2], p[3]);
+    }
+    settings->SetEmission(emission);
   }
 }
 
