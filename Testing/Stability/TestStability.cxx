@@ -10,6 +10,7 @@
 
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkFloatArray.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMath.h"
@@ -442,6 +443,151 @@ TEST(Stability, TotalInternalReflection)
     }
     EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << "ior " << ior;
   }
+}
+
+// Emission (section 7) from a transparent to a stiff medium: rays through 32 units of a uniform
+// emitter epsilon with sigma = 0 (exactly epsilon d, no 0/0), 1e-12, 0.05 and 690 per unit
+// (epsilon / sigma: the transmittance underflows after the first step) on both renderers, against
+// the closed form epsilon / sigma (1 - e^(-sigma d)).
+TEST(Stability, EmissionFromTransparentToStiff)
+{
+  auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
+  for (double sigma : { 0.0, 1e-12, 0.05, 690.0 })
+  {
+    auto ref = Renderer(plane, Camera({ -40, 0, 5 }, { 0, 0, 5 }, { 0, 0, 1 }, 30.0, 10.0), 8);
+    ref->GetScene()->AddIsosurface(Surface(15.0));
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+    vtkNew<vtkColorTransferFunction> emission;
+    emission->AddRGBPoint(-16.0, 2.0, 1.0, 0.5);
+    s->SetEmission(emission);
+    s->SetTransmittance(std::exp(-sigma));
+    Pair pair = RenderBoth(ref, 1, 0);
+    ASSERT_TRUE(pair.GPU);
+    const double trueSigma = -std::log(s->GetTransmittance());
+    const double expected =
+      trueSigma > 0.0 ? -2.0 * std::expm1(-32.0 * trueSigma) / trueSigma : 64.0;
+    const double r = Layer(pair.Reference, "emission")->GetComponent(0, 0);
+    const double g = Layer(pair.GPU, "emission")->GetComponent(0, 0);
+    std::cout << "FIGURE EmissionFromTransparentToStiff: sigma " << trueSigma
+              << " per unit: closed form " << expected << ", reference " << r << ", GPU " << g
+              << "\n";
+    EXPECT_NEAR(r, expected, 1e-6 * expected) << "sigma " << sigma;
+    EXPECT_NEAR(g, expected, 1e-4 * expected) << "sigma " << sigma;
+  }
+}
+
+// The GPU integrates emission by the midpoint rule of its step (each step in closed form for its
+// midpoint's sigma and epsilon); the reference per cell on the exact cubic. A glowing core in a
+// sphere of tabulated sigma(s): the relative RMS difference of the emission layers at four steps,
+// and the observed order.
+TEST(Stability, EmissionStepStudy)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
+  auto ref = Renderer(sphere, SideCamera(), 24);
+  ref->GetScene()->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(200.0, 0.0);
+  opacity->AddPoint(1000.0, 0.3);
+  s->SetScalarOpacity(opacity);
+  s->SetAttenuationUnitDistance(4.0);
+  vtkNew<vtkColorTransferFunction> emission;
+  emission->AddRGBPoint(400.0, 0.0, 0.0, 0.0);
+  emission->AddRGBPoint(1000.0, 0.5, 0.2, 0.1);
+  s->SetEmission(emission);
+  s->SetBisectionSteps(16);
+  std::vector<double> steps, errors;
+  for (double step : { 1.0, 0.5, 0.25, 0.125 })
+  {
+    s->SetStepFactor(step);
+    Pair pair = RenderBoth(ref, 1, 0);
+    ASSERT_TRUE(pair.GPU);
+    vtkDataArray* a = Layer(pair.Reference, "emission");
+    vtkDataArray* b = Layer(pair.GPU, "emission");
+    double num = 0.0, den = 0.0;
+    for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        num += std::pow(a->GetComponent(p, c) - b->GetComponent(p, c), 2);
+        den += std::pow(a->GetComponent(p, c), 2);
+      }
+    }
+    ASSERT_GT(den, 0.0);
+    steps.push_back(step);
+    errors.push_back(std::sqrt(num / den));
+    std::cout << "FIGURE EmissionStepStudy: step " << step
+              << " voxel: relative RMS difference of emission " << errors.back() << "\n";
+  }
+  const double order = std::log(errors[0] / errors[3]) / std::log(steps[0] / steps[3]);
+  std::cout << "FIGURE EmissionStepStudy: observed order " << order << "\n";
+  EXPECT_GT(order, 1.5) << "the midpoint rule is second order";
+  EXPECT_LT(errors[1], 5e-3) << "at the default step";
+}
+
+// Twenty layered crossings: a field sin(2 pi x / 3.2 + 0.3) along x enters the box inside its
+// surface s = 0 (the first hit is the cap at the box) and crosses it 20 times on the way across;
+// with kt 0.9 and weight (opacity) 0.1 and no attenuation the translucency is kt ((1 - w) kt)^20
+// of the light, on both renderers.
+TEST(Stability, TwentyLayeredCrossings)
+{
+  const double period = 3.2;
+  auto layers = Field({ 33, 9, 9 }, { 1, 1, 1 }, VTK_FLOAT,
+    [&](double x, double, double)
+    { return std::sin(2.0 * vtkMath::Pi() * (x + 16.0) / period + 0.3); });
+  auto ref = Renderer(layers, Camera({ -40, 0, 0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0, 2.0), 4);
+  ref->GetScene()->AddIsosurface(Surface(0.0, 0.5, 0.0, 0.9));
+  ref->GetScene()->GetIsosurface(0)->SetOpacity(0.1);
+  ref->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+  s->SetTransmittance(1.0);
+  s->SetTranslucency(true);
+  Pair pair = RenderBoth(ref, 1, 0);
+  ASSERT_TRUE(pair.GPU);
+  // Crossings: where 2 pi (x + 16) / 3.2 + 0.3 passes a multiple of pi for x in (-16, 16).
+  const int crossings =
+    static_cast<int>(std::floor((2.0 * vtkMath::Pi() * 32.0 / period + 0.3) / vtkMath::Pi())) -
+    static_cast<int>(std::floor(0.3 / vtkMath::Pi()));
+  ASSERT_EQ(crossings, 20);
+  const double expected = 0.9 * std::pow(0.9 * 0.9, crossings);
+  for (vtkIdType p = 0; p < pair.Reference->GetNumberOfPoints(); ++p)
+  {
+    const double r = Layer(pair.Reference, "translucency")->GetComponent(p, 0);
+    const double g = Layer(pair.GPU, "translucency")->GetComponent(p, 0);
+    if (p == 0)
+    {
+      std::cout << "FIGURE TwentyLayeredCrossings: expected " << expected << ", reference " << r
+                << ", GPU " << g << "\n";
+    }
+    EXPECT_NEAR(r, expected, 1e-5 * expected) << "pixel " << p;
+    EXPECT_NEAR(g, expected, 1e-4 * expected) << "pixel " << p;
+  }
+}
+
+// Translucency at total internal reflection: from inside the dense side of a refracting plane
+// (eta 1.5), rays meet it beyond the critical angle and turn back into the medium; both
+// renderers follow the turned path (no NaN) to the same light and emission.
+TEST(Stability, TranslucencyAtTotalInternalReflection)
+{
+  auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
+  auto ref = Renderer(plane, Camera({ 0.0, -10.0, -5.0 }, { 0, 10, 0 }, { 0, 0, 1 }, 40.0), 16);
+  auto surface = Surface(0.5, 0.5, 0.0, 0.6);
+  surface->SetIndexOfRefraction(1.5);
+  ref->GetScene()->AddIsosurface(surface);
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetTranslucency(true);
+  vtkNew<vtkColorTransferFunction> emission;
+  emission->AddRGBPoint(-16.0, 0.1, 0.1, 0.1);
+  s->SetEmission(emission);
+  Pair pair = RenderBoth(ref, 1, 0);
+  std::string report;
+  EXPECT_TRUE(WithinTolerance(pair, 1e-3, 0.01, &report)) << report;
+  std::cout << "FIGURE TranslucencyAtTotalInternalReflection: mean translucency reference "
+            << MeanOverHits(pair.Reference, "translucency") << ", GPU "
+            << MeanOverHits(pair.GPU, "translucency") << "\n";
 }
 
 // Data magnitudes: the sphere's field times 1e-30 and 1e30 (float), mapped onto the full uint16
