@@ -106,7 +106,9 @@ struct vtkMCVolumeReferenceRenderer::Internals
   bool SceneValid = false;
 
   std::vector<PixelHit> Hits;
-  std::vector<Accumulator> Diffuse, Specular, Occlusion, Subsurface;
+  std::vector<Accumulator> Diffuse, Specular, Occlusion;
+  // Layered SSS: sss, sss.1, ... (mcv::SubsurfaceLayer), where the plan runs them.
+  std::array<std::vector<Accumulator>, mcv::kMaxSubsurfaceLayers> Subsurface;
   std::vector<Accumulator> Bent; // mean of (direction if open, else 0)
   // The eye path's layers (deterministic: once per render), where the plan runs them.
   std::vector<dvec3> Translucency, Emission;
@@ -141,9 +143,22 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // The path behind a transmissive first hit: the environment it reaches (translucency) and, in
   // `emission`, the light emitted along it, both before the first surface's weight.
   dvec3 PathBehind(const PixelHit& hit, dvec3& emission) const;
-  dvec3 SubsurfaceSample(int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const;
+  // One step of the eye path (the GPU's mcvNextPathVertex): from vertex `at` through it to the
+  // next crossing, which `at` becomes; the medium attenuates `throughput` and adds its emission
+  // (times the throughput) to `emission` where given. False when the path leaves the volume
+  // along `leaving`.
+  bool NextPathVertex(PixelHit& at, dvec3& throughput, dvec3* emission, mcv::vec3& leaving) const;
+  // 1 - w of a transmissive vertex, 0 at an opaque one (mcvPathTransmission).
+  double VertexTransmission(const PixelHit& vertex) const;
+  // Layered SSS: vertex j >= 1 of the path behind a transmissive first hit and the weight of the
+  // light scattered below it (the path above it times its 1 - w); false where the path leaves the
+  // volume or meets an opaque surface first (the GPU's mcvPathVertexAt).
+  bool PathVertexAt(const PixelHit& hit, int j, PixelHit& vertex, dvec3& weight) const;
+  // Both draw their numbers from the dimensions of layer `layer` (MCV_DIM_LAYER).
+  dvec3 SubsurfaceSample(
+    int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis, int layer) const;
   dvec3 SecondHitLight(
-    int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const;
+    int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface, int layer) const;
   dvec3 ExitThroughput(const dvec3& x, const mcv::vec3& out, dvec3 throughput) const;
   dvec3 Radiance(const mcv::vec3& direction) const;
   // The directions sample `index` of a lobe (at dimension `dim`) gathers light from under the
@@ -197,7 +212,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
     const std::vector<Accumulator>* moments = counted == mcv::Layer::BeautyDiffuse ? &this->Diffuse
       : counted == mcv::Layer::BeautySpecular                                      ? &this->Specular
       : counted == mcv::Layer::AmbientOcclusion ? &this->Occlusion
-      : counted == mcv::Layer::Subsurface       ? &this->Subsurface
+      : counted == mcv::Layer::Subsurface       ? &this->Subsurface[0]
                                                 : nullptr;
     return moments ? static_cast<float>((*moments)[p].Count /
                        this->Snap.SamplesPerIteration[static_cast<int>(counted)])
@@ -505,44 +520,58 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(double base
 
 // Subsurface scattering (paper 6.3): transmit in the f_t lobe, attenuate to the next crossing,
 // bounce diffusely there, and leave the volume (accurate), or square the attenuation to the
-// second hit and light it from the environment directly (fast).
+// second hit and light it from the environment directly (fast). Layered (6.4): the same below
+// each further transmissive crossing of the eye path, weighted by the path above it.
 void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(double base, double span)
 {
-  this->ForPixels(mcv::Pass::Subsurface, base, span,
-    [&](int p)
-    {
-      const PixelHit& hit = this->Hits[p];
-      if (!this->Sampled(p) || !this->MaterialOf(hit.Surface).Transmissive)
+  const int layers = this->Snap.Plan.Runs.SubsurfaceLayers();
+  for (int layer = 0; layer < layers; ++layer)
+  {
+    this->ForPixels(mcv::Pass::Subsurface, base + span * layer / layers, span / layers,
+      [&](int p)
       {
-        return;
-      }
-      mcv::vec3 axis;
-      if (!mcv::mcvTransmissionAxis(
-            hit.View, hit.Normal, hit.Gradient, this->MaterialOf(hit.Surface).Ior, axis))
-      {
-        ++this->Reflections;
-      }
-      const unsigned first = FirstSample(this->Subsurface[p]);
-      for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
-      {
-        const unsigned index = first + static_cast<unsigned>(j);
-        this->Subsurface[p].Add(this->SubsurfaceSample(p, index, hit, axis));
-      }
-    });
+        const PixelHit& hit = this->Hits[p];
+        if (!this->Sampled(p) || !this->MaterialOf(hit.Surface).Transmissive)
+        {
+          return;
+        }
+        PixelHit vertex = hit;
+        dvec3 weight(1.0);
+        if (layer > 0 && !this->PathVertexAt(hit, layer, vertex, weight))
+        {
+          return;
+        }
+        mcv::vec3 axis;
+        if (!mcv::mcvTransmissionAxis(vertex.View, vertex.Normal, vertex.Gradient,
+              this->MaterialOf(vertex.Surface).Ior, axis) &&
+          layer == 0)
+        {
+          ++this->Reflections;
+        }
+        Accumulator& moments = this->Subsurface[layer][p];
+        const unsigned first = FirstSample(moments);
+        for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
+        {
+          const unsigned index = first + static_cast<unsigned>(j);
+          moments.Add(weight * this->SubsurfaceSample(p, index, vertex, axis, layer));
+        }
+      });
+  }
 }
 
 // One transmitted ray of a pixel: through the medium to the next crossing and the light
 // scattered back from there, or straight through to the environment when nothing is crossed.
 dvec3 vtkMCVolumeReferenceRenderer::Internals::SubsurfaceSample(
-  int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis) const
+  int p, unsigned index, const PixelHit& hit, const mcv::vec3& axis, int layer) const
 {
+  const unsigned dims = static_cast<unsigned>(layer) * MCV_DIM_LAYER;
   const mcv::Material& m = this->MaterialOf(hit.Surface);
   // The transmitted light splits in two: what escapes the volume straight to the environment (an
   // integrand of environment light, sampled by the strategy: MIS against a probe's windows), and
   // what reaches another crossing and scatters back (sampled by the lobe alone).
   const LightSample s =
     this->SampleLight(mcv::mcvTransmissionLobe(axis, m.Kt, m.Q, this->Snap.LobeThreshold), p, index,
-      MCV_DIM_SSS_LOBE);
+      MCV_DIM_SSS_LOBE + dims);
   dvec3 value(0.0);
   if (Positive(s.EnvironmentWeight))
   {
@@ -569,7 +598,8 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::SubsurfaceSample(
     ? ToDouble(mcv::mcvFastSubsurfaceReturn(static_cast<float>(t1), m.Kt))
     : dvec3(1.0);
   return value +
-    ToDouble(s.LobeOwn) * t1 * back * this->SecondHitLight(p, index, x2, dir, second.Surface);
+    ToDouble(s.LobeOwn) * t1 * back *
+    this->SecondHitLight(p, index, x2, dir, second.Surface, layer);
 }
 
 dvec3 vtkMCVolumeReferenceRenderer::Internals::EscapingLight(
@@ -587,8 +617,9 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::EscapingLight(
 // diffuse bounce that leaves the volume (accurate), or the diffuse and specular lobes lit
 // directly (fast).
 dvec3 vtkMCVolumeReferenceRenderer::Internals::SecondHitLight(
-  int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface) const
+  int p, unsigned index, const dvec3& x2, const mcv::vec3& dir, int surface, int layer) const
 {
+  const unsigned dims = static_cast<unsigned>(layer) * MCV_DIM_LAYER;
   const mcv::Material& m2 = this->MaterialOf(surface);
   float g2;
   const mcv::vec3 n2 = this->NormalAt(x2, -dir, g2);
@@ -608,13 +639,13 @@ dvec3 vtkMCVolumeReferenceRenderer::Internals::SecondHitLight(
     const unsigned sub = index * static_cast<unsigned>(secondary) + static_cast<unsigned>(k);
     if (this->Snap.FastSubsurface)
     {
-      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE, environment);
+      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE + dims, environment);
       sum += this->Gather(mcv::mcvSpecularLobe(n2, -dir, m2.Ks, m2.S, this->Snap.LobeThreshold), p,
-        sub, MCV_DIM_SSS_SPECULAR, environment);
+        sub, MCV_DIM_SSS_SPECULAR + dims, environment);
     }
     else
     {
-      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE, leaving);
+      sum += this->Gather(diffuse, p, sub, MCV_DIM_SSS_DIFFUSE + dims, leaving);
     }
   }
   return sum / static_cast<double>(secondary);
@@ -694,52 +725,85 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderEyePath(double base, double 
     });
 }
 
+bool vtkMCVolumeReferenceRenderer::Internals::NextPathVertex(
+  PixelHit& at, dvec3& throughput, dvec3* emission, mcv::vec3& leaving) const
+{
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  mcv::mcvTransmissionAxis(
+    at.View, at.Normal, at.Gradient, this->MaterialOf(at.Surface).Ior, leaving); // TIR turns it
+  const mcvref::Ray ray = this->Volume.WorldToIndexRay(at.Position, ToDouble(leaving));
+  mcvref::Crossing c;
+  const bool found = this->Nearest(ray, this->Snap.RayOffset, kFar, c);
+  dvec3 light(0.0);
+  double depth = 0.0;
+  if (emission)
+  {
+    this->Volume.AddPath(ray, 0.0, found ? c.T : kFar, light, depth);
+    *emission += throughput * light;
+  }
+  else
+  {
+    depth = this->Volume.OpticalDepth(ray, 0.0, found ? c.T : kFar);
+  }
+  throughput *= std::exp(-depth);
+  if (!found)
+  {
+    return false;
+  }
+  at.Position += c.T * ToDouble(leaving);
+  at.View = -leaving;
+  at.Normal = this->NormalAt(at.Position, at.View, at.Gradient);
+  at.Surface = c.Surface;
+  return true;
+}
+
+double vtkMCVolumeReferenceRenderer::Internals::VertexTransmission(const PixelHit& v) const
+{
+  const mcv::Material& m = this->MaterialOf(v.Surface);
+  return m.Transmissive
+    ? mcv::mcvPathTransmission(v.Normal, v.View, m.Ior, m.F0, this->Snap.OpacityWeight, m.Opacity)
+    : 0.0;
+}
+
 dvec3 vtkMCVolumeReferenceRenderer::Internals::PathBehind(
   const PixelHit& hit, dvec3& emission) const
 {
-  constexpr double kFar = std::numeric_limits<double>::infinity();
   dvec3 throughput = ToDouble(this->MaterialOf(hit.Surface).Kt);
-  dvec3 x = hit.Position;
-  mcv::vec3 n = hit.Normal, v = hit.View;
-  float g = hit.Gradient;
-  int surface = hit.Surface;
+  PixelHit at = hit;
+  dvec3* light = this->Runs(mcv::Step::Emission) ? &emission : nullptr;
   for (int crossings = 0; crossings < MCV_MAX_EXIT_CROSSINGS; ++crossings)
   {
-    mcv::vec3 out;
-    mcv::mcvTransmissionAxis(v, n, g, this->MaterialOf(surface).Ior, out); // TIR turns the path
-    const mcvref::Ray ray = this->Volume.WorldToIndexRay(x, ToDouble(out));
-    mcvref::Crossing c;
-    const bool found = this->Nearest(ray, this->Snap.RayOffset, kFar, c);
-    dvec3 light(0.0);
-    double depth = 0.0;
-    if (this->Runs(mcv::Step::Emission))
+    mcv::vec3 leaving;
+    if (!this->NextPathVertex(at, throughput, light, leaving))
     {
-      this->Volume.AddPath(ray, 0.0, found ? c.T : kFar, light, depth);
+      return throughput * this->Radiance(leaving);
     }
-    else
-    {
-      depth = this->Volume.OpticalDepth(ray, 0.0, found ? c.T : kFar);
-    }
-    emission += throughput * light;
-    throughput *= std::exp(-depth);
-    if (!found)
-    {
-      return throughput * this->Radiance(out);
-    }
-    const mcv::Material& m = this->MaterialOf(c.Surface);
-    x += c.T * ToDouble(out);
-    v = -out;
-    n = this->NormalAt(x, v, g);
-    surface = c.Surface;
-    throughput *= m.Transmissive
-      ? ToDouble(mcv::mcvPathFilter(m.Kt, n, v, m.Ior, m.F0, this->Snap.OpacityWeight, m.Opacity))
-      : dvec3(0.0);
+    throughput *= this->VertexTransmission(at) * ToDouble(this->MaterialOf(at.Surface).Kt);
     if (throughput.x + throughput.y + throughput.z <= 0.0)
     {
       return dvec3(0.0);
     }
   }
   return dvec3(0.0); // a path of more crossings is absorbed, as exit paths are
+}
+
+bool vtkMCVolumeReferenceRenderer::Internals::PathVertexAt(
+  const PixelHit& hit, int j, PixelHit& vertex, dvec3& weight) const
+{
+  weight = ToDouble(this->MaterialOf(hit.Surface).Kt);
+  vertex = hit;
+  for (int i = 1; i <= j; ++i)
+  {
+    mcv::vec3 leaving;
+    if (!this->NextPathVertex(vertex, weight, nullptr, leaving) ||
+      !this->MaterialOf(vertex.Surface).Transmissive)
+    {
+      return false;
+    }
+    weight *= this->VertexTransmission(vertex) *
+      (i < j ? ToDouble(this->MaterialOf(vertex.Surface).Kt) : dvec3(1.0));
+  }
+  return true;
 }
 
 vtkMCVolumeReferenceRenderer::vtkMCVolumeReferenceRenderer()
@@ -1001,10 +1065,11 @@ vtkMCVolumeReferenceRenderer::Internals::Compose(int p) const
     c.Occlusion = this->Occlusion[p].Mean.x;
     c.OcclusionVariance = this->Occlusion[p].VarianceOfMean().x;
   }
-  if (this->Runs(mcv::Step::Subsurface))
+  // Layered SSS composited back to front: each layer already carries the path above it.
+  for (int j = 0; j < this->Snap.Plan.Runs.SubsurfaceLayers(); ++j)
   {
-    c.Subsurface = this->Subsurface[p].Mean;
-    c.SubsurfaceVariance = this->Subsurface[p].VarianceOfMean();
+    c.Subsurface += this->Subsurface[j][p].Mean;
+    c.SubsurfaceVariance += this->Subsurface[j][p].VarianceOfMean();
   }
   const float w =
     mcv::mcvCompositeWeight(m.Transmissive, this->Snap.OpacityWeight, m.Opacity, c.Fresnel);
@@ -1102,9 +1167,9 @@ void vtkMCVolumeReferenceRenderer::Internals::WriteAmbientOcclusionLayers(
 void vtkMCVolumeReferenceRenderer::Internals::WriteSubsurfaceLayers(
   const mcv::LayerImage& out) const
 {
-  if (this->Runs(mcv::Step::Subsurface))
+  for (int j = 0; j < this->Snap.Plan.Runs.SubsurfaceLayers(); ++j)
   {
-    PutMoments(out, mcv::Layer::Subsurface, this->Subsurface, this->Hits);
+    PutMoments(out, mcv::SubsurfaceLayer(j), this->Subsurface[j], this->Hits);
   }
 }
 
@@ -1252,7 +1317,10 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   resetIf(I.Runs(mcv::Step::BeautySpecular), I.Specular);
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Occlusion);
   resetIf(I.Runs(mcv::Step::AmbientOcclusion), I.Bent);
-  resetIf(I.Runs(mcv::Step::Subsurface), I.Subsurface);
+  for (int j = 0; j < mcv::kMaxSubsurfaceLayers; ++j)
+  {
+    resetIf(I.Runs(mcv::SubsurfaceStep(j)), I.Subsurface[j]);
+  }
   I.Active.clear();
   I.Translucency.clear();
   I.Emission.clear();

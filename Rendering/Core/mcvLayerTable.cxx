@@ -19,7 +19,7 @@ namespace
 {
 const char* const kPassNames[] = { "first-hit", "beauty", "ao", "sss", "eye-path", "composite" };
 const char* const kStepNames[] = { "first-hit", "beauty.diffuse", "beauty.specular", "ao", "sss",
-  "translucency", "emission", "composite" };
+  "sss.1", "sss.2", "sss.3", "translucency", "emission", "composite" };
 static_assert(sizeof(kPassNames) / sizeof(*kPassNames) == kPassCount, "a name per pass");
 static_assert(
   sizeof(kStepNames) / sizeof(*kStepNames) == static_cast<int>(Step::Count), "a name per step");
@@ -48,7 +48,14 @@ const std::array<LayerInfo, kLayerCount> kLayers = { {
   { Layer::BentNormal, "ao.bent", "XYZ", 0.0f, true, false, 3, Step::AmbientOcclusion,
     "bent normal (normalised mean of the open directions)" },
   { Layer::Subsurface, "sss", "RGB", 0.0f, true, true, 3, Step::Subsurface,
-    "subsurface scattering (accurate or fast variant)" },
+    "subsurface scattering (accurate or fast variant) below the first hit" },
+  { Layer::Subsurface1, "sss.1", "RGB", 0.0f, true, true, 3, Step::Subsurface1,
+    "subsurface scattering below the eye path's 2nd transmissive crossing, times the path above "
+    "it and 1 - w there (layered SSS: composited with sss by adding)" },
+  { Layer::Subsurface2, "sss.2", "RGB", 0.0f, true, true, 3, Step::Subsurface2,
+    "the same below the 3rd transmissive crossing" },
+  { Layer::Subsurface3, "sss.3", "RGB", 0.0f, true, true, 3, Step::Subsurface3,
+    "the same below the 4th transmissive crossing" },
   { Layer::Translucency, "translucency", "RGB", 0.0f, false, false, 0, Step::Translucency,
     "environment seen through every transmissive surface behind the first hit (each filtering "
     "by its kt and weight, refracting where eta != 1) and the medium" },
@@ -56,7 +63,8 @@ const std::array<LayerInfo, kLayerCount> kLayers = { {
     "light the volume emits (epsilon(s)) that reaches the eye through the medium, in front of "
     "the first hit (the whole ray on a miss) and along the path through transmissive surfaces" },
   { Layer::Composite, "composite", "RGBA", 0.0f, true, false, 3, Step::Composite,
-    "w beauty ao + (1 - w) (sss + translucency) + emission; misses show the environment" },
+    "w beauty ao + (1 - w) (sss + sss.1 + ... + translucency) + emission; misses show the "
+    "environment" },
   { Layer::Iterations, "iterations", "Y", 0.0f, false, false, 0, Step::Composite,
     "progressive iterations that sampled the pixel (adaptive sampling skips pixels whose error "
     "is already small); each adds a layer's samples per iteration" },
@@ -92,6 +100,16 @@ std::string VarianceName(Layer layer)
 std::string SamplesName(Layer layer)
 {
   return std::string(Name(layer)) + ".samples";
+}
+
+Layer SubsurfaceLayer(int j)
+{
+  return static_cast<Layer>(static_cast<int>(Layer::Subsurface) + j);
+}
+
+Step SubsurfaceStep(int j)
+{
+  return static_cast<Step>(static_cast<int>(Step::Subsurface) + j);
 }
 
 const LayerInfo* Find(const std::string& arrayName, bool* isVariance)

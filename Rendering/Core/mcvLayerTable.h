@@ -25,6 +25,11 @@ enum class Step
   BeautySpecular,
   AmbientOcclusion,
   Subsurface,
+  // Layered subsurface scattering: below the 2nd, 3rd and 4th transmissive crossing of the eye
+  // path (the first hit's is Subsurface).
+  Subsurface1,
+  Subsurface2,
+  Subsurface3,
   Translucency,
   Emission,
   Composite,
@@ -61,6 +66,9 @@ enum class Layer
   AmbientOcclusion,
   BentNormal,
   Subsurface,
+  Subsurface1,
+  Subsurface2,
+  Subsurface3,
   Translucency,
   Emission,
   Composite,
@@ -117,8 +125,23 @@ struct StepSet
     return (*this)[Step::BeautyDiffuse] || (*this)[Step::BeautySpecular] ||
       (*this)[Step::AmbientOcclusion] || (*this)[Step::Subsurface];
   }
+  // How many subsurface layers run (0 to 4): sss, then sss.1, sss.2, sss.3 (each needs the one
+  // above it).
+  int SubsurfaceLayers() const
+  {
+    int n = 0;
+    for (Step s : { Step::Subsurface, Step::Subsurface1, Step::Subsurface2, Step::Subsurface3 })
+    {
+      n += (*this)[s];
+    }
+    return n;
+  }
 };
 MCVOLUMERENDERINGCORE_EXPORT bool Written(Layer layer, const StepSet& steps);
+// The subsurface layer of depth j (0: sss, 1: sss.1, ...), and its plan step.
+MCVOLUMERENDERINGCORE_EXPORT Layer SubsurfaceLayer(int j);
+MCVOLUMERENDERINGCORE_EXPORT Step SubsurfaceStep(int j);
+constexpr int kMaxSubsurfaceLayers = 4;
 
 // A renderer's output image: W x H pixels with every layer the steps write (each filled with its
 // miss value), its variance layer (zeros), and sample counts of `iterations` iterations of

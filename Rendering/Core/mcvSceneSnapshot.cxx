@@ -122,6 +122,7 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
 {
   vtkMCVolumeRenderSettings* settings = scene->GetSettings();
   bool anyKd = false, anyKs = false, anyKt = false;
+  int transmissive = 0;
   for (int k = 0; k < scene->GetNumberOfIsosurfaces(); ++k)
   {
     vtkMCVolumeIsosurface* s = scene->GetIsosurface(k);
@@ -131,6 +132,7 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
       anyKs |= s->GetSpecular()[c] > 0.0;
     }
     anyKt |= s->IsTransmissive();
+    transmissive += s->IsTransmissive();
   }
   PassPlan plan;
   auto record = [&plan](Step step, bool runs, const std::string& reason)
@@ -163,6 +165,16 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
     std::string(fast ? "fast" : "accurate") + ", " +
       std::to_string(settings->GetSubsurfacePrimarySamples()) + " x " +
       std::to_string(settings->GetSubsurfaceSecondarySamples()) + " samples per iteration");
+  // Layered SSS: a layer below each further transmissive crossing, one per transmissive surface.
+  const int layers = settings->GetSubsurfaceLayers() > 0 ? settings->GetSubsurfaceLayers() : 4;
+  for (int j = 1; j < kMaxSubsurfaceLayers; ++j)
+  {
+    decide(SubsurfaceStep(j), plan.Runs[Step::Subsurface] && j < layers, j < transmissive,
+      !plan.Runs[Step::Subsurface] ? "no sss" : "sss.layers = " + std::to_string(layers),
+      std::to_string(transmissive) + " transmissive surface(s)",
+      "below the eye path's transmissive crossing " + std::to_string(j + 1) + " (" +
+        std::to_string(transmissive) + " transmissive surfaces)");
+  }
   decide(Step::Translucency, settings->GetTranslucency(), anyKt, "off (passes.translucency)",
     "kt = 0 on every surface", "eye rays continue through every transmissive surface");
   decide(Step::Emission, settings->HasEmission(), true, "no emission transfer function (or 0)", "",
@@ -229,9 +241,9 @@ ExtinctionTable TabulateExtinction(vtkMCVolumeRenderSettings* settings, const do
 EmissionTable TabulateEmission(vtkMCVolumeRenderSettings* settings, const double range[2])
 {
   EmissionTable table;
-  table.Rgb.resize(3 * kExtinctionTableSize);
+  table.Rgb.resize(static_cast<size_t>(3) * kExtinctionTableSize);
   const double width = range[1] - range[0];
-  for (int i = 0; i < kExtinctionTableSize; ++i)
+  for (size_t i = 0; i < kExtinctionTableSize; ++i)
   {
     settings->EmissionAt(range[0] + width * i / (kExtinctionTableSize - 1.0), &table.Rgb[3 * i]);
   }
@@ -322,7 +334,10 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   samples(Layer::BeautyDiffuse, out.DiffuseSamples);
   samples(Layer::BeautySpecular, out.SpecularSamples);
   samples(Layer::AmbientOcclusion, out.AORays);
-  samples(Layer::Subsurface, out.SubsurfacePrimary);
+  for (int j = 0; j < kMaxSubsurfaceLayers; ++j)
+  {
+    samples(SubsurfaceLayer(j), out.SubsurfacePrimary);
+  }
   return true;
 }
 

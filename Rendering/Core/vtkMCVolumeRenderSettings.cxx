@@ -112,6 +112,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   this->SubsurfaceMode = source->SubsurfaceMode;
   this->SubsurfacePrimarySamples = source->SubsurfacePrimarySamples;
   this->SubsurfaceSecondarySamples = source->SubsurfaceSecondarySamples;
+  this->SubsurfaceLayers = source->SubsurfaceLayers;
   this->CompositeWeight = source->CompositeWeight;
   this->ShowBackground = source->ShowBackground;
   this->AttenuationMode = source->AttenuationMode;
@@ -226,6 +227,7 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "SubsurfacePrimarySamples: " << this->SubsurfacePrimarySamples << "\n";
   os << indent << "SubsurfaceSecondarySamples: " << this->SubsurfaceSecondarySamples << "\n";
+  os << indent << "SubsurfaceLayers: " << this->SubsurfaceLayers << "\n";
   os << indent
      << "CompositeWeight: " << (this->CompositeWeight == WEIGHT_OPACITY ? "opacity" : "fresnel")
      << "\n";

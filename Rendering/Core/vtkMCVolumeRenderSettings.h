@@ -201,6 +201,16 @@ public:
   ///@}
 
   ///@{
+  /// Layered subsurface scattering (paper 6.4): the most subsurface layers a render computes,
+  /// one below each transmissive crossing of the eye path in depth order (sss below the first
+  /// hit, then sss.1, sss.2, sss.3), composited back to front with each crossing's weight; each
+  /// costs one more SSS pass. 0 (the default) gives a layer for each transmissive surface of the
+  /// scene; 1 keeps only the first hit's. Range [0, 4].
+  vtkSetClampMacro(SubsurfaceLayers, int, 0, 4);
+  vtkGetMacro(SubsurfaceLayers, int);
+  ///@}
+
+  ///@{
   /// Compositing weight, WEIGHT_FRESNEL or WEIGHT_OPACITY. Default WEIGHT_FRESNEL.
   vtkSetClampMacro(CompositeWeight, int, WEIGHT_FRESNEL, WEIGHT_OPACITY);
   vtkGetMacro(CompositeWeight, int);
@@ -340,6 +350,7 @@ protected:
   int SubsurfaceMode = SUBSURFACE_ACCURATE;
   int SubsurfacePrimarySamples = 4;
   int SubsurfaceSecondarySamples = 4;
+  int SubsurfaceLayers = 0;
   int CompositeWeight = WEIGHT_FRESNEL;
   bool ShowBackground = true;
   int AttenuationMode = ATTENUATION_CONSTANT;

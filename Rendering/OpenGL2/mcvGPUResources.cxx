@@ -84,9 +84,10 @@ GPUMemoryPlan PlanGPUMemory(
     const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
     plan.Skipping = bricks * (slabs + 16.0);
   }
-  // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2, the eye path 2:
-  // RGBA32F each.
-  plan.Targets = 16.0 * width * static_cast<double>(height) * (3 + 2 + 8 + 8 + 4 + 2);
+  // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2 for each of up to
+  // one layer per surface, the eye path 2: RGBA32F each.
+  plan.Targets =
+    16.0 * width * static_cast<double>(height) * (3 + 2 + 8 + 8 + 4 * std::max(surfaces, 1) + 2);
   return plan;
 }
 

@@ -25,6 +25,7 @@ struct ShaderKey
   bool FastSSS = false;
   bool RunDiffuse = false, RunSpecular = false, RunAO = false, RunSSS = false;
   bool RunTranslucency = false, RunEmission = false;
+  int SubsurfaceLayers = 0; // 0..4: sss, sss.1, ... (the composite reads each)
   int Texel = TEXEL_FLOAT;
   bool SkipEmpty = true;
   bool FilteredMarch = true;     // march on the texture unit's filter, refine with exact weights
@@ -43,6 +44,7 @@ struct ShaderKey
         << "\n#define MCV_SSS_FAST " << this->FastSSS << "\n#define MCV_RUN_DIFFUSE "
         << this->RunDiffuse << "\n#define MCV_RUN_SPECULAR " << this->RunSpecular
         << "\n#define MCV_RUN_AO " << this->RunAO << "\n#define MCV_RUN_SSS " << this->RunSSS
+        << "\n#define MCV_SSS_LAYERS " << this->SubsurfaceLayers
         << "\n#define MCV_RUN_TRANSLUCENCY " << this->RunTranslucency
         << "\n#define MCV_RUN_EMISSION " << this->RunEmission << "\n#define MCV_TEXEL_INTEGER "
         << (this->Texel == TEXEL_INTEGER) << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty

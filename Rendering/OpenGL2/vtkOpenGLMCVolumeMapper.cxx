@@ -106,8 +106,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
   vtkMCVolumeScene* Scene = nullptr;
 
   // A Monte-Carlo pass: its name (the reference's, for timings), template, the step of the plan
-  // that runs it, its running moments (ping-pong targets of `Attachments` RGBA planes) and the
-  // setter of its shader parameters.
+  // that runs it, its running moments (ping-pong targets of `Attachments` RGBA planes), the
+  // setter of its shader parameters, and its layer (the subsurface passes' depth).
   struct MonteCarloPass
   {
     const char* Name;
@@ -115,23 +115,33 @@ struct vtkOpenGLMCVolumeMapper::Internals
     mcv::Step RunsWith, OrWith;
     int Attachments;
     void (Internals::*Parameters)(vtkShaderProgram*, Bindings&);
+    int Layer;
     std::array<mcv::Targets, 2> Moments;
   };
   enum PassIndex
   {
     BEAUTY = 0,
     AMBIENT_OCCLUSION = 1,
-    SUBSURFACE = 2
+    SUBSURFACE = 2 // then one pass per deeper subsurface layer
   };
-  std::array<MonteCarloPass, 3> Passes = { {
+  static MonteCarloPass SubsurfacePass(int layer)
+  {
+    return { mcv::PassName(mcv::Pass::Subsurface), mcvglsl::mcvSubsurfaceFS,
+      mcv::SubsurfaceStep(layer), mcv::SubsurfaceStep(layer), 2,
+      &Internals::SetSubsurfaceParameters, layer, {} };
+  }
+  std::array<MonteCarloPass, 2 + mcv::kMaxSubsurfaceLayers> Passes = { {
     { mcv::PassName(mcv::Pass::Beauty), mcvglsl::mcvBeautyFS, mcv::Step::BeautyDiffuse,
-      mcv::Step::BeautySpecular, 4, &Internals::SetBeautyParameters, {} },
+      mcv::Step::BeautySpecular, 4, &Internals::SetBeautyParameters, 0, {} },
     { mcv::PassName(mcv::Pass::AmbientOcclusion), mcvglsl::mcvAmbientOcclusionFS,
       mcv::Step::AmbientOcclusion, mcv::Step::AmbientOcclusion, 4,
-      &Internals::SetAmbientOcclusionParameters, {} },
-    { mcv::PassName(mcv::Pass::Subsurface), mcvglsl::mcvSubsurfaceFS, mcv::Step::Subsurface,
-      mcv::Step::Subsurface, 2, &Internals::SetSubsurfaceParameters, {} },
+      &Internals::SetAmbientOcclusionParameters, 0, {} },
+    SubsurfacePass(0),
+    SubsurfacePass(1),
+    SubsurfacePass(2),
+    SubsurfacePass(3),
   } };
+  int ActiveLayer = 0; // the layer of the Monte-Carlo pass being drawn
 
   vtkOpenGLRenderWindow* Window = nullptr;
   mcv::VolumeResource Volume;
@@ -373,6 +383,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->SetMaterialShaderParameters(p);
     p->SetUniformi("uPrimary", this->Snap.SubsurfacePrimary);
     p->SetUniformi("uSecondary", this->Snap.SubsurfaceSecondary);
+    p->SetUniformi("uLayer", this->ActiveLayer);
   }
 
   // ---- the passes ------------------------------------------------------------------------------
@@ -420,6 +431,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
       return;
     }
     Bindings b;
+    this->ActiveLayer = pass.Layer;
     (this->*pass.Parameters)(p, b);
     this->BindPassInputs(p, b, &pass.Moments[this->Current], pass.Attachments);
     this->Draw(pass.Moments[1 - this->Current], pass.Name);
@@ -444,10 +456,12 @@ struct vtkOpenGLMCVolumeMapper::Internals
       b.Add(p, "uTranslucency", this->EyePath.Texture(0));
       b.Add(p, "uEmission", this->EyePath.Texture(1));
     }
-    static const char* const moments[3][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean",
+    static const char* const moments[6][4] = { { "uDiffuseMean", "uDiffuseM2", "uSpecularMean",
                                                  "uSpecularM2" },
-      { "uAOMean", "uAOM2", nullptr, nullptr }, { "uSSSMean", "uSSSM2", nullptr, nullptr } };
-    for (int i = 0; i < 3; ++i)
+      { "uAOMean", "uAOM2", nullptr, nullptr }, { "uSSSMean", "uSSSM2", nullptr, nullptr },
+      { "uSSS1Mean", "uSSS1M2", nullptr, nullptr }, { "uSSS2Mean", "uSSS2M2", nullptr, nullptr },
+      { "uSSS3Mean", "uSSS3M2", nullptr, nullptr } };
+    for (int i = 0; i < 6; ++i)
     {
       for (int a = 0; this->Runs(this->Passes[i]) && a < 4 && moments[i][a]; ++a)
       {
@@ -600,6 +614,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.RunSpecular = I.Runs(mcv::Step::BeautySpecular);
   key.RunAO = I.Runs(mcv::Step::AmbientOcclusion);
   key.RunSSS = I.Runs(mcv::Step::Subsurface);
+  key.SubsurfaceLayers = I.Snap.Plan.Runs.SubsurfaceLayers();
   key.RunTranslucency = I.Runs(mcv::Step::Translucency);
   key.RunEmission = I.Runs(mcv::Step::Emission);
   key.Texel = I.Volume.Texel();
@@ -907,10 +922,10 @@ void vtkOpenGLMCVolumeMapper::ReadLayers()
       I.Passes[Internals::AMBIENT_OCCLUSION].Moments[I.Current], 0, hits);
     this->ReadBentNormal(out, hits);
   }
-  if (I.Runs(mcv::Step::Subsurface))
+  for (int j = 0; j < I.Snap.Plan.Runs.SubsurfaceLayers(); ++j)
   {
-    PutMoments(
-      out, mcv::Layer::Subsurface, I.Passes[Internals::SUBSURFACE].Moments[I.Current], 0, hits);
+    PutMoments(out, mcv::SubsurfaceLayer(j), I.Passes[Internals::SUBSURFACE + j].Moments[I.Current],
+      0, hits);
   }
   this->ReadIterations(out, hits);
   this->ReadEyePathLayers(out);

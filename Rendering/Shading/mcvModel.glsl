@@ -1,7 +1,7 @@
 // mcvModel.glsl -- the model's decisions where the paper is silent (Documentation/Model.md),
 // each written once for both renderers: the image plane, the cap at the box entry, the
 // transmission axis, the fast subsurface return, the composite weight and its variance, the
-// filter of a crossing along the eye path, the emission of a piece of path, the environment's
+// transmission of a crossing along the eye path, the emission of a piece of path, the environment's
 // rotation, and the constants they share.
 #ifndef MCV_MODEL_GLSL
 #define MCV_MODEL_GLSL
@@ -74,15 +74,17 @@ MCV_FN float mcvCompositeWeight(bool transmissive, bool opacityWeight, float opa
   return transmissive ? (opacityWeight ? opacity : fresnel) : 1.0f;
 }
 
-// What a transmissive crossing behind the first hit passes on along the eye path, from below it
-// towards the eye (backlit translucency, layered compositing, section 7): (1 - w) kt, with w its
-// compositing weight for the normal n turned towards v, the direction the path came from. The
-// first hit's own weight is the composite's, applied there.
-MCV_FN vec3 mcvPathFilter(vec3 kt, vec3 n, vec3 v, float ior, float f0, bool opacityWeight,
+// What a transmissive crossing behind the first hit passes on of the light from below it towards
+// the eye (layered compositing back to front, paper 6.4; backlit translucency, section 7):
+// 1 - w, with w its compositing weight for the normal n turned towards v, the direction the path
+// came from. Light transmitted through it is filtered by (1 - w) kt; light scattered below it
+// (its subsurface layer, whose lobe carries kt) by 1 - w. The first hit's own weight is the
+// composite's, applied there.
+MCV_FN float mcvPathTransmission(vec3 n, vec3 v, float ior, float f0, bool opacityWeight,
   float opacity)
 {
   float fresnel = mcvFresnelSchlick(dot(n, v), mcvFresnelF0(ior, f0));
-  return (1.0f - mcvCompositeWeight(true, opacityWeight, opacity, fresnel)) * kt;
+  return 1.0f - mcvCompositeWeight(true, opacityWeight, opacity, fresnel);
 }
 
 // Volume emission over one piece of a path of length h where the extinction sigma and the

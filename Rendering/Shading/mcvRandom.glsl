@@ -109,6 +109,9 @@ MCV_FN vec2 mcvSequence2D(int sequence, uint pixel, uint sampleIndex, uint dimen
 #define MCV_DIM_SSS_LOBE 6u
 #define MCV_DIM_SSS_DIFFUSE 8u
 #define MCV_DIM_SSS_SPECULAR 10u
+// Layered SSS: the subsurface layer of depth j draws its dimensions from d + j MCV_DIM_LAYER, so
+// that the layers' estimates are independent (the composite's variance adds theirs).
+#define MCV_DIM_LAYER 32u
 // The environment sample that multiple importance sampling pairs with a lobe's sample at
 // dimension d draws from d + MCV_DIM_LIGHT.
 #define MCV_DIM_LIGHT 16u

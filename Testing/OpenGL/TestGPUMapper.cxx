@@ -273,6 +273,59 @@ TEST(GPUMapper, EyePathAgainstTheReference)
   EXPECT_GT(sum[1], 1.0) << "the skull glows";
 }
 
+// Layered subsurface scattering: the closed-form planes of the reference's test on the GPU (each
+// estimate exact, so the layers must equal their closed forms), and the head phantom with a
+// translucent skull below the translucent skin, every layer within the noise of the reference's
+// (independent seeds).
+TEST(GPUMapper, LayeredSubsurfaceAgainstTheReference)
+{
+  {
+    auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
+    auto ref = Renderer(plane, Camera({ 0, 0, 40 }, { 0, 0, 0 }, { 0, 1, 0 }, 30.0, 2.0), 5);
+    ref->GetScene()->AddIsosurface(Surface(-8.5, 0.0, 0.0, 0.8, 32.0, 20.0));
+    ref->GetScene()->AddIsosurface(Surface(4.5, 0.6, 0.0, 0.5, 32.0, 20.0));
+    ref->GetScene()->GetIsosurface(0)->SetOpacity(0.2);
+    ref->GetScene()->GetIsosurface(1)->SetOpacity(0.3);
+    ref->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+    s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+    s->SetSubsurfaceMode(vtkMCVolumeRenderSettings::SUBSURFACE_FAST);
+    s->SetSubsurfacePrimarySamples(4);
+    s->SetSubsurfaceSecondarySamples(2);
+    s->SetTransmittance(1.0);
+    std::string error;
+    auto gpu = RenderOnGPU(ref, 2, 1, error);
+    ASSERT_TRUE(gpu) << error;
+    for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
+    {
+      EXPECT_NEAR(Layer(gpu, "sss")->GetComponent(p, 0), 0.8 * 0.8 * 0.6, 1e-5);
+      EXPECT_NEAR(Layer(gpu, "sss.1")->GetComponent(p, 0), 0.8 * 0.7 * 0.5, 1e-5);
+    }
+  }
+  auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
+  auto ref = Renderer(volume, Camera({ 22.0, -62.0, 18.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0), 40);
+  ref->GetScene()->AddIsosurface(Surface(500.0, 0.85, 0.08, 0.7, 12.0, 3.0));
+  ref->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.5, 48.0, 3.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetSubsurfacePrimarySamples(4);
+  s->SetSubsurfaceSecondarySamples(2);
+  s->SetIterations(3);
+  s->SetSeed(1);
+  ref->Update();
+  ASSERT_TRUE(Layer(ref->GetOutput(), "sss.1"));
+  std::string error;
+  auto gpu = RenderOnGPU(ref, 3, 2, error);
+  ASSERT_TRUE(gpu) << error;
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(gpu);
+  compare->SetBaselineData(ref->GetOutput());
+  compare->SetAbsoluteTolerance(2e-3);
+  compare->SetMismatchFraction(0.03);
+  const bool same = compare->Compare();
+  std::cout << compare->GetReport();
+  EXPECT_TRUE(same) << compare->GetReport();
+}
+
 // Largest difference of a deterministic layer between two renders, and how many values differ.
 std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, const char* name)
 {

@@ -22,7 +22,7 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> TwoShells(double kt, int aoRays)
   auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 24);
   auto r = Renderer(sphere, Camera({ 0.0, -70.0, 0.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 20);
   r->GetScene()->AddIsosurface(Surface(300.0, 0.7, 0.2, kt, 16.0, 4.0));
-  r->GetScene()->AddIsosurface(Surface(800.0, 0.5, 0.4));
+  r->GetScene()->AddIsosurface(Surface(800.0, 0.5, 0.4, 0.5 * kt));
   vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->SetDiffuseSamples(2);
   s->SetSpecularSamples(2);
@@ -44,16 +44,20 @@ TEST(ReferenceLayers, OutputIsTheTableRowsOfThePlan)
 {
   for (bool leaveOut : { false, true })
   {
-    // Left out: SSS and translucency (kt = 0 everywhere), emission (epsilon = 0) and AO (no rays).
+    // Left out: SSS and translucency (kt = 0 everywhere), emission (epsilon = 0) and AO (no rays);
+    // and always the subsurface layers below the 3rd and 4th crossing (two surfaces).
     auto r = TwoShells(leaveOut ? 0.0 : 0.5, leaveOut ? 0 : 4);
     r->Update();
     vtkImageData* out = r->GetOutput();
     int arrays = 0;
     for (const mcv::LayerInfo& info : mcv::Layers())
     {
-      const bool absent = leaveOut &&
-        (info.WrittenBy == mcv::Step::AmbientOcclusion || info.WrittenBy == mcv::Step::Subsurface ||
-          info.WrittenBy == mcv::Step::Translucency || info.WrittenBy == mcv::Step::Emission);
+      const mcv::Step step = info.WrittenBy;
+      const bool absent = (leaveOut &&
+                            (step == mcv::Step::AmbientOcclusion || step == mcv::Step::Subsurface ||
+                              step == mcv::Step::Subsurface1 || step == mcv::Step::Translucency ||
+                              step == mcv::Step::Emission)) ||
+        step == mcv::Step::Subsurface2 || step == mcv::Step::Subsurface3;
       vtkDataArray* a = out->GetPointData()->GetArray(info.Name);
       vtkDataArray* var = out->GetPointData()->GetArray(mcv::VarianceName(info.Id).c_str());
       vtkDataArray* samples = out->GetFieldData()->GetArray(mcv::SamplesName(info.Id).c_str());

@@ -142,3 +142,92 @@ TEST(ReferenceSubsurface, StrategiesAgree)
     }
   }
 }
+
+// Layered subsurface scattering (paper 6.4) in closed form: two transmissive planes of the plane
+// phantom seen from above (z = 8.5: kt1 0.8; z = -4.5: kd2 0.6, kt2 0.5; weights = opacities 0.2
+// and 0.3), no attenuation, white light, the fast variant (each lobe sample's weight is exact, so
+// every estimate is its closed form). Below the first plane the light scattered back from the
+// second is kt1 (kt1 kd2); below the second, nothing scatters back and the transmitted light
+// shines through, kt2, seen through the first plane and the second's 1 - w: sss.1 =
+// kt1 (1 - w2) kt2; the translucency is the same path to the light. The composite adds the
+// layers back to front through the first plane's 1 - w.
+TEST(ReferenceSubsurface, LayeredPlanesInClosedForm)
+{
+  auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
+  auto r = Renderer(plane, Camera({ 0, 0, 40 }, { 0, 0, 0 }, { 0, 1, 0 }, 30.0, 2.0), 5);
+  r->GetScene()->AddIsosurface(Surface(-8.5, 0.0, 0.0, 0.8, 32.0, 20.0));
+  r->GetScene()->AddIsosurface(Surface(4.5, 0.6, 0.0, 0.5, 32.0, 20.0));
+  r->GetScene()->GetIsosurface(0)->SetOpacity(0.2);
+  r->GetScene()->GetIsosurface(1)->SetOpacity(0.3);
+  r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+  s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+  s->SetSubsurfaceMode(vtkMCVolumeRenderSettings::SUBSURFACE_FAST);
+  s->SetSubsurfacePrimarySamples(4);
+  s->SetSubsurfaceSecondarySamples(2);
+  s->SetTransmittance(1.0);
+  s->SetTranslucency(true);
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  ASSERT_TRUE(Layer(out, "sss.1"));
+  EXPECT_FALSE(Layer(out, "sss.2")) << "two transmissive surfaces: two layers";
+  const double sss = 0.8 * 0.8 * 0.6, sss1 = 0.8 * 0.7 * 0.5, through = 0.8 * 0.7 * 0.5;
+  for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+  {
+    ASSERT_EQ(Layer(out, "hit.surface")->GetTuple1(p), 0.0);
+    EXPECT_NEAR(Layer(out, "sss")->GetComponent(p, 0), sss, 1e-6);
+    EXPECT_NEAR(Layer(out, "sss.1")->GetComponent(p, 0), sss1, 1e-6);
+    EXPECT_NEAR(Layer(out, "translucency")->GetComponent(p, 0), through, 1e-6);
+    EXPECT_NEAR(Layer(out, "composite")->GetComponent(p, 0), 0.8 * (sss + sss1 + through), 1e-5);
+  }
+}
+
+// With one transmissive surface the layered composite is exactly the single-layer one; with two,
+// the second layer adds (1 - w) sss.1 to it and changes no other layer (its samples are its own).
+TEST(ReferenceSubsurface, LayersAddToTheSingleLayerComposite)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 40);
+  for (double innerKt : { 0.0, 0.6 })
+  {
+    vtkSmartPointer<vtkImageData> renders[2];
+    for (int layers : { 1, 0 })
+    {
+      auto r = Renderer(sphere, Camera({ 10, -90, 20 }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0), 24);
+      r->GetScene()->AddIsosurface(Surface(200.0, 0.5, 0.1, 0.8, 16.0, 4.0));
+      r->GetScene()->AddIsosurface(Surface(700.0, 0.7, 0.2, innerKt, 16.0, 4.0));
+      vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+      s->SetDiffuseSamples(2);
+      s->SetSubsurfacePrimarySamples(2);
+      s->SetSubsurfaceSecondarySamples(2);
+      s->SetSubsurfaceLayers(layers);
+      s->SetIterations(2);
+      r->Update();
+      renders[layers == 0] = vtkSmartPointer<vtkImageData>::New();
+      renders[layers == 0]->DeepCopy(r->GetOutput());
+    }
+    vtkImageData* one = renders[0];
+    vtkImageData* layered = renders[1];
+    ASSERT_EQ(Layer(layered, "sss.1") != nullptr, innerKt > 0.0);
+    double added = 0.0;
+    for (vtkIdType p = 0; p < one->GetNumberOfPoints(); ++p)
+    {
+      for (const char* name : { "sss", "beauty.diffuse" })
+      {
+        ASSERT_EQ(Layer(one, name)->GetComponent(p, 1), Layer(layered, name)->GetComponent(p, 1));
+      }
+      const double k = Layer(one, "hit.surface")->GetTuple1(p);
+      const bool transmissive = k == 0.0 || (k == 1.0 && innerKt > 0.0);
+      const double w = transmissive ? Layer(one, "beauty.fresnel")->GetTuple1(p) : 1.0;
+      const double extra =
+        innerKt > 0.0 ? (1.0 - w) * Layer(layered, "sss.1")->GetComponent(p, 1) : 0.0;
+      EXPECT_NEAR(Layer(layered, "composite")->GetComponent(p, 1),
+        Layer(one, "composite")->GetComponent(p, 1) + extra, 1e-6)
+        << "pixel " << p;
+      added += extra;
+    }
+    if (innerKt > 0.0)
+    {
+      EXPECT_GT(added, 0.01) << "the inner shell's layer shows";
+    }
+  }
+}

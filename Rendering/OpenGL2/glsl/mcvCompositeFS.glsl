@@ -1,6 +1,7 @@
 //VTK::System::Dec
 //VTK::Output::Dec
-// Composite pass (paper 6.4): w (beauty ao) + (1 - w) (sss + translucency) + emission, w the
+// Composite pass (paper 6.4): w (beauty ao) + (1 - w) (sss + sss.1 + ... + translucency) +
+// emission, w the
 // Fresnel term or the opacity of a transmissive first surface and 1 on an opaque one; misses show
 // the environment (or alpha 0) and the emission.
 // Also writes the composite's delta-method variance and the Fresnel layer.
@@ -18,6 +19,20 @@ uniform sampler2D uAOMean;
 uniform sampler2D uAOM2;
 uniform sampler2D uSSSMean;
 uniform sampler2D uSSSM2;
+uniform sampler2D uSSS1Mean;
+uniform sampler2D uSSS1M2;
+uniform sampler2D uSSS2Mean;
+uniform sampler2D uSSS2M2;
+uniform sampler2D uSSS3Mean;
+uniform sampler2D uSSS3M2;
+
+// Adds a subsurface layer's mean and the variance of its mean.
+void mcvAddLayer(sampler2D mean, sampler2D m2, ivec2 px, MCV_INOUT(vec3) sum, MCV_INOUT(vec3) variance)
+{
+  vec4 m = texelFetch(mean, px, 0);
+  sum += m.xyz;
+  variance += mcvVarianceOfMean(texelFetch(m2, px, 0).xyz, m.w);
+}
 uniform int uShowBackground;
 // The eye path (translucency, emission), where the plan runs it.
 uniform sampler2D uTranslucency;
@@ -66,10 +81,18 @@ void main()
   ao = am.x;
   aoVar = mcvVarianceOfMean(texelFetch(uAOM2, px, 0).xyz, am.w).x;
 #endif
+  // Layered SSS composited back to front: each layer already carries the path above it.
 #if MCV_RUN_SSS
-  vec4 ssm = texelFetch(uSSSMean, px, 0);
-  sss = ssm.xyz;
-  sssVar = mcvVarianceOfMean(texelFetch(uSSSM2, px, 0).xyz, ssm.w);
+  mcvAddLayer(uSSSMean, uSSSM2, px, sss, sssVar);
+#endif
+#if MCV_SSS_LAYERS > 1
+  mcvAddLayer(uSSS1Mean, uSSS1M2, px, sss, sssVar);
+#endif
+#if MCV_SSS_LAYERS > 2
+  mcvAddLayer(uSSS2Mean, uSSS2M2, px, sss, sssVar);
+#endif
+#if MCV_SSS_LAYERS > 3
+  mcvAddLayer(uSSS3Mean, uSSS3M2, px, sss, sssVar);
 #endif
 #if MCV_RUN_TRANSLUCENCY
   sss += texelFetch(uTranslucency, px, 0).rgb;

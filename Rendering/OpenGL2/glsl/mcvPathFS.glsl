@@ -1,6 +1,6 @@
 // mcvPathFS.glsl -- the eye path concern of the GPU passes (section 7: backlit translucency,
 // emission, layered subsurface scattering): the eye ray continued through every transmissive
-// surface behind the first hit, each crossing filtering by (1 - w) kt (mcvPathFilter) and
+// surface behind the first hit, each crossing filtering by (1 - w) kt (mcvPathTransmission) and
 // refracting where eta != 1, through the medium, with the volume's emission along it. Reads the
 // volume, material and environment concerns. The reference's twin is
 // vtkMCVolumeReferenceRenderer's EyePath().
@@ -34,8 +34,8 @@ void mcvPathSegment(vec3 o, vec3 d, float t0, float t1, MCV_INOUT(vec3) emission
 #endif
 }
 
-// One vertex of the eye path: a transmissive crossing at world point x of surface k, with its
-// normal turned towards v (where the path came from) and signed |g|.
+// One vertex of the eye path: a crossing at world point x of surface k, with its normal turned
+// towards v (where the path came from) and signed |g|.
 struct McvPathVertex
 {
   vec3 x;
@@ -45,10 +45,16 @@ struct McvPathVertex
   int k;
 };
 
-// Follows the path from vertex p to the next crossing: adds the emission on the way (times the
-// throughput so far) to `emission`, attenuates `throughput` by the medium, and returns the next
-// surface (p becomes its vertex, the throughput filtered by it) or -1 when the path leaves the
-// volume along `leaving`. An opaque surface returns its index with a zero throughput.
+// 1 - w of a transmissive vertex (mcvPathTransmission), 0 at an opaque one.
+float mcvVertexTransmission(McvPathVertex p)
+{
+  return mcvTransmissive(p.k) ? mcvPathTransmission(p.n, p.v, uIor[p.k], uF0[p.k], uOpacityWeight != 0, uOpacity[p.k]) : 0.0f;
+}
+
+// Follows the path from vertex p (transmitting, refracting where eta != 1) to the next crossing:
+// adds the emission on the way (times the throughput so far) to `emission`, attenuates
+// `throughput` by the medium, and returns the next surface (p becomes its vertex) or -1 when the
+// path leaves the volume along `leaving`.
 int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MCV_INOUT(vec3) emission,
   MCV_OUT(vec3) leaving)
 {
@@ -81,12 +87,10 @@ int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MC
   p.v = -leaving;
   p.n = mcvShadingNormal(mcvWorldGradient(o + tHit * d), p.v, uMinGradient, p.g);
   p.k = next;
-  throughput *= mcvTransmissive(next)
-    ? mcvPathFilter(uKt[next], p.n, p.v, uIor[next], uF0[next], uOpacityWeight != 0, uOpacity[next])
-    : vec3(0.0f);
   return next;
 }
 
+#if MCV_RUN_TRANSLUCENCY || MCV_RUN_EMISSION
 // The path behind a transmissive first hit (vertex p, throughput kt of the first surface):
 // the environment it reaches through every transmissive surface (translucency), and the
 // emission along it, both before the first surface's weight.
@@ -101,12 +105,33 @@ vec3 mcvPathBehind(McvPathVertex p, MCV_OUT(vec3) emission)
     {
       return throughput * mcvEnvironment(leaving);
     }
+    throughput *= mcvVertexTransmission(p) * uKt[p.k];
     if (throughput.x + throughput.y + throughput.z <= 0.0f)
     {
       return vec3(0.0f);
     }
   }
   return vec3(0.0f); // a path of more crossings is absorbed, as exit paths are
+}
+#endif
+
+// Layered SSS: vertex j (>= 1) of the path behind a transmissive first hit p, and the weight of
+// the light scattered below it: the path's throughput above it times its 1 - w. False where the
+// path leaves the volume or meets an opaque surface before.
+bool mcvPathVertexAt(MCV_INOUT(McvPathVertex) p, int j, MCV_OUT(vec3) weight)
+{
+  weight = uKt[p.k];
+  vec3 unusedEmission = vec3(0.0f);
+  for (int i = 1; i <= j; ++i)
+  {
+    vec3 leaving;
+    if (mcvNextPathVertex(p, weight, unusedEmission, leaving) < 0 || !mcvTransmissive(p.k))
+    {
+      return false;
+    }
+    weight *= mcvVertexTransmission(p) * (i < j ? uKt[p.k] : vec3(1.0f));
+  }
+  return true;
 }
 
 #endif

@@ -4,7 +4,9 @@
 // attenuation to the next crossing, bounce diffusely there and march out without turning, each
 // crossed surface filtering by its kt. Fast (MCV_SSS_FAST): light the second hit directly, the
 // way back costing what the way in did. The light at the second hit is gathered under the
-// sampling strategy (mcvLightFS.glsl).
+// sampling strategy (mcvLightFS.glsl). Layered (uLayer = j > 0): the same below the eye path's
+// vertex j (mcvPathVertexAt), weighted by the path above it and 1 - w there, on dimensions of its
+// own.
 // Moments: 0 mean and count, 1 M2.
 //MCV::Shading::Dec
 //MCV::Quad::Dec
@@ -14,9 +16,16 @@
 //MCV::Sampling::Dec
 //MCV::Light::Dec
 //MCV::Material::Dec
+//MCV::Path::Dec
 //MCV::PassInputs::Dec
 uniform int uPrimary;
 uniform int uSecondary;
+uniform int uLayer;
+// The layer's offset of every random dimension (MCV_DIM_LAYER).
+uint mcvLayerDimension()
+{
+  return uint(uLayer) * MCV_DIM_LAYER;
+}
 
 // kt^n by channel (pow(0, 0) is undefined in GLSL).
 vec3 mcvPower(vec3 kt, int n)
@@ -85,15 +94,15 @@ vec3 mcvSecondHitLight(uint pixel, uint index, vec3 x2, vec3 dir, int second)
   {
     uint sub = index * uint(uSecondary) + uint(m);
 #if MCV_SSS_FAST
-    sum += mcvGatherEnvironment(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE);
-    sum += mcvGatherEnvironment(mcvSpecularLobe(n2, -dir, uKs[second], uExponent[second], uLobeThreshold), pixel, sub, MCV_DIM_SSS_SPECULAR);
+    sum += mcvGatherEnvironment(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE + mcvLayerDimension());
+    sum += mcvGatherEnvironment(mcvSpecularLobe(n2, -dir, uKs[second], uExponent[second], uLobeThreshold), pixel, sub, MCV_DIM_SSS_SPECULAR + mcvLayerDimension());
 #else
     vec3 dirA;
     vec3 ownA;
     vec3 wA;
     vec3 dirB;
     vec3 wB;
-    mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE, dirA, ownA, wA, dirB, wB);
+    mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE + mcvLayerDimension(), dirA, ownA, wA, dirB, wB);
     if (mcvPositive(wA))
     {
       sum += mcvLightTerm(wA, mcvExitThroughput(x2, dirA) * mcvEnvironment(dirA));
@@ -123,13 +132,18 @@ void main()
   {
     return;
   }
+  McvPathVertex vertex = McvPathVertex(hitP.xyz, hitN.xyz, mcvViewDirection(hitP.xyz), hitN.w, k);
+  vec3 layerWeight = vec3(1.0f);
+  if (uLayer > 0 && !mcvPathVertexAt(vertex, uLayer, layerWeight))
+  {
+    return;
+  }
+  k = vertex.k;
   uint pixel = mcvPixelKey(px);
-  vec3 n = hitN.xyz;
-  vec3 v = mcvViewDirection(hitP.xyz);
   vec3 axis;
-  mcvTransmissionAxis(v, n, hitN.w, uIor[k], axis); // total internal reflection takes t = r
+  mcvTransmissionAxis(vertex.v, vertex.n, vertex.g, uIor[k], axis); // total internal reflection takes t = r
   McvLobe transmission = mcvTransmissionLobe(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold);
-  vec3 o = mcvToIndex(hitP.xyz);
+  vec3 o = mcvToIndex(vertex.x);
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
   vec3 m2 = vec3(0.0f);
@@ -144,7 +158,7 @@ void main()
     vec3 escapeWeight;
     vec3 envDir;
     vec3 envWeight;
-    mcvGatherDirections(transmission, pixel, index, MCV_DIM_SSS_LOBE, dir, lobe, escapeWeight, envDir, envWeight);
+    mcvGatherDirections(transmission, pixel, index, MCV_DIM_SSS_LOBE + mcvLayerDimension(), dir, lobe, escapeWeight, envDir, envWeight);
     vec3 value = mcvPositive(envWeight) ? mcvLightTerm(envWeight, mcvEscapingLight(o, envDir)) : vec3(0.0f);
     if (mcvPositive(lobe))
     {
@@ -173,7 +187,7 @@ void main()
         value += lobe * t1In * back * mcvSecondHitLight(pixel, index, o + tSecond * d, dir, second);
       }
     }
-    mcvWelford(value, count, mean, m2);
+    mcvWelford(layerWeight * value, count, mean, m2);
   }
   vec4 outMean;
   vec3 outM2;
