@@ -468,10 +468,11 @@ void ParsePasses(const json& j, Scene& scene)
   }
   if (j.contains("sss"))
   {
-    Keys(j["sss"], "passes.sss", { "mode", "primary", "secondary" });
+    Keys(j["sss"], "passes.sss", { "mode", "primary", "secondary", "layers" });
     Text(j["sss"], "passes.sss", "mode", { "accurate", "fast" }, scene.SSSMode);
     Integer(j["sss"], "passes.sss", "primary", 0, 65536, scene.SSSPrimary);
     Integer(j["sss"], "passes.sss", "secondary", 1, 65536, scene.SSSSecondary);
+    Integer(j["sss"], "passes.sss", "layers", 0, 4, scene.SSSLayers);
   }
   if (j.contains("composite"))
   {

@@ -64,6 +64,7 @@ struct Scene
   int Diffuse = -1, Specular = -1, AORays = -1, AOSteps = -1, SSSPrimary = -1, SSSSecondary = -1;
   double AOStep = 2.0;
   std::string SSSMode = "accurate";
+  int SSSLayers = 0; // 0: one per transmissive surface
   std::string CompositeWeight = "fresnel";
   bool Background = true;
   bool Translucency = false;

@@ -750,6 +750,7 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
     scene.CompositeWeight == "opacity" ? S::WEIGHT_OPACITY : S::WEIGHT_FRESNEL);
   settings->SetShowBackground(scene.Background);
   settings->SetTranslucency(scene.Translucency);
+  settings->SetSubsurfaceLayers(scene.SSSLayers);
   settings->SetRandomDirections(
     scene.Directions == "table" ? S::DIRECTIONS_TABLE : S::DIRECTIONS_HASHED);
   settings->SetEstimator(scene.Estimator == "paper" ? S::PAPER : S::UNBIASED);

@@ -5,7 +5,8 @@ foreach(case IN ITEMS missing-file missing-raw components scalar-type scalar-typ
     single-slice zero-spacing negative-spacing iso-out-of-range no-isovalue five-surfaces
     malformed-json unknown-key out-of-range wrong-type unwritable bad-size missing-env
     bad-env-color unknown-phantom unbounded-target bad-target bad-frames frames-no-animation
-    keyframe-order orbit-no-frames keyframe-no-direction camera-no-direction)
+    keyframe-order orbit-no-frames keyframe-no-direction camera-no-direction negative-emission
+    short-emission translucency-type sss-layers)
   add_test(NAME Cli.BadInput.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestCliBadInput.sh $<TARGET_FILE:mcvolume-render> ${case})
   set_tests_properties(Cli.BadInput.${case} PROPERTIES LABELS cli)

@@ -64,6 +64,14 @@ case "$case_name" in
   camera-no-direction) printf '{"camera": {"position": [1,2,3], "focal_point": [1,2,3]}, "sampling": {"iterations": 1}}' > s.json
                     args=(--scene s.json); expect="the position and the focal point coincide" ;;
   orbit-no-frames)  printf '{"animation": {"orbit": 360}}' > s.json; args=(--scene s.json); expect="'animation.frames': an orbit needs its number of frames" ;;
+  negative-emission) printf '{"attenuation": {"emission": [[0, 0, 0, 0], [100, 1, -2, 0]]}}' > s.json
+                    args=(--scene s.json); expect="'attenuation.emission\\[1\\]': r, g and b must be in \\[0, 1e15\\]" ;;
+  short-emission)   printf '{"attenuation": {"emission": [[0, 1, 1]]}}' > s.json
+                    args=(--scene s.json); expect="'attenuation.emission\\[0\\]': must be a \\[scalar, r, g, b\\] point" ;;
+  translucency-type) printf '{"passes": {"translucency": "yes"}}' > s.json
+                    args=(--scene s.json); expect="'passes.translucency': must be true or false" ;;
+  sss-layers)       printf '{"passes": {"sss": {"layers": 5}}}' > s.json
+                    args=(--scene s.json); expect="'passes.sss.layers': must be an integer in \\[0, 4\\]" ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac
 

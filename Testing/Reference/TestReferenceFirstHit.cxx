@@ -3,6 +3,8 @@
 // cell, and results independent of Embree and of the thread count.
 #include "mcvTestScene.h"
 
+#include "vtkColorTransferFunction.h"
+
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkDoubleArray.h"
@@ -431,6 +433,12 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
   r->GetScene()->SetSettings(nullptr);
   expectError("Render settings: none");
   r->GetScene()->SetSettings(vtkNew<vtkMCVolumeRenderSettings>());
+  vtkNew<vtkColorTransferFunction> emission;
+  emission->AddRGBPoint(0.0, 0.0, 0.0, 0.0);
+  emission->AddRGBPoint(100.0, 1.0, -0.5, std::nan(""));
+  r->GetScene()->GetSettings()->SetEmission(emission);
+  expectError("attenuation.emission: point 1 has a component outside [0, 1e15]");
+  r->GetScene()->GetSettings()->SetEmission(nullptr);
   messages.clear();
   r->Modified();
   r->Update();
