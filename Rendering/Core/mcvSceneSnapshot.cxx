@@ -171,9 +171,9 @@ PassPlan PlanPasses(vtkMCVolumeScene* scene, const std::string& firstHit, bool f
   {
     decide(SubsurfaceStep(j), plan.Runs[Step::Subsurface] && j < layers, j < transmissive,
       !plan.Runs[Step::Subsurface] ? "no sss" : "sss.layers = " + std::to_string(layers),
-      std::to_string(transmissive) + " transmissive surface(s)",
-      "below the eye path's transmissive crossing " + std::to_string(j + 1) + " (" +
-        std::to_string(transmissive) + " transmissive surfaces)");
+      "only " + std::to_string(transmissive) + " transmissive surface(s)",
+      "below the eye path's transmissive crossing " + std::to_string(j + 1) + " of a layer per " +
+        "transmissive surface (" + std::to_string(transmissive) + ")");
   }
   decide(Step::Translucency, settings->GetTranslucency(), anyKt, "off (passes.translucency)",
     "kt = 0 on every surface", "eye rays continue through every transmissive surface");
