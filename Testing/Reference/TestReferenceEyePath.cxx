@@ -209,3 +209,45 @@ TEST(ReferenceEyePath, TotalInternalReflectionTurnsThePath)
   }
   EXPECT_EQ(checked, 81);
 }
+
+TEST(ReferenceEyePath, EmissiveSphereThroughATransmissiveShell)
+{
+  // The sphere phantom's core (s > 600) emits epsilon = a (s - 600), inside a transmissive shell
+  // at s = 200 (kt 0.7, w = opacity 0.4), no attenuation. The central pixel's ray runs along the
+  // line of voxel centres through the centre, where the trilinear field is the piecewise-linear
+  // interpolant of the voxels: its emission is (1 - w) kt a times the integral of (s - 600)+ over
+  // that interpolant, summed segment by segment here.
+  const int n = 41;
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, n);
+  auto r = Renderer(sphere, Parallel({ 0, -60, 0 }, { 0, 0, 0 }, { 0, 0, 1 }), 5);
+  r->GetScene()->AddIsosurface(Surface(200.0, 0.5, 0.0, 0.7));
+  r->GetScene()->GetIsosurface(0)->SetOpacity(0.4);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+  s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+  s->SetTransmittance(1.0);
+  const double a = 0.01;
+  s->SetEmission(Emission({ { 600.0, 0.0, 0.0, 0.0 }, { 1000.0, 400 * a, 400 * a, 400 * a } }));
+  r->Update();
+  vtkImageData* out = r->GetOutput();
+  double integral = 0.0;
+  for (int i = 0; i + 1 < n; ++i)
+  {
+    const double y0 = i - 0.5 * (n - 1), s0 = sphere->Evaluate(0.0, y0, 0.0) - 600.0;
+    const double s1 = sphere->Evaluate(0.0, y0 + 1.0, 0.0) - 600.0;
+    // The integral over one unit segment of max(0, linear): clipped where it crosses 0.
+    if (s0 >= 0.0 && s1 >= 0.0)
+    {
+      integral += 0.5 * (s0 + s1);
+    }
+    else if (s0 > 0.0 || s1 > 0.0)
+    {
+      const double top = std::max(s0, s1);
+      integral += 0.5 * top * top / (std::abs(s1 - s0));
+    }
+  }
+  ASSERT_GT(integral, 100.0);
+  const vtkIdType centre = 2 * 5 + 2;
+  ASSERT_EQ(Layer(out, "hit.surface")->GetTuple1(centre), 0.0);
+  const double expected = 0.6 * 0.7 * a * integral;
+  EXPECT_NEAR(Layer(out, "emission")->GetComponent(centre, 0), expected, 1e-4 * expected);
+}
