@@ -492,56 +492,83 @@ void EnvironmentSamplingResource::SetUniforms(vtkShaderProgram* program) const
   program->SetUniform2i("uEnvSamplingSize", this->Size);
 }
 
+bool TableTexture::Current(vtkMTimeType time, const double range[2]) const
+{
+  return this->Texture && time == this->Time && range[0] == this->Range[0] &&
+    range[1] == this->Range[1];
+}
+
+bool TableTexture::Upload(vtkOpenGLRenderWindow* window, const std::vector<double>& values,
+  int components, double minimum, double scale, vtkMTimeType time, const double range[2])
+{
+  const std::vector<float> table(values.begin(), values.end());
+  this->Texture = NewTexture(window);
+  if (!this->Texture->Create2DFromRaw(static_cast<unsigned int>(table.size() / components), 1,
+        components, VTK_FLOAT, const_cast<float*>(table.data())))
+  {
+    this->Texture = nullptr;
+    return false;
+  }
+  this->Size = static_cast<int>(table.size() / components);
+  this->Components = components;
+  this->Minimum = static_cast<float>(minimum);
+  this->Scale = static_cast<float>(scale);
+  this->Time = time;
+  this->Range[0] = range[0];
+  this->Range[1] = range[1];
+  return true;
+}
+
+void TableTexture::Release(vtkWindow* window)
+{
+  ReleaseTexture(this->Texture, window);
+}
+
+void TableTexture::Bind(
+  vtkShaderProgram* program, TextureBindings& bindings, const std::string& prefix) const
+{
+  bindings.Add(program, (prefix + "Table").c_str(), this->Texture);
+}
+
+void TableTexture::SetUniforms(vtkShaderProgram* program, const std::string& prefix) const
+{
+  program->SetUniformi((prefix + "Size").c_str(), this->Size);
+  program->SetUniformf((prefix + "Min").c_str(), this->Minimum);
+  program->SetUniformf((prefix + "Scale").c_str(), this->Scale);
+}
+
+double TableTexture::Bytes() const
+{
+  return this->Texture ? 4.0 * this->Components * this->Size : 0.0;
+}
+
 bool ExtinctionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
   const double range[2], std::string& why)
 {
   this->Sigma = static_cast<float>(settings->Extinction(0.0));
   if (settings->GetAttenuationMode() != vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION)
   {
-    ReleaseTexture(this->Table_, window);
+    this->Texture.Release(window);
     return true;
   }
-  if (this->Table_ && settings->GetMTime() == this->Time_ && range[0] == this->Range[0] &&
-    range[1] == this->Range[1])
+  if (this->Texture.Current(settings->GetMTime(), range))
   {
     return true;
   }
   this->Sigma_ = mcv::TabulateExtinction(settings, range);
-  const mcv::ExtinctionTable& sigma = this->Sigma_;
-  std::vector<float> table(sigma.Sigma.begin(), sigma.Sigma.end());
-  this->Table_ = NewTexture(window);
-  if (!this->Table_->Create2DFromRaw(
-        static_cast<unsigned int>(table.size()), 1, 1, VTK_FLOAT, table.data()))
+  if (!this->Texture.Upload(window, this->Sigma_.Sigma, 1, this->Sigma_.Minimum, this->Sigma_.Scale,
+        settings->GetMTime(), range))
   {
     why = "the extinction table could not be created.";
-    this->Table_ = nullptr;
     return false;
   }
-  this->Size = static_cast<int>(table.size());
-  this->Minimum = static_cast<float>(sigma.Minimum);
-  this->Scale = static_cast<float>(sigma.Scale);
-  this->Time_ = settings->GetMTime();
-  this->Range[0] = range[0];
-  this->Range[1] = range[1];
   return true;
-}
-
-void ExtinctionResource::Release(vtkWindow* window)
-{
-  ReleaseTexture(this->Table_, window);
-}
-
-void ExtinctionResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
-{
-  bindings.Add(program, "uSigmaTable", this->Table_);
 }
 
 void ExtinctionResource::SetUniforms(vtkShaderProgram* program) const
 {
   program->SetUniformf("uSigma", this->Sigma);
-  program->SetUniformi("uSigmaSize", this->Size);
-  program->SetUniformf("uSigmaMin", this->Minimum);
-  program->SetUniformf("uSigmaScale", this->Scale);
+  this->Texture.SetUniforms(program, "uSigma");
 }
 
 bool EmissionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
@@ -549,53 +576,21 @@ bool EmissionResource::Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSe
 {
   if (!needed)
   {
-    ReleaseTexture(this->Table_, window);
+    this->Texture.Release(window);
     return true;
   }
-  if (this->Table_ && settings->GetMTime() == this->Time_ && range[0] == this->Range[0] &&
-    range[1] == this->Range[1])
+  if (this->Texture.Current(settings->GetMTime(), range))
   {
     return true;
   }
   const mcv::EmissionTable emission = mcv::TabulateEmission(settings, range);
-  const std::vector<float> table(emission.Rgb.begin(), emission.Rgb.end());
-  this->Table_ = NewTexture(window);
-  if (!this->Table_->Create2DFromRaw(static_cast<unsigned int>(table.size() / 3), 1, 3, VTK_FLOAT,
-        const_cast<float*>(table.data())))
+  if (!this->Texture.Upload(
+        window, emission.Rgb, 3, emission.Minimum, emission.Scale, settings->GetMTime(), range))
   {
     why = "the emission table could not be created.";
-    this->Table_ = nullptr;
     return false;
   }
-  this->Size = static_cast<int>(table.size() / 3);
-  this->Minimum = static_cast<float>(emission.Minimum);
-  this->Scale = static_cast<float>(emission.Scale);
-  this->Time_ = settings->GetMTime();
-  this->Range[0] = range[0];
-  this->Range[1] = range[1];
   return true;
-}
-
-void EmissionResource::Release(vtkWindow* window)
-{
-  ReleaseTexture(this->Table_, window);
-}
-
-void EmissionResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
-{
-  bindings.Add(program, "uEmissionTable", this->Table_);
-}
-
-void EmissionResource::SetUniforms(vtkShaderProgram* program) const
-{
-  program->SetUniformi("uEmissionSize", this->Size);
-  program->SetUniformf("uEmissionMin", this->Minimum);
-  program->SetUniformf("uEmissionScale", this->Scale);
-}
-
-double EmissionResource::Bytes() const
-{
-  return this->Table_ ? 12.0 * this->Size : 0.0;
 }
 
 bool FetchCounter::Begin(int width, int height)

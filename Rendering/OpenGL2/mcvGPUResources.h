@@ -152,6 +152,31 @@ private:
   int Size[2] = { 1, 1 };
 };
 
+// A transfer function tabulated over the data range (mcv::TabulateExtinction, TabulateEmission)
+// as a one-row float texture of 1 to 4 values per entry, with the uniforms that take a data value
+// to its entry: <prefix>Table (the sampler), <prefix>Size, <prefix>Min, <prefix>Scale.
+class TableTexture
+{
+public:
+  // Whether the table of the settings' time `time` over `range` is the one uploaded.
+  bool Current(vtkMTimeType time, const double range[2]) const;
+  bool Upload(vtkOpenGLRenderWindow* window, const std::vector<double>& values, int components,
+    double minimum, double scale, vtkMTimeType time, const double range[2]);
+  void Release(vtkWindow* window);
+  bool Valid() const { return this->Texture != nullptr; }
+  vtkMTimeType UploadTime() const { return this->Time; }
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings, const std::string& prefix) const;
+  void SetUniforms(vtkShaderProgram* program, const std::string& prefix) const;
+  double Bytes() const;
+
+private:
+  vtkSmartPointer<vtkTextureObject> Texture;
+  vtkMTimeType Time = 0;
+  double Range[2] = { 0.0, 0.0 };
+  float Minimum = 0.0f, Scale = 0.0f;
+  int Size = 2, Components = 1;
+};
+
 // sigma(s) of the scalar-opacity transfer function tabulated over the data range, uploaded again
 // when the settings or the range change; nothing for a constant extinction.
 class ExtinctionResource
@@ -159,20 +184,20 @@ class ExtinctionResource
 public:
   bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
     const double range[2], std::string& why);
-  void Release(vtkWindow* window);
-  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
+  void Release(vtkWindow* window) { this->Texture.Release(window); }
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const
+  {
+    this->Texture.Bind(program, bindings, "uSigma");
+  }
   void SetUniforms(vtkShaderProgram* program) const;
-  bool Tabulated() const { return this->Table_ != nullptr; }
+  bool Tabulated() const { return this->Texture.Valid(); }
   const ExtinctionTable& Table() const { return this->Sigma_; }
-  vtkMTimeType Time() const { return this->Time_; }
+  vtkMTimeType Time() const { return this->Texture.UploadTime(); }
 
 private:
-  vtkSmartPointer<vtkTextureObject> Table_;
+  TableTexture Texture;
   ExtinctionTable Sigma_;
-  vtkMTimeType Time_ = 0;
-  double Range[2] = { 0.0, 0.0 };
-  float Sigma = 0.0f, Minimum = 0.0f, Scale = 0.0f;
-  int Size = 2;
+  float Sigma = 0.0f;
 };
 
 // epsilon(s) (mcv::TabulateEmission) as an RGB32F table, built again when the settings or the data
@@ -182,17 +207,19 @@ class EmissionResource
 public:
   bool Update(vtkOpenGLRenderWindow* window, vtkMCVolumeRenderSettings* settings,
     const double range[2], bool needed, std::string& why);
-  void Release(vtkWindow* window);
-  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
-  void SetUniforms(vtkShaderProgram* program) const;
-  double Bytes() const;
+  void Release(vtkWindow* window) { this->Texture.Release(window); }
+  void Bind(vtkShaderProgram* program, TextureBindings& bindings) const
+  {
+    this->Texture.Bind(program, bindings, "uEmission");
+  }
+  void SetUniforms(vtkShaderProgram* program) const
+  {
+    this->Texture.SetUniforms(program, "uEmission");
+  }
+  double Bytes() const { return this->Texture.Bytes(); }
 
 private:
-  vtkSmartPointer<vtkTextureObject> Table_;
-  vtkMTimeType Time_ = 0;
-  double Range[2] = { 0.0, 0.0 };
-  float Minimum = 0.0f, Scale = 0.0f;
-  int Size = 2;
+  TableTexture Texture;
 };
 
 // The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the

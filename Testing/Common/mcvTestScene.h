@@ -96,6 +96,31 @@ inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> Renderer(
   return r;
 }
 
+// Layered subsurface scattering in closed form: two transmissive planes of the plane phantom seen
+// from above (z = 8.5: kt1 0.8; z = -4.5: kd2 0.6, kt2 0.5; weights = opacities 0.2 and 0.3), no
+// attenuation, white light, the fast variant, where each lobe sample's weight is exact. Below the
+// first plane the light scattered back from the second is kt1 (kt1 kd2); below the second nothing
+// scatters back and the transmitted light shines through, kt2, seen through the first plane and
+// the second's 1 - w: sss.1 = kt1 (1 - w2) kt2.
+constexpr double kLayeredPlanesSSS = 0.8 * 0.8 * 0.6, kLayeredPlanesSSS1 = 0.8 * 0.7 * 0.5;
+inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> LayeredPlanes()
+{
+  auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
+  auto r = Renderer(plane, Camera({ 0, 0, 40 }, { 0, 0, 0 }, { 0, 1, 0 }, 30.0, 2.0), 5);
+  r->GetScene()->AddIsosurface(Surface(-8.5, 0.0, 0.0, 0.8, 32.0, 20.0));
+  r->GetScene()->AddIsosurface(Surface(4.5, 0.6, 0.0, 0.5, 32.0, 20.0));
+  r->GetScene()->GetIsosurface(0)->SetOpacity(0.2);
+  r->GetScene()->GetIsosurface(1)->SetOpacity(0.3);
+  r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
+  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+  s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
+  s->SetSubsurfaceMode(vtkMCVolumeRenderSettings::SUBSURFACE_FAST);
+  s->SetSubsurfacePrimarySamples(4);
+  s->SetSubsurfaceSecondarySamples(2);
+  s->SetTransmittance(1.0);
+  return r;
+}
+
 // A small scene with every Monte-Carlo pass on at a few samples per iteration: the translucent
 // skin of the head phantom, for tests of progressive rendering and its stopping rules.
 inline vtkSmartPointer<vtkMCVolumeReferenceRenderer> ProgressiveScene(int size)

@@ -59,6 +59,21 @@ vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(
   EXPECT_TRUE(c->CompareHits());
   return c;
 }
+// Every layer of the GPU's render against the reference's (vtkMCVolumeLayerComparison): the
+// Monte-Carlo ones by their noise, the deterministic ones by `tolerance` with up to `mismatch`
+// of them beyond it. Prints the report under `name`.
+void ExpectLayersAgree(vtkImageData* gpu, vtkImageData* ref, double tolerance, double mismatch,
+  const std::string& name = "")
+{
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(gpu);
+  compare->SetBaselineData(ref);
+  compare->SetAbsoluteTolerance(tolerance);
+  compare->SetMismatchFraction(mismatch);
+  const bool same = compare->Compare();
+  std::cout << name << (name.empty() ? "" : ":\n") << compare->GetReport();
+  EXPECT_TRUE(same) << name << "\n" << compare->GetReport();
+}
 } // namespace
 
 TEST(GPUMapper, FirstHitAgainstExactRoots)
@@ -135,16 +150,9 @@ TEST_P(GPUMapperSampling, MonteCarloLayersWithinTheirNoise)
   std::string error;
   auto gpu = RenderOnGPU(ref, sampling.Iterations, 2, error);
   ASSERT_TRUE(gpu) << error;
-  vtkNew<vtkMCVolumeLayerComparison> compare;
-  compare->SetTestData(gpu);
-  compare->SetBaselineData(ref->GetOutput());
   // Deterministic layers differ by the march's resolution: the depth tolerance is the bisection
   // bound relative to the scene's scale, normals and gradients by the hit error's effect.
-  compare->SetAbsoluteTolerance(2e-3);
-  compare->SetMismatchFraction(0.03);
-  const bool same = compare->Compare();
-  std::cout << sampling.Name << ":\n" << compare->GetReport();
-  EXPECT_TRUE(same) << compare->GetReport();
+  ExpectLayersAgree(gpu, ref->GetOutput(), 2e-3, 0.03, sampling.Name);
 }
 
 using S = vtkMCVolumeRenderSettings;
@@ -209,14 +217,7 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     // Real scans are noisy: thin features that a 0.5-voxel step skips show as a small tail.
     EXPECT_LT(e->GetPositionErrorQuantile(0.5), 0.004) << scan.File;
     EXPECT_LT(e->GetPositionErrorQuantile(0.95), 0.01) << scan.File;
-    vtkNew<vtkMCVolumeLayerComparison> compare;
-    compare->SetTestData(gpu);
-    compare->SetBaselineData(ref->GetOutput());
-    compare->SetAbsoluteTolerance(5e-3);
-    compare->SetMismatchFraction(0.05);
-    const bool same = compare->Compare();
-    std::cout << compare->GetReport();
-    EXPECT_TRUE(same) << scan.File << "\n" << compare->GetReport();
+    ExpectLayersAgree(gpu, ref->GetOutput(), 5e-3, 0.05, scan.File);
   }
 }
 
@@ -251,14 +252,7 @@ TEST(GPUMapper, EyePathAgainstTheReference)
   std::string error;
   auto gpu = RenderOnGPU(ref, 1, 0, error);
   ASSERT_TRUE(gpu) << error;
-  vtkNew<vtkMCVolumeLayerComparison> compare;
-  compare->SetTestData(gpu);
-  compare->SetBaselineData(ref->GetOutput());
-  compare->SetAbsoluteTolerance(1e-2);
-  compare->SetMismatchFraction(0.04);
-  const bool same = compare->Compare();
-  std::cout << compare->GetReport();
-  EXPECT_TRUE(same) << compare->GetReport();
+  ExpectLayersAgree(gpu, ref->GetOutput(), 1e-2, 0.04);
   double sum[2] = { 0.0, 0.0 }, refSum[2] = { 0.0, 0.0 };
   for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
   {
@@ -280,26 +274,13 @@ TEST(GPUMapper, EyePathAgainstTheReference)
 TEST(GPUMapper, LayeredSubsurfaceAgainstTheReference)
 {
   {
-    auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
-    auto ref = Renderer(plane, Camera({ 0, 0, 40 }, { 0, 0, 0 }, { 0, 1, 0 }, 30.0, 2.0), 5);
-    ref->GetScene()->AddIsosurface(Surface(-8.5, 0.0, 0.0, 0.8, 32.0, 20.0));
-    ref->GetScene()->AddIsosurface(Surface(4.5, 0.6, 0.0, 0.5, 32.0, 20.0));
-    ref->GetScene()->GetIsosurface(0)->SetOpacity(0.2);
-    ref->GetScene()->GetIsosurface(1)->SetOpacity(0.3);
-    ref->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
-    vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
-    s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
-    s->SetSubsurfaceMode(vtkMCVolumeRenderSettings::SUBSURFACE_FAST);
-    s->SetSubsurfacePrimarySamples(4);
-    s->SetSubsurfaceSecondarySamples(2);
-    s->SetTransmittance(1.0);
     std::string error;
-    auto gpu = RenderOnGPU(ref, 2, 1, error);
+    auto gpu = RenderOnGPU(LayeredPlanes(), 2, 1, error);
     ASSERT_TRUE(gpu) << error;
     for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
     {
-      EXPECT_NEAR(Layer(gpu, "sss")->GetComponent(p, 0), 0.8 * 0.8 * 0.6, 1e-5);
-      EXPECT_NEAR(Layer(gpu, "sss.1")->GetComponent(p, 0), 0.8 * 0.7 * 0.5, 1e-5);
+      EXPECT_NEAR(Layer(gpu, "sss")->GetComponent(p, 0), kLayeredPlanesSSS, 1e-5);
+      EXPECT_NEAR(Layer(gpu, "sss.1")->GetComponent(p, 0), kLayeredPlanesSSS1, 1e-5);
     }
   }
   auto volume = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 40);
@@ -316,14 +297,7 @@ TEST(GPUMapper, LayeredSubsurfaceAgainstTheReference)
   std::string error;
   auto gpu = RenderOnGPU(ref, 3, 2, error);
   ASSERT_TRUE(gpu) << error;
-  vtkNew<vtkMCVolumeLayerComparison> compare;
-  compare->SetTestData(gpu);
-  compare->SetBaselineData(ref->GetOutput());
-  compare->SetAbsoluteTolerance(2e-3);
-  compare->SetMismatchFraction(0.03);
-  const bool same = compare->Compare();
-  std::cout << compare->GetReport();
-  EXPECT_TRUE(same) << compare->GetReport();
+  ExpectLayersAgree(gpu, ref->GetOutput(), 2e-3, 0.03);
 }
 
 // Largest difference of a deterministic layer between two renders, and how many values differ.

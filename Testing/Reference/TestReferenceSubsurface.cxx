@@ -143,35 +143,19 @@ TEST(ReferenceSubsurface, StrategiesAgree)
   }
 }
 
-// Layered subsurface scattering (paper 6.4) in closed form: two transmissive planes of the plane
-// phantom seen from above (z = 8.5: kt1 0.8; z = -4.5: kd2 0.6, kt2 0.5; weights = opacities 0.2
-// and 0.3), no attenuation, white light, the fast variant (each lobe sample's weight is exact, so
-// every estimate is its closed form). Below the first plane the light scattered back from the
-// second is kt1 (kt1 kd2); below the second, nothing scatters back and the transmitted light
-// shines through, kt2, seen through the first plane and the second's 1 - w: sss.1 =
-// kt1 (1 - w2) kt2; the translucency is the same path to the light. The composite adds the
-// layers back to front through the first plane's 1 - w.
+// Layered subsurface scattering (paper 6.4) in closed form (mcvtest::LayeredPlanes): each
+// estimate is exact, the translucency is the path through both planes to the light,
+// kt1 (1 - w2) kt2, and the composite adds the layers back to front through the first plane's
+// 1 - w.
 TEST(ReferenceSubsurface, LayeredPlanesInClosedForm)
 {
-  auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
-  auto r = Renderer(plane, Camera({ 0, 0, 40 }, { 0, 0, 0 }, { 0, 1, 0 }, 30.0, 2.0), 5);
-  r->GetScene()->AddIsosurface(Surface(-8.5, 0.0, 0.0, 0.8, 32.0, 20.0));
-  r->GetScene()->AddIsosurface(Surface(4.5, 0.6, 0.0, 0.5, 32.0, 20.0));
-  r->GetScene()->GetIsosurface(0)->SetOpacity(0.2);
-  r->GetScene()->GetIsosurface(1)->SetOpacity(0.3);
-  r->GetScene()->GetEnvironment()->SetConstantColor(1, 1, 1);
-  vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
-  s->SetCompositeWeight(vtkMCVolumeRenderSettings::WEIGHT_OPACITY);
-  s->SetSubsurfaceMode(vtkMCVolumeRenderSettings::SUBSURFACE_FAST);
-  s->SetSubsurfacePrimarySamples(4);
-  s->SetSubsurfaceSecondarySamples(2);
-  s->SetTransmittance(1.0);
-  s->SetTranslucency(true);
+  auto r = LayeredPlanes();
+  r->GetScene()->GetSettings()->SetTranslucency(true);
   r->Update();
   vtkImageData* out = r->GetOutput();
   ASSERT_TRUE(Layer(out, "sss.1"));
   EXPECT_FALSE(Layer(out, "sss.2")) << "two transmissive surfaces: two layers";
-  const double sss = 0.8 * 0.8 * 0.6, sss1 = 0.8 * 0.7 * 0.5, through = 0.8 * 0.7 * 0.5;
+  const double sss = kLayeredPlanesSSS, sss1 = kLayeredPlanesSSS1, through = 0.8 * 0.7 * 0.5;
   for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
   {
     ASSERT_EQ(Layer(out, "hit.surface")->GetTuple1(p), 0.0);

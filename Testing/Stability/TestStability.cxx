@@ -164,6 +164,54 @@ std::pair<double, long> HitDifference(vtkImageData* a, vtkImageData* b, double v
     static_cast<long>(compare->GetNumberOfMismatchedPixels()) };
 }
 
+// The relative RMS difference of a layer between the GPU's and the reference's renders, over the
+// pixels both hit (or every pixel).
+double RelativeRMSDifference(const Pair& pair, const char* layer, bool hitsOnly)
+{
+  vtkDataArray* a = Layer(pair.Reference, layer);
+  vtkDataArray* b = Layer(pair.GPU, layer);
+  double num = 0.0, den = 0.0;
+  for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
+  {
+    if (hitsOnly &&
+      (Layer(pair.Reference, "hit.surface")->GetTuple1(p) < 0 ||
+        Layer(pair.GPU, "hit.surface")->GetTuple1(p) < 0))
+    {
+      continue;
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      num += std::pow(a->GetComponent(p, c) - b->GetComponent(p, c), 2);
+      den += std::pow(a->GetComponent(p, c), 2);
+    }
+  }
+  EXPECT_GT(den, 0.0) << layer;
+  return std::sqrt(num / den);
+}
+
+// The GPU's error in `layer` against the reference's at march steps of 1, 1/2, 1/4 and 1/8 voxel
+// (printed as FIGURE lines of case `name`), and the observed order of its convergence.
+double StepStudy(vtkMCVolumeReferenceRenderer* ref, const char* name, const char* layer,
+  bool hitsOnly, std::vector<double>& errors)
+{
+  const std::vector<double> steps = { 1.0, 0.5, 0.25, 0.125 };
+  for (double step : steps)
+  {
+    ref->GetScene()->GetSettings()->SetStepFactor(step);
+    Pair pair = RenderBoth(ref, 1, ref->GetScene()->GetSettings()->GetSeed());
+    if (!pair.GPU)
+    {
+      return 0.0;
+    }
+    errors.push_back(RelativeRMSDifference(pair, layer, hitsOnly));
+    std::cout << "FIGURE " << name << ": step " << step << " voxel: relative RMS difference of "
+              << layer << " " << errors.back() << "\n";
+  }
+  const double order = std::log(errors[0] / errors[3]) / std::log(steps[0] / steps[3]);
+  std::cout << "FIGURE " << name << ": observed order " << order << "\n";
+  return order;
+}
+
 vtkSmartPointer<vtkCamera> SideCamera(double distance = 80.0)
 {
   return Camera({ 0.35 * distance, -distance, 0.25 * distance }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
@@ -267,34 +315,9 @@ TEST(Stability, TransmittanceStepStudy)
   s->SetBisectionSteps(16);
   s->SetSeed(5);
   ref->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
-  std::vector<double> steps, errors;
-  for (double step : { 1.0, 0.5, 0.25, 0.125 })
-  {
-    s->SetStepFactor(step);
-    Pair pair = RenderBoth(ref, 1, 5);
-    ASSERT_TRUE(pair.GPU);
-    vtkDataArray* a = Layer(pair.Reference, "sss");
-    vtkDataArray* b = Layer(pair.GPU, "sss");
-    vtkDataArray* surface = Layer(pair.Reference, "hit.surface");
-    double num = 0.0, den = 0.0;
-    for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
-    {
-      if (surface->GetTuple1(p) >= 0 && Layer(pair.GPU, "hit.surface")->GetTuple1(p) >= 0)
-      {
-        for (int c = 0; c < 3; ++c)
-        {
-          num += std::pow(a->GetComponent(p, c) - b->GetComponent(p, c), 2);
-          den += std::pow(a->GetComponent(p, c), 2);
-        }
-      }
-    }
-    steps.push_back(step);
-    errors.push_back(std::sqrt(num / den));
-    std::cout << "FIGURE TransmittanceStepStudy: step " << step
-              << " voxel: relative RMS difference of sss " << errors.back() << "\n";
-  }
-  const double order = std::log(errors[0] / errors[3]) / std::log(steps[0] / steps[3]);
-  std::cout << "FIGURE TransmittanceStepStudy: observed order " << order << "\n";
+  std::vector<double> errors;
+  const double order = StepStudy(ref, "TransmittanceStepStudy", "sss", true, errors);
+  ASSERT_EQ(errors.size(), 4u);
   EXPECT_GT(order, 0.8) << "the GPU's transmittance error must shrink with the step";
   EXPECT_LT(errors[3], errors[0]);
 }
@@ -498,31 +521,9 @@ TEST(Stability, EmissionStepStudy)
   emission->AddRGBPoint(1000.0, 0.5, 0.2, 0.1);
   s->SetEmission(emission);
   s->SetBisectionSteps(16);
-  std::vector<double> steps, errors;
-  for (double step : { 1.0, 0.5, 0.25, 0.125 })
-  {
-    s->SetStepFactor(step);
-    Pair pair = RenderBoth(ref, 1, 0);
-    ASSERT_TRUE(pair.GPU);
-    vtkDataArray* a = Layer(pair.Reference, "emission");
-    vtkDataArray* b = Layer(pair.GPU, "emission");
-    double num = 0.0, den = 0.0;
-    for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        num += std::pow(a->GetComponent(p, c) - b->GetComponent(p, c), 2);
-        den += std::pow(a->GetComponent(p, c), 2);
-      }
-    }
-    ASSERT_GT(den, 0.0);
-    steps.push_back(step);
-    errors.push_back(std::sqrt(num / den));
-    std::cout << "FIGURE EmissionStepStudy: step " << step
-              << " voxel: relative RMS difference of emission " << errors.back() << "\n";
-  }
-  const double order = std::log(errors[0] / errors[3]) / std::log(steps[0] / steps[3]);
-  std::cout << "FIGURE EmissionStepStudy: observed order " << order << "\n";
+  std::vector<double> errors;
+  const double order = StepStudy(ref, "EmissionStepStudy", "emission", false, errors);
+  ASSERT_EQ(errors.size(), 4u);
   EXPECT_GT(order, 1.5) << "the midpoint rule is second order";
   EXPECT_LT(errors[1], 5e-3) << "at the default step";
 }
