@@ -216,6 +216,25 @@ vtkSmartPointer<vtkCamera> SideCamera(double distance = 80.0)
 {
   return Camera({ 0.35 * distance, -distance, 0.25 * distance }, { 0, 0, 0 }, { 0, 0, 1 }, 30.0);
 }
+
+// The step studies' scene: a transmissive sphere whose sigma(s) is an opacity ramp above its
+// surface, with 16 bisections so that the hit error is negligible.
+vtkSmartPointer<vtkMCVolumeReferenceRenderer> StepStudyScene()
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
+  auto ref = Renderer(sphere, SideCamera(), 24);
+  ref->GetScene()->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(200.0, 0.0);
+  opacity->AddPoint(1000.0, 0.3);
+  s->SetScalarOpacity(opacity);
+  s->SetAttenuationUnitDistance(4.0);
+  s->SetBisectionSteps(16);
+  return ref;
+}
 } // namespace
 
 // The specular layer of a sphere with exponent s and lobe threshold T: finite, and the GPU's
@@ -299,20 +318,10 @@ TEST(Stability, StiffAttenuation)
 // four step sizes; the order is the slope of log error against log step.
 TEST(Stability, TransmittanceStepStudy)
 {
-  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
-  auto ref = Renderer(sphere, SideCamera(), 24);
-  ref->GetScene()->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
+  auto ref = StepStudyScene();
   vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
   s->SetSubsurfacePrimarySamples(4);
   s->SetSubsurfaceSecondarySamples(2);
-  s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(0.0, 0.0);
-  opacity->AddPoint(200.0, 0.0);
-  opacity->AddPoint(1000.0, 0.3);
-  s->SetScalarOpacity(opacity);
-  s->SetAttenuationUnitDistance(4.0);
-  s->SetBisectionSteps(16);
   s->SetSeed(5);
   ref->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
   std::vector<double> errors;
@@ -505,22 +514,11 @@ TEST(Stability, EmissionFromTransparentToStiff)
 // and the observed order.
 TEST(Stability, EmissionStepStudy)
 {
-  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 32);
-  auto ref = Renderer(sphere, SideCamera(), 24);
-  ref->GetScene()->AddIsosurface(Surface(200.0, 0.8, 0.0, 1.0, 8.0, 4.0));
-  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
-  s->SetAttenuationMode(vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION);
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(0.0, 0.0);
-  opacity->AddPoint(200.0, 0.0);
-  opacity->AddPoint(1000.0, 0.3);
-  s->SetScalarOpacity(opacity);
-  s->SetAttenuationUnitDistance(4.0);
+  auto ref = StepStudyScene();
   vtkNew<vtkColorTransferFunction> emission;
   emission->AddRGBPoint(400.0, 0.0, 0.0, 0.0);
   emission->AddRGBPoint(1000.0, 0.5, 0.2, 0.1);
-  s->SetEmission(emission);
-  s->SetBisectionSteps(16);
+  ref->GetScene()->GetSettings()->SetEmission(emission);
   std::vector<double> errors;
   const double order = StepStudy(ref, "EmissionStepStudy", "emission", false, errors);
   ASSERT_EQ(errors.size(), 4u);
