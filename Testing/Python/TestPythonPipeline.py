@@ -95,6 +95,52 @@ class PythonPipeline(unittest.TestCase):
                 self.assertEqual(pd.GetArray(i).GetNumberOfComponents(), len(table.GetChannels(name)))
         self.assertIsNone(pd.GetArray(table.GetVarianceName("sss")), "a step left out writes nothing")
 
+    def test_emission_and_translucency_from_python(self):
+        """A uniform emitter seen through a transmissive plane, set up with VTK's own transfer
+        function class: the emission layer is (1 - w) kt epsilon / sigma (1 - e^(-sigma d)) below
+        the plane, and the translucency kt e^(-sigma d) C."""
+        from vtkmodules.vtkRenderingCore import vtkColorTransferFunction
+        phantom = mcvolume.vtkMCVolumePhantomSource()
+        phantom.SetPhantom(mcvolume.vtkMCVolumePhantomSource.PLANE)
+        phantom.SetDimensions(33, 33, 33)
+        renderer = mcvolume.vtkMCVolumeReferenceRenderer()
+        renderer.SetInputConnection(phantom.GetOutputPort())
+        surface = mcvolume.vtkMCVolumeIsosurface()
+        surface.SetValue(0.5)  # the plane z = -0.5, below it s > c
+        surface.SetTransmission(0.6, 0.6, 0.6)
+        surface.SetOpacity(0.25)
+        scene = renderer.GetScene()
+        scene.AddIsosurface(surface)
+        view = camera((0, 0, 40), up=(0, 1, 0))
+        view.ParallelProjectionOn()
+        view.SetParallelScale(5.0)
+        scene.SetCamera(view)
+        scene.SetImageSize(6, 6)
+        scene.GetEnvironment().SetConstantColor(2.0, 2.0, 2.0)
+        settings = scene.GetSettings()
+        for setter in ("SetDiffuseSamples", "SetSpecularSamples", "SetAmbientOcclusionRays",
+                       "SetSubsurfacePrimarySamples"):
+            getattr(settings, setter)(0)
+        settings.SetCompositeWeight(settings.WEIGHT_OPACITY)
+        sigma = 0.02
+        settings.SetTransmittance(math.exp(-sigma))
+        settings.TranslucencyOn()
+        emission = vtkColorTransferFunction()
+        emission.AddRGBPoint(-16.0, 0.5, 0.25, 0.0)
+        settings.SetEmission(emission)
+        renderer.Update()
+        pd = renderer.GetOutput().GetPointData()
+        d = 15.5  # from the plane to the bottom of the box
+        epsilon = np.array([0.5, 0.25, 0.0])
+        # In front of the plane: 16.5 units of emitter between the box top and the plane.
+        front = epsilon * -math.expm1(-sigma * 16.5) / sigma
+        behind = 0.75 * 0.6 * epsilon * -math.expm1(-sigma * d) / sigma
+        np.testing.assert_allclose(vtk_to_numpy(pd.GetArray("emission")),
+                                   np.tile(front + behind, (36, 1)), rtol=1e-5, atol=1e-7)
+        np.testing.assert_allclose(vtk_to_numpy(pd.GetArray("translucency")),
+                                   np.full((36, 3), 0.6 * math.exp(-sigma * d) * 2.0), rtol=1e-5)
+        self.assertIn("translucency: runs", renderer.GetStatistics().GetPlanDescription())
+
     def test_bad_volume_is_a_vtk_error(self):
         image = vtkImageData()
         image.SetDimensions(4, 4, 4)
