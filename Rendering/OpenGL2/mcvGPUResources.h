@@ -193,6 +193,7 @@ public:
   bool Tabulated() const { return this->Texture.Valid(); }
   const ExtinctionTable& Table() const { return this->Sigma_; }
   vtkMTimeType Time() const { return this->Texture.UploadTime(); }
+  double Bytes() const { return this->Texture.Bytes(); }
 
 private:
   TableTexture Texture;

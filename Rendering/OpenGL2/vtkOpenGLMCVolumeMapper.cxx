@@ -717,6 +717,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   this->Statistics->SetGPUMemory(
     "environment", I.Environment.Bytes() + I.EnvironmentSampling.Bytes());
   this->Statistics->SetGPUMemory("targets", targets);
+  this->Statistics->SetGPUMemory("transfer functions", I.Extinction.Bytes() + I.Emission.Bytes());
   this->RestartOnChange(renderer->GetActiveCamera(), volume);
   return true;
 }

@@ -250,8 +250,12 @@ TEST(GPUMapper, EyePathAgainstTheReference)
   s->SetTranslucency(true);
   ref->Update();
   std::string error;
-  auto gpu = RenderOnGPU(ref, 1, 0, error);
+  vtkMCVolumeMapper* mapper = nullptr;
+  auto gpu = RenderOnGPU(ref, 1, 0, error, &mapper);
   ASSERT_TRUE(gpu) << error;
+  // The sigma(s) and epsilon(s) tables (4096 entries of 1 and 3 floats) are reported.
+  EXPECT_EQ(mapper->GetStatistics()->GetGPUMemory("transfer functions"), 4.0 * 4096 * 4);
+  mapper->Delete();
   ExpectLayersAgree(gpu, ref->GetOutput(), 1e-2, 0.04);
   double sum[2] = { 0.0, 0.0 }, refSum[2] = { 0.0, 0.0 };
   for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
