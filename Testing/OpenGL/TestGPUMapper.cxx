@@ -304,6 +304,40 @@ TEST(GPUMapper, LayeredSubsurfaceAgainstTheReference)
   ExpectLayersAgree(gpu, ref->GetOutput(), 2e-3, 0.03);
 }
 
+// Outside the box the volume is empty: AO rays end where they leave it. A sphere larger than its
+// box (isovalue -1500: radius 0.63 of the box) is cut by every face, and the camera sees the
+// caps at the faces, where half the hemisphere leaves the box at once: open on both renderers,
+// not occluded by the border's clamped extension (the GPU's AO was 2 % dark on headsq's cut top).
+TEST(GPUMapper, AmbientOcclusionEndsAtTheBox)
+{
+  auto sphere = Phantom(vtkMCVolumePhantomSource::SPHERE, 33);
+  auto ref = Renderer(sphere, Camera({ 40.0, -70.0, 30.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 32.0), 32);
+  ref->GetScene()->AddIsosurface(Surface(-1500.0));
+  ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(16);
+  ref->Update();
+  std::string error;
+  auto gpu = RenderOnGPU(ref, 1, 2, error);
+  ASSERT_TRUE(gpu) << error;
+  double sum[2] = { 0.0, 0.0 };
+  long caps = 0;
+  for (vtkIdType p = 0; p < gpu->GetNumberOfPoints(); ++p)
+  {
+    const double* x = Layer(ref->GetOutput(), "hit.position")->GetTuple3(p);
+    if (Layer(gpu, "hit.surface")->GetTuple1(p) == 0.0 &&
+      std::max({ std::abs(x[0]), std::abs(x[1]), std::abs(x[2]) }) > 15.999)
+    {
+      sum[0] += Layer(gpu, "ao")->GetTuple1(p);
+      sum[1] += Layer(ref->GetOutput(), "ao")->GetTuple1(p);
+      ++caps;
+    }
+  }
+  ASSERT_GT(caps, 300);
+  std::cout << "mean AO on " << caps << " cap pixels: GPU " << sum[0] / caps << ", reference "
+            << sum[1] / caps << "\n";
+  EXPECT_NEAR(sum[0] / sum[1], 1.0, 0.01);
+  ExpectLayersAgree(gpu, ref->GetOutput(), 2e-3, 0.03);
+}
+
 // Largest difference of a deterministic layer between two renders, and how many values differ.
 std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, const char* name)
 {

@@ -49,8 +49,16 @@ void main()
     vec3 d = uWorldToIndex * dir;
     float tHit;
     float depth = 0.0f;
-    int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
-    bool open = mcvMarch(o, d, uRayOffset, uAORadius, uStep, mask, 0, tHit, depth) < 0;
+    // Outside the box the volume is empty (DESIGN 1.1): the ray ends where it leaves the box,
+    // not in the border's clamped extension (which made AO at a scan's cut faces too dark).
+    float t0;
+    float t1;
+    bool open = !mcvClipBox(o, d, t0, t1) || t1 <= uRayOffset;
+    if (!open)
+    {
+      int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
+      open = mcvMarch(o, d, uRayOffset, min(uAORadius, t1), uStep, mask, 0, tHit, depth) < 0;
+    }
     mcvWelford(vec3(open ? 1.0f : 0.0f), count, openMean, openM2);
     mcvWelford(open ? dir : vec3(0.0f), bentCount, bMean, bM2);
   }
