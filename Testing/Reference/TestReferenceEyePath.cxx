@@ -174,7 +174,8 @@ TEST(ReferenceEyePath, TotalInternalReflectionTurnsThePath)
   auto plane = Phantom(vtkMCVolumePhantomSource::PLANE, 33);
   const std::array<double, 3> eye = { 0.0, -10.0, -5.0 };
   auto r = Renderer(plane, Camera(eye, { 0, 10, 0 }, { 0, 0, 1 }, 8.0), 9);
-  r->GetScene()->AddIsosurface(Surface(0.5, 0.5, 0.0, 0.6)); // z = -0.5, off the cell faces
+  r->GetScene()->AddIsosurface(
+    Surface(0.5, 0.5, 0.0, 0.6)); // z = -0.5: every ray meets it inside the box
   r->GetScene()->GetIsosurface(0)->SetIndexOfRefraction(1.5);
   r->GetScene()->GetIsosurface(0)->SetOpacity(0.25);
   ConstantLight(r, 3.0);
