@@ -113,6 +113,26 @@ echo "$plan" | grep -q "ao: left out (0 AO rays)" || fail "ao not left out"
 info=$(oiiotool --info -v opaque.exr)
 echo "$info" | grep -q "sss.R" && fail "a left-out pass still wrote its layer"
 echo "$info" | grep -q "beauty.diffuse.R" || fail "diffuse layer missing"
+# The rest of the paper's model from a scene file: two transmissive shells give a second
+# subsurface layer, translucency and emission run and write their layers.
+cat > layered.json <<'JSON'
+{"volume": {"phantom": "skin-and-bone", "dimensions": [24, 24, 24]},
+ "isosurfaces": [{"value": 500, "kt": 0.6, "q": 4}, {"value": 1500, "kt": 0.3, "q": 4}],
+ "attenuation": {"emission": [[0, 0, 0, 0], [2000, 0.1, 0.05, 0]]},
+ "passes": {"translucency": true, "beauty": {"diffuse": 1, "specular": 0}, "ao": {"rays": 0},
+            "sss": {"primary": 1, "secondary": 1}}}
+JSON
+plan=$("$render" --renderer reference --scene layered.json --explain)
+echo "$plan" | grep -q "^sss.1: runs (below the eye path's transmissive crossing 2" || fail "no sss.1"
+echo "$plan" | grep -q "^sss.2: left out (only 2 transmissive surface(s))" || fail "sss.2 not left out"
+echo "$plan" | grep -q "^translucency: runs" || fail "translucency does not run"
+echo "$plan" | grep -q "^emission: runs" || fail "emission does not run"
+"$render" --quiet --renderer reference --scene layered.json --size 16x16 --output layered.exr --png none
+info=$(oiiotool --info -v layered.exr)
+for channel in sss.1.R sss.1.var.R translucency.G emission.R; do
+  echo "$info" | grep -q "$channel" || fail "layer channel $channel missing"
+done
+echo "$info" | grep -q "sss.2.R" && fail "sss.2 written though left out"
 # mcvolume-compare: another seed agrees within the noise, another environment does not.
 compare=$(dirname "$render")/mcvolume-compare
 "$render" --quiet --size 32x32 --seed 1 --output s1.exr --png none
