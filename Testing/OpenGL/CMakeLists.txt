@@ -34,7 +34,7 @@ target_include_directories(TestRegressionImages PRIVATE ${PROJECT_SOURCE_DIR}/Te
 target_link_libraries(TestRegressionImages PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Filters MCVolume::Reference
   VTK::RenderingOpenGL2 VTK::TestingRendering)
 vtk_module_autoinit(TARGETS TestRegressionImages MODULES VTK::RenderingOpenGL2 MCVolume::RenderingOpenGL2)
-foreach(pass IN ITEMS first-hit beauty ao sss composite)
+foreach(pass IN ITEMS first-hit beauty ao sss composite section-7)
   add_test(NAME OpenGL.Regression.${pass} COMMAND TestRegressionImages ${pass}
     -V ${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/gpu-${pass}.png -T ${PROJECT_BINARY_DIR}/Testing/Temporary)
   set_tests_properties(OpenGL.Regression.${pass} PROPERTIES LABELS "opengl;regression" SKIP_RETURN_CODE 125)
