@@ -345,16 +345,21 @@ void ReferenceVolume::SetExtinctionTable(
 
 namespace
 {
-// Linear interpolation in a table of `components` values per entry, clamped at its ends.
-double Interpolate(const std::vector<double>& table, int components, double minimum, double scale,
-  double s, int component)
+// Linear interpolation in a table of N values per entry, clamped at its ends.
+template<int N>
+glm::vec<N, double> Interpolate(
+  const std::vector<double>& table, double minimum, double scale, double s)
 {
-  const size_t entries = table.size() / components;
+  const size_t entries = table.size() / N;
   const double x = std::clamp((s - minimum) * scale, 0.0, static_cast<double>(entries - 1));
   const size_t i = std::min(static_cast<size_t>(x), entries - 2);
   const double f = x - i;
-  return (1.0 - f) * table[i * components + component] +
-    f * table[(i + 1) * components + component];
+  glm::vec<N, double> v;
+  for (int c = 0; c < N; ++c)
+  {
+    v[c] = (1.0 - f) * table[i * N + c] + f * table[(i + 1) * N + c];
+  }
+  return v;
 }
 } // namespace
 
@@ -362,24 +367,19 @@ double ReferenceVolume::Extinction(double s) const
 {
   return this->ConstantSigma
     ? this->Sigma
-    : Interpolate(this->SigmaTable, 1, this->SigmaMin, this->SigmaScale, s, 0);
+    : Interpolate<1>(this->SigmaTable, this->SigmaMin, this->SigmaScale, s).x;
 }
 
 void ReferenceVolume::SetEmission(vtkMCVolumeRenderSettings* settings)
 {
-  this->EmissionTable = mcv::TabulateEmission(settings, this->Range);
+  this->EmissionTable =
+    settings ? mcv::TabulateEmission(settings, this->Range) : mcv::EmissionTable();
 }
 
 dvec3 ReferenceVolume::Emission(double s) const
 {
   const mcv::EmissionTable& e = this->EmissionTable;
-  if (e.Rgb.empty())
-  {
-    return dvec3(0.0);
-  }
-  return dvec3(Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 0),
-    Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 1),
-    Interpolate(e.Rgb, 3, e.Minimum, e.Scale, s, 2));
+  return e.Rgb.empty() ? dvec3(0.0) : Interpolate<3>(e.Rgb, e.Minimum, e.Scale, s);
 }
 
 template<typename Piece>

@@ -91,7 +91,8 @@ public:
   void SetExtinction(vtkMCVolumeRenderSettings* settings);
   double OpticalDepth(const Ray& ray, double t0, double t1) const;
 
-  // The emission transfer function (tabulated as the GPU reads it), 0 where none is set.
+  // The emission transfer function (tabulated as the GPU reads it); none (0) for null settings
+  // or settings without one.
   void SetEmission(vtkMCVolumeRenderSettings* settings);
   // A piece of an eye path, [t0, t1] clipped to the box, seen from t0 through a medium of optical
   // depth `depth` in front of it: adds the light emitted on it that reaches the eye (times

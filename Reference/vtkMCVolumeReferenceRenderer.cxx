@@ -707,7 +707,6 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderEyePath(double base, double 
         }
         return;
       }
-      const mcv::Material& m = this->MaterialOf(hit.Surface);
       dvec3 behind(0.0);
       const dvec3 through = this->PathBehind(hit, behind);
       if (translucency)
@@ -716,11 +715,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderEyePath(double base, double 
       }
       if (emission)
       {
-        const float fresnel =
-          mcv::mcvFresnelSchlick(mcv::dot(hit.Normal, hit.View), mcv::mcvFresnelF0(m.Ior, m.F0));
-        const double w =
-          mcv::mcvCompositeWeight(true, this->Snap.OpacityWeight, m.Opacity, fresnel);
-        this->Emission[p] = light + (1.0 - w) * behind;
+        this->Emission[p] = light + this->VertexTransmission(hit) * behind; // the first's 1 - w
       }
     });
 }
@@ -994,7 +989,8 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
     return false;
   }
   I.Volume.SetExtinction(I.Scene->GetSettings());
-  I.Volume.SetEmission(I.Scene->GetSettings());
+  // The emission table only where the plan integrates emission.
+  I.Volume.SetEmission(I.Runs(mcv::Step::Emission) ? I.Scene->GetSettings() : nullptr);
   I.DirectionTable = I.Snap.DirectionTable ? &mcv::DirectionTable() : nullptr;
   I.UseEmbree = this->UseEmbree;
   I.Reflections = 0;

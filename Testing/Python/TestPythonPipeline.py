@@ -33,6 +33,20 @@ def camera(position, focal=(0, 0, 0), up=(0, 0, 1), angle=25.0):
     return c
 
 
+def phantom_renderer(kind, size, isovalue):
+    """The reference renderer on a phantom of size^3 voxels with one isosurface; returns the
+    phantom, the renderer and the surface."""
+    phantom = mcvolume.vtkMCVolumePhantomSource()
+    phantom.SetPhantom(kind)
+    phantom.SetDimensions(size, size, size)
+    renderer = mcvolume.vtkMCVolumeReferenceRenderer()
+    renderer.SetInputConnection(phantom.GetOutputPort())
+    surface = mcvolume.vtkMCVolumeIsosurface()
+    surface.SetValue(isovalue)
+    renderer.GetScene().AddIsosurface(surface)
+    return phantom, renderer, surface
+
+
 class PythonPipeline(unittest.TestCase):
     def test_classes_are_wrapped(self):
         for name in ("vtkMCVolumeReferenceRenderer", "vtkMCVolumeIsosurface",
@@ -42,14 +56,7 @@ class PythonPipeline(unittest.TestCase):
             self.assertTrue(hasattr(mcvolume, name), name)
 
     def test_phantom_pipeline_layers(self):
-        phantom = mcvolume.vtkMCVolumePhantomSource()
-        phantom.SetPhantom(mcvolume.vtkMCVolumePhantomSource.SPHERE)
-        phantom.SetDimensions(40, 40, 40)
-        renderer = mcvolume.vtkMCVolumeReferenceRenderer()
-        renderer.SetInputConnection(phantom.GetOutputPort())
-        surface = mcvolume.vtkMCVolumeIsosurface()
-        surface.SetValue(500.0)
-        renderer.GetScene().AddIsosurface(surface)
+        phantom, renderer, _ = phantom_renderer(mcvolume.vtkMCVolumePhantomSource.SPHERE, 40, 500.0)
         renderer.GetScene().SetCamera(camera((0, -100, 0)))
         renderer.GetScene().SetImageSize(48, 48)
         renderer.GetScene().GetEnvironment().SetConstantColor(1.0, 1.0, 1.0)
@@ -100,17 +107,11 @@ class PythonPipeline(unittest.TestCase):
         function class: the emission layer is (1 - w) kt epsilon / sigma (1 - e^(-sigma d)) below
         the plane, and the translucency kt e^(-sigma d) C."""
         from vtkmodules.vtkRenderingCore import vtkColorTransferFunction
-        phantom = mcvolume.vtkMCVolumePhantomSource()
-        phantom.SetPhantom(mcvolume.vtkMCVolumePhantomSource.PLANE)
-        phantom.SetDimensions(33, 33, 33)
-        renderer = mcvolume.vtkMCVolumeReferenceRenderer()
-        renderer.SetInputConnection(phantom.GetOutputPort())
-        surface = mcvolume.vtkMCVolumeIsosurface()
-        surface.SetValue(0.5)  # the plane z = -0.5, below it s > c
+        # The plane z = -0.5: below it s > c.
+        _, renderer, surface = phantom_renderer(mcvolume.vtkMCVolumePhantomSource.PLANE, 33, 0.5)
         surface.SetTransmission(0.6, 0.6, 0.6)
         surface.SetOpacity(0.25)
         scene = renderer.GetScene()
-        scene.AddIsosurface(surface)
         view = camera((0, 0, 40), up=(0, 1, 0))
         view.ParallelProjectionOn()
         view.SetParallelScale(5.0)

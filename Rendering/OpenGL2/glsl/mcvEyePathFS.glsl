@@ -41,8 +41,7 @@ void main()
     McvPathVertex p = McvPathVertex(hitP.xyz, hitN.xyz, mcvViewDirection(hitP.xyz), hitN.w, k);
     vec3 behind;
     translucency = mcvPathBehind(p, behind);
-    float F = mcvFresnelSchlick(dot(p.n, p.v), mcvFresnelF0(uIor[k], uF0[k]));
-    emission += (1.0f - mcvCompositeWeight(true, uOpacityWeight != 0, uOpacity[k], F)) * behind;
+    emission += mcvVertexTransmission(p) * behind; // the first surface's 1 - w
   }
   gl_FragData[0] = vec4(translucency, 0.0f);
   gl_FragData[1] = vec4(emission, 0.0f);

@@ -52,11 +52,11 @@ float mcvVertexTransmission(McvPathVertex p)
 }
 
 // Follows the path from vertex p (transmitting, refracting where eta != 1) to the next crossing:
-// adds the emission on the way (times the throughput so far) to `emission`, attenuates
-// `throughput` by the medium, and returns the next surface (p becomes its vertex) or -1 when the
-// path leaves the volume along `leaving`.
-int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MCV_INOUT(vec3) emission,
-  MCV_OUT(vec3) leaving)
+// with `withEmission`, adds the emission on the way (times the throughput so far) to `emission`;
+// attenuates `throughput` by the medium, and returns the next surface (p becomes its vertex) or
+// -1 when the path leaves the volume along `leaving`.
+int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, bool withEmission,
+  MCV_INOUT(vec3) emission, MCV_OUT(vec3) leaving)
 {
   mcvTransmissionAxis(p.v, p.n, p.g, uIor[p.k], leaving); // total internal reflection turns the path
   vec3 o = mcvToIndex(p.x);
@@ -70,14 +70,16 @@ int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, MC
   float marchDepth = 0.0f;
   float tHit;
   int next = mcvMarch(o, d, uRayOffset, b1, uStep, mcvInsideMask(mcvSampleField(o + uRayOffset * d)), uBisection, tHit, marchDepth);
-  float depth = 0.0f;
-  vec3 e = vec3(0.0f);
+  float depth = marchDepth;
 #if MCV_RUN_EMISSION
-  mcvPathSegment(o, d, max(b0, 0.0f), next < 0 ? b1 : tHit, e, depth);
-#else
-  depth = marchDepth;
+  if (withEmission)
+  {
+    vec3 e = vec3(0.0f);
+    depth = 0.0f;
+    mcvPathSegment(o, d, max(b0, 0.0f), next < 0 ? b1 : tHit, e, depth);
+    emission += throughput * e;
+  }
 #endif
-  emission += throughput * e;
   throughput *= exp(-depth);
   if (next < 0)
   {
@@ -101,7 +103,7 @@ vec3 mcvPathBehind(McvPathVertex p, MCV_OUT(vec3) emission)
   for (int c = 0; c < MCV_MAX_EXIT_CROSSINGS; ++c)
   {
     vec3 leaving;
-    if (mcvNextPathVertex(p, throughput, emission, leaving) < 0)
+    if (mcvNextPathVertex(p, throughput, true, emission, leaving) < 0)
     {
       return throughput * mcvEnvironment(leaving);
     }
@@ -121,11 +123,11 @@ vec3 mcvPathBehind(McvPathVertex p, MCV_OUT(vec3) emission)
 bool mcvPathVertexAt(MCV_INOUT(McvPathVertex) p, int j, MCV_OUT(vec3) weight)
 {
   weight = uKt[p.k];
-  vec3 unusedEmission = vec3(0.0f);
+  vec3 noEmission = vec3(0.0f);
   for (int i = 1; i <= j; ++i)
   {
     vec3 leaving;
-    if (mcvNextPathVertex(p, weight, unusedEmission, leaving) < 0 || !mcvTransmissive(p.k))
+    if (mcvNextPathVertex(p, weight, false, noEmission, leaving) < 0 || !mcvTransmissive(p.k))
     {
       return false;
     }
