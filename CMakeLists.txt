@@ -29,8 +29,16 @@ set(MCV_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/MCVolume)
 
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
-  IOImage IOXML ImagingCore RenderingCore RenderingOpenGL2 RenderingUI RenderingVolume
-  RenderingVolumeOpenGL2 InteractionStyle opengl TestingRendering)
+  IOImage IOXML ImagingCore ParallelCore RenderingCore RenderingOpenGL2 RenderingUI RenderingVolume
+  RenderingVolumeOpenGL2 InteractionStyle opengl TestingRendering
+  OPTIONAL_COMPONENTS ParallelMPI)
+# Sample-parallel rendering under mpirun (Documentation/Distributed.md) where VTK has MPI.
+option(MCV_USE_MPI "Build mcvolume-render with MPI (VTK::ParallelMPI) for mpirun" ON)
+set(MCV_HAVE_MPI OFF)
+if(MCV_USE_MPI AND TARGET VTK::ParallelMPI)
+  set(MCV_HAVE_MPI ON)
+endif()
+message(STATUS "MCVolume: MPI for mcvolume-render: ${MCV_HAVE_MPI}")
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3 REQUIRED)

@@ -2,6 +2,7 @@
 
 #include "mcvAdaptiveSampling.h"
 #include "mcvDirectionTable.h"
+#include "mcvDistributed.h"
 #include "mcvEnvironmentDistribution.h"
 #include "mcvEmbreeBrickScene.h"
 #include "mcvLayerStatistics.h"
@@ -28,6 +29,7 @@
 #include "vtkMCVolumeScene.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -63,14 +65,6 @@ dvec3 ToDouble(const mcv::vec3& v)
 
 // Per-pixel running moments of an RGB estimate, in double so that long accumulations do not drift.
 using Accumulator = mcv::RunningMoments<dvec3>;
-
-// The index of a pixel's next sample: the samples its moments hold, so that every pixel's samples
-// are a prefix of its sequence even when adaptive sampling skipped iterations (a Sobol' prefix
-// stays stratified); without skipping it is iteration * samples. The GPU's mcvFirstSample().
-unsigned FirstSample(const Accumulator& moments)
-{
-  return static_cast<unsigned>(moments.Count);
-}
 
 bool Positive(const mcv::vec3& w)
 {
@@ -113,6 +107,19 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // The eye path's layers (deterministic: once per render), where the plan runs them.
   std::vector<dvec3> Translucency, Emission;
   std::vector<std::uint8_t> Active; // adaptive sampling: the pixels this iteration samples
+  mcv::SamplePartition Partition;   // the processes sharing the samples (one by default)
+  // The index of a pixel's next sample: its own samples so far, so that every pixel's samples are
+  // a prefix of its sequence even when adaptive sampling skipped iterations (a Sobol' prefix
+  // stays stratified), numbered as one process would over a partition. The GPU's
+  // mcvFirstSample().
+  unsigned FirstSample(const Accumulator& moments, int perIteration) const
+  {
+    return this->Partition.FirstSample(moments.Count, perIteration);
+  }
+  // Every Monte-Carlo layer's running moments the plan keeps, in the order ranks exchange them.
+  std::vector<std::vector<Accumulator>*> MomentSets();
+  std::vector<float> PackMoments();
+  void UnpackMoments(const std::vector<float>& records);
   mcv::EnvironmentDistribution EnvironmentSampling; // when Snap.SamplesEnvironment
   float EnvironmentRotation = 0.0f;                 // radians
   // The environment state the distribution was built from (rebuilt on any change of it).
@@ -474,7 +481,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderBeauty(double base, double s
       // One iteration of a lobe's samples, continuing the pixel's own sequence (FirstSample).
       auto gather = [&](const mcv::McvLobe& lobe, unsigned dim, int samples, Accumulator& moments)
       {
-        const unsigned first = FirstSample(moments);
+        const unsigned first = this->FirstSample(moments, samples);
         for (int j = 0; j < samples; ++j)
         {
           moments.Add(this->Gather(lobe, p, first + static_cast<unsigned>(j), dim, environment));
@@ -504,7 +511,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderAmbientOcclusion(double base
         return;
       }
       const PixelHit& hit = this->Hits[p];
-      const unsigned first = FirstSample(this->Occlusion[p]);
+      const unsigned first = this->FirstSample(this->Occlusion[p], this->Snap.AORays);
       for (int j = 0; j < this->Snap.AORays; ++j)
       {
         const unsigned index = first + static_cast<unsigned>(j);
@@ -549,7 +556,7 @@ void vtkMCVolumeReferenceRenderer::Internals::RenderSubsurface(double base, doub
           ++this->Reflections;
         }
         Accumulator& moments = this->Subsurface[layer][p];
-        const unsigned first = FirstSample(moments);
+        const unsigned first = this->FirstSample(moments, this->Snap.SubsurfacePrimary);
         for (int j = 0; j < this->Snap.SubsurfacePrimary; ++j)
         {
           const unsigned index = first + static_cast<unsigned>(j);
@@ -824,6 +831,18 @@ vtkMCVolumeScene* vtkMCVolumeReferenceRenderer::GetScene()
 {
   return this->Scene;
 }
+void vtkMCVolumeReferenceRenderer::SetController(vtkMultiProcessController* controller)
+{
+  if (this->Controller != controller)
+  {
+    this->Controller = controller;
+    this->Modified();
+  }
+}
+vtkMultiProcessController* vtkMCVolumeReferenceRenderer::GetController()
+{
+  return this->Controller;
+}
 void vtkMCVolumeReferenceRenderer::SetVolumeProperty(vtkVolumeProperty* property)
 {
   if (this->VolumeProperty != property)
@@ -928,7 +947,7 @@ double vtkMCVolumeReferenceRenderer::ComputeOpticalDepth(const double a[3], cons
   return volume.OpticalDepth(ray, 0.0, length);
 }
 
-bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
+bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input, std::string& why)
 {
   Internals& I = *this->Impl;
   if (!this->PropertyScene)
@@ -937,15 +956,13 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   }
   I.Scene = mcv::SceneForProperty(this->Scene, this->VolumeProperty, this->PropertyScene);
   // ---- validate everything before any work -------------------------------------------------
-  std::string why;
   mcv::CameraFrame frame;
   if (!mcv::CheckScene(I.Scene, nullptr, why) ||
     !mcv::MakeCameraFrame(I.Scene->GetCamera(), frame, why))
   {
-    vtkErrorMacro(<< why);
     return false;
   }
-  if (!this->PrepareVolume(input))
+  if (!this->PrepareVolume(input, why))
   {
     return false;
   }
@@ -954,7 +971,6 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   if (!mcv::MakeSnapshot(I.Scene, I.Volume.DataRange(), I.Volume.MinimumSpacing(), firstHit,
         this->FirstHitOnly, I.Snap, why))
   {
-    vtkErrorMacro(<< why);
     return false;
   }
   I.Isovalues.Count = I.Snap.SurfaceCount;
@@ -969,7 +985,6 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   {
     if (!I.Embree.Build(I.Volume, I.Isovalues, why))
     {
-      vtkErrorMacro(<< why);
       return false;
     }
     I.SceneKey = key.str();
@@ -985,7 +1000,6 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   }
   if (!I.PrepareEnvironmentSampling(I.Scene->GetEnvironment(), why))
   {
-    vtkErrorMacro(<< why);
     return false;
   }
   I.Volume.SetExtinction(I.Scene->GetSettings());
@@ -1000,7 +1014,7 @@ bool vtkMCVolumeReferenceRenderer::Prepare(vtkImageData* input)
   return true;
 }
 
-bool vtkMCVolumeReferenceRenderer::PrepareVolume(vtkImageData* input)
+bool vtkMCVolumeReferenceRenderer::PrepareVolume(vtkImageData* input, std::string& why)
 {
   Internals& I = *this->Impl;
   const vtkMTimeType inputTime = input ? input->GetMTime() : 0;
@@ -1011,10 +1025,9 @@ bool vtkMCVolumeReferenceRenderer::PrepareVolume(vtkImageData* input)
   }
   I.VolumeData = nullptr;
   I.SceneValid = false;
-  std::string why;
   if (!I.Volume.Prepare(input, this->VolumeMatrix, why))
   {
-    vtkErrorMacro("Input volume: " << why);
+    why = "Input volume: " + why;
     return false;
   }
   I.VolumeData = input;
@@ -1031,8 +1044,10 @@ const char* vtkMCVolumeReferenceRenderer::ExplainPlan()
     return this->PlanDescription.c_str();
   }
   this->GetInputAlgorithm(0, 0)->Update();
-  if (!this->Prepare(vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0))))
+  std::string why;
+  if (!this->Prepare(vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0)), why))
   {
+    vtkErrorMacro(<< why);
     this->PlanDescription.clear();
   }
   return this->PlanDescription.c_str();
@@ -1225,6 +1240,88 @@ void vtkMCVolumeReferenceRenderer::WriteLayers(vtkImageData* output)
     std::chrono::duration<double>(Clock::now() - start).count());
 }
 
+std::vector<std::vector<Accumulator>*> vtkMCVolumeReferenceRenderer::Internals::MomentSets()
+{
+  std::vector<std::vector<Accumulator>*> sets = { &this->Diffuse, &this->Specular, &this->Occlusion,
+    &this->Bent };
+  for (std::vector<Accumulator>& layer : this->Subsurface)
+  {
+    sets.push_back(&layer);
+  }
+  sets.erase(std::remove_if(sets.begin(), sets.end(),
+               [](const std::vector<Accumulator>* set) { return set->empty(); }),
+    sets.end());
+  return sets;
+}
+
+std::vector<float> vtkMCVolumeReferenceRenderer::Internals::PackMoments()
+{
+  std::vector<float> records;
+  for (const std::vector<Accumulator>* set : this->MomentSets())
+  {
+    for (const Accumulator& m : *set)
+    {
+      const double values[mcv::kMomentRecord] = { m.Count, m.Mean.x, m.Mean.y, m.Mean.z, m.M2.x,
+        m.M2.y, m.M2.z };
+      records.insert(records.end(), values, values + mcv::kMomentRecord);
+    }
+  }
+  return records;
+}
+
+void vtkMCVolumeReferenceRenderer::Internals::UnpackMoments(const std::vector<float>& records)
+{
+  const float* r = records.data();
+  for (std::vector<Accumulator>* set : this->MomentSets())
+  {
+    for (Accumulator& m : *set)
+    {
+      m.Count = r[0];
+      m.Mean = dvec3(r[1], r[2], r[3]);
+      m.M2 = dvec3(r[4], r[5], r[6]);
+      r += mcv::kMomentRecord;
+    }
+  }
+}
+
+double vtkMCVolumeReferenceRenderer::MergeRanks(vtkImageData* output, bool keep)
+{
+  Internals& I = *this->Impl;
+  const auto start = Clock::now();
+  std::vector<float> records = I.PackMoments();
+  double sent = 0.0;
+  for (double bytes :
+    mcv::GatherFromEveryRank(I.Partition, mcv::ReduceMomentsToRoot(I.Partition, records)))
+  {
+    sent += bytes;
+  }
+  this->Statistics->AddMerge(sent);
+  double error = -1.0;
+  if (I.Partition.IsRoot())
+  {
+    std::vector<std::vector<Accumulator>> own;
+    for (const std::vector<Accumulator>* set : keep ? decltype(I.MomentSets())() : I.MomentSets())
+    {
+      own.push_back(*set);
+    }
+    I.UnpackMoments(records);
+    if (!keep)
+    {
+      // The estimate from the merged moments; the root goes on from its own.
+      this->WriteLayers(output);
+      error = mcv::ErrorOverTarget(output, I.Scene->GetSettings());
+      int k = 0;
+      for (std::vector<Accumulator>* set : I.MomentSets())
+      {
+        *set = std::move(own[k++]);
+      }
+    }
+  }
+  this->Statistics->AddPassTime(
+    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
+  return error;
+}
+
 void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double secondsBefore)
 {
   Internals& I = *this->Impl;
@@ -1237,11 +1334,12 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   const auto start = Clock::now();
   auto elapsed = [&]
   { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
+  const int ranks = I.Partition.Ranks;
   auto iterate = [&](int it)
   {
     // Progress runs by iteration when their number is known, by time under a budget.
-    const double base = planned > 0 ? 0.1 + 0.85 * it / planned : 0.1;
-    const double span = planned > 0 ? 0.85 / planned : 0.0;
+    const double base = planned > 0 ? 0.1 + 0.85 * it * ranks / planned : 0.1;
+    const double span = planned > 0 ? 0.85 * ranks / planned : 0.0;
     I.SelectPixels(it);
     if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
     {
@@ -1255,7 +1353,7 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     {
       I.RenderSubsurface(base + 2 * span / 3, span / 3);
     }
-    this->Statistics->SetIterations(it + 1);
+    this->Statistics->SetIterations((it + 1) * ranks);
     if (budget > 0.0)
     {
       this->UpdateProgress(std::min(0.95, 0.1 + 0.85 * elapsed() / budget));
@@ -1263,13 +1361,53 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   };
   auto estimate = [&]
   {
+    if (I.Partition.Distributed())
+    {
+      return this->MergeRanks(output, false);
+    }
     this->WriteLayers(output);
     return mcv::ErrorOverTarget(output, settings);
   };
   std::string reason;
-  mcv::RunProgressive(
-    settings, 0, I.Snap.Plan.Runs.AnyMonteCarlo(), iterate, estimate, elapsed, reason);
+  const int iterations = mcv::RunProgressive(
+    settings, 0, I.Snap.Plan.Runs.AnyMonteCarlo(), iterate, estimate, elapsed, reason, I.Partition);
+  this->Statistics->SetIterations(iterations);
   this->Statistics->SetStopReason(reason);
+  double samples = 0.0;
+  for (const std::vector<Accumulator>* set : I.MomentSets())
+  {
+    for (const Accumulator& m : set != &I.Bent ? *set : std::vector<Accumulator>())
+    {
+      samples += m.Count;
+    }
+  }
+  this->Statistics->SetSamplesPerRank(mcv::GatherFromEveryRank(I.Partition, samples));
+  if (I.Partition.Distributed())
+  {
+    this->MergeRanks(output, true);
+  }
+}
+
+bool vtkMCVolumeReferenceRenderer::PrepareRender(vtkImageData* input, std::string& why)
+{
+  Internals& I = *this->Impl;
+  if (!this->Prepare(input, why))
+  {
+    return false;
+  }
+  const int* size = I.Scene->GetImageSize();
+  I.Width = std::clamp(size[0], 1, 16384);
+  I.Height = std::clamp(size[1], 1, 16384);
+  if (!mcv::CheckImageMemory(I.Scene->GetSettings(), I.Width, I.Height, why))
+  {
+    return false;
+  }
+  this->UpdateProgress(0.0);
+  I.Self = this;
+  I.Environment = I.Scene->GetEnvironment();
+  const int threads = I.Scene->GetSettings()->GetNumberOfThreads();
+  I.Arena->initialize(threads > 0 ? threads : tbb::task_arena::automatic);
+  return I.RenderFirstHit(I.Scene->GetCamera(), why);
 }
 
 int vtkMCVolumeReferenceRenderer::RequestData(
@@ -1282,31 +1420,20 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->Reset();
   this->Statistics->SetRenderer("reference");
   I.Statistics = this->Statistics;
-  if (!this->Prepare(input))
-  {
-    return 0;
-  }
-  const int* size = I.Scene->GetImageSize();
-  I.Width = std::clamp(size[0], 1, 16384);
-  I.Height = std::clamp(size[1], 1, 16384);
+  I.Partition = mcv::SamplePartition::Of(this->Controller);
   std::string why;
-  if (!mcv::CheckImageMemory(I.Scene->GetSettings(), I.Width, I.Height, why))
+  tbb::task_arena arena; // sized by PrepareRender from the scene's settings
+  I.Arena = &arena;
+  // Every process learns whether any failed before the first collective step, so a missing file
+  // on one node stops all of them with its message instead of leaving the others waiting.
+  const bool prepared = this->PrepareRender(input, why);
+  why = mcv::FirstFailure(I.Partition, prepared ? std::string() : why);
+  if (!why.empty())
   {
     vtkErrorMacro(<< why);
     return 0;
   }
   const size_t pixels = static_cast<size_t>(I.Width) * I.Height;
-  this->UpdateProgress(0.0);
-  I.Self = this;
-  I.Environment = I.Scene->GetEnvironment();
-  const int threads = I.Scene->GetSettings()->GetNumberOfThreads();
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  I.Arena = &arena;
-  if (!I.RenderFirstHit(I.Scene->GetCamera(), why))
-  {
-    vtkErrorMacro(<< why);
-    return 0;
-  }
   auto resetIf = [&](bool on, std::vector<Accumulator>& acc)
   { acc.assign(on ? pixels : 0, Accumulator()); };
   resetIf(I.Runs(mcv::Step::BeautyDiffuse), I.Diffuse);
@@ -1341,6 +1468,7 @@ void vtkMCVolumeReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Scene: " << this->Scene.GetPointer() << "\n";
   os << indent << "VolumeMatrix: " << this->VolumeMatrix.GetPointer() << "\n";
   os << indent << "UseEmbree: " << this->UseEmbree << "\n";
+  os << indent << "Controller: " << this->Controller.GetPointer() << "\n";
   os << indent << "FirstHitOnly: " << this->FirstHitOnly << "\n";
   os << indent << "Statistics:\n";
   this->Statistics->PrintSelf(os, indent.GetNextIndent());

@@ -45,6 +45,7 @@
 #include <vector>
 
 class vtkMatrix4x4;
+class vtkMultiProcessController;
 class vtkMCVolumeRenderStatistics;
 class vtkMCVolumeScene;
 class vtkVolumeProperty;
@@ -95,6 +96,17 @@ public:
   vtkBooleanMacro(FirstHitOnly, bool);
   ///@}
 
+  ///@{
+  /// Sample-parallel rendering over MPI (Documentation/Distributed.md): with a controller of
+  /// N > 1 processes, every process renders the same scene (call Update() on all of them) and
+  /// draws every N-th iteration of the samples one process would draw; process 0's output is the
+  /// merged render (the other processes' hold their own samples only). Stopping rules are decided
+  /// on the merged estimate, so every process stops after the same iterations. Default none (one
+  /// process); a controller of one process renders alone.
+  void SetController(vtkMultiProcessController* controller);
+  vtkMultiProcessController* GetController();
+  ///@}
+
   /// Validates the scene and returns the plan (DESIGN 1.9) a render would follow, one line per
   /// pass, without rendering; empty (and a VTK error) when the scene is invalid.
   const char* ExplainPlan();
@@ -124,19 +136,26 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  // Checks inputs, prepares the volume and the Embree scene, and computes the plan.
-  bool Prepare(vtkImageData* input);
+  // Checks inputs, prepares the volume and the Embree scene, and computes the plan; false with
+  // the reason.
+  bool Prepare(vtkImageData* input, std::string& why);
   // The volume and its index-to-world map, again only when the input or the matrix changed.
-  bool PrepareVolume(vtkImageData* input);
+  bool PrepareVolume(vtkImageData* input, std::string& why);
+  // Prepare(), the image's memory and the first hit: false with the reason.
+  bool PrepareRender(vtkImageData* input, std::string& why);
   // Every layer of the plan into the output, each pass writing its own.
   void WriteLayers(vtkImageData* output);
   // The progressive iterations of the Monte-Carlo passes under the settings' stopping rules,
-  // `secondsBefore` into the render.
+  // `secondsBefore` into the render; over several processes, merged on the root at the end.
   void RenderIterations(vtkImageData* output, double secondsBefore);
+  // Collective: the root's layers (and, under a target, the error over it) from every rank's
+  // moments so far; `keep` leaves the merged moments on the root (the render's end).
+  double MergeRanks(vtkImageData* output, bool keep);
 
   vtkSmartPointer<vtkMCVolumeScene> Scene;
   vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
   vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
+  vtkSmartPointer<vtkMultiProcessController> Controller;
   vtkSmartPointer<vtkMCVolumeScene> PropertyScene; // the property's scene (SceneForProperty)
   bool UseEmbree = true;
   bool FirstHitOnly = false;

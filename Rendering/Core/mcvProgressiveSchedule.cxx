@@ -53,7 +53,7 @@ int ProgressiveSchedule::NextBatch(
 
 int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, bool anyMonteCarlo,
   const std::function<void(int)>& iterate, const std::function<double()>& estimate,
-  const std::function<double()>& elapsed, std::string& stopReason)
+  const std::function<double()>& elapsed, std::string& stopReason, const SamplePartition& partition)
 {
   if (!anyMonteCarlo)
   {
@@ -61,28 +61,44 @@ int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, boo
     return 0;
   }
   int done = 0;
+  int own = 0;
+  auto runTo = [&](int end)
+  {
+    for (; done < end; ++done)
+    {
+      if (partition.Owns(done))
+      {
+        iterate(own++);
+      }
+    }
+  };
   if (fixedIterations > 0)
   {
-    for (; done < fixedIterations; ++done)
-    {
-      iterate(done);
-    }
+    runTo(fixedIterations);
     stopReason = "iterations";
     return done;
   }
+  // Why a render stopped, as the root tells the other ranks.
+  static const char* const reasons[] = { "iterations", "time budget", "target error" };
   ProgressiveSchedule schedule(settings);
   const double start = elapsed();
-  for (int batch = schedule.NextBatch(0, start, 0.0, -1.0); batch > 0;)
+  // The first batch gives every rank one iteration to time.
+  for (int batch = schedule.NextBatch(0, start, 0.0, -1.0) * partition.Ranks; batch > 0;)
   {
-    for (const int end = done + batch; done < end; ++done)
-    {
-      iterate(done);
-    }
+    runTo(done + batch);
     const double error = schedule.WantsError() ? estimate() : -1.0;
     const double now = elapsed();
     batch = schedule.NextBatch(done, now, (now - start) / done, error);
+    int reason = 0;
+    while (batch == 0 && reason < 2 && schedule.StopReason() != reasons[reason])
+    {
+      ++reason;
+    }
+    // Positive: the next batch; otherwise minus the reason it stopped.
+    const int decided = BroadcastFromRoot(partition, batch > 0 ? batch : -reason);
+    batch = std::max(decided, 0);
+    stopReason = decided > 0 ? std::string() : reasons[-decided];
   }
-  stopReason = schedule.StopReason();
   return done;
 }
 } // namespace mcv

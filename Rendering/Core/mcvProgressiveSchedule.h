@@ -5,6 +5,7 @@
 #define mcvProgressiveSchedule_h
 
 #include "MCVolumeRenderingCoreModule.h"
+#include "mcvDistributed.h"
 
 #include <functional>
 #include <string>
@@ -42,10 +43,13 @@ private:
 // estimate() gives mcv::ErrorOverTarget of the layers after the iterations so far (from the
 // figures the user then reads); elapsed() the render's seconds so far. Returns the iterations run
 // and why they stopped ("no Monte-Carlo pass" when none runs).
+// Over a distributed `partition`, the iterations are global: this rank runs those it owns, as
+// iterate(its own count so far); estimate() is collective (the merged estimate, read on the
+// root) and the root's clock and estimate decide every batch, so every rank stops together.
 MCVOLUMERENDERINGCORE_EXPORT int RunProgressive(vtkMCVolumeRenderSettings* settings,
   int fixedIterations, bool anyMonteCarlo, const std::function<void(int)>& iterate,
   const std::function<double()>& estimate, const std::function<double()>& elapsed,
-  std::string& stopReason);
+  std::string& stopReason, const SamplePartition& partition = SamplePartition());
 } // namespace mcv
 
 #endif

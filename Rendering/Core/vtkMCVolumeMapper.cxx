@@ -8,6 +8,7 @@
 #include "vtkMCVolumeRenderSettings.h"
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -38,6 +39,20 @@ void vtkMCVolumeMapper::SetScene(vtkMCVolumeScene* scene)
 vtkMCVolumeScene* vtkMCVolumeMapper::GetScene()
 {
   return this->Scene;
+}
+
+void vtkMCVolumeMapper::SetController(vtkMultiProcessController* controller)
+{
+  if (this->Controller != controller)
+  {
+    this->Controller = controller;
+    this->Modified();
+  }
+}
+
+vtkMultiProcessController* vtkMCVolumeMapper::GetController()
+{
+  return this->Controller;
 }
 
 vtkImageData* vtkMCVolumeMapper::GetLayers()
@@ -125,6 +140,7 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "FilteredMarching: " << this->FilteredMarching << "\n";
   os << indent << "FetchCounting: " << this->FetchCounting << "\n";
+  os << indent << "Controller: " << this->Controller.GetPointer() << "\n";
   os << indent << "Statistics:\n";
   this->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

@@ -24,6 +24,7 @@
 #include <string>
 
 class vtkImageData;
+class vtkMultiProcessController;
 class vtkMCVolumeRenderStatistics;
 class vtkMCVolumeScene;
 
@@ -94,6 +95,17 @@ public:
   /// GPU and always fails.
   virtual bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations);
 
+  ///@{
+  /// Sample-parallel RenderLayers() over MPI (Documentation/Distributed.md): with a controller
+  /// of N > 1 processes, each with its own GL context and the same scene, every process draws
+  /// every N-th iteration of the samples one process would draw and process 0's GetLayers() is
+  /// the merged render (the others' hold their own samples). Stopping rules are decided on the
+  /// merged estimate, so every process stops after the same iterations. Render() in a window
+  /// ignores it. Default none (one process).
+  void SetController(vtkMultiProcessController* controller);
+  vtkMultiProcessController* GetController();
+  ///@}
+
   /// The layers of the last RenderLayers(), named as the reference's (see the README).
   vtkImageData* GetLayers();
 
@@ -124,6 +136,7 @@ protected:
   vtkMTimeType PropertySceneTime = 0;
 
   vtkSmartPointer<vtkImageData> Layers;
+  vtkSmartPointer<vtkMultiProcessController> Controller;
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   bool EmptySpaceSkipping = true;
   bool FilteredMarching = true;

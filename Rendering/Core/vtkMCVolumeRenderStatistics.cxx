@@ -8,6 +8,8 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 
+#include <algorithm>
+
 vtkStandardNewMacro(vtkMCVolumeRenderStatistics);
 
 double vtkMCVolumeRenderStatistics::GetPassTime(const std::string& pass) const
@@ -73,6 +75,10 @@ void vtkMCVolumeRenderStatistics::Reset()
   this->HitPixelCount = 0;
   this->FlaggedPixelCount = 0;
   this->TotalInternalReflectionCount = -1;
+  this->Ranks = 1;
+  this->SamplesPerRank.clear();
+  this->Merges = 0;
+  this->MergeBytes = 0.0;
   this->Modified();
 }
 
@@ -101,6 +107,28 @@ void vtkMCVolumeRenderStatistics::MeasureLayers(vtkImageData* layers)
   this->Modified();
 }
 
+double vtkMCVolumeRenderStatistics::GetSamplesOfRank(int rank) const
+{
+  return rank >= 0 && rank < static_cast<int>(this->SamplesPerRank.size())
+    ? this->SamplesPerRank[rank]
+    : 0.0;
+}
+
+void vtkMCVolumeRenderStatistics::SetSamplesPerRank(const std::vector<double>& samples)
+{
+  this->SamplesPerRank = samples;
+  this->Ranks = static_cast<int>(std::max<size_t>(samples.size(), 1));
+  this->Modified();
+}
+
+// Every merge sends the same records, so the bytes of one are those of any.
+void vtkMCVolumeRenderStatistics::AddMerge(double bytes)
+{
+  ++this->Merges;
+  this->MergeBytes = bytes;
+  this->Modified();
+}
+
 void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -108,6 +136,8 @@ void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Iterations: " << this->Iterations << " (stopped by " << this->StopReason
      << ")\n";
   os << indent << "RenderTime: " << this->RenderTime << "\n";
+  os << indent << "Ranks: " << this->Ranks << " (" << this->Merges << " merges of "
+     << this->MergeBytes << " bytes)\n";
   for (const auto& kv : this->PassTimes)
   {
     os << indent << "PassTime(" << kv.first << "): " << kv.second << "\n";

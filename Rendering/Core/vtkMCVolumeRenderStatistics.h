@@ -15,6 +15,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 class vtkImageData;
 
@@ -81,6 +82,19 @@ public:
   /// sqrt(mean over hit pixels of its variance of the mean); -1 for a layer not rendered.
   double GetEstimatedRMSError(const std::string& layer) const;
 
+  ///@{
+  /// Sample-parallel rendering (SetController of either backend): the processes that shared the
+  /// samples (1 without), the samples each drew (summed over pixels and Monte-Carlo layers, in
+  /// rank order; one entry without), the merges of their moments and the bytes all ranks sent
+  /// per merge (0 without). Every rank holds the same figures.
+  vtkGetMacro(Ranks, int);
+  double GetSamplesOfRank(int rank) const;
+  vtkGetMacro(Merges, int);
+  vtkGetMacro(MergeBytes, double);
+  void SetSamplesPerRank(const std::vector<double>& samples);
+  void AddMerge(double bytes);
+  ///@}
+
   /// Starts a new record (every figure back to its empty value).
   void Reset();
   /// Takes the pixel counts and the layers' estimated errors from a finished layer set.
@@ -103,6 +117,10 @@ protected:
   vtkIdType HitPixelCount = 0;
   vtkIdType FlaggedPixelCount = 0;
   vtkIdType TotalInternalReflectionCount = -1;
+  int Ranks = 1;
+  std::vector<double> SamplesPerRank;
+  int Merges = 0;
+  double MergeBytes = 0.0;
 
 private:
   vtkMCVolumeRenderStatistics(const vtkMCVolumeRenderStatistics&) = delete;

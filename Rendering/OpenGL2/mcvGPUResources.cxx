@@ -182,6 +182,14 @@ std::vector<float> Targets::Read(int i)
   return pixels;
 }
 
+void Targets::Write(int i, const std::vector<float>& pixels)
+{
+  vtkTextureObject* texture = this->Texture(i);
+  texture->Bind();
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->W, this->H, GL_RGBA, GL_FLOAT, pixels.data());
+  texture->Deactivate();
+}
+
 void TextureBindings::Add(vtkShaderProgram* program, const char* name, vtkTextureObject* texture)
 {
   if (texture)

@@ -64,6 +64,8 @@ public:
   void Clear(vtkOpenGLState* state);
   // Attachment i as float RGBA, rows bottom to top (VTK's order).
   std::vector<float> Read(int i);
+  // Replaces attachment i with float RGBA `pixels` in Read()'s order.
+  void Write(int i, const std::vector<float>& pixels);
   double Bytes() const { return 16.0 * this->W * this->H * this->Count; }
 
 private:

@@ -1,6 +1,7 @@
 #include "vtkOpenGLMCVolumeMapper.h"
 
 #include "mcvAdaptiveSampling.h"
+#include "mcvDistributed.h"
 #include "mcvGPUResources.h"
 #include "mcvLayerStatistics.h"
 #include "mcvLayerTable.h"
@@ -11,7 +12,9 @@
 #include "mcvShaderSources.h"
 #include "mcvShading.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
+#include "vtkCommand.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkMCVolumeEnvironment.h"
@@ -19,6 +22,7 @@
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -158,6 +162,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::Targets FirstHit, Composite;
   mcv::Targets EyePath; // translucency, emission: once per view, where the plan runs either
   int Current = 0;      // which of each pass's moments holds the running estimate
+  mcv::SamplePartition Partition; // the processes sharing the samples (RenderLayers)
   int Width = 0, Height = 0;
   std::string SceneKey;
   mcv::ShaderKey Key;
@@ -352,6 +357,11 @@ struct vtkOpenGLMCVolumeMapper::Internals
     for (int i = 0; previous && i < attachments; ++i)
     {
       b.Add(p, names[i], previous->Texture(i));
+    }
+    if (previous)
+    {
+      p->SetUniformi("uSampleRank", this->Partition.Rank);
+      p->SetUniformi("uSampleRanks", this->Partition.Ranks);
     }
   }
 
@@ -814,6 +824,136 @@ void vtkOpenGLMCVolumeMapper::SelectPixels()
     mcv::kAdaptiveSelectionTime, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
+// Each running pass's moments are pairs of targets: mean and count (RGB, A), then M2 (RGB).
+std::vector<float> vtkOpenGLMCVolumeMapper::PackMoments()
+{
+  Internals& I = *this->Impl;
+  std::vector<float> records;
+  for (auto& pass : I.Passes)
+  {
+    for (int a = 0; I.Runs(pass) && a < pass.Attachments; a += 2)
+    {
+      const std::vector<float> mean = pass.Moments[I.Current].Read(a);
+      const std::vector<float> m2 = pass.Moments[I.Current].Read(a + 1);
+      for (size_t i = 0; i < mean.size(); i += 4)
+      {
+        const float r[mcv::kMomentRecord] = { mean[i + 3], mean[i], mean[i + 1], mean[i + 2], m2[i],
+          m2[i + 1], m2[i + 2] };
+        records.insert(records.end(), r, r + mcv::kMomentRecord);
+      }
+    }
+  }
+  return records;
+}
+
+// The samples this process drew, over pixels and Monte-Carlo layers (the bent normal's are AO's).
+double vtkOpenGLMCVolumeMapper::CountSamples()
+{
+  Internals& I = *this->Impl;
+  double samples = 0.0;
+  for (auto& pass : I.Passes)
+  {
+    const int layers = &pass == &I.Passes[Internals::AMBIENT_OCCLUSION] ? 2 : pass.Attachments;
+    for (int a = 0; I.Runs(pass) && a < layers; a += 2)
+    {
+      const std::vector<float> mean = pass.Moments[I.Current].Read(a);
+      for (size_t i = 3; i < mean.size(); i += 4)
+      {
+        samples += mean[i];
+      }
+    }
+  }
+  return samples;
+}
+
+// Into the pass's other (scratch) moments, which then hold the running estimate.
+void vtkOpenGLMCVolumeMapper::UnpackMoments(const std::vector<float>& records)
+{
+  Internals& I = *this->Impl;
+  const float* r = records.data();
+  for (auto& pass : I.Passes)
+  {
+    for (int a = 0; I.Runs(pass) && a < pass.Attachments; a += 2)
+    {
+      std::vector<float> mean(4 * static_cast<size_t>(I.Width) * I.Height), m2(mean.size());
+      for (size_t i = 0; i < mean.size(); i += 4, r += mcv::kMomentRecord)
+      {
+        mean[i] = r[1], mean[i + 1] = r[2], mean[i + 2] = r[3], mean[i + 3] = r[0];
+        m2[i] = r[4], m2[i + 1] = r[5], m2[i + 2] = r[6], m2[i + 3] = 0.0f;
+      }
+      pass.Moments[1 - I.Current].Write(a, mean);
+      pass.Moments[1 - I.Current].Write(a + 1, m2);
+    }
+  }
+  I.Current = 1 - I.Current;
+}
+
+double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
+{
+  Internals& I = *this->Impl;
+  const auto start = Clock::now();
+  std::vector<float> records = this->PackMoments();
+  double sent = 0.0;
+  for (double bytes :
+    mcv::GatherFromEveryRank(I.Partition, mcv::ReduceMomentsToRoot(I.Partition, records)))
+  {
+    sent += bytes;
+  }
+  this->Statistics->AddMerge(sent);
+  double error = -1.0;
+  if (I.Partition.IsRoot())
+  {
+    this->UnpackMoments(records);
+    if (!keep)
+    {
+      // The estimate from the merged moments; the root goes on from its own.
+      I.RenderComposite();
+      this->ReadLayers();
+      error = mcv::ErrorOverTarget(this->Layers, I.Settings);
+      I.Current = 1 - I.Current;
+    }
+  }
+  this->Statistics->AddPassTime(
+    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
+  return error;
+}
+
+// Over several processes, each learns whether any failed before the first collective step (a
+// missing file or too small a GPU on one node stops all of them with its message, instead of
+// leaving the others waiting): the errors of Prepare() are held back and the first failing
+// rank's is reported on every rank.
+bool vtkOpenGLMCVolumeMapper::PrepareEveryRank(
+  vtkRenderer* renderer, vtkVolume* volume, int width, int height)
+{
+  const mcv::SamplePartition& partition = this->Impl->Partition;
+  if (!partition.Distributed())
+  {
+    return this->Prepare(renderer, volume, width, height);
+  }
+  std::string held;
+  vtkNew<vtkCallbackCommand> hold;
+  hold->SetClientData(&held);
+  hold->SetCallback(
+    [](vtkObject*, unsigned long, void* clientData, void* callData)
+    {
+      std::string& message = *static_cast<std::string*>(clientData);
+      if (message.empty())
+      {
+        message = mcv::ErrorEventMessage(static_cast<const char*>(callData));
+      }
+    });
+  const unsigned long tag = this->AddObserver(vtkCommand::ErrorEvent, hold);
+  const bool prepared = this->Prepare(renderer, volume, width, height);
+  this->RemoveObserver(tag);
+  const std::string failure = mcv::FirstFailure(
+    partition, prepared ? std::string() : (held.empty() ? "the GPU render failed" : held));
+  if (!failure.empty())
+  {
+    vtkErrorMacro(<< failure);
+  }
+  return failure.empty();
+}
+
 bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations)
 {
   const auto start = Clock::now();
@@ -825,11 +965,12 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   }
   this->Statistics->Reset();
   this->Statistics->SetRenderer("gpu");
-  if (!this->Prepare(renderer, volume, size[0], size[1]))
+  Internals& I = *this->Impl;
+  I.Partition = mcv::SamplePartition::Of(this->Controller);
+  if (!this->PrepareEveryRank(renderer, volume, size[0], size[1]))
   {
     return false;
   }
-  Internals& I = *this->Impl;
   {
     PassState state(I.Window->GetState());
     // Offline, each pass is timed to its end (glFinish), which costs little next to the readback.
@@ -837,6 +978,10 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     this->RestartAccumulation();
     auto estimate = [&]
     {
+      if (I.Partition.Distributed())
+      {
+        return this->MergeRanks(false);
+      }
       // The estimate the user gets afterwards, from the layers read back.
       I.RenderComposite();
       this->ReadLayers();
@@ -848,10 +993,17 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
       return std::chrono::duration<double>(Clock::now() - start).count();
     };
     std::string reason;
-    mcv::RunProgressive(
+    const int done = mcv::RunProgressive(
       I.Settings, iterations, I.Snap.Plan.Runs.AnyMonteCarlo(),
-      [&](int) { this->RenderIteration(); }, estimate, elapsed, reason);
+      [&](int) { this->RenderIteration(); }, estimate, elapsed, reason, I.Partition);
     this->Statistics->SetStopReason(reason);
+    this->Statistics->SetSamplesPerRank(
+      mcv::GatherFromEveryRank(I.Partition, this->CountSamples()));
+    if (I.Partition.Distributed())
+    {
+      this->MergeRanks(true);
+    }
+    this->Statistics->SetIterations(done);
     I.Timed(mcv::PassName(mcv::Pass::Composite), [&] { I.RenderComposite(); });
     I.PassTimes = nullptr;
     this->ReadLayers();

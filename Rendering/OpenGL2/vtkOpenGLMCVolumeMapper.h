@@ -55,6 +55,8 @@ protected:
   // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
   // key changed; false with a VTK error when the scene cannot be rendered. Its steps:
   bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
+  // Prepare() on every process of a sample-parallel RenderLayers(), which all fail together.
+  bool PrepareEveryRank(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
   bool PrepareContext(vtkRenderer* renderer);
   bool PrepareScene(vtkVolume* volume);
   bool PrepareView(vtkCamera* camera, int width, int height);
@@ -71,6 +73,13 @@ protected:
   void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadIterations(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadEyePathLayers(const mcv::LayerImage& out);
+  // Sample-parallel RenderLayers(): every running pass's moments as records (mcvDistributed.h),
+  // and the merged ones written back; MergeRanks() is collective and returns, on the root, the
+  // merged estimate's error over the target (`keep`: the root goes on from the merged moments).
+  std::vector<float> PackMoments();
+  void UnpackMoments(const std::vector<float>& records);
+  double MergeRanks(bool keep);
+  double CountSamples();
 
 private:
   vtkOpenGLMCVolumeMapper(const vtkOpenGLMCVolumeMapper&) = delete;

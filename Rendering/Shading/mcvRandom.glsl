@@ -86,6 +86,17 @@ MCV_FN vec2 mcvSobolPair(uint sampleIndex, uint seed)
   return vec2(mcvUnitFloat(x), mcvUnitFloat(y));
 }
 
+// The sample index at which a pixel's next iteration starts when `ranks` processes share its
+// sequence (sample-parallel rendering): rank r renders iterations r, r + N, r + 2N, ... of the
+// single process's numbering, so `done` samples of rank r (whole iterations of `perIteration`)
+// end at its iteration done / perIteration, which is global iteration (done / perIteration) N + r.
+// The ranks' indices are disjoint and their union after k iterations each is the prefix of kN
+// iterations one process draws; one rank (r = 0, N = 1) gives `done` itself.
+MCV_FN uint mcvPartitionedFirstSample(uint done, uint perIteration, uint rank, uint ranks)
+{
+  return ((done / perIteration) * ranks + rank) * perIteration;
+}
+
 #define MCV_SEQUENCE_RANDOM 0
 #define MCV_SEQUENCE_SOBOL 1
 

@@ -369,3 +369,33 @@ TEST(ShadingSobol, ConvergesFasterThanRandom)
   }
   EXPECT_LT(std::sqrt(sobol2), 0.1 * std::sqrt(random2));
 }
+
+// Sample-parallel rendering: N ranks that each render k iterations of s samples from
+// mcvPartitionedFirstSample draw pairwise disjoint indices whose union is exactly the first kNs
+// indices one process draws, so a merged render is the single process's (issue 12).
+TEST(ShadingSobol, PartitionedRanksDrawTheSingleProcessPrefix)
+{
+  for (mcv::uint ranks : { 1u, 2u, 3u, 7u })
+  {
+    for (mcv::uint perIteration : { 1u, 4u, 9u })
+    {
+      const mcv::uint iterations = 5;
+      std::vector<int> drawn(iterations * ranks * perIteration, 0);
+      for (mcv::uint rank = 0; rank < ranks; ++rank)
+      {
+        for (mcv::uint done = 0; done < iterations * perIteration; done += perIteration)
+        {
+          const mcv::uint first = mcv::mcvPartitionedFirstSample(done, perIteration, rank, ranks);
+          for (mcv::uint j = 0; j < perIteration; ++j)
+          {
+            ASSERT_LT(first + j, drawn.size()) << "ranks " << ranks << " rank " << rank;
+            ++drawn[first + j];
+          }
+        }
+      }
+      EXPECT_EQ(*std::min_element(drawn.begin(), drawn.end()), 1) << "ranks " << ranks;
+      EXPECT_EQ(*std::max_element(drawn.begin(), drawn.end()), 1) << "ranks " << ranks;
+    }
+  }
+  EXPECT_EQ(mcv::mcvPartitionedFirstSample(12u, 4u, 0u, 1u), 12u); // one process: the count
+}

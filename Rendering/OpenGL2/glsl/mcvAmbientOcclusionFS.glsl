@@ -44,7 +44,7 @@ void main()
   vec3 bM2 = vec3(0.0f);
   for (int j = 0; j < uRays; ++j)
   {
-    uint index = mcvFirstSample(aoMean) + uint(j);
+    uint index = mcvFirstSample(aoMean, uRays) + uint(j);
     vec3 dir = mcvSampleOcclusionRay(MCV_STRATEGY, mcvSample2D(pixel, index, MCV_DIM_AO), n);
     vec3 d = uWorldToIndex * dir;
     float tHit;

@@ -23,7 +23,7 @@ void mcvBeautyLobe(McvLobe lobe, uint dim, int samples, uint pixel, vec4 prevMea
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
   vec3 m2 = vec3(0.0f);
-  uint first = mcvFirstSample(prevMean);
+  uint first = mcvFirstSample(prevMean, samples);
   for (int j = 0; j < samples; ++j)
   {
     mcvWelford(mcvGatherEnvironment(lobe, pixel, first + uint(j), dim), count, mean, m2);

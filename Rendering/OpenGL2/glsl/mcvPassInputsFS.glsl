@@ -13,12 +13,19 @@ uniform sampler2D uPrevMoments3;
 
 // The pass's previous moments at px (MCV_PASS_MOMENTS targets, 2 or 4, defined before the
 // include), written through unchanged, so that a pixel that adds no sample keeps them.
+// Sample-parallel rendering: this process's rank among the uSampleRanks that share the samples
+// (0 of 1 alone).
+uniform int uSampleRank;
+uniform int uSampleRanks;
+
 // The index of a pixel's next sample: the count its moments hold (their alpha), so that every
 // pixel's samples are a prefix of its sequence even when adaptive sampling skipped iterations
-// (a Sobol' prefix stays stratified); without skipping it is iteration * samples.
-uint mcvFirstSample(vec4 mean)
+// (a Sobol' prefix stays stratified); without skipping it is iteration * samples. Over several
+// ranks, numbered as one process would (mcvPartitionedFirstSample).
+uint mcvFirstSample(vec4 mean, int perIteration)
 {
-  return uint(mean.w + 0.5f);
+  return mcvPartitionedFirstSample(uint(mean.w + 0.5f), uint(max(perIteration, 1)),
+    uint(uSampleRank), uint(max(uSampleRanks, 1)));
 }
 
 #if !defined(MCV_PASS_MOMENTS)

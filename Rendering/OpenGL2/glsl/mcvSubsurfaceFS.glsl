@@ -149,7 +149,7 @@ void main()
   vec3 m2 = vec3(0.0f);
   for (int j = 0; j < uPrimary; ++j)
   {
-    uint index = mcvFirstSample(prevMean) + uint(j);
+    uint index = mcvFirstSample(prevMean, uPrimary) + uint(j);
     // The transmitted light splits in two: what escapes the volume straight to the environment
     // (environment light, sampled by the strategy: MIS against a probe's windows), and what
     // reaches another crossing and scatters back (sampled by the lobe alone).

@@ -1,0 +1,155 @@
+#include "mcvDistributed.h"
+
+#include "mcvMoments.h"
+#include "mcvShading.h"
+
+#include "vtkCommunicator.h"
+#include "vtkMultiProcessController.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+
+namespace mcv
+{
+namespace
+{
+constexpr int kMomentsTag = 7301;
+
+using Moments = RunningMoments<glm::dvec3>;
+
+Moments ReadRecord(const float* r)
+{
+  Moments m;
+  m.Count = r[0];
+  m.Mean = glm::dvec3(r[1], r[2], r[3]);
+  m.M2 = glm::dvec3(r[4], r[5], r[6]);
+  return m;
+}
+
+void WriteRecord(const Moments& m, float* r)
+{
+  const double values[kMomentRecord] = { m.Count, m.Mean.x, m.Mean.y, m.Mean.z, m.M2.x, m.M2.y,
+    m.M2.z };
+  for (int i = 0; i < kMomentRecord; ++i)
+  {
+    r[i] = static_cast<float>(values[i]);
+  }
+}
+
+void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
+{
+  for (size_t i = 0; i + kMomentRecord <= into.size(); i += kMomentRecord)
+  {
+    Moments m = ReadRecord(&into[i]);
+    m.Merge(ReadRecord(&other[i]));
+    WriteRecord(m, &into[i]);
+  }
+}
+} // namespace
+
+SamplePartition SamplePartition::Of(vtkMultiProcessController* controller)
+{
+  SamplePartition p;
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    p.Controller = controller;
+    p.Rank = controller->GetLocalProcessId();
+    p.Ranks = controller->GetNumberOfProcesses();
+  }
+  return p;
+}
+
+unsigned SamplePartition::FirstSample(double done, int perIteration) const
+{
+  return mcvPartitionedFirstSample(static_cast<uint>(done + 0.5),
+    static_cast<uint>(std::max(perIteration, 1)), static_cast<uint>(this->Rank),
+    static_cast<uint>(this->Ranks));
+}
+
+double ReduceMomentsToRoot(const SamplePartition& partition, std::vector<float>& records)
+{
+  if (!partition.Distributed())
+  {
+    return 0.0;
+  }
+  const vtkIdType length = static_cast<vtkIdType>(records.size());
+  std::vector<float> received(records.size());
+  // Round k: ranks with bit k set (and no lower bit) send to rank - 2^k, which merges them.
+  for (int step = 1; step < partition.Ranks; step *= 2)
+  {
+    if (partition.Rank % (2 * step) == step)
+    {
+      partition.Controller->Send(records.data(), length, partition.Rank - step, kMomentsTag);
+      return static_cast<double>(length) * sizeof(float);
+    }
+    if (partition.Rank % (2 * step) == 0 && partition.Rank + step < partition.Ranks)
+    {
+      partition.Controller->Receive(received.data(), length, partition.Rank + step, kMomentsTag);
+      MergeRecords(records, received);
+    }
+  }
+  return 0.0;
+}
+
+std::string FirstFailure(const SamplePartition& partition, const std::string& failure)
+{
+  if (!partition.Distributed())
+  {
+    return failure;
+  }
+  const int mine = failure.empty() ? partition.Ranks : partition.Rank;
+  int first = partition.Ranks;
+  partition.Controller->AllReduce(&mine, &first, 1, vtkCommunicator::MIN_OP);
+  if (first == partition.Ranks)
+  {
+    return std::string();
+  }
+  int length = partition.Rank == first ? static_cast<int>(failure.size()) : 0;
+  partition.Controller->Broadcast(&length, 1, first);
+  std::string message(static_cast<size_t>(length), '\0');
+  if (partition.Rank == first)
+  {
+    message = failure;
+  }
+  if (length > 0)
+  {
+    partition.Controller->Broadcast(message.data(), length, first);
+  }
+  return "rank " + std::to_string(first) + ": " + message;
+}
+
+std::string ErrorEventMessage(const char* text)
+{
+  std::string message = text ? text : "";
+  const size_t colon = message.rfind("): ");
+  if (colon != std::string::npos)
+  {
+    message = message.substr(colon + 3);
+  }
+  while (!message.empty() && message.back() == '\n')
+  {
+    message.pop_back();
+  }
+  return message;
+}
+
+std::vector<double> GatherFromEveryRank(const SamplePartition& partition, double value)
+{
+  std::vector<double> values(static_cast<size_t>(partition.Ranks), value);
+  if (partition.Distributed())
+  {
+    partition.Controller->AllGather(&value, values.data(), 1);
+  }
+  return values;
+}
+
+int BroadcastFromRoot(const SamplePartition& partition, int value)
+{
+  if (partition.Distributed())
+  {
+    partition.Controller->Broadcast(&value, 1, 0);
+  }
+  return value;
+}
+} // namespace mcv

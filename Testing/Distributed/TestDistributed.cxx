@@ -1,0 +1,126 @@
+// Sample-parallel rendering of the reference over MPI (run by ctest under mpirun -np 1, 2 and 3):
+// the ranks' merged render is the render of one process drawing the same samples, every rank
+// stops after the same iterations under each stopping rule, and a rank that fails stops all.
+#include "mcvDistributedTest.h"
+#include "mcvMPITestMain.h"
+
+#include "mcvLayerStatistics.h"
+
+#include "vtkExecutive.h"
+#include "vtkMCVolumeRenderStatistics.h"
+
+#include <string>
+
+namespace
+{
+using mcvtest::Gathered;
+using mcvtest::World;
+
+// The progressive test scene, every pass on, adaptive sampling off (its pixel choices follow each
+// rank's own estimate, so only its statistics match one process's), 7 iterations: a count no
+// rank number here divides.
+vtkSmartPointer<vtkMCVolumeReferenceRenderer> Scene()
+{
+  auto r = mcvtest::ProgressiveScene(20);
+  r->GetScene()->GetSettings()->SetAdaptiveSampling(false);
+  r->GetScene()->GetSettings()->SetIterations(7);
+  r->GetScene()->GetSettings()->SetNumberOfThreads(1);
+  return r;
+}
+} // namespace
+
+int mcvtest::BeforeDistributedTests()
+{
+  return 0;
+}
+
+TEST(Distributed, ReferenceEqualsOneProcessDrawingTheSameSamples)
+{
+  auto merged = Scene();
+  merged->SetController(World());
+  merged->Update();
+  vtkMCVolumeRenderStatistics* stats = merged->GetStatistics();
+  EXPECT_EQ(stats->GetIterations(), 7);
+  EXPECT_EQ(stats->GetRanks(), World()->GetNumberOfProcesses());
+  auto alone = Scene();
+  alone->Update();
+  // Each rank drew its share (whole iterations, 7 over N ranks), together what one process draws.
+  const int ranks = World()->GetNumberOfProcesses();
+  double total = 0.0;
+  for (int rank = 0; rank < ranks; ++rank)
+  {
+    const int own = (7 - rank + ranks - 1) / ranks;
+    EXPECT_NEAR(
+      stats->GetSamplesOfRank(rank), alone->GetStatistics()->GetSamplesOfRank(0) * own / 7, 1e-6)
+      << "rank " << rank;
+    total += stats->GetSamplesOfRank(rank);
+  }
+  EXPECT_EQ(total, alone->GetStatistics()->GetSamplesOfRank(0));
+  EXPECT_EQ(stats->GetMerges(), ranks > 1 ? 1 : 0);
+  EXPECT_EQ(stats->GetMergeBytes() > 0.0, ranks > 1);
+  if (World()->GetLocalProcessId() == 0)
+  {
+    mcvtest::ExpectSameLayers(merged->GetOutput(), alone->GetOutput(), 2e-5);
+    mcvtest::ExpectSameCounts(merged->GetOutput(), alone->GetOutput());
+  }
+}
+
+// Under a target error the root's merged estimate decides every batch: all ranks stop together,
+// for the target's reason, and the merged render meets it.
+TEST(Distributed, TargetErrorStopsEveryRankTogether)
+{
+  auto r = Scene();
+  r->GetScene()->GetSettings()->SetIterations(400);
+  r->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
+  r->SetController(World());
+  r->Update();
+  const std::vector<double> iterations = Gathered(World(), r->GetStatistics()->GetIterations());
+  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
+    *std::max_element(iterations.begin(), iterations.end()));
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "target error");
+  EXPECT_GT(r->GetStatistics()->GetMerges(), World()->GetNumberOfProcesses() > 1 ? 1 : -1);
+  if (World()->GetLocalProcessId() == 0)
+  {
+    EXPECT_LE(mcv::ErrorOverTarget(r->GetOutput(), r->GetScene()->GetSettings()), 1.0);
+  }
+}
+
+TEST(Distributed, TimeBudgetStopsEveryRankTogether)
+{
+  auto r = Scene();
+  r->GetScene()->GetSettings()->SetTimeBudget(1.0);
+  r->SetController(World());
+  r->Update();
+  const std::vector<double> iterations = Gathered(World(), r->GetStatistics()->GetIterations());
+  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
+    *std::max_element(iterations.begin(), iterations.end()));
+  EXPECT_GE(iterations[0], World()->GetNumberOfProcesses());
+  EXPECT_EQ(r->GetStatistics()->GetStopReason(), "time budget");
+}
+
+// The last rank's scene is invalid (no isosurface): every rank's render fails, naming that rank
+// and its problem, and none waits for the others.
+TEST(Distributed, AFailingRankStopsEveryRankWithItsMessage)
+{
+  const int last = World()->GetNumberOfProcesses() - 1;
+  auto r = Scene();
+  if (World()->GetLocalProcessId() == last)
+  {
+    r->GetScene()->RemoveAllIsosurfaces();
+  }
+  r->SetController(World());
+  mcvtest::ErrorMessages errors;
+  errors.Watch(r);
+  r->Update();
+  EXPECT_NE(errors.Text.find("isosurface"), std::string::npos) << errors.Text;
+  if (last > 0)
+  {
+    EXPECT_NE(errors.Text.find("rank " + std::to_string(last) + ": "), std::string::npos)
+      << errors.Text;
+  }
+  // The next render, valid everywhere, goes on normally.
+  auto next = Scene();
+  next->SetController(World());
+  next->Update();
+  EXPECT_EQ(next->GetStatistics()->GetIterations(), 7);
+}
