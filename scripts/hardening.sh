@@ -23,14 +23,16 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 # Leak checking on for every test that opens no OpenGL context. Mesa's driver is dlopen'ed and
 # dlclose'd before LeakSanitizer reports, so its allocations cannot even be attributed; the GL
 # tests run with the memory-error and undefined-behaviour checks, leak checking off.
-gl_labels="opengl|regression|stability"
-step "sanitized suite, leak checking on (no OpenGL)"
+# Open MPI keeps its own allocations to the end of the process (and LeakSanitizer reports them),
+# so the distributed tests run with leak checking off too.
+gl_labels="opengl|regression|stability|distributed"
+step "sanitized suite, leak checking on (no OpenGL, no MPI)"
 ASAN_OPTIONS=detect_leaks=1 xvfb-run -a ctest --test-dir build-asan --output-on-failure -j "$jobs" \
-  -LE "habits|install|$gl_labels" -E '^Cli\.Render$'
-step "sanitized suite, OpenGL tests (leak checking off)"
+  -LE "habits|install|$gl_labels" -E '^Cli\.(Render|MPI)$'
+step "sanitized suite, OpenGL and MPI tests (leak checking off)"
 ASAN_OPTIONS=detect_leaks=0 xvfb-run -a ctest --test-dir build-asan --output-on-failure -j "$jobs" \
   -L "$gl_labels"
-ASAN_OPTIONS=detect_leaks=0 xvfb-run -a ctest --test-dir build-asan --output-on-failure -R '^Cli\.Render$'
+ASAN_OPTIONS=detect_leaks=0 xvfb-run -a ctest --test-dir build-asan --output-on-failure -R '^Cli\.(Render|MPI)$'
 
 # ---- 2. valgrind memcheck on reference renders through the CLI ---------------------------------
 step "valgrind memcheck"

@@ -1,4 +1,9 @@
-add_executable(mcvolume-render mcvolume-render.cxx mcvOutputs.cxx mcvScene.cxx)
+add_executable(mcvolume-render mcvolume-render.cxx mcvMPI.cxx mcvOutputs.cxx mcvScene.cxx)
+# mpirun -np N mcvolume-render: sample-parallel rendering over VTK's MPI controller.
+if(MCV_HAVE_MPI)
+  target_link_libraries(mcvolume-render PRIVATE VTK::ParallelMPI)
+  target_compile_definitions(mcvolume-render PRIVATE MCV_HAVE_MPI)
+endif()
 target_link_libraries(mcvolume-render PRIVATE
   MCVolume::Reference MCVolume::Filters MCVolume::RenderingCore MCVolume::RenderingOpenGL2
   MCVolume::Shading VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI

@@ -7,6 +7,7 @@
 #include "mcvInteract.h"
 #include "mcvLayerStatistics.h"
 #include "mcvLayerTable.h"
+#include "mcvMPI.h"
 #include "mcvOutputs.h"
 #include "mcvResourceLimits.h"
 #include "mcvScene.h"
@@ -88,13 +89,7 @@ struct ErrorCatcher
         auto* m = static_cast<std::string*>(client);
         if (m->empty() && call)
         {
-          std::string text = static_cast<const char*>(call);
-          const size_t colon = text.rfind("): ");
-          *m = colon == std::string::npos ? text : text.substr(colon + 3);
-          while (!m->empty() && m->back() == '\n')
-          {
-            m->pop_back();
-          }
+          *m = mcv::ErrorEventMessage(static_cast<const char*>(call));
         }
       });
     object->AddObserver(vtkCommand::ErrorEvent, this->Callback);
@@ -266,6 +261,9 @@ struct Options
   int Orbit = 0, FirstFrame = 0, EndFrame = 0, Frame = -1;
   bool View = false;
   bool Explain = false, Quiet = false;
+  // Under mpirun: the processes sharing the samples; only the root prints and writes.
+  mcv::SamplePartition Partition;
+  bool Launched = false;
 };
 
 // The sampling options (issue 9): strategy, sequence, adaptive sampling, lobe sampler, MIS
@@ -995,6 +993,7 @@ bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene
   mapper->SetInputData(volume);
   mapper->SetScene(scene);
   mapper->SetFilteredMarching(o.March == "filtered");
+  mapper->SetController(o.Partition.Controller);
   if (o.Explain)
   {
     why = mapper->ExplainPlan();
@@ -1014,10 +1013,11 @@ bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene
   return true;
 }
 
-bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, bool explain,
-  ProgressBar* progress, Rendered& out, std::string& why)
+bool RenderOnReference(vtkImageData* volume, vtkMCVolumeScene* scene, const Options& o,
+  bool explain, ProgressBar* progress, Rendered& out, std::string& why)
 {
   auto render = vtkSmartPointer<vtkMCVolumeReferenceRenderer>::New();
+  render->SetController(o.Partition.Controller);
   ErrorCatcher errors;
   errors.Watch(render);
   errors.Ignore(render->GetExecutive());
@@ -1142,6 +1142,17 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
     report["target_relative_error"] = o.TargetRelativeError;
   }
   report["seconds"] = stats->GetRenderTime();
+  if (o.Launched)
+  {
+    std::vector<double> samples;
+    for (int rank = 0; rank < stats->GetRanks(); ++rank)
+    {
+      samples.push_back(stats->GetSamplesOfRank(rank));
+    }
+    report["mpi"] = { { "ranks", stats->GetRanks() }, { "samples_per_rank", samples },
+      { "merges", stats->GetMerges() }, { "bytes_per_merge", stats->GetMergeBytes() },
+      { "merge_seconds", stats->GetPassTime(mcv::kMergeTime) } };
+  }
   report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());
   report["passes"] = PassesReport(r);
   if (r.DenoiseSeconds >= 0.0)
@@ -1288,12 +1299,21 @@ int RenderFrame(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene*
   rendered.Camera = built->GetCamera();
   std::string why;
   const bool ok = window ? RenderOnGPU(window, volume, built, o, rendered, why)
-                         : RenderOnReference(volume, built, false, progress, rendered, why);
-  if (!ok)
+                         : RenderOnReference(volume, built, o, false, progress, rendered, why);
+  // Under mpirun every rank renders (the root holds the merged layers); only the root writes, and
+  // every rank exits with the first failure's status.
+  why = mcv::FirstFailure(
+    o.Partition, ok ? std::string() : (why.empty() ? "the scene is invalid" : why));
+  if (!why.empty())
   {
-    return Fail(window ? 1 : 2, why.empty() ? "the scene is invalid" : why);
+    return Fail(window ? 1 : 2, why);
   }
-  if (!WriteOutputs(rendered, scene, o, denoiser, volumeName, volume, why))
+  if (o.Partition.IsRoot() && !WriteOutputs(rendered, scene, o, denoiser, volumeName, volume, why))
+  {
+    why = why.empty() ? "cannot write the outputs" : why;
+  }
+  why = mcv::FirstFailure(o.Partition, why);
+  if (!why.empty())
   {
     return Fail(1, why);
   }
@@ -1355,7 +1375,25 @@ int View(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built)
   return 0;
 }
 
-int Run(int argc, char** argv)
+// Under mpirun, which renderer every rank uses: the GPU only where each rank has a context (with
+// --renderer auto, one rank without makes them all use the reference; --renderer gpu has already
+// failed there).
+void AgreeOnRenderer(const Options& o, vtkSmartPointer<vtkRenderWindow>& window)
+{
+  for (double has : mcv::GatherFromEveryRank(o.Partition, window ? 1.0 : 0.0))
+  {
+    if (has == 0.0 && window)
+    {
+      if (!o.Quiet)
+      {
+        std::cerr << "mcvolume-render: a rank has no GPU; every rank uses the reference renderer\n";
+      }
+      window = nullptr;
+    }
+  }
+}
+
+int Run(int argc, char** argv, const mcvcli::MPISession& mpi)
 {
   Options o;
   const int parsed = ParseArguments(argc, argv, o);
@@ -1363,23 +1401,39 @@ int Run(int argc, char** argv)
   {
     return parsed;
   }
+  o.Partition = mpi.Partition();
+  o.Launched = mpi.Launched();
+  o.Quiet = o.Quiet || !o.Partition.IsRoot();
+  if (!mpi.Failure().empty())
+  {
+    return Fail(2, mpi.Failure());
+  }
+  if (o.View && o.Partition.Distributed())
+  {
+    return Fail(
+      2, "--view runs in one process, not under mpirun -np " + std::to_string(o.Partition.Ranks));
+  }
   Scene scene = o.ScenePath.empty() && o.Input.empty() ? mcvcli::BuiltInScene() : Scene{};
   vtkSmartPointer<vtkImageData> volume;
   std::string volumeName, why;
   vtkSmartPointer<vtkMCVolumeScene> built;
   vtkSmartPointer<vtkRenderWindow> window;
   std::string denoiser;
-  if (!LoadScene(o, scene, why) || !ResolveDenoiser(o, denoiser, why) ||
-    !LoadVolume(scene, o, volume, volumeName, why) ||
-    !(built = BuildScene(scene, o, volume, why)) || !ChooseRenderer(o, scene, window, why))
+  const bool loaded = LoadScene(o, scene, why) && ResolveDenoiser(o, denoiser, why) &&
+    LoadVolume(scene, o, volume, volumeName, why) && (built = BuildScene(scene, o, volume, why)) &&
+    ChooseRenderer(o, scene, window, why);
+  // Under mpirun a rank that cannot read its input stops every rank with its message.
+  why = mcv::FirstFailure(o.Partition, loaded ? std::string() : why);
+  if (!why.empty())
   {
     return Fail(2, why);
   }
+  AgreeOnRenderer(o, window);
   if (o.Explain)
   {
     Rendered unused;
     if (!(window ? RenderOnGPU(window, volume, built, o, unused, why)
-                 : RenderOnReference(volume, built, true, nullptr, unused, why)))
+                 : RenderOnReference(volume, built, o, true, nullptr, unused, why)))
     {
       return Fail(2, why.empty() ? "the scene is invalid" : why);
     }
@@ -1406,19 +1460,34 @@ int Run(int argc, char** argv)
 
 // Anything thrown (a memory bomb's bad_alloc, a library's exception) is a message and a non-zero
 // exit, never a crash; outputs are written under temporary names, so none is left half-written.
+// Under mpirun a rank that throws prints its message and stops every rank (MPI_Abort), so none
+// waits forever for it; only the root prints anything else.
 int main(int argc, char** argv)
 {
+  mcvcli::MPISession mpi(&argc, &argv);
+  std::streambuf* errors = std::cerr.rdbuf();
+  if (!mpi.Partition().IsRoot())
+  {
+    std::cout.rdbuf(nullptr);
+    std::cerr.rdbuf(nullptr);
+  }
   try
   {
-    return Run(argc, argv);
+    return Run(argc, argv, mpi);
   }
   catch (const std::bad_alloc&)
   {
+    std::cerr.rdbuf(errors);
     std::cerr << "mcvolume-render: error: out of memory\n";
   }
   catch (const std::exception& e)
   {
+    std::cerr.rdbuf(errors);
     std::cerr << "mcvolume-render: error: " << e.what() << "\n";
+  }
+  if (mpi.Partition().Distributed())
+  {
+    mpi.Abort(1);
   }
   return 1;
 }

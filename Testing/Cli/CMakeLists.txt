@@ -1,6 +1,13 @@
 find_program(OIIOTOOL oiiotool REQUIRED)
 add_test(NAME Cli.Render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestCliRender.sh $<TARGET_FILE:mcvolume-render>)
 set_tests_properties(Cli.Render PROPERTIES LABELS cli)
+if(MCV_HAVE_MPI)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
+  find_program(IDIFF idiff REQUIRED)
+  add_test(NAME Cli.MPI COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestCliMPI.sh $<TARGET_FILE:mcvolume-render>
+    ${MPIEXEC_EXECUTABLE} ${IDIFF})
+  set_tests_properties(Cli.MPI PROPERTIES LABELS "cli;distributed" TIMEOUT 900)
+endif()
 foreach(case IN ITEMS missing-file missing-raw components scalar-type scalar-type-uint nan-voxel inf-voxel one-voxel
     single-slice zero-spacing negative-spacing iso-out-of-range no-isovalue five-surfaces
     malformed-json unknown-key out-of-range wrong-type unwritable bad-size missing-env

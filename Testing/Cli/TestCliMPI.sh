@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# mcvolume-render under mpirun (sample-parallel rendering, Documentation/Distributed.md):
+# 1, 2 and 3 ranks give the single process's layers within float rounding (reference; the GPU
+# too where a display is up), the report records the ranks and their samples, only the root
+# writes, a stopping rule stops every rank together, and a missing file on one rank stops all of
+# them with its message instead of a hang. Usage: TestCliMPI.sh RENDERER MPIRUN IDIFF
+set -euo pipefail
+render=$1
+mpirun="$2 --oversubscribe --allow-run-as-root"
+idiff=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+scene=(--input phantom:skin-and-bone --size 40x32 --spp 5 --adaptive off --denoise off --quiet)
+
+# The layers of two EXRs agree to `tolerance` (absolute; the values are radiances near 1).
+same_layers() { # a b tolerance
+  "$idiff" -q -fail "$3" -warn "$3" "$1" "$2" > diff.log 2>&1 || { cat diff.log; fail "$1 differs from $2"; }
+}
+field() { /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+for renderer in reference gpu; do
+  if [ "$renderer" = gpu ] && [ -z "${DISPLAY:-}" ]; then
+    echo "no DISPLAY: the GPU half is skipped"
+    continue
+  fi
+  tolerance=2e-5
+  [ "$renderer" = gpu ] && tolerance=2e-4 # float accumulation, in a different order
+  "$render" --renderer "$renderer" "${scene[@]}" --output alone.exr --png none --report alone.json
+  for np in 1 2 3; do
+    rm -rf "np$np" && mkdir "np$np"
+    timeout 300 $mpirun -np "$np" "$render" --renderer "$renderer" "${scene[@]}" \
+      --output "np$np/out.exr" --png "np$np/out.png" --report "np$np/report.json" ||
+      fail "$renderer under mpirun -np $np exited non-zero"
+    # Only the root writes: exactly its three outputs, no rank's temporary leftovers.
+    [ "$(ls "np$np" | wc -l)" = 3 ] || fail "np $np wrote $(ls "np$np")"
+    same_layers "np$np/out.exr" alone.exr "$tolerance"
+    r=np$np/report.json
+    [ "$(field "$r" "r['mpi']['ranks']")" = "$np" ] || fail "report ranks: $(cat "$r")"
+    [ "$(field "$r" "len(r['mpi']['samples_per_rank'])")" = "$np" ] || fail "samples_per_rank"
+    [ "$(field "$r" "r['iterations']")" = 5 ] || fail "np $np: $(field "$r" "r['iterations']") iterations"
+    # Together the ranks drew what one process draws (their counts sum to np 1's).
+    [ "$(field "$r" "int(sum(r['mpi']['samples_per_rank']))")" = \
+      "$(field np1/report.json "int(sum(r['mpi']['samples_per_rank']))")" ] || fail "np $np samples"
+    echo "$renderer np $np: same layers as one process, $(field "$r" "r['mpi']['samples_per_rank']") samples"
+  done
+  field alone.json "'mpi' not in r" | grep -q True || fail "a plain run reports mpi"
+done
+
+# A time budget stops every rank after the same iterations (the root's clock decides).
+timeout 300 $mpirun -np 2 "$render" --renderer reference --input phantom:skin-and-bone --size 40x32 \
+  --time-budget 1.5 --quiet --output budget.exr --png none --report budget.json || fail "budget run"
+[ "$(field budget.json "r['stopped_by']")" = "time budget" ] || fail "budget: $(cat budget.json)"
+
+# A missing file on rank 1: every rank stops, the root prints rank 1's message, nothing is written.
+/usr/bin/python3 -c "import sys; sys.stdout.buffer.write(bytes(range(64)))" > v0.raw
+printf 'ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = v0.raw\n' > v0.mhd
+set +e
+timeout 120 $mpirun -np 2 sh -c 'exec "$0" --renderer reference --input "v$OMPI_COMM_WORLD_RANK.mhd" \
+  --iso 20 --size 8x8 --spp 1 --quiet --output missing.exr --png none' "$render" > missing.log 2>&1
+status=$?
+set -e
+[ "$status" != 124 ] || fail "a rank with a missing file left the others waiting (timeout)"
+[ "$status" != 0 ] || fail "a missing file on rank 1 exited 0"
+grep -q "rank 1: .*cannot open volume file" missing.log || { cat missing.log; fail "no message naming rank 1"; }
+[ ! -e missing.exr ] || fail "an output was written"
+echo "missing file on rank 1: every rank stopped (exit $status): $(grep -m1 'rank 1' missing.log)"
