@@ -1145,6 +1145,7 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   if (o.Launched)
   {
     std::vector<double> samples;
+    samples.reserve(stats->GetRanks());
     for (int rank = 0; rank < stats->GetRanks(); ++rank)
     {
       samples.push_back(stats->GetSamplesOfRank(rank));

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mcv
 {
@@ -62,7 +63,7 @@ SamplePartition SamplePartition::Of(vtkMultiProcessController* controller)
 
 unsigned SamplePartition::FirstSample(double done, int perIteration) const
 {
-  return mcvPartitionedFirstSample(static_cast<uint>(done + 0.5),
+  return mcvPartitionedFirstSample(static_cast<uint>(std::lround(done)),
     static_cast<uint>(std::max(perIteration, 1)), static_cast<uint>(this->Rank),
     static_cast<uint>(this->Ranks));
 }

@@ -6,6 +6,19 @@ if(MCV_WRAP_PYTHON)
     ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};MCV_PYTHON_EXAMPLE=${PROJECT_SOURCE_DIR}/Examples/Python/reference_render.py;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# The Python API over MPI (mpi4py starts MPI, VTK's vtkMPIController carries the render).
+if(MCV_WRAP_PYTHON AND MCV_HAVE_MPI)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
+  foreach(ranks IN ITEMS 2 3)
+    add_test(NAME Python.MPI.np${ranks}
+      COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -np ${ranks}
+        ${Python3_EXECUTABLE} TestPythonMPI.py
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(Python.MPI.np${ranks} PROPERTIES LABELS "python;distributed" TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 if(MCV_WRAP_PYTHON AND MCV_HAVE_OIDN)
   add_test(NAME Python.Denoise
     COMMAND ${MCV_DENOISE_PYTHON} -m unittest -v TestDenoise
