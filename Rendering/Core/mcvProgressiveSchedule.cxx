@@ -22,10 +22,6 @@ ProgressiveSchedule::ProgressiveSchedule(vtkMCVolumeRenderSettings* settings)
 int ProgressiveSchedule::NextBatch(
   int done, double elapsed, double perIteration, double errorOverTarget)
 {
-  if (done == 0)
-  {
-    return 1;
-  }
   if (this->HasTarget && errorOverTarget >= 0.0 && errorOverTarget <= 1.0)
   {
     this->Reason = "target error";
@@ -83,7 +79,7 @@ int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, boo
   ProgressiveSchedule schedule(settings);
   const double start = elapsed();
   // The first batch gives every rank one iteration to time.
-  for (int batch = schedule.NextBatch(0, start, 0.0, -1.0) * partition.Ranks; batch > 0;)
+  for (int batch = schedule.FirstBatch(partition.Ranks); batch > 0;)
   {
     runTo(done + batch);
     const double error = schedule.WantsError() ? estimate() : -1.0;

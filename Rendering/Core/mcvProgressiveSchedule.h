@@ -7,6 +7,7 @@
 #include "MCVolumeRenderingCoreModule.h"
 #include "mcvDistributed.h"
 
+#include <algorithm>
 #include <functional>
 #include <string>
 
@@ -19,13 +20,17 @@ class MCVOLUMERENDERINGCORE_EXPORT ProgressiveSchedule
 public:
   explicit ProgressiveSchedule(vtkMCVolumeRenderSettings* settings);
 
-  // How many iterations to run before asking again (0: stop), given the iterations done, the
-  // seconds since the render began, the seconds one iteration takes, and the composite's
-  // estimated error over its target after them (mcv::ErrorOverTarget; negative when unknown).
+  // How many iterations to run before asking again (0: stop), given the iterations done (the
+  // first batch at least, FirstBatch), the seconds since the render began, the seconds one
+  // iteration takes, and the composite's estimated error over its target after them
+  // (mcv::ErrorOverTarget; negative when unknown).
   // With a target, the next batch is what 1/sqrt(n) convergence predicts the target needs (5 %
   // over), so that a GPU reads its error back a few times only.
   int NextBatch(int done, double elapsed, double perIteration, double errorOverTarget);
 
+  // The first batch of `ranks` processes sharing the iterations: one each, as far as the
+  // iteration limit allows.
+  int FirstBatch(int ranks) const { return std::max(1, std::min(ranks, this->MaxIterations)); }
   // Whether the renderer must estimate the error after each batch.
   bool WantsError() const { return this->HasTarget; }
   // Why the render stopped: "iterations", "time budget", "target error" (after NextBatch gave 0).

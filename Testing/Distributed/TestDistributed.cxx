@@ -65,6 +65,25 @@ TEST(Distributed, ReferenceEqualsOneProcessDrawingTheSameSamples)
   }
 }
 
+// An iteration limit below the number of ranks: the first ranks render one iteration each, the
+// others none, and the merged render is still one process's.
+TEST(Distributed, FewerIterationsThanRanks)
+{
+  auto merged = Scene();
+  merged->GetScene()->GetSettings()->SetIterations(2);
+  merged->SetController(World());
+  merged->Update();
+  EXPECT_EQ(merged->GetStatistics()->GetIterations(), 2);
+  EXPECT_EQ(merged->GetStatistics()->GetSamplesOfRank(2), 0.0); // no third rank, or an idle one
+  if (World()->GetLocalProcessId() == 0)
+  {
+    auto alone = Scene();
+    alone->GetScene()->GetSettings()->SetIterations(2);
+    alone->Update();
+    mcvtest::ExpectSameLayers(merged->GetOutput(), alone->GetOutput(), 2e-5);
+  }
+}
+
 // Under a target error the root's merged estimate decides every batch: all ranks stop together,
 // for the target's reason, and the merged render meets it.
 TEST(Distributed, TargetErrorStopsEveryRankTogether)
