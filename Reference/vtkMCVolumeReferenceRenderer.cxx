@@ -1340,7 +1340,8 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     // Progress runs by iteration when their number is known, by time under a budget.
     const double base = planned > 0 ? 0.1 + 0.85 * it * ranks / planned : 0.1;
     const double span = planned > 0 ? 0.85 * ranks / planned : 0.0;
-    I.SelectPixels(it);
+    // Adaptive sampling's full iterations are the single process's (same work in all).
+    I.SelectPixels(I.Partition.GlobalIteration(it));
     if (I.Runs(mcv::Step::BeautyDiffuse) || I.Runs(mcv::Step::BeautySpecular))
     {
       I.RenderBeauty(base, span / 3);

@@ -29,6 +29,8 @@ struct MCVOLUMERENDERINGCORE_EXPORT SamplePartition
   bool IsRoot() const { return this->Rank == 0; }
   // Whether global iteration `iteration` is this rank's.
   bool Owns(int iteration) const { return iteration % this->Ranks == this->Rank; }
+  // The global iteration that is this rank's `own`-th (0-based).
+  int GlobalIteration(int own) const { return own * this->Ranks + this->Rank; }
   // The index of a pixel's next sample after `done` of this rank's samples, `perIteration` per
   // iteration (the shared model's mcvPartitionedFirstSample).
   unsigned FirstSample(double done, int perIteration) const;

@@ -775,7 +775,9 @@ void vtkOpenGLMCVolumeMapper::RenderIteration()
 void vtkOpenGLMCVolumeMapper::SelectPixels()
 {
   Internals& I = *this->Impl;
-  I.AdaptiveIteration = I.Snap.Adaptive && !mcv::AdaptiveIterationIsFull(I.Iteration);
+  // Over several processes the full iterations are the single process's (the same work).
+  I.AdaptiveIteration =
+    I.Snap.Adaptive && !mcv::AdaptiveIterationIsFull(I.Partition.GlobalIteration(I.Iteration));
   if (!I.Snap.Adaptive)
   {
     return;
@@ -1203,6 +1205,12 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return;
   }
   Internals& I = *this->Impl;
+  if (I.Partition.Distributed())
+  {
+    // A window accumulates alone: after a sample-parallel RenderLayers() it starts afresh.
+    I.Partition = mcv::SamplePartition();
+    this->Statistics->SetIterations(0);
+  }
   {
     PassState state(I.Window->GetState());
     if (this->Statistics->GetIterations() == 0)

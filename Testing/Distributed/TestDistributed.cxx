@@ -7,6 +7,7 @@
 #include "mcvLayerStatistics.h"
 
 #include "vtkExecutive.h"
+#include "vtkMCVolumeLayerComparison.h"
 #include "vtkMCVolumeRenderStatistics.h"
 
 #include <string>
@@ -62,6 +63,34 @@ TEST(Distributed, ReferenceEqualsOneProcessDrawingTheSameSamples)
   {
     mcvtest::ExpectSameLayers(merged->GetOutput(), alone->GetOutput(), 2e-5);
     mcvtest::ExpectSameCounts(merged->GetOutput(), alone->GetOutput());
+  }
+}
+
+// Adaptive sampling picks each rank's pixels from its own estimate, so the merged render is one
+// process's only in distribution: against an independent single-process render (another seed)
+// every Monte-Carlo layer agrees within the noise (no bias), and the work spent is the same.
+TEST(Distributed, AdaptiveSamplingAgreesWithOneProcessWithinTheNoise)
+{
+  auto adaptive = []
+  {
+    auto r = Scene();
+    r->GetScene()->GetSettings()->SetAdaptiveSampling(true);
+    r->GetScene()->GetSettings()->SetIterations(12);
+    return r;
+  };
+  auto merged = adaptive();
+  merged->SetController(World());
+  merged->Update();
+  if (World()->GetLocalProcessId() == 0)
+  {
+    auto alone = adaptive();
+    alone->GetScene()->GetSettings()->SetSeed(77);
+    alone->Update();
+    vtkNew<vtkMCVolumeLayerComparison> compare;
+    compare->SetTestData(merged->GetOutput());
+    compare->SetBaselineData(alone->GetOutput());
+    compare->SetMismatchFraction(0.05);
+    EXPECT_TRUE(compare->Compare()) << compare->GetReport();
   }
 }
 
