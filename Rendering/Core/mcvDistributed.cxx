@@ -77,12 +77,14 @@ double ReduceMomentsToRoot(const SamplePartition& partition, std::vector<float>&
   const vtkIdType length = static_cast<vtkIdType>(records.size());
   std::vector<float> received(records.size());
   // Round k: ranks with bit k set (and no lower bit) send to rank - 2^k, which merges them.
+  double sent = 0.0;
   for (int step = 1; step < partition.Ranks; step *= 2)
   {
     if (partition.Rank % (2 * step) == step)
     {
       partition.Controller->Send(records.data(), length, partition.Rank - step, kMomentsTag);
-      return static_cast<double>(length) * sizeof(float);
+      sent = static_cast<double>(length) * sizeof(float);
+      break;
     }
     if (partition.Rank % (2 * step) == 0 && partition.Rank + step < partition.Ranks)
     {
@@ -90,7 +92,12 @@ double ReduceMomentsToRoot(const SamplePartition& partition, std::vector<float>&
       MergeRecords(records, received);
     }
   }
-  return 0.0;
+  double all = 0.0;
+  for (double bytes : GatherFromEveryRank(partition, sent))
+  {
+    all += bytes;
+  }
+  return all;
 }
 
 std::string FirstFailure(const SamplePartition& partition, const std::string& failure)

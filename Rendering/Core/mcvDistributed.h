@@ -46,7 +46,7 @@ constexpr int kMomentRecord = 7;
 // Merges every rank's records into the root's along a binomial tree (log2 N rounds; each rank
 // sends once), in rank order, so the result does not depend on timing. Collective: every rank
 // calls it with records of the same length. Only the root's records change. Returns the bytes
-// this rank sent.
+// all ranks sent, on every rank.
 MCVOLUMERENDERINGCORE_EXPORT double ReduceMomentsToRoot(
   const SamplePartition& partition, std::vector<float>& records);
 

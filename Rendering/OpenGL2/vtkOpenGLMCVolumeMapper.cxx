@@ -895,13 +895,7 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
   Internals& I = *this->Impl;
   const auto start = Clock::now();
   std::vector<float> records = this->PackMoments();
-  double sent = 0.0;
-  for (double bytes :
-    mcv::GatherFromEveryRank(I.Partition, mcv::ReduceMomentsToRoot(I.Partition, records)))
-  {
-    sent += bytes;
-  }
-  this->Statistics->AddMerge(sent);
+  this->Statistics->AddMerge(mcv::ReduceMomentsToRoot(I.Partition, records));
   double error = -1.0;
   if (I.Partition.IsRoot())
   {
