@@ -1259,11 +1259,12 @@ std::vector<float> vtkMCVolumeReferenceRenderer::Internals::PackMoments()
   std::vector<float> records;
   for (const std::vector<Accumulator>* set : this->MomentSets())
   {
+    records.resize(records.size() + mcv::kMomentRecord * set->size());
+    float* r = records.data() + records.size() - mcv::kMomentRecord * set->size();
     for (const Accumulator& m : *set)
     {
-      const double values[mcv::kMomentRecord] = { m.Count, m.Mean.x, m.Mean.y, m.Mean.z, m.M2.x,
-        m.M2.y, m.M2.z };
-      records.insert(records.end(), values, values + mcv::kMomentRecord);
+      mcv::WriteMomentRecord(m, r);
+      r += mcv::kMomentRecord;
     }
   }
   return records;
@@ -1276,9 +1277,7 @@ void vtkMCVolumeReferenceRenderer::Internals::UnpackMoments(const std::vector<fl
   {
     for (Accumulator& m : *set)
     {
-      m.Count = r[0];
-      m.Mean = dvec3(r[1], r[2], r[3]);
-      m.M2 = dvec3(r[4], r[5], r[6]);
+      m = mcv::ReadMomentRecord(r);
       r += mcv::kMomentRecord;
     }
   }
@@ -1291,24 +1290,25 @@ double vtkMCVolumeReferenceRenderer::MergeRanks(vtkImageData* output, bool keep)
   std::vector<float> records = I.PackMoments();
   this->Statistics->AddMerge(mcv::ReduceMomentsToRoot(I.Partition, records));
   double error = -1.0;
-  if (I.Partition.IsRoot())
+  if (I.Partition.IsRoot() && keep)
   {
+    I.UnpackMoments(records);
+  }
+  else if (I.Partition.IsRoot())
+  {
+    // The estimate from the merged moments; the root goes on from its own, kept in double.
     std::vector<std::vector<Accumulator>> own;
-    for (const std::vector<Accumulator>* set : keep ? decltype(I.MomentSets())() : I.MomentSets())
+    for (const std::vector<Accumulator>* set : I.MomentSets())
     {
       own.push_back(*set);
     }
     I.UnpackMoments(records);
-    if (!keep)
+    this->WriteLayers(output);
+    error = mcv::ErrorOverTarget(output, I.Scene->GetSettings());
+    size_t k = 0;
+    for (std::vector<Accumulator>* set : I.MomentSets())
     {
-      // The estimate from the merged moments; the root goes on from its own.
-      this->WriteLayers(output);
-      error = mcv::ErrorOverTarget(output, I.Scene->GetSettings());
-      int k = 0;
-      for (std::vector<Accumulator>* set : I.MomentSets())
-      {
-        *set = std::move(own[k++]);
-      }
+      *set = std::move(own[k++]);
     }
   }
   this->Statistics->AddPassTime(
@@ -1371,9 +1371,9 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   double samples = 0.0;
   for (const std::vector<Accumulator>* set : I.MomentSets())
   {
-    for (const Accumulator& m : set != &I.Bent ? *set : std::vector<Accumulator>())
+    for (size_t p = 0; set != &I.Bent && p < set->size(); ++p)
     {
-      samples += m.Count;
+      samples += (*set)[p].Count; // the bent normal's samples are AO's
     }
   }
   this->Statistics->SetSamplesPerRank(mcv::GatherFromEveryRank(I.Partition, samples));

@@ -1381,16 +1381,14 @@ int View(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene* built)
 // failed there).
 void AgreeOnRenderer(const Options& o, vtkSmartPointer<vtkRenderWindow>& window)
 {
-  for (double has : mcv::GatherFromEveryRank(o.Partition, window ? 1.0 : 0.0))
+  const std::vector<double> has = mcv::GatherFromEveryRank(o.Partition, window ? 1.0 : 0.0);
+  if (window && std::count(has.begin(), has.end(), 0.0) > 0)
   {
-    if (has == 0.0 && window)
+    if (!o.Quiet)
     {
-      if (!o.Quiet)
-      {
-        std::cerr << "mcvolume-render: a rank has no GPU; every rank uses the reference renderer\n";
-      }
-      window = nullptr;
+      std::cerr << "mcvolume-render: a rank has no GPU; every rank uses the reference renderer\n";
     }
+    window = nullptr;
   }
 }
 

@@ -1,12 +1,9 @@
 #include "mcvDistributed.h"
 
-#include "mcvMoments.h"
 #include "mcvShading.h"
 
 #include "vtkCommunicator.h"
 #include "vtkMultiProcessController.h"
-
-#include <glm/glm.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -17,37 +14,35 @@ namespace
 {
 constexpr int kMomentsTag = 7301;
 
-using Moments = RunningMoments<glm::dvec3>;
-
-Moments ReadRecord(const float* r)
+void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
 {
-  Moments m;
-  m.Count = r[0];
-  m.Mean = glm::dvec3(r[1], r[2], r[3]);
-  m.M2 = glm::dvec3(r[4], r[5], r[6]);
+  for (size_t i = 0; i + kMomentRecord <= into.size(); i += kMomentRecord)
+  {
+    RunningMoments<glm::dvec3> m = ReadMomentRecord(&into[i]);
+    m.Merge(ReadMomentRecord(&other[i]));
+    WriteMomentRecord(m, &into[i]);
+  }
+}
+} // namespace
+
+RunningMoments<glm::dvec3> ReadMomentRecord(const float* record)
+{
+  RunningMoments<glm::dvec3> m;
+  m.Count = record[0];
+  m.Mean = glm::dvec3(record[1], record[2], record[3]);
+  m.M2 = glm::dvec3(record[4], record[5], record[6]);
   return m;
 }
 
-void WriteRecord(const Moments& m, float* r)
+void WriteMomentRecord(const RunningMoments<glm::dvec3>& m, float* record)
 {
   const double values[kMomentRecord] = { m.Count, m.Mean.x, m.Mean.y, m.Mean.z, m.M2.x, m.M2.y,
     m.M2.z };
   for (int i = 0; i < kMomentRecord; ++i)
   {
-    r[i] = static_cast<float>(values[i]);
+    record[i] = static_cast<float>(values[i]);
   }
 }
-
-void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
-{
-  for (size_t i = 0; i + kMomentRecord <= into.size(); i += kMomentRecord)
-  {
-    Moments m = ReadRecord(&into[i]);
-    m.Merge(ReadRecord(&other[i]));
-    WriteRecord(m, &into[i]);
-  }
-}
-} // namespace
 
 SamplePartition SamplePartition::Of(vtkMultiProcessController* controller)
 {

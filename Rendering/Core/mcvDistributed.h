@@ -8,6 +8,9 @@
 #define mcvDistributed_h
 
 #include "MCVolumeRenderingCoreModule.h"
+#include "mcvMoments.h"
+
+#include <glm/glm.hpp>
 
 #include <string>
 #include <vector>
@@ -42,6 +45,10 @@ constexpr const char* kMergeTime = "merge";
 // A record of running moments as the ranks exchange them: count, mean (3), M2 (3), in float
 // (what the layers hold; the merge itself runs in double).
 constexpr int kMomentRecord = 7;
+// One record from / to running moments (the reference's accumulators; the merge's arithmetic).
+MCVOLUMERENDERINGCORE_EXPORT RunningMoments<glm::dvec3> ReadMomentRecord(const float* record);
+MCVOLUMERENDERINGCORE_EXPORT void WriteMomentRecord(
+  const RunningMoments<glm::dvec3>& moments, float* record);
 
 // Merges every rank's records into the root's along a binomial tree (log2 N rounds; each rank
 // sends once), in rank order, so the result does not depend on timing. Collective: every rank

@@ -3,6 +3,7 @@
 #include "vtkMCVolumeRenderSettings.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 
 namespace mcv
@@ -85,12 +86,10 @@ int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, boo
     const double error = schedule.WantsError() ? estimate() : -1.0;
     const double now = elapsed();
     batch = schedule.NextBatch(done, now, (now - start) / done, error);
-    int reason = 0;
-    while (batch == 0 && reason < 2 && schedule.StopReason() != reasons[reason])
-    {
-      ++reason;
-    }
-    // Positive: the next batch; otherwise minus the reason it stopped.
+    // Positive: the next batch; otherwise minus the index of the reason it stopped.
+    const int reason =
+      static_cast<int>(std::find(std::begin(reasons), std::end(reasons), schedule.StopReason()) -
+        std::begin(reasons));
     const int decided = BroadcastFromRoot(partition, batch > 0 ? batch : -reason);
     batch = std::max(decided, 0);
     stopReason = decided > 0 ? std::string() : reasons[-decided];
