@@ -177,6 +177,9 @@ std::vector<float> Targets::Read(int i)
 {
   std::vector<float> pixels(static_cast<size_t>(this->W) * this->H * 4);
   this->Fbo->Bind();
+  // Through the state cache, so VTK's own reads stay right (ParaView checks the cache); and
+  // directly, since as with the draw buffers the cache can skip a change another framebuffer made.
+  this->Fbo->ActivateReadBuffer(i);
   glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
   glReadPixels(0, 0, this->W, this->H, GL_RGBA, GL_FLOAT, pixels.data());
   return pixels;
@@ -211,9 +214,13 @@ TextureBindings::~TextureBindings()
 bool VolumeResource::Update(
   vtkOpenGLRenderWindow* window, vtkImageData* input, vtkMatrix4x4* matrix, std::string& why)
 {
-  const vtkMTimeType time =
-    std::max(input ? input->GetMTime() : 0, matrix ? matrix->GetMTime() : 0);
-  if (input == this->Input && time == this->InputTime && this->Volume)
+  const vtkMTimeType time = input ? input->GetMTime() : 0;
+  std::array<double, 16> elements{};
+  if (matrix)
+  {
+    std::copy(matrix->GetData(), matrix->GetData() + 16, elements.begin());
+  }
+  if (input == this->Input && time == this->InputTime && elements == this->Matrix && this->Volume)
   {
     return true;
   }
@@ -237,6 +244,8 @@ bool VolumeResource::Update(
   }
   this->Input = input;
   this->InputTime = time;
+  this->Matrix = elements;
+  this->Version.Modified();
   return true;
 }
 

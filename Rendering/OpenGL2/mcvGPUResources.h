@@ -11,8 +11,10 @@
 #include "mcvVolumeGrid.h"
 
 #include "vtkSmartPointer.h"
+#include "vtkTimeStamp.h"
 #include "vtkType.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -87,7 +89,8 @@ private:
 // The volume as a 3D texture of its native precision (8/16-bit integers as normalised codes that
 // give the integers back exactly, float otherwise), filtered by the texture unit for the march and
 // read texel by texel for exact values. Uploaded again when the input, its modification time or
-// the volume's matrix changes.
+// the values of the volume's matrix change (not the matrix's modification time, which a host such
+// as ParaView bumps on every render).
 class VolumeResource
 {
 public:
@@ -99,13 +102,16 @@ public:
   const VolumeGrid& Grid() const { return this->GridData; }
   double Bytes() const;
   int Texel() const { return this->Texel_; }
-  vtkMTimeType Time() const { return this->InputTime; }
+  // Changes whenever the texture or the grid changes.
+  vtkMTimeType Time() const { return this->Version.GetMTime(); }
 
 private:
   bool Upload(vtkOpenGLRenderWindow* window, std::string& why);
   VolumeGrid GridData;
   vtkImageData* Input = nullptr;
   vtkMTimeType InputTime = 0;
+  std::array<double, 16> Matrix{};
+  vtkTimeStamp Version;
   int Texel_ = ShaderKey::TEXEL_FLOAT;
   float TexelScale = 1.0f, TexelOffset = 0.0f; // scalar = code * scale + offset
   vtkSmartPointer<vtkTextureObject> Volume;

@@ -33,6 +33,7 @@
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
 #include <algorithm>
@@ -667,7 +668,8 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
 
 // Everything that restarts the accumulation. The camera by value, to 7 digits: VTK moves its
 // clipping range every frame, and restores a view angle it changed (vtkWindowToImageFilter) only
-// to the last bits; neither restarts.
+// to the last bits; neither restarts. The volume by its matrix's values (I.Volume.Time()) and its
+// property, not its own time, which ParaView's representation bumps every render (SetMapper).
 void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volume)
 {
   Internals& I = *this->Impl;
@@ -680,7 +682,8 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
         << pos[2] << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << ","
         << up[1] << "," << up[2] << "|" << camera->GetViewAngle() << "|"
         << camera->GetParallelScale() << "|" << I.Frame.Parallel << "|" << I.Width << "x"
-        << I.Height << "|" << (volume ? volume->GetMTime() : 0);
+        << I.Height << "|"
+        << (volume && volume->GetProperty() ? volume->GetProperty()->GetMTime() : 0);
   if (scene.str() != I.SceneKey)
   {
     I.SceneKey = scene.str();
