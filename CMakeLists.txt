@@ -27,7 +27,16 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../.
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 set(MCV_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/MCVolume)
 
-find_package(VTK 9.1 REQUIRED COMPONENTS
+# The platform's VTK is ParaView 5.11's own 9.2 (Documentation/Platform.md): one VTK for the
+# library, Python and the ParaView plugin. Another VTK given by VTK_DIR (an OSMesa build, a plain
+# VTK 9.1) builds everything but the plugin.
+option(MCV_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin where VTK is ParaView's" ON)
+set(mcv_paraview_vtk "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk")
+if(MCV_BUILD_PARAVIEW_PLUGIN AND (NOT VTK_DIR OR VTK_DIR MATCHES "/paraview-5\\.[0-9]+/vtk$"))
+  find_package(ParaView 5.11 QUIET COMPONENTS RemotingViews)
+endif()
+message(STATUS "MCVolume: ParaView plugin: ${ParaView_FOUND}")
+find_package(VTK 9.1 REQUIRED HINTS ${mcv_paraview_vtk} COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
   IOImage IOXML ImagingCore ParallelCore RenderingCore RenderingOpenGL2 RenderingUI RenderingVolume
   RenderingVolumeOpenGL2 InteractionStyle opengl TestingRendering
@@ -51,6 +60,8 @@ add_subdirectory(Rendering/Shading)
 # Our IMPLEMENTABLE module (the mapper's object factory) needs VTK's autoinit macro in its header.
 set_property(GLOBAL PROPERTY _vtk_module_autoinit_include "\"vtkAutoInit.h\"")
 vtk_module_find_modules(mcv_module_files ${CMAKE_CURRENT_SOURCE_DIR})
+# The plugin's module is built by paraview_plugin_build (Plugins/).
+list(FILTER mcv_module_files EXCLUDE REGEX "/Plugins/")
 vtk_module_scan(
   MODULE_FILES ${mcv_module_files}
   WANT_BY_DEFAULT ON
@@ -69,8 +80,8 @@ vtk_module_build(
   SOVERSION 0)
 
 if(MCV_WRAP_PYTHON)
-  # Debian's VTK Python is built for the system interpreter, which may not be first on PATH.
-  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's VTK")
+  # The platform's VTK Python is built for the system interpreter, which may not be first on PATH.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with the platform's VTK")
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
   find_package(VTK REQUIRED COMPONENTS WrappingPythonCore Python)
   set(MCV_PYTHON_SITE lib/python3/site-packages)
@@ -82,7 +93,7 @@ if(MCV_WRAP_PYTHON)
     LIBRARY_DESTINATION lib
     INSTALL_HEADERS OFF
     BUILD_STATIC OFF)
-  # VTK 9.1 does not write the package's __init__.py: gather every wrapped module in one namespace.
+  # VTK 9.1 and 9.2 do not write the package's __init__.py: gather every wrapped module in one namespace.
   set(mcv_python_imports "")
   foreach(mod IN LISTS mcv_modules)
     get_property(lib TARGET ${mod} PROPERTY OUTPUT_NAME)
@@ -99,10 +110,9 @@ if(MCV_WRAP_PYTHON)
   set(MCV_PYTHONPATH ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE})
   # A VTK of its own prefix (scripts/build-vtk-osmesa.sh) has its Python modules there, before
   # Debian's: the tests and tools put them on the path too.
-  get_filename_component(mcv_vtk_prefix "${VTK_DIR}/../../.." ABSOLUTE)
   set(MCV_VTK_PYTHONPATH "")
-  if(NOT mcv_vtk_prefix STREQUAL "/usr" AND VTK_PYTHONPATH)
-    set(MCV_VTK_PYTHONPATH "${mcv_vtk_prefix}/${VTK_PYTHONPATH}")
+  if(VTK_PREFIX_PATH AND NOT VTK_PREFIX_PATH STREQUAL "/usr" AND VTK_PYTHONPATH)
+    set(MCV_VTK_PYTHONPATH "${VTK_PREFIX_PATH}/${VTK_PYTHONPATH}")
     string(APPEND MCV_PYTHONPATH ":${MCV_VTK_PYTHONPATH}")
   endif()
   install(FILES ${CMAKE_BINARY_DIR}/${MCV_PYTHON_SITE}/mcvolume/__init__.py
@@ -110,9 +120,9 @@ if(MCV_WRAP_PYTHON)
     DESTINATION ${MCV_PYTHON_SITE}/mcvolume)
 
   # Denoising runs Intel Open Image Denoise from PyPI's pyoidn, which scripts/setup.sh installs in
-  # a virtual environment made with --system-site-packages (so Debian's VTK stays importable).
+  # a virtual environment made with --system-site-packages (so the platform's VTK stays importable).
   set(MCV_DENOISE_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
-    "Python with pyoidn (Open Image Denoise) and Debian's VTK")
+    "Python with pyoidn (Open Image Denoise) and the platform's VTK")
   set(MCV_HAVE_OIDN OFF)
   if(EXISTS "${MCV_DENOISE_PYTHON}")
     execute_process(COMMAND "${MCV_DENOISE_PYTHON}" -c "import pyoidn, vtkmodules.vtkCommonCore"
@@ -128,6 +138,9 @@ if(MCV_WRAP_PYTHON)
 endif()
 
 add_subdirectory(Examples)
+if(ParaView_FOUND)
+  add_subdirectory(Plugins)
+endif()
 
 # find_package(MCVolume): the module targets (MCVolume::RenderingCore, ::RenderingOpenGL2,
 # ::Reference, ::Filters, ::Shading), the tools (MCVolume::mcvolume-render, ...) and their

@@ -14,8 +14,10 @@ step() { echo; echo "==== hardening: $*"; }
 # ---- 1. ASan + UBSan build of the whole project, and its suite --------------------------------
 step "AddressSanitizer + UndefinedBehaviorSanitizer build"
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-# Python wrapping off: Debian's interpreter is not built with the sanitizers' runtime.
+# Python wrapping and the ParaView plugin off: neither Debian's interpreter nor pvpython is built
+# with the sanitizers' runtime.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCV_WRAP_PYTHON=OFF \
+  -DMCV_BUILD_PARAVIEW_PLUGIN=OFF \
   "-DCMAKE_C_FLAGS=$san" "-DCMAKE_CXX_FLAGS=$san" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
 cmake --build build-asan

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs every Debian package MCVolume's build, tests and benchmarks need (Debian 12).
+# VTK is ParaView 5.11's own 9.2, for the library, Python and the ParaView plugin alike
+# (Documentation/Platform.md); it replaces Debian's libvtk9-dev and python3-vtk9, which apt removes.
 set -euo pipefail
 packages=(
   cmake ninja-build g++ git pkg-config
-  libvtk9-dev python3-vtk9 python3-numpy python3-matplotlib python3-venv
+  paraview-dev python3-paraview qtbase5-dev qttools5-dev qtxmlpatterns5-dev-tools
+  python3-numpy python3-matplotlib python3-venv
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
@@ -22,7 +25,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # Intel Open Image Denoise for mcvolume-denoise / --denoise, from PyPI (Debian has no package):
-# a virtual environment of Debian's Python that still sees Debian's VTK (--system-site-packages).
+# a virtual environment of Debian's Python that still sees the platform's VTK (--system-site-packages).
 root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="$root/.venv"
 # Optional: without PyPI (an offline machine) everything else still builds and passes, with
