@@ -8,7 +8,7 @@ cd "$source_dir"
 case "$mode" in
   format)
     command -v clang-format >/dev/null || { echo "SKIPPED: no clang-format (scripts/setup.sh installs it)"; exit 125; }
-    files=$(find Rendering Reference Filters Examples Testing -name '*.cxx' -o -name '*.h' | sort)
+    files=$(find Rendering Reference Filters Plugins Examples Testing -name '*.cxx' -o -name '*.h' | sort)
     bad=0
     for f in $files; do
       if ! clang-format --dry-run --Werror "$f" 2>/dev/null; then
@@ -21,7 +21,7 @@ case "$mode" in
   tidy)
     command -v clang-tidy >/dev/null || { echo "SKIPPED: no clang-tidy (scripts/setup.sh installs it)"; exit 125; }
     [ -f "$build_dir/compile_commands.json" ] || { echo "no $build_dir/compile_commands.json"; exit 1; }
-    files=$(find Rendering Reference Filters Examples -name '*.cxx' | sort)
+    files=$(find Rendering Reference Filters Plugins Examples -name '*.cxx' | sort)
     findings=$(echo "$files" | xargs -P "$(nproc)" -n 1 clang-tidy -p "$build_dir" --quiet 2>/dev/null | grep -E "(warning|error):" | sort -u)
     echo "$(echo "$files" | wc -w) files checked"
     if [ -n "$findings" ]; then
