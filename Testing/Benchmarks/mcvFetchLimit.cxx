@@ -86,8 +86,11 @@ double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, con
   const float d[3] = { float(dims[0]), float(dims[1]), float(dims[2]) };
   quad.Program->SetUniform3f("uDimensions", d);
   quad.Program->SetUniformi("uFetches", fetches);
-  glDisable(GL_SCISSOR_TEST);
-  glViewport(0, 0, size[0], size[1]);
+  // Through VTK's state cache (VTK leaves the scissor test on; ParaView's VTK checks the cache).
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglViewport(0, 0, size[0], size[1]);
   quad.Render();
   glFinish();
   std::vector<double> t;

@@ -25,6 +25,23 @@ namespace
 // The idle timer's period: the event loop runs between two renders, so the application stays
 // responsive while the view refines.
 constexpr unsigned long IdleIntervalMilliseconds = 20;
+
+// Sets `field` to `value`; true when that changed it.
+template<typename T>
+bool Change(T& field, const T& value)
+{
+  if (field == value)
+  {
+    return false;
+  }
+  field = value;
+  return true;
+}
+
+bool IsSurfaceIndex(int k)
+{
+  return k >= 0 && k < vtkMCVolumeRepresentation::MaximumIsosurfaces;
+}
 }
 
 vtkMCVolumeRepresentation::vtkMCVolumeRepresentation()
@@ -121,68 +138,57 @@ int vtkMCVolumeRepresentation::GetIterations()
 
 void vtkMCVolumeRepresentation::SetNumberOfIsovalues(int count)
 {
-  count = std::clamp(count, 1, MaximumIsosurfaces);
-  if (count != this->NumberOfIsovalues)
+  if (Change(this->NumberOfIsovalues, std::clamp(count, 1, MaximumIsosurfaces)))
   {
-    this->NumberOfIsovalues = count;
     this->SurfacesChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetIsovalue(int k, double value)
 {
-  if (k >= 0 && k < MaximumIsosurfaces && this->Surfaces[k].Value != value)
+  if (IsSurfaceIndex(k) && Change(this->Surfaces[k].Value, value))
   {
-    this->Surfaces[k].Value = value;
     this->SurfacesChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetMaterialPreset(int k, int preset)
 {
-  if (k >= 0 && k < MaximumIsosurfaces && this->Surfaces[k].Preset != preset)
+  if (IsSurfaceIndex(k) && Change(this->Surfaces[k].Preset, preset))
   {
-    this->Surfaces[k].Preset = preset;
     this->SurfacesChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetMaterialColor(int k, double r, double g, double b)
 {
-  const std::array<double, 3> color{ { r, g, b } };
-  if (k >= 0 && k < MaximumIsosurfaces && this->Surfaces[k].Color != color)
+  if (IsSurfaceIndex(k) && Change(this->Surfaces[k].Color, { { r, g, b } }))
   {
-    this->Surfaces[k].Color = color;
     this->SurfacesChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetEnvironmentSource(int source)
 {
-  source = std::clamp(source, int(ENVIRONMENT_SKY), int(ENVIRONMENT_FILE));
-  if (source != this->EnvironmentSourceValue)
+  if (Change(this->EnvironmentSourceValue,
+        std::clamp(source, int(ENVIRONMENT_SKY), int(ENVIRONMENT_FILE))))
   {
-    this->EnvironmentSourceValue = source;
     this->EnvironmentChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetEnvironmentFileName(const char* fileName)
 {
-  const std::string name = fileName ? fileName : "";
-  if (name != this->EnvironmentFile)
+  if (Change(this->EnvironmentFile, std::string(fileName ? fileName : "")))
   {
-    this->EnvironmentFile = name;
     this->EnvironmentChanged();
   }
 }
 
 void vtkMCVolumeRepresentation::SetEnvironmentColor(double r, double g, double b)
 {
-  const std::array<double, 3> color{ { r, g, b } };
-  if (color != this->EnvironmentColorValue)
+  if (Change(this->EnvironmentColorValue, { { r, g, b } }))
   {
-    this->EnvironmentColorValue = color;
     this->EnvironmentChanged();
   }
 }
@@ -199,28 +205,24 @@ void vtkMCVolumeRepresentation::SetEnvironmentIntensity(double intensity)
 
 void vtkMCVolumeRepresentation::SetPreset(int preset)
 {
-  if (preset != this->PresetValue)
+  if (Change(this->PresetValue, preset))
   {
-    this->PresetValue = preset;
     this->Modified();
   }
 }
 
 void vtkMCVolumeRepresentation::SetAmbientOcclusion(bool on)
 {
-  if (on != this->AmbientOcclusionOn)
+  if (Change(this->AmbientOcclusionOn, on))
   {
-    this->AmbientOcclusionOn = on;
     this->Modified();
   }
 }
 
 void vtkMCVolumeRepresentation::SetSubsurfaceScattering(int mode)
 {
-  mode = std::clamp(mode, 0, 2);
-  if (mode != this->SubsurfaceScatteringMode)
+  if (Change(this->SubsurfaceScatteringMode, std::clamp(mode, 0, 2)))
   {
-    this->SubsurfaceScatteringMode = mode;
     this->Modified();
   }
 }
