@@ -21,7 +21,12 @@ case "$mode" in
   tidy)
     command -v clang-tidy >/dev/null || { echo "SKIPPED: no clang-tidy (scripts/setup.sh installs it)"; exit 125; }
     [ -f "$build_dir/compile_commands.json" ] || { echo "no $build_dir/compile_commands.json"; exit 1; }
-    files=$(find Rendering Reference Filters Plugins Examples -name '*.cxx' | sort)
+    # The plugin's sources only where this build compiles them: without ParaView there are no
+    # flags (nor headers) to check them with.
+    built=$(/usr/bin/python3 -c 'import json, sys
+print("\n".join(sorted({e["file"] for e in json.load(open(sys.argv[1]))})))' "$build_dir/compile_commands.json")
+    files=$( (find Rendering Reference Filters Examples -name '*.cxx'
+      find Plugins -name '*.cxx' | while read -r f; do grep -qxF "$PWD/$f" <<< "$built" && echo "$f"; done) | sort)
     findings=$(echo "$files" | xargs -P "$(nproc)" -n 1 clang-tidy -p "$build_dir" --quiet 2>/dev/null | grep -E "(warning|error):" | sort -u)
     echo "$(echo "$files" | wc -w) files checked"
     if [ -n "$findings" ]; then
