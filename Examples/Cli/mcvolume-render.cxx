@@ -698,8 +698,10 @@ bool AddSurfaces(const Scene& scene, const Options& o, vtkMCVolumeScene* out, st
   for (size_t k = 0; k < count; ++k)
   {
     const bool fromScene = k < scene.Surfaces.size();
-    auto iso = fromScene ? MakeSurface(scene.Surfaces[k])
-                         : MakePreset(count > 1 && k == 0 ? skin : bone, 0.0);
+    auto iso = fromScene
+      ? MakeSurface(scene.Surfaces[k])
+      : MakePreset(
+          vtkMCVolumeIsosurface::DefaultPreset(static_cast<int>(k), static_cast<int>(count)), 0.0);
     iso->SetValue(o.Isovalues.empty() ? scene.Surfaces[k].Value : o.Isovalues[k]);
     out->AddIsosurface(iso);
   }

@@ -71,8 +71,8 @@ void BuildScene(
   for (size_t k = 0; k < isovalues.size(); ++k)
   {
     vtkNew<vtkMCVolumeIsosurface> surface;
-    surface->ApplyPreset(k == 0 && isovalues.size() > 1 ? vtkMCVolumeIsosurface::PRESET_SKIN
-                                                        : vtkMCVolumeIsosurface::PRESET_BONE);
+    surface->ApplyPreset(vtkMCVolumeIsosurface::DefaultPreset(
+      static_cast<int>(k), static_cast<int>(isovalues.size())));
     surface->SetValue(isovalues[k]);
     mapper->GetScene()->AddIsosurface(surface);
   }

@@ -26,7 +26,7 @@ def surfaces(isovalues):
     result = []
     for k, value in enumerate(isovalues):
         surface = iso()
-        surface.ApplyPreset(iso.PRESET_SKIN if k == 0 and len(isovalues) > 1 else iso.PRESET_BONE)
+        surface.ApplyPreset(iso.DefaultPreset(k, len(isovalues)))
         surface.SetValue(value)
         result.append(surface)
     return result

@@ -6,6 +6,11 @@
 
 vtkStandardNewMacro(vtkMCVolumeIsosurface);
 
+int vtkMCVolumeIsosurface::DefaultPreset(int k, int count)
+{
+  return k == 0 && count > 1 ? PRESET_SKIN : PRESET_BONE;
+}
+
 void vtkMCVolumeIsosurface::ApplyPreset(int preset)
 {
   const bool skin = preset == PRESET_SKIN;

@@ -97,6 +97,10 @@ public:
   /// Sets every material parameter but the isovalue to a preset (the others to their defaults).
   void ApplyPreset(int preset);
 
+  /// The preset every front end gives surface `k` of `count` when the user names none: skin for
+  /// the outer (first) of several surfaces, bone otherwise (a single surface is bone).
+  static int DefaultPreset(int k, int count);
+
   /// True when kt is not zero, i.e. the surface lets light through to a subsurface pass.
   bool IsTransmissive() const;
 

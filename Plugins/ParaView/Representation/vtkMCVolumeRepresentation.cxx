@@ -16,6 +16,8 @@
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
 
+#include "mcvSceneSnapshot.h"
+
 #include <algorithm>
 
 vtkStandardNewMacro(vtkMCVolumeRepresentation);
@@ -37,6 +39,9 @@ bool Change(T& field, const T& value)
   field = value;
   return true;
 }
+
+static_assert(vtkMCVolumeRepresentation::MaximumIsosurfaces == mcv::kMaxSurfaces,
+  "the representation offers the surfaces the model renders");
 
 bool IsSurfaceIndex(int k)
 {
@@ -297,11 +302,9 @@ void vtkMCVolumeRepresentation::UpdateSurfaces()
   for (int k = 0; k < count; ++k)
   {
     const Surface& wanted = this->Surfaces[k];
-    const bool skin = wanted.Preset < 0 ? (k == 0 && count > 1)
-                                        : wanted.Preset == vtkMCVolumeIsosurface::PRESET_SKIN;
     vtkNew<vtkMCVolumeIsosurface> surface;
     surface->ApplyPreset(
-      skin ? vtkMCVolumeIsosurface::PRESET_SKIN : vtkMCVolumeIsosurface::PRESET_BONE);
+      wanted.Preset < 0 ? vtkMCVolumeIsosurface::DefaultPreset(k, count) : wanted.Preset);
     surface->SetValue(wanted.Value);
     if (wanted.Color[0] >= 0.0)
     {

@@ -136,7 +136,7 @@ private:
   struct Surface
   {
     double Value = 500.0;
-    int Preset = -1; // -1: skin for the first of several, bone otherwise
+    int Preset = -1;                                     // -1: vtkMCVolumeIsosurface::DefaultPreset
     std::array<double, 3> Color{ { -1.0, -1.0, -1.0 } }; // negative: the preset's
   };
   std::array<Surface, MaximumIsosurfaces> Surfaces;
