@@ -107,7 +107,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // The eye path's layers (deterministic: once per render), where the plan runs them.
   std::vector<dvec3> Translucency, Emission;
   std::vector<std::uint8_t> Active; // adaptive sampling: the pixels this iteration samples
-  mcv::SamplePartition Partition;   // the processes sharing the samples (one by default)
+  mcv::RenderPartition Partition;   // the processes sharing the render (one by default)
   // The index of a pixel's next sample: its own samples so far, so that every pixel's samples are
   // a prefix of its sequence even when adaptive sampling skipped iterations (a Sobol' prefix
   // stays stratified), numbered as one process would over a partition. The GPU's
@@ -129,7 +129,8 @@ struct vtkMCVolumeReferenceRenderer::Internals
   bool PrepareEnvironmentSampling(vtkMCVolumeEnvironment* environment, std::string& why);
   vtkMCVolumeRenderStatistics* Statistics = nullptr;
 
-  int Width = 0, Height = 0;
+  int Width = 0, Height = 0; // of the pixels this process renders
+  mcv::ImageRows Rows;       // which rows of the image they are (all, or a tile's band)
   const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
   bool UseEmbree = true;
   std::atomic<long> Reflections{ 0 };
@@ -245,7 +246,8 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // turned back into the numbers that give it (mcvUniformSphereInverse).
   mcv::vec2 U2(int pixel, unsigned sample, unsigned dim) const
   {
-    const auto key = static_cast<unsigned>(pixel);
+    // Keyed as in the whole image, so a tile's band draws what one process draws there.
+    const auto key = static_cast<unsigned>(pixel + this->Rows.First * this->Width);
     const unsigned seed = this->Snap.Seed;
     return this->DirectionTable
       ? mcv::mcvUniformSphereInverse(
@@ -407,15 +409,16 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   this->Hits.assign(static_cast<size_t>(W) * H, PixelHit());
   const dvec3 eye = frame.Eye, forward = frame.Forward, right = frame.Right, trueUp = frame.Up;
   const bool parallel = frame.Parallel;
-  const double aspect = static_cast<double>(W) / H;
+  const int wholeHeight = this->Rows.Total, firstRow = this->Rows.First;
+  const double aspect = static_cast<double>(W) / wholeHeight;
   const double halfHeight = frame.HalfHeight;
   this->ForPixels(mcv::Pass::FirstHit, 0.0, 0.1,
     [&](int p)
     {
-      const int x = p % W, y = p / W;
+      const int x = p % W, y = p / W + firstRow;
       const mcv::vec2 plane = mcv::mcvImagePlanePoint(
-        mcv::vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), mcv::vec2(W, H),
-        static_cast<float>(halfHeight), static_cast<float>(aspect));
+        mcv::vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f),
+        mcv::vec2(W, wholeHeight), static_cast<float>(halfHeight), static_cast<float>(aspect));
       const double sx = plane.x, sy = plane.y;
       dvec3 origin = eye, dir = forward;
       if (parallel)
@@ -1287,12 +1290,44 @@ double vtkMCVolumeReferenceRenderer::MergeRanks(vtkImageData* output, bool keep)
 {
   Internals& I = *this->Impl;
   const auto start = Clock::now();
+  double error = -1.0;
+  if (I.Partition.SplitsTiles())
+  {
+    // The bands' layers, stacked on the root: the render's output, or the image to estimate on.
+    this->WriteLayers(output);
+    vtkNew<vtkImageData> whole;
+    this->Statistics->AddMerge(mcv::GatherRowBands(I.Partition, output, I.Rows.Total, whole));
+    if (I.Partition.IsRoot() && keep)
+    {
+      output->ShallowCopy(whole);
+    }
+    else if (I.Partition.IsRoot())
+    {
+      error = mcv::ErrorOverTarget(whole, I.Scene->GetSettings());
+    }
+  }
+  else
+  {
+    error = this->MergeMoments(output, keep);
+  }
+  this->Statistics->AddPassTime(
+    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
+  return error;
+}
+
+double vtkMCVolumeReferenceRenderer::MergeMoments(vtkImageData* output, bool keep)
+{
+  Internals& I = *this->Impl;
+  double error = -1.0;
   std::vector<float> records = I.PackMoments();
   this->Statistics->AddMerge(mcv::ReduceMomentsToRoot(I.Partition, records));
-  double error = -1.0;
-  if (I.Partition.IsRoot() && keep)
+  if (keep)
   {
-    I.UnpackMoments(records);
+    if (I.Partition.IsRoot())
+    {
+      I.UnpackMoments(records);
+    }
+    this->WriteLayers(output);
   }
   else if (I.Partition.IsRoot())
   {
@@ -1311,8 +1346,6 @@ double vtkMCVolumeReferenceRenderer::MergeRanks(vtkImageData* output, bool keep)
       *set = std::move(own[k++]);
     }
   }
-  this->Statistics->AddPassTime(
-    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
   return error;
 }
 
@@ -1328,7 +1361,8 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
   const auto start = Clock::now();
   auto elapsed = [&]
   { return secondsBefore + std::chrono::duration<double>(Clock::now() - start).count(); };
-  const int ranks = I.Partition.Ranks;
+  // Global iterations per own iteration: by samples the ranks share them, by tiles each runs all.
+  const int ranks = I.Partition.SampleRanks();
   auto iterate = [&](int it)
   {
     // Progress runs by iteration when their number is known, by time under a budget.
@@ -1377,10 +1411,6 @@ void vtkMCVolumeReferenceRenderer::RenderIterations(vtkImageData* output, double
     }
   }
   this->Statistics->SetSamplesPerRank(mcv::GatherFromEveryRank(I.Partition, samples));
-  if (I.Partition.Distributed())
-  {
-    this->MergeRanks(output, true);
-  }
 }
 
 bool vtkMCVolumeReferenceRenderer::PrepareRender(vtkImageData* input, std::string& why)
@@ -1392,8 +1422,10 @@ bool vtkMCVolumeReferenceRenderer::PrepareRender(vtkImageData* input, std::strin
   }
   const int* size = I.Scene->GetImageSize();
   I.Width = std::clamp(size[0], 1, 16384);
-  I.Height = std::clamp(size[1], 1, 16384);
-  if (!mcv::CheckImageMemory(I.Scene->GetSettings(), I.Width, I.Height, why))
+  I.Rows = I.Partition.RowsOf(std::clamp(size[1], 1, 16384));
+  I.Height = I.Rows.Count;
+  if (!mcv::CheckTileRows(I.Partition, I.Rows, why) ||
+    !mcv::CheckImageMemory(I.Scene->GetSettings(), I.Width, I.Height, why))
   {
     return false;
   }
@@ -1415,7 +1447,9 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->Reset();
   this->Statistics->SetRenderer("reference");
   I.Statistics = this->Statistics;
-  I.Partition = mcv::SamplePartition::Of(this->Controller);
+  vtkMCVolumeRenderSettings* settings = this->Scene ? this->Scene->GetSettings() : nullptr;
+  I.Partition = mcv::RenderPartition::Of(this->Controller,
+    settings && settings->GetDistributedSplit() == vtkMCVolumeRenderSettings::SPLIT_TILES);
   std::string why;
   tbb::task_arena arena; // sized by PrepareRender from the scene's settings
   I.Arena = &arena;
@@ -1449,7 +1483,14 @@ int vtkMCVolumeReferenceRenderer::RequestData(
 
   this->RenderIterations(output, std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->Statistics->SetTotalInternalReflectionCount(I.Reflections);
-  this->WriteLayers(output);
+  if (I.Partition.Distributed())
+  {
+    this->MergeRanks(output, true);
+  }
+  else
+  {
+    this->WriteLayers(output);
+  }
   this->Statistics->MeasureLayers(output);
   this->Statistics->SetRenderTime(
     std::chrono::duration<double>(Clock::now() - renderStart).count());

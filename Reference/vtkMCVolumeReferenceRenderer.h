@@ -97,12 +97,13 @@ public:
   ///@}
 
   ///@{
-  /// Sample-parallel rendering over MPI (Documentation/Distributed.md): with a controller of
-  /// N > 1 processes, every process renders the same scene (call Update() on all of them) and
-  /// draws every N-th iteration of the samples one process would draw; process 0's output is the
-  /// merged render (the other processes' hold their own samples only). Stopping rules are decided
-  /// on the merged estimate, so every process stops after the same iterations. Default none (one
-  /// process); a controller of one process renders alone.
+  /// Rendering over MPI (Documentation/Distributed.md): with a controller of N > 1 processes,
+  /// every process renders the same scene (call Update() on all of them), split as the settings'
+  /// DistributedSplit says: by samples, each draws every N-th iteration of the samples one
+  /// process would draw; by tiles, each renders a band of the image's rows. Process 0's output is
+  /// the merged render (the other processes' hold their own work only). Stopping rules are
+  /// decided on the merged estimate, so every process stops after the same iterations. Default
+  /// none (one process); a controller of one process renders alone.
   void SetController(vtkMultiProcessController* controller);
   vtkMultiProcessController* GetController();
   ///@}
@@ -149,8 +150,11 @@ protected:
   // `secondsBefore` into the render; over several processes, merged on the root at the end.
   void RenderIterations(vtkImageData* output, double secondsBefore);
   // Collective: the root's layers (and, under a target, the error over it) from every rank's
-  // moments so far; `keep` leaves the merged moments on the root (the render's end).
+  // work so far; `keep` leaves the merged render in the root's output (the render's end), and
+  // each other rank's own in its output.
   double MergeRanks(vtkImageData* output, bool keep);
+  // MergeRanks() by samples: the ranks' moments, merged; `keep` leaves them on the root.
+  double MergeMoments(vtkImageData* output, bool keep);
 
   vtkSmartPointer<vtkMCVolumeScene> Scene;
   vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;

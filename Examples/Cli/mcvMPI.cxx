@@ -38,7 +38,8 @@ MPISession::MPISession(int* argc, char*** argv)
     controller->Initialize(argc, argv);
     vtkMultiProcessController::SetGlobalController(controller);
     this->Controller = controller;
-    this->Processes = mcv::SamplePartition::Of(controller);
+    // The launch's processes; how each render splits its work is the settings' choice.
+    this->Processes = mcv::RenderPartition::Of(controller, false);
   }
 #else
   (void)argc;

@@ -27,7 +27,7 @@ public:
   MPISession& operator=(const MPISession&) = delete;
 
   // The processes of the launch (one process without a launcher).
-  const mcv::SamplePartition& Partition() const { return this->Processes; }
+  const mcv::RenderPartition& Partition() const { return this->Processes; }
   // Whether an MPI launcher started this process (the report then records the ranks).
   bool Launched() const { return this->Controller != nullptr; }
   const std::string& Failure() const { return this->Why; }
@@ -36,7 +36,7 @@ public:
 
 private:
   vtkSmartPointer<vtkMultiProcessController> Controller;
-  mcv::SamplePartition Processes;
+  mcv::RenderPartition Processes;
   std::string Why;
 };
 } // namespace mcvcli

@@ -262,7 +262,7 @@ struct Options
   bool View = false;
   bool Explain = false, Quiet = false;
   // Under mpirun: the processes sharing the samples; only the root prints and writes.
-  mcv::SamplePartition Partition;
+  mcv::RenderPartition Partition;
   bool Launched = false;
 };
 

@@ -2,8 +2,15 @@
 
 #include "mcvShading.h"
 
+#include "vtkAbstractArray.h"
 #include "vtkCommunicator.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
 #include "vtkMultiProcessController.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +20,7 @@ namespace mcv
 namespace
 {
 constexpr int kMomentsTag = 7301;
+constexpr int kBandTag = 7302;
 
 void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
 {
@@ -21,6 +29,36 @@ void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
     RunningMoments<glm::dvec3> m = ReadMomentRecord(&into[i]);
     m.Merge(ReadMomentRecord(&other[i]));
     WriteMomentRecord(m, &into[i]);
+  }
+}
+// The bytes of a band's layers (what a gather sends, less VTK's few bytes of framing).
+double LayerBytes(vtkImageData* band)
+{
+  double bytes = 0.0;
+  vtkPointData* pd = band->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = pd->GetAbstractArray(a);
+    bytes += static_cast<double>(array->GetNumberOfValues()) * array->GetDataTypeSize();
+  }
+  return bytes;
+}
+
+// Copies a band's arrays into the whole image's, from row `first` (rows bottom to top, so a band
+// is one run of tuples). A band without an array of the whole, or of another size, is left out.
+void PlaceBand(vtkImageData* band, int first, vtkImageData* whole)
+{
+  const vtkIdType width = whole->GetDimensions()[0];
+  vtkPointData* into = whole->GetPointData();
+  for (int a = 0; a < into->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* target = into->GetAbstractArray(a);
+    vtkAbstractArray* source = band->GetPointData()->GetAbstractArray(target->GetName());
+    if (source && source->GetNumberOfComponents() == target->GetNumberOfComponents() &&
+      first * width + source->GetNumberOfTuples() <= target->GetNumberOfTuples())
+    {
+      target->InsertTuples(first * width, source->GetNumberOfTuples(), 0, source);
+    }
   }
 }
 } // namespace
@@ -44,26 +82,106 @@ void WriteMomentRecord(const RunningMoments<glm::dvec3>& m, float* record)
   }
 }
 
-SamplePartition SamplePartition::Of(vtkMultiProcessController* controller)
+RenderPartition RenderPartition::Of(vtkMultiProcessController* controller, bool tiles)
 {
-  SamplePartition p;
+  RenderPartition p;
   if (controller && controller->GetNumberOfProcesses() > 1)
   {
     p.Controller = controller;
     p.Rank = controller->GetLocalProcessId();
     p.Ranks = controller->GetNumberOfProcesses();
+    p.Tiles = tiles;
   }
   return p;
 }
 
-unsigned SamplePartition::FirstSample(double done, int perIteration) const
+unsigned RenderPartition::FirstSample(double done, int perIteration) const
 {
   return mcvPartitionedFirstSample(static_cast<uint>(std::lround(done)),
-    static_cast<uint>(std::max(perIteration, 1)), static_cast<uint>(this->Rank),
-    static_cast<uint>(this->Ranks));
+    static_cast<uint>(std::max(perIteration, 1)), static_cast<uint>(this->SampleRank()),
+    static_cast<uint>(this->SampleRanks()));
 }
 
-double ReduceMomentsToRoot(const SamplePartition& partition, std::vector<float>& records)
+ImageRows RenderPartition::RowsOf(int height) const
+{
+  ImageRows rows;
+  rows.Total = height;
+  if (!this->SplitsTiles())
+  {
+    rows.Count = height;
+    return rows;
+  }
+  const auto edge = [&](int rank)
+  { return static_cast<int>(static_cast<long long>(height) * rank / this->Ranks); };
+  rows.First = edge(this->Rank);
+  rows.Count = edge(this->Rank + 1) - rows.First;
+  return rows;
+}
+
+bool CheckTileRows(const RenderPartition& partition, const ImageRows& rows, std::string& why)
+{
+  if (!partition.SplitsTiles() || rows.Count > 0)
+  {
+    return true;
+  }
+  why = "an image of " + std::to_string(rows.Total) + " rows cannot be split into " +
+    std::to_string(partition.Ranks) + " row bands: use fewer processes or split by samples";
+  return false;
+}
+
+double GatherRowBands(
+  const RenderPartition& partition, vtkImageData* band, int totalRows, vtkImageData* whole)
+{
+  if (!partition.SplitsTiles())
+  {
+    return 0.0;
+  }
+  double sent = 0.0;
+  if (!partition.IsRoot())
+  {
+    partition.Controller->Send(band, 0, kBandTag);
+    sent = LayerBytes(band);
+  }
+  else
+  {
+    const int width = band->GetDimensions()[0];
+    whole->Initialize();
+    whole->SetExtent(0, width - 1, 0, totalRows - 1, 0, 0);
+    whole->SetOrigin(band->GetOrigin());
+    whole->SetSpacing(band->GetSpacing());
+    vtkPointData* from = band->GetPointData();
+    for (int a = 0; a < from->GetNumberOfArrays(); ++a)
+    {
+      vtkAbstractArray* source = from->GetAbstractArray(a);
+      auto array = vtkSmartPointer<vtkAbstractArray>::Take(source->NewInstance());
+      array->SetName(source->GetName());
+      array->SetNumberOfComponents(source->GetNumberOfComponents());
+      array->SetNumberOfTuples(static_cast<vtkIdType>(width) * totalRows);
+      whole->GetPointData()->AddArray(array);
+    }
+    if (vtkDataArray* scalars = from->GetScalars())
+    {
+      whole->GetPointData()->SetActiveScalars(scalars->GetName());
+    }
+    whole->GetFieldData()->DeepCopy(band->GetFieldData());
+    PlaceBand(band, partition.RowsOf(totalRows).First, whole);
+    RenderPartition other = partition;
+    for (other.Rank = 1; other.Rank < partition.Ranks; ++other.Rank)
+    {
+      vtkNew<vtkImageData> received;
+      partition.Controller->Receive(received, other.Rank, kBandTag);
+      PlaceBand(received, other.RowsOf(totalRows).First, whole);
+    }
+  }
+  double all = 0.0;
+  for (double bytes : GatherFromEveryRank(partition, sent))
+  {
+    all += bytes;
+  }
+  return all;
+}
+
+double ReduceMomentsToRoot(const RenderPartition& partition, std::vector<float>& records)
 {
   if (!partition.Distributed())
   {
@@ -95,7 +213,7 @@ double ReduceMomentsToRoot(const SamplePartition& partition, std::vector<float>&
   return all;
 }
 
-std::string FirstFailure(const SamplePartition& partition, const std::string& failure)
+std::string FirstFailure(const RenderPartition& partition, const std::string& failure)
 {
   if (!partition.Distributed())
   {
@@ -137,7 +255,7 @@ std::string ErrorEventMessage(const char* text)
   return message;
 }
 
-std::vector<double> GatherFromEveryRank(const SamplePartition& partition, double value)
+std::vector<double> GatherFromEveryRank(const RenderPartition& partition, double value)
 {
   std::vector<double> values(static_cast<size_t>(partition.Ranks), value);
   if (partition.Distributed())
@@ -147,7 +265,7 @@ std::vector<double> GatherFromEveryRank(const SamplePartition& partition, double
   return values;
 }
 
-int BroadcastFromRoot(const SamplePartition& partition, int value)
+int BroadcastFromRoot(const RenderPartition& partition, int value)
 {
   if (partition.Distributed())
   {

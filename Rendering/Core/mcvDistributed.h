@@ -1,9 +1,12 @@
-// mcvDistributed.h -- sample-parallel rendering over a vtkMultiProcessController (MPI as VTK and
-// ParaView use it), one scheme for both renderers. Every rank holds the whole scene; rank r of N
-// renders the global iterations r, r + N, r + 2N, ... and numbers each pixel's samples as one
-// process would (mcvPartitionedFirstSample), so the union of the ranks' samples is the sequence a
-// single process draws. The root merges the per-pixel moments (Chan et al.) along a binomial tree
-// and decides, on the merged estimate, when every rank stops (RunProgressive). Internal.
+// mcvDistributed.h -- rendering over a vtkMultiProcessController (MPI as VTK and ParaView use
+// it), one scheme for both renderers, split one of two ways (vtkMCVolumeRenderSettings::
+// DistributedSplit). By samples: every rank holds the whole scene and image; rank r of N renders
+// the global iterations r, r + N, r + 2N, ... and numbers each pixel's samples as one process
+// would (mcvPartitionedFirstSample), so the union of the ranks' samples is the sequence a single
+// process draws; the root merges the per-pixel moments (Chan et al.) along a binomial tree. By
+// tiles: rank r renders a band of rows of the image (RowsOf) with all of its samples, keyed and
+// cast as in the whole image, and the root gathers the bands' layers. Either way the root decides,
+// on the merged estimate, when every rank stops (RunProgressive). Internal.
 #ifndef mcvDistributed_h
 #define mcvDistributed_h
 
@@ -15,28 +18,53 @@
 #include <string>
 #include <vector>
 
+class vtkImageData;
 class vtkMultiProcessController;
 
 namespace mcv
 {
-// The ranks that share a render's samples, and which of them this process is.
-struct MCVOLUMERENDERINGCORE_EXPORT SamplePartition
+// The rows of an image a rank renders: Count rows from First, of Total (rows bottom to top).
+struct ImageRows
+{
+  int First = 0;
+  int Count = 0;
+  int Total = 0;
+};
+
+// The ranks that share a render, how (by samples or by tiles), and which of them this process is.
+struct MCVOLUMERENDERINGCORE_EXPORT RenderPartition
 {
   vtkMultiProcessController* Controller = nullptr; // null: one process
   int Rank = 0;
   int Ranks = 1;
+  bool Tiles = false; // each rank renders a band of rows with all of its samples
 
-  // The partition of a controller's processes; one process without a controller.
-  static SamplePartition Of(vtkMultiProcessController* controller);
+  // The partition of a controller's processes, split by tiles or by samples; one process
+  // without a controller.
+  static RenderPartition Of(vtkMultiProcessController* controller, bool tiles);
   bool Distributed() const { return this->Ranks > 1; }
+  bool SplitsSamples() const { return this->Distributed() && !this->Tiles; }
+  bool SplitsTiles() const { return this->Distributed() && this->Tiles; }
   bool IsRoot() const { return this->Rank == 0; }
-  // Whether global iteration `iteration` is this rank's.
-  bool Owns(int iteration) const { return iteration % this->Ranks == this->Rank; }
+  // Whether global iteration `iteration` is this rank's (all of them, by tiles).
+  bool Owns(int iteration) const
+  {
+    return !this->SplitsSamples() || iteration % this->Ranks == this->Rank;
+  }
   // The global iteration that is this rank's `own`-th (0-based).
-  int GlobalIteration(int own) const { return own * this->Ranks + this->Rank; }
+  int GlobalIteration(int own) const
+  {
+    return this->SplitsSamples() ? own * this->Ranks + this->Rank : own;
+  }
+  // Which share of each pixel's samples this rank draws, of how many (by tiles, all: 0 of 1).
+  int SampleRank() const { return this->SplitsSamples() ? this->Rank : 0; }
+  int SampleRanks() const { return this->SplitsSamples() ? this->Ranks : 1; }
   // The index of a pixel's next sample after `done` of this rank's samples, `perIteration` per
   // iteration (the shared model's mcvPartitionedFirstSample).
   unsigned FirstSample(double done, int perIteration) const;
+  // The rows of a `height`-row image this rank renders: all of them, or by tiles its band,
+  // floor(H r / N) to floor(H (r + 1) / N); empty when there are fewer rows than ranks.
+  ImageRows RowsOf(int height) const;
 };
 
 // The statistics' name for the seconds spent merging the ranks' moments.
@@ -55,12 +83,23 @@ MCVOLUMERENDERINGCORE_EXPORT void WriteMomentRecord(
 // calls it with records of the same length. Only the root's records change. Returns the bytes
 // all ranks sent, on every rank.
 MCVOLUMERENDERINGCORE_EXPORT double ReduceMomentsToRoot(
-  const SamplePartition& partition, std::vector<float>& records);
+  const RenderPartition& partition, std::vector<float>& records);
+
+// False, with why, when a split by tiles leaves this rank no row (fewer rows than ranks).
+MCVOLUMERENDERINGCORE_EXPORT bool CheckTileRows(
+  const RenderPartition& partition, const ImageRows& rows, std::string& why);
+
+// Collective, by tiles: the root's `whole` gets every rank's band (`band`, the layers of its
+// ImageRows, all with the same arrays) stacked into the whole image, with the root's field data
+// (every band counts the same samples). Other ranks' `whole` is untouched. Returns the bytes all
+// ranks sent, on every rank.
+MCVOLUMERENDERINGCORE_EXPORT double GatherRowBands(
+  const RenderPartition& partition, vtkImageData* band, int totalRows, vtkImageData* whole);
 
 // Collective: "" when no rank failed; otherwise, on every rank, the lowest failing rank's message
 // prefixed with its rank (so a missing file on one node stops all of them with its message).
 MCVOLUMERENDERINGCORE_EXPORT std::string FirstFailure(
-  const SamplePartition& partition, const std::string& failure);
+  const RenderPartition& partition, const std::string& failure);
 
 // The message of a VTK error event's text ("ERROR: In file, line n\nclass (0x...): message\n\n"):
 // what follows the object's address, without the trailing newlines.
@@ -68,10 +107,10 @@ MCVOLUMERENDERINGCORE_EXPORT std::string ErrorEventMessage(const char* text);
 
 // Collective: every rank's `value`, in rank order, on every rank.
 MCVOLUMERENDERINGCORE_EXPORT std::vector<double> GatherFromEveryRank(
-  const SamplePartition& partition, double value);
+  const RenderPartition& partition, double value);
 
 // Collective: the root's value on every rank.
-MCVOLUMERENDERINGCORE_EXPORT int BroadcastFromRoot(const SamplePartition& partition, int value);
+MCVOLUMERENDERINGCORE_EXPORT int BroadcastFromRoot(const RenderPartition& partition, int value);
 } // namespace mcv
 
 #endif

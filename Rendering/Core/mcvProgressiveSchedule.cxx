@@ -50,7 +50,7 @@ int ProgressiveSchedule::NextBatch(
 
 int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, bool anyMonteCarlo,
   const std::function<void(int)>& iterate, const std::function<double()>& estimate,
-  const std::function<double()>& elapsed, std::string& stopReason, const SamplePartition& partition)
+  const std::function<double()>& elapsed, std::string& stopReason, const RenderPartition& partition)
 {
   if (!anyMonteCarlo)
   {
@@ -79,8 +79,8 @@ int RunProgressive(vtkMCVolumeRenderSettings* settings, int fixedIterations, boo
   static const char* const reasons[] = { "iterations", "time budget", "target error" };
   ProgressiveSchedule schedule(settings);
   const double start = elapsed();
-  // The first batch gives every rank one iteration to time.
-  for (int batch = schedule.FirstBatch(partition.Ranks); batch > 0;)
+  // The first batch gives every rank one iteration to time (by tiles, every rank runs each one).
+  for (int batch = schedule.FirstBatch(partition.SampleRanks()); batch > 0;)
   {
     runTo(done + batch);
     const double error = schedule.WantsError() ? estimate() : -1.0;

@@ -54,7 +54,7 @@ private:
 MCVOLUMERENDERINGCORE_EXPORT int RunProgressive(vtkMCVolumeRenderSettings* settings,
   int fixedIterations, bool anyMonteCarlo, const std::function<void(int)>& iterate,
   const std::function<double()>& estimate, const std::function<double()>& elapsed,
-  std::string& stopReason, const SamplePartition& partition = SamplePartition());
+  std::string& stopReason, const RenderPartition& partition = RenderPartition());
 } // namespace mcv
 
 #endif

@@ -137,6 +137,7 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
   this->TargetRelativeError = source->TargetRelativeError;
   this->NumberOfThreads = source->NumberOfThreads;
   this->MemoryLimit = source->MemoryLimit;
+  this->DistributedSplit = source->DistributedSplit;
   this->Modified();
 }
 
@@ -245,4 +246,5 @@ void vtkMCVolumeRenderSettings::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetRelativeError: " << this->TargetRelativeError << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "MemoryLimit: " << this->MemoryLimit << "\n";
+  os << indent << "DistributedSplit: " << this->DistributedSplit << "\n";
 }

@@ -68,6 +68,11 @@ public:
     SEQUENCE_RANDOM = 0, ///< hashed PCG numbers, independent per sample
     SEQUENCE_SOBOL = 1,  ///< Owen-scrambled Sobol' (0,2)-sequence per decision (Burley 2020)
   };
+  enum DistributedSplitType
+  {
+    SPLIT_SAMPLES = 0, ///< every rank renders the whole image, every N-th iteration of its samples
+    SPLIT_TILES = 1,   ///< every rank renders a band of the image's rows, all of its samples
+  };
   enum PresetType
   {
     PRESET_PREVIEW = 0, ///< 16 spec + 8 diff, AO 32 x 10, SSS 4 x 4 (paper Table 1)
@@ -311,6 +316,17 @@ public:
   vtkGetMacro(MemoryLimit, vtkTypeInt64);
   ///@}
 
+  ///@{
+  /// How the processes of a controller share a render (Documentation/Distributed.md):
+  /// SPLIT_SAMPLES (the default) has every rank hold the whole image and draw every N-th
+  /// iteration, merged by moments; SPLIT_TILES gives each rank a band of about H/N rows with all
+  /// of their samples, so each holds 1/N of the image's render state, and the root gathers the
+  /// bands. Either gives the render of one process: exactly with adaptive sampling off (with it
+  /// on, a band's adaptive choices follow its own pixels' errors). Ignored in one process.
+  vtkSetClampMacro(DistributedSplit, int, SPLIT_SAMPLES, SPLIT_TILES);
+  vtkGetMacro(DistributedSplit, int);
+  ///@}
+
   /// Copies every setting; the scalar opacity function is deep-copied, so the two objects can
   /// then be changed independently (e.g. the reference's settings handed to a GPU mapper).
   void DeepCopy(vtkMCVolumeRenderSettings* source);
@@ -365,6 +381,7 @@ protected:
   double TargetRelativeError = 0.0;
   int NumberOfThreads = 0;
   vtkTypeInt64 MemoryLimit = 0;
+  int DistributedSplit = SPLIT_SAMPLES;
 
 private:
   vtkMCVolumeRenderSettings(const vtkMCVolumeRenderSettings&) = delete;

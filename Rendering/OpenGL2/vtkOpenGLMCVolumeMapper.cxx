@@ -163,8 +163,9 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::Targets FirstHit, Composite;
   mcv::Targets EyePath; // translucency, emission: once per view, where the plan runs either
   int Current = 0;      // which of each pass's moments holds the running estimate
-  mcv::SamplePartition Partition; // the processes sharing the samples (RenderLayers)
-  int Width = 0, Height = 0;
+  mcv::RenderPartition Partition; // the processes sharing RenderLayers' render
+  int Width = 0, Height = 0;      // of the targets: the pixels this process renders
+  mcv::ImageRows Rows;            // which rows of the image they are (all, or a tile's band)
   std::string SceneKey;
   mcv::ShaderKey Key;
   std::string ShaderKey; // Key.Defines()
@@ -297,10 +298,11 @@ struct vtkOpenGLMCVolumeMapper::Internals
     set("uRight", this->Frame.Right);
     set("uUp", this->Frame.Up);
     p->SetUniformf("uHalfHeight", static_cast<float>(this->Frame.HalfHeight));
-    p->SetUniformf("uAspect", static_cast<float>(this->Width) / this->Height);
+    p->SetUniformf("uAspect", static_cast<float>(this->Width) / this->Rows.Total);
     p->SetUniformi("uParallel", this->Frame.Parallel ? 1 : 0);
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Rows.Total) };
     p->SetUniform2f("uImageSize", size);
+    p->SetUniformi("uImageFirstRow", this->Rows.First);
   }
 
   // mcvEnvironmentFS.glsl: the environment's kind (in the key), intensity, rotation and map.
@@ -321,6 +323,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   {
     p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
     p->SetUniformi("uWidth", this->Width);
+    p->SetUniformi("uFirstPixelKey", this->Rows.First * this->Width);
     p->SetUniformi("uEstimator", this->Snap.Estimator);
     p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
     p->SetUniformf("uFireflyClamp", this->Snap.FireflyClamp);
@@ -361,8 +364,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
     }
     if (previous)
     {
-      p->SetUniformi("uSampleRank", this->Partition.Rank);
-      p->SetUniformi("uSampleRanks", this->Partition.Ranks);
+      p->SetUniformi("uSampleRank", this->Partition.SampleRank());
+      p->SetUniformi("uSampleRanks", this->Partition.SampleRanks());
     }
   }
 
@@ -682,7 +685,7 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
         << pos[2] << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << ","
         << up[1] << "," << up[2] << "|" << camera->GetViewAngle() << "|"
         << camera->GetParallelScale() << "|" << I.Frame.Parallel << "|" << I.Width << "x"
-        << I.Height << "|"
+        << I.Height << "+" << I.Rows.First << "/" << I.Rows.Total << "|"
         << (volume && volume->GetProperty() ? volume->GetProperty()->GetMTime() : 0);
   if (scene.str() != I.SceneKey)
   {
@@ -694,11 +697,17 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
 bool vtkOpenGLMCVolumeMapper::Prepare(
   vtkRenderer* renderer, vtkVolume* volume, int width, int height)
 {
+  Internals& I = *this->Impl;
+  std::string why;
+  if (!mcv::CheckTileRows(I.Partition, I.Rows, why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
   if (!this->PrepareContext(renderer))
   {
     return false;
   }
-  Internals& I = *this->Impl;
   I.Scene = this->RenderScene(volume);
   if (!I.Scene)
   {
@@ -706,7 +715,6 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
     return false;
   }
   // Refused before anything is allocated when the context cannot hold it.
-  std::string why;
   const bool tabulated = I.Scene->GetSettings()->GetAttenuationMode() ==
     vtkMCVolumeRenderSettings::ATTENUATION_TRANSFER_FUNCTION;
   const mcv::GPUMemoryPlan plan = mcv::PlanGPUMemory(vtkImageData::SafeDownCast(this->GetInput()),
@@ -897,6 +905,39 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
 {
   Internals& I = *this->Impl;
   const auto start = Clock::now();
+  double error = -1.0;
+  if (I.Partition.SplitsTiles())
+  {
+    // The bands' layers, stacked on the root: the render's (read back already), or the image
+    // to estimate on.
+    if (!keep)
+    {
+      I.RenderComposite();
+      this->ReadLayers();
+    }
+    vtkNew<vtkImageData> whole;
+    this->Statistics->AddMerge(mcv::GatherRowBands(I.Partition, this->Layers, I.Rows.Total, whole));
+    if (I.Partition.IsRoot() && keep)
+    {
+      this->Layers = whole;
+    }
+    else if (I.Partition.IsRoot())
+    {
+      error = mcv::ErrorOverTarget(whole, I.Settings);
+    }
+  }
+  else
+  {
+    error = this->MergeMoments(keep);
+  }
+  this->Statistics->AddPassTime(
+    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
+  return error;
+}
+
+double vtkOpenGLMCVolumeMapper::MergeMoments(bool keep)
+{
+  Internals& I = *this->Impl;
   std::vector<float> records = this->PackMoments();
   this->Statistics->AddMerge(mcv::ReduceMomentsToRoot(I.Partition, records));
   double error = -1.0;
@@ -912,8 +953,6 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
       I.Current = 1 - I.Current;
     }
   }
-  this->Statistics->AddPassTime(
-    mcv::kMergeTime, std::chrono::duration<double>(Clock::now() - start).count());
   return error;
 }
 
@@ -924,7 +963,7 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
 bool vtkOpenGLMCVolumeMapper::PrepareEveryRank(
   vtkRenderer* renderer, vtkVolume* volume, int width, int height)
 {
-  const mcv::SamplePartition& partition = this->Impl->Partition;
+  const mcv::RenderPartition& partition = this->Impl->Partition;
   if (!partition.Distributed())
   {
     return this->Prepare(renderer, volume, width, height);
@@ -965,8 +1004,11 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   this->Statistics->Reset();
   this->Statistics->SetRenderer("gpu");
   Internals& I = *this->Impl;
-  I.Partition = mcv::SamplePartition::Of(this->Controller);
-  if (!this->PrepareEveryRank(renderer, volume, size[0], size[1]))
+  vtkMCVolumeScene* scene = this->RenderScene(volume);
+  I.Partition = mcv::RenderPartition::Of(this->Controller,
+    scene && scene->GetSettings()->GetDistributedSplit() == vtkMCVolumeRenderSettings::SPLIT_TILES);
+  I.Rows = I.Partition.RowsOf(size[1]);
+  if (!this->PrepareEveryRank(renderer, volume, size[0], I.Rows.Count))
   {
     return false;
   }
@@ -998,7 +1040,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     this->Statistics->SetStopReason(reason);
     this->Statistics->SetSamplesPerRank(
       mcv::GatherFromEveryRank(I.Partition, this->CountSamples()));
-    if (I.Partition.Distributed())
+    if (I.Partition.SplitsSamples())
     {
       this->MergeRanks(true);
     }
@@ -1006,6 +1048,10 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     I.Timed(mcv::PassName(mcv::Pass::Composite), [&] { I.RenderComposite(); });
     I.PassTimes = nullptr;
     this->ReadLayers();
+    if (I.Partition.SplitsTiles())
+    {
+      this->MergeRanks(true);
+    }
   }
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR)
@@ -1197,16 +1243,22 @@ void vtkOpenGLMCVolumeMapper::ReadBentNormal(
 void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
   int* size = renderer->GetSize();
-  if (!size || size[0] < 1 || size[1] < 1 || !this->Prepare(renderer, volume, size[0], size[1]))
+  if (!size || size[0] < 1 || size[1] < 1)
   {
     return;
   }
   Internals& I = *this->Impl;
   if (I.Partition.Distributed())
   {
-    // A window accumulates alone: after a sample-parallel RenderLayers() it starts afresh.
-    I.Partition = mcv::SamplePartition();
+    // A window accumulates alone, all of its rows: after a distributed RenderLayers() it starts
+    // afresh.
+    I.Partition = mcv::RenderPartition();
     this->Statistics->SetIterations(0);
+  }
+  I.Rows = I.Partition.RowsOf(size[1]);
+  if (!this->Prepare(renderer, volume, size[0], size[1]))
+  {
+    return;
   }
   {
     PassState state(I.Window->GetState());

@@ -53,9 +53,11 @@ protected:
   ~vtkOpenGLMCVolumeMapper() override;
 
   // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
-  // key changed; false with a VTK error when the scene cannot be rendered. Its steps:
+  // key changed; false with a VTK error when the scene cannot be rendered. `width` x `height`
+  // pixels are the targets'; the internals' Rows say which rows of the image they are (a tile's
+  // band or all). Its steps:
   bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
-  // Prepare() on every process of a sample-parallel RenderLayers(), which all fail together.
+  // Prepare() on every process of a distributed RenderLayers(), which all fail together.
   bool PrepareEveryRank(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
   bool PrepareContext(vtkRenderer* renderer);
   bool PrepareScene(vtkVolume* volume);
@@ -73,12 +75,15 @@ protected:
   void ReadBentNormal(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadIterations(const mcv::LayerImage& out, const std::vector<float>& hits);
   void ReadEyePathLayers(const mcv::LayerImage& out);
-  // Sample-parallel RenderLayers(): every running pass's moments as records (mcvDistributed.h),
-  // and the merged ones written back; MergeRanks() is collective and returns, on the root, the
-  // merged estimate's error over the target (`keep`: the root goes on from the merged moments).
+  // Distributed RenderLayers(): MergeRanks() is collective and returns, on the root, the merged
+  // estimate's error over the target. By samples (MergeMoments) every running pass's moments go
+  // as records (mcvDistributed.h) and the merged ones are written back (`keep`: the root goes on
+  // from them); by tiles the root gathers the bands' layers (`keep`: its layers become the
+  // whole image's).
   std::vector<float> PackMoments();
   void UnpackMoments(const std::vector<float>& records);
   double MergeRanks(bool keep);
+  double MergeMoments(bool keep);
   double CountSamples();
 
 private:

@@ -1,10 +1,12 @@
-// Sample-parallel rendering of the reference over MPI (run by ctest under mpirun -np 1, 2 and 3):
-// the ranks' merged render is the render of one process drawing the same samples, every rank
-// stops after the same iterations under each stopping rule, and a rank that fails stops all.
+// Distributed rendering of the reference over MPI (run by ctest under mpirun -np 1, 2 and 3), by
+// samples and by tiles: the ranks' merged render is the render of one process drawing the same
+// samples, every rank stops after the same iterations under each stopping rule, a tile holds its
+// share of the image's memory, and a rank that fails stops all.
 #include "mcvDistributedTest.h"
 #include "mcvMPITestMain.h"
 
 #include "mcvLayerStatistics.h"
+#include "mcvSceneSnapshot.h"
 
 #include "vtkExecutive.h"
 #include "vtkMCVolumeLayerComparison.h"
@@ -27,6 +29,25 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> Scene()
   r->GetScene()->GetSettings()->SetIterations(7);
   r->GetScene()->GetSettings()->SetNumberOfThreads(1);
   return r;
+}
+
+// Scene() split by row bands over the world's ranks.
+vtkSmartPointer<vtkMCVolumeReferenceRenderer> TileScene()
+{
+  auto r = Scene();
+  r->GetScene()->GetSettings()->SetDistributedSplit(vtkMCVolumeRenderSettings::SPLIT_TILES);
+  r->SetController(World());
+  return r;
+}
+
+double TotalSamples(vtkMCVolumeRenderStatistics* stats)
+{
+  double total = 0.0;
+  for (int rank = 0; rank < stats->GetRanks(); ++rank)
+  {
+    total += stats->GetSamplesOfRank(rank);
+  }
+  return total;
 }
 } // namespace
 
@@ -169,6 +190,109 @@ TEST(Distributed, AFailingRankStopsEveryRankWithItsMessage)
   // The next render, valid everywhere, goes on normally.
   auto next = Scene();
   next->SetController(World());
+  next->Update();
+  EXPECT_EQ(next->GetStatistics()->GetIterations(), 7);
+}
+
+// By tiles every rank casts and keys its band's pixels as in the whole image and draws all of
+// their samples: the gathered render is one process's, bit for bit, and the ranks' samples add
+// up to its.
+TEST(Distributed, TilesEqualOneProcess)
+{
+  auto tiles = TileScene();
+  tiles->Update();
+  vtkMCVolumeRenderStatistics* stats = tiles->GetStatistics();
+  EXPECT_EQ(stats->GetIterations(), 7);
+  const int ranks = World()->GetNumberOfProcesses();
+  EXPECT_EQ(stats->GetRanks(), ranks);
+  EXPECT_EQ(stats->GetMerges(), ranks > 1 ? 1 : 0);
+  EXPECT_EQ(stats->GetMergeBytes() > 0.0, ranks > 1);
+  auto alone = Scene();
+  alone->Update();
+  EXPECT_EQ(TotalSamples(stats), alone->GetStatistics()->GetSamplesOfRank(0));
+  if (World()->GetLocalProcessId() == 0)
+  {
+    int* dims = tiles->GetOutput()->GetDimensions();
+    EXPECT_EQ(dims[0], 20);
+    EXPECT_EQ(dims[1], 20);
+    mcvtest::ExpectSameLayers(tiles->GetOutput(), alone->GetOutput(), 0.0);
+    mcvtest::ExpectSameCounts(tiles->GetOutput(), alone->GetOutput());
+  }
+  else
+  {
+    // A rank other than the root keeps its own band.
+    EXPECT_LT(tiles->GetOutput()->GetDimensions()[1], 20);
+  }
+}
+
+// Under a target error the root estimates on the gathered image, which is one process's after
+// the same iterations: the tiles stop together, when one process stops, with its render.
+TEST(Distributed, TilesStopAtTheTargetErrorWithOneProcess)
+{
+  auto target = [](vtkMCVolumeReferenceRenderer* r)
+  {
+    r->GetScene()->GetSettings()->SetIterations(400);
+    r->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
+    r->Update();
+    return r->GetStatistics()->GetIterations();
+  };
+  auto tiles = TileScene();
+  const std::vector<double> iterations = Gathered(World(), target(tiles));
+  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
+    *std::max_element(iterations.begin(), iterations.end()));
+  EXPECT_EQ(tiles->GetStatistics()->GetStopReason(), "target error");
+  auto alone = Scene();
+  EXPECT_EQ(iterations[0], target(alone));
+  if (World()->GetLocalProcessId() == 0)
+  {
+    EXPECT_LE(mcv::ErrorOverTarget(tiles->GetOutput(), tiles->GetScene()->GetSettings()), 1.0);
+    mcvtest::ExpectSameLayers(tiles->GetOutput(), alone->GetOutput(), 0.0);
+  }
+}
+
+// An image larger than one process may hold: under a memory limit that refuses the whole image,
+// N ranks render it by tiles, each within the limit for its band.
+TEST(Distributed, TilesRenderAnImageOneProcessMayNotHold)
+{
+  const int ranks = World()->GetNumberOfProcesses();
+  // Room for the largest band, ceil(20 / N) rows of 20 pixels, and no more.
+  const int rows = (20 + ranks - 1) / ranks;
+  const auto limit = static_cast<vtkTypeInt64>(mcv::kRenderBytesPerPixel * 20 * rows);
+  auto tiles = TileScene();
+  tiles->GetScene()->GetSettings()->SetMemoryLimit(limit);
+  mcvtest::ErrorMessages errors;
+  errors.Watch(tiles);
+  tiles->Update();
+  EXPECT_EQ(errors.Text, "");
+  EXPECT_EQ(tiles->GetStatistics()->GetIterations(), 7);
+  if (ranks > 1 && World()->GetLocalProcessId() == 0)
+  {
+    auto alone = Scene();
+    alone->GetScene()->GetSettings()->SetMemoryLimit(limit);
+    mcvtest::ErrorMessages refused;
+    refused.Watch(alone);
+    alone->Update();
+    EXPECT_NE(refused.Text.find("an image of 20x20 pixels"), std::string::npos) << refused.Text;
+  }
+}
+
+// More ranks than rows: every rank fails, naming the split, and none waits for the others.
+TEST(Distributed, TilesRefuseFewerRowsThanRanks)
+{
+  const int ranks = World()->GetNumberOfProcesses();
+  if (ranks < 2)
+  {
+    GTEST_SKIP() << "one process renders every row";
+  }
+  auto tiles = TileScene();
+  tiles->GetScene()->SetImageSize(20, ranks - 1);
+  mcvtest::ErrorMessages errors;
+  errors.Watch(tiles);
+  tiles->Update();
+  EXPECT_NE(errors.Text.find("cannot be split into " + std::to_string(ranks) + " row bands"),
+    std::string::npos)
+    << errors.Text;
+  auto next = TileScene();
   next->Update();
   EXPECT_EQ(next->GetStatistics()->GetIterations(), 7);
 }

@@ -1,6 +1,7 @@
-// Sample-parallel RenderLayers() of the GPU mapper over MPI (ctest runs it under xvfb-run and
-// mpirun -np 1, 2 and 3; each rank makes its own GL context): the merged layers are those of one
-// process drawing the same samples, and a target error stops every rank together.
+// Distributed RenderLayers() of the GPU mapper over MPI (ctest runs it under xvfb-run and
+// mpirun -np 1, 2 and 3; each rank makes its own GL context), by samples and by tiles: the
+// merged layers are those of one process drawing the same samples, and a target error stops
+// every rank together.
 #include "mcvDistributedTest.h"
 #include "mcvGPUTestScene.h"
 #include "mcvMPITestMain.h"
@@ -24,7 +25,15 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> Scene()
   return r;
 }
 
-// The merged (with the world's controller) or the lone render of Scene().
+// Scene() split by row bands.
+vtkSmartPointer<vtkMCVolumeReferenceRenderer> TileScene()
+{
+  auto r = Scene();
+  r->GetScene()->GetSettings()->SetDistributedSplit(vtkMCVolumeRenderSettings::SPLIT_TILES);
+  return r;
+}
+
+// The merged (with the world's controller) or the lone render of a scene.
 vtkSmartPointer<vtkImageData> Render(
   bool distributed, int iterations, vtkMCVolumeReferenceRenderer* scene, vtkMCVolumeMapper** mapper)
 {
@@ -84,4 +93,51 @@ TEST(DistributedGPU, TargetErrorStopsEveryRankTogether)
     EXPECT_LE(mcv::ErrorOverTarget(merged, scene->GetScene()->GetSettings()), 1.0);
   }
   mapper->Delete();
+}
+
+// By tiles each rank's targets hold its band, whose rays and keys are the whole image's: the
+// gathered layers are one process's, to float rounding.
+TEST(DistributedGPU, TilesEqualOneProcess)
+{
+  auto scene = TileScene();
+  vtkMCVolumeMapper* mapper = nullptr;
+  auto tiles = Render(true, 7, scene, &mapper);
+  ASSERT_TRUE(mapper);
+  const int ranks = World()->GetNumberOfProcesses();
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 7);
+  EXPECT_EQ(mapper->GetStatistics()->GetRanks(), ranks);
+  EXPECT_EQ(mapper->GetStatistics()->GetMerges(), ranks > 1 ? 1 : 0);
+  mapper->Delete();
+  if (World()->GetLocalProcessId() == 0)
+  {
+    EXPECT_EQ(tiles->GetDimensions()[1], 24);
+    auto alone = Render(false, 7, scene, nullptr);
+    mcvtest::ExpectSameLayers(tiles, alone, 1e-6);
+    mcvtest::ExpectSameCounts(tiles, alone);
+  }
+}
+
+TEST(DistributedGPU, TilesStopAtTheTargetErrorTogether)
+{
+  auto scene = TileScene();
+  scene->GetScene()->GetSettings()->SetIterations(400);
+  scene->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
+  vtkMCVolumeMapper* mapper = nullptr;
+  auto tiles = Render(true, 0, scene, &mapper);
+  ASSERT_TRUE(mapper);
+  const std::vector<double> iterations =
+    mcvtest::Gathered(World(), mapper->GetStatistics()->GetIterations());
+  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
+    *std::max_element(iterations.begin(), iterations.end()));
+  EXPECT_EQ(mapper->GetStatistics()->GetStopReason(), "target error");
+  mapper->Delete();
+  if (World()->GetLocalProcessId() == 0)
+  {
+    EXPECT_LE(mcv::ErrorOverTarget(tiles, scene->GetScene()->GetSettings()), 1.0);
+    vtkMCVolumeMapper* lone = nullptr;
+    auto alone = Render(false, 0, scene, &lone);
+    EXPECT_EQ(lone->GetStatistics()->GetIterations(), iterations[0]);
+    lone->Delete();
+    mcvtest::ExpectSameLayers(tiles, alone, 1e-6);
+  }
 }

@@ -1,5 +1,6 @@
 // mcvCameraFS.glsl -- the camera concern of the GPU passes, paired with the mapper's
-// SetCameraShaderParameters(): the frame of mcv::MakeCameraFrame and the image size.
+// SetCameraShaderParameters(): the frame of mcv::MakeCameraFrame, the image size and the first
+// row of the targets in the image (a tile's band, or 0).
 #ifndef MCV_CAMERA_FS_GLSL
 #define MCV_CAMERA_FS_GLSL
 
@@ -11,11 +12,13 @@ uniform float uHalfHeight;
 uniform float uAspect;
 uniform int uParallel;
 uniform vec2 uImageSize;
+uniform int uImageFirstRow;
 
-// The pixel-centre camera ray, as the reference casts it.
+// The pixel-centre camera ray of a target's fragment, as the reference casts it.
 void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
 {
-  vec2 plane = mcvImagePlanePoint(fragCoord, uImageSize, uHalfHeight, uAspect);
+  vec2 plane = mcvImagePlanePoint(
+    fragCoord + vec2(0.0f, float(uImageFirstRow)), uImageSize, uHalfHeight, uAspect);
   origin = uEye;
   dir = uForward;
   if (uParallel != 0)

@@ -7,6 +7,7 @@
 
 uniform int uSeedValue; // GLSL 1.50 has no unsigned uniforms in VTK's setters
 uniform int uWidth;
+uniform int uFirstPixelKey; // the key of the targets' first pixel in the image (a tile's band)
 uniform int uEstimator;
 uniform float uLobeThreshold;
 uniform float uFireflyClamp;
@@ -24,10 +25,10 @@ uint mcvSeed()
   return uint(uSeedValue);
 }
 
-// The key of a pixel, as the reference numbers them (rows bottom to top).
+// The key of a target's pixel, as the reference numbers the image's (rows bottom to top).
 uint mcvPixelKey(ivec2 px)
 {
-  return uint(px.x) + uint(uWidth) * uint(px.y);
+  return uint(uFirstPixelKey) + uint(px.x) + uint(uWidth) * uint(px.y);
 }
 
 // The two uniform numbers of a sampling decision (pixel, sample, dimension): the sequence's, or
