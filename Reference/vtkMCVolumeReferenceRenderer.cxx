@@ -130,7 +130,7 @@ struct vtkMCVolumeReferenceRenderer::Internals
   vtkMCVolumeRenderStatistics* Statistics = nullptr;
 
   int Width = 0, Height = 0; // of the pixels this process renders
-  mcv::ImageRows Rows;       // which rows of the image they are (all, or a tile's band)
+  mcv::ImageRows Rows;       // which rows of the image they are (all, or a tile split's)
   const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
   bool UseEmbree = true;
   std::atomic<long> Reflections{ 0 };
@@ -246,8 +246,9 @@ struct vtkMCVolumeReferenceRenderer::Internals
   // turned back into the numbers that give it (mcvUniformSphereInverse).
   mcv::vec2 U2(int pixel, unsigned sample, unsigned dim) const
   {
-    // Keyed as in the whole image, so a tile's band draws what one process draws there.
-    const auto key = static_cast<unsigned>(pixel + this->Rows.First * this->Width);
+    // Keyed as in the whole image, so a tile split's rows draw what one process draws there.
+    const auto key = static_cast<unsigned>(pixel % this->Width +
+      this->Width * mcv::mcvImageRow(pixel / this->Width, this->Rows.First, this->Rows.Stride));
     const unsigned seed = this->Snap.Seed;
     return this->DirectionTable
       ? mcv::mcvUniformSphereInverse(
@@ -409,13 +410,13 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   this->Hits.assign(static_cast<size_t>(W) * H, PixelHit());
   const dvec3 eye = frame.Eye, forward = frame.Forward, right = frame.Right, trueUp = frame.Up;
   const bool parallel = frame.Parallel;
-  const int wholeHeight = this->Rows.Total, firstRow = this->Rows.First;
+  const int wholeHeight = this->Rows.Total;
   const double aspect = static_cast<double>(W) / wholeHeight;
   const double halfHeight = frame.HalfHeight;
   this->ForPixels(mcv::Pass::FirstHit, 0.0, 0.1,
     [&](int p)
     {
-      const int x = p % W, y = p / W + firstRow;
+      const int x = p % W, y = mcv::mcvImageRow(p / W, this->Rows.First, this->Rows.Stride);
       const mcv::vec2 plane = mcv::mcvImagePlanePoint(
         mcv::vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f),
         mcv::vec2(W, wholeHeight), static_cast<float>(halfHeight), static_cast<float>(aspect));
@@ -1293,10 +1294,11 @@ double vtkMCVolumeReferenceRenderer::MergeRanks(vtkImageData* output, bool keep)
   double error = -1.0;
   if (I.Partition.SplitsTiles())
   {
-    // The bands' layers, stacked on the root: the render's output, or the image to estimate on.
+    // The ranks' rows, put together on the root: the render's output, or the image to estimate
+    // on.
     this->WriteLayers(output);
     vtkNew<vtkImageData> whole;
-    this->Statistics->AddMerge(mcv::GatherRowBands(I.Partition, output, I.Rows.Total, whole));
+    this->Statistics->AddMerge(mcv::GatherImageRows(I.Partition, output, I.Rows.Total, whole));
     if (I.Partition.IsRoot() && keep)
     {
       output->ShallowCopy(whole);

@@ -100,7 +100,7 @@ public:
   /// Rendering over MPI (Documentation/Distributed.md): with a controller of N > 1 processes,
   /// every process renders the same scene (call Update() on all of them), split as the settings'
   /// DistributedSplit says: by samples, each draws every N-th iteration of the samples one
-  /// process would draw; by tiles, each renders a band of the image's rows. Process 0's output is
+  /// process would draw; by tiles, each renders every N-th row of the image. Process 0's output is
   /// the merged render (the other processes' hold their own work only). Stopping rules are
   /// decided on the merged estimate, so every process stops after the same iterations. Default
   /// none (one process); a controller of one process renders alone.

@@ -11,7 +11,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
   clang-format clang-tidy clang libclang-rt-14-dev valgrind
-  libopenmpi-dev openmpi-bin python3-mpi4py
+  libopenmpi-dev openmpi-bin python3-mpi4py time
 )
 missing=()
 for p in "${packages[@]}"; do

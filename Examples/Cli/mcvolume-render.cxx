@@ -261,9 +261,11 @@ struct Options
   int Orbit = 0, FirstFrame = 0, EndFrame = 0, Frame = -1;
   bool View = false;
   bool Explain = false, Quiet = false;
-  // Under mpirun: the processes sharing the samples; only the root prints and writes.
+  // Under mpirun: the processes sharing the render, split by samples or by tiles (rows);
+  // only the root prints and writes.
   mcv::RenderPartition Partition;
   bool Launched = false;
+  std::string MPISplit = "samples";
 };
 
 // The sampling options (issue 9): strategy, sequence, adaptive sampling, lobe sampler, MIS
@@ -377,6 +379,11 @@ int ParseArguments(int argc, char** argv, Options& o)
     "--explain", o.Explain, "Print the render plan (what runs, what is left out, why) and exit");
   app.add_option("--threads", o.Threads, "Worker threads (0: all cores)")
     ->check(CLI::Range(0, 4096));
+  app
+    .add_option("--mpi-split", o.MPISplit,
+      "Under mpirun, how the ranks share the image: samples (each renders every N-th iteration "
+      "of the whole image; default) or tiles (each renders every N-th row, holding 1/N of it)")
+    ->check(CLI::IsMember({ "samples", "tiles" }));
   app.add_flag("--quiet", o.Quiet, "No progress bar or summary");
   AddSequenceOptions(app, o);
   app.add_option("--memory-limit", o.MemoryLimitText,
@@ -774,6 +781,7 @@ void ApplySettings(const Scene& scene, const Options& o, vtkMCVolumeRenderSettin
   settings->SetTargetError(o.TargetError);
   settings->SetTargetRelativeError(o.TargetRelativeError);
   settings->SetNumberOfThreads(o.Threads);
+  settings->SetDistributedSplit(o.MPISplit == "tiles" ? S::SPLIT_TILES : S::SPLIT_SAMPLES);
   settings->SetMemoryLimit(o.MemoryLimit);
   settings->SetTransmittance(scene.Tau);
   settings->SetAttenuationUnitDistance(scene.UnitDistance);
@@ -1152,8 +1160,9 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
     {
       samples.push_back(stats->GetSamplesOfRank(rank));
     }
-    report["mpi"] = { { "ranks", stats->GetRanks() }, { "samples_per_rank", samples },
-      { "merges", stats->GetMerges() }, { "bytes_per_merge", stats->GetMergeBytes() },
+    report["mpi"] = { { "ranks", stats->GetRanks() }, { "split", o.MPISplit },
+      { "samples_per_rank", samples }, { "merges", stats->GetMerges() },
+      { "bytes_per_merge", stats->GetMergeBytes() },
       { "merge_seconds", stats->GetPassTime(mcv::kMergeTime) } };
   }
   report["plan"] = nlohmann::json::parse(stats->GetPlanJSON());

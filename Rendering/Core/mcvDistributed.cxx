@@ -20,7 +20,7 @@ namespace mcv
 namespace
 {
 constexpr int kMomentsTag = 7301;
-constexpr int kBandTag = 7302;
+constexpr int kRowsTag = 7302;
 
 void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
 {
@@ -31,11 +31,11 @@ void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
     WriteMomentRecord(m, &into[i]);
   }
 }
-// The bytes of a band's layers (what a gather sends, less VTK's few bytes of framing).
-double LayerBytes(vtkImageData* band)
+// The bytes of a rank's layers (what a gather sends, less VTK's few bytes of framing).
+double LayerBytes(vtkImageData* layers)
 {
   double bytes = 0.0;
-  vtkPointData* pd = band->GetPointData();
+  vtkPointData* pd = layers->GetPointData();
   for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
   {
     vtkAbstractArray* array = pd->GetAbstractArray(a);
@@ -44,20 +44,25 @@ double LayerBytes(vtkImageData* band)
   return bytes;
 }
 
-// Copies a band's arrays into the whole image's, from row `first` (rows bottom to top, so a band
-// is one run of tuples). A band without an array of the whole, or of another size, is left out.
-void PlaceBand(vtkImageData* band, int first, vtkImageData* whole)
+// Copies a rank's layers into the whole image's, row j of them to image row mcvImageRow(j).
+// Layers without an array of the whole, or of another size, are left out.
+void PlaceRows(vtkImageData* layers, const ImageRows& rows, vtkImageData* whole)
 {
   const vtkIdType width = whole->GetDimensions()[0];
   vtkPointData* into = whole->GetPointData();
   for (int a = 0; a < into->GetNumberOfArrays(); ++a)
   {
     vtkAbstractArray* target = into->GetAbstractArray(a);
-    vtkAbstractArray* source = band->GetPointData()->GetAbstractArray(target->GetName());
-    if (source && source->GetNumberOfComponents() == target->GetNumberOfComponents() &&
-      first * width + source->GetNumberOfTuples() <= target->GetNumberOfTuples())
+    vtkAbstractArray* source = layers->GetPointData()->GetAbstractArray(target->GetName());
+    if (!source || source->GetNumberOfComponents() != target->GetNumberOfComponents() ||
+      source->GetNumberOfTuples() != width * rows.Count)
     {
-      target->InsertTuples(first * width, source->GetNumberOfTuples(), 0, source);
+      continue;
+    }
+    for (int j = 0; j < rows.Count; ++j)
+    {
+      target->InsertTuples(
+        mcvImageRow(j, rows.First, rows.Stride) * width, width, j * width, source);
     }
   }
 }
@@ -111,10 +116,9 @@ ImageRows RenderPartition::RowsOf(int height) const
     rows.Count = height;
     return rows;
   }
-  const auto edge = [&](int rank)
-  { return static_cast<int>(static_cast<long long>(height) * rank / this->Ranks); };
-  rows.First = edge(this->Rank);
-  rows.Count = edge(this->Rank + 1) - rows.First;
+  rows.First = this->Rank;
+  rows.Stride = this->Ranks;
+  rows.Count = std::max(0, (height - this->Rank + this->Ranks - 1) / this->Ranks);
   return rows;
 }
 
@@ -124,13 +128,13 @@ bool CheckTileRows(const RenderPartition& partition, const ImageRows& rows, std:
   {
     return true;
   }
-  why = "an image of " + std::to_string(rows.Total) + " rows cannot be split into " +
-    std::to_string(partition.Ranks) + " row bands: use fewer processes or split by samples";
+  why = "an image of " + std::to_string(rows.Total) + " rows cannot be split by rows between " +
+    std::to_string(partition.Ranks) + " processes: use fewer processes or split by samples";
   return false;
 }
 
-double GatherRowBands(
-  const RenderPartition& partition, vtkImageData* band, int totalRows, vtkImageData* whole)
+double GatherImageRows(
+  const RenderPartition& partition, vtkImageData* rows, int totalRows, vtkImageData* whole)
 {
   if (!partition.SplitsTiles())
   {
@@ -139,17 +143,17 @@ double GatherRowBands(
   double sent = 0.0;
   if (!partition.IsRoot())
   {
-    partition.Controller->Send(band, 0, kBandTag);
-    sent = LayerBytes(band);
+    partition.Controller->Send(rows, 0, kRowsTag);
+    sent = LayerBytes(rows);
   }
   else
   {
-    const int width = band->GetDimensions()[0];
+    const int width = rows->GetDimensions()[0];
     whole->Initialize();
     whole->SetExtent(0, width - 1, 0, totalRows - 1, 0, 0);
-    whole->SetOrigin(band->GetOrigin());
-    whole->SetSpacing(band->GetSpacing());
-    vtkPointData* from = band->GetPointData();
+    whole->SetOrigin(rows->GetOrigin());
+    whole->SetSpacing(rows->GetSpacing());
+    vtkPointData* from = rows->GetPointData();
     for (int a = 0; a < from->GetNumberOfArrays(); ++a)
     {
       vtkAbstractArray* source = from->GetAbstractArray(a);
@@ -163,14 +167,14 @@ double GatherRowBands(
     {
       whole->GetPointData()->SetActiveScalars(scalars->GetName());
     }
-    whole->GetFieldData()->DeepCopy(band->GetFieldData());
-    PlaceBand(band, partition.RowsOf(totalRows).First, whole);
+    whole->GetFieldData()->DeepCopy(rows->GetFieldData());
+    PlaceRows(rows, partition.RowsOf(totalRows), whole);
     RenderPartition other = partition;
     for (other.Rank = 1; other.Rank < partition.Ranks; ++other.Rank)
     {
       vtkNew<vtkImageData> received;
-      partition.Controller->Receive(received, other.Rank, kBandTag);
-      PlaceBand(received, other.RowsOf(totalRows).First, whole);
+      partition.Controller->Receive(received, other.Rank, kRowsTag);
+      PlaceRows(received, other.RowsOf(totalRows), whole);
     }
   }
   double all = 0.0;

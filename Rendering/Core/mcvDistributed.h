@@ -4,9 +4,11 @@
 // the global iterations r, r + N, r + 2N, ... and numbers each pixel's samples as one process
 // would (mcvPartitionedFirstSample), so the union of the ranks' samples is the sequence a single
 // process draws; the root merges the per-pixel moments (Chan et al.) along a binomial tree. By
-// tiles: rank r renders a band of rows of the image (RowsOf) with all of its samples, keyed and
-// cast as in the whole image, and the root gathers the bands' layers. Either way the root decides,
-// on the merged estimate, when every rank stops (RunProgressive). Internal.
+// tiles: rank r renders the image's rows r, r + N, r + 2N, ... (RowsOf; interleaved, so that
+// every rank gets its share of the object) with all of their samples, keyed and cast as in the
+// whole image, and holds 1/N of the image's render state; the root gathers the ranks' layers.
+// Either way the root decides, on the merged estimate, when every rank stops (RunProgressive).
+// Internal.
 #ifndef mcvDistributed_h
 #define mcvDistributed_h
 
@@ -23,10 +25,12 @@ class vtkMultiProcessController;
 
 namespace mcv
 {
-// The rows of an image a rank renders: Count rows from First, of Total (rows bottom to top).
+// The rows of an image a rank renders: Count rows First, First + Stride, ... of Total (rows
+// bottom to top; the shared model's mcvImageRow).
 struct ImageRows
 {
   int First = 0;
+  int Stride = 1;
   int Count = 0;
   int Total = 0;
 };
@@ -37,7 +41,7 @@ struct MCVOLUMERENDERINGCORE_EXPORT RenderPartition
   vtkMultiProcessController* Controller = nullptr; // null: one process
   int Rank = 0;
   int Ranks = 1;
-  bool Tiles = false; // each rank renders a band of rows with all of its samples
+  bool Tiles = false; // each rank renders every N-th row with all of its samples
 
   // The partition of a controller's processes, split by tiles or by samples; one process
   // without a controller.
@@ -62,8 +66,8 @@ struct MCVOLUMERENDERINGCORE_EXPORT RenderPartition
   // The index of a pixel's next sample after `done` of this rank's samples, `perIteration` per
   // iteration (the shared model's mcvPartitionedFirstSample).
   unsigned FirstSample(double done, int perIteration) const;
-  // The rows of a `height`-row image this rank renders: all of them, or by tiles its band,
-  // floor(H r / N) to floor(H (r + 1) / N); empty when there are fewer rows than ranks.
+  // The rows of a `height`-row image this rank renders: all of them, or by tiles rows r, r + N,
+  // r + 2N, ...; none when there are fewer rows than ranks.
   ImageRows RowsOf(int height) const;
 };
 
@@ -89,12 +93,12 @@ MCVOLUMERENDERINGCORE_EXPORT double ReduceMomentsToRoot(
 MCVOLUMERENDERINGCORE_EXPORT bool CheckTileRows(
   const RenderPartition& partition, const ImageRows& rows, std::string& why);
 
-// Collective, by tiles: the root's `whole` gets every rank's band (`band`, the layers of its
-// ImageRows, all with the same arrays) stacked into the whole image, with the root's field data
-// (every band counts the same samples). Other ranks' `whole` is untouched. Returns the bytes all
-// ranks sent, on every rank.
-MCVOLUMERENDERINGCORE_EXPORT double GatherRowBands(
-  const RenderPartition& partition, vtkImageData* band, int totalRows, vtkImageData* whole);
+// Collective, by tiles: the root's `whole` gets every rank's rows (`rows`, the layers of its
+// ImageRows, all with the same arrays) put in place in the whole image, with the root's field
+// data (every rank counts the same samples). Other ranks' `whole` is untouched. Returns the
+// bytes all ranks sent, on every rank.
+MCVOLUMERENDERINGCORE_EXPORT double GatherImageRows(
+  const RenderPartition& partition, vtkImageData* rows, int totalRows, vtkImageData* whole);
 
 // Collective: "" when no rank failed; otherwise, on every rank, the lowest failing rank's message
 // prefixed with its rank (so a missing file on one node stops all of them with its message).

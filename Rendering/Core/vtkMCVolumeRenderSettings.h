@@ -71,7 +71,7 @@ public:
   enum DistributedSplitType
   {
     SPLIT_SAMPLES = 0, ///< every rank renders the whole image, every N-th iteration of its samples
-    SPLIT_TILES = 1,   ///< every rank renders a band of the image's rows, all of its samples
+    SPLIT_TILES = 1,   ///< every rank renders every N-th row of the image, all of its samples
   };
   enum PresetType
   {
@@ -319,10 +319,11 @@ public:
   ///@{
   /// How the processes of a controller share a render (Documentation/Distributed.md):
   /// SPLIT_SAMPLES (the default) has every rank hold the whole image and draw every N-th
-  /// iteration, merged by moments; SPLIT_TILES gives each rank a band of about H/N rows with all
-  /// of their samples, so each holds 1/N of the image's render state, and the root gathers the
-  /// bands. Either gives the render of one process: exactly with adaptive sampling off (with it
-  /// on, a band's adaptive choices follow its own pixels' errors). Ignored in one process.
+  /// iteration, merged by moments; SPLIT_TILES gives rank r the rows r, r + N, r + 2N, ... with
+  /// all of their samples (interleaved, so that each gets its share of the object), so each
+  /// holds 1/N of the image's render state, and the root gathers the rows. Either gives the
+  /// render of one process: exactly with adaptive sampling off (with it on, a rank's adaptive
+  /// choices follow its own pixels' errors). Ignored in one process.
   vtkSetClampMacro(DistributedSplit, int, SPLIT_SAMPLES, SPLIT_TILES);
   vtkGetMacro(DistributedSplit, int);
   ///@}

@@ -83,10 +83,11 @@ public:
   double GetEstimatedRMSError(const std::string& layer) const;
 
   ///@{
-  /// Sample-parallel rendering (SetController of either backend): the processes that shared the
-  /// samples (1 without), the samples each drew (summed over pixels and Monte-Carlo layers, in
-  /// rank order; one entry without), the merges of their moments and the bytes all ranks sent
-  /// per merge (0 without). Every rank holds the same figures.
+  /// Distributed rendering (SetController of either backend): the processes that shared the
+  /// render (1 without), the samples each drew (summed over pixels and Monte-Carlo layers, in
+  /// rank order; one entry without), the merges (of the moments by samples, gathers of the
+  /// layers by tiles) and the bytes all ranks sent per merge (0 without). Every rank holds the
+  /// same figures.
   vtkGetMacro(Ranks, int);
   double GetSamplesOfRank(int rank) const;
   vtkGetMacro(Merges, int);

@@ -1,6 +1,6 @@
 # The passes' GLSL templates and the shared model, embedded as string literals at configure time.
 set(mcv_glsl_templates
-  mcvQuadFS mcvVolumeFS mcvCameraFS mcvEnvironmentFS mcvSamplingFS mcvLightFS mcvMaterialFS mcvPathFS mcvPassInputsFS
+  mcvQuadFS mcvVolumeFS mcvCameraFS mcvEnvironmentFS mcvSamplingFS mcvLightFS mcvMaterialFS mcvPathFS mcvPassInputsFS mcvImageRowsFS
   mcvFirstHitFS mcvEyePathFS mcvBeautyFS mcvAmbientOcclusionFS mcvSubsurfaceFS mcvCompositeFS mcvDisplayFS)
 set(mcv_shader_header ${CMAKE_CURRENT_BINARY_DIR}/mcvShaderSources.h)
 set(mcv_shader_text "// Generated from Rendering/OpenGL2/glsl and Rendering/Shading; do not edit.\n#ifndef mcvShaderSources_h\n#define mcvShaderSources_h\nnamespace mcvglsl\n{\n")

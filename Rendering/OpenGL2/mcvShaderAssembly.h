@@ -20,9 +20,11 @@
 namespace mcv
 {
 // Each include with the mapper's helper that sets its uniforms.
-inline const std::array<std::pair<const char*, const char*>, 9>& ShaderIncludes()
+// The camera and sampling includes hold the image-rows tag, so it comes after them (substituted
+// everywhere; its guard keeps one copy).
+inline const std::array<std::pair<const char*, const char*>, 10>& ShaderIncludes()
 {
-  static const std::array<std::pair<const char*, const char*>, 9> includes = { {
+  static const std::array<std::pair<const char*, const char*>, 10> includes = { {
     { "//MCV::Quad::Dec", mcvglsl::mcvQuadFS },
     { "//MCV::Volume::Dec", mcvglsl::mcvVolumeFS },           // SetVolumeShaderParameters
     { "//MCV::Camera::Dec", mcvglsl::mcvCameraFS },           // SetCameraShaderParameters
@@ -32,6 +34,7 @@ inline const std::array<std::pair<const char*, const char*>, 9>& ShaderIncludes(
     { "//MCV::Material::Dec", mcvglsl::mcvMaterialFS },       // SetMaterialShaderParameters
     { "//MCV::Path::Dec", mcvglsl::mcvPathFS },             // (volume's, material's, environment's)
     { "//MCV::PassInputs::Dec", mcvglsl::mcvPassInputsFS }, // BindPassInputs
+    { "//MCV::ImageRows::Dec", mcvglsl::mcvImageRowsFS },   // SetImageRowsShaderParameters
   } };
   return includes;
 }

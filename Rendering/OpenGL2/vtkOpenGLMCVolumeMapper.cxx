@@ -165,7 +165,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   int Current = 0;      // which of each pass's moments holds the running estimate
   mcv::RenderPartition Partition; // the processes sharing RenderLayers' render
   int Width = 0, Height = 0;      // of the targets: the pixels this process renders
-  mcv::ImageRows Rows;            // which rows of the image they are (all, or a tile's band)
+  mcv::ImageRows Rows;            // which rows of the image they are (all, or a tile split's)
   std::string SceneKey;
   mcv::ShaderKey Key;
   std::string ShaderKey; // Key.Defines()
@@ -284,6 +284,14 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->Skip.Bind(p, b);
   }
 
+  // mcvImageRowsFS.glsl (in the camera's and sampling's): which rows of the image the targets
+  // hold.
+  void SetImageRowsShaderParameters(vtkShaderProgram* p)
+  {
+    p->SetUniformi("uImageFirstRow", this->Rows.First);
+    p->SetUniformi("uImageRowStride", this->Rows.Stride);
+  }
+
   // mcvCameraFS.glsl: the camera frame of mcv::MakeCameraFrame and the image size.
   void SetCameraShaderParameters(vtkShaderProgram* p)
   {
@@ -302,7 +310,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformi("uParallel", this->Frame.Parallel ? 1 : 0);
     const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Rows.Total) };
     p->SetUniform2f("uImageSize", size);
-    p->SetUniformi("uImageFirstRow", this->Rows.First);
+    this->SetImageRowsShaderParameters(p);
   }
 
   // mcvEnvironmentFS.glsl: the environment's kind (in the key), intensity, rotation and map.
@@ -323,7 +331,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   {
     p->SetUniformi("uSeedValue", static_cast<int>(this->Snap.Seed));
     p->SetUniformi("uWidth", this->Width);
-    p->SetUniformi("uFirstPixelKey", this->Rows.First * this->Width);
+    this->SetImageRowsShaderParameters(p);
     p->SetUniformi("uEstimator", this->Snap.Estimator);
     p->SetUniformf("uLobeThreshold", this->Snap.LobeThreshold);
     p->SetUniformf("uFireflyClamp", this->Snap.FireflyClamp);
@@ -685,7 +693,7 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
         << pos[2] << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << ","
         << up[1] << "," << up[2] << "|" << camera->GetViewAngle() << "|"
         << camera->GetParallelScale() << "|" << I.Frame.Parallel << "|" << I.Width << "x"
-        << I.Height << "+" << I.Rows.First << "/" << I.Rows.Total << "|"
+        << I.Height << "+" << I.Rows.First << "/" << I.Rows.Stride << "/" << I.Rows.Total << "|"
         << (volume && volume->GetProperty() ? volume->GetProperty()->GetMTime() : 0);
   if (scene.str() != I.SceneKey)
   {
@@ -908,7 +916,7 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
   double error = -1.0;
   if (I.Partition.SplitsTiles())
   {
-    // The bands' layers, stacked on the root: the render's (read back already), or the image
+    // The ranks' rows, put together on the root: the render's (read back already), or the image
     // to estimate on.
     if (!keep)
     {
@@ -916,7 +924,8 @@ double vtkOpenGLMCVolumeMapper::MergeRanks(bool keep)
       this->ReadLayers();
     }
     vtkNew<vtkImageData> whole;
-    this->Statistics->AddMerge(mcv::GatherRowBands(I.Partition, this->Layers, I.Rows.Total, whole));
+    this->Statistics->AddMerge(
+      mcv::GatherImageRows(I.Partition, this->Layers, I.Rows.Total, whole));
     if (I.Partition.IsRoot() && keep)
     {
       this->Layers = whole;

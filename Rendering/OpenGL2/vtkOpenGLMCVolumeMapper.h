@@ -54,8 +54,8 @@ protected:
 
   // Validates the scene, uploads what changed and (re)starts the accumulation when the scene
   // key changed; false with a VTK error when the scene cannot be rendered. `width` x `height`
-  // pixels are the targets'; the internals' Rows say which rows of the image they are (a tile's
-  // band or all). Its steps:
+  // pixels are the targets'; the internals' Rows say which rows of the image they are (a tile
+  // split's, or all). Its steps:
   bool Prepare(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
   // Prepare() on every process of a distributed RenderLayers(), which all fail together.
   bool PrepareEveryRank(vtkRenderer* renderer, vtkVolume* volume, int width, int height);
@@ -78,8 +78,8 @@ protected:
   // Distributed RenderLayers(): MergeRanks() is collective and returns, on the root, the merged
   // estimate's error over the target. By samples (MergeMoments) every running pass's moments go
   // as records (mcvDistributed.h) and the merged ones are written back (`keep`: the root goes on
-  // from them); by tiles the root gathers the bands' layers (`keep`: its layers become the
-  // whole image's).
+  // from them); by tiles the root gathers the ranks' rows of the layers (`keep`: its layers
+  // become the whole image's).
   std::vector<float> PackMoments();
   void UnpackMoments(const std::vector<float>& records);
   double MergeRanks(bool keep);

@@ -1,5 +1,5 @@
 // mcvModel.glsl -- the model's decisions where the paper is silent (Documentation/Model.md),
-// each written once for both renderers: the image plane, the cap at the box entry, the
+// each written once for both renderers: the image plane and a render's rows in it, the cap at the box entry, the
 // transmission axis, the fast subsurface return, the composite weight and its variance, the
 // transmission of a crossing along the eye path, the emission of a piece of path, the environment's
 // rotation, and the constants they share.
@@ -18,6 +18,14 @@ MCV_FN vec2 mcvImagePlanePoint(vec2 pixelCentre, vec2 size, float halfHeight, fl
 {
   return vec2((2.0f * pixelCentre.x / size.x - 1.0f) * halfHeight * aspect,
     (2.0f * pixelCentre.y / size.y - 1.0f) * halfHeight);
+}
+
+// The image row of row `row` of a render that covers the image's rows first, first + stride,
+// first + 2 stride, ... (tile-parallel rendering interleaves the ranks' rows, so that each gets
+// its share of the object; one process: first 0, stride 1).
+MCV_FN int mcvImageRow(int row, int first, int stride)
+{
+  return first + stride * row;
 }
 
 // The box's exterior is below every isovalue, so a ray entering the box where s >= c_k is

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# mcvolume-render under mpirun (sample-parallel rendering, Documentation/Distributed.md):
-# 1, 2 and 3 ranks give the single process's layers within float rounding (reference; the GPU
-# too where a display is up), the report records the ranks and their samples, only the root
+# mcvolume-render under mpirun (Documentation/Distributed.md): 1, 2 and 3 ranks, split by samples
+# or by tiles, give the single process's layers within float rounding (reference; the GPU too
+# where a display is up), the report records the ranks, the split and their samples, only the root
 # writes, a stopping rule stops every rank together, and a missing file on one rank stops all of
 # them with its message instead of a hang. Usage: TestCliMPI.sh RENDERER MPIRUN IDIFF
 set -euo pipefail
@@ -25,25 +25,31 @@ for renderer in reference gpu; do
     echo "no DISPLAY: the GPU half is skipped"
     continue
   fi
-  tolerance=2e-5
-  [ "$renderer" = gpu ] && tolerance=2e-4 # float accumulation, in a different order
   "$render" --renderer "$renderer" "${scene[@]}" --output alone.exr --png none --report alone.json
-  for np in 1 2 3; do
-    rm -rf "np$np" && mkdir "np$np"
-    timeout 300 $mpirun -np "$np" "$render" --renderer "$renderer" "${scene[@]}" \
-      --output "np$np/out.exr" --png "np$np/out.png" --report "np$np/report.json" ||
-      fail "$renderer under mpirun -np $np exited non-zero"
-    # Only the root writes: exactly its three outputs, no rank's temporary leftovers.
-    [ "$(ls "np$np" | wc -l)" = 3 ] || fail "np $np wrote $(ls "np$np")"
-    same_layers "np$np/out.exr" alone.exr "$tolerance"
-    r=np$np/report.json
-    [ "$(field "$r" "r['mpi']['ranks']")" = "$np" ] || fail "report ranks: $(cat "$r")"
-    [ "$(field "$r" "len(r['mpi']['samples_per_rank'])")" = "$np" ] || fail "samples_per_rank"
-    [ "$(field "$r" "r['iterations']")" = 5 ] || fail "np $np: $(field "$r" "r['iterations']") iterations"
-    # Together the ranks drew what one process draws (their counts sum to np 1's).
-    [ "$(field "$r" "int(sum(r['mpi']['samples_per_rank']))")" = \
-      "$(field np1/report.json "int(sum(r['mpi']['samples_per_rank']))")" ] || fail "np $np samples"
-    echo "$renderer np $np: same layers as one process, $(field "$r" "r['mpi']['samples_per_rank']") samples"
+  for split in samples tiles; do
+    # By samples the ranks' float sums run in another order; by tiles each pixel is one rank's.
+    tolerance=2e-5
+    [ "$renderer" = gpu ] && tolerance=2e-4
+    [ "$split" = tiles ] && tolerance=1e-6
+    for np in 1 2 3; do
+      out=$split-np$np
+      rm -rf "$out" && mkdir "$out"
+      timeout 300 $mpirun -np "$np" "$render" --renderer "$renderer" "${scene[@]}" \
+        --mpi-split "$split" --output "$out/out.exr" --png "$out/out.png" --report "$out/report.json" ||
+        fail "$renderer under mpirun -np $np --mpi-split $split exited non-zero"
+      # Only the root writes: exactly its three outputs, no rank's temporary leftovers.
+      [ "$(ls "$out" | wc -l)" = 3 ] || fail "$out wrote $(ls "$out")"
+      same_layers "$out/out.exr" alone.exr "$tolerance"
+      r=$out/report.json
+      [ "$(field "$r" "r['mpi']['ranks']")" = "$np" ] || fail "report ranks: $(cat "$r")"
+      [ "$(field "$r" "r['mpi']['split']")" = "$split" ] || fail "report split: $(cat "$r")"
+      [ "$(field "$r" "len(r['mpi']['samples_per_rank'])")" = "$np" ] || fail "samples_per_rank"
+      [ "$(field "$r" "r['iterations']")" = 5 ] || fail "$out: $(field "$r" "r['iterations']") iterations"
+      # Together the ranks drew what one process draws (their counts sum to np 1's).
+      [ "$(field "$r" "int(sum(r['mpi']['samples_per_rank']))")" = \
+        "$(field "$split-np1/report.json" "int(sum(r['mpi']['samples_per_rank']))")" ] || fail "$out samples"
+      echo "$renderer $out: same layers as one process, $(field "$r" "r['mpi']['samples_per_rank']") samples"
+    done
   done
   field alone.json "'mpi' not in r" | grep -q True || fail "a plain run reports mpi"
 done
@@ -52,6 +58,15 @@ done
 timeout 300 $mpirun -np 2 "$render" --renderer reference --input phantom:skin-and-bone --size 40x32 \
   --time-budget 1.5 --quiet --output budget.exr --png none --report budget.json || fail "budget run"
 [ "$(field budget.json "r['stopped_by']")" = "time budget" ] || fail "budget: $(cat budget.json)"
+timeout 300 $mpirun -np 3 "$render" --renderer reference --input phantom:skin-and-bone --size 40x32 \
+  --time-budget 1.5 --mpi-split tiles --quiet --output tiles.exr --png none --report tiles.json ||
+  fail "budget run by tiles"
+[ "$(field tiles.json "r['stopped_by']")" = "time budget" ] || fail "tiles budget: $(cat tiles.json)"
+
+# A split that does not exist is refused, naming the option.
+if "$render" --mpi-split rows --quiet --output bad.exr > bad.log 2>&1; then fail "--mpi-split rows ran"; fi
+grep -q -- "--mpi-split" bad.log || { cat bad.log; fail "no message naming --mpi-split"; }
+[ ! -e bad.exr ] || fail "--mpi-split rows wrote an output"
 
 # A missing file on rank 1: every rank stops, the root prints rank 1's message, nothing is written.
 /usr/bin/python3 -c "import sys; sys.stdout.buffer.write(bytes(range(64)))" > v0.raw

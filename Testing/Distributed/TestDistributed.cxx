@@ -31,7 +31,7 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> Scene()
   return r;
 }
 
-// Scene() split by row bands over the world's ranks.
+// Scene() split by rows over the world's ranks.
 vtkSmartPointer<vtkMCVolumeReferenceRenderer> TileScene()
 {
   auto r = Scene();
@@ -87,31 +87,37 @@ TEST(Distributed, ReferenceEqualsOneProcessDrawingTheSameSamples)
   }
 }
 
-// Adaptive sampling picks each rank's pixels from its own estimate, so the merged render is one
-// process's only in distribution: against an independent single-process render (another seed)
-// every Monte-Carlo layer agrees within the noise (no bias), and the work spent is the same.
+// Adaptive sampling picks each rank's pixels from its own estimate (by samples, of the whole
+// image; by tiles, of its rows), so the merged render is one process's only in distribution:
+// against an independent single-process render (another seed) every Monte-Carlo layer agrees
+// within the noise (no bias), split either way.
 TEST(Distributed, AdaptiveSamplingAgreesWithOneProcessWithinTheNoise)
 {
-  auto adaptive = []
+  for (int split :
+    { vtkMCVolumeRenderSettings::SPLIT_SAMPLES, vtkMCVolumeRenderSettings::SPLIT_TILES })
   {
-    auto r = Scene();
-    r->GetScene()->GetSettings()->SetAdaptiveSampling(true);
-    r->GetScene()->GetSettings()->SetIterations(12);
-    return r;
-  };
-  auto merged = adaptive();
-  merged->SetController(World());
-  merged->Update();
-  if (World()->GetLocalProcessId() == 0)
-  {
-    auto alone = adaptive();
-    alone->GetScene()->GetSettings()->SetSeed(77);
-    alone->Update();
-    vtkNew<vtkMCVolumeLayerComparison> compare;
-    compare->SetTestData(merged->GetOutput());
-    compare->SetBaselineData(alone->GetOutput());
-    compare->SetMismatchFraction(0.05);
-    EXPECT_TRUE(compare->Compare()) << compare->GetReport();
+    auto adaptive = [split]
+    {
+      auto r = Scene();
+      r->GetScene()->GetSettings()->SetAdaptiveSampling(true);
+      r->GetScene()->GetSettings()->SetIterations(12);
+      r->GetScene()->GetSettings()->SetDistributedSplit(split);
+      return r;
+    };
+    auto merged = adaptive();
+    merged->SetController(World());
+    merged->Update();
+    if (World()->GetLocalProcessId() == 0)
+    {
+      auto alone = adaptive();
+      alone->GetScene()->GetSettings()->SetSeed(77);
+      alone->Update();
+      vtkNew<vtkMCVolumeLayerComparison> compare;
+      compare->SetTestData(merged->GetOutput());
+      compare->SetBaselineData(alone->GetOutput());
+      compare->SetMismatchFraction(0.05);
+      EXPECT_TRUE(compare->Compare()) << "split " << split << ": " << compare->GetReport();
+    }
   }
 }
 
@@ -194,9 +200,9 @@ TEST(Distributed, AFailingRankStopsEveryRankWithItsMessage)
   EXPECT_EQ(next->GetStatistics()->GetIterations(), 7);
 }
 
-// By tiles every rank casts and keys its band's pixels as in the whole image and draws all of
+// By tiles every rank casts and keys its rows' pixels as in the whole image and draws all of
 // their samples: the gathered render is one process's, bit for bit, and the ranks' samples add
-// up to its.
+// up to its, each rank's near 1/N of them (the rows interleave, so each sees the object).
 TEST(Distributed, TilesEqualOneProcess)
 {
   auto tiles = TileScene();
@@ -209,7 +215,12 @@ TEST(Distributed, TilesEqualOneProcess)
   EXPECT_EQ(stats->GetMergeBytes() > 0.0, ranks > 1);
   auto alone = Scene();
   alone->Update();
-  EXPECT_EQ(TotalSamples(stats), alone->GetStatistics()->GetSamplesOfRank(0));
+  const double total = alone->GetStatistics()->GetSamplesOfRank(0);
+  EXPECT_EQ(TotalSamples(stats), total);
+  for (int rank = 0; rank < ranks; ++rank)
+  {
+    EXPECT_NEAR(stats->GetSamplesOfRank(rank), total / ranks, 0.25 * total / ranks) << rank;
+  }
   if (World()->GetLocalProcessId() == 0)
   {
     int* dims = tiles->GetOutput()->GetDimensions();
@@ -220,7 +231,7 @@ TEST(Distributed, TilesEqualOneProcess)
   }
   else
   {
-    // A rank other than the root keeps its own band.
+    // A rank other than the root keeps its own rows.
     EXPECT_LT(tiles->GetOutput()->GetDimensions()[1], 20);
   }
 }
@@ -251,11 +262,11 @@ TEST(Distributed, TilesStopAtTheTargetErrorWithOneProcess)
 }
 
 // An image larger than one process may hold: under a memory limit that refuses the whole image,
-// N ranks render it by tiles, each within the limit for its band.
+// N ranks render it by tiles, each within the limit for its rows.
 TEST(Distributed, TilesRenderAnImageOneProcessMayNotHold)
 {
   const int ranks = World()->GetNumberOfProcesses();
-  // Room for the largest band, ceil(20 / N) rows of 20 pixels, and no more.
+  // Room for the most rows a rank gets, ceil(20 / N) of 20 pixels, and no more.
   const int rows = (20 + ranks - 1) / ranks;
   const auto limit = static_cast<vtkTypeInt64>(mcv::kRenderBytesPerPixel * 20 * rows);
   auto tiles = TileScene();
@@ -289,8 +300,8 @@ TEST(Distributed, TilesRefuseFewerRowsThanRanks)
   mcvtest::ErrorMessages errors;
   errors.Watch(tiles);
   tiles->Update();
-  EXPECT_NE(errors.Text.find("cannot be split into " + std::to_string(ranks) + " row bands"),
-    std::string::npos)
+  EXPECT_NE(
+    errors.Text.find("cannot be split by rows between " + std::to_string(ranks)), std::string::npos)
     << errors.Text;
   auto next = TileScene();
   next->Update();

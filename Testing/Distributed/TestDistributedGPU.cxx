@@ -25,7 +25,7 @@ vtkSmartPointer<vtkMCVolumeReferenceRenderer> Scene()
   return r;
 }
 
-// Scene() split by row bands.
+// Scene() split by rows.
 vtkSmartPointer<vtkMCVolumeReferenceRenderer> TileScene()
 {
   auto r = Scene();
@@ -95,7 +95,7 @@ TEST(DistributedGPU, TargetErrorStopsEveryRankTogether)
   mapper->Delete();
 }
 
-// By tiles each rank's targets hold its band, whose rays and keys are the whole image's: the
+// By tiles each rank's targets hold its rows, whose rays and keys are the whole image's: the
 // gathered layers are one process's, to float rounding.
 TEST(DistributedGPU, TilesEqualOneProcess)
 {

@@ -1,8 +1,8 @@
 // mcvCameraFS.glsl -- the camera concern of the GPU passes, paired with the mapper's
-// SetCameraShaderParameters(): the frame of mcv::MakeCameraFrame, the image size and the first
-// row of the targets in the image (a tile's band, or 0).
+// SetCameraShaderParameters(): the frame of mcv::MakeCameraFrame and the image size.
 #ifndef MCV_CAMERA_FS_GLSL
 #define MCV_CAMERA_FS_GLSL
+//MCV::ImageRows::Dec
 
 uniform vec3 uEye;
 uniform vec3 uForward;
@@ -12,13 +12,12 @@ uniform float uHalfHeight;
 uniform float uAspect;
 uniform int uParallel;
 uniform vec2 uImageSize;
-uniform int uImageFirstRow;
 
 // The pixel-centre camera ray of a target's fragment, as the reference casts it.
 void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
 {
-  vec2 plane = mcvImagePlanePoint(
-    fragCoord + vec2(0.0f, float(uImageFirstRow)), uImageSize, uHalfHeight, uAspect);
+  vec2 pixelCentre = vec2(fragCoord.x, float(mcvTargetImageRow(int(fragCoord.y))) + 0.5f);
+  vec2 plane = mcvImagePlanePoint(pixelCentre, uImageSize, uHalfHeight, uAspect);
   origin = uEye;
   dir = uForward;
   if (uParallel != 0)

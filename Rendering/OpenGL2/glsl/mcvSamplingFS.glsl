@@ -4,10 +4,10 @@
 // the paper's direction table.
 #ifndef MCV_SAMPLING_FS_GLSL
 #define MCV_SAMPLING_FS_GLSL
+//MCV::ImageRows::Dec
 
 uniform int uSeedValue; // GLSL 1.50 has no unsigned uniforms in VTK's setters
 uniform int uWidth;
-uniform int uFirstPixelKey; // the key of the targets' first pixel in the image (a tile's band)
 uniform int uEstimator;
 uniform float uLobeThreshold;
 uniform float uFireflyClamp;
@@ -28,7 +28,7 @@ uint mcvSeed()
 // The key of a target's pixel, as the reference numbers the image's (rows bottom to top).
 uint mcvPixelKey(ivec2 px)
 {
-  return uint(uFirstPixelKey) + uint(px.x) + uint(uWidth) * uint(px.y);
+  return uint(px.x) + uint(uWidth) * uint(mcvTargetImageRow(px.y));
 }
 
 // The two uniform numbers of a sampling decision (pixel, sample, dimension): the sequence's, or
