@@ -2,10 +2,10 @@
 
 #include "mcvShading.h"
 
-#include "vtkAbstractArray.h"
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
@@ -31,39 +31,20 @@ void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
     WriteMomentRecord(m, &into[i]);
   }
 }
-// The bytes of a rank's layers (what a gather sends, less VTK's few bytes of framing).
-double LayerBytes(vtkImageData* layers)
-{
-  double bytes = 0.0;
-  vtkPointData* pd = layers->GetPointData();
-  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
-  {
-    vtkAbstractArray* array = pd->GetAbstractArray(a);
-    bytes += static_cast<double>(array->GetNumberOfValues()) * array->GetDataTypeSize();
-  }
-  return bytes;
-}
-
-// Copies a rank's layers into the whole image's, row j of them to image row mcvImageRow(j).
-// Layers without an array of the whole, or of another size, are left out.
-void PlaceRows(vtkImageData* layers, const ImageRows& rows, vtkImageData* whole)
+// A rank's layer array (its rows of it) into the whole image's array of the same name, row j to
+// image row mcvImageRow(j). An array the whole has not, or of another shape, is left out.
+void PlaceRows(vtkDataArray* source, const ImageRows& rows, vtkImageData* whole)
 {
   const vtkIdType width = whole->GetDimensions()[0];
-  vtkPointData* into = whole->GetPointData();
-  for (int a = 0; a < into->GetNumberOfArrays(); ++a)
+  vtkDataArray* target = whole->GetPointData()->GetArray(source->GetName());
+  if (!target || source->GetNumberOfComponents() != target->GetNumberOfComponents() ||
+    source->GetNumberOfTuples() != width * rows.Count)
   {
-    vtkAbstractArray* target = into->GetAbstractArray(a);
-    vtkAbstractArray* source = layers->GetPointData()->GetAbstractArray(target->GetName());
-    if (!source || source->GetNumberOfComponents() != target->GetNumberOfComponents() ||
-      source->GetNumberOfTuples() != width * rows.Count)
-    {
-      continue;
-    }
-    for (int j = 0; j < rows.Count; ++j)
-    {
-      target->InsertTuples(
-        mcvImageRow(j, rows.First, rows.Stride) * width, width, j * width, source);
-    }
+    return;
+  }
+  for (int j = 0; j < rows.Count; ++j)
+  {
+    target->InsertTuples(mcvImageRow(j, rows.First, rows.Stride) * width, width, j * width, source);
   }
 }
 } // namespace
@@ -140,11 +121,19 @@ double GatherImageRows(
   {
     return 0.0;
   }
+  // Array by array, each as it is (no serialised copy of the layers): the count, then the arrays.
+  vtkPointData* from = rows->GetPointData();
   double sent = 0.0;
   if (!partition.IsRoot())
   {
-    partition.Controller->Send(rows, 0, kRowsTag);
-    sent = LayerBytes(rows);
+    const int arrays = from->GetNumberOfArrays();
+    partition.Controller->Send(&arrays, 1, 0, kRowsTag);
+    for (int a = 0; a < arrays; ++a)
+    {
+      vtkDataArray* array = from->GetArray(a);
+      partition.Controller->Send(array, 0, kRowsTag);
+      sent += static_cast<double>(array->GetNumberOfValues()) * array->GetDataTypeSize();
+    }
   }
   else
   {
@@ -153,28 +142,32 @@ double GatherImageRows(
     whole->SetExtent(0, width - 1, 0, totalRows - 1, 0, 0);
     whole->SetOrigin(rows->GetOrigin());
     whole->SetSpacing(rows->GetSpacing());
-    vtkPointData* from = rows->GetPointData();
     for (int a = 0; a < from->GetNumberOfArrays(); ++a)
     {
-      vtkAbstractArray* source = from->GetAbstractArray(a);
-      auto array = vtkSmartPointer<vtkAbstractArray>::Take(source->NewInstance());
+      vtkDataArray* source = from->GetArray(a);
+      auto array = vtkSmartPointer<vtkDataArray>::Take(source->NewInstance());
       array->SetName(source->GetName());
       array->SetNumberOfComponents(source->GetNumberOfComponents());
       array->SetNumberOfTuples(static_cast<vtkIdType>(width) * totalRows);
       whole->GetPointData()->AddArray(array);
+      PlaceRows(source, partition.RowsOf(totalRows), whole);
     }
     if (vtkDataArray* scalars = from->GetScalars())
     {
       whole->GetPointData()->SetActiveScalars(scalars->GetName());
     }
     whole->GetFieldData()->DeepCopy(rows->GetFieldData());
-    PlaceRows(rows, partition.RowsOf(totalRows), whole);
     RenderPartition other = partition;
     for (other.Rank = 1; other.Rank < partition.Ranks; ++other.Rank)
     {
-      vtkNew<vtkImageData> received;
-      partition.Controller->Receive(received, other.Rank, kRowsTag);
-      PlaceRows(received, other.RowsOf(totalRows), whole);
+      int arrays = 0;
+      partition.Controller->Receive(&arrays, 1, other.Rank, kRowsTag);
+      for (int a = 0; a < arrays; ++a)
+      {
+        vtkNew<vtkFloatArray> received; // every layer is float (mcv::MakeLayerImage)
+        partition.Controller->Receive(received, other.Rank, kRowsTag);
+        PlaceRows(received, other.RowsOf(totalRows), whole);
+      }
     }
   }
   double all = 0.0;

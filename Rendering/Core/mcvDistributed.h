@@ -94,8 +94,9 @@ MCVOLUMERENDERINGCORE_EXPORT bool CheckTileRows(
   const RenderPartition& partition, const ImageRows& rows, std::string& why);
 
 // Collective, by tiles: the root's `whole` gets every rank's rows (`rows`, the layers of its
-// ImageRows, all with the same arrays) put in place in the whole image, with the root's field
-// data (every rank counts the same samples). Other ranks' `whole` is untouched. Returns the
+// ImageRows: float arrays, the same on every rank) put in place in the whole image, with the
+// root's field data (every rank counts the same samples). Each array goes as it is, one at a
+// time, so neither side holds a serialised copy. Other ranks' `whole` is untouched. Returns the
 // bytes all ranks sent, on every rank.
 MCVOLUMERENDERINGCORE_EXPORT double GatherImageRows(
   const RenderPartition& partition, vtkImageData* rows, int totalRows, vtkImageData* whole);
