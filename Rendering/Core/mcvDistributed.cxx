@@ -31,6 +31,7 @@ void MergeRecords(std::vector<float>& into, const std::vector<float>& other)
     WriteMomentRecord(m, &into[i]);
   }
 }
+
 // A rank's layer array (its rows of it) into the whole image's array of the same name, row j to
 // image row mcvImageRow(j). An array the whole has not, or of another shape, is left out.
 void PlaceRows(vtkDataArray* source, const ImageRows& rows, vtkImageData* whole)
@@ -149,6 +150,7 @@ double GatherImageRows(
       array->SetName(source->GetName());
       array->SetNumberOfComponents(source->GetNumberOfComponents());
       array->SetNumberOfTuples(static_cast<vtkIdType>(width) * totalRows);
+      array->Fill(0.0); // defined even where a rank's array were missing (never, by the plan)
       whole->GetPointData()->AddArray(array);
       PlaceRows(source, partition.RowsOf(totalRows), whole);
     }
