@@ -218,9 +218,12 @@ std::string FirstFailure(const RenderPartition& partition, const std::string& fa
   {
     return failure;
   }
-  const int mine = failure.empty() ? partition.Ranks : partition.Rank;
-  int first = partition.Ranks;
-  partition.Controller->AllReduce(&mine, &first, 1, vtkCommunicator::MIN_OP);
+  // The lowest failing rank, and whether every rank failed.
+  const int mine[2] = { failure.empty() ? partition.Ranks : partition.Rank,
+    failure.empty() ? 0 : 1 };
+  int lowest[2] = { partition.Ranks, 0 };
+  partition.Controller->AllReduce(mine, lowest, 2, vtkCommunicator::MIN_OP);
+  const int first = lowest[0];
   if (first == partition.Ranks)
   {
     return std::string();
@@ -236,7 +239,8 @@ std::string FirstFailure(const RenderPartition& partition, const std::string& fa
   {
     partition.Controller->Broadcast(message.data(), length, first);
   }
-  return "rank " + std::to_string(first) + ": " + message;
+  // Where every rank failed (a failure they already agreed on), naming one would say nothing.
+  return lowest[1] == 1 ? message : "rank " + std::to_string(first) + ": " + message;
 }
 
 std::string ErrorEventMessage(const char* text)

@@ -102,7 +102,8 @@ MCVOLUMERENDERINGCORE_EXPORT double GatherImageRows(
   const RenderPartition& partition, vtkImageData* rows, int totalRows, vtkImageData* whole);
 
 // Collective: "" when no rank failed; otherwise, on every rank, the lowest failing rank's message
-// prefixed with its rank (so a missing file on one node stops all of them with its message).
+// prefixed with its rank (so a missing file on one node stops all of them with its message),
+// or without the prefix when every rank failed (as after a failure the renderers agreed on).
 MCVOLUMERENDERINGCORE_EXPORT std::string FirstFailure(
   const RenderPartition& partition, const std::string& failure);
 

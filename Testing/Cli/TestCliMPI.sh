@@ -63,6 +63,18 @@ timeout 300 $mpirun -np 3 "$render" --renderer reference --input phantom:skin-an
   fail "budget run by tiles"
 [ "$(field tiles.json "r['stopped_by']")" = "time budget" ] || fail "tiles budget: $(cat tiles.json)"
 
+# More ranks than rows by tiles: every rank stops, the message names the rank and both counts
+# once, nothing is written.
+set +e
+timeout 120 $mpirun -np 3 "$render" --renderer reference --input phantom:skin-and-bone --size 40x2 \
+  --spp 1 --quiet --mpi-split tiles --output rows.exr --png none > rows.log 2>&1
+status=$?
+set -e
+[ "$status" = 2 ] || { cat rows.log; fail "3 ranks over 2 rows exited $status, not 2"; }
+grep -q "error: rank 2: an image of 2 rows cannot be split by rows between 3 processes" rows.log ||
+  { cat rows.log; fail "no single message naming rank 2 and the counts"; }
+[ ! -e rows.exr ] || fail "3 ranks over 2 rows wrote an output"
+
 # A split that does not exist is refused, naming the option.
 if "$render" --mpi-split rows --quiet --output bad.exr > bad.log 2>&1; then fail "--mpi-split rows ran"; fi
 grep -q -- "--mpi-split" bad.log || { cat bad.log; fail "no message naming --mpi-split"; }
