@@ -131,6 +131,11 @@ struct vtkMCVolumeReferenceRenderer::Internals
 
   int Width = 0, Height = 0; // of the pixels this process renders
   mcv::ImageRows Rows;       // which rows of the image they are (all, or a tile split's)
+  // The image row of pixel p of those this process renders.
+  int ImageRow(int p) const
+  {
+    return mcv::mcvImageRow(p / this->Width, this->Rows.First, this->Rows.Stride);
+  }
   const std::vector<mcv::vec3>* DirectionTable = nullptr; // the paper's table, when chosen
   bool UseEmbree = true;
   std::atomic<long> Reflections{ 0 };
@@ -247,8 +252,8 @@ struct vtkMCVolumeReferenceRenderer::Internals
   mcv::vec2 U2(int pixel, unsigned sample, unsigned dim) const
   {
     // Keyed as in the whole image, so a tile split's rows draw what one process draws there.
-    const auto key = static_cast<unsigned>(pixel % this->Width +
-      this->Width * mcv::mcvImageRow(pixel / this->Width, this->Rows.First, this->Rows.Stride));
+    const auto key =
+      static_cast<unsigned>(pixel % this->Width + this->Width * this->ImageRow(pixel));
     const unsigned seed = this->Snap.Seed;
     return this->DirectionTable
       ? mcv::mcvUniformSphereInverse(
@@ -416,7 +421,7 @@ bool vtkMCVolumeReferenceRenderer::Internals::RenderFirstHit(vtkCamera* camera, 
   this->ForPixels(mcv::Pass::FirstHit, 0.0, 0.1,
     [&](int p)
     {
-      const int x = p % W, y = mcv::mcvImageRow(p / W, this->Rows.First, this->Rows.Stride);
+      const int x = p % W, y = this->ImageRow(p);
       const mcv::vec2 plane = mcv::mcvImagePlanePoint(
         mcv::vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f),
         mcv::vec2(W, wholeHeight), static_cast<float>(halfHeight), static_cast<float>(aspect));
@@ -1449,9 +1454,8 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->Reset();
   this->Statistics->SetRenderer("reference");
   I.Statistics = this->Statistics;
-  vtkMCVolumeRenderSettings* settings = this->Scene ? this->Scene->GetSettings() : nullptr;
-  I.Partition = mcv::RenderPartition::Of(this->Controller,
-    settings && settings->GetDistributedSplit() == vtkMCVolumeRenderSettings::SPLIT_TILES);
+  I.Partition =
+    mcv::RenderPartition::Of(this->Controller, this->Scene ? this->Scene->GetSettings() : nullptr);
   std::string why;
   tbb::task_arena arena; // sized by PrepareRender from the scene's settings
   I.Arena = &arena;

@@ -39,7 +39,7 @@ MPISession::MPISession(int* argc, char*** argv)
     vtkMultiProcessController::SetGlobalController(controller);
     this->Controller = controller;
     // The launch's processes; how each render splits its work is the settings' choice.
-    this->Processes = mcv::RenderPartition::Of(controller, false);
+    this->Processes = mcv::RenderPartition::Of(controller, nullptr);
   }
 #else
   (void)argc;

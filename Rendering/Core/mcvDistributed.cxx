@@ -1,6 +1,7 @@
 #include "mcvDistributed.h"
 
 #include "mcvShading.h"
+#include "vtkMCVolumeRenderSettings.h"
 
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
@@ -69,7 +70,8 @@ void WriteMomentRecord(const RunningMoments<glm::dvec3>& m, float* record)
   }
 }
 
-RenderPartition RenderPartition::Of(vtkMultiProcessController* controller, bool tiles)
+RenderPartition RenderPartition::Of(
+  vtkMultiProcessController* controller, vtkMCVolumeRenderSettings* settings)
 {
   RenderPartition p;
   if (controller && controller->GetNumberOfProcesses() > 1)
@@ -77,7 +79,7 @@ RenderPartition RenderPartition::Of(vtkMultiProcessController* controller, bool 
     p.Controller = controller;
     p.Rank = controller->GetLocalProcessId();
     p.Ranks = controller->GetNumberOfProcesses();
-    p.Tiles = tiles;
+    p.Tiles = settings && settings->GetDistributedSplit() == vtkMCVolumeRenderSettings::SPLIT_TILES;
   }
   return p;
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 class vtkImageData;
+class vtkMCVolumeRenderSettings;
 class vtkMultiProcessController;
 
 namespace mcv
@@ -43,9 +44,10 @@ struct MCVOLUMERENDERINGCORE_EXPORT RenderPartition
   int Ranks = 1;
   bool Tiles = false; // each rank renders every N-th row with all of its samples
 
-  // The partition of a controller's processes, split by tiles or by samples; one process
-  // without a controller.
-  static RenderPartition Of(vtkMultiProcessController* controller, bool tiles);
+  // The partition of a controller's processes, split as the settings' DistributedSplit says (by
+  // samples without settings); one process without a controller.
+  static RenderPartition Of(
+    vtkMultiProcessController* controller, vtkMCVolumeRenderSettings* settings);
   bool Distributed() const { return this->Ranks > 1; }
   bool SplitsSamples() const { return this->Distributed() && !this->Tiles; }
   bool SplitsTiles() const { return this->Distributed() && this->Tiles; }

@@ -1014,8 +1014,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   this->Statistics->SetRenderer("gpu");
   Internals& I = *this->Impl;
   vtkMCVolumeScene* scene = this->RenderScene(volume);
-  I.Partition = mcv::RenderPartition::Of(this->Controller,
-    scene && scene->GetSettings()->GetDistributedSplit() == vtkMCVolumeRenderSettings::SPLIT_TILES);
+  I.Partition = mcv::RenderPartition::Of(this->Controller, scene ? scene->GetSettings() : nullptr);
   I.Rows = I.Partition.RowsOf(size[1]);
   if (!this->PrepareEveryRank(renderer, volume, size[0], I.Rows.Count))
   {

@@ -43,6 +43,28 @@ vtkSmartPointer<vtkImageData> Render(
   EXPECT_TRUE(layers) << error;
   return layers;
 }
+// The merged render of `scene` under a 5 % relative target (at most 400 iterations): every rank
+// stops after the same iterations (returned), for the target's reason.
+vtkSmartPointer<vtkImageData> RenderToTheTarget(
+  vtkMCVolumeReferenceRenderer* scene, double& iterations)
+{
+  scene->GetScene()->GetSettings()->SetIterations(400);
+  scene->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
+  vtkMCVolumeMapper* mapper = nullptr;
+  auto merged = Render(true, 0, scene, &mapper);
+  EXPECT_TRUE(mapper);
+  if (!mapper)
+  {
+    return merged;
+  }
+  const std::vector<double> all =
+    mcvtest::Gathered(World(), mapper->GetStatistics()->GetIterations());
+  EXPECT_EQ(*std::min_element(all.begin(), all.end()), *std::max_element(all.begin(), all.end()));
+  EXPECT_EQ(mapper->GetStatistics()->GetStopReason(), "target error");
+  iterations = all[0];
+  mapper->Delete();
+  return merged;
+}
 } // namespace
 
 // Without a display an X-only VTK has no context: every rank skips (125).
@@ -78,21 +100,12 @@ TEST(DistributedGPU, MapperEqualsOneProcessDrawingTheSameSamples)
 TEST(DistributedGPU, TargetErrorStopsEveryRankTogether)
 {
   auto scene = Scene();
-  scene->GetScene()->GetSettings()->SetIterations(400);
-  scene->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
-  vtkMCVolumeMapper* mapper = nullptr;
-  auto merged = Render(true, 0, scene, &mapper);
-  ASSERT_TRUE(mapper);
-  const std::vector<double> iterations =
-    mcvtest::Gathered(World(), mapper->GetStatistics()->GetIterations());
-  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
-    *std::max_element(iterations.begin(), iterations.end()));
-  EXPECT_EQ(mapper->GetStatistics()->GetStopReason(), "target error");
+  double iterations = 0.0;
+  auto merged = RenderToTheTarget(scene, iterations);
   if (World()->GetLocalProcessId() == 0)
   {
     EXPECT_LE(mcv::ErrorOverTarget(merged, scene->GetScene()->GetSettings()), 1.0);
   }
-  mapper->Delete();
 }
 
 // By tiles each rank's targets hold its rows, whose rays and keys are the whole image's: the
@@ -120,23 +133,14 @@ TEST(DistributedGPU, TilesEqualOneProcess)
 TEST(DistributedGPU, TilesStopAtTheTargetErrorTogether)
 {
   auto scene = TileScene();
-  scene->GetScene()->GetSettings()->SetIterations(400);
-  scene->GetScene()->GetSettings()->SetTargetRelativeError(0.05);
-  vtkMCVolumeMapper* mapper = nullptr;
-  auto tiles = Render(true, 0, scene, &mapper);
-  ASSERT_TRUE(mapper);
-  const std::vector<double> iterations =
-    mcvtest::Gathered(World(), mapper->GetStatistics()->GetIterations());
-  EXPECT_EQ(*std::min_element(iterations.begin(), iterations.end()),
-    *std::max_element(iterations.begin(), iterations.end()));
-  EXPECT_EQ(mapper->GetStatistics()->GetStopReason(), "target error");
-  mapper->Delete();
+  double iterations = 0.0;
+  auto tiles = RenderToTheTarget(scene, iterations);
   if (World()->GetLocalProcessId() == 0)
   {
     EXPECT_LE(mcv::ErrorOverTarget(tiles, scene->GetScene()->GetSettings()), 1.0);
     vtkMCVolumeMapper* lone = nullptr;
     auto alone = Render(false, 0, scene, &lone);
-    EXPECT_EQ(lone->GetStatistics()->GetIterations(), iterations[0]);
+    EXPECT_EQ(lone->GetStatistics()->GetIterations(), iterations);
     lone->Delete();
     mcvtest::ExpectSameLayers(tiles, alone, 1e-6);
   }
