@@ -2,7 +2,8 @@
 """GPU bias against the reference on every scan of ../shared/data (issue 10).
 
     /usr/bin/python3 scripts/gpu-bias.py BUILD_DIR DATA_DIR OUT.md [--spp N] [--size N]
-                                         [--scene JSON]
+                                         [--scene JSON] [--scans A,B] [--gpu-args ARGS]
+                                         [--cache DIR]
 
 Renders each scan with both renderers through mcvolume-render at default settings (preview
 preset, Grace Cathedral, independent seeds), and for every Monte-Carlo layer prints its relative
@@ -11,7 +12,9 @@ surface, with the standard error from the two renders' per-pixel variances. A la
 significant where it is beyond three standard errors. Writes the table to OUT.md.
 """
 import argparse
+import hashlib
 import os
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -63,6 +66,11 @@ def main(argv):
     parser.add_argument("out")
     parser.add_argument("--spp", type=int, default=32)
     parser.add_argument("--size", type=int, default=128)
+    parser.add_argument("--scans", help="comma-separated scan names (default: all)")
+    parser.add_argument("--gpu-args", default="", help="extra mcvolume-render options for the "
+                        "GPU's renders, e.g. '--crossings stepped'")
+    parser.add_argument("--cache", help="a folder that keeps the reference's renders between "
+                        "runs with the same options")
     parser.add_argument("--scene", help='scene keys for both renders, e.g. '
                         '\'{"sampling": {"step_factor": 0.25}}\'')
     args = parser.parse_args(argv)
@@ -72,9 +80,19 @@ def main(argv):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for scan, inner, outer in SCANS:
+            if args.scans and scan not in args.scans.split(","):
+                continue
             outputs = {}
             for seed, renderer in ((11, "gpu"), (12, "reference")):
                 out = os.path.join(tmp, "%s-%s.exr" % (scan, renderer))
+                if renderer == "reference" and args.cache:
+                    os.makedirs(args.cache, exist_ok=True)
+                    key = "%s-%d-%d-%s" % (scan, args.spp, args.size,
+                                           hashlib.sha1((args.scene or "").encode()).hexdigest()[:8])
+                    out = os.path.join(args.cache, key + ".exr")
+                    if os.path.exists(out):
+                        outputs[renderer] = layers(mcvolume, out)
+                        continue
                 command = [render, "--input", os.path.join(args.data, "volumes", scan + ".mhd"),
                            "--iso", str(inner), str(outer), "--env",
                            os.path.join(args.data, "envmaps", "grace.hdr"), "--renderer", renderer,
@@ -85,6 +103,8 @@ def main(argv):
                     with open(scene, "w") as f:
                         f.write(args.scene)
                     command += ["--scene", scene]
+                if renderer == "gpu":
+                    command += shlex.split(args.gpu_args)
                 subprocess.run(command, check=True)
                 outputs[renderer] = layers(mcvolume, out)
             for name in LAYERS:

@@ -246,7 +246,8 @@ bool WritePNG(vtkImageData* layers, const char* layer, const std::string& path, 
 struct Options
 {
   std::string ScenePath, Input, Env, Renderer = "auto", Preset, Size, Estimator, MemoryLimitText;
-  std::string Strategy, Sequence, Adaptive, LobeSampler, Compensation, March = "filtered";
+  std::string Strategy, Sequence, Adaptive, LobeSampler, Compensation, March = "filtered",
+                                                                       Crossings = "stepped";
   double FireflyClamp = -1.0;
   std::int64_t MemoryLimit = 0;
   std::string Output = "mcvolume.exr", Png = "mcvolume.png", ReportPath;
@@ -341,6 +342,22 @@ void AddOutputOptions(CLI::App& app, Options& o)
     "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
 }
 
+// Which renderer, and how the GPU's march reads the field and finds crossings.
+void AddRendererOptions(CLI::App& app, Options& o)
+{
+  app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
+    ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
+  app
+    .add_option("--march", o.March,
+      "GPU march: filtered (default; the texture unit's filter, exact refinement) or exact")
+    ->check(CLI::IsMember({ "filtered", "exact" }));
+  app
+    .add_option("--crossings", o.Crossings,
+      "GPU crossings: stepped (default; the paper's march, which steps over pairs of crossings "
+      "closer than a step) or exact (every crossing the reference finds; slower)")
+    ->check(CLI::IsMember({ "exact", "stepped" }));
+}
+
 // -1 to go on, else the exit status (help, or 2 for bad arguments).
 int ParseArguments(int argc, char** argv, Options& o)
 {
@@ -353,12 +370,7 @@ int ParseArguments(int argc, char** argv, Options& o)
     ->expected(1, 4);
   app.add_option("--env", o.Env,
     "Environment: an .hdr/.exr file, a cube-map folder, 'sky', 'studio' or 'color:R,G,B'");
-  app.add_option("--renderer", o.Renderer, "auto, reference or gpu")
-    ->check(CLI::IsMember({ "auto", "reference", "gpu" }));
-  app
-    .add_option("--march", o.March,
-      "GPU march: filtered (default; the texture unit's filter, exact crossings) or exact")
-    ->check(CLI::IsMember({ "filtered", "exact" }));
+  AddRendererOptions(app, o);
   app.add_option("--preset", o.Preset, "preview or final (the paper's Table 1)")
     ->check(CLI::IsMember({ "preview", "final" }));
   app.add_option("--spp", o.Spp, "Progressive iterations, each adding the preset's samples")
@@ -1003,6 +1015,7 @@ bool RenderOnGPU(vtkRenderWindow* window, vtkImageData* volume, vtkMCVolumeScene
   mapper->SetInputData(volume);
   mapper->SetScene(scene);
   mapper->SetFilteredMarching(o.March == "filtered");
+  mapper->SetExactCrossings(o.Crossings == "exact");
   mapper->SetController(o.Partition.Controller);
   if (o.Explain)
   {
@@ -1175,6 +1188,7 @@ nlohmann::json Report(const Rendered& r, const Scene& scene, const Options& o,
   if (stats->GetRenderer() == "gpu")
   {
     report["gpu_memory_bytes"] = nlohmann::json::parse(stats->GetGPUMemoryJSON());
+    report["march"] = { { "samples", o.March }, { "crossings", o.Crossings } };
   }
   if (scene.Adaptive)
   {

@@ -139,6 +139,7 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DisplayLayer: " << this->DisplayLayer << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "FilteredMarching: " << this->FilteredMarching << "\n";
+  os << indent << "ExactCrossings: " << this->ExactCrossings << "\n";
   os << indent << "FetchCounting: " << this->FetchCounting << "\n";
   os << indent << "Controller: " << this->Controller.GetPointer() << "\n";
   os << indent << "Statistics:\n";

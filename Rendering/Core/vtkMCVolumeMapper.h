@@ -63,6 +63,20 @@ public:
   ///@}
 
   ///@{
+  /// Find every crossing the reference finds, default off. On: a step whose two samples show no
+  /// change but whose brick's slope bound allows one between them (a thin shell, a grazing ray,
+  /// two crossings within one step) is tested on the exact cubic of each cell it crosses, a
+  /// bisected crossing is finished by the secant of its bracket, and secondary rays start at the
+  /// reference's offset: every layer's bias against the reference falls below 0.2 % on the shared
+  /// scans, for 1.9x the first hit's time and 2.5-3x AO's and SSS's on llvmpipe
+  /// (Documentation/Performance.md). Off: the paper's march, which steps over pairs of crossings
+  /// closer than a step (AO up to 1.9 % off the reference on a noisy 4 mm MRI).
+  vtkSetMacro(ExactCrossings, bool);
+  vtkGetMacro(ExactCrossings, bool);
+  vtkBooleanMacro(ExactCrossings, bool);
+  ///@}
+
+  ///@{
   /// Count each marching pass's texture fetches into the statistics (GetPassFetches), default
   /// off: a debug variant of the shaders that stores per-pixel counts in a shader storage buffer
   /// (needs OpenGL 4.3 or ARB_shader_storage_buffer_object) and is slower; for benchmarks.
@@ -140,6 +154,7 @@ protected:
   vtkSmartPointer<vtkMCVolumeRenderStatistics> Statistics;
   bool EmptySpaceSkipping = true;
   bool FilteredMarching = true;
+  bool ExactCrossings = false;
   bool FetchCounting = false;
   int DisplayLayer = DISPLAY_COMPOSITE;
 

@@ -29,6 +29,7 @@ struct ShaderKey
   int Texel = TEXEL_FLOAT;
   bool SkipEmpty = true;
   bool FilteredMarch = true;     // march on the texture unit's filter, refine with exact weights
+  bool ExactCrossings = false;   // test steps that may hide crossings on the cells' cubics
   bool DirectionTexture = false; // the paper's pre-computed random directions
   int Strategy = 3;              // MCV_STRATEGY_* (the light a lobe gathers)
   int LobeSampler = 1;           // MCV_LOBE_SAMPLER_*
@@ -49,6 +50,7 @@ struct ShaderKey
         << "\n#define MCV_RUN_EMISSION " << this->RunEmission << "\n#define MCV_TEXEL_INTEGER "
         << (this->Texel == TEXEL_INTEGER) << "\n#define MCV_SKIP_EMPTY " << this->SkipEmpty
         << "\n#define MCV_FILTERED_MARCH " << this->FilteredMarch
+        << "\n#define MCV_EXACT_CROSSINGS " << this->ExactCrossings
         << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture << "\n#define MCV_STRATEGY "
         << this->Strategy << "\n#define MCV_LOBE_SAMPLER " << this->LobeSampler
         << "\n#define MCV_SEQUENCE " << this->Sequence << "\n#define MCV_ADAPTIVE "

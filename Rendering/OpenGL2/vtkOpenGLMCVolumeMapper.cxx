@@ -624,8 +624,9 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
     glm::length(grid.Linear * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1));
   // Every march, AO's included, steps by Step.
   I.MaxSteps = static_cast<int>(std::ceil(diagonal / static_cast<double>(I.Step))) + 4;
-  I.RayOffset = static_cast<float>(
-    std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
+  I.RayOffset = static_cast<float>(this->ExactCrossings
+      ? I.Snap.RayOffset
+      : std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
   // Shader key: booleans and small enums only; continuous values are uniforms.
   mcv::ShaderKey key;
   key.Surfaces = I.Snap.SurfaceCount;
@@ -642,6 +643,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.Texel = I.Volume.Texel();
   key.SkipEmpty = this->EmptySpaceSkipping;
   key.FilteredMarch = this->FilteredMarching;
+  key.ExactCrossings = this->ExactCrossings;
   key.DirectionTexture = I.Snap.DirectionTable;
   key.Strategy = I.Snap.Strategy;
   key.LobeSampler = I.Snap.LobeSampler;

@@ -178,17 +178,20 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
     renderer->RemoveVolume(peerActor);
     renderer->AddVolume(ourActor);
     // Each frame starts over (a modified mapper), so that every frame runs the first-hit pass.
-    auto timeOurs = [&](bool filtered, bool skipping)
+    auto timeOurs = [&](bool filtered, bool skipping, bool exactCrossings)
     {
       ours->SetFilteredMarching(filtered);
       ours->SetEmptySpaceSkipping(skipping);
+      ours->SetExactCrossings(exactCrossings);
       return TimeRenders(window, repeat, [&] { ours->Modified(); });
     };
-    const double filtered = timeOurs(true, true);
-    const double exact = timeOurs(false, true);
-    const double marching = timeOurs(true, false);
+    const double filtered = timeOurs(true, true, false);
+    const double exact = timeOurs(false, true, false);
+    const double marching = timeOurs(true, false, false);
+    const double crossings = timeOurs(true, true, true);
     ours->FilteredMarchingOn();
     ours->EmptySpaceSkippingOn();
+    ours->ExactCrossingsOff();
     renderer->RemoveVolume(ourActor);
     std::printf("  %s camera\n", isOblique ? "oblique (azimuth 30, elevation 20)" : "scene's");
     std::printf("    %-62s %8.3f s\n",
@@ -200,12 +203,14 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
     std::printf("    %-62s %8.3f s\n", "  the same with the exact march", exact);
     std::printf("    %-62s %8.3f s  (skipping saves %.1fx)\n", "  the same without skipping",
       marching, marching / filtered);
+    std::printf("    %-62s %8.3f s  (%.2fx the time; %.1fx faster than the peer)\n",
+      "  the same with exact crossings", crossings, crossings / filtered, peerEqual / crossings);
     const std::string suffix = isOblique ? "_oblique" : "";
     out["first_hit_vs_peer" + suffix] = filtered / peerEqual;
     out["first_hit_vs_peer_default_step" + suffix] = filtered / peerDefault;
     out["seconds"]["first_hit" + suffix] = { { "peer_default_step", peerDefault },
       { "peer_equal_step", peerEqual }, { "filtered", filtered }, { "exact", exact },
-      { "no_skipping", marching } };
+      { "no_skipping", marching }, { "exact_crossings", crossings } };
   }
   renderer->SetActiveCamera(sceneCamera);
   std::printf("\n");
@@ -269,6 +274,37 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
   std::printf("\n");
 }
 
+// 3d. What exact crossings cost (vtkMCVolumeMapper::ExactCrossings, the setting that brings every
+// layer's bias within 0.2 %): the preview preset's passes with it, against the same run's
+// passes without it.
+void BenchExactCrossings(vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolume* ourActor,
+  vtkMCVolumeRenderSettings* s, const std::map<std::string, double>& stepped, Json& out)
+{
+  vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
+  ours->ExactCrossingsOn();
+  const bool ok =
+    ours->RenderLayers(renderer, ourActor, 1) && ours->RenderLayers(renderer, ourActor, 1);
+  ours->ExactCrossingsOff();
+  if (!ok)
+  {
+    std::printf("GPU exact crossings: RenderLayers failed\n\n");
+    return;
+  }
+  const double hits = static_cast<double>(stats->GetHitPixelCount());
+  PrintPasses(
+    "GPU preview preset with exact crossings", s, hits,
+    [&](const char* pass) { return stats->GetPassTime(pass); }, stats->GetRenderTime(),
+    stats->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
+  std::printf("  exact crossings against the paper's march:");
+  for (const auto& [pass, seconds] : stepped)
+  {
+    const double ratio = stats->GetPassTime(pass.c_str()) / seconds;
+    std::printf(" %s %.2fx", pass.c_str(), ratio);
+    out["exact_crossings_vs_stepped"][pass] = ratio;
+  }
+  std::printf("\n\n");
+}
+
 // 3. The GPU mapper on the reference's scene: first hit against the peer, the presets pass by
 // pass (SSS against the reference's), and the fetch counts.
 void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size,
@@ -324,7 +360,13 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
         gpuSSS, referenceSSS, gpuSSS / referenceSSS);
       out["sss_gpu_vs_reference"] = gpuSSS / referenceSSS;
       out["seconds"]["sss"] = { { "gpu", gpuSSS }, { "reference", referenceSSS } };
+      std::map<std::string, double> stepped;
+      for (const char* pass : { "first-hit", "beauty", "ao", "sss" })
+      {
+        stepped[pass] = ours->GetStatistics()->GetPassTime(pass);
+      }
       BenchFetches(window, renderer, ours, ourActor, data, repeat, out);
+      BenchExactCrossings(renderer, ours, ourActor, s, stepped, out);
     }
   }
 }

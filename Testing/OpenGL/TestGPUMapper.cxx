@@ -32,6 +32,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <vector>
 
@@ -336,6 +337,154 @@ TEST(GPUMapper, AmbientOcclusionEndsAtTheBox)
             << sum[1] / caps << "\n";
   EXPECT_NEAR(sum[0] / sum[1], 1.0, 0.01);
   ExpectLayersAgree(gpu, ref->GetOutput(), 2e-3, 0.03);
+}
+
+// A layer's relative bias, (sum GPU - sum reference) / sum reference over the pixels where both
+// hit the same surface (and `include` holds, where given), and its standard error from the two
+// renders' variances (as scripts/gpu-bias.py measures it on every scan).
+std::pair<double, double> RelativeBias(vtkImageData* gpu, vtkImageData* ref, const char* layer,
+  const std::function<bool(vtkIdType)>& include = {})
+{
+  double sum[2] = { 0.0, 0.0 };
+  double variance = 0.0;
+  const std::string var = std::string(layer) + ".var";
+  for (vtkIdType p = 0; p < ref->GetNumberOfPoints(); ++p)
+  {
+    const double k = Layer(ref, "hit.surface")->GetTuple1(p);
+    if (k < 0.0 || Layer(gpu, "hit.surface")->GetTuple1(p) != k || (include && !include(p)))
+    {
+      continue;
+    }
+    sum[0] += Layer(gpu, layer)->GetTuple1(p);
+    sum[1] += Layer(ref, layer)->GetTuple1(p);
+    variance += Layer(gpu, var.c_str())->GetTuple1(p) + Layer(ref, var.c_str())->GetTuple1(p);
+  }
+  return { (sum[0] - sum[1]) / sum[1], std::sqrt(variance) / sum[1] };
+}
+
+// The pixels where the reference sees the floor of the thin-plate scene below.
+std::function<bool(vtkIdType)> FloorPixels(vtkImageData* ref)
+{
+  return [ref](vtkIdType p) { return Layer(ref, "hit.position")->GetComponent(p, 2) < -10.0; };
+}
+
+// A plate thinner than a step: a plane of voxels at 501 in a field at 490 with the isovalue 500
+// is inside for 1/11 voxel on each side of it, 0.18 voxel in all, and the half-voxel march steps
+// over it on most rays. The plate covers half the box (x < 0) above a floor (z <= -12), so the
+// camera sees the plate, and the floor beside it, whose AO rays pass the plate. With exact
+// crossings the GPU finds every crossing the reference's exact roots find: the same hits to
+// 1e-3 voxel, and the floor's AO within its noise; the paper's march misses the plate on most
+// pixels and leaves the floor too open (the test can fail: it checks that too). Left out: the
+// plate's rim, where the shading normal turns horizontal and half the AO rays graze a 0.18-voxel
+// shell; the GPU's AO is 0.1-0.2 % darker there over the plate (t -2 to -4 over seeds,
+// Documentation/Performance.md).
+TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
+{
+  vtkNew<vtkImageData> volume;
+  volume->SetDimensions(33, 33, 33);
+  volume->SetOrigin(-16.0, -16.0, -16.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("scalars");
+  values->SetNumberOfTuples(33 * 33 * 33);
+  for (int k = 0; k < 33; ++k)
+  {
+    for (int j = 0; j < 33; ++j)
+    {
+      for (int i = 0; i < 33; ++i)
+      {
+        const float v = k <= 4 ? 600.0f : (k == 20 && i < 16 ? 501.0f : 490.0f);
+        values->SetValue((k * 33 + j) * 33 + i, v);
+      }
+    }
+  }
+  volume->GetPointData()->SetScalars(values);
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(volume);
+  auto ref = Renderer(producer, Camera({ 18.0, -46.0, 52.0 }, { 0, 0, 0 }, { 0, 0, 1 }, 36.0), 48);
+  ref->GetScene()->AddIsosurface(Surface(500.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->SetAmbientOcclusionRays(32);
+  s->SetAmbientOcclusionSteps(48);
+  s->SetAmbientOcclusionStepSize(0.5);
+  s->SetIterations(2);
+  ref->Update();
+  vtkImageData* exactRoots = ref->GetOutput();
+  std::string error;
+  auto exact =
+    RenderOnGPU(ref, 2, 5, error, nullptr, [](vtkMCVolumeMapper* m) { m->ExactCrossingsOn(); });
+  ASSERT_TRUE(exact) << error;
+  auto stepped = RenderOnGPU(ref, 2, 5, error);
+  ASSERT_TRUE(stepped) << error;
+  // Pixels where the reference sees the plate (its crossing lies 1/11 voxel above z = 4).
+  int plate = 0;
+  int missedExact = 0;
+  int missedStepped = 0;
+  for (vtkIdType p = 0; p < exactRoots->GetNumberOfPoints(); ++p)
+  {
+    const double z = Layer(exactRoots, "hit.position")->GetComponent(p, 2);
+    if (Layer(exactRoots, "hit.surface")->GetTuple1(p) != 0.0 || std::abs(z - 4.0) > 0.1)
+    {
+      continue;
+    }
+    ++plate;
+    missedExact += std::abs(Layer(exact, "hit.position")->GetComponent(p, 2) - z) > 1e-3;
+    missedStepped += std::abs(Layer(stepped, "hit.position")->GetComponent(p, 2) - z) > 1e-3;
+  }
+  std::cout << "plate pixels " << plate << ": missed by exact crossings " << missedExact
+            << ", by the paper's march " << missedStepped << "\n";
+  ASSERT_GT(plate, 300);
+  EXPECT_EQ(missedExact, 0);
+  EXPECT_GT(missedStepped, plate / 3);
+  auto e = CompareHits(exact, exactRoots, 1.0);
+  EXPECT_LT(e->GetPositionErrorQuantile(0.99), 1e-3);
+  const auto floorExact = RelativeBias(exact, exactRoots, "ao", FloorPixels(exactRoots));
+  const auto floorStepped = RelativeBias(stepped, exactRoots, "ao", FloorPixels(exactRoots));
+  std::cout << "floor AO bias: exact crossings " << 100 * floorExact.first << " % (s.e. "
+            << 100 * floorExact.second << " %), the paper's march " << 100 * floorStepped.first
+            << " % (s.e. " << 100 * floorStepped.second << " %)\n";
+  EXPECT_LT(std::abs(floorExact.first), 3.5 * floorExact.second);
+  EXPECT_GT(floorStepped.first, 4.0 * floorStepped.second);
+}
+
+// The noisy 4 mm MRI of ../shared/data at default AO settings (the preview preset): its noise
+// blobs are thinner than a step, so the paper's march leaves AO about 1.9 % too open, beyond its
+// noise here, and exact crossings bring it within the noise of the reference's exact test.
+TEST(GPUMapper, ExactCrossingsAgreeOnANoisyScan)
+{
+  const char* env = std::getenv("MCV_DATA_DIR");
+  const std::string data = env ? env : MCV_DATA_DIR;
+  vtkNew<vtkMCVolumeScanReader> reader;
+  reader->SetFileName((data + "/volumes/HeadMRVolume.mhd").c_str());
+  if (!reader->Read())
+  {
+    GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
+  }
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(reader->GetOutput());
+  auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), 1.0), 64);
+  ref->GetScene()->AddIsosurface(Surface(42.0));
+  ref->GetScene()->AddIsosurface(Surface(95.0));
+  vtkMCVolumeRenderSettings* s = ref->GetScene()->GetSettings();
+  s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  s->SetDiffuseSamples(0);
+  s->SetSpecularSamples(0);
+  s->SetSubsurfacePrimarySamples(0);
+  s->SetIterations(8);
+  s->SetSeed(4);
+  ref->Update();
+  std::string error;
+  auto exact =
+    RenderOnGPU(ref, 8, 9, error, nullptr, [](vtkMCVolumeMapper* m) { m->ExactCrossingsOn(); });
+  ASSERT_TRUE(exact) << error;
+  auto stepped = RenderOnGPU(ref, 8, 9, error);
+  ASSERT_TRUE(stepped) << error;
+  const auto e = RelativeBias(exact, ref->GetOutput(), "ao");
+  const auto p = RelativeBias(stepped, ref->GetOutput(), "ao");
+  std::cout << "MRI AO bias: exact crossings " << 100 * e.first << " % (s.e. " << 100 * e.second
+            << " %), the paper's march " << 100 * p.first << " % (s.e. " << 100 * p.second
+            << " %)\n";
+  EXPECT_LT(std::abs(e.first), 3.5 * e.second);
+  EXPECT_GT(p.first, 4.0 * p.second);
 }
 
 // Largest difference of a deterministic layer between two renders, and how many values differ.

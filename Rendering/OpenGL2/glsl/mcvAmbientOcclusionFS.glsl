@@ -35,7 +35,8 @@ void main()
   }
   vec3 n = texelFetch(uHitNormal, px, 0).xyz;
   uint pixel = mcvPixelKey(px);
-  vec3 o = mcvToIndex(hitP.xyz);
+  McvOrigin origin = mcvOrigin(mcvToIndex(hitP.xyz), int(hitP.w));
+  vec3 o = origin.p;
   float count = 0.0f;
   vec3 openMean = vec3(0.0f);
   vec3 openM2 = vec3(0.0f);
@@ -56,8 +57,8 @@ void main()
     bool open = !mcvClipBox(o, d, t0, t1) || t1 <= uRayOffset;
     if (!open)
     {
-      int mask = mcvInsideMask(mcvSampleField(o + uRayOffset * d));
-      open = mcvMarch(o, d, uRayOffset, min(uAORadius, t1), uStep, mask, 0, tHit, depth) < 0;
+      int mask = mcvStartMask(origin, d);
+      open = mcvMarch(o, d, uRayOffset, min(uAORadius, t1), uStep, mask, origin.iso, 0, tHit, depth) < 0;
     }
     mcvWelford(vec3(open ? 1.0f : 0.0f), count, openMean, openM2);
     mcvWelford(open ? dir : vec3(0.0f), bentCount, bMean, bM2);

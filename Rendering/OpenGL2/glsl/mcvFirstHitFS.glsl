@@ -33,15 +33,14 @@ void main()
   if (t0 > 0.0f)
   {
     // Entering from the empty exterior inside a surface: a cap.
-    vec4 isovalues = vec4(uIsovalues[0], uIsovalues[1], uIsovalues[2], uIsovalues[3]);
-    surface = mcvEntryCap(mcvSampleField(o + t0 * d), isovalues, MCV_SURFACES);
+    surface = mcvEntryCap(mcvSampleField(o + t0 * d), mcvIsovalues(), MCV_SURFACES);
     tHit = t0;
   }
   if (surface < 0)
   {
     float start = max(t0, 0.0f);
     surface = mcvMarch(
-      o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), uBisection, tHit, depth);
+      o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), mcvIsovalues(), uBisection, tHit, depth);
   }
   if (surface < 0)
   {

@@ -33,30 +33,29 @@ vec3 mcvPower(vec3 kt, int n)
   return n == 0 ? vec3(1.0f) : pow(kt, vec3(float(n)));
 }
 
-// Accurate variant: the throughput of leaving the volume from x2 (index space) along world
+// Accurate variant: the throughput of leaving the volume from the second crossing x2 along world
 // direction outDir without turning: the medium attenuates, each crossed surface filters by its kt;
 // a path of MCV_MAX_EXIT_CROSSINGS crossings is absorbed.
-vec3 mcvExitThroughput(vec3 x2, vec3 outDir)
+vec3 mcvExitThroughput(McvOrigin x2, vec3 outDir)
 {
   vec3 e = uWorldToIndex * outDir;
   float e0;
   float e1;
   vec3 throughput = vec3(1.0f);
-  if (!mcvClipBox(x2, e, e0, e1))
+  if (!mcvClipBox(x2.p, e, e0, e1))
   {
     return throughput;
   }
   // Past the offset that leaves x2's surface, one march through every crossing (the steps tile
   // the path); a surface that transmits nothing ends it.
-  float depth = mcvExtinction(mcvMarchSample(x2 + 0.5f * uRayOffset * e)) * uRayOffset;
+  float depth = mcvExtinction(mcvMarchSample(x2.p + 0.5f * uRayOffset * e)) * uRayOffset;
   int opaque = 0;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {
     opaque |= mcvPositive(uKt[k]) ? 0 : 1 << k;
   }
   ivec4 crossings;
-  if (mcvMarchThrough(x2, e, uRayOffset, e1, uStep,
-        mcvInsideMask(mcvSampleField(x2 + uRayOffset * e)), opaque, crossings, depth) >= 0)
+  if (mcvMarchThrough(x2.p, e, uRayOffset, e1, uStep, mcvStartMask(x2, e), x2.iso, opaque, crossings, depth) >= 0)
   {
     return vec3(0.0f);
   }
@@ -67,17 +66,18 @@ vec3 mcvExitThroughput(vec3 x2, vec3 outDir)
   return throughput * exp(-depth);
 }
 
-// The environment's light reaching index-space point o along world direction dir through the
-// medium, or nothing where a surface is crossed first (the reference's EscapingLight()).
-vec3 mcvEscapingLight(vec3 o, vec3 dir)
+// The environment's light reaching `from` along world direction dir through the medium, or
+// nothing where a surface is crossed first (the reference's EscapingLight()).
+vec3 mcvEscapingLight(McvOrigin from, vec3 dir)
 {
+  vec3 o = from.p;
   vec3 d = uWorldToIndex * dir;
   float t0;
   float t1;
   float depth = 0.0f;
   float tHit;
   bool crossed = mcvClipBox(o, d, t0, t1) &&
-    mcvMarch(o, d, uRayOffset, t1, uStep, mcvInsideMask(mcvSampleField(o + uRayOffset * d)), 0, tHit, depth) >= 0;
+    mcvMarch(o, d, uRayOffset, t1, uStep, mcvStartMask(from, d), from.iso, 0, tHit, depth) >= 0;
   return crossed ? vec3(0.0f) : exp(-depth) * mcvEnvironment(dir);
 }
 
@@ -88,6 +88,9 @@ vec3 mcvSecondHitLight(uint pixel, uint index, vec3 x2, vec3 dir, int second)
 {
   float g2;
   vec3 n2 = mcvShadingNormal(mcvWorldGradient(x2), -dir, uMinGradient, g2);
+#if !MCV_SSS_FAST
+  McvOrigin exit = mcvOrigin(x2, second);
+#endif
   McvLobe diffuse = mcvDiffuseLobe(n2, uKd[second]);
   vec3 sum = vec3(0.0f);
   for (int m = 0; m < uSecondary; ++m)
@@ -105,11 +108,11 @@ vec3 mcvSecondHitLight(uint pixel, uint index, vec3 x2, vec3 dir, int second)
     mcvGatherDirections(diffuse, pixel, sub, MCV_DIM_SSS_DIFFUSE + mcvLayerDimension(), dirA, ownA, wA, dirB, wB);
     if (mcvPositive(wA))
     {
-      sum += mcvLightTerm(wA, mcvExitThroughput(x2, dirA) * mcvEnvironment(dirA));
+      sum += mcvLightTerm(wA, mcvExitThroughput(exit, dirA) * mcvEnvironment(dirA));
     }
     if (mcvPositive(wB))
     {
-      sum += mcvLightTerm(wB, mcvExitThroughput(x2, dirB) * mcvEnvironment(dirB));
+      sum += mcvLightTerm(wB, mcvExitThroughput(exit, dirB) * mcvEnvironment(dirB));
     }
 #endif
   }
@@ -143,7 +146,8 @@ void main()
   vec3 axis;
   mcvTransmissionAxis(vertex.v, vertex.n, vertex.g, uIor[k], axis); // total internal reflection takes t = r
   McvLobe transmission = mcvTransmissionLobe(axis, uKt[k], uTransmissionExponent[k], uLobeThreshold);
-  vec3 o = mcvToIndex(vertex.x);
+  McvOrigin origin = mcvOrigin(mcvToIndex(vertex.x), k);
+  vec3 o = origin.p;
   float count = 0.0f;
   vec3 mean = vec3(0.0f);
   vec3 m2 = vec3(0.0f);
@@ -159,7 +163,7 @@ void main()
     vec3 envDir;
     vec3 envWeight;
     mcvGatherDirections(transmission, pixel, index, MCV_DIM_SSS_LOBE + mcvLayerDimension(), dir, lobe, escapeWeight, envDir, envWeight);
-    vec3 value = mcvPositive(envWeight) ? mcvLightTerm(envWeight, mcvEscapingLight(o, envDir)) : vec3(0.0f);
+    vec3 value = mcvPositive(envWeight) ? mcvLightTerm(envWeight, mcvEscapingLight(origin, envDir)) : vec3(0.0f);
     if (mcvPositive(lobe))
     {
       vec3 d = uWorldToIndex * dir;
@@ -168,8 +172,7 @@ void main()
       bool inBox = mcvClipBox(o, d, t0, t1);
       float depth = 0.0f;
       float tSecond;
-      int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep,
-                             mcvInsideMask(mcvSampleField(o + uRayOffset * d)), uBisection, tSecond, depth)
+      int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep, mcvStartMask(origin, d), origin.iso, uBisection, tSecond, depth)
                          : -1;
       if (second < 0)
       {

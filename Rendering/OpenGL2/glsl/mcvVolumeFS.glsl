@@ -151,18 +151,77 @@ bool mcvClipBox(vec3 o, vec3 d, out float t0, out float t1)
   return t0 <= t1;
 }
 
-// Bit k set where s >= c_k (inside surface k).
-int mcvInsideMask(float s)
+// The isovalues c_k (slots past MCV_SURFACES unused).
+vec4 mcvIsovalues()
+{
+  return vec4(uIsovalues[0], uIsovalues[1], uIsovalues[2], uIsovalues[3]);
+}
+
+// Bit k set where s >= iso_k (inside surface k).
+int mcvInsideMaskOf(float s, vec4 iso)
 {
   int mask = 0;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {
-    if (s >= uIsovalues[k])
+    if (s >= iso[k])
     {
       mask |= (1 << k);
     }
   }
   return mask;
+}
+
+int mcvInsideMask(float s)
+{
+  return mcvInsideMaskOf(s, mcvIsovalues());
+}
+
+// Where a secondary ray starts: an index-space point on a crossing of `surface` (-1 for none),
+// and the isovalues its rays see.
+struct McvOrigin
+{
+  vec3 p;
+  vec4 iso;
+};
+
+// With exact crossings, where the origin lies on its surface to within the secondary rays'
+// offset (|s(o) - c| < offset |grad s|, on the cell's exact gradient: the shading gradient's
+// one-voxel differences can be far smaller across a thin shell), its rays see that surface at
+// the value the field has at the origin, which puts the origin exactly on it, as the reference's
+// exact root is. The origin's rounding in float (1e-5 to 1e-4 voxel, a hit being stored as a
+// camera distance) would otherwise decide the rays that leave within a few degrees of the tangent
+// plane: AO 0.1-0.3 % too dark on every scan. The surface moves by that rounding, nowhere more.
+// Elsewhere (a cap, where the eye ray entered the box inside a surface) the isovalues stand.
+McvOrigin mcvOrigin(vec3 p, int surface)
+{
+  vec4 iso = mcvIsovalues();
+#if MCV_EXACT_CROSSINGS
+  vec3 x = clamp(p, vec3(0.0f), vec3(mcvDims() - ivec3(1)));
+  ivec3 i = min(ivec3(floor(x)), mcvDims() - ivec3(2));
+  vec3 f = x - vec3(i);
+  vec4 c0 = vec4(mcvVoxel(i), mcvVoxel(i + ivec3(1, 0, 0)), mcvVoxel(i + ivec3(0, 1, 0)),
+    mcvVoxel(i + ivec3(1, 1, 0)));
+  vec4 c1 = vec4(mcvVoxel(i + ivec3(0, 0, 1)), mcvVoxel(i + ivec3(1, 0, 1)),
+    mcvVoxel(i + ivec3(0, 1, 1)), mcvVoxel(i + ivec3(1, 1, 1)));
+  vec4 z = mix(c0, c1, f.z);     // the face z = f.z: corners (0,0) (1,0) (0,1) (1,1)
+  vec2 y = mix(z.xy, z.zw, f.y); // the edge along x through (f.y, f.z)
+  vec4 dz = c1 - c0;
+  vec3 g = vec3(y.y - y.x, mix(z.z - z.x, z.w - z.y, f.x),
+    mix(mix(dz.x, dz.y, f.x), mix(dz.z, dz.w, f.x), f.y));
+  float field = mix(y.x, y.y, f.x);
+  if (surface >= 0 && abs(field - iso[surface]) < uRayOffset * length(transpose(uWorldToIndex) * g))
+  {
+    iso[surface] = field;
+  }
+#endif
+  return McvOrigin(p, iso);
+}
+
+// The inside mask a secondary ray from `origin` along index direction d starts in: the field
+// uRayOffset along d.
+int mcvStartMask(McvOrigin origin, vec3 d)
+{
+  return mcvInsideMaskOf(mcvSampleField(origin.p + uRayOffset * d), origin.iso);
 }
 
 float mcvExtinction(float s)
@@ -226,18 +285,18 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT
 }
 
 // How far s is from the nearest isovalue.
-float mcvIsovalueDistance(float s)
+float mcvIsovalueDistance(float s, vec4 iso)
 {
   float distance = MCV_FLOAT_MAX;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {
-    distance = min(distance, abs(s - uIsovalues[k]));
+    distance = min(distance, abs(s - iso[k]));
   }
   return distance;
 }
 
-// Marches the index ray from tStart to tEnd with the given step until inside-ness differs from
-// `mask`, refines the step by `bisections` bisections, and returns the surface whose state changed
+// Marches the index ray from tStart to tEnd with the given step until inside-ness (against the
+// isovalues `iso`, mcvOrigin) differs from `mask`, refines the step by `bisections` bisections, and returns the surface whose state changed
 // first (or -1) with the crossing's parameter: the midpoint of the refined bracket, or without
 // bisections the bracket's far end, the first sample in the new state (for rays that need only
 // which surfaces they cross: the next march starts there, exactly, and the depths of the pieces
@@ -280,16 +339,23 @@ struct McvMarch
   float tEnd;
   float step;
   int mask;
+  vec4 iso;      // the isovalues it compares with (mcvOrigin)
   int slab;      // the skipping map's slab of the mask's state
   int i;         // the lattice point the march stands on
   float recheck; // no lookup before this parameter: the blocked brick's exit (or a free landing)
   vec2 slope;    // the blocked brick's slope bound and filter stray, valid until recheck
+  int known;     // the lattice point whose (filtered) sample `s` holds, -1 if none
+  float s;
+  ivec3 cell;    // the cell whose corners c0 (corners 0-3) and c1 (4-7) hold, for exact steps
+  vec4 c0;
+  vec4 c1;
+  bool exact;    // the last bracket's far end was found on the exact cubic (it needs no check)
 };
 
-McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask)
+McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso)
 {
-  return McvMarch(o, d, tStart, tEnd, step, mask, mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0,
-    -MCV_FLOAT_MAX, vec2(0.0f));
+  return McvMarch(o, d, tStart, tEnd, step, mask, iso, mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0,
+    -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f, ivec3(-1), vec4(0.0f), vec4(0.0f), false);
 }
 
 // The march entered a new inside state at its current lattice point.
@@ -331,7 +397,7 @@ float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
 void mcvSkipByTheSlope(MCV_INOUT(McvMarch) m, float s, float tn, MCV_INOUT(float) depth)
 {
 #if MCV_SAFE_STEPS
-  float margin = mcvIsovalueDistance(s) - m.slope.y;
+  float margin = mcvIsovalueDistance(s, m.iso) - m.slope.y;
   if (margin > m.slope.x * m.step)
   {
     float reach = min(min(tn + margin / max(m.slope.x, 1e-30f), m.recheck), m.tEnd);
@@ -359,6 +425,156 @@ int mcvFirstSurface(int bits)
   return surface;
 }
 
+#if MCV_EXACT_CROSSINGS
+// The cubic f(v) = ((A v + B) v + C) v + D (returned as A, B, C, D) that the trilinear
+// interpolant of a cell's corners takes along p0 + v d, p0 cell-local: each corner's weight is a
+// product of three linear factors (1 - x or x). The reference's twin is CellCubic.
+vec4 mcvCellCubic(vec4 c0, vec4 c1, vec3 p0, vec3 d)
+{
+  vec4 k = vec4(0.0f);
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    bvec3 upper = bvec3((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
+    vec3 a = mix(vec3(1.0f) - p0, p0, upper);
+    vec3 b = mix(-d, d, upper);
+    float c = corner < 4 ? c0[corner] : c1[corner - 4];
+    k += c * vec4(b.x * b.y * b.z, b.x * b.y * a.z + b.x * a.y * b.z + a.x * b.y * b.z,
+               b.x * a.y * a.z + a.x * b.y * a.z + a.x * a.y * b.z, a.x * a.y * a.z);
+  }
+  return k;
+}
+
+float mcvCubic(vec4 k, float v)
+{
+  return k.w + v * (k.z + v * (k.y + v * k.x));
+}
+
+// The first of a cell piece's breaks (the cubic's critical points inside it, its end) whose
+// inside mask differs from `mask`, or -1. Between breaks the cubic is monotone, so the piece
+// changes state once between that break and the one before it, and nowhere before: a bisection
+// from the step's start to the break finds the reference's root (FirstStateChange, which bisects
+// in double precision). The piece's start is not judged: the field is continuous, so it is in
+// the state the march carries there (the last piece's end, or the step's start), and a float
+// evaluation of it that disagrees by rounding would count a crossing that is not there.
+float mcvPieceChange(vec4 k, float length, int mask, vec4 iso)
+{
+  float before = 0.0f;
+  // Critical points: 3A v^2 + 2B v + C = 0 in the cancellation-free form.
+  float a = 3.0f * k.x;
+  float b = 2.0f * k.y;
+  float disc = b * b - 4.0f * a * k.z;
+  vec2 roots = vec2(length);
+  if (a == 0.0f)
+  {
+    roots.x = b != 0.0f ? -k.z / b : length;
+  }
+  else if (disc >= 0.0f)
+  {
+    float q = -0.5f * (b + (b < 0.0f ? -sqrt(disc) : sqrt(disc)));
+    roots = q != 0.0f ? vec2(q / a, k.z / q) : vec2(0.0f);
+    roots = vec2(min(roots.x, roots.y), max(roots.x, roots.y));
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    float v = r < 2 ? roots[r] : length;
+    if (r < 2 && !(v > before && v < length))
+    {
+      continue;
+    }
+    if (mcvInsideMaskOf(mcvCubic(k, v), iso) != mask)
+    {
+      return v;
+    }
+    before = v;
+  }
+  return -1.0f;
+}
+
+// Whether the step from the march's lattice point t to tn, whose far sample s showed no change,
+// may hide one: pairs of crossings between two samples (a thin shell, a grazing pass), or the
+// exact field leaving the mask within the filter's stray. Not where the blocked brick's slope
+// bound shows that the field cannot reach any isovalue from both ends within the step.
+bool mcvStepMayHideChange(McvMarch m, float s, float t, float tn)
+{
+  if (tn > m.recheck || m.slope.x <= 0.0f)
+  {
+    return true; // the step leaves the brick whose bound is known, or none is
+  }
+  float reach = m.slope.x * (tn - t) + 2.0f * m.slope.y;
+  bool known = m.known == m.i;
+  for (int k = 0; k < MCV_SURFACES; ++k)
+  {
+    float margin = abs(s - m.iso[k]) + (known ? abs(m.s - m.iso[k]) : 0.0f);
+    if (margin <= reach)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The first point of (t, tn] where the exact field's inside mask differs from the march's, cell by
+// cell on the exact cubic (Amanatides-Woo through the cells the step crosses, as the reference's
+// CellWalk; each cell's corners read once while the march stays in it): its parameter, or -1,
+// and the field there.
+float mcvExactStepChange(MCV_INOUT(McvMarch) m, float t, float tn, MCV_OUT(float) value)
+{
+  value = 0.0f;
+  ivec3 last = mcvDims() - ivec3(2);
+  vec3 p = m.o + t * m.d;
+  bvec3 down = lessThan(m.d, vec3(0.0f));
+  bvec3 parallel = equal(m.d, vec3(0.0f));
+  // The cell the ray is in just after t, also where t lies on a face.
+  ivec3 cell = clamp(ivec3(mix(floor(p), ceil(p) - vec3(1.0f), down)), ivec3(0), last);
+  ivec3 toward = ivec3(sign(m.d));
+  vec3 inv = vec3(1.0f) / mix(m.d, vec3(1.0f), parallel);
+  vec3 next = mix((vec3(cell + ivec3(not(down))) - m.o) * inv, vec3(MCV_FLOAT_MAX), parallel);
+  vec3 delta = mix(abs(inv), vec3(MCV_FLOAT_MAX), parallel);
+  float u = t;
+  for (int piece = 0; piece < 16; ++piece)
+  {
+    int axis = next.x < next.y ? (next.x < next.z ? 0 : 2) : (next.y < next.z ? 1 : 2);
+    float exit = clamp(next[axis], u, tn);
+    if (cell != m.cell)
+    {
+      m.cell = cell;
+      m.c0 = vec4(mcvVoxel(cell), mcvVoxel(cell + ivec3(1, 0, 0)), mcvVoxel(cell + ivec3(0, 1, 0)),
+        mcvVoxel(cell + ivec3(1, 1, 0)));
+      m.c1 = vec4(mcvVoxel(cell + ivec3(0, 0, 1)), mcvVoxel(cell + ivec3(1, 0, 1)),
+        mcvVoxel(cell + ivec3(0, 1, 1)), mcvVoxel(cell + ivec3(1, 1, 1)));
+    }
+    vec4 lo4 = min(m.c0, m.c1);
+    vec4 hi4 = max(m.c0, m.c1);
+    float lo = min(min(lo4.x, lo4.y), min(lo4.z, lo4.w));
+    float hi = max(max(hi4.x, hi4.y), max(hi4.z, hi4.w));
+    // A cell on one side of every isovalue holds one state: a change only at its entry.
+    int below = mcvInsideMaskOf(lo, m.iso);
+    if (below != mcvInsideMaskOf(hi, m.iso) || below != m.mask)
+    {
+      vec4 k = mcvCellCubic(m.c0, m.c1, m.o + u * m.d - vec3(cell), m.d);
+      float v = mcvPieceChange(k, exit - u, m.mask, m.iso);
+      if (v >= 0.0f)
+      {
+        value = mcvCubic(k, v);
+        return max(u + v, t + 1e-6f * m.step);
+      }
+    }
+    if (exit >= tn)
+    {
+      break;
+    }
+    u = exit;
+    cell[axis] += toward[axis];
+    next[axis] += delta[axis];
+    if (cell[axis] < 0 || cell[axis] > last[axis])
+    {
+      break;
+    }
+  }
+  return -1.0f;
+}
+#endif
+
 // Steps the march until a sample's inside mask differs from the march's (true, with the step's
 // ends lo and hi and the mask sampled at hi) or the march ends (false). Each step without a
 // change adds its depth and moves the march on; `n` counts iterations against uMaxSteps. The
@@ -370,6 +586,7 @@ bool mcvBracket(MCV_INOUT(McvMarch) m, MCV_INOUT(int) n, MCV_INOUT(float) depth,
   lo = m.tEnd;
   hi = m.tEnd;
   sampled = m.mask;
+  m.exact = false;
   for (; n < uMaxSteps && m.i < uMaxSteps; ++n)
   {
     float t = mcvSkipFreeBricks(m, depth);
@@ -381,11 +598,27 @@ bool mcvBracket(MCV_INOUT(McvMarch) m, MCV_INOUT(int) n, MCV_INOUT(float) depth,
     lo = t;
     hi = tn;
     float s = mcvMarchSample(m.o + tn * m.d);
-    sampled = mcvInsideMask(s);
+    sampled = mcvInsideMaskOf(s, m.iso);
     if (sampled != m.mask)
     {
       return true;
     }
+#if MCV_EXACT_CROSSINGS
+    if (mcvStepMayHideChange(m, s, t, tn))
+    {
+      float value;
+      float other = mcvExactStepChange(m, t, tn, value);
+      if (other >= 0.0f)
+      {
+        hi = other;
+        sampled = mcvInsideMaskOf(value, m.iso);
+        m.exact = true;
+        return true;
+      }
+    }
+    m.known = m.i + 1;
+    m.s = s;
+#endif
     depth += mcvExtinction(mcvMarchSample(m.o + 0.5f * (t + tn) * m.d)) * (tn - t);
     ++m.i;
     mcvSkipByTheSlope(m, s, tn, depth);
@@ -393,21 +626,36 @@ bool mcvBracket(MCV_INOUT(McvMarch) m, MCV_INOUT(int) n, MCV_INOUT(float) depth,
   return false;
 }
 
-// The inside mask at the far end of a bracketed step: on the exact field where the march reads
-// the filtered one (a change the exact field does not confirm resumes the march).
-int mcvConfirmedMask(vec3 o, vec3 d, float hi, int sampled)
+// The surfaces whose inside-ness a bracketed step from lattice point lo changes by its far end hi:
+// on the exact field where the march reads the filtered one (a change the exact field does not
+// confirm resumes the march); a change found on the exact cubic stands as found. With exact
+// crossings a step whose filtered sample showed a change that the exact field does not confirm
+// is tested on the cubic as well: it may still hide one (on 8-bit data, whose filter has
+// fixed-point weights, such steps lie along every surface; skipping them left the MRI's AO
+// 0.2 % too open). `hi` becomes the far end of the crossing's bracket.
+int mcvStepChange(MCV_INOUT(McvMarch) m, float lo, MCV_INOUT(float) hi, int sampled)
 {
 #if MCV_FILTERED_MARCH
-  return mcvInsideMask(mcvSampleField(o + hi * d));
+  int changed = (m.exact ? sampled : mcvInsideMaskOf(mcvSampleField(m.o + hi * m.d), m.iso)) ^ m.mask;
+#if MCV_EXACT_CROSSINGS
+  float value;
+  float other = changed == 0 ? mcvExactStepChange(m, lo, hi, value) : -1.0f;
+  if (other >= 0.0f)
+  {
+    hi = other;
+    changed = mcvInsideMaskOf(value, m.iso) ^ m.mask;
+  }
+#endif
+  return changed;
 #else
-  return sampled;
+  return sampled ^ m.mask;
 #endif
 }
 
-int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int bisections,
-  MCV_OUT(float) tHit, MCV_INOUT(float) depth)
+int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso,
+  int bisections, MCV_OUT(float) tHit, MCV_INOUT(float) depth)
 {
-  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
+  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask, iso);
   int changed = 0;
   float lo;
   float hi;
@@ -415,7 +663,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int
   int n = 0;
   while (mcvBracket(m, n, depth, lo, hi, sampled))
   {
-    changed = mcvConfirmedMask(o, d, hi, sampled) ^ mask;
+    changed = mcvStepChange(m, lo, hi, sampled);
     if (changed != 0)
     {
       break;
@@ -433,7 +681,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int
   for (int b = 0; b < bisections; ++b)
   {
     float mid = 0.5f * (lo + hi);
-    if (((mcvInsideMask(mcvSampleField(o + mid * d)) ^ mask) & changed) != 0)
+    if (((mcvInsideMaskOf(mcvSampleField(o + mid * d), iso) ^ mask) & changed) != 0)
     {
       hi = mid;
     }
@@ -442,20 +690,32 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int
       lo = mid;
     }
   }
-  int atHi = (mcvInsideMask(mcvSampleField(o + hi * d)) ^ mask) & changed;
+  int atHi = (mcvInsideMaskOf(mcvSampleField(o + hi * d), iso) ^ mask) & changed;
+  int surface = mcvFirstSurface(atHi != 0 ? atHi : changed);
   tHit = bisections > 0 ? 0.5f * (lo + hi) : hi;
+#if MCV_EXACT_CROSSINGS
+  // The secant of the bracket's exact ends: the field is all but linear across a bisected
+  // bracket, so the root is within float rounding, and a secondary ray can start as close to it
+  // as the reference's do.
+  if (bisections > 0)
+  {
+    float fLo = mcvSampleField(o + lo * d) - iso[surface];
+    float fHi = mcvSampleField(o + hi * d) - iso[surface];
+    tHit = fLo != fHi ? clamp(lo + fLo / (fLo - fHi) * (hi - lo), lo, hi) : tHit;
+  }
+#endif
   depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tHit) * d)) * (tHit - t);
-  return mcvFirstSurface(atHi != 0 ? atHi : changed);
+  return surface;
 }
 
 // Marches through every crossing from tStart to tEnd (a transmitted ray on its way out),
 // counting the crossings of each surface and accumulating the depth of the whole path, which the
 // steps tile. Stops at the first crossing of a surface in `stopMask` (one that absorbs) or after
 // MCV_MAX_EXIT_CROSSINGS crossings and returns that surface; -1 when the ray reaches tEnd.
-int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, int stopMask,
-  MCV_OUT(ivec4) crossings, MCV_INOUT(float) depth)
+int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso,
+  int stopMask, MCV_OUT(ivec4) crossings, MCV_INOUT(float) depth)
 {
-  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask);
+  McvMarch m = mcvStartMarch(o, d, tStart, tEnd, step, mask, iso);
   crossings = ivec4(0);
   int total = 0;
   float lo;
@@ -464,10 +724,12 @@ int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int ma
   int n = 0;
   while (mcvBracket(m, n, depth, lo, hi, sampled))
   {
-    depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + hi) * d)) * (hi - lo);
+    // The whole step's depth, wherever in it a crossing lies: the steps tile the path.
+    float tn = min(lo + m.step, m.tEnd);
+    depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + tn) * d)) * (tn - lo);
     ++m.i;
     ++n;
-    int changed = mcvConfirmedMask(o, d, hi, sampled) ^ m.mask;
+    int changed = mcvStepChange(m, lo, hi, sampled);
     if (changed == 0)
     {
       continue;
