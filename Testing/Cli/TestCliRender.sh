@@ -157,6 +157,7 @@ assert r['renderer'] == 'gpu', r['renderer']
 assert r['estimated_rms_error']['composite'] > 0
 memory = r['gpu_memory_bytes']
 assert memory['targets'] >= 16 * 40 * 32 * 5 and memory['volume'] > 0 and memory['skipping'] > 0, memory
+assert r['march'] == {'samples': 'filtered', 'crossings': 'stepped'}, r['march']
 print('gpu report ok')"
   # --view opens the progressive viewer on the scene and keeps refining until closed.
   if [ -n "${DISPLAY:-}" ]; then
@@ -166,6 +167,17 @@ print('gpu report ok')"
   # --march exact renders the same hits as the default filtered march.
   "$render" --quiet --renderer gpu --march exact --size 40x32 --output gpu-exact.exr --png none
   "$compare" gpu-exact.exr gpu.exr > /dev/null || fail "--march exact should render what the filtered march does"
+  # --crossings exact finds the stepped march's surfaces on the built-in scene (its hits move
+  # within the stepped march's bisection bound, towards the exact roots), and says so.
+  "$render" --quiet --renderer gpu --crossings exact --size 40x32 --report gpu-crossings.json \
+    --output gpu-crossings.exr --png none
+  "$compare" --tolerance 5e-3 gpu-crossings.exr gpu.exr > /dev/null ||
+    fail "--crossings exact should agree with the stepped march on the built-in scene"
+  /usr/bin/python3 -c "
+import json; assert json.load(open('gpu-crossings.json'))['march']['crossings'] == 'exact'"
+  set +e; "$render" --quiet --renderer gpu --crossings bisected --size 8x8 --output bad.exr --png none 2> bad.err
+  status=$?; set -e
+  [ $status -eq 2 ] && grep -q "crossings" bad.err && [ ! -e bad.exr ] || fail "--crossings bisected must exit 2 naming the option"
 else
   echo "no OpenGL context (an X-only VTK without DISPLAY): the GPU part of this test is skipped"
   set +e; "$render" --quiet --renderer gpu --size 8x8 --output none.exr --png none 2> gpu.err; status=$?; set -e
