@@ -4,6 +4,7 @@
 #include "mcvVolumeGrid.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstddef>
 
@@ -105,7 +106,7 @@ BrickGrid MakeBrickGrid(const VolumeGrid& grid, int cells)
   return bricks;
 }
 
-std::vector<float> BrickSlopes(const VolumeGrid& grid, const BrickGrid& bricks)
+std::vector<float> BrickSlopes(const VolumeGrid& grid, const BrickGrid& bricks, int apron)
 {
   const int* counts = bricks.Counts;
   const int cells = bricks.Cells;
@@ -123,10 +124,12 @@ std::vector<float> BrickSlopes(const VolumeGrid& grid, const BrickGrid& bricks)
       {
         const int b[3] = { bx, by, bz };
         int lo[3], hi[3];
+        float lowest = std::numeric_limits<float>::max();
+        float highest = std::numeric_limits<float>::lowest();
         for (int a = 0; a < 3; ++a)
         {
-          lo[a] = b[a] * cells;
-          hi[a] = std::min(lo[a] + cells, dims[a] - 1);
+          lo[a] = std::max(b[a] * cells - apron, 0);
+          hi[a] = std::min(b[a] * cells + cells + apron, dims[a] - 1);
         }
         float* out = slopes.data() + 4 * n;
         for (int k = lo[2]; k <= hi[2]; ++k)
@@ -136,13 +139,15 @@ std::vector<float> BrickSlopes(const VolumeGrid& grid, const BrickGrid& bricks)
             for (int i = lo[0]; i <= hi[0]; ++i)
             {
               const float v = voxel(i, j, k);
+              lowest = std::min(lowest, v);
+              highest = std::max(highest, v);
               out[0] = i < hi[0] ? std::max(out[0], std::abs(voxel(i + 1, j, k) - v)) : out[0];
               out[1] = j < hi[1] ? std::max(out[1], std::abs(voxel(i, j + 1, k) - v)) : out[1];
               out[2] = k < hi[2] ? std::max(out[2], std::abs(voxel(i, j, k + 1) - v)) : out[2];
             }
           }
         }
-        out[3] = (ranges[2 * n + 1] - ranges[2 * n]) / 128.0f;
+        out[3] = (highest - lowest) / 128.0f;
       }
     }
   }

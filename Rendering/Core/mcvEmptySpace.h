@@ -60,9 +60,11 @@ MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(
 // and a bound on how far a filtered sample may stray from the exact field there (the brick's value
 // span times 2^-7, covering 8-bit fractional filter weights on three axes). Along an index ray d,
 // |ds/dt| <= dot(bounds, |d|): a march that reads s at t cannot meet an isovalue c before
-// t + (|s - c| - stray) / dot(bounds, |d|) inside the brick.
+// t + (|s - c| - stray) / dot(bounds, |d|) inside the brick. With `apron` cells, the same over
+// the brick's cells and `apron` more on every side: the bounds then hold along any piece of a ray
+// that starts in the brick and runs at most `apron` cells along each axis (a march step).
 MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(
-  const VolumeGrid& grid, const BrickGrid& bricks);
+  const VolumeGrid& grid, const BrickGrid& bricks, int apron = 0);
 } // namespace mcv
 
 #endif

@@ -365,11 +365,15 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Ranges.Cells)
   {
     this->Ranges = MakeBrickGrid(volume.Grid(), cells);
-    const std::vector<float> slopes = BrickSlopes(volume.Grid(), this->Ranges);
+    // Two slabs along z: each brick's bounds, then the same with a one-cell apron (a step of
+    // exact crossings may leave the brick).
+    std::vector<float> slopes = BrickSlopes(volume.Grid(), this->Ranges);
+    const std::vector<float> apron = BrickSlopes(volume.Grid(), this->Ranges, 1);
+    slopes.insert(slopes.end(), apron.begin(), apron.end());
     this->Slopes = NewTexture(window);
     const int* counts = this->Ranges.Counts;
     if (!this->Slopes->Create3DFromRaw(
-          counts[0], counts[1], counts[2], 4, VTK_FLOAT, const_cast<float*>(slopes.data())))
+          counts[0], counts[1], 2 * counts[2], 4, VTK_FLOAT, const_cast<float*>(slopes.data())))
     {
       why = "the bricks' slope bounds could not be created (out of GPU memory?)";
       this->Slopes = nullptr;
@@ -399,7 +403,7 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
 double SkipResource::Bytes() const
 {
   const double bricks = double(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
-  return this->Map ? bricks * (this->Slabs + 16.0) : 0.0;
+  return this->Map ? bricks * (this->Slabs + 32.0) : 0.0;
 }
 
 void SkipResource::Release(vtkWindow* window)

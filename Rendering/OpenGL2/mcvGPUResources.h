@@ -233,7 +233,8 @@ private:
 
 // The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
 // volume, the isovalues or the extinction table change, and the bricks' slope bounds
-// (mcv::BrickSlopes) as an RGBA32F one, built again with the volume.
+// (mcv::BrickSlopes, and with a one-cell apron above them along z) as an RGBA32F one, built again
+// with the volume.
 class SkipResource
 {
 public:

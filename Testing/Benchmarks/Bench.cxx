@@ -302,7 +302,28 @@ void BenchExactCrossings(vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolu
     std::printf(" %s %.2fx", pass.c_str(), ratio);
     out["exact_crossings_vs_stepped"][pass] = ratio;
   }
-  std::printf("\n\n");
+  std::printf("\n");
+  // Where the time goes: the marching passes' fetches per hit pixel with exact crossings.
+  ours->ExactCrossingsOn();
+  ours->FetchCountingOn();
+  const bool counted = ours->RenderLayers(renderer, ourActor, 1);
+  ours->FetchCountingOff();
+  ours->ExactCrossingsOff();
+  for (const char* pass : { "first-hit", "ao", "sss" })
+  {
+    if (!counted)
+    {
+      break;
+    }
+    const double texel = stats->GetPassFetches(pass, "texel") / hits;
+    const double filtered = stats->GetPassFetches(pass, "filtered") / hits;
+    const double map = stats->GetPassFetches(pass, "map") / hits;
+    std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map fetches\n", pass,
+      texel, filtered, map);
+    out["exact_crossings_fetches_per_hit_pixel"][pass] = { { "texel", texel },
+      { "filtered", filtered }, { "map", map } };
+  }
+  std::printf("\n");
 }
 
 // 3. The GPU mapper on the reference's scene: first hit against the peer, the presets pass by

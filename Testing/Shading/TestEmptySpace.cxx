@@ -2,7 +2,8 @@
 // brute force, and the map of a real phantom checked brick by brick: every brick inside the cube a
 // distance allows is free of a change of the state (conservative: skipping it loses no crossing),
 // the distance is the largest such cube (tight: it skips all it may), and the depth-carrying slabs
-// of a tabulated extinction free only bricks where sigma is zero.
+// of a tabulated extinction free only bricks where sigma is zero; and the bricks' slope bounds,
+// with and without their apron, along random steps.
 #include "mcvEmptySpace.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
@@ -145,4 +146,86 @@ TEST(EmptySpace, MapOfAPhantomIsConservativeAndTight)
     }
   }
   EXPECT_GT(skipping, 0);
+}
+
+// The slope bounds (BrickSlopes) along random steps of the noisy CT-like phantom: from a start
+// anywhere in a brick, the trilinear field changes by at most dot(bounds, |d|) per unit t along
+// the ray while it stays in the brick (apron 0, the skipping by the slope), and while it runs at
+// most one cell along each axis with the apron's bounds (exact crossings' test of a step). The
+// test can fail: the brick's own bounds are exceeded by such steps on some of the bricks.
+TEST(EmptySpace, SlopeBoundsHoldAlongSteps)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  phantom->SetPhantom(vtkMCVolumePhantomSource::SKIN_AND_BONE);
+  phantom->SetDimensions(37, 33, 29);
+  phantom->Update();
+  mcv::VolumeGrid grid;
+  std::string why;
+  ASSERT_TRUE(grid.Prepare(phantom->GetOutput(), nullptr, why)) << why;
+  const mcv::BrickGrid bricks = mcv::MakeBrickGrid(grid, mcv::kSkipBrickCells);
+  const std::vector<float> own = mcv::BrickSlopes(grid, bricks);
+  const std::vector<float> apron = mcv::BrickSlopes(grid, bricks, 1);
+  const int* n = grid.Dims;
+  auto field = [&](const double p[3])
+  {
+    int i[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = std::clamp(p[a], 0.0, n[a] - 1.0);
+      i[a] = std::min(static_cast<int>(x), n[a] - 2);
+      f[a] = x - i[a];
+    }
+    double s = 0.0;
+    for (int c = 0; c < 8; ++c)
+    {
+      const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+      s += (dx ? f[0] : 1 - f[0]) * (dy ? f[1] : 1 - f[1]) * (dz ? f[2] : 1 - f[2]) *
+        grid.Values[(i[0] + dx) + n[0] * ((i[1] + dy) + static_cast<size_t>(n[1]) * (i[2] + dz))];
+    }
+    return s;
+  };
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int cells = bricks.Cells;
+  int beyondOwn = 0;
+  for (int trial = 0; trial < 20000; ++trial)
+  {
+    int b[3];
+    double p[3], d[3], q[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      b[a] = static_cast<int>(unit(random) * bricks.Counts[a]);
+      p[a] = std::min(b[a] * cells + unit(random) * cells, n[a] - 1.0);
+      d[a] = 2.0 * unit(random) - 1.0;
+    }
+    const size_t at =
+      b[0] + bricks.Counts[0] * (b[1] + static_cast<size_t>(bricks.Counts[1]) * b[2]);
+    // A step of at most one cell along each axis.
+    const double length =
+      unit(random) / std::max({ std::abs(d[0]), std::abs(d[1]), std::abs(d[2]) });
+    for (int a = 0; a < 3; ++a)
+    {
+      q[a] = p[a] + length * d[a];
+    }
+    const double change = std::abs(field(q) - field(p));
+    auto bound = [&](const std::vector<float>& slopes)
+    {
+      return length *
+        (slopes[4 * at] * std::abs(d[0]) + slopes[4 * at + 1] * std::abs(d[1]) +
+          slopes[4 * at + 2] * std::abs(d[2]));
+    };
+    ASSERT_LE(change, bound(apron) * (1 + 1e-6) + 1e-3) << "trial " << trial;
+    bool inBrick = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      inBrick = inBrick && q[a] >= b[a] * cells && q[a] <= std::min((b[a] + 1) * cells, n[a] - 1);
+    }
+    if (inBrick)
+    {
+      ASSERT_LE(change, bound(own) * (1 + 1e-6) + 1e-3) << "trial " << trial;
+    }
+    beyondOwn += change > bound(own) * (1 + 1e-6) + 1e-3;
+  }
+  EXPECT_GT(beyondOwn, 0);
 }

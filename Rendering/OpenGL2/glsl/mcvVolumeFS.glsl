@@ -17,7 +17,8 @@ uniform vec3 uDimensions;
 // axis; slab j along z holds, per brick, the Chebyshev distance in bricks to the nearest brick
 // where inside state j can change (slabs MCV_SURFACES+1... the same where sigma must be zero too).
 uniform usampler3D uSkipDistance;
-// Per brick: bounds on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes).
+// Per brick: bounds on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes);
+// above them along z, the same over the brick and a one-cell apron.
 uniform sampler3D uBrickSlopes;
 uniform int uSkipCells;
 uniform vec3 uSkipBricks; // integers
@@ -284,6 +285,24 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT
   return max(min(tFar.x, min(tFar.y, tFar.z)), t);
 }
 
+#if MCV_EXACT_CROSSINGS
+// The bound on |ds/dt| along d, and the filter's stray, over the brick holding p and a one-cell
+// apron around it (BrickSlopes with apron 1): valid for a step from p that runs at most one cell
+// along each axis; (-1, 0) for a longer step, which has no bound.
+vec2 mcvApronSlope(vec3 p, vec3 d, float step)
+{
+  if (any(greaterThan(abs(d) * step, vec3(1.0f))))
+  {
+    return vec2(-1.0f, 0.0f);
+  }
+  ivec3 bricks = ivec3(uSkipBricks);
+  ivec3 b = clamp(ivec3(floor(p / float(uSkipCells))), ivec3(0), bricks - ivec3(1));
+  MCV_COUNT_FETCH(2);
+  vec4 g = texelFetch(uBrickSlopes, ivec3(b.xy, b.z + bricks.z), 0);
+  return vec2(dot(g.xyz, abs(d)), g.w);
+}
+#endif
+
 // How far s is from the nearest isovalue.
 float mcvIsovalueDistance(float s, vec4 iso)
 {
@@ -350,12 +369,14 @@ struct McvMarch
   vec4 c0;
   vec4 c1;
   bool exact;    // the last bracket's far end was found on the exact cubic (it needs no check)
+  vec2 apron;    // the slope bound and stray around the lattice point's brick (mcvApronSlope)
 };
 
 McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso)
 {
   return McvMarch(o, d, tStart, tEnd, step, mask, iso, mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0,
-    -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f, ivec3(-1), vec4(0.0f), vec4(0.0f), false);
+    -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f, ivec3(-1), vec4(0.0f), vec4(0.0f), false,
+    vec2(-1.0f, 0.0f));
 }
 
 // The march entered a new inside state at its current lattice point.
@@ -387,6 +408,9 @@ float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
     }
     m.recheck = free ? t : exit;
     m.slope = slope;
+#if MCV_EXACT_CROSSINGS
+    m.apron = mcvApronSlope(m.o + t * m.d, m.d, m.step);
+#endif
   }
 #endif
   return t;
@@ -492,15 +516,16 @@ float mcvPieceChange(vec4 k, float length, int mask, vec4 iso)
 
 // Whether the step from the march's lattice point t to tn, whose far sample s showed no change,
 // may hide one: pairs of crossings between two samples (a thin shell, a grazing pass), or the
-// exact field leaving the mask within the filter's stray. Not where the blocked brick's slope
-// bound shows that the field cannot reach any isovalue from both ends within the step.
+// exact field leaving the mask within the filter's stray. Not where the slope bound around the
+// step's brick (its apron covers the step, wherever in the brick it starts) shows that the field
+// cannot reach any isovalue from both ends within the step.
 bool mcvStepMayHideChange(McvMarch m, float s, float t, float tn)
 {
-  if (tn > m.recheck || m.slope.x <= 0.0f)
+  if (m.apron.x < 0.0f)
   {
-    return true; // the step leaves the brick whose bound is known, or none is
+    return true; // no bound for this step: no lookup (no skipping), or a step longer than a cell
   }
-  float reach = m.slope.x * (tn - t) + 2.0f * m.slope.y;
+  float reach = m.apron.x * (tn - t) + 2.0f * m.apron.y;
   bool known = m.known == m.i;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {
