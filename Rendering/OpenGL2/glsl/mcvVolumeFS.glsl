@@ -516,16 +516,18 @@ float mcvPieceChange(vec4 k, float length, int mask, vec4 iso)
 
 // Whether the step from the march's lattice point t to tn, whose far sample s showed no change,
 // may hide one: pairs of crossings between two samples (a thin shell, a grazing pass), or the
-// exact field leaving the mask within the filter's stray. Not where the slope bound around the
-// step's brick (its apron covers the step, wherever in the brick it starts) shows that the field
-// cannot reach any isovalue from both ends within the step.
+// exact field leaving the mask within the filter's stray. Not where a slope bound shows that the
+// field cannot reach any isovalue from both ends within the step: the blocked brick's own while
+// the step stays in it, else the one around the step's brick (its apron covers the step,
+// wherever in the brick it starts).
 bool mcvStepMayHideChange(McvMarch m, float s, float t, float tn)
 {
-  if (m.apron.x < 0.0f)
+  vec2 bound = tn <= m.recheck ? m.slope : m.apron;
+  if (bound.x < 0.0f)
   {
     return true; // no bound for this step: no lookup (no skipping), or a step longer than a cell
   }
-  float reach = m.apron.x * (tn - t) + 2.0f * m.apron.y;
+  float reach = bound.x * (tn - t) + 2.0f * bound.y;
   bool known = m.known == m.i;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {
