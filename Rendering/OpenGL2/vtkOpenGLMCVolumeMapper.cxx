@@ -179,6 +179,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
   vtkMCVolumeEnvironment* EnvironmentSource = nullptr;
   mcv::CameraFrame Frame;
   float Step = 0.5f, RayOffset = 1e-3f;
+  float OriginRounding = 0.0f; // how far float rounding may put a stored crossing off its surface
   int MaxSteps = 1;
   int Iteration = 0;
 
@@ -275,6 +276,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     p->SetUniformi("uBisection", this->Settings->GetBisectionSteps());
     p->SetUniformi("uMaxSteps", this->MaxSteps);
     p->SetUniformf("uRayOffset", this->RayOffset);
+    p->SetUniformf("uOriginRounding", this->OriginRounding);
     p->SetUniformi("uFetchCountWidth", this->Width);
     this->Extinction.SetUniforms(p);
     this->Emission.SetUniforms(p);
@@ -627,6 +629,13 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   I.RayOffset = static_cast<float>(this->ExactCrossings
       ? I.Snap.RayOffset
       : std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
+  // A crossing is stored as eye + t dir in float: a few units in the last place of the largest
+  // magnitude in that sum (the eye's distance from the origin and from the far side of the box).
+  const glm::dvec3 centre =
+    grid.Linear * (0.5 * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1)) +
+    grid.Offset;
+  I.OriginRounding = static_cast<float>(
+    std::ldexp(glm::length(I.Frame.Eye) + glm::length(I.Frame.Eye - centre) + diagonal, -21));
   // Shader key: booleans and small enums only; continuous values are uniforms.
   mcv::ShaderKey key;
   key.Surfaces = I.Snap.SurfaceCount;

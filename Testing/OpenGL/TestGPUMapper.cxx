@@ -505,7 +505,9 @@ std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, c
 
 // Empty-space skipping jumps only over samples that could not see a change, and integer texels
 // hold 16-bit data exactly: on CThead (uint16) the first-hit layers with skipping on, off, and
-// from a float copy of the scan must be the same hits. They are compared to 1e-5 voxel, not
+// from a float copy of the scan must be the same hits, with the paper's march and with exact
+// crossings (whose slope bounds decide which steps the cell test sees: without skipping it sees
+// every step, so the same hits show that the bounds lose none). They are compared to 1e-5 voxel, not
 // bit for bit, because the three are different shader variants the driver may schedule
 // differently.
 TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
@@ -519,43 +521,58 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
     GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
   }
   ASSERT_EQ(reader->GetOutput()->GetScalarType(), VTK_UNSIGNED_SHORT);
-  vtkNew<vtkTrivialProducer> producer;
-  producer->SetOutput(reader->GetOutput());
-  auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), -1.0), 96);
-  ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
-  ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
-  std::string error;
-  auto skipping = RenderOnGPU(ref, 1, 0, error);
-  ASSERT_TRUE(skipping) << error;
-  auto marching = RenderOnGPU(
-    ref, 1, 0, error, nullptr, [](vtkMCVolumeMapper* m) { m->EmptySpaceSkippingOff(); });
-  ASSERT_TRUE(marching) << error;
   vtkNew<vtkImageData> asFloat;
   asFloat->DeepCopy(reader->GetOutput());
   vtkNew<vtkFloatArray> floats;
   floats->DeepCopy(reader->GetOutput()->GetPointData()->GetScalars());
   floats->SetName("scalars");
   asFloat->GetPointData()->SetScalars(floats);
-  vtkNew<vtkTrivialProducer> floatProducer;
-  floatProducer->SetOutput(asFloat);
-  ref->SetInputConnection(floatProducer->GetOutputPort());
-  auto fromFloat = RenderOnGPU(ref, 1, 0, error);
-  ASSERT_TRUE(fromFloat) << error;
-  int hits = 0;
-  for (vtkIdType p = 0; p < skipping->GetNumberOfPoints(); ++p)
+  // With exact crossings too, whose secant finishes brackets that the variants may shorten
+  // differently (a cell test that finds the change before the step's end): there the hits agree
+  // to the float rounding of their coordinates (up to 256 here), not to 1e-5.
+  for (bool exactCrossings : { false, true })
   {
-    hits += Layer(skipping, "hit.surface")->GetTuple1(p) >= 0;
-  }
-  ASSERT_GT(hits, 2000);
-  for (auto* other : { marching.GetPointer(), fromFloat.GetPointer() })
-  {
-    EXPECT_EQ(LayerDifference(skipping, other, "hit.surface").second, 0);
-    for (const char* name : { "hit.position", "hit.normal" })
+    vtkNew<vtkTrivialProducer> producer;
+    producer->SetOutput(reader->GetOutput());
+    auto ref = Renderer(producer, ScanCamera(reader->GetOutput(), -1.0), 96);
+    ref->GetScene()->AddIsosurface(Surface(700.0, 0.8, 0.1));
+    ref->GetScene()->AddIsosurface(Surface(1700.0, 0.9, 0.3));
+    auto render = [&](bool skipping)
     {
-      const auto d = LayerDifference(skipping, other, name);
-      std::cout << (other == marching ? "skipping on/off" : "uint16/float texels") << ", " << name
-                << ": max difference " << d.first << ", " << d.second << " values differ\n";
-      EXPECT_LT(d.first, 1e-5) << name;
+      std::string error;
+      auto image = RenderOnGPU(ref, 1, 0, error, nullptr,
+        [&](vtkMCVolumeMapper* m)
+        {
+          m->SetEmptySpaceSkipping(skipping);
+          m->SetExactCrossings(exactCrossings);
+        });
+      EXPECT_TRUE(image) << error;
+      return image;
+    };
+    auto skipping = render(true);
+    auto marching = render(false);
+    vtkNew<vtkTrivialProducer> floatProducer;
+    floatProducer->SetOutput(asFloat);
+    ref->SetInputConnection(floatProducer->GetOutputPort());
+    auto fromFloat = render(true);
+    ASSERT_TRUE(skipping && marching && fromFloat);
+    int hits = 0;
+    for (vtkIdType p = 0; p < skipping->GetNumberOfPoints(); ++p)
+    {
+      hits += Layer(skipping, "hit.surface")->GetTuple1(p) >= 0;
+    }
+    ASSERT_GT(hits, 2000);
+    for (auto* other : { marching.GetPointer(), fromFloat.GetPointer() })
+    {
+      EXPECT_EQ(LayerDifference(skipping, other, "hit.surface").second, 0);
+      for (const char* name : { "hit.position", "hit.normal" })
+      {
+        const auto d = LayerDifference(skipping, other, name);
+        std::cout << (exactCrossings ? "exact crossings, " : "")
+                  << (other == marching ? "skipping on/off" : "uint16/float texels") << ", " << name
+                  << ": max difference " << d.first << ", " << d.second << " values differ\n";
+        EXPECT_LT(d.first, exactCrossings ? 1e-4 : 1e-5) << name;
+      }
     }
   }
 }

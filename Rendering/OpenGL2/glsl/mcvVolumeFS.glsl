@@ -31,6 +31,7 @@ uniform float uStep;
 uniform int uBisection;
 uniform int uMaxSteps;
 uniform float uRayOffset;
+uniform float uOriginRounding; // world units: how far rounding may put a stored crossing off it
 uniform float uSigma;
 uniform sampler2D uSigmaTable;
 uniform int uSigmaSize;
@@ -186,13 +187,15 @@ struct McvOrigin
 };
 
 // With exact crossings, where the origin lies on its surface to within the secondary rays'
-// offset (|s(o) - c| < offset |grad s|, on the cell's exact gradient: the shading gradient's
-// one-voxel differences can be far smaller across a thin shell), its rays see that surface at
-// the value the field has at the origin, which puts the origin exactly on it, as the reference's
-// exact root is. The origin's rounding in float (1e-5 to 1e-4 voxel, a hit being stored as a
-// camera distance) would otherwise decide the rays that leave within a few degrees of the tangent
-// plane: AO 0.1-0.3 % too dark on every scan. The surface moves by that rounding, nowhere more.
-// Elsewhere (a cap, where the eye ray entered the box inside a surface) the isovalues stand.
+// offset or its own error (|s(o) - c| < max(offset, rounding, bracket) |grad s|, on the cell's
+// exact gradient: the shading gradient's one-voxel differences can be far smaller across a thin
+// shell; the bisected bracket's width where a crossing falls back to its midpoint, at a plateau
+// on the isovalue), its rays see that surface at the value the field has at the origin, which puts the
+// origin exactly on it, as the reference's exact root is. The origin's rounding in float (a hit
+// is stored as eye + t dir: 1e-5 voxel for a near camera, 4e-3 for one 60000 voxels away) would
+// otherwise decide the rays that leave within a few degrees of the tangent plane: AO 0.1-0.3 %
+// too dark on every scan. The surface moves by that rounding, nowhere more. Elsewhere (a cap,
+// where the eye ray entered the box inside a surface) the isovalues stand.
 McvOrigin mcvOrigin(vec3 p, int surface)
 {
   vec4 iso = mcvIsovalues();
@@ -210,7 +213,9 @@ McvOrigin mcvOrigin(vec3 p, int surface)
   vec3 g = vec3(y.y - y.x, mix(z.z - z.x, z.w - z.y, f.x),
     mix(mix(dz.x, dz.y, f.x), mix(dz.z, dz.w, f.x), f.y));
   float field = mix(y.x, y.y, f.x);
-  if (surface >= 0 && abs(field - iso[surface]) < uRayOffset * length(transpose(uWorldToIndex) * g))
+  float error = max(max(uRayOffset, uOriginRounding), uStep * exp2(-float(uBisection)));
+  float onSurface = error * length(transpose(uWorldToIndex) * g);
+  if (surface >= 0 && abs(field - iso[surface]) < onSurface)
   {
     iso[surface] = field;
   }
@@ -723,12 +728,13 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec
 #if MCV_EXACT_CROSSINGS
   // The secant of the bracket's exact ends: the field is all but linear across a bisected
   // bracket, so the root is within float rounding, and a secondary ray can start as close to it
-  // as the reference's do.
+  // as the reference's do. Not where an end lies exactly on the isovalue (a plateau at it, whose
+  // first point may be anywhere in the bracket): there the midpoint is the closest guess.
   if (bisections > 0)
   {
     float fLo = mcvSampleField(o + lo * d) - iso[surface];
     float fHi = mcvSampleField(o + hi * d) - iso[surface];
-    tHit = fLo != fHi ? clamp(lo + fLo / (fLo - fHi) * (hi - lo), lo, hi) : tHit;
+    tHit = fLo * fHi < 0.0f ? clamp(lo + fLo / (fLo - fHi) * (hi - lo), lo, hi) : tHit;
   }
 #endif
   depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tHit) * d)) * (tHit - t);
