@@ -49,6 +49,14 @@ vtkSmartPointer<vtkCamera> ScanCamera(vtkImageData* scan, double up)
   return Camera({ c[0] + 170, c[1] - 500, c[2] + 90 * up }, c, { 0, 0, up }, 35.0);
 }
 
+// A scan of ../shared/data/volumes (MCV_DATA_DIR overrides the folder), read into `reader`.
+bool ReadSharedScan(vtkMCVolumeScanReader* reader, const std::string& file)
+{
+  const char* env = std::getenv("MCV_DATA_DIR");
+  reader->SetFileName(((env ? env : MCV_DATA_DIR) + std::string("/volumes/") + file).c_str());
+  return reader->Read();
+}
+
 // The GPU's hits against the reference's where both hit the same surface (positions in voxels).
 vtkSmartPointer<vtkMCVolumeLayerComparison> CompareHits(
   vtkImageData* gpu, vtkImageData* ref, double voxel)
@@ -176,8 +184,6 @@ INSTANTIATE_TEST_SUITE_P(Strategies, GPUMapperSampling,
 // within their noise, on CThead (skin 700, bone 1700) and engine (80, 190).
 TEST(GPUMapper, RealScansAgainstTheReference)
 {
-  const char* env = std::getenv("MCV_DATA_DIR");
-  const std::string data = env ? env : MCV_DATA_DIR;
   struct Scan
   {
     const char* File;
@@ -188,8 +194,7 @@ TEST(GPUMapper, RealScansAgainstTheReference)
     { Scan{ "CThead.mhd", { 700.0, 1700.0 }, -1.0 }, Scan{ "engine.mhd", { 80.0, 190.0 }, 1.0 } })
   {
     vtkNew<vtkMCVolumeScanReader> reader;
-    reader->SetFileName((data + "/volumes/" + scan.File).c_str());
-    if (!reader->Read())
+    if (!ReadSharedScan(reader, scan.File))
     {
       GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
     }
@@ -393,7 +398,7 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
       for (int i = 0; i < 33; ++i)
       {
         const float v = k <= 4 ? 600.0f : (k == 20 && i < 16 ? 501.0f : 490.0f);
-        values->SetValue((k * 33 + j) * 33 + i, v);
+        values->SetValue((static_cast<vtkIdType>(k) * 33 + j) * 33 + i, v);
       }
     }
   }
@@ -451,11 +456,8 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
 // noise here, and exact crossings bring it within the noise of the reference's exact test.
 TEST(GPUMapper, ExactCrossingsAgreeOnANoisyScan)
 {
-  const char* env = std::getenv("MCV_DATA_DIR");
-  const std::string data = env ? env : MCV_DATA_DIR;
   vtkNew<vtkMCVolumeScanReader> reader;
-  reader->SetFileName((data + "/volumes/HeadMRVolume.mhd").c_str());
-  if (!reader->Read())
+  if (!ReadSharedScan(reader, "HeadMRVolume.mhd"))
   {
     GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
   }
@@ -507,16 +509,13 @@ std::pair<double, vtkIdType> LayerDifference(vtkImageData* a, vtkImageData* b, c
 // hold 16-bit data exactly: on CThead (uint16) the first-hit layers with skipping on, off, and
 // from a float copy of the scan must be the same hits, with the paper's march and with exact
 // crossings (whose slope bounds decide which steps the cell test sees: without skipping it sees
-// every step, so the same hits show that the bounds lose none). They are compared to 1e-5 voxel, not
-// bit for bit, because the three are different shader variants the driver may schedule
-// differently.
+// every step, so the same hits show that the bounds lose none). They are compared to 1e-5 voxel
+// (1e-4 with exact crossings, below), not bit for bit, because the three are different shader
+// variants the driver may schedule differently.
 TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
 {
-  const char* env = std::getenv("MCV_DATA_DIR");
-  const std::string data = env ? env : MCV_DATA_DIR;
   vtkNew<vtkMCVolumeScanReader> reader;
-  reader->SetFileName((data + "/volumes/CThead.mhd").c_str());
-  if (!reader->Read())
+  if (!ReadSharedScan(reader, "CThead.mhd"))
   {
     GTEST_SKIP() << "real data missing: " << reader->GetErrorMessage();
   }
@@ -585,11 +584,8 @@ TEST(GPUMapper, SkippingAndNativeTexelsChangeNoHit)
 // (the counting variant's totals: a filtered fetch is one fetch, an exact sample eight).
 TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
 {
-  const char* env = std::getenv("MCV_DATA_DIR");
-  const std::string data = env ? env : MCV_DATA_DIR;
   vtkNew<vtkMCVolumeScanReader> reader;
-  reader->SetFileName((data + "/volumes/CThead.mhd").c_str());
-  const bool haveScan = reader->Read();
+  const bool haveScan = ReadSharedScan(reader, "CThead.mhd");
   std::vector<vtkSmartPointer<vtkMCVolumeReferenceRenderer>> scenes;
   for (int phantom : { vtkMCVolumePhantomSource::SPHERE, vtkMCVolumePhantomSource::SKIN_AND_BONE })
   {
