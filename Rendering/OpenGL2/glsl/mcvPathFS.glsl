@@ -70,7 +70,8 @@ int mcvNextPathVertex(MCV_INOUT(McvPathVertex) p, MCV_INOUT(vec3) throughput, bo
   float marchDepth = 0.0f;
   float tHit;
   McvOrigin origin = mcvOrigin(o, p.k);
-  int next = mcvMarch(o, d, uRayOffset, b1, uStep, mcvStartMask(origin, d), origin.iso, uBisection, tHit, marchDepth);
+  int next = mcvMarch(
+    o, d, uRayOffset, b1, uStep, mcvStartMask(origin, d), origin.iso, uBisection, tHit, marchDepth);
   float depth = marchDepth;
 #if MCV_RUN_EMISSION
   if (withEmission)

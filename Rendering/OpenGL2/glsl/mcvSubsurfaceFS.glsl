@@ -55,7 +55,8 @@ vec3 mcvExitThroughput(McvOrigin x2, vec3 outDir)
     opaque |= mcvPositive(uKt[k]) ? 0 : 1 << k;
   }
   ivec4 crossings;
-  if (mcvMarchThrough(x2.p, e, uRayOffset, e1, uStep, mcvStartMask(x2, e), x2.iso, opaque, crossings, depth) >= 0)
+  if (mcvMarchThrough(x2.p, e, uRayOffset, e1, uStep, mcvStartMask(x2, e), x2.iso, opaque,
+        crossings, depth) >= 0)
   {
     return vec3(0.0f);
   }
@@ -172,7 +173,8 @@ void main()
       bool inBox = mcvClipBox(o, d, t0, t1);
       float depth = 0.0f;
       float tSecond;
-      int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep, mcvStartMask(origin, d), origin.iso, uBisection, tSecond, depth)
+      int second = inBox ? mcvMarch(o, d, uRayOffset, t1, uStep, mcvStartMask(origin, d),
+                             origin.iso, uBisection, tSecond, depth)
                          : -1;
       if (second < 0)
       {

@@ -190,8 +190,8 @@ struct McvOrigin
 // offset or its own error (|s(o) - c| < max(offset, rounding, bracket) |grad s|, on the cell's
 // exact gradient: the shading gradient's one-voxel differences can be far smaller across a thin
 // shell; the bisected bracket's width where a crossing falls back to its midpoint, at a plateau
-// on the isovalue), its rays see that surface at the value the field has at the origin, which puts the
-// origin exactly on it, as the reference's exact root is. The origin's rounding in float (a hit
+// on the isovalue), its rays see that surface at the value the field has at the origin, which
+// puts the origin exactly on it, as the reference's exact root is. The origin's rounding in float (a hit
 // is stored as eye + t dir: 1e-5 voxel for a near camera, 4e-3 for one 60000 voxels away) would
 // otherwise decide the rays that leave within a few degrees of the tangent plane: AO 0.1-0.3 %
 // too dark on every scan. The surface moves by that rounding, nowhere more. Elsewhere (a cap,
@@ -320,7 +320,8 @@ float mcvIsovalueDistance(float s, vec4 iso)
 }
 
 // Marches the index ray from tStart to tEnd with the given step until inside-ness (against the
-// isovalues `iso`, mcvOrigin) differs from `mask`, refines the step by `bisections` bisections, and returns the surface whose state changed
+// isovalues `iso`, mcvOrigin) differs from `mask`, refines the step by `bisections` bisections,
+// and returns the surface whose state changed
 // first (or -1) with the crossing's parameter: the midpoint of the refined bracket, or without
 // bisections the bracket's far end, the first sample in the new state (for rays that need only
 // which surfaces they cross: the next march starts there, exactly, and the depths of the pieces
@@ -379,9 +380,9 @@ struct McvMarch
 
 McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso)
 {
-  return McvMarch(o, d, tStart, tEnd, step, mask, iso, mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0,
-    -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f, ivec3(-1), vec4(0.0f), vec4(0.0f), false,
-    vec2(-1.0f, 0.0f));
+  return McvMarch(o, d, tStart, tEnd, step, mask, iso,
+    mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0, -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f,
+    ivec3(-1), vec4(0.0f), vec4(0.0f), false, vec2(-1.0f, 0.0f));
 }
 
 // The march entered a new inside state at its current lattice point.
@@ -579,7 +580,8 @@ float mcvExactStepChange(MCV_INOUT(McvMarch) m, float t, float tn, MCV_OUT(float
     vec4 hi4 = max(m.c0, m.c1);
     float lo = min(min(lo4.x, lo4.y), min(lo4.z, lo4.w));
     float hi = max(max(hi4.x, hi4.y), max(hi4.z, hi4.w));
-    // A cell on one side of every isovalue holds one state: a change only at its entry.
+    // A cell on one side of every isovalue, in the march's state, holds no change; any other is
+    // tested on its cubic.
     int below = mcvInsideMaskOf(lo, m.iso);
     if (below != mcvInsideMaskOf(hi, m.iso) || below != m.mask)
     {
