@@ -2,6 +2,8 @@
 # Installs every Debian package MCVolume's build, tests and benchmarks need (Debian 12).
 # VTK is ParaView 5.11's own 9.2, for the library, Python and the ParaView plugin alike
 # (Documentation/Platform.md); it replaces Debian's libvtk9-dev and python3-vtk9, which apt removes.
+# ParaView's VTK CMake package links VTK::glew to GLEW::GLEW but paraview-dev does not depend on
+# libglew-dev: a machine without Debian's VTK lacks it, and configuring fails without it.
 set -euo pipefail
 packages=(
   cmake ninja-build g++ git pkg-config
@@ -9,7 +11,7 @@ packages=(
   python3-numpy python3-matplotlib python3-venv
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
-  glslang-tools openimageio-tools libosmesa6-dev xvfb xauth
+  glslang-tools openimageio-tools libosmesa6-dev libglew-dev xvfb xauth
   clang-format clang-tidy clang libclang-rt-14-dev valgrind
   libopenmpi-dev openmpi-bin python3-mpi4py time
 )
