@@ -340,12 +340,14 @@ void VolumeResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) 
 }
 
 bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& volume,
-  const std::vector<float>& isovalues, const ExtinctionResource& extinction, std::string& why)
+  const std::vector<float>& isovalues, const ExtinctionResource& extinction, bool apron,
+  std::string& why)
 {
   const ExtinctionTable* sigma = extinction.Tabulated() ? &extinction.Table() : nullptr;
   const vtkMTimeType sigmaTime = sigma ? extinction.Time() : 0;
+  const int slopeSlabs = apron ? 2 : 1;
   if (this->Map && volume.Time() == this->VolumeTime && isovalues == this->Isovalues &&
-    sigmaTime == this->SigmaTime)
+    sigmaTime == this->SigmaTime && slopeSlabs == this->SlopeSlabs)
   {
     return true;
   }
@@ -354,31 +356,36 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   GLint max3D = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
   const int* dims = volume.Grid().Dims;
-  const int slabs = (static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1);
+  const int slabs =
+    std::max((static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1), slopeSlabs);
   int cells = kSkipBrickCells;
   while ((dims[2] - 1 + cells - 1) / cells * slabs > max3D)
   {
     cells *= 2;
   }
-  // The brick ranges and slope bounds depend on the volume alone; a new isovalue rebuilds only the
-  // map.
-  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Ranges.Cells)
+  // The brick ranges and slope bounds depend on the volume alone (and the apron on the setting); a
+  // new isovalue rebuilds only the map.
+  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Ranges.Cells ||
+    slopeSlabs != this->SlopeSlabs)
   {
     this->Ranges = MakeBrickGrid(volume.Grid(), cells);
-    // Two slabs along z: each brick's bounds, then the same with a one-cell apron (a step of
-    // exact crossings may leave the brick).
     std::vector<float> slopes = BrickSlopes(volume.Grid(), this->Ranges);
-    const std::vector<float> apron = BrickSlopes(volume.Grid(), this->Ranges, 1);
-    slopes.insert(slopes.end(), apron.begin(), apron.end());
+    if (apron)
+    {
+      // A step of exact crossings may leave its brick by up to a cell.
+      const std::vector<float> wide = BrickSlopes(volume.Grid(), this->Ranges, 1);
+      slopes.insert(slopes.end(), wide.begin(), wide.end());
+    }
     this->Slopes = NewTexture(window);
     const int* counts = this->Ranges.Counts;
-    if (!this->Slopes->Create3DFromRaw(
-          counts[0], counts[1], 2 * counts[2], 4, VTK_FLOAT, const_cast<float*>(slopes.data())))
+    if (!this->Slopes->Create3DFromRaw(counts[0], counts[1], slopeSlabs * counts[2], 4, VTK_FLOAT,
+          const_cast<float*>(slopes.data())))
     {
       why = "the bricks' slope bounds could not be created (out of GPU memory?)";
       this->Slopes = nullptr;
       return false;
     }
+    this->SlopeSlabs = slopeSlabs;
   }
   const SkipDistanceMap map = BuildSkipDistanceMap(this->Ranges, isovalues, sigma);
   this->Map = NewTexture(window);
@@ -403,7 +410,7 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
 double SkipResource::Bytes() const
 {
   const double bricks = double(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
-  return this->Map ? bricks * (this->Slabs + 32.0) : 0.0;
+  return this->Map ? bricks * (this->Slabs + 16.0 * this->SlopeSlabs) : 0.0;
 }
 
 void SkipResource::Release(vtkWindow* window)

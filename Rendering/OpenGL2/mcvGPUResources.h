@@ -233,13 +233,15 @@ private:
 
 // The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
 // volume, the isovalues or the extinction table change, and the bricks' slope bounds
-// (mcv::BrickSlopes, and with a one-cell apron above them along z) as an RGBA32F one, built again
-// with the volume.
+// (mcv::BrickSlopes) as an RGBA32F one, built again with the volume. Exact crossings also read the
+// bounds with a one-cell apron, a second slab above the first along z, built only while `apron`
+// asks for it.
 class SkipResource
 {
 public:
   bool Update(vtkOpenGLRenderWindow* window, const VolumeResource& volume,
-    const std::vector<float>& isovalues, const ExtinctionResource& extinction, std::string& why);
+    const std::vector<float>& isovalues, const ExtinctionResource& extinction, bool apron,
+    std::string& why);
   void Release(vtkWindow* window);
   void Bind(vtkShaderProgram* program, TextureBindings& bindings) const;
   double Bytes() const;
@@ -250,7 +252,8 @@ private:
   std::vector<float> Isovalues;
   int Bricks[3] = { 1, 1, 1 };
   int Slabs = 1;
-  BrickGrid Ranges; // of the volume, rebuilt with it
+  int SlopeSlabs = 1; // 2 with the apron's
+  BrickGrid Ranges;   // of the volume, rebuilt with it
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage

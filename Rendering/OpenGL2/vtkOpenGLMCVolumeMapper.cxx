@@ -595,7 +595,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
     !I.Emission.Update(I.Window, I.Settings, grid.Range, I.Runs(mcv::Step::Emission), why) ||
     !I.Skip.Update(I.Window, I.Volume,
       std::vector<float>(I.Materials.Value, I.Materials.Value + I.Snap.SurfaceCount), I.Extinction,
-      why) ||
+      this->ExactCrossings, why) ||
     !I.Directions.Update(I.Window, I.Snap.DirectionTable, why) ||
     !I.EnvironmentSampling.Update(
       I.Window, I.EnvironmentSource, I.Snap.SamplesEnvironment, I.Snap.CompensatedEnvironment, why))

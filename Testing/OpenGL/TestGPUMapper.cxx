@@ -3,6 +3,7 @@
 // the noise predicted by the two variances (vtkMCVolumeLayerComparison: per-pixel z-test and
 // bias test), with independent seeds. Needs an OpenGL 3.2 context (xvfb-run); exits 125 without
 // a display.
+#include "mcvEmptySpace.h"
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
 
@@ -775,7 +776,9 @@ TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
 
 // The texture memory of each resource is in the statistics, and a render the context cannot
 // hold is refused before anything is allocated, with each resource's size in the message (here
-// under the settings' memory limit, as on drivers that keep textures in system memory).
+// under the settings' memory limit, as on drivers that keep textures in system memory). The
+// skipping map holds a byte per brick for each of its slabs (the outside and two surfaces), the
+// slope bounds 16 bytes per brick, and exact crossings' apron bounds 16 more, built only for them.
 TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
 {
   auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 33);
@@ -798,7 +801,8 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
   image->GetDimensions(dims);
   const double bytes = image->GetScalarSize() * double(dims[0]) * dims[1] * dims[2];
   EXPECT_EQ(stats->GetGPUMemory("volume"), bytes);
-  EXPECT_GT(stats->GetGPUMemory("skipping"), 0.0);
+  const double bricks = std::pow(std::ceil(32.0 / mcv::kSkipBrickCells), 3);
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), bricks * (3 + 16));
   EXPECT_GE(stats->GetGPUMemory("targets"), 16.0 * 48 * 40 * 5); // first hit and composite
   EXPECT_NE(stats->GetGPUMemoryJSON().find("\"targets\""), std::string::npos);
   ErrorMessages errors;
@@ -809,6 +813,12 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
   EXPECT_NE(errors.Text.find("memory limit"), std::string::npos) << errors.Text;
   mapper->GetScene()->GetSettings()->SetMemoryLimit(0);
   EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+  mapper->ExactCrossingsOn();
+  ASSERT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), bricks * (3 + 32));
+  mapper->ExactCrossingsOff();
+  ASSERT_TRUE(mapper->RenderLayers(renderer, volume, 1));
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), bricks * (3 + 16));
 }
 
 // The vtkVolume's user matrix moves the volume for the GPU as the volume matrix does for the
