@@ -374,6 +374,37 @@ std::function<bool(vtkIdType)> FloorPixels(vtkImageData* ref)
   return [ref](vtkIdType p) { return Layer(ref, "hit.position")->GetComponent(p, 2) < -10.0; };
 }
 
+// The GPU's render of the reference's scene with exact crossings and with the paper's march (the
+// same iterations and seed); Stepped is null where either failed, with `error` saying why.
+struct CrossingsRenders
+{
+  vtkSmartPointer<vtkImageData> Exact, Stepped;
+};
+CrossingsRenders RenderBothCrossings(
+  vtkMCVolumeReferenceRenderer* ref, int iterations, int seed, std::string& error)
+{
+  CrossingsRenders r;
+  r.Exact = RenderOnGPU(
+    ref, iterations, seed, error, nullptr, [](vtkMCVolumeMapper* m) { m->ExactCrossingsOn(); });
+  if (r.Exact)
+  {
+    r.Stepped = RenderOnGPU(ref, iterations, seed, error);
+  }
+  return r;
+}
+
+// A layer's bias under both settings, each as (relative bias, standard error): exact crossings
+// within the noise of the reference's exact roots, the paper's march above it.
+void ExpectExactCrossingsCloseTheBias(const std::string& what,
+  const std::pair<double, double>& exact, const std::pair<double, double>& stepped)
+{
+  std::cout << what << " bias: exact crossings " << 100 * exact.first << " % (s.e. "
+            << 100 * exact.second << " %), the paper's march " << 100 * stepped.first << " % (s.e. "
+            << 100 * stepped.second << " %)\n";
+  EXPECT_LT(std::abs(exact.first), 3.5 * exact.second) << what;
+  EXPECT_GT(stepped.first, 4.0 * stepped.second) << what;
+}
+
 // A plate thinner than a step: a plane of voxels at 501 in a field at 490 with the isovalue 500
 // is inside for 1/11 voxel on each side of it, 0.18 voxel in all, and the half-voxel march steps
 // over it on most rays. The plate covers half the box (x < 0) above a floor (z <= -12), so the
@@ -416,11 +447,10 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
   ref->Update();
   vtkImageData* exactRoots = ref->GetOutput();
   std::string error;
-  auto exact =
-    RenderOnGPU(ref, 2, 5, error, nullptr, [](vtkMCVolumeMapper* m) { m->ExactCrossingsOn(); });
-  ASSERT_TRUE(exact) << error;
-  auto stepped = RenderOnGPU(ref, 2, 5, error);
-  ASSERT_TRUE(stepped) << error;
+  const CrossingsRenders gpu = RenderBothCrossings(ref, 2, 5, error);
+  ASSERT_TRUE(gpu.Stepped) << error;
+  vtkImageData* exact = gpu.Exact;
+  vtkImageData* stepped = gpu.Stepped;
   // Pixels where the reference sees the plate (its crossing lies 1/11 voxel above z = 4).
   int plate = 0;
   int missedExact = 0;
@@ -443,13 +473,9 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
   EXPECT_GT(missedStepped, plate / 3);
   auto e = CompareHits(exact, exactRoots, 1.0);
   EXPECT_LT(e->GetPositionErrorQuantile(0.99), 1e-3);
-  const auto floorExact = RelativeBias(exact, exactRoots, "ao", FloorPixels(exactRoots));
-  const auto floorStepped = RelativeBias(stepped, exactRoots, "ao", FloorPixels(exactRoots));
-  std::cout << "floor AO bias: exact crossings " << 100 * floorExact.first << " % (s.e. "
-            << 100 * floorExact.second << " %), the paper's march " << 100 * floorStepped.first
-            << " % (s.e. " << 100 * floorStepped.second << " %)\n";
-  EXPECT_LT(std::abs(floorExact.first), 3.5 * floorExact.second);
-  EXPECT_GT(floorStepped.first, 4.0 * floorStepped.second);
+  ExpectExactCrossingsCloseTheBias("floor AO",
+    RelativeBias(exact, exactRoots, "ao", FloorPixels(exactRoots)),
+    RelativeBias(stepped, exactRoots, "ao", FloorPixels(exactRoots)));
 }
 
 // The noisy 4 mm MRI of ../shared/data at default AO settings (the preview preset): its noise
@@ -476,18 +502,10 @@ TEST(GPUMapper, ExactCrossingsAgreeOnANoisyScan)
   s->SetSeed(4);
   ref->Update();
   std::string error;
-  auto exact =
-    RenderOnGPU(ref, 8, 9, error, nullptr, [](vtkMCVolumeMapper* m) { m->ExactCrossingsOn(); });
-  ASSERT_TRUE(exact) << error;
-  auto stepped = RenderOnGPU(ref, 8, 9, error);
-  ASSERT_TRUE(stepped) << error;
-  const auto e = RelativeBias(exact, ref->GetOutput(), "ao");
-  const auto p = RelativeBias(stepped, ref->GetOutput(), "ao");
-  std::cout << "MRI AO bias: exact crossings " << 100 * e.first << " % (s.e. " << 100 * e.second
-            << " %), the paper's march " << 100 * p.first << " % (s.e. " << 100 * p.second
-            << " %)\n";
-  EXPECT_LT(std::abs(e.first), 3.5 * e.second);
-  EXPECT_GT(p.first, 4.0 * p.second);
+  const CrossingsRenders gpu = RenderBothCrossings(ref, 8, 9, error);
+  ASSERT_TRUE(gpu.Stepped) << error;
+  ExpectExactCrossingsCloseTheBias("MRI AO", RelativeBias(gpu.Exact, ref->GetOutput(), "ao"),
+    RelativeBias(gpu.Stepped, ref->GetOutput(), "ao"));
 }
 
 // Largest difference of a deterministic layer between two renders, and how many values differ.
