@@ -48,7 +48,7 @@ vec3 mcvExitThroughput(McvOrigin x2, vec3 outDir)
   }
   // Past the offset that leaves x2's surface, one march through every crossing (the steps tile
   // the path); a surface that transmits nothing ends it.
-  float depth = mcvExtinction(mcvMarchSample(x2.p + 0.5f * uRayOffset * e)) * uRayOffset;
+  float depth = mcvStepDepth(x2.p, e, 0.0f, uRayOffset);
   int opaque = 0;
   for (int k = 0; k < MCV_SURFACES; ++k)
   {

@@ -354,6 +354,17 @@ float mcvIsovalueDistance(float s, vec4 iso)
 #define MCV_SKIPPED_SIGMA uSigma
 #endif
 #define MCV_SAFE_STEPS (MCV_SKIP_EMPTY && (MCV_MARCH_IGNORES_DEPTH || !MCV_ATTENUATION_TF))
+// The optical depth from o + t0 d to o + t1 d by the midpoint rule (DESIGN 1.4). A constant sigma
+// reads no sample, nor does a march whose depth is ignored: the counting variant must count only
+// the fetches the compiled shader makes, and a sample nobody reads is compiled out.
+float mcvStepDepth(vec3 o, vec3 d, float t0, float t1)
+{
+#if MCV_ATTENUATION_TF && !MCV_MARCH_IGNORES_DEPTH
+  return mcvExtinction(mcvMarchSample(o + 0.5f * (t0 + t1) * d)) * (t1 - t0);
+#else
+  return uSigma * (t1 - t0);
+#endif
+}
 // The state of one march: the index ray, its lattice, the inside mask it is in, and what the
 // skipping knows about where it is.
 struct McvMarch
@@ -653,7 +664,7 @@ bool mcvBracket(MCV_INOUT(McvMarch) m, MCV_INOUT(int) n, MCV_INOUT(float) depth,
     m.known = m.i + 1;
     m.s = s;
 #endif
-    depth += mcvExtinction(mcvMarchSample(m.o + 0.5f * (t + tn) * m.d)) * (tn - t);
+    depth += mcvStepDepth(m.o, m.d, t, tn);
     ++m.i;
     mcvSkipByTheSlope(m, s, tn, depth);
   }
@@ -702,7 +713,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec
     {
       break;
     }
-    depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + hi) * d)) * (hi - lo);
+    depth += mcvStepDepth(o, d, lo, hi);
     ++m.i;
     ++n;
   }
@@ -739,7 +750,7 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec
     tHit = fLo * fHi < 0.0f ? clamp(lo + fLo / (fLo - fHi) * (hi - lo), lo, hi) : tHit;
   }
 #endif
-  depth += mcvExtinction(mcvMarchSample(o + 0.5f * (t + tHit) * d)) * (tHit - t);
+  depth += mcvStepDepth(o, d, t, tHit);
   return surface;
 }
 
@@ -761,7 +772,7 @@ int mcvMarchThrough(vec3 o, vec3 d, float tStart, float tEnd, float step, int ma
   {
     // The whole step's depth, wherever in it a crossing lies: the steps tile the path.
     float tn = min(lo + m.step, m.tEnd);
-    depth += mcvExtinction(mcvMarchSample(o + 0.5f * (lo + tn) * d)) * (tn - lo);
+    depth += mcvStepDepth(o, d, lo, tn);
     ++m.i;
     ++n;
     int changed = mcvStepChange(m, lo, hi, sampled);
