@@ -669,6 +669,55 @@ TEST(GPUMapper, FilteredMarchKeepsTheExactCrossings)
   }
 }
 
+// The counting variant counts the fetches the compiled shader makes, and only those: in a field
+// that crosses no isovalue where the camera looks (one corner voxel lifts the data's range above
+// it), seen in parallel projection straight along z so that every ray
+// crosses the whole box (32 voxels), the first hit without skipping reads one sample per step of
+// 0.5 voxel (64 or 65 lattice points past the entry), a filtered fetch or eight texel ones, and
+// one exact sample where the ray enters; nothing for the optical depth it ignores (a sample the
+// compiler drops, which was once counted too).
+TEST(GPUMapper, FetchCountsAreTheMarchsSamples)
+{
+  vtkNew<vtkImageData> volume;
+  volume->SetDimensions(33, 33, 33);
+  volume->AllocateScalars(VTK_FLOAT, 1);
+  std::fill_n(static_cast<float*>(volume->GetScalarPointer()), 33 * 33 * 33, 100.0f);
+  static_cast<float*>(volume->GetScalarPointer())[0] = 1000.0f;
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(volume);
+  auto ref = Renderer(
+    producer, Camera({ 16.0, 16.0, 80.0 }, { 16.0, 16.0, 16.0 }, { 0, 1, 0 }, 30.0, 8.0), 24);
+  ref->GetScene()->AddIsosurface(Surface(500.0));
+  ASSERT_EQ(ref->GetScene()->GetSettings()->GetStepFactor(), 0.5);
+  const double pixels = 24.0 * 24.0;
+  for (bool filtered : { true, false })
+  {
+    std::string error;
+    vtkMCVolumeMapper* mapper = nullptr;
+    auto hits = RenderOnGPU(ref, 1, 0, error, &mapper,
+      [filtered](vtkMCVolumeMapper* m)
+      {
+        m->SetFilteredMarching(filtered);
+        m->EmptySpaceSkippingOff();
+        m->FetchCountingOn();
+      });
+    ASSERT_TRUE(hits) << error;
+    vtkMCVolumeRenderStatistics* stats = mapper->GetStatistics();
+    const double texel = stats->GetPassFetches("first-hit", "texel") / pixels;
+    const double samples = stats->GetPassFetches("first-hit", "filtered") / pixels;
+    std::cout << (filtered ? "filtered" : "exact") << " march: per pixel " << texel << " texel and "
+              << samples << " filtered fetches, "
+              << stats->GetPassFetches("first-hit", "map") / pixels << " map fetches\n";
+    EXPECT_EQ(stats->GetHitPixelCount(), 0);
+    EXPECT_EQ(stats->GetPassFetches("first-hit", "map"), 0.0);
+    // The steps' samples and one exact sample where the ray enters.
+    const double steps = filtered ? samples : texel / 8.0 - 1.0;
+    EXPECT_GE(steps, 64.0);
+    EXPECT_LE(steps, 65.0);
+    EXPECT_EQ(filtered ? texel : samples, filtered ? 8.0 : 0.0);
+  }
+}
+
 // Signed 8- and 16-bit scans (CT in Hounsfield units is signed short) are stored as codes shifted
 // by the type's minimum, which give every value back exactly: the skin-and-bone phantom in
 // integers, shifted into the signed range (a corner voxel at the type's minimum, which must not

@@ -30,17 +30,19 @@ void main()
   float tHit = 0.0f;
   int surface = -1;
   float depth = 0.0f;
+  // One exact sample where the ray enters (or at the eye, inside the box) serves the cap test and
+  // the march's start.
+  float start = max(t0, 0.0f);
+  float entry = mcvSampleField(o + start * d);
   if (t0 > 0.0f)
   {
     // Entering from the empty exterior inside a surface: a cap.
-    surface = mcvEntryCap(mcvSampleField(o + t0 * d), mcvIsovalues(), MCV_SURFACES);
+    surface = mcvEntryCap(entry, mcvIsovalues(), MCV_SURFACES);
     tHit = t0;
   }
   if (surface < 0)
   {
-    float start = max(t0, 0.0f);
-    surface = mcvMarch(
-      o, d, start, t1, uStep, mcvInsideMask(mcvSampleField(o + start * d)), mcvIsovalues(), uBisection, tHit, depth);
+    surface = mcvMarch(o, d, start, t1, uStep, mcvInsideMask(entry), mcvIsovalues(), uBisection, tHit, depth);
   }
   if (surface < 0)
   {
