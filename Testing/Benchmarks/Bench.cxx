@@ -4,7 +4,8 @@
 //   1. First-hit pass of CThead (skin 700, bone 1700) at 512 x 512: Embree's brick grid against
 //      plain marching through every cell with the same exact intersector.
 //   2. The paper's preview and final presets (Table 1) on CThead under grace.hdr at 512 x 512:
-//      seconds per pass, samples per second, and the composite's estimated RMS error.
+//      seconds per pass (each the median of --repeat iterations), samples per second, and the
+//      composite's estimated RMS error.
 //   3. With a display: the GPU mapper's first hit + composite against vtkGPUVolumeRayCastMapper
 //      (isosurface, shaded) on the same context, at VTK's default sample distance and at our step,
 //      from the scene's camera and an oblique one, with the filtered and the exact march and
@@ -90,7 +91,7 @@ double TimeRenders(vtkRenderWindow* window, int repeat, const std::function<void
 void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
   const std::function<double(const char*)>& passTime, double total, double rms)
 {
-  std::printf("%s, one iteration, %.0f hit pixels\n", title, hits);
+  std::printf("%s, one iteration (median of the runs), %.0f hit pixels\n", title, hits);
   struct Row
   {
     const char* Pass;
@@ -122,6 +123,46 @@ void PrintPasses(const char* title, vtkMCVolumeRenderSettings* s, double hits,
 }
 
 using Json = nlohmann::json;
+
+// Seconds per pass (and "total") of one iteration, each the median of `repeat` renders, after
+// one more that compiles the GPU's shader variants where `warmUp`; empty where a render fails.
+using PassTimes = std::map<std::string, double>;
+PassTimes MedianPassTimes(
+  int repeat, bool warmUp, const std::function<bool()>& render, vtkMCVolumeRenderStatistics* stats)
+{
+  const char* passes[] = { "first-hit", "beauty", "ao", "sss", "composite" };
+  std::map<std::string, std::vector<double>> runs;
+  for (int r = warmUp ? -1 : 0; r < repeat; ++r)
+  {
+    if (!render())
+    {
+      return {};
+    }
+    if (r < 0)
+    {
+      continue;
+    }
+    for (const char* pass : passes)
+    {
+      runs[pass].push_back(stats->GetPassTime(pass));
+    }
+    runs["total"].push_back(stats->GetRenderTime());
+  }
+  PassTimes median;
+  for (const auto& [pass, seconds] : runs)
+  {
+    median[pass] = Median(seconds);
+  }
+  return median;
+}
+
+// The same for the GPU mapper.
+PassTimes TimeGPUPasses(
+  vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolume* ourActor, int repeat)
+{
+  return MedianPassTimes(
+    repeat, true, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, ours->GetStatistics());
+}
 
 // The peer a VTK user would pick: vtkGPUVolumeRayCastMapper in isosurface blend mode with shading
 // on the scene's two isovalues.
@@ -219,15 +260,10 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
 // 3c. Each marching pass's fetches (the counting variant, one iteration of the preset) against
 // the fetch-rate limit of a shader that only fetches, measured on the same context.
 void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
-  vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
+  vtkVolume* ourActor, vtkImageData* data, int repeat, const PassTimes& seconds, Json& out)
 {
   const mcvbench::FetchRates limit = mcvbench::MeasureFetchRates(window, data, repeat);
   vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
-  std::map<std::string, double> seconds;
-  for (const char* pass : { "first-hit", "ao", "sss" })
-  {
-    seconds[pass] = stats->GetPassTime(pass);
-  }
   ours->FetchCountingOn();
   const bool ok = ours->RenderLayers(renderer, ourActor, 1);
   ours->FetchCountingOff();
@@ -251,14 +287,15 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     const double filtered = stats->GetPassFetches(pass, "filtered");
     const double map = stats->GetPassFetches(pass, "map");
     const double environment = stats->GetPassFetches(pass, "environment");
-    if (seconds[pass] <= 0.0)
+    const double passSeconds = seconds.at(pass);
+    if (passSeconds <= 0.0)
     {
       continue;
     }
     // The time these fetches take at the limit, over the time the pass took: against the
     // coherent limit (the target's measure) and the incoherent one (what scattered rays can reach).
     auto fractionAt = [&](double texelRate, double filteredRate)
-    { return ((texel + map + environment) / texelRate + filtered / filteredRate) / seconds[pass]; };
+    { return ((texel + map + environment) / texelRate + filtered / filteredRate) / passSeconds; };
     const double fraction = fractionAt(limit.Texel, limit.Filtered);
     const double incoherent = fractionAt(limit.IncoherentTexel, limit.IncoherentFiltered);
     std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map + %4.0f "
@@ -278,14 +315,13 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
 // layer's bias within 0.2 %): the preview preset's passes with it, against the same run's
 // passes without it.
 void BenchExactCrossings(vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolume* ourActor,
-  vtkMCVolumeRenderSettings* s, const std::map<std::string, double>& stepped, Json& out)
+  vtkMCVolumeRenderSettings* s, int repeat, const PassTimes& stepped, Json& out)
 {
   vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
   ours->ExactCrossingsOn();
-  const bool ok =
-    ours->RenderLayers(renderer, ourActor, 1) && ours->RenderLayers(renderer, ourActor, 1);
+  const PassTimes exact = TimeGPUPasses(renderer, ours, ourActor, repeat);
   ours->ExactCrossingsOff();
-  if (!ok)
+  if (exact.empty())
   {
     std::printf("GPU exact crossings: RenderLayers failed\n\n");
     return;
@@ -293,13 +329,13 @@ void BenchExactCrossings(vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolu
   const double hits = static_cast<double>(stats->GetHitPixelCount());
   PrintPasses(
     "GPU preview preset with exact crossings", s, hits,
-    [&](const char* pass) { return stats->GetPassTime(pass); }, stats->GetRenderTime(),
+    [&](const char* pass) { return exact.at(pass); }, exact.at("total"),
     stats->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
   std::printf("  exact crossings against the paper's march:");
-  for (const auto& [pass, seconds] : stepped)
+  for (const char* pass : { "first-hit", "beauty", "ao", "sss" })
   {
-    const double ratio = stats->GetPassTime(pass.c_str()) / seconds;
-    std::printf(" %s %.2fx", pass.c_str(), ratio);
+    const double ratio = exact.at(pass) / stepped.at(pass);
+    std::printf(" %s %.2fx", pass, ratio);
     out["exact_crossings_vs_stepped"][pass] = ratio;
   }
   std::printf("\n");
@@ -361,8 +397,8 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
   for (int preset : presets)
   {
     s->ApplyPreset(preset);
-    // The first render of a preset compiles its shader variants; time the second.
-    if (!ours->RenderLayers(renderer, ourActor, 1) || !ours->RenderLayers(renderer, ourActor, 1))
+    const PassTimes seconds = TimeGPUPasses(renderer, ours, ourActor, repeat);
+    if (seconds.empty())
     {
       std::printf("GPU preset: RenderLayers failed\n");
       return;
@@ -371,23 +407,17 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
     const double hits = static_cast<double>(ours->GetStatistics()->GetHitPixelCount());
     PrintPasses(
       final ? "GPU final preset (paper Table 1)" : "GPU preview preset (paper Table 1)", s, hits,
-      [&](const char* pass) { return ours->GetStatistics()->GetPassTime(pass); },
-      ours->GetStatistics()->GetRenderTime(),
+      [&](const char* pass) { return seconds.at(pass); }, seconds.at("total"),
       ours->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
     if (!final)
     {
-      const double gpuSSS = ours->GetStatistics()->GetPassTime("sss");
+      const double gpuSSS = seconds.at("sss");
       std::printf("GPU accurate SSS %.3f s against the reference's %.3f s: %.2fx its time\n\n",
         gpuSSS, referenceSSS, gpuSSS / referenceSSS);
       out["sss_gpu_vs_reference"] = gpuSSS / referenceSSS;
       out["seconds"]["sss"] = { { "gpu", gpuSSS }, { "reference", referenceSSS } };
-      std::map<std::string, double> stepped;
-      for (const char* pass : { "first-hit", "beauty", "ao", "sss" })
-      {
-        stepped[pass] = ours->GetStatistics()->GetPassTime(pass);
-      }
-      BenchFetches(window, renderer, ours, ourActor, data, repeat, out);
-      BenchExactCrossings(renderer, ours, ourActor, s, stepped, out);
+      BenchFetches(window, renderer, ours, ourActor, data, repeat, seconds, out);
+      BenchExactCrossings(renderer, ours, ourActor, s, repeat, seconds, out);
     }
   }
 }
@@ -510,20 +540,26 @@ int main(int argc, char** argv)
   {
     vtkMCVolumeRenderSettings* s = renderer->GetScene()->GetSettings();
     s->ApplyPreset(preset);
-    renderer->Modified();
-    renderer->Update();
+    const PassTimes seconds = MedianPassTimes(
+      repeat, false,
+      [&]
+      {
+        renderer->Modified();
+        renderer->Update();
+        return true;
+      },
+      renderer->GetStatistics());
     PrintPasses(
       preset == vtkMCVolumeRenderSettings::PRESET_FINAL
         ? "reference final preset (paper Table 1)"
         : "reference preview preset (paper Table 1)",
       s, static_cast<double>(renderer->GetStatistics()->GetHitPixelCount()),
-      [&](const char* pass) { return renderer->GetStatistics()->GetPassTime(pass); },
-      renderer->GetStatistics()->GetRenderTime(),
+      [&](const char* pass) { return seconds.at(pass); }, seconds.at("total"),
       renderer->GetStatistics()->GetEstimatedRMSError(mcv::Name(mcv::Layer::Composite)));
     if (preset == vtkMCVolumeRenderSettings::PRESET_PREVIEW)
     {
-      referenceSSS = renderer->GetStatistics()->GetPassTime("sss");
-      json["seconds"]["reference_preview"] = renderer->GetStatistics()->GetRenderTime();
+      referenceSSS = seconds.at("sss");
+      json["seconds"]["reference_preview"] = seconds.at("total");
     }
   }
   if (std::getenv("DISPLAY"))

@@ -8,3 +8,7 @@ vtk_module_autoinit(TARGETS mcvolume-bench MODULES VTK::RenderingOpenGL2 VTK::Re
   MCVolume::RenderingOpenGL2)
 add_custom_target(bench COMMAND mcvolume-bench ${MCV_DATA_DIR} DEPENDS mcvolume-bench USES_TERMINAL
   COMMENT "Benchmarking both renderers on CThead")
+# The benchmark runs and writes the figures the README reads (no speed asserted).
+add_test(NAME Bench.Figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/TestBenchFigures.py
+  $<TARGET_FILE:mcvolume-bench> ${MCV_DATA_DIR})
+set_tests_properties(Bench.Figures PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)
