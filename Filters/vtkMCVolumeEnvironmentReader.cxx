@@ -1,5 +1,6 @@
 #include "vtkMCVolumeEnvironmentReader.h"
 
+#include "mcvRadianceHDR.h"
 #include "mcvResourceLimits.h"
 
 #include "mcvReaderErrors.h"
@@ -11,14 +12,20 @@
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
 
-#include <OpenImageIO/imageio.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfPartType.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cctype>
 #include <cstdint>
 #include <exception>
 #include <fstream>
+#include <memory>
 #include <sys/stat.h>
 
 vtkStandardNewMacro(vtkMCVolumeEnvironmentReader);
@@ -105,10 +112,154 @@ bool ExrHeadersFit(const std::string& path, std::string& why)
   return false;
 }
 
-// One image file as float RGB in VTK's row order, or null with `why` set. Read by OpenImageIO,
-// which is built for untrusted images (VTK 9.1's HDR reader crashes on malformed headers); the
-// size is checked against the memory limit before any pixel is read, and non-finite radiance is
-// refused.
+// R, G and B when the file has them, else its luminance Y or its only channel in all three; false
+// with `why` set for anything else (a layered or subsampled file).
+bool ExrColourChannels(const Imf::ChannelList& channels, std::string names[3], std::string& why)
+{
+  std::string listed;
+  int count = 0;
+  for (auto it = channels.begin(); it != channels.end(); ++it, ++count)
+  {
+    listed += (count ? ", " : "") + std::string(it.name());
+    if (it.channel().xSampling != 1 || it.channel().ySampling != 1)
+    {
+      why = "its channel '" + std::string(it.name()) + "' is subsampled";
+      return false;
+    }
+  }
+  if (channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B"))
+  {
+    names[0] = "R", names[1] = "G", names[2] = "B";
+    return true;
+  }
+  const char* grey = channels.findChannel("Y") ? "Y"
+    : count == 1                               ? channels.begin().name()
+                                               : nullptr;
+  if (!grey)
+  {
+    why = "it has no R, G and B channels, nor a Y or a single one (it has " +
+      (listed.empty() ? std::string("none") : listed) + ")";
+    return false;
+  }
+  names[0] = names[1] = names[2] = grey;
+  return true;
+}
+
+// The file's pixels into `texels` (the data window's size, 3 floats a pixel, top row first).
+bool ReadExrTexels(Imf::InputFile& file, float* texels, std::string& why)
+{
+  std::string channels[3];
+  if (!ExrColourChannels(file.header().channels(), channels, why))
+  {
+    return false;
+  }
+  const Imath::Box2i dw = file.header().dataWindow();
+  const size_t pixel = 3 * sizeof(float);
+  const std::int64_t W = std::int64_t(dw.max.x) - dw.min.x + 1;
+  const std::int64_t H = std::int64_t(dw.max.y) - dw.min.y + 1;
+  // A frame buffer holds one slice a channel name: a grey file is read once, then copied.
+  const bool grey = channels[0] == channels[1];
+  Imf::FrameBuffer frame;
+  for (int c = 0; c < (grey ? 1 : 3); ++c)
+  {
+    frame.insert(channels[c],
+      Imf::Slice::Make(Imf::FLOAT, texels + c, dw, pixel, pixel * static_cast<size_t>(W)));
+  }
+  file.setFrameBuffer(frame);
+  file.readPixels(dw.min.y, dw.max.y);
+  for (std::int64_t p = 0; grey && p < W * H; ++p)
+  {
+    texels[3 * p + 1] = texels[3 * p + 2] = texels[3 * p];
+  }
+  return true;
+}
+
+// Both formats store the top row first and VTK's rows go up: flipped in place, and every value
+// checked finite (the message names the pixel as the file counts it).
+bool ToVtkRows(float* texels, std::int64_t W, std::int64_t H, std::string& why)
+{
+  for (std::int64_t i = 0; i < 3 * W * H; ++i)
+  {
+    if (!std::isfinite(texels[i]))
+    {
+      why = "pixel (" + std::to_string(i / 3 % W) + ", " + std::to_string(i / 3 / W) +
+        ") is not finite";
+      return false;
+    }
+  }
+  for (std::int64_t y = 0; y < H / 2; ++y)
+  {
+    std::swap_ranges(texels + 3 * y * W, texels + 3 * (y + 1) * W, texels + 3 * (H - 1 - y) * W);
+  }
+  return true;
+}
+
+// The pixels of an .exr (through OpenEXR, after ExrHeadersFit) or an .hdr (through mcvRadianceHDR)
+// as float RGB in VTK's row order, or null with `why` set. The size is weighed against the memory
+// limit before a pixel is allocated, the pixels are read straight into the map's array, and
+// non-finite radiance is refused.
+vtkSmartPointer<vtkImageData> DecodeImage(
+  const std::string& path, bool exr, std::int64_t memoryLimit, std::string& why)
+{
+  if (exr && !ExrHeadersFit(path, why))
+  {
+    return nullptr;
+  }
+  std::unique_ptr<Imf::InputFile> exrFile;
+  std::ifstream hdrFile;
+  mcv::RadianceHeader hdr;
+  std::int64_t W = 0, H = 0;
+  if (exr)
+  {
+    exrFile.reset(new Imf::InputFile(path.c_str()));
+    const Imath::Box2i dw = exrFile->header().dataWindow();
+    W = std::int64_t(dw.max.x) - dw.min.x + 1;
+    H = std::int64_t(dw.max.y) - dw.min.y + 1;
+    if (exrFile->header().hasType() && Imf::isDeepData(exrFile->header().type()))
+    {
+      why = "it holds deep data, not an image";
+      return nullptr;
+    }
+  }
+  else
+  {
+    hdrFile.open(path, std::ios::binary);
+    if (!mcv::ReadRadianceHeader(hdrFile, hdr, why))
+    {
+      return nullptr;
+    }
+    W = hdr.Width, H = hdr.Height;
+  }
+  std::int64_t values = 0;
+  if (W < 1 || H < 1 || W > INT_MAX || H > INT_MAX ||
+    !mcv::CheckedProduct({ static_cast<int>(W), static_cast<int>(H), 3 }, values))
+  {
+    why = "it is not a 2D image (" + std::to_string(W) + "x" + std::to_string(H) + ")";
+    return nullptr;
+  }
+  if (!mcv::WithinMemoryLimit(4.0 * values, memoryLimit,
+        "its " + std::to_string(W) + "x" + std::to_string(H) + " texels",
+        "raise it with SetMemoryLimit, or --memory-limit on the command line", why))
+  {
+    return nullptr;
+  }
+  vtkNew<vtkFloatArray> rgb;
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
+  float* texels = rgb->GetPointer(0);
+  const bool read =
+    exr ? ReadExrTexels(*exrFile, texels, why) : mcv::ReadRadiancePixels(hdrFile, hdr, texels, why);
+  if (!read || !ToVtkRows(texels, W, H, why))
+  {
+    return nullptr;
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(static_cast<int>(W), static_cast<int>(H), 1);
+  image->GetPointData()->SetScalars(rgb);
+  return image;
+}
+
+// One image file, or null with `why` naming the file and the problem.
 vtkSmartPointer<vtkImageData> ReadImage(
   const std::string& path, std::int64_t memoryLimit, std::string& why)
 {
@@ -124,62 +275,19 @@ vtkSmartPointer<vtkImageData> ReadImage(
     why = "unsupported environment format '" + ext + "' of '" + path + "' (use .hdr or .exr)";
     return nullptr;
   }
-  if (ext == ".exr" && !ExrHeadersFit(path, why))
+  vtkSmartPointer<vtkImageData> image;
+  try
+  {
+    image = DecodeImage(path, ext == ".exr", memoryLimit, why);
+  }
+  catch (const std::exception& e) // OpenEXR's, and an allocation the limit let through
+  {
+    why = e.what();
+  }
+  if (!image)
   {
     why = "cannot read '" + path + "': " + why;
-    return nullptr;
   }
-  // The format by the extension, not by probing every plugin OpenImageIO has.
-  auto in = OIIO::ImageInput::create(ext == ".hdr" ? "hdr" : "openexr");
-  OIIO::ImageSpec spec;
-  if (!in || !in->open(path, spec))
-  {
-    why = "cannot read '" + path + "': " + (in ? in->geterror() : OIIO::geterror());
-    return nullptr;
-  }
-  const int W = spec.width, H = spec.height, channels = spec.nchannels;
-  std::int64_t values = 0;
-  if (W < 1 || H < 1 || spec.depth > 1 || channels < 1 ||
-    !mcv::CheckedProduct({ W, H, std::max(channels, 3) }, values))
-  {
-    why = "cannot read '" + path + "': it is not a 2D image (" + std::to_string(W) + "x" +
-      std::to_string(H) + ")";
-    return nullptr;
-  }
-  // The file's pixels and the map's RGB copy, in float.
-  if (!mcv::WithinMemoryLimit(4.0 * (values + 3.0 * W * H), memoryLimit,
-        "the environment map '" + path + "' (" + std::to_string(W) + "x" + std::to_string(H) + ")",
-        "raise it with SetMemoryLimit, or --memory-limit on the command line", why))
-  {
-    return nullptr;
-  }
-  std::vector<float> pixels(static_cast<size_t>(W) * H * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-  {
-    why = "cannot read '" + path + "': " + in->geterror();
-    return nullptr;
-  }
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(W, H, 1);
-  vtkNew<vtkFloatArray> rgb;
-  rgb->SetNumberOfComponents(3);
-  rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
-  for (int y = 0; y < H; ++y)
-  {
-    for (int x = 0; x < W; ++x)
-    {
-      const float* px = &pixels[(static_cast<size_t>(H - 1 - y) * W + x) * channels];
-      const float v[3] = { px[0], px[std::min(1, channels - 1)], px[std::min(2, channels - 1)] };
-      if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-      {
-        why = "cannot read '" + path + "': pixel (" + std::to_string(x) + ", " +
-          std::to_string(H - 1 - y) + ") is not finite";
-        return nullptr;
-      }
-      rgb->SetTypedTuple(static_cast<vtkIdType>(y) * W + x, v);
-    }
-  }
-  image->GetPointData()->SetScalars(rgb);
   return image;
 }
 } // namespace

@@ -71,7 +71,6 @@ for target in Scene MetaImage Nrrd Environment; do
   cp Testing/Fuzz/corpus/"$corpus"/* "$work/corpus-$corpus/"
   # Bounded here; Documentation/Reliability.md reports the million-execution runs.
   runs=${MCV_FUZZ_RUNS:-200000}
-  [ "$target" = Environment ] && runs=${MCV_FUZZ_ENV_RUNS:-30000}
   build-fuzz/Fuzz$target "$work/corpus-$corpus" -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$work/$corpus-" 2>&1 | grep -E "^Done|ERROR|SUMMARY" || true
   if ls "$work/$corpus-"* >/dev/null 2>&1; then

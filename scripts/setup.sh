@@ -9,7 +9,7 @@ packages=(
   cmake ninja-build g++ git pkg-config
   paraview-dev python3-paraview qtbase5-dev qttools5-dev qtxmlpatterns5-dev-tools
   python3-numpy python3-matplotlib python3-venv
-  libembree-dev libtbb-dev libopenexr-dev libglm-dev libopenimageio-dev zlib1g-dev
+  libembree-dev libtbb-dev libopenexr-dev libglm-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev libgtest-dev
   glslang-tools openimageio-tools libosmesa6-dev libglew-dev xvfb xauth
   clang-format clang-tidy clang libclang-rt-14-dev valgrind

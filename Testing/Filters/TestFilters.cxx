@@ -30,9 +30,11 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -235,6 +237,80 @@ TEST(FiltersEnvironment, ReaderErrorsNameTheProblem)
     << reader->GetErrorMessage();
   std::remove(bogus.c_str());
   EXPECT_EQ(env->GetMode(), vtkMCVolumeEnvironment::SKY) << "a failed load leaves the environment";
+}
+
+// The environment reader decodes Radiance files itself and EXR through OpenEXR. Against
+// OpenImageIO, through oiiotool: every shared probe (and a cube map's faces) converted to a
+// float EXR must load to the same bits as the .hdr it came from, and so must small probes that
+// oiiotool writes flat (7 wide) and run-length encoded (odd size, with the data window's origin
+// moved), and a luminance-only EXR (Y in all three channels).
+TEST(FiltersEnvironment, ReaderDecodesTheProbesAsOpenImageIODoes)
+{
+  const std::string probes = std::string(MCV_DATA_DIR) + "/envmaps";
+  if (!std::ifstream(probes + "/grace.hdr"))
+  {
+    GTEST_SKIP() << "the shared probes are missing from " << probes;
+  }
+  const std::filesystem::path work = TempPath("probes");
+  std::filesystem::create_directories(work / "cube");
+  auto oiiotool = [](const std::string& arguments)
+  { return std::system((std::string(MCV_OIIOTOOL) + " " + arguments).c_str()) == 0; };
+  auto texels = [](const std::string& path, std::vector<float>& rgb)
+  {
+    vtkNew<vtkMCVolumeEnvironment> env;
+    vtkNew<vtkMCVolumeEnvironmentReader> reader;
+    reader->SetFileName(path.c_str());
+    int size[2] = { 0, 0 };
+    const bool loaded = reader->Load(env) && env->GetEquirectangularTexels(size, rgb);
+    EXPECT_TRUE(loaded) << path << ": " << reader->GetErrorMessage();
+    return std::vector<int>{ size[0], size[1] };
+  };
+  std::vector<std::pair<std::string, std::string>> pairs; // .hdr (or folder), its EXR twin
+  for (const char* name : { "grace", "uffizi", "venice_sunset_1k" })
+  {
+    const std::string hdr = probes + "/" + name + ".hdr", exr = (work / name).string() + ".exr";
+    ASSERT_TRUE(oiiotool(hdr + " -d float -o " + exr));
+    pairs.emplace_back(hdr, exr);
+  }
+  for (const char* face : { "px", "nx", "py", "ny", "pz", "nz" })
+  {
+    ASSERT_TRUE(oiiotool(probes + "/pisa_cube/" + face + ".hdr -d float -o " +
+      (work / "cube" / face).string() + ".exr"));
+  }
+  pairs.emplace_back(probes + "/pisa_cube", (work / "cube").string());
+  const std::string grace = probes + "/grace.hdr";
+  for (const char* resize : { "7x4", "37x19" })
+  {
+    const std::string hdr = (work / resize).string() + ".hdr",
+                      exr = (work / resize).string() + ".exr";
+    ASSERT_TRUE(oiiotool(grace + " --resize " + resize + " -o " + hdr));
+    ASSERT_TRUE(oiiotool(hdr + " -d float --origin +5+3 -o " + exr));
+    pairs.emplace_back(hdr, exr);
+  }
+  for (const auto& pair : pairs)
+  {
+    std::vector<float> ours, theirs;
+    EXPECT_EQ(texels(pair.first, ours), texels(pair.second, theirs)) << pair.first;
+    ASSERT_EQ(ours.size(), theirs.size()) << pair.first;
+    size_t differ = 0;
+    for (size_t i = 0; i < ours.size(); ++i)
+    {
+      differ += ours[i] != theirs[i];
+    }
+    EXPECT_EQ(differ, 0u) << pair.first << ": of " << ours.size() << " values";
+    EXPECT_GT(*std::max_element(ours.begin(), ours.end()), 0.0f) << pair.first;
+  }
+  const std::string grey = (work / "grey.exr").string();
+  ASSERT_TRUE(oiiotool(grace + " --ch R --chnames Y -d float -o " + grey));
+  std::vector<float> rgb, y;
+  texels(grace, rgb);
+  texels(grey, y);
+  ASSERT_EQ(rgb.size(), y.size());
+  for (size_t i = 0; i < y.size(); ++i)
+  {
+    ASSERT_EQ(y[i], rgb[i - i % 3]) << "value " << i << " of the luminance map";
+  }
+  std::filesystem::remove_all(work);
 }
 
 TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)

@@ -1,6 +1,7 @@
 # libFuzzer targets (clang, with AddressSanitizer and UndefinedBehaviorSanitizer) for what reads
 # untrusted bytes: the JSON scene parser, the MetaImage and NRRD readers (header parser and voxel
-# loader, compiled in so that libFuzzer sees their coverage), and the environment-map reader.
+# loader, compiled in so that libFuzzer sees their coverage), and the environment-map reader (also
+# compiled in).
 # Configured by scripts/hardening.sh against a finished main build (MCV_BUILD_DIR):
 #   CC=clang CXX=clang++ cmake -S Testing/Fuzz -B build-fuzz -DMCV_BUILD_DIR=$PWD/build
 cmake_minimum_required(VERSION 3.16)
@@ -34,8 +35,11 @@ foreach(format MetaImage Nrrd)
   target_link_libraries(Fuzz${format} PRIVATE VTK::CommonCore ZLIB::ZLIB)
 endforeach()
 
-# The environment reader through the library (its OpenImageIO underneath is not instrumented).
-mcv_fuzz_target(FuzzEnvironment FuzzEnvironment.cxx)
-target_link_libraries(FuzzEnvironment PRIVATE ${MCV_BUILD_DIR}/lib/libMCVolumeFilters.so
-  ${MCV_BUILD_DIR}/lib/libMCVolumeRenderingCore.so VTK::CommonCore VTK::CommonDataModel)
+# The environment reader compiled in (its Radiance decoder and the EXR header check instrumented;
+# OpenEXR underneath is Debian's, not instrumented), with the environment from the main build.
+find_package(OpenEXR 3 REQUIRED)
+mcv_fuzz_target(FuzzEnvironment FuzzEnvironment.cxx
+  ${MCV_SOURCE_DIR}/Filters/vtkMCVolumeEnvironmentReader.cxx ${MCV_SOURCE_DIR}/Filters/mcvRadianceHDR.cxx)
+target_link_libraries(FuzzEnvironment PRIVATE ${MCV_BUILD_DIR}/lib/libMCVolumeRenderingCore.so
+  OpenEXR::OpenEXR VTK::CommonCore VTK::CommonDataModel)
 set_target_properties(FuzzEnvironment PROPERTIES BUILD_RPATH ${MCV_BUILD_DIR}/lib)

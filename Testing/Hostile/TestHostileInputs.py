@@ -211,18 +211,73 @@ case("nrrd-nan-voxel", "NaN or infinite voxel", NRRD_ARGS,
 # ---- environment maps ---------------------------------------------------------------------------
 ENV_ARGS = ["--input", "phantom:sphere", "--iso", "500", "--env"]
 HDR = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n"
+
+
+def exr(channels, width, height, value=lambda c, x, y: 1.0):
+    """An uncompressed scanline OpenEXR file of FLOAT channels (the names, sorted as the format
+    requires), each pixel value(channel, x, y)."""
+    channels = sorted(channels)
+
+    def attribute(name, kind, value):
+        return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(value)) + value
+
+    chlist = b"".join(c.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for c in channels) + b"\0"
+    box = struct.pack("<4i", 0, 0, width - 1, height - 1)
+    header = (b"\x76\x2f\x31\x01" + struct.pack("<i", 2) + attribute("channels", "chlist", chlist)
+              + attribute("compression", "compression", b"\0") + attribute("dataWindow", "box2i", box)
+              + attribute("displayWindow", "box2i", box) + attribute("lineOrder", "lineOrder", b"\0")
+              + attribute("pixelAspectRatio", "float", struct.pack("<f", 1))
+              + attribute("screenWindowCenter", "v2f", struct.pack("<2f", 0, 0))
+              + attribute("screenWindowWidth", "float", struct.pack("<f", 1)) + b"\0")
+    lines = [b"".join(struct.pack("<%df" % width, *[value(c, x, y) for x in range(width)]) for c in channels)
+             for y in range(height)]
+    blocks, offset = [], len(header) + 8 * height
+    for y, data in enumerate(lines):
+        blocks.append(struct.pack("<ii", y, len(data)) + data)
+    offsets = []
+    for block in blocks:
+        offsets.append(offset)
+        offset += len(block)
+    return header + struct.pack("<%dQ" % height, *offsets) + b"".join(blocks)
+
+
 case("hdr-zero-size", "not a 2D image", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 0 +X 0\n"})
 # A finite texel whose square overflows float (RGBE exponent 200: about 1.8e19).
 case("hdr-too-bright", "brightest radiance is", ENV_ARGS + ["e.hdr"],
      {"e.hdr": HDR + b"-Y 2 +X 4\n" + bytes([128, 128, 128, 128]) * 7 + bytes([255, 255, 255, 200])})
-case("hdr-negative-size", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y -5 +X 8\n"})
+case("hdr-negative-size", "size -5 is negative", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y -5 +X 8\n"})
+case("hdr-size-overflow", "not a whole number below 2", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 4294967304 +X 8\n"})
+case("hdr-size-not-a-number", "not a whole number", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 8 +X 0x10\n"})
 case("hdr-huge", "memory limit", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 100000 +X 100000\n" + bytes(4000)})
-case("hdr-no-size-line", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR})
-case("hdr-truncated", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 64 +X 64\n" + bytes(100)})
-case("hdr-garbage", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": bytes(range(256)) * 4})
-case("hdr-empty", "cannot read", ENV_ARGS + ["e.hdr"], {"e.hdr": b""})
-case("exr-garbage", "cannot read", ENV_ARGS + ["e.exr"], {"e.exr": bytes(range(256)) * 4})
+case("hdr-no-size-line", "ends before its resolution line", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR})
+case("hdr-truncated", "pixels end at scanline 0 of 64", ENV_ARGS + ["e.hdr"], {"e.hdr": HDR + b"-Y 64 +X 64\n" + bytes(100)})
+case("hdr-truncated-run-length", "pixels end in scanline 1", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 2 +X 8\n" + (b"\x02\x02\x00\x08" + b"\x88\x80" * 4) + b"\x02\x02\x00\x08\x88\x80"})
+case("hdr-run-past-the-line", "run of 9 pixels at x = 0 of 8", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 1 +X 8\n\x02\x02\x00\x08\x89\x80" + bytes(40)})
+case("hdr-literal-past-the-line", "literal of 6 pixels at x = 4 of 8", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 1 +X 8\n\x02\x02\x00\x08\x84\x80\x06" + bytes(40)})
+case("hdr-empty-literal", "literal of 0 pixels", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 1 +X 8\n\x02\x02\x00\x08\x00" + bytes(40)})
+case("hdr-scanline-width", "claims a width of 9, the header 8", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"-Y 1 +X 8\n\x02\x02\x00\x09" + bytes(40)})
+case("hdr-xyze", "format '32-bit_rle_xyze' is not supported", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": b"#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n\x80\x80\x80\x80"})
+case("hdr-orientation", "not in the standard orientation", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": HDR + b"+X 1 -Y 1\n\x80\x80\x80\x80"})
+case("hdr-endless-header-line", "line of the HDR header is longer than 4096", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": b"#?RADIANCE\n" + b"x" * 100000})
+case("hdr-endless-header", "HDR header is longer than 65536", ENV_ARGS + ["e.hdr"],
+     {"e.hdr": b"#?RADIANCE\n" + b"COMMENT=x\n" * 10000})
+case("hdr-garbage", "not a Radiance HDR file", ENV_ARGS + ["e.hdr"], {"e.hdr": bytes(range(256)) * 4})
+case("hdr-empty", "not a Radiance HDR file", ENV_ARGS + ["e.hdr"], {"e.hdr": b""})
+case("exr-garbage", "not an OpenEXR file", ENV_ARGS + ["e.exr"], {"e.exr": bytes(range(256)) * 4})
 case("exr-magic-then-garbage", "cannot read", ENV_ARGS + ["e.exr"], {"e.exr": b"\x76\x2f\x31\x01" + bytes(500)})
+case("exr-layers-only", "no R, G and B channels, nor a Y or a single one \\(it has ao.Y, depth.Z\\)", ENV_ARGS + ["e.exr"],
+     {"e.exr": exr(["ao.Y", "depth.Z"], 4, 2)})
+case("exr-nan", "pixel \\(2, 1\\) is not finite", ENV_ARGS + ["e.exr"],
+     {"e.exr": exr(["R", "G", "B"], 4, 2, lambda c, x, y: float("nan") if (c, x, y) == ("G", 2, 1) else 1.0)})
+case("exr-truncated", "cannot read", ENV_ARGS + ["e.exr"], {"e.exr": exr(["R", "G", "B"], 16, 8)[:-200]})
 case("env-unknown-extension", "unsupported environment format", ENV_ARGS + ["e.png"], {"e.png": b"x"})
 case("env-missing", "cannot open environment file", ENV_ARGS + ["nope.hdr"])
 case("env-cube-missing-faces", "has no face px", ENV_ARGS + ["cube"], {"cube/readme.txt": "faces go here"})
