@@ -12,11 +12,7 @@
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
 
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
-#include <ImfPartType.h>
+#include <openexr.h>
 
 #include <algorithm>
 #include <climits>
@@ -25,7 +21,7 @@
 #include <cstdint>
 #include <exception>
 #include <fstream>
-#include <memory>
+#include <set>
 #include <sys/stat.h>
 
 vtkStandardNewMacro(vtkMCVolumeEnvironmentReader);
@@ -44,134 +40,169 @@ bool Exists(const std::string& path)
   return ::stat(path.c_str(), &st) == 0;
 }
 
-// OpenEXR 3.1 allocates an attribute's value at the size the file claims before checking it against
-// the file (a fuzzed 1.9 GB string attribute exhausted the memory): walk the headers' attributes
-// first and refuse one that claims more bytes than the file holds.
-bool ExrHeadersFit(const std::string& path, std::string& why)
-{
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  const std::int64_t size = static_cast<std::int64_t>(in.tellg());
-  in.seekg(0);
-  unsigned char head[8] = {};
-  in.read(reinterpret_cast<char*>(head), 8);
-  if (!in || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01)
-  {
-    why = "not an OpenEXR file";
-    return false;
-  }
-  const bool multipart = (head[5] & 0x10) != 0;
-  auto text = [&in](std::string& out)
-  {
-    out.clear();
-    for (int c = in.get(); in && c != 0; c = in.get())
-    {
-      if (out.size() >= 255)
-      {
-        return false;
-      }
-      out.push_back(static_cast<char>(c));
-    }
-    return static_cast<bool>(in);
-  };
-  for (int header = 0; header < 1024; ++header)
-  {
-    std::string name, type;
-    for (int attribute = 0; attribute < 100000; ++attribute)
-    {
-      if (!text(name))
-      {
-        why = "a truncated OpenEXR header";
-        return false;
-      }
-      if (name.empty())
-      {
-        break;
-      }
-      unsigned char length[4];
-      if (!text(type) || !in.read(reinterpret_cast<char*>(length), 4))
-      {
-        why = "a truncated OpenEXR header";
-        return false;
-      }
-      const std::int64_t bytes =
-        length[0] | (length[1] << 8) | (length[2] << 16) | (std::int64_t(length[3]) << 24);
-      if (bytes < 0 || bytes > size - static_cast<std::int64_t>(in.tellg()))
-      {
-        why = "the OpenEXR attribute '" + name + "' claims " + std::to_string(bytes) +
-          " bytes; the file has " + std::to_string(size);
-        return false;
-      }
-      in.seekg(bytes, std::ios::cur);
-    }
-    if (!multipart || in.peek() == 0)
-    {
-      return true;
-    }
-  }
-  why = "too many OpenEXR headers";
-  return false;
-}
-
 // R, G and B when the file has them, else its luminance Y or its only channel in all three; false
 // with `why` set for anything else (a layered or subsampled file).
-bool ExrColourChannels(const Imf::ChannelList& channels, std::string names[3], std::string& why)
+bool ExrColourChannels(const exr_attr_chlist_t& channels, std::string names[3], std::string& why)
 {
   std::string listed;
-  int count = 0;
-  for (auto it = channels.begin(); it != channels.end(); ++it, ++count)
+  std::set<std::string> present;
+  for (int c = 0; c < channels.num_channels; ++c)
   {
-    listed += (count ? ", " : "") + std::string(it.name());
-    if (it.channel().xSampling != 1 || it.channel().ySampling != 1)
+    const exr_attr_chlist_entry_t& entry = channels.entries[c];
+    const std::string name(entry.name.str, static_cast<size_t>(std::max(0, entry.name.length)));
+    listed += (c ? ", " : "") + name;
+    present.insert(name);
+    if (entry.x_sampling != 1 || entry.y_sampling != 1)
     {
-      why = "its channel '" + std::string(it.name()) + "' is subsampled";
+      why = "its channel '" + name + "' is subsampled";
       return false;
     }
   }
-  if (channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B"))
+  if (present.count("R") && present.count("G") && present.count("B"))
   {
     names[0] = "R", names[1] = "G", names[2] = "B";
     return true;
   }
-  const char* grey = channels.findChannel("Y") ? "Y"
-    : count == 1                               ? channels.begin().name()
-                                               : nullptr;
-  if (!grey)
+  if (!present.count("Y") && present.size() != 1)
   {
     why = "it has no R, G and B channels, nor a Y or a single one (it has " +
       (listed.empty() ? std::string("none") : listed) + ")";
     return false;
   }
-  names[0] = names[1] = names[2] = grey;
+  names[0] = names[1] = names[2] = present.count("Y") ? "Y" : *present.begin();
   return true;
 }
 
-// The file's pixels into `texels` (the data window's size, 3 floats a pixel, top row first).
-bool ReadExrTexels(Imf::InputFile& file, float* texels, std::string& why)
+// Where the Core's error handler puts its first message while an ExrFile reads (one per thread:
+// the handler has no user data of its own when the library does the file I/O).
+thread_local std::string* ExrErrorSink = nullptr;
+
+// An OpenEXR Core context (the library's C API, made for untrusted files: the C++ API allocates a
+// chunk at the size the file claims), closed when it goes; the library's messages are kept, not
+// printed.
+struct ExrFile
 {
-  std::string channels[3];
-  if (!ExrColourChannels(file.header().channels(), channels, why))
+  exr_context_t Context = nullptr;
+  std::string Error;
+  ExrFile() { ExrErrorSink = &this->Error; }
+  ~ExrFile()
+  {
+    exr_finish(&this->Context);
+    ExrErrorSink = nullptr;
+  }
+  ExrFile(const ExrFile&) = delete;
+  ExrFile& operator=(const ExrFile&) = delete;
+  bool Check(exr_result_t result, std::string& why) const
+  {
+    if (result != EXR_ERR_SUCCESS)
+    {
+      why = this->Error.empty() ? exr_get_default_error_message(result) : this->Error;
+    }
+    return result == EXR_ERR_SUCCESS;
+  }
+};
+
+// Opens the first part of an OpenEXR file and reads its data window's size.
+bool OpenExr(
+  const std::string& path, ExrFile& file, std::int64_t& W, std::int64_t& H, std::string& why)
+{
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = [](exr_const_context_t, exr_result_t, const char* message)
+  {
+    if (ExrErrorSink && ExrErrorSink->empty() && message)
+    {
+      *ExrErrorSink = message;
+    }
+  };
+  exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
+  exr_attr_box2i_t dw;
+  if (!file.Check(exr_start_read(&file.Context, path.c_str(), &init), why) ||
+    !file.Check(exr_get_storage(file.Context, 0, &storage), why) ||
+    !file.Check(exr_get_data_window(file.Context, 0, &dw), why))
   {
     return false;
   }
-  const Imath::Box2i dw = file.header().dataWindow();
-  const size_t pixel = 3 * sizeof(float);
-  const std::int64_t W = std::int64_t(dw.max.x) - dw.min.x + 1;
-  const std::int64_t H = std::int64_t(dw.max.y) - dw.min.y + 1;
-  // A frame buffer holds one slice a channel name: a grey file is read once, then copied.
-  const bool grey = channels[0] == channels[1];
-  Imf::FrameBuffer frame;
-  for (int c = 0; c < (grey ? 1 : 3); ++c)
+  if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
   {
-    frame.insert(channels[c],
-      Imf::Slice::Make(Imf::FLOAT, texels + c, dw, pixel, pixel * static_cast<size_t>(W)));
+    why = "it holds deep data, not an image";
+    return false;
   }
-  file.setFrameBuffer(frame);
-  file.readPixels(dw.min.y, dw.max.y);
-  for (std::int64_t p = 0; grey && p < W * H; ++p)
+  W = std::int64_t(dw.max.x) - dw.min.x + 1;
+  H = std::int64_t(dw.max.y) - dw.min.y + 1;
+  return true;
+}
+
+// The file's level-0 pixels into `texels` (W x H, 3 floats a pixel, top row first), chunk by
+// chunk (scanline blocks or tiles) through the Core's decoder, converted to float.
+bool ReadExrTexels(ExrFile& file, std::int64_t W, float* texels, std::string& why)
+{
+  const exr_attr_chlist_t* channels = nullptr;
+  exr_storage_t storage = EXR_STORAGE_SCANLINE;
+  std::string names[3];
+  if (!file.Check(exr_get_channels(file.Context, 0, &channels), why) ||
+    !file.Check(exr_get_storage(file.Context, 0, &storage), why) ||
+    !ExrColourChannels(*channels, names, why))
+  {
+    return false;
+  }
+  exr_attr_box2i_t dw;
+  int32_t blockW = static_cast<int32_t>(W), blockH = 1;
+  if (!file.Check(exr_get_data_window(file.Context, 0, &dw), why) ||
+    !file.Check(storage == EXR_STORAGE_TILED
+        ? exr_get_tile_sizes(file.Context, 0, 0, 0, &blockW, &blockH)
+        : exr_get_scanlines_per_chunk(file.Context, 0, &blockH),
+      why))
+  {
+    return false;
+  }
+  const std::int64_t H = std::int64_t(dw.max.y) - dw.min.y + 1;
+  const std::int64_t columns = (W + blockW - 1) / blockW, rows = (H + blockH - 1) / blockH;
+  exr_decode_pipeline_t decoder = EXR_DECODE_PIPELINE_INITIALIZER;
+  bool ok = true;
+  for (std::int64_t block = 0; ok && block < columns * rows; ++block)
+  {
+    const std::int64_t x0 = block % columns * blockW, y0 = block / columns * blockH;
+    exr_chunk_info_t chunk;
+    ok = file.Check(storage == EXR_STORAGE_TILED
+        ? exr_read_tile_chunk_info(file.Context, 0, static_cast<int>(block % columns),
+            static_cast<int>(block / columns), 0, 0, &chunk)
+        : exr_read_scanline_chunk_info(file.Context, 0, static_cast<int>(dw.min.y + y0), &chunk),
+      why);
+    ok = ok &&
+      file.Check(block == 0 ? exr_decoding_initialize(file.Context, 0, &chunk, &decoder)
+                            : exr_decoding_update(file.Context, 0, &chunk, &decoder),
+        why);
+    if (ok && (chunk.width > W - x0 || chunk.height > H - y0))
+    {
+      why = "a block of pixels lies outside the data window";
+      ok = false;
+    }
+    for (int c = 0; ok && c < decoder.channel_count; ++c)
+    {
+      exr_coding_channel_info_t& channel = decoder.channels[c];
+      const int rgb = names[0] == channel.channel_name ? 0
+        : names[1] == channel.channel_name             ? 1
+        : names[2] == channel.channel_name             ? 2
+                                                       : -1;
+      channel.decode_to_ptr =
+        rgb < 0 ? nullptr : reinterpret_cast<uint8_t*>(texels + 3 * (y0 * W + x0) + rgb);
+      channel.user_pixel_stride = 3 * sizeof(float);
+      channel.user_line_stride = static_cast<int32_t>(3 * sizeof(float) * W);
+      channel.user_data_type = EXR_PIXEL_FLOAT;
+      channel.user_bytes_per_element = sizeof(float);
+    }
+    ok = ok &&
+      (block > 0 ||
+        file.Check(exr_decoding_choose_default_routines(file.Context, 0, &decoder), why)) &&
+      file.Check(exr_decoding_run(file.Context, 0, &decoder), why);
+  }
+  exr_decoding_destroy(file.Context, &decoder);
+  // A grey file read its one channel into red.
+  for (std::int64_t p = 0; ok && names[0] == names[1] && p < W * H; ++p)
   {
     texels[3 * p + 1] = texels[3 * p + 2] = texels[3 * p];
   }
-  return true;
+  return ok;
 }
 
 // Both formats store the top row first and VTK's rows go up: flipped in place, and every value
@@ -194,30 +225,21 @@ bool ToVtkRows(float* texels, std::int64_t W, std::int64_t H, std::string& why)
   return true;
 }
 
-// The pixels of an .exr (through OpenEXR, after ExrHeadersFit) or an .hdr (through mcvRadianceHDR)
+// The pixels of an .exr (through OpenEXR's Core) or an .hdr (through mcvRadianceHDR)
 // as float RGB in VTK's row order, or null with `why` set. The size is weighed against the memory
 // limit before a pixel is allocated, the pixels are read straight into the map's array, and
 // non-finite radiance is refused.
 vtkSmartPointer<vtkImageData> DecodeImage(
   const std::string& path, bool exr, std::int64_t memoryLimit, std::string& why)
 {
-  if (exr && !ExrHeadersFit(path, why))
-  {
-    return nullptr;
-  }
-  std::unique_ptr<Imf::InputFile> exrFile;
+  ExrFile exrFile;
   std::ifstream hdrFile;
   mcv::RadianceHeader hdr;
   std::int64_t W = 0, H = 0;
   if (exr)
   {
-    exrFile.reset(new Imf::InputFile(path.c_str()));
-    const Imath::Box2i dw = exrFile->header().dataWindow();
-    W = std::int64_t(dw.max.x) - dw.min.x + 1;
-    H = std::int64_t(dw.max.y) - dw.min.y + 1;
-    if (exrFile->header().hasType() && Imf::isDeepData(exrFile->header().type()))
+    if (!OpenExr(path, exrFile, W, H, why))
     {
-      why = "it holds deep data, not an image";
       return nullptr;
     }
   }
@@ -247,8 +269,8 @@ vtkSmartPointer<vtkImageData> DecodeImage(
   rgb->SetNumberOfComponents(3);
   rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
   float* texels = rgb->GetPointer(0);
-  const bool read =
-    exr ? ReadExrTexels(*exrFile, texels, why) : mcv::ReadRadiancePixels(hdrFile, hdr, texels, why);
+  const bool read = exr ? ReadExrTexels(exrFile, W, texels, why)
+                        : mcv::ReadRadiancePixels(hdrFile, hdr, texels, why);
   if (!read || !ToVtkRows(texels, W, H, why))
   {
     return nullptr;
@@ -280,7 +302,7 @@ vtkSmartPointer<vtkImageData> ReadImage(
   {
     image = DecodeImage(path, ext == ".exr", memoryLimit, why);
   }
-  catch (const std::exception& e) // OpenEXR's, and an allocation the limit let through
+  catch (const std::exception& e) // an allocation that the memory limit let through and failed
   {
     why = e.what();
   }

@@ -243,7 +243,8 @@ TEST(FiltersEnvironment, ReaderErrorsNameTheProblem)
 // OpenImageIO, through oiiotool: every shared probe (and a cube map's faces) converted to a
 // float EXR must load to the same bits as the .hdr it came from, and so must small probes that
 // oiiotool writes flat (7 wide) and run-length encoded (odd size, with the data window's origin
-// moved), and a luminance-only EXR (Y in all three channels).
+// moved), the same EXR tiled and in other codecs, and a luminance-only EXR (Y in all three
+// channels).
 TEST(FiltersEnvironment, ReaderDecodesTheProbesAsOpenImageIODoes)
 {
   const std::string probes = std::string(MCV_DATA_DIR) + "/envmaps";
@@ -299,6 +300,17 @@ TEST(FiltersEnvironment, ReaderDecodesTheProbesAsOpenImageIODoes)
     }
     EXPECT_EQ(differ, 0u) << pair.first << ": of " << ours.size() << " values";
     EXPECT_GT(*std::max_element(ours.begin(), ours.end()), 0.0f) << pair.first;
+  }
+  // The same float pixels tiled, and in other codecs, load to the same bits.
+  const std::string graceExr = (work / "grace").string() + ".exr";
+  for (const char* layout :
+    { "--tile 64 48", "--compression piz", "--compression rle --tile 32 32" })
+  {
+    const std::string exr = (work / "layout.exr").string();
+    ASSERT_TRUE(oiiotool(graceExr + " " + layout + " -o " + exr));
+    std::vector<float> ours, theirs;
+    EXPECT_EQ(texels(exr, ours), texels(graceExr, theirs)) << layout;
+    EXPECT_TRUE(ours == theirs) << layout;
   }
   const std::string grey = (work / "grey.exr").string();
   ASSERT_TRUE(oiiotool(grace + " --ch R --chnames Y -d float -o " + grey));

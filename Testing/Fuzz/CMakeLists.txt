@@ -35,11 +35,11 @@ foreach(format MetaImage Nrrd)
   target_link_libraries(Fuzz${format} PRIVATE VTK::CommonCore ZLIB::ZLIB)
 endforeach()
 
-# The environment reader compiled in (its Radiance decoder and the EXR header check instrumented;
-# OpenEXR underneath is Debian's, not instrumented), with the environment from the main build.
+# The environment reader compiled in (it and its Radiance decoder instrumented; OpenEXR's Core
+# underneath is Debian's, not instrumented), with the environment from the main build.
 find_package(OpenEXR 3 REQUIRED)
 mcv_fuzz_target(FuzzEnvironment FuzzEnvironment.cxx
   ${MCV_SOURCE_DIR}/Filters/vtkMCVolumeEnvironmentReader.cxx ${MCV_SOURCE_DIR}/Filters/mcvRadianceHDR.cxx)
 target_link_libraries(FuzzEnvironment PRIVATE ${MCV_BUILD_DIR}/lib/libMCVolumeRenderingCore.so
-  OpenEXR::OpenEXR VTK::CommonCore VTK::CommonDataModel)
+  OpenEXR::OpenEXRCore VTK::CommonCore VTK::CommonDataModel)
 set_target_properties(FuzzEnvironment PROPERTIES BUILD_RPATH ${MCV_BUILD_DIR}/lib)
