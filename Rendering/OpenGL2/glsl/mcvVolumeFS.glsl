@@ -723,20 +723,24 @@ int mcvMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec
     return -1;
   }
   float t = lo;
+  // The surfaces changed at the bracket's far end: all of `changed` where the step found them (its
+  // exact sample, or the exact cubic), else those the last bisection that moved hi saw there.
+  int atHi = changed;
   for (int b = 0; b < bisections; ++b)
   {
     float mid = 0.5f * (lo + hi);
-    if (((mcvInsideMaskOf(mcvSampleField(o + mid * d), iso) ^ mask) & changed) != 0)
+    int atMid = (mcvInsideMaskOf(mcvSampleField(o + mid * d), iso) ^ mask) & changed;
+    if (atMid != 0)
     {
       hi = mid;
+      atHi = atMid;
     }
     else
     {
       lo = mid;
     }
   }
-  int atHi = (mcvInsideMaskOf(mcvSampleField(o + hi * d), iso) ^ mask) & changed;
-  int surface = mcvFirstSurface(atHi != 0 ? atHi : changed);
+  int surface = mcvFirstSurface(atHi);
   tHit = bisections > 0 ? 0.5f * (lo + hi) : hi;
 #if MCV_EXACT_CROSSINGS
   // The secant of the bracket's exact ends: the field is all but linear across a bisected
