@@ -356,8 +356,9 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   GLint max3D = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
   const int* dims = volume.Grid().Dims;
-  const int slabs =
-    std::max((static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1), slopeSlabs);
+  // The map's slabs (one per inside state, twice with a tabulated sigma) always outnumber the
+  // slope texture's (one, two with the apron).
+  const int slabs = (static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1);
   int cells = kSkipBrickCells;
   while ((dims[2] - 1 + cells - 1) / cells * slabs > max3D)
   {
