@@ -30,11 +30,10 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 gl_labels="opengl|regression|stability|distributed"
 step "sanitized suite, leak checking on (no OpenGL, no MPI)"
 ASAN_OPTIONS=detect_leaks=1 xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --test-dir build-asan --output-on-failure -j "$jobs" \
-  -LE "habits|install|$gl_labels" -E '^Cli\.(Render|MPI)$'
+  -LE "habits|install|$gl_labels"
 step "sanitized suite, OpenGL and MPI tests (leak checking off)"
 ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --test-dir build-asan --output-on-failure -j "$jobs" \
   -L "$gl_labels"
-ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --test-dir build-asan --output-on-failure -R '^Cli\.(Render|MPI)$'
 
 # ---- 2. valgrind memcheck on reference renders through the CLI ---------------------------------
 step "valgrind memcheck"

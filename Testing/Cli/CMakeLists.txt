@@ -1,6 +1,7 @@
 find_program(OIIOTOOL oiiotool REQUIRED)
 add_test(NAME Cli.Render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/TestCliRender.sh $<TARGET_FILE:mcvolume-render>)
-set_tests_properties(Cli.Render PROPERTIES LABELS cli)
+# "opengl": it renders with the GPU mapper too where a display is found.
+set_tests_properties(Cli.Render PROPERTIES LABELS "cli;opengl")
 if(MCV_HAVE_MPI)
   find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
   find_program(IDIFF idiff REQUIRED)
