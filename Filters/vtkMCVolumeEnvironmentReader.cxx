@@ -83,6 +83,8 @@ thread_local std::string* ExrErrorSink = nullptr;
 struct ExrFile
 {
   exr_context_t Context = nullptr;
+  exr_storage_t Storage = EXR_STORAGE_LAST_TYPE; // of the first part, which is read
+  exr_attr_box2i_t DataWindow = {};
   std::string Error;
   ExrFile() { ExrErrorSink = &this->Error; }
   ~ExrFile()
@@ -114,48 +116,42 @@ bool OpenExr(
       *ExrErrorSink = message;
     }
   };
-  exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
-  exr_attr_box2i_t dw;
   if (!file.Check(exr_start_read(&file.Context, path.c_str(), &init), why) ||
-    !file.Check(exr_get_storage(file.Context, 0, &storage), why) ||
-    !file.Check(exr_get_data_window(file.Context, 0, &dw), why))
+    !file.Check(exr_get_storage(file.Context, 0, &file.Storage), why) ||
+    !file.Check(exr_get_data_window(file.Context, 0, &file.DataWindow), why))
   {
     return false;
   }
-  if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
+  if (file.Storage != EXR_STORAGE_SCANLINE && file.Storage != EXR_STORAGE_TILED)
   {
     why = "it holds deep data, not an image";
     return false;
   }
-  W = std::int64_t(dw.max.x) - dw.min.x + 1;
-  H = std::int64_t(dw.max.y) - dw.min.y + 1;
+  W = std::int64_t(file.DataWindow.max.x) - file.DataWindow.min.x + 1;
+  H = std::int64_t(file.DataWindow.max.y) - file.DataWindow.min.y + 1;
   return true;
 }
 
-// The file's level-0 pixels into `texels` (W x H, 3 floats a pixel, top row first), chunk by
-// chunk (scanline blocks or tiles) through the Core's decoder, converted to float.
-bool ReadExrTexels(ExrFile& file, std::int64_t W, float* texels, std::string& why)
+// The file's level-0 pixels into `texels` (its data window, W x H as OpenExr gave them, 3 floats
+// a pixel, top row first), chunk by chunk (scanline blocks or tiles) through the Core's decoder,
+// converted to float.
+bool ReadExrTexels(ExrFile& file, std::int64_t W, std::int64_t H, float* texels, std::string& why)
 {
   const exr_attr_chlist_t* channels = nullptr;
-  exr_storage_t storage = EXR_STORAGE_SCANLINE;
   std::string names[3];
   if (!file.Check(exr_get_channels(file.Context, 0, &channels), why) ||
-    !file.Check(exr_get_storage(file.Context, 0, &storage), why) ||
     !ExrColourChannels(*channels, names, why))
   {
     return false;
   }
-  exr_attr_box2i_t dw;
+  const bool tiled = file.Storage == EXR_STORAGE_TILED;
   int32_t blockW = static_cast<int32_t>(W), blockH = 1;
-  if (!file.Check(exr_get_data_window(file.Context, 0, &dw), why) ||
-    !file.Check(storage == EXR_STORAGE_TILED
-        ? exr_get_tile_sizes(file.Context, 0, 0, 0, &blockW, &blockH)
-        : exr_get_scanlines_per_chunk(file.Context, 0, &blockH),
-      why))
+  if (!file.Check(tiled ? exr_get_tile_sizes(file.Context, 0, 0, 0, &blockW, &blockH)
+                        : exr_get_scanlines_per_chunk(file.Context, 0, &blockH),
+        why))
   {
     return false;
   }
-  const std::int64_t H = std::int64_t(dw.max.y) - dw.min.y + 1;
   const std::int64_t columns = (W + blockW - 1) / blockW, rows = (H + blockH - 1) / blockH;
   exr_decode_pipeline_t decoder = EXR_DECODE_PIPELINE_INITIALIZER;
   bool ok = true;
@@ -163,10 +159,11 @@ bool ReadExrTexels(ExrFile& file, std::int64_t W, float* texels, std::string& wh
   {
     const std::int64_t x0 = block % columns * blockW, y0 = block / columns * blockH;
     exr_chunk_info_t chunk;
-    ok = file.Check(storage == EXR_STORAGE_TILED
+    ok = file.Check(tiled
         ? exr_read_tile_chunk_info(file.Context, 0, static_cast<int>(block % columns),
             static_cast<int>(block / columns), 0, 0, &chunk)
-        : exr_read_scanline_chunk_info(file.Context, 0, static_cast<int>(dw.min.y + y0), &chunk),
+        : exr_read_scanline_chunk_info(
+            file.Context, 0, static_cast<int>(file.DataWindow.min.y + y0), &chunk),
       why);
     ok = ok &&
       file.Check(block == 0 ? exr_decoding_initialize(file.Context, 0, &chunk, &decoder)
@@ -269,7 +266,7 @@ vtkSmartPointer<vtkImageData> DecodeImage(
   rgb->SetNumberOfComponents(3);
   rgb->SetNumberOfTuples(static_cast<vtkIdType>(W) * H);
   float* texels = rgb->GetPointer(0);
-  const bool read = exr ? ReadExrTexels(exrFile, W, texels, why)
+  const bool read = exr ? ReadExrTexels(exrFile, W, H, texels, why)
                         : mcv::ReadRadiancePixels(hdrFile, hdr, texels, why);
   if (!read || !ToVtkRows(texels, W, H, why))
   {
