@@ -182,4 +182,23 @@ SkipDistanceMap BuildSkipDistanceMap(
   }
   return map;
 }
+std::vector<float> PackSkipLookup(const SkipDistanceMap& map, const std::vector<float>& slopes)
+{
+  const size_t bricks = slopes.size() / 4;
+  std::vector<float> lookup(4 * map.Distance.size());
+  for (size_t i = 0; i < map.Distance.size(); ++i)
+  {
+    const std::uint8_t distance = map.Distance[i];
+    float* texel = &lookup[4 * i];
+    if (distance > 0)
+    {
+      texel[3] = -static_cast<float>(distance);
+    }
+    else
+    {
+      std::copy_n(&slopes[4 * (i % bricks)], 4, texel);
+    }
+  }
+  return lookup;
+}
 } // namespace mcv

@@ -65,6 +65,14 @@ MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(
 // that starts in the brick and runs at most `apron` cells along each axis (a march step).
 MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(
   const VolumeGrid& grid, const BrickGrid& bricks, int apron = 0);
+
+// The map and the slope bounds as the march reads them, one texel a lookup: per slab and brick
+// (the map's layout, four floats), (0, 0, 0, -distance) where the brick is free (distance > 0),
+// else the brick's four slope floats (`slopes`, BrickSlopes with no apron; the stray is >= 0). A
+// march that finds its brick blocked needs the bounds at once, so reading both in one fetch saves
+// a dependent fetch per lookup (about as many as samples on the rays that leave soft tissue).
+MCVOLUMERENDERINGCORE_EXPORT std::vector<float> PackSkipLookup(
+  const SkipDistanceMap& map, const std::vector<float>& slopes);
 } // namespace mcv
 
 #endif

@@ -81,8 +81,9 @@ GPUMemoryPlan PlanGPUMemory(
     plan.Volume = texel * dims[0] * dims[1] * static_cast<double>(dims[2]);
     const double bricks = static_cast<double>(SkipBricks(dims[0])) * SkipBricks(dims[1]) *
       static_cast<double>(SkipBricks(dims[2]));
+    // RGBA32F lookups, one slab per inside state (twice with a sigma table), and the apron's.
     const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
-    plan.Skipping = bricks * (slabs + 16.0);
+    plan.Skipping = 16.0 * bricks * (slabs + 1);
   }
   // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2 for each of up to
   // one layer per surface, the eye path 2: RGBA32F each.
@@ -345,9 +346,9 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
 {
   const ExtinctionTable* sigma = extinction.Tabulated() ? &extinction.Table() : nullptr;
   const vtkMTimeType sigmaTime = sigma ? extinction.Time() : 0;
-  const int slopeSlabs = apron ? 2 : 1;
-  if (this->Map && volume.Time() == this->VolumeTime && isovalues == this->Isovalues &&
-    sigmaTime == this->SigmaTime && slopeSlabs == this->SlopeSlabs)
+  const bool sameVolume = this->Lookup && volume.Time() == this->VolumeTime;
+  if (sameVolume && isovalues == this->Isovalues && sigmaTime == this->SigmaTime &&
+    apron == (this->Apron != nullptr))
   {
     return true;
   }
@@ -356,8 +357,7 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
   GLint max3D = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
   const int* dims = volume.Grid().Dims;
-  // The map's slabs (one per inside state, twice with a tabulated sigma) always outnumber the
-  // slope texture's (one, two with the apron).
+  // One slab per inside state, twice with a tabulated sigma.
   const int slabs = (static_cast<int>(isovalues.size()) + 1) * (sigma ? 2 : 1);
   int cells = kSkipBrickCells;
   while ((dims[2] - 1 + cells - 1) / cells * slabs > max3D)
@@ -365,39 +365,40 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
     cells *= 2;
   }
   // The brick ranges and slope bounds depend on the volume alone (and the apron on the setting); a
-  // new isovalue rebuilds only the map.
-  if (!this->Slopes || volume.Time() != this->VolumeTime || cells != this->Ranges.Cells ||
-    slopeSlabs != this->SlopeSlabs)
+  // new isovalue rebuilds only the lookup.
+  if (!sameVolume || cells != this->Ranges.Cells)
   {
     this->Ranges = MakeBrickGrid(volume.Grid(), cells);
-    std::vector<float> slopes = BrickSlopes(volume.Grid(), this->Ranges);
-    if (apron)
-    {
-      // A step of exact crossings may leave its brick by up to a cell.
-      const std::vector<float> wide = BrickSlopes(volume.Grid(), this->Ranges, 1);
-      slopes.insert(slopes.end(), wide.begin(), wide.end());
-    }
-    this->Slopes = NewTexture(window);
-    const int* counts = this->Ranges.Counts;
-    if (!this->Slopes->Create3DFromRaw(counts[0], counts[1], slopeSlabs * counts[2], 4, VTK_FLOAT,
-          const_cast<float*>(slopes.data())))
+    this->Slopes = BrickSlopes(volume.Grid(), this->Ranges);
+    ReleaseTexture(this->Apron, window);
+  }
+  const int* counts = this->Ranges.Counts;
+  if (!apron)
+  {
+    ReleaseTexture(this->Apron, window);
+  }
+  else if (!this->Apron)
+  {
+    // A step of exact crossings may leave its brick by up to a cell.
+    const std::vector<float> wide = BrickSlopes(volume.Grid(), this->Ranges, 1);
+    this->Apron = NewTexture(window);
+    if (!this->Apron->Create3DFromRaw(
+          counts[0], counts[1], counts[2], 4, VTK_FLOAT, const_cast<float*>(wide.data())))
     {
       why = "the bricks' slope bounds could not be created (out of GPU memory?)";
-      this->Slopes = nullptr;
+      this->Apron = nullptr;
       return false;
     }
-    this->SlopeSlabs = slopeSlabs;
   }
   const SkipDistanceMap map = BuildSkipDistanceMap(this->Ranges, isovalues, sigma);
-  this->Map = NewTexture(window);
-  this->Map->SetInternalFormat(GL_R8UI);
-  this->Map->SetFormat(GL_RED_INTEGER);
-  this->Map->SetDataType(GL_UNSIGNED_BYTE);
-  if (!this->Map->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2] * map.Slabs, 1,
-        VTK_UNSIGNED_CHAR, const_cast<std::uint8_t*>(map.Distance.data())))
+  const std::vector<float> lookup = PackSkipLookup(map, this->Slopes);
+  ReleaseTexture(this->Lookup, window);
+  this->Lookup = NewTexture(window);
+  if (!this->Lookup->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2] * map.Slabs, 4,
+        VTK_FLOAT, const_cast<float*>(lookup.data())))
   {
     why = "the empty-space map could not be created (out of GPU memory?)";
-    this->Map = nullptr;
+    this->Lookup = nullptr;
     return false;
   }
   std::copy(map.Bricks, map.Bricks + 3, this->Bricks);
@@ -411,19 +412,19 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
 double SkipResource::Bytes() const
 {
   const double bricks = double(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
-  return this->Map ? bricks * (this->Slabs + 16.0 * this->SlopeSlabs) : 0.0;
+  return this->Lookup ? 16.0 * bricks * (this->Slabs + (this->Apron ? 1 : 0)) : 0.0;
 }
 
 void SkipResource::Release(vtkWindow* window)
 {
-  ReleaseTexture(this->Map, window);
-  ReleaseTexture(this->Slopes, window);
+  ReleaseTexture(this->Lookup, window);
+  ReleaseTexture(this->Apron, window);
 }
 
 void SkipResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) const
 {
-  bindings.Add(program, "uSkipDistance", this->Map);
-  bindings.Add(program, "uBrickSlopes", this->Slopes);
+  bindings.Add(program, "uSkipLookup", this->Lookup);
+  bindings.Add(program, "uApronSlopes", this->Apron);
   program->SetUniformi("uSkipCells", this->Ranges.Cells);
   const float bricks[3] = { static_cast<float>(this->Bricks[0]),
     static_cast<float>(this->Bricks[1]), static_cast<float>(this->Bricks[2]) };

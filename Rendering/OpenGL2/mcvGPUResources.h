@@ -231,11 +231,11 @@ private:
   TableTexture Texture;
 };
 
-// The empty-space skipping map (mcv::SkipDistanceMap) as an R8UI 3D texture, built again when the
-// volume, the isovalues or the extinction table change, and the bricks' slope bounds
-// (mcv::BrickSlopes) as an RGBA32F one, built again with the volume. Exact crossings also read the
-// bounds with a one-cell apron, a second slab above the first along z, built only while `apron`
-// asks for it.
+// The empty-space skipping map (mcv::SkipDistanceMap) and the bricks' slope bounds
+// (mcv::BrickSlopes) packed into one RGBA32F 3D texture (mcv::PackSkipLookup: one fetch a
+// lookup), built again when the volume, the isovalues or the extinction table change; the bounds
+// are kept, and rebuilt with the volume alone. Exact crossings also read the bounds with a one-cell
+// apron, a second RGBA32F texture built only while `apron` asks for it.
 class SkipResource
 {
 public:
@@ -247,13 +247,13 @@ public:
   double Bytes() const;
 
 private:
-  vtkSmartPointer<vtkTextureObject> Map, Slopes;
+  vtkSmartPointer<vtkTextureObject> Lookup, Apron;
   vtkMTimeType VolumeTime = 0, SigmaTime = 0;
   std::vector<float> Isovalues;
   int Bricks[3] = { 1, 1, 1 };
   int Slabs = 1;
-  int SlopeSlabs = 1; // 2 with the apron's
-  BrickGrid Ranges;   // of the volume, rebuilt with it
+  BrickGrid Ranges;          // of the volume, rebuilt with it
+  std::vector<float> Slopes; // BrickSlopes of Ranges
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage

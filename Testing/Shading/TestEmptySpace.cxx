@@ -3,7 +3,7 @@
 // distance allows is free of a change of the state (conservative: skipping it loses no crossing),
 // the distance is the largest such cube (tight: it skips all it may), and the depth-carrying slabs
 // of a tabulated extinction free only bricks where sigma is zero; and the bricks' slope bounds,
-// with and without their apron, along random steps.
+// with and without their apron, along random steps; and the two packed into the march's lookup.
 #include "mcvEmptySpace.h"
 #include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
@@ -228,4 +228,49 @@ TEST(EmptySpace, SlopeBoundsHoldAlongSteps)
     beyondOwn += change > bound(own) * (1 + 1e-6) + 1e-3;
   }
   EXPECT_GT(beyondOwn, 0);
+}
+
+// The march's lookup texel (PackSkipLookup): a free brick's distance with the sign that marks it,
+// a blocked brick's slope bounds as BrickSlopes gives them, in every slab; the sign is a safe mark
+// only because no bound nor stray is negative, which the test checks as well.
+TEST(EmptySpace, LookupHoldsTheMapAndTheSlopes)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  phantom->SetPhantom(vtkMCVolumePhantomSource::SKIN_AND_BONE);
+  phantom->SetDimensions(41, 35, 30);
+  phantom->Update();
+  mcv::VolumeGrid grid;
+  std::string why;
+  ASSERT_TRUE(grid.Prepare(phantom->GetOutput(), nullptr, why)) << why;
+  const mcv::BrickGrid bricks = mcv::MakeBrickGrid(grid, mcv::kSkipBrickCells);
+  const mcv::SkipDistanceMap map = mcv::BuildSkipDistanceMap(bricks, { 500.0f, 1500.0f }, nullptr);
+  const std::vector<float> slopes = mcv::BrickSlopes(grid, bricks);
+  const std::vector<float> lookup = mcv::PackSkipLookup(map, slopes);
+  const size_t count = slopes.size() / 4;
+  ASSERT_EQ(map.Distance.size(), count * map.Slabs);
+  ASSERT_EQ(lookup.size(), 4 * map.Distance.size());
+  int freeLookups = 0;
+  int blockedLookups = 0;
+  for (size_t i = 0; i < map.Distance.size(); ++i)
+  {
+    const float* texel = &lookup[4 * i];
+    const float* slope = &slopes[4 * (i % count)];
+    if (map.Distance[i] > 0)
+    {
+      ++freeLookups;
+      EXPECT_EQ(texel[3], -static_cast<float>(map.Distance[i])) << "lookup " << i;
+      EXPECT_EQ(texel[0] + texel[1] + texel[2], 0.0f) << "lookup " << i;
+    }
+    else
+    {
+      ++blockedLookups;
+      for (int k = 0; k < 4; ++k)
+      {
+        ASSERT_GE(slope[k], 0.0f) << "brick " << i % count;
+        EXPECT_EQ(texel[k], slope[k]) << "lookup " << i << " component " << k;
+      }
+    }
+  }
+  EXPECT_GT(freeLookups, 0);
+  EXPECT_GT(blockedLookups, 0);
 }

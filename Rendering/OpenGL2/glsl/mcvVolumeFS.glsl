@@ -14,12 +14,13 @@ uniform float uTexelScale;
 uniform float uTexelOffset;
 uniform vec3 uDimensions;
 // Empty-space skipping (mcvEmptySpace.h): bricks of uSkipCells cells, uSkipBricks of them per
-// axis; slab j along z holds, per brick, the Chebyshev distance in bricks to the nearest brick
-// where inside state j can change (slabs MCV_SURFACES+1... the same where sigma must be zero too).
-uniform usampler3D uSkipDistance;
-// Per brick: bounds on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes);
-// above them along z, the same over the brick and a one-cell apron.
-uniform sampler3D uBrickSlopes;
+// axis; slab j along z holds, per brick, where inside state j can change (slabs MCV_SURFACES+1...
+// the same where sigma must be zero too), one texel a lookup (mcv::PackSkipLookup): w = -(the
+// Chebyshev distance in bricks to the nearest brick where it can) in a free brick, else the bounds
+// on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes).
+uniform sampler3D uSkipLookup;
+// The same bounds over each brick and a one-cell apron (exact crossings).
+uniform sampler3D uApronSlopes;
 uniform int uSkipCells;
 uniform vec3 uSkipBricks; // integers
 uniform mat3 uWorldToIndex;
@@ -272,15 +273,10 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT
   ivec3 bricks = ivec3(uSkipBricks);
   ivec3 b = clamp(ivec3(floor(p / float(uSkipCells))), ivec3(0), bricks - ivec3(1));
   MCV_COUNT_FETCH(2);
-  int distance = int(texelFetch(uSkipDistance, ivec3(b.xy, b.z + slab * bricks.z), 0).r);
-  free = distance > 0;
-  slope = vec2(0.0f);
-  if (!free)
-  {
-    MCV_COUNT_FETCH(2);
-    vec4 g = texelFetch(uBrickSlopes, b, 0);
-    slope = vec2(dot(g.xyz, abs(d)), g.w);
-  }
+  vec4 lookup = texelFetch(uSkipLookup, ivec3(b.xy, b.z + slab * bricks.z), 0);
+  free = lookup.w < 0.0f;
+  int distance = free ? int(-lookup.w) : 0;
+  slope = free ? vec2(0.0f) : vec2(dot(lookup.xyz, abs(d)), lookup.w);
   int reach = max(distance, 1);
   // The far face of the cube on each axis; an axis the ray runs parallel to bounds nothing.
   vec3 far = vec3((b + ivec3(greaterThan(d, vec3(0.0f))) * (2 * reach - 1) - ivec3(reach - 1)) * uSkipCells);
@@ -303,7 +299,7 @@ vec2 mcvApronSlope(vec3 p, vec3 d, float step)
   ivec3 bricks = ivec3(uSkipBricks);
   ivec3 b = clamp(ivec3(floor(p / float(uSkipCells))), ivec3(0), bricks - ivec3(1));
   MCV_COUNT_FETCH(2);
-  vec4 g = texelFetch(uBrickSlopes, ivec3(b.xy, b.z + bricks.z), 0);
+  vec4 g = texelFetch(uApronSlopes, b, 0);
   return vec2(dot(g.xyz, abs(d)), g.w);
 }
 #endif
