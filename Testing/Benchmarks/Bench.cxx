@@ -278,9 +278,14 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
               "%.0f M, %.0f M along incoherent ones\n",
     limit.Texel / 1e6, limit.Filtered / 1e6, limit.IncoherentTexel / 1e6,
     limit.IncoherentFiltered / 1e6);
+  std::printf("  a branch no fragment takes, holding eight texel fetches, makes each coherent "
+              "filtered step %.2fx as long (1.00 where the context jumps over it; more where it "
+              "runs every branch under a mask, and a pass's rarely needed work costs every step)\n",
+    limit.UntakenBranchCost);
   out["fetch_rates"] = { { "texel", limit.Texel }, { "filtered", limit.Filtered },
     { "incoherent_texel", limit.IncoherentTexel },
     { "incoherent_filtered", limit.IncoherentFiltered } };
+  out["untaken_branch_cost"] = limit.UntakenBranchCost;
   for (const char* pass : { "first-hit", "ao", "sss" })
   {
     const double texel = stats->GetPassFetches(pass, "texel");

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The benchmark runs and writes its figures: mcvolume-bench at 64 x 64 with one repetition on
 CThead writes every figure the README's table reads (Documentation/Performance.md), each finite
-and positive, and the fractions of the coherent fetch-rate limit within (0, 2]. It asserts no speed:
+and positive, the fractions of the coherent fetch-rate limit within (0, 2] and an untaken branch's
+cost at least 0.5 (1 where it costs nothing). It asserts no speed:
 these machines are noisy (the figures are read, not judged).
 
 Usage: TestBenchFigures.py MCVOLUME_BENCH DATA_DIR
@@ -47,6 +48,11 @@ def main():
         return 0
     for key in ("first_hit_vs_peer", "first_hit_vs_peer_oblique", "sss_gpu_vs_reference"):
         positive(figures, key)
+    # An untaken branch may cost nothing (a GPU jumps over it), never less than nothing (noise
+    # aside).
+    if positive(figures, "untaken_branch_cost") < 0.5:
+        sys.exit("untaken_branch_cost is %g: a branch nobody takes made the steps faster"
+                 % figures["untaken_branch_cost"])
     for marching in ("first-hit", "ao", "sss"):
         # The coherent limit bounds every pass (within the noise); coherent passes may pass the
         # incoherent one.

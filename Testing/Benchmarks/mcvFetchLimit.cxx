@@ -27,7 +27,9 @@ namespace
 // Each fragment walks a ray through the volume (from its pixel's point of the bottom slice, 0.5
 // voxel apart, as the march steps, wrapping around the box) and sums what it reads so that no
 // fetch can be optimised away: all rays parallel (coherent, as primary rays), or each in its own
-// hashed direction (incoherent, as the secondary rays of AO and SSS).
+// hashed direction (incoherent, as the secondary rays of AO and SSS). UNTAKEN_BRANCH adds to each
+// step a branch that no fragment takes (the codes are never negative, which the compiler cannot
+// know) holding a cell's eight texel fetches, as a march's rarely needed work sits in its steps.
 const char* const kFetchShader = R"(//VTK::System::Dec
 //VTK::Output::Dec
 in vec2 texCoord;
@@ -51,22 +53,43 @@ void main()
   {
     vec3 q = mod(p + float(k) * d, uDimensions - 1.0f);
 #if FILTERED
-    sum += textureLod(uVolume, (q + 0.5f) / uDimensions, 0.0f).r;
+    float s = textureLod(uVolume, (q + 0.5f) / uDimensions, 0.0f).r;
 #else
-    sum += texelFetch(uVolume, ivec3(q), 0).r;
+    float s = texelFetch(uVolume, ivec3(q), 0).r;
+#endif
+    sum += s;
+#if UNTAKEN_BRANCH
+    if (s < 0.0f)
+    {
+      for (int c = 0; c < 8; ++c)
+      {
+        sum += texelFetch(uVolume, ivec3(q) + ivec3(c & 1, (c >> 1) & 1, c >> 2), 0).r;
+      }
+    }
 #endif
   }
   gl_FragData[0] = vec4(sum * 1e-9f);
 }
 )";
 
-double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, const int dims[3],
-  bool filtered, bool incoherent, int fetches, int repeat)
+// The fetch shader's variant.
+struct FetchPattern
 {
+  bool Filtered = false;
+  bool Incoherent = false;
+  bool UntakenBranch = false;
+};
+
+// Fetches per second of `pattern` (the untaken branch's fetches not counted).
+double TimeFetches(vtkOpenGLRenderWindow* window, vtkTextureObject* texture, const int dims[3],
+  FetchPattern pattern, int fetches, int repeat)
+{
+  auto define = [](const char* name, bool on)
+  { return std::string("#define ") + name + (on ? " 1\n" : " 0\n"); };
   std::string fs = kFetchShader;
   fs.insert(fs.find("uniform sampler3D"),
-    std::string(filtered ? "#define FILTERED 1\n" : "#define FILTERED 0\n") +
-      (incoherent ? "#define INCOHERENT 1\n" : "#define INCOHERENT 0\n"));
+    define("FILTERED", pattern.Filtered) + define("INCOHERENT", pattern.Incoherent) +
+      define("UNTAKEN_BRANCH", pattern.UntakenBranch));
   vtkOpenGLQuadHelper quad(window, nullptr, fs.c_str(), "");
   if (!quad.Program || !quad.Program->GetCompiled())
   {
@@ -141,10 +164,15 @@ FetchRates MeasureFetchRates(vtkRenderWindow* renderWindow, vtkImageData* volume
   texture->SetWrapT(vtkTextureObject::ClampToEdge);
   texture->SetWrapR(vtkTextureObject::ClampToEdge);
   constexpr int kFetches = 256;
-  rates.Texel = TimeFetches(window, texture, dims, false, false, kFetches, repeat);
-  rates.Filtered = TimeFetches(window, texture, dims, true, false, kFetches, repeat);
-  rates.IncoherentTexel = TimeFetches(window, texture, dims, false, true, kFetches, repeat);
-  rates.IncoherentFiltered = TimeFetches(window, texture, dims, true, true, kFetches, repeat);
+  rates.Texel = TimeFetches(window, texture, dims, { false, false, false }, kFetches, repeat);
+  rates.Filtered = TimeFetches(window, texture, dims, { true, false, false }, kFetches, repeat);
+  rates.IncoherentTexel =
+    TimeFetches(window, texture, dims, { false, true, false }, kFetches, repeat);
+  rates.IncoherentFiltered =
+    TimeFetches(window, texture, dims, { true, true, false }, kFetches, repeat);
+  const double branching =
+    TimeFetches(window, texture, dims, { true, false, true }, kFetches, repeat);
+  rates.UntakenBranchCost = branching > 0.0 ? rates.Filtered / branching : 0.0;
   texture->ReleaseGraphicsResources(window);
   return rates;
 }
