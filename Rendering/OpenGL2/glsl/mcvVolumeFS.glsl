@@ -267,7 +267,7 @@ int mcvInsideState(int mask)
 // skipping map's slab `slab` declares free of any change (radius distance - 1), and whether there
 // is such a cube; without one, where the ray leaves the brick itself, and that brick's bound on
 // |ds/dt| along d with the stray of a filtered sample there (BrickSlopes).
-float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT(vec2) slope)
+float mcvSkipExit(vec3 o, vec3 d, vec3 inv, float t, int slab, MCV_OUT(bool) free, MCV_OUT(vec2) slope)
 {
   vec3 p = o + t * d;
   ivec3 bricks = ivec3(uSkipBricks);
@@ -281,8 +281,7 @@ float mcvSkipExit(vec3 o, vec3 d, float t, int slab, MCV_OUT(bool) free, MCV_OUT
   // The far face of the cube on each axis; an axis the ray runs parallel to bounds nothing.
   vec3 far = vec3((b + ivec3(greaterThan(d, vec3(0.0f))) * (2 * reach - 1) - ivec3(reach - 1)) * uSkipCells);
   bvec3 parallel = equal(d, vec3(0.0f));
-  vec3 tFar = (far - o) / mix(d, vec3(1.0f), parallel);
-  tFar = mix(tFar, vec3(MCV_FLOAT_MAX), parallel);
+  vec3 tFar = mix((far - o) * inv, vec3(MCV_FLOAT_MAX), parallel);
   return max(min(tFar.x, min(tFar.y, tFar.z)), t);
 }
 
@@ -367,6 +366,7 @@ struct McvMarch
 {
   vec3 o;
   vec3 d;
+  vec3 inv;      // 1 / d on each axis it does not run parallel to (a lookup's faces, at every step)
   float tStart;
   float tEnd;
   float step;
@@ -387,7 +387,8 @@ struct McvMarch
 
 McvMarch mcvStartMarch(vec3 o, vec3 d, float tStart, float tEnd, float step, int mask, vec4 iso)
 {
-  return McvMarch(o, d, tStart, tEnd, step, mask, iso,
+  vec3 inv = vec3(1.0f) / mix(d, vec3(1.0f), equal(d, vec3(0.0f)));
+  return McvMarch(o, d, inv, tStart, tEnd, step, mask, iso,
     mcvInsideState(mask) + MCV_SKIP_SLAB_OFFSET, 0, -MCV_FLOAT_MAX, vec2(0.0f), -1, 0.0f,
     ivec3(-1), vec4(0.0f), vec4(0.0f), false, vec2(-1.0f, 0.0f));
 }
@@ -410,7 +411,7 @@ float mcvSkipFreeBricks(MCV_INOUT(McvMarch) m, MCV_INOUT(float) depth)
   {
     bool free;
     vec2 slope;
-    float exit = mcvSkipExit(m.o, m.d, t, m.slab, free, slope);
+    float exit = mcvSkipExit(m.o, m.d, m.inv, t, m.slab, free, slope);
     // The 1e-4 step margin keeps the landing point inside the cube despite rounding.
     int last = int(floor((min(exit, m.tEnd) - m.tStart) / m.step - 1e-4f));
     if (free && last > m.i)
