@@ -3,6 +3,8 @@
 #include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
 
+#include <glm/gtc/packing.hpp>
+
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -182,21 +184,47 @@ SkipDistanceMap BuildSkipDistanceMap(
   }
   return map;
 }
-std::vector<float> PackSkipLookup(const SkipDistanceMap& map, const std::vector<float>& slopes)
+float HalfToFloat(std::uint16_t half)
 {
+  return glm::unpackHalf1x16(half);
+}
+
+SkipLookup PackSkipLookup(const SkipDistanceMap& map, const std::vector<float>& slopes)
+{
+  SkipLookup lookup;
+  const float largest = slopes.empty() ? 0.0f : *std::max_element(slopes.begin(), slopes.end());
+  if (largest > 0.0f)
+  {
+    // largest = f 2^e with f in [0.5, 1): over 2^(e - 15) it lies in [2^14, 2^15), well below the
+    // largest half (65504) even rounded up; the exponent's floor keeps the scale a normal float.
+    int e = 0;
+    std::frexp(largest, &e);
+    lookup.SlopeScale = std::ldexp(1.0f, std::max(e - 15, -100));
+  }
+  // The smallest half at or above v >= 0 (the bits of positive halves order as their values).
+  auto roundUp = [](float v)
+  {
+    std::uint16_t h = glm::packHalf1x16(v);
+    while (HalfToFloat(h) < v)
+    {
+      ++h;
+    }
+    return h;
+  };
   const size_t bricks = slopes.size() / 4;
-  std::vector<float> lookup(4 * map.Distance.size());
+  lookup.Texels.assign(4 * map.Distance.size(), 0);
   for (size_t i = 0; i < map.Distance.size(); ++i)
   {
+    std::uint16_t* texel = &lookup.Texels[4 * i];
     const std::uint8_t distance = map.Distance[i];
-    float* texel = &lookup[4 * i];
     if (distance > 0)
     {
-      texel[3] = -static_cast<float>(distance);
+      texel[3] = glm::packHalf1x16(-static_cast<float>(distance)); // an integer, exact
+      continue;
     }
-    else
+    for (int k = 0; k < 4; ++k)
     {
-      std::copy_n(&slopes[4 * (i % bricks)], 4, texel);
+      texel[k] = roundUp(slopes[4 * (i % bricks) + k] / lookup.SlopeScale);
     }
   }
   return lookup;

@@ -66,13 +66,22 @@ MCVOLUMERENDERINGCORE_EXPORT SkipDistanceMap BuildSkipDistanceMap(
 MCVOLUMERENDERINGCORE_EXPORT std::vector<float> BrickSlopes(
   const VolumeGrid& grid, const BrickGrid& bricks, int apron = 0);
 
-// The map and the slope bounds as the march reads them, one texel a lookup: per slab and brick
-// (the map's layout, four floats), (0, 0, 0, -distance) where the brick is free (distance > 0),
-// else the brick's four slope floats (`slopes`, BrickSlopes with no apron; the stray is >= 0). A
-// march that finds its brick blocked needs the bounds at once, so reading both in one fetch saves
-// a dependent fetch per lookup (about as many as samples on the rays that leave soft tissue).
-MCVOLUMERENDERINGCORE_EXPORT std::vector<float> PackSkipLookup(
+// The map and the slope bounds as the march reads them, one RGBA half-float texel a lookup: per
+// slab and brick (the map's layout), (0, 0, 0, -distance) where the brick is free (distance > 0),
+// else the brick's four slope floats (`slopes`, BrickSlopes with no apron) over SlopeScale, a power
+// of two that puts the largest near 2^15, each rounded up to a half: bounds that stay bounds, in
+// half the memory of floats. A march that finds its brick blocked needs the bounds at once, so
+// reading both in one fetch saves a dependent fetch per lookup (about as many lookups as samples
+// on the rays that leave soft tissue).
+struct SkipLookup
+{
+  float SlopeScale = 1.0f;           // a slope is the texel's value times this (exactly)
+  std::vector<std::uint16_t> Texels; // 4 halves (IEEE binary16 bits) a lookup
+};
+MCVOLUMERENDERINGCORE_EXPORT SkipLookup PackSkipLookup(
   const SkipDistanceMap& map, const std::vector<float>& slopes);
+// The float a half's bits hold (for tests and tools reading the lookup).
+MCVOLUMERENDERINGCORE_EXPORT float HalfToFloat(std::uint16_t half);
 } // namespace mcv
 
 #endif

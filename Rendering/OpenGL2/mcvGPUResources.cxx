@@ -81,9 +81,10 @@ GPUMemoryPlan PlanGPUMemory(
     plan.Volume = texel * dims[0] * dims[1] * static_cast<double>(dims[2]);
     const double bricks = static_cast<double>(SkipBricks(dims[0])) * SkipBricks(dims[1]) *
       static_cast<double>(SkipBricks(dims[2]));
-    // RGBA32F lookups, one slab per inside state (twice with a sigma table), and the apron's.
+    // RGBA16F lookups, one slab per inside state (twice with a sigma table), and the apron's
+    // RGBA32F bounds.
     const int slabs = (surfaces + 1) * (tabulatedSigma ? 2 : 1);
-    plan.Skipping = 16.0 * bricks * (slabs + 1);
+    plan.Skipping = bricks * (8.0 * slabs + 16.0);
   }
   // First hit 3 and composite 2 attachments, beauty and AO 2 x 4, SSS 2 x 2 for each of up to
   // one layer per surface, the eye path 2: RGBA32F each.
@@ -391,16 +392,20 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
     }
   }
   const SkipDistanceMap map = BuildSkipDistanceMap(this->Ranges, isovalues, sigma);
-  const std::vector<float> lookup = PackSkipLookup(map, this->Slopes);
+  const SkipLookup lookup = PackSkipLookup(map, this->Slopes);
   ReleaseTexture(this->Lookup, window);
   this->Lookup = NewTexture(window);
+  this->Lookup->SetInternalFormat(GL_RGBA16F);
+  this->Lookup->SetFormat(GL_RGBA);
+  this->Lookup->SetDataType(GL_HALF_FLOAT);
   if (!this->Lookup->Create3DFromRaw(map.Bricks[0], map.Bricks[1], map.Bricks[2] * map.Slabs, 4,
-        VTK_FLOAT, const_cast<float*>(lookup.data())))
+        VTK_UNSIGNED_SHORT, const_cast<std::uint16_t*>(lookup.Texels.data())))
   {
     why = "the empty-space map could not be created (out of GPU memory?)";
     this->Lookup = nullptr;
     return false;
   }
+  this->SlopeScale = lookup.SlopeScale;
   std::copy(map.Bricks, map.Bricks + 3, this->Bricks);
   this->Slabs = map.Slabs;
   this->VolumeTime = volume.Time();
@@ -412,7 +417,7 @@ bool SkipResource::Update(vtkOpenGLRenderWindow* window, const VolumeResource& v
 double SkipResource::Bytes() const
 {
   const double bricks = double(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
-  return this->Lookup ? 16.0 * bricks * (this->Slabs + (this->Apron ? 1 : 0)) : 0.0;
+  return this->Lookup ? bricks * (8.0 * this->Slabs + (this->Apron ? 16.0 : 0.0)) : 0.0;
 }
 
 void SkipResource::Release(vtkWindow* window)
@@ -426,6 +431,7 @@ void SkipResource::Bind(vtkShaderProgram* program, TextureBindings& bindings) co
   bindings.Add(program, "uSkipLookup", this->Lookup);
   bindings.Add(program, "uApronSlopes", this->Apron);
   program->SetUniformi("uSkipCells", this->Ranges.Cells);
+  program->SetUniformf("uSlopeScale", this->SlopeScale);
   const float bricks[3] = { static_cast<float>(this->Bricks[0]),
     static_cast<float>(this->Bricks[1]), static_cast<float>(this->Bricks[2]) };
   program->SetUniform3f("uSkipBricks", bricks);

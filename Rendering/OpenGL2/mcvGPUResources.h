@@ -232,7 +232,7 @@ private:
 };
 
 // The empty-space skipping map (mcv::SkipDistanceMap) and the bricks' slope bounds
-// (mcv::BrickSlopes) packed into one RGBA32F 3D texture (mcv::PackSkipLookup: one fetch a
+// (mcv::BrickSlopes) packed into one RGBA16F 3D texture (mcv::PackSkipLookup: one fetch a
 // lookup), built again when the volume, the isovalues or the extinction table change; the bounds
 // are kept, and rebuilt with the volume alone. Exact crossings also read the bounds with a one-cell
 // apron, a second RGBA32F texture built only while `apron` asks for it.
@@ -254,6 +254,7 @@ private:
   int Slabs = 1;
   BrickGrid Ranges;          // of the volume, rebuilt with it
   std::vector<float> Slopes; // BrickSlopes of Ranges
+  float SlopeScale = 1.0f;   // of the lookup's slopes (SkipLookup::SlopeScale)
 };
 
 // The per-pixel fetch counts of the counting variant (ShaderKey::CountFetches): a shader storage

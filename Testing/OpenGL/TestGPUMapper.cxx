@@ -869,9 +869,9 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
   const double bytes = image->GetScalarSize() * double(dims[0]) * dims[1] * dims[2];
   EXPECT_EQ(stats->GetGPUMemory("volume"), bytes);
   const double bricks = std::pow(std::ceil(32.0 / mcv::kSkipBrickCells), 3);
-  // One RGBA32F lookup per brick and inside state (3), and the apron's bounds under exact
+  // One RGBA16F lookup per brick and inside state (3), and the apron's RGBA32F bounds under exact
   // crossings.
-  EXPECT_EQ(stats->GetGPUMemory("skipping"), 16.0 * bricks * 3);
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), 8.0 * bricks * 3);
   EXPECT_GE(stats->GetGPUMemory("targets"), 16.0 * 48 * 40 * 5); // first hit and composite
   EXPECT_NE(stats->GetGPUMemoryJSON().find("\"targets\""), std::string::npos);
   ErrorMessages errors;
@@ -884,10 +884,10 @@ TEST(GPUMapper, GPUMemoryIsReportedAndWhatDoesNotFitRefused)
   EXPECT_TRUE(mapper->RenderLayers(renderer, volume, 1));
   mapper->ExactCrossingsOn();
   ASSERT_TRUE(mapper->RenderLayers(renderer, volume, 1));
-  EXPECT_EQ(stats->GetGPUMemory("skipping"), 16.0 * bricks * (3 + 1));
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), bricks * (8.0 * 3 + 16.0));
   mapper->ExactCrossingsOff();
   ASSERT_TRUE(mapper->RenderLayers(renderer, volume, 1));
-  EXPECT_EQ(stats->GetGPUMemory("skipping"), 16.0 * bricks * 3);
+  EXPECT_EQ(stats->GetGPUMemory("skipping"), 8.0 * bricks * 3);
 }
 
 // The vtkVolume's user matrix moves the volume for the GPU as the volume matrix does for the

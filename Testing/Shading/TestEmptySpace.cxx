@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -231,8 +232,10 @@ TEST(EmptySpace, SlopeBoundsHoldAlongSteps)
 }
 
 // The march's lookup texel (PackSkipLookup): a free brick's distance with the sign that marks it,
-// a blocked brick's slope bounds as BrickSlopes gives them, in every slab; the sign is a safe mark
-// only because no bound nor stray is negative, which the test checks as well.
+// a blocked brick's slope bounds as BrickSlopes gives them, rounded up to a half over the scale
+// (still a bound, and the next half above: a relative error below 2^-10), in every slab; the sign
+// is a safe mark only because no bound nor stray is negative, which the test checks as well. On
+// the CT-like phantom, and on the same field scaled by 1e-30 and 1e30 (float data of any range).
 TEST(EmptySpace, LookupHoldsTheMapAndTheSlopes)
 {
   vtkNew<vtkMCVolumePhantomSource> phantom;
@@ -244,33 +247,47 @@ TEST(EmptySpace, LookupHoldsTheMapAndTheSlopes)
   ASSERT_TRUE(grid.Prepare(phantom->GetOutput(), nullptr, why)) << why;
   const mcv::BrickGrid bricks = mcv::MakeBrickGrid(grid, mcv::kSkipBrickCells);
   const mcv::SkipDistanceMap map = mcv::BuildSkipDistanceMap(bricks, { 500.0f, 1500.0f }, nullptr);
-  const std::vector<float> slopes = mcv::BrickSlopes(grid, bricks);
-  const std::vector<float> lookup = mcv::PackSkipLookup(map, slopes);
-  const size_t count = slopes.size() / 4;
-  ASSERT_EQ(map.Distance.size(), count * map.Slabs);
-  ASSERT_EQ(lookup.size(), 4 * map.Distance.size());
-  int freeLookups = 0;
-  int blockedLookups = 0;
-  for (size_t i = 0; i < map.Distance.size(); ++i)
+  for (const float unit : { 1.0f, 1e-30f, 1e30f })
   {
-    const float* texel = &lookup[4 * i];
-    const float* slope = &slopes[4 * (i % count)];
-    if (map.Distance[i] > 0)
+    std::vector<float> slopes = mcv::BrickSlopes(grid, bricks);
+    for (float& v : slopes)
     {
-      ++freeLookups;
-      EXPECT_EQ(texel[3], -static_cast<float>(map.Distance[i])) << "lookup " << i;
-      EXPECT_EQ(texel[0] + texel[1] + texel[2], 0.0f) << "lookup " << i;
+      v *= unit;
     }
-    else
+    const mcv::SkipLookup lookup = mcv::PackSkipLookup(map, slopes);
+    const size_t count = slopes.size() / 4;
+    ASSERT_EQ(map.Distance.size(), count * map.Slabs);
+    ASSERT_EQ(lookup.Texels.size(), 4 * map.Distance.size());
+    int exponent = 0;
+    ASSERT_EQ(std::frexp(lookup.SlopeScale, &exponent), 0.5f) << "not a power of two";
+    int freeLookups = 0;
+    int blockedLookups = 0;
+    for (size_t i = 0; i < map.Distance.size(); ++i)
     {
+      float texel[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        texel[k] = mcv::HalfToFloat(lookup.Texels[4 * i + k]);
+      }
+      if (map.Distance[i] > 0)
+      {
+        ++freeLookups;
+        EXPECT_EQ(texel[3], -static_cast<float>(map.Distance[i])) << "lookup " << i;
+        EXPECT_EQ(texel[0] + texel[1] + texel[2], 0.0f) << "lookup " << i;
+        continue;
+      }
       ++blockedLookups;
       for (int k = 0; k < 4; ++k)
       {
-        ASSERT_GE(slope[k], 0.0f) << "brick " << i % count;
-        EXPECT_EQ(texel[k], slope[k]) << "lookup " << i << " component " << k;
+        const float slope = slopes[4 * (i % count) + k];
+        ASSERT_GE(slope, 0.0f) << "brick " << i % count;
+        const float bound = texel[k] * lookup.SlopeScale;
+        ASSERT_GE(bound, slope) << "lookup " << i << " component " << k << " unit " << unit;
+        EXPECT_LE(bound, slope * (1.0f + 1.0f / 1024.0f) + 1e-4f * lookup.SlopeScale)
+          << "lookup " << i << " component " << k << " unit " << unit;
       }
     }
+    EXPECT_GT(freeLookups, 0);
+    EXPECT_GT(blockedLookups, 0);
   }
-  EXPECT_GT(freeLookups, 0);
-  EXPECT_GT(blockedLookups, 0);
 }

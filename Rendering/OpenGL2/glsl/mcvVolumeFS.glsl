@@ -17,8 +17,9 @@ uniform vec3 uDimensions;
 // axis; slab j along z holds, per brick, where inside state j can change (slabs MCV_SURFACES+1...
 // the same where sigma must be zero too), one texel a lookup (mcv::PackSkipLookup): w = -(the
 // Chebyshev distance in bricks to the nearest brick where it can) in a free brick, else the bounds
-// on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes).
+// on |ds/dx_a| per index axis and on the filtered samples' stray (BrickSlopes) over uSlopeScale.
 uniform sampler3D uSkipLookup;
+uniform float uSlopeScale; // a power of two: the product is exact
 // The same bounds over each brick and a one-cell apron (exact crossings).
 uniform sampler3D uApronSlopes;
 uniform int uSkipCells;
@@ -276,7 +277,7 @@ float mcvSkipExit(vec3 o, vec3 d, vec3 inv, float t, int slab, MCV_OUT(bool) fre
   vec4 lookup = texelFetch(uSkipLookup, ivec3(b.xy, b.z + slab * bricks.z), 0);
   free = lookup.w < 0.0f;
   int distance = free ? int(-lookup.w) : 0;
-  slope = free ? vec2(0.0f) : vec2(dot(lookup.xyz, abs(d)), lookup.w);
+  slope = free ? vec2(0.0f) : vec2(dot(lookup.xyz, abs(d)), lookup.w) * uSlopeScale;
   int reach = max(distance, 1);
   // The far face of the cube on each axis; an axis the ray runs parallel to bounds nothing.
   vec3 far = vec3((b + ivec3(greaterThan(d, vec3(0.0f))) * (2 * reach - 1) - ivec3(reach - 1)) * uSkipCells);
