@@ -258,25 +258,53 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
 }
 
 // 3c. Each marching pass's fetches (the counting variant, one iteration of the preset) against
-// the fetch-rate limit of a shader that only fetches, measured on the same context.
+// the fetch-rate limit of a shader that only fetches, measured on the same context. Each of
+// `repeat` rounds measures the limit and then times one iteration, so that both see the machine
+// at the same speed (a shared machine's drifts by tens of percent over a run); a pass's fraction
+// is the median of the rounds', printed with their range.
 void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
-  vtkVolume* ourActor, vtkImageData* data, int repeat, const PassTimes& seconds, Json& out)
+  vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
 {
-  const mcvbench::FetchRates limit = mcvbench::MeasureFetchRates(window, data, repeat);
   vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
+  std::vector<mcvbench::FetchRates> limits;
+  std::vector<PassTimes> rounds;
+  for (int r = 0; r < repeat; ++r)
+  {
+    limits.push_back(mcvbench::MeasureFetchRates(window, data, repeat));
+    rounds.push_back(MedianPassTimes(
+      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats));
+  }
   ours->FetchCountingOn();
   const bool ok = ours->RenderLayers(renderer, ourActor, 1);
   ours->FetchCountingOff();
-  if (!ok || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
+  auto medianOf = [&](auto rate)
+  {
+    std::vector<double> values;
+    for (const mcvbench::FetchRates& limit : limits)
+    {
+      values.push_back(limit.*rate);
+    }
+    return Median(values);
+  };
+  mcvbench::FetchRates limit;
+  limit.Texel = medianOf(&mcvbench::FetchRates::Texel);
+  limit.Filtered = medianOf(&mcvbench::FetchRates::Filtered);
+  limit.IncoherentTexel = medianOf(&mcvbench::FetchRates::IncoherentTexel);
+  limit.IncoherentFiltered = medianOf(&mcvbench::FetchRates::IncoherentFiltered);
+  limit.UntakenBranchCost = medianOf(&mcvbench::FetchRates::UntakenBranchCost);
+  const bool timed =
+    std::none_of(rounds.begin(), rounds.end(), [](const PassTimes& t) { return t.empty(); });
+  if (!ok || !timed || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
   {
     std::printf("GPU fetch counts: not available on this context\n\n");
     return;
   }
   const double hits = std::max<double>(1.0, static_cast<double>(stats->GetHitPixelCount()));
   std::printf("GPU fetches (counting variant) against the fetch-rate limit of a shader that only "
-              "fetches:\n  limit %.0f M texel, %.0f M filtered fetches/s along coherent rays; "
+              "fetches (medians of %d rounds, each the limit and then one iteration):\n"
+              "  limit %.0f M texel, %.0f M filtered fetches/s along coherent rays; "
               "%.0f M, %.0f M along incoherent ones\n",
-    limit.Texel / 1e6, limit.Filtered / 1e6, limit.IncoherentTexel / 1e6,
+    repeat, limit.Texel / 1e6, limit.Filtered / 1e6, limit.IncoherentTexel / 1e6,
     limit.IncoherentFiltered / 1e6);
   std::printf("  a branch no fragment takes, holding eight texel fetches, makes each coherent "
               "filtered step %.2fx as long (1.00 where the context jumps over it; more where it "
@@ -292,23 +320,37 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     const double filtered = stats->GetPassFetches(pass, "filtered");
     const double map = stats->GetPassFetches(pass, "map");
     const double environment = stats->GetPassFetches(pass, "environment");
-    const double passSeconds = seconds.at(pass);
-    if (passSeconds <= 0.0)
+    // The time these fetches take at the limit, over the time the pass took: against the
+    // coherent limit (the target's measure) and the incoherent one (what scattered rays can reach).
+    std::vector<double> coherent;
+    std::vector<double> incoherent;
+    for (int r = 0; r < repeat; ++r)
+    {
+      const double seconds = rounds[r].at(pass);
+      const mcvbench::FetchRates& at = limits[r];
+      if (seconds <= 0.0 || at.Texel <= 0.0 || at.Filtered <= 0.0)
+      {
+        continue;
+      }
+      coherent.push_back(
+        ((texel + map + environment) / at.Texel + filtered / at.Filtered) / seconds);
+      incoherent.push_back(
+        ((texel + map + environment) / at.IncoherentTexel + filtered / at.IncoherentFiltered) /
+        seconds);
+    }
+    if (coherent.empty())
     {
       continue;
     }
-    // The time these fetches take at the limit, over the time the pass took: against the
-    // coherent limit (the target's measure) and the incoherent one (what scattered rays can reach).
-    auto fractionAt = [&](double texelRate, double filteredRate)
-    { return ((texel + map + environment) / texelRate + filtered / filteredRate) / passSeconds; };
-    const double fraction = fractionAt(limit.Texel, limit.Filtered);
-    const double incoherent = fractionAt(limit.IncoherentTexel, limit.IncoherentFiltered);
+    const auto [low, high] = std::minmax_element(coherent.begin(), coherent.end());
     std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map + %4.0f "
-                "environment fetches; %5.1f %% of the limit (%5.1f %% of the incoherent one)\n",
-      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * fraction,
-      100.0 * incoherent);
-    out["fetch_limit_fraction"][pass] = fraction;
-    out["fetch_limit_fraction_incoherent"][pass] = incoherent;
+                "environment fetches; %5.1f %% of the limit (rounds %.1f-%.1f %%; %5.1f %% of the "
+                "incoherent one)\n",
+      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * Median(coherent),
+      100.0 * *low, 100.0 * *high, 100.0 * Median(incoherent));
+    out["fetch_limit_fraction"][pass] = Median(coherent);
+    out["fetch_limit_fraction_rounds"][pass] = coherent;
+    out["fetch_limit_fraction_incoherent"][pass] = Median(incoherent);
     out["fetches_per_hit_pixel"][pass] = { { "texel", texel / hits },
       { "filtered", filtered / hits }, { "map", map / hits },
       { "environment", environment / hits } };
@@ -421,7 +463,7 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
         gpuSSS, referenceSSS, gpuSSS / referenceSSS);
       out["sss_gpu_vs_reference"] = gpuSSS / referenceSSS;
       out["seconds"]["sss"] = { { "gpu", gpuSSS }, { "reference", referenceSSS } };
-      BenchFetches(window, renderer, ours, ourActor, data, repeat, seconds, out);
+      BenchFetches(window, renderer, ours, ourActor, data, repeat, out);
       BenchExactCrossings(renderer, ours, ourActor, s, repeat, seconds, out);
     }
   }
