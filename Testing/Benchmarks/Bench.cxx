@@ -262,24 +262,13 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
 // `repeat` rounds measures the limit and then times one iteration, so that both see the machine
 // at the same speed (a shared machine's drifts by tens of percent over a run); a pass's fraction
 // is the median of the rounds', printed with their range.
-void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
-  vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
+// Each rate's median over the rounds.
+mcvbench::FetchRates MedianRates(const std::vector<mcvbench::FetchRates>& limits)
 {
-  vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
-  std::vector<mcvbench::FetchRates> limits;
-  std::vector<PassTimes> rounds;
-  for (int r = 0; r < repeat; ++r)
-  {
-    limits.push_back(mcvbench::MeasureFetchRates(window, data, repeat));
-    rounds.push_back(MedianPassTimes(
-      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats));
-  }
-  ours->FetchCountingOn();
-  const bool ok = ours->RenderLayers(renderer, ourActor, 1);
-  ours->FetchCountingOff();
-  auto medianOf = [&](auto rate)
+  auto medianOf = [&](double mcvbench::FetchRates::*rate)
   {
     std::vector<double> values;
+    values.reserve(limits.size());
     for (const mcvbench::FetchRates& limit : limits)
     {
       values.push_back(limit.*rate);
@@ -292,6 +281,27 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
   limit.IncoherentTexel = medianOf(&mcvbench::FetchRates::IncoherentTexel);
   limit.IncoherentFiltered = medianOf(&mcvbench::FetchRates::IncoherentFiltered);
   limit.UntakenBranchCost = medianOf(&mcvbench::FetchRates::UntakenBranchCost);
+  return limit;
+}
+
+void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
+  vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
+{
+  vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
+  std::vector<mcvbench::FetchRates> limits;
+  std::vector<PassTimes> rounds;
+  limits.reserve(repeat);
+  rounds.reserve(repeat);
+  for (int r = 0; r < repeat; ++r)
+  {
+    limits.push_back(mcvbench::MeasureFetchRates(window, data, repeat));
+    rounds.push_back(MedianPassTimes(
+      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats));
+  }
+  ours->FetchCountingOn();
+  const bool ok = ours->RenderLayers(renderer, ourActor, 1);
+  ours->FetchCountingOff();
+  const mcvbench::FetchRates limit = MedianRates(limits);
   const bool timed =
     std::none_of(rounds.begin(), rounds.end(), [](const PassTimes& t) { return t.empty(); });
   if (!ok || !timed || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
