@@ -184,6 +184,7 @@ SkipDistanceMap BuildSkipDistanceMap(
   }
   return map;
 }
+
 float HalfToFloat(std::uint16_t half)
 {
   return glm::unpackHalf1x16(half);

@@ -257,12 +257,7 @@ void BenchFirstHit(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMa
   std::printf("\n");
 }
 
-// 3c. Each marching pass's fetches (the counting variant, one iteration of the preset) against
-// the fetch-rate limit of a shader that only fetches, measured on the same context. Each of
-// `repeat` rounds measures the limit and then times one iteration, so that both see the machine
-// at the same speed (a shared machine's drifts by tens of percent over a run); a pass's fraction
-// is the median of the rounds', printed with their range.
-// Each rate's median over the rounds.
+// Each rate's median over the rounds of BenchFetches.
 mcvbench::FetchRates MedianRates(const std::vector<mcvbench::FetchRates>& limits)
 {
   auto medianOf = [&](double mcvbench::FetchRates::*rate)
@@ -284,6 +279,11 @@ mcvbench::FetchRates MedianRates(const std::vector<mcvbench::FetchRates>& limits
   return limit;
 }
 
+// 3c. Each marching pass's fetches (the counting variant, one iteration of the preset) against
+// the fetch-rate limit of a shader that only fetches, measured on the same context. Each of
+// `repeat` rounds measures the limit and then times one iteration, so that both see the machine
+// at the same speed (a shared machine's drifts by tens of percent over a run); a pass's fraction
+// is the median of the rounds', printed with their range.
 void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
   vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
 {
