@@ -11,6 +11,7 @@
 #include "mcvOutputs.h"
 #include "mcvResourceLimits.h"
 #include "mcvScene.h"
+#include "mcvSceneSnapshot.h"
 #include "mcvVolumeGrid.h"
 #include "mcvShading.h"
 
@@ -888,6 +889,12 @@ vtkSmartPointer<vtkMCVolumeScene> BuildScene(
     return nullptr;
   }
   ApplySettings(scene, o, out->GetSettings());
+  // The image's memory is refused here, before either renderer starts: a GPU render would open a
+  // window of the image's size first (OpenGL out-of-memory errors and a minute's wait at 16384²).
+  if (!mcv::CheckImageMemory(out->GetSettings(), scene.Width, scene.Height, why))
+  {
+    return nullptr;
+  }
   PlaceCamera(scene, volume, out);
   out->SetImageSize(scene.Width, scene.Height);
   return out;

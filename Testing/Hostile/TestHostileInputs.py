@@ -362,6 +362,10 @@ case("flag-unknown", "not expected", BASE + ["--bogus"])
 case("flag-paper-estimator-with-mis", "sampling.estimator 'paper'.*not 'environment'",
      BASE + ["--estimator", "paper", "--strategy", "environment"])
 case("flag--size-memory-bomb", "an image of 16384x16384 pixels would need", BASE + ["--size", "16384x16384"])
+# Refused before a GPU window of that size opens (it took a minute of OpenGL out-of-memory errors
+# and exited 1), with a display or without one.
+case("flag--size-memory-bomb-gpu", "an image of 16384x16384 pixels would need",
+     BASE + ["--renderer", "gpu", "--size", "16384x16384", "--memory-limit", "1G"])
 case("flag--memory-limit-tiny", "more than the memory limit of 1.0 KB", BASE + ["--memory-limit", "1K"])
 case("phantom-unknown", "unknown phantom 'teapot'", ["--input", "phantom:teapot"])
 case("target-unbounded", "--target-error needs a bound", BASE + ["--target-error", "0.01"])
