@@ -237,6 +237,34 @@ struct vtkOpenGLMCVolumeMapper::Internals
     return program;
   }
 
+  // The first pass of the plan whose program the driver rejects (its log is VTK's error before
+  // this), or null. Checked before anything renders: a pass without a program draws nothing, and
+  // its layer would come back black from a render that reports success.
+  const char* FirstUncompiledPass()
+  {
+    if (!this->Program(mcv::PassName(mcv::Pass::FirstHit), mcvglsl::mcvFirstHitFS))
+    {
+      return mcv::PassName(mcv::Pass::FirstHit);
+    }
+    if (this->RunsEyePath() &&
+      !this->Program(mcv::PassName(mcv::Pass::EyePath), mcvglsl::mcvEyePathFS))
+    {
+      return mcv::PassName(mcv::Pass::EyePath);
+    }
+    for (const MonteCarloPass& pass : this->Passes)
+    {
+      if (this->Runs(pass) && !this->Program(pass.Name, pass.Template))
+      {
+        return pass.Name;
+      }
+    }
+    if (!this->Program(mcv::PassName(mcv::Pass::Composite), mcvglsl::mcvCompositeFS))
+    {
+      return mcv::PassName(mcv::Pass::Composite);
+    }
+    return nullptr;
+  }
+
   void Draw(mcv::Targets& out, const std::string& pass)
   {
     out.Bind();
@@ -745,6 +773,12 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   }
   if (!this->PrepareScene(volume) || !this->PrepareView(renderer->GetActiveCamera(), width, height))
   {
+    return false;
+  }
+  if (const char* pass = I.FirstUncompiledPass())
+  {
+    vtkErrorMacro("The OpenGL driver could not compile the program of the "
+      << pass << " pass (its log is above): nothing was rendered.");
     return false;
   }
   double targets = I.FirstHit.Bytes() + I.Composite.Bytes() + I.EyePath.Bytes();
@@ -1298,6 +1332,8 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   vtkShaderProgram* p = I.Program("display", mcvglsl::mcvDisplayFS);
   if (!p)
   {
+    vtkErrorMacro("The OpenGL driver could not compile the program that shows the layers (its "
+                  "log is above).");
     return;
   }
   vtkOpenGLState* state = I.Window->GetState();

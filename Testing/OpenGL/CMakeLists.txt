@@ -18,6 +18,11 @@ vtk_module_autoinit(TARGETS TestGPUMapper
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 MCVolume::RenderingOpenGL2)
 add_test(NAME OpenGL.GPUMapper COMMAND TestGPUMapper)
 set_tests_properties(OpenGL.GPUMapper PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)
+# The same binary on a context whose driver rejects one variant's programs.
+add_test(NAME OpenGL.GPUMapper.RejectedProgram
+  COMMAND TestGPUMapper --gtest_filter=GPUMapper.AProgramTheDriverRejectsFailsTheRender)
+set_tests_properties(OpenGL.GPUMapper.RejectedProgram PROPERTIES LABELS opengl SKIP_RETURN_CODE 125
+  ENVIRONMENT MESA_EXTENSION_OVERRIDE=-GL_ARB_shader_storage_buffer_object)
 
 # Every specialisation of the GPU passes compiles (glslangValidator; no display needed).
 add_executable(TestShaderVariants TestShaderVariants.cxx)

@@ -809,6 +809,39 @@ TEST(GPUMapper, RenderLayersStopsAtTheTargetError)
   mapper->Delete();
 }
 
+// A driver that rejects a pass's program fails the render with an error that names the pass,
+// instead of a success whose layers that pass never drew. Run as OpenGL.GPUMapper.RejectedProgram
+// under Mesa with the storage-buffer extension switched off, which only the fetch-counting variant
+// requires: its first pass is refused, and the plain variant still renders on that context.
+TEST(GPUMapper, AProgramTheDriverRejectsFailsTheRender)
+{
+  const char* extensions = std::getenv("MESA_EXTENSION_OVERRIDE");
+  if (!extensions ||
+    std::string(extensions).find("-GL_ARB_shader_storage_buffer_object") == std::string::npos)
+  {
+    GTEST_SKIP() << "runs as OpenGL.GPUMapper.RejectedProgram, on a context without storage "
+                    "buffers";
+  }
+  auto ref = ProgressiveScene(32);
+  ErrorMessages errors;
+  std::string error;
+  EXPECT_FALSE(RenderOnGPU(ref, 1, 0, error, nullptr,
+    [&errors](vtkMCVolumeMapper* m)
+    {
+      errors.Watch(m);
+      m->FetchCountingOn();
+    }));
+  EXPECT_NE(
+    errors.Text.find("could not compile the program of the first-hit pass"), std::string::npos)
+    << errors.Text;
+  auto layers = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(layers) << error;
+  EXPECT_EQ(FirstNonFinite(layers), "");
+  vtkDataArray* ao = Layer(layers, "ao");
+  ASSERT_NE(ao, nullptr);
+  EXPECT_GT(ao->GetRange(0)[1], 0.0) << "the plain variant drew no AO";
+}
+
 // A volume longer than any GPU's 3D texture (16384 texels on current hardware): a VTK error that
 // names the limit, no crash, and a failed render.
 TEST(GPUMapper, VolumeBeyondTheTextureLimitIsRefused)
