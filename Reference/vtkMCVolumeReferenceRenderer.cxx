@@ -1501,6 +1501,11 @@ int vtkMCVolumeReferenceRenderer::RequestData(
   this->Statistics->SetRenderTime(
     std::chrono::duration<double>(Clock::now() - renderStart).count());
   this->UpdateProgress(1.0);
+  if (!this->Statistics->CheckFiniteLayers(why))
+  {
+    vtkErrorMacro(<< why);
+    return 0;
+  }
   return 1;
 }
 

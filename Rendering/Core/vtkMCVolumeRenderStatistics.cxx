@@ -4,11 +4,14 @@
 #include "mcvLayerTable.h"
 
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 
 #include <algorithm>
+#include <cmath>
 
 vtkStandardNewMacro(vtkMCVolumeRenderStatistics);
 
@@ -74,12 +77,52 @@ void vtkMCVolumeRenderStatistics::Reset()
   this->Errors.clear();
   this->HitPixelCount = 0;
   this->FlaggedPixelCount = 0;
+  this->NonFiniteValueCount = 0;
+  this->FirstNonFiniteLayer.clear();
   this->TotalInternalReflectionCount = -1;
   this->Ranks = 1;
   this->SamplesPerRank.clear();
   this->Merges = 0;
   this->MergeBytes = 0.0;
   this->Modified();
+}
+
+namespace
+{
+// The NaN and infinite values of a float array (integer layers hold none).
+template<typename Array>
+vtkIdType CountNonFiniteIn(Array* array)
+{
+  const auto* values = array->GetPointer(0);
+  return std::count_if(
+    values, values + array->GetNumberOfValues(), [](auto v) { return !std::isfinite(v); });
+}
+
+vtkIdType CountNonFinite(vtkDataArray* array)
+{
+  if (auto* f = vtkFloatArray::FastDownCast(array))
+  {
+    return CountNonFiniteIn(f);
+  }
+  if (auto* d = vtkDoubleArray::FastDownCast(array))
+  {
+    return CountNonFiniteIn(d);
+  }
+  return 0;
+}
+} // namespace
+
+bool vtkMCVolumeRenderStatistics::CheckFiniteLayers(std::string& why) const
+{
+  if (this->NonFiniteValueCount == 0)
+  {
+    return true;
+  }
+  why = "The render produced " + std::to_string(this->NonFiniteValueCount) +
+    " values that are not finite (NaN or infinite), the first in the layer '" +
+    this->FirstNonFiniteLayer + "': the layers are refused. This is a bug; please report it " +
+    "with the scene.";
+  return false;
 }
 
 void vtkMCVolumeRenderStatistics::MeasureLayers(vtkImageData* layers)
@@ -95,6 +138,17 @@ void vtkMCVolumeRenderStatistics::MeasureLayers(vtkImageData* layers)
     const bool hit = surface->GetTuple1(i) >= 0;
     this->HitPixelCount += hit;
     this->FlaggedPixelCount += hit && gradient->GetTuple1(i) == 0.0;
+  }
+  this->NonFiniteValueCount = 0;
+  this->FirstNonFiniteLayer.clear();
+  for (int a = 0; pd && a < pd->GetNumberOfArrays(); ++a)
+  {
+    const vtkIdType found = CountNonFinite(pd->GetArray(a));
+    if (found > 0 && this->FirstNonFiniteLayer.empty())
+    {
+      this->FirstNonFiniteLayer = pd->GetArrayName(a) ? pd->GetArrayName(a) : "";
+    }
+    this->NonFiniteValueCount += found;
   }
   for (const mcv::LayerInfo& info : mcv::Layers())
   {
@@ -156,5 +210,7 @@ void vtkMCVolumeRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   }
   os << indent << "HitPixelCount: " << this->HitPixelCount << "\n";
   os << indent << "FlaggedPixelCount: " << this->FlaggedPixelCount << "\n";
+  os << indent << "NonFiniteValueCount: " << this->NonFiniteValueCount << " (first in '"
+     << this->FirstNonFiniteLayer << "')\n";
   os << indent << "TotalInternalReflectionCount: " << this->TotalInternalReflectionCount << "\n";
 }

@@ -73,6 +73,13 @@ public:
   /// Pixels that hit a surface, and those among them whose gradient was flagged as zero.
   vtkGetMacro(HitPixelCount, vtkIdType);
   vtkGetMacro(FlaggedPixelCount, vtkIdType);
+  /// Values of the finished layers that are not finite (NaN or infinite), and the first layer
+  /// that holds one ("" for none). No pass makes one by design; both renderers fail a render
+  /// that did, as one NaN spreads over a whole frame in a compositor's filters.
+  vtkGetMacro(NonFiniteValueCount, vtkIdType);
+  std::string GetFirstNonFiniteLayer() const { return this->FirstNonFiniteLayer; }
+  /// False, with the message a renderer reports, where the layers hold a non-finite value.
+  bool CheckFiniteLayers(std::string& why) const;
   /// Total internal reflections met by transmitted rays; -1 where the backend does not count
   /// them (the GPU).
   vtkGetMacro(TotalInternalReflectionCount, vtkIdType);
@@ -98,7 +105,8 @@ public:
 
   /// Starts a new record (every figure back to its empty value).
   void Reset();
-  /// Takes the pixel counts and the layers' estimated errors from a finished layer set.
+  /// Takes the pixel counts, the non-finite values and the layers' estimated errors from a
+  /// finished layer set.
   void MeasureLayers(vtkImageData* layers);
 
 protected:
@@ -117,6 +125,8 @@ protected:
   std::map<std::string, double> Errors;
   vtkIdType HitPixelCount = 0;
   vtkIdType FlaggedPixelCount = 0;
+  vtkIdType NonFiniteValueCount = 0;
+  std::string FirstNonFiniteLayer;
   vtkIdType TotalInternalReflectionCount = -1;
   int Ranks = 1;
   std::vector<double> SamplesPerRank;

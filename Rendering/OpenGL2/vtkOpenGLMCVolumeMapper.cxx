@@ -1113,6 +1113,12 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
     return false;
   }
   this->Statistics->MeasureLayers(this->Layers);
+  std::string why;
+  if (!this->Statistics->CheckFiniteLayers(why))
+  {
+    vtkErrorMacro(<< why);
+    return false;
+  }
   this->Statistics->SetRenderTime(std::chrono::duration<double>(Clock::now() - start).count());
   return true;
 }

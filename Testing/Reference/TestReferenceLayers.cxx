@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace mcvtest;
 
@@ -140,4 +142,31 @@ TEST(ReferenceLayers, WrappedTableIsTheTable)
   EXPECT_EQ(vtkMCVolumeLayerTable::GetVarianceName("ao"), "ao.var");
   EXPECT_EQ(vtkMCVolumeLayerTable::GetVarianceName("hit.depth"), "");
   EXPECT_EQ(vtkMCVolumeLayerTable::GetChannels("no.such.layer"), "");
+}
+
+// Every value of a finished render is finite, and a layer set that holds a NaN or an infinity is
+// counted, with the first layer that holds one: the check both renderers fail a render on.
+TEST(ReferenceLayers, NonFiniteValuesAreCountedAndRefused)
+{
+  auto r = TwoShells(0.5, 4);
+  r->Update();
+  vtkMCVolumeRenderStatistics* stats = r->GetStatistics();
+  std::string why;
+  EXPECT_EQ(stats->GetNonFiniteValueCount(), 0);
+  EXPECT_TRUE(stats->CheckFiniteLayers(why)) << why;
+  vtkNew<vtkImageData> layers;
+  layers->DeepCopy(r->GetOutput());
+  int aoIndex = -1;
+  int depthIndex = -1;
+  vtkDataArray* ao = layers->GetPointData()->GetArray("ao", aoIndex);
+  vtkDataArray* depth = layers->GetPointData()->GetArray("hit.depth", depthIndex);
+  ASSERT_NE(ao, nullptr);
+  ASSERT_NE(depth, nullptr);
+  ao->SetComponent(7, 0, std::nan(""));
+  depth->SetComponent(3, 0, std::numeric_limits<double>::infinity());
+  stats->MeasureLayers(layers);
+  EXPECT_EQ(stats->GetNonFiniteValueCount(), 2);
+  EXPECT_EQ(stats->GetFirstNonFiniteLayer(), aoIndex < depthIndex ? "ao" : "hit.depth");
+  EXPECT_FALSE(stats->CheckFiniteLayers(why));
+  EXPECT_NE(why.find("2 values that are not finite"), std::string::npos) << why;
 }
