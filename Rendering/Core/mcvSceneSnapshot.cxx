@@ -61,6 +61,11 @@ bool CheckScene(vtkMCVolumeScene* scene, const double* range, std::string& why)
     why = "Environment: none (SetEnvironment(nullptr)); keep the default sky or give one.";
     return false;
   }
+  if (!environment->Validate(reason))
+  {
+    why = "Environment: " + reason + ".";
+    return false;
+  }
   const double peak = environment->GetMaximumRadiance() * environment->GetIntensity();
   if (!(peak <= kMaxRadiance))
   {

@@ -28,6 +28,37 @@ void vtkMCVolumeEnvironment::SetConstantColor(double r, double g, double b)
   this->Modified();
 }
 
+void vtkMCVolumeEnvironment::SetRotation(double degrees)
+{
+  // remainder() is exact, so a wrapped angle turns the map exactly as the one given.
+  const double wrapped = std::isfinite(degrees) ? std::remainder(degrees, 360.0) : degrees;
+  if (!(wrapped == this->Rotation))
+  {
+    this->Rotation = wrapped;
+    this->Modified();
+  }
+}
+
+bool vtkMCVolumeEnvironment::Validate(std::string& why) const
+{
+  for (int c = 0; c < 3; ++c)
+  {
+    if (this->Mode == CONSTANT &&
+      !(std::isfinite(this->ConstantColor[c]) && this->ConstantColor[c] >= 0.0))
+    {
+      why = "the constant colour must be finite and >= 0, got " +
+        std::to_string(this->ConstantColor[c]);
+      return false;
+    }
+  }
+  if (!std::isfinite(this->Rotation) || !std::isfinite(this->Intensity))
+  {
+    why = "the rotation and the intensity must be finite numbers";
+    return false;
+  }
+  return true;
+}
+
 bool vtkMCVolumeEnvironment::CopyImage(vtkImageData* image, Texture& texture, std::string& why)
 {
   if (!image)

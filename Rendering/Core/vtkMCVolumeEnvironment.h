@@ -53,8 +53,9 @@ public:
   bool SetCubeMap(vtkImageData* faces[6]);
 
   ///@{
-  /// Rotation about world +Z in degrees. Default 0.
-  vtkSetMacro(Rotation, double);
+  /// Rotation about world +Z in degrees, kept in [-180, 180]: a larger angle is the same turn,
+  /// which float radians would lose. Default 0.
+  void SetRotation(double degrees);
   vtkGetMacro(Rotation, double);
   ///@}
 
@@ -72,6 +73,10 @@ public:
   /// equirectangular map is returned as it is, a cube map resampled at 4 x 2 face sizes; false
   /// for the sky and a constant, which need no image. For the GPU mapper's texture.
   bool GetEquirectangularTexels(int size[2], std::vector<float>& rgb) const;
+
+  /// False, with the reason, where a value cannot be rendered: a constant colour that is not
+  /// finite and >= 0, a rotation or intensity that is not finite.
+  bool Validate(std::string& why) const;
 
   /// Largest radiance value of the environment (for reports; the sky's peak is its sun).
   double GetMaximumRadiance() const;

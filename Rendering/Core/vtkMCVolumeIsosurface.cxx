@@ -3,6 +3,7 @@
 #include "vtkObjectFactory.h"
 
 #include <cmath>
+#include <utility>
 
 vtkStandardNewMacro(vtkMCVolumeIsosurface);
 
@@ -33,13 +34,15 @@ bool vtkMCVolumeIsosurface::IsTransmissive() const
 
 bool vtkMCVolumeIsosurface::Validate(std::string& why) const
 {
+  // 1000 keeps a coefficient times the brightest radiance (mcv::kMaxRadiance) and its square
+  // within float range, as the command line's scene file allows.
   auto colourOk = [&](const char* name, const double* c)
   {
     for (int i = 0; i < 3; ++i)
     {
-      if (!std::isfinite(c[i]) || c[i] < 0.0)
+      if (!(c[i] >= 0.0 && c[i] <= 1e3))
       {
-        why = std::string(name) + " must be finite and >= 0";
+        why = std::string(name) + " must be in [0, 1000], got " + std::to_string(c[i]);
         return false;
       }
     }
@@ -49,6 +52,19 @@ bool vtkMCVolumeIsosurface::Validate(std::string& why) const
   {
     why = "value must be finite";
     return false;
+  }
+  // The clamping setters let NaN through: every comparison with it is false.
+  const std::pair<const char*, double> numbers[] = { { "s", this->SpecularExponent },
+    { "q", this->TransmissionExponent }, { "ior", this->IndexOfRefraction },
+    { "f0", this->FresnelF0 }, { "opacity", this->Opacity },
+    { "s_gradient_scale", this->SpecularExponentGradientScale } };
+  for (const auto& [name, value] : numbers)
+  {
+    if (std::isnan(value))
+    {
+      why = std::string(name) + " is not a number";
+      return false;
+    }
   }
   return colourOk("kd", this->Diffuse) && colourOk("ks", this->Specular) &&
     colourOk("kt", this->Transmission);

@@ -30,19 +30,20 @@ public:
   ///@}
 
   ///@{
-  /// Diffuse coefficient kd (eq 10), RGB >= 0. Default (0.8, 0.8, 0.8).
+  /// Diffuse coefficient kd (eq 10), RGB in [0, 1000] (Validate). Default (0.8, 0.8, 0.8).
   vtkSetVector3Macro(Diffuse, double);
   vtkGetVector3Macro(Diffuse, double);
   ///@}
 
   ///@{
-  /// Specular coefficient ks (eq 11), RGB >= 0. Default (0.2, 0.2, 0.2).
+  /// Specular coefficient ks (eq 11), RGB in [0, 1000] (Validate). Default (0.2, 0.2, 0.2).
   vtkSetVector3Macro(Specular, double);
   vtkGetVector3Macro(Specular, double);
   ///@}
 
   ///@{
-  /// Transmission coefficient kt (eq 13), RGB >= 0. Default (0, 0, 0): opaque, no SSS pass.
+  /// Transmission coefficient kt (eq 13), RGB in [0, 1000] (Validate). Default (0, 0, 0):
+  /// opaque, no SSS pass.
   vtkSetVector3Macro(Transmission, double);
   vtkGetVector3Macro(Transmission, double);
   ///@}

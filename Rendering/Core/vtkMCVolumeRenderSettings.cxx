@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 vtkStandardNewMacro(vtkMCVolumeRenderSettings);
 
@@ -143,6 +144,22 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
 
 bool vtkMCVolumeRenderSettings::Validate(std::string& why)
 {
+  // The clamping setters let NaN through: every comparison with it is false.
+  const std::pair<const char*, double> numbers[] = { { "FireflyClamp", this->FireflyClamp },
+    { "LobeThreshold", this->LobeThreshold }, { "StepFactor", this->StepFactor },
+    { "AmbientOcclusionStepSize", this->AmbientOcclusionStepSize },
+    { "Transmittance", this->Transmittance },
+    { "AttenuationUnitDistance", this->AttenuationUnitDistance },
+    { "TimeBudget", this->TimeBudget }, { "TargetError", this->TargetError },
+    { "TargetRelativeError", this->TargetRelativeError } };
+  for (const auto& [name, value] : numbers)
+  {
+    if (std::isnan(value))
+    {
+      why = std::string(name) + " is not a number";
+      return false;
+    }
+  }
   if (this->Estimator == PAPER && this->SamplingStrategy != STRATEGY_PAPER)
   {
     why = std::string("sampling.estimator 'paper' has no pdf to weigh by and needs "

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <cmath>
 #include <thread>
@@ -439,6 +440,31 @@ TEST(ReferenceFirstHit, BadScenesAreErrorsNotCrashes)
   r->GetScene()->GetSettings()->SetEmission(emission);
   expectError("attenuation.emission: point 1 has a component outside [0, 1e15]");
   r->GetScene()->GetSettings()->SetEmission(nullptr);
+  // The clamping setters let NaN through, and a finite coefficient can still overflow: each was a
+  // crash (Embree's assertion on a NaN ray, an index from a NaN rotation) or NaN layers.
+  vtkMCVolumeRenderSettings* settings = r->GetScene()->GetSettings();
+  settings->SetAmbientOcclusionStepSize(std::nan(""));
+  expectError("AmbientOcclusionStepSize is not a number");
+  settings->SetAmbientOcclusionStepSize(2.0);
+  vtkMCVolumeIsosurface* surface = r->GetScene()->GetIsosurface(0);
+  surface->SetDiffuse(1e308, 0.5, 0.5);
+  expectError("kd must be in [0, 1000]");
+  surface->SetDiffuse(0.5, 0.5, 0.5);
+  surface->SetFresnelF0(std::nan(""));
+  expectError("f0 is not a number");
+  surface->SetFresnelF0(0.04);
+  vtkMCVolumeEnvironment* environment = r->GetScene()->GetEnvironment();
+  environment->SetConstantColor(1.0, -std::numeric_limits<double>::infinity(), 1.0);
+  expectError("the constant colour must be finite and >= 0");
+  environment->SetConstantColor(1.0, 1.0, 1.0);
+  environment->SetRotation(std::nan(""));
+  expectError("the rotation and the intensity must be finite");
+  // A finite turn of any size is the same turn, kept exactly.
+  environment->SetRotation(1e308);
+  EXPECT_LE(std::abs(environment->GetRotation()), 180.0);
+  EXPECT_EQ(environment->GetRotation(), std::remainder(1e308, 360.0));
+  environment->SetRotation(370.0);
+  EXPECT_EQ(environment->GetRotation(), 10.0);
   messages.clear();
   r->Modified();
   r->Update();
