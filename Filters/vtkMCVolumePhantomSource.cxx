@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <new>
 
 vtkStandardNewMacro(vtkMCVolumePhantomSource);
 
@@ -157,7 +158,19 @@ int vtkMCVolumePhantomSource::RequestData(
   output->SetOrigin(origin);
   vtkNew<vtkFloatArray> values;
   values->SetName("density");
-  values->SetNumberOfTuples(static_cast<vtkIdType>(d[0]) * d[1] * d[2]);
+  // Allocated here, where a failure is an error: VTK's arrays abort on a size they cannot hold.
+  const double voxels = static_cast<double>(d[0]) * d[1] * d[2];
+  float* data = voxels * sizeof(float) < 0x1p62
+    ? new (std::nothrow) float[static_cast<size_t>(voxels)]
+    : nullptr;
+  if (!data)
+  {
+    vtkErrorMacro("Could not allocate the phantom's " << d[0] << "x" << d[1] << "x" << d[2]
+                                                      << " voxels (" << 4e-9 * voxels << " GB).");
+    return 0;
+  }
+  values->SetArray(
+    data, static_cast<vtkIdType>(voxels), 0, vtkAbstractArray::VTK_DATA_ARRAY_DELETE);
   float* out = values->GetPointer(0);
   for (int k = 0; k < d[2]; ++k)
   {

@@ -1,6 +1,8 @@
 // Filters: the EXR layer writer (channel names, row order, header, no partial file), the
 // environment's parameterisations (equirectangular orientation and rotation, cube faces), the
 // environment reader's errors, and the phantoms' fields.
+#include "vtkCallbackCommand.h"
+#include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -347,6 +349,30 @@ TEST(FiltersPhantom, VoxelsSampleTheAnalyticField)
       << name;
   }
   EXPECT_FALSE(phantom->SetPhantomByName("teapot"));
+}
+
+// A phantom too large to allocate is a VTK error that names its size (VTK's arrays abort on
+// one), and the source recovers.
+TEST(FiltersPhantom, TooLargeToAllocateIsAnError)
+{
+  vtkNew<vtkMCVolumePhantomSource> phantom;
+  std::string errors;
+  vtkNew<vtkCallbackCommand> watch;
+  watch->SetClientData(&errors);
+  watch->SetCallback([](vtkObject*, unsigned long, void* client, void* call)
+    { *static_cast<std::string*>(client) += static_cast<const char*>(call); });
+  phantom->AddObserver(vtkCommand::ErrorEvent, watch);
+  phantom->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, watch);
+  phantom->SetDimensions(2147483647, 2147483647, 2147483647);
+  phantom->Update();
+  EXPECT_NE(errors.find("Could not allocate the phantom's 2147483647x2147483647x2147483647"),
+    std::string::npos)
+    << errors;
+  EXPECT_EQ(phantom->GetOutput()->GetPointData()->GetScalars(), nullptr);
+  phantom->SetDimensions(4, 4, 4);
+  phantom->Update();
+  ASSERT_NE(phantom->GetOutput()->GetPointData()->GetScalars(), nullptr);
+  EXPECT_EQ(phantom->GetOutput()->GetPointData()->GetScalars()->GetNumberOfTuples(), 64);
 }
 
 // The main job's phantom: tissue around a bone lattice, the tissue gone for x < -0.25 R, bone
