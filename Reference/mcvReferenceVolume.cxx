@@ -99,10 +99,17 @@ double FirstStateChange(const CellCubic& f, double iso, double scale, double len
   {
     if ((f(breaks[b]) >= threshold) != inside)
     {
+      // To the last bit, whatever the world's scale: an absolute width (1e-15 below a unit)
+      // stopped a scan of 1e-12-unit voxels at 1e-3 voxel, near the secondary rays' offset (its
+      // AO came out 0.94 against 0.99, Stability.WorldScaleAndPosition).
       double lo = a, hi = breaks[b];
-      for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it)
+      for (int it = 0; it < 200; ++it)
       {
         const double mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi))
+        {
+          break;
+        }
         ((f(mid) >= threshold) == inside ? lo : hi) = mid;
       }
       return 0.5 * (lo + hi);
