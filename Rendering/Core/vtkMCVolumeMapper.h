@@ -105,7 +105,8 @@ public:
   /// Renders `iterations` progressive iterations of every pass of the plan for the renderer's
   /// camera and size, from scratch, and keeps every layer for GetLayers(). With `iterations` 0
   /// the settings decide when to stop, as for the reference: Iterations, TimeBudget,
-  /// TargetError. Returns false (and reports a VTK error) when it cannot. The base class has no
+  /// TargetError. The renderer's window must have rendered once (that makes its OpenGL
+  /// context). Returns false (and reports a VTK error) when it cannot. The base class has no
   /// GPU and always fails.
   virtual bool RenderLayers(vtkRenderer* renderer, vtkVolume* volume, int iterations);
 

@@ -180,6 +180,10 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::CameraFrame Frame;
   float Step = 0.5f, RayOffset = 1e-3f;
   float OriginRounding = 0.0f; // how far float rounding may put a stored crossing off its surface
+  // The world point the shaders' frame is centred on (the volume's centre): they see world -
+  // Origin, so their float positions keep their precision wherever the volume lies (in world
+  // positions, a scan 1e6 units from the origin had AO 3 % too dark; at 1e7 it lost hits).
+  glm::dvec3 Origin{ 0.0 };
   int MaxSteps = 1;
   int Iteration = 0;
 
@@ -295,9 +299,8 @@ struct vtkOpenGLMCVolumeMapper::Internals
     }
     p->SetUniformMatrix("uWorldToIndex", worldToIndex);
     p->SetUniformMatrix("uGradientToWorld", gradientToWorld);
-    const float offset[3] = { static_cast<float>(grid.Offset.x), static_cast<float>(grid.Offset.y),
-      static_cast<float>(grid.Offset.z) };
-    p->SetUniform3f("uWorldOffset", offset);
+    const glm::vec3 offset(grid.Offset - this->Origin);
+    p->SetUniform3f("uWorldOffset", &offset[0]);
     p->SetUniform1fv("uIsovalues", 4, this->Materials.Value);
     p->SetUniformf("uMinGradient", static_cast<float>(this->Snap.MinGradient));
     p->SetUniformf("uStep", this->Step);
@@ -331,7 +334,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
         static_cast<float>(v.z) };
       p->SetUniform3f(name, f);
     };
-    set("uEye", this->Frame.Eye);
+    set("uEye", this->Frame.Eye - this->Origin);
     set("uForward", this->Frame.Forward);
     set("uRight", this->Frame.Right);
     set("uUp", this->Frame.Up);
@@ -584,7 +587,10 @@ bool vtkOpenGLMCVolumeMapper::PrepareContext(vtkRenderer* renderer)
   window->GetOpenGLVersion(major, minor);
   if (major * 10 + minor < 32)
   {
-    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context.");
+    vtkErrorMacro("vtkMCVolumeMapper needs an OpenGL 3.2 context; this one reports "
+      << major << "." << minor
+      << " (a window that has not rendered yet has no context: render it once before "
+         "RenderLayers()).");
     return false;
   }
   return true;
@@ -657,13 +663,14 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   I.RayOffset = static_cast<float>(this->ExactCrossings
       ? I.Snap.RayOffset
       : std::max(I.Snap.RayOffset, 4.0 * I.Step / std::pow(2.0, I.Settings->GetBisectionSteps())));
-  // A crossing is stored as eye + t dir in float: a few units in the last place of the largest
-  // magnitude in that sum (the eye's distance from the origin and from the far side of the box).
-  const glm::dvec3 centre =
+  I.Origin =
     grid.Linear * (0.5 * glm::dvec3(grid.Dims[0] - 1, grid.Dims[1] - 1, grid.Dims[2] - 1)) +
     grid.Offset;
-  I.OriginRounding = static_cast<float>(
-    std::ldexp(glm::length(I.Frame.Eye) + glm::length(I.Frame.Eye - centre) + diagonal, -21));
+  // A crossing is stored as eye + t dir in float, in the frame centred on the volume: a few units
+  // in the last place of the largest magnitude in that sum (the eye's distance from the volume's
+  // centre, and from the far side of the box).
+  I.OriginRounding =
+    static_cast<float>(std::ldexp(2.0 * glm::length(I.Frame.Eye - I.Origin) + diagonal, -21));
   // Shader key: booleans and small enums only; continuous values are uniforms.
   mcv::ShaderKey key;
   key.Surfaces = I.Snap.SurfaceCount;
@@ -1261,7 +1268,9 @@ void vtkOpenGLMCVolumeMapper::ReadFirstHitLayers(
     {
       continue;
     }
-    out[mcv::Layer::HitPosition]->SetTypedTuple(i, &hits[4 * i]);
+    const glm::vec3 position(
+      glm::dvec3(hits[4 * i], hits[4 * i + 1], hits[4 * i + 2]) + I.Origin); // back to world
+    out[mcv::Layer::HitPosition]->SetTypedTuple(i, &position[0]);
     out[mcv::Layer::HitNormal]->SetTypedTuple(i, &normals[4 * i]);
     out[mcv::Layer::HitGradient]->SetValue(i, normals[4 * i + 3]);
     out[mcv::Layer::HitDepth]->SetValue(i, depths[4 * i]);

@@ -14,6 +14,7 @@
 #include "vtkFloatArray.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMath.h"
+#include "vtkMatrix4x4.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkTrivialProducer.h"
 
@@ -26,6 +27,7 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace mcvtest;
@@ -705,6 +707,82 @@ TEST(Stability, Grids)
     std::cout << "FIGURE Grids: single slice: refused by both (\""
               << (at == std::string::npos ? messages : messages.substr(at, 80)) << "\")\n";
     EXPECT_NE(messages.find("at least 2 along each axis"), std::string::npos) << messages;
+  }
+}
+
+// Where the world puts the scan and in what units: the same sphere with voxels of 1e-12 and 1e12
+// world units, and 1e7 and 1e9 units from the world's origin (a user matrix), the camera moved
+// with it. Each renderer's hits, depths (in voxels; the GPU's to its bisection's bracket) and AO
+// are its own at unit scale, and the GPU agrees with the reference. The GPU's shaders once held
+// world positions in float (at 1e7 from the origin 4 hits were lost and AO fell from 0.98 to 0.54;
+// at 1e9 every hit), and the reference's bisection stopped at an absolute width (with voxels of
+// 1e-12 its AO came out 0.94 against 0.99).
+TEST(Stability, WorldScaleAndPosition)
+{
+  struct Case
+  {
+    const char* Name;
+    double Scale, Offset;
+  };
+  const Case cases[] = { { "unit", 1.0, 0.0 }, { "voxels of 1e-12", 1e-12, 0.0 },
+    { "voxels of 1e12", 1e12, 0.0 }, { "1e7 from the origin", 1.0, 1e7 },
+    { "1e9 from the origin", 1.0, 1e9 } };
+  Pair unit;
+  for (const Case& c : cases)
+  {
+    const double scale = c.Scale;
+    auto volume = Field({ 24, 24, 24 }, { scale, scale, scale }, VTK_FLOAT,
+      [scale](double x, double y, double z)
+      { return 1000.0 * (1.0 - (x * x + y * y + z * z) / (121.0 * scale * scale)); });
+    auto ref = Renderer(volume,
+      Camera({ c.Offset + 20.0 * scale, -60.0 * scale, 15.0 * scale }, { c.Offset, 0, 0 },
+        { 0, 0, 1 }, 30.0),
+      24);
+    vtkNew<vtkMatrix4x4> move;
+    move->SetElement(0, 3, c.Offset);
+    ref->SetVolumeMatrix(move);
+    ref->GetScene()->AddIsosurface(Surface(500.0, 0.7));
+    ref->GetScene()->GetSettings()->SetAmbientOcclusionRays(8);
+    Pair pair = RenderBoth(ref, 2, ref->GetScene()->GetSettings()->GetSeed());
+    ASSERT_TRUE(pair.GPU) << c.Name;
+    EXPECT_TRUE(WithinTolerance(pair, 2e-3, 0.03)) << c.Name;
+    if (!unit.GPU)
+    {
+      unit = pair;
+      continue;
+    }
+    for (const auto& [image, unitImage, renderer] :
+      { std::make_tuple(pair.Reference, unit.Reference, "reference"),
+        std::make_tuple(pair.GPU, unit.GPU, "GPU") })
+    {
+      vtkDataArray* surface = Layer(image, "hit.surface");
+      vtkDataArray* depth = Layer(image, "hit.depth");
+      long mismatched = 0;
+      double depthError = 0.0;
+      for (vtkIdType p = 0; p < surface->GetNumberOfTuples(); ++p)
+      {
+        mismatched += surface->GetTuple1(p) != Layer(unitImage, "hit.surface")->GetTuple1(p);
+        if (surface->GetTuple1(p) >= 0)
+        {
+          depthError = std::max(depthError,
+            std::abs(depth->GetTuple1(p) / scale - Layer(unitImage, "hit.depth")->GetTuple1(p)));
+        }
+      }
+      const double ao = MeanOverHits(image, "ao");
+      const double unitAO = MeanOverHits(unitImage, "ao");
+      std::cout << "FIGURE WorldScaleAndPosition: " << c.Name << ", " << renderer << ": "
+                << mismatched << " hits differ from unit scale, depth within " << depthError
+                << " voxel, AO " << ao << " (unit " << unitAO << ")\n";
+      EXPECT_LE(mismatched, 1) << c.Name << ", " << renderer;
+      // The GPU's crossing is its bisected bracket's (mcvMarch): rounding at another scale may
+      // move a lattice point and so pick the next bracket, one bracket's width away.
+      vtkMCVolumeRenderSettings* settings = ref->GetScene()->GetSettings();
+      const double bracket = image == pair.GPU
+        ? settings->GetStepFactor() * std::ldexp(1.0, -settings->GetBisectionSteps())
+        : 0.0;
+      EXPECT_LT(depthError, bracket + 1e-3) << c.Name << ", " << renderer;
+      EXPECT_NEAR(ao, unitAO, 2e-3) << c.Name << ", " << renderer;
+    }
   }
 }
 
