@@ -12,6 +12,7 @@
 #include "mcvShaderSources.h"
 #include "mcvShading.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCommand.h"
@@ -767,6 +768,12 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   {
     vtkErrorMacro("No scene.");
     return false;
+  }
+  // The input of a pipeline is brought up to date here: RenderLayers() may come before any
+  // render of the window (which would update it through the volume's bounds).
+  if (vtkAlgorithm* input = this->GetInputAlgorithm())
+  {
+    input->Update();
   }
   // Refused before anything is allocated when the context cannot hold it.
   const bool tabulated = I.Scene->GetSettings()->GetAttenuationMode() ==
