@@ -4,6 +4,12 @@ if(MCV_WRAP_PYTHON)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Python.Pipeline PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};MCV_PYTHON_EXAMPLE=${PROJECT_SOURCE_DIR}/Examples/Python/reference_render.py;PYTHONDONTWRITEBYTECODE=1")
+  # Every numeric setter of the scene's classes given NaN, +-inf and +-1e308, on both renderers.
+  add_test(NAME Python.HostileSetters
+    COMMAND ${Python3_EXECUTABLE} -m unittest -v TestHostileSetters
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Python.HostileSetters PROPERTIES LABELS "python;hostile"
+    ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
 # The Python API over MPI (mpi4py starts MPI, VTK's vtkMPIController carries the render).
