@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace mcvcli
@@ -43,6 +44,14 @@ void Keys(const json& j, const std::string& path, const std::set<std::string>& a
   }
 }
 
+// A bound as a reader writes it: 1000, 1e+06, inf (std::to_string gives 1000.000000).
+std::string Bound(double x)
+{
+  std::ostringstream text;
+  text << x;
+  return text.str();
+}
+
 std::string Join(const std::string& path, const std::string& key)
 {
   return path.empty() ? key : path + "." + key;
@@ -63,9 +72,7 @@ void Number(
   const double x = v.get<double>();
   if (!(x >= lo && x <= hi))
   {
-    Fail(Join(path, key),
-      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-        std::to_string(x));
+    Fail(Join(path, key), "must be in [" + Bound(lo) + ", " + Bound(hi) + "], got " + v.dump());
   }
   out = x;
 }
@@ -150,7 +157,7 @@ void Vector(const json& j, const std::string& path, const std::string& key, doub
     if (!v[i].is_number() || !(v[i].get<double>() >= lo && v[i].get<double>() <= hi))
     {
       Fail(Join(path, key) + "[" + std::to_string(i) + "]",
-        "must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        "must be a number in [" + Bound(lo) + ", " + Bound(hi) + "], got " + v[i].dump());
     }
     out[i] = v[i].get<double>();
   }
