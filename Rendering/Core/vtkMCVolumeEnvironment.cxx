@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkMCVolumeEnvironment);
 
@@ -46,8 +47,9 @@ bool vtkMCVolumeEnvironment::Validate(std::string& why) const
     if (this->Mode == CONSTANT &&
       !(std::isfinite(this->ConstantColor[c]) && this->ConstantColor[c] >= 0.0))
     {
-      why = "the constant colour must be finite and >= 0, got " +
-        std::to_string(this->ConstantColor[c]);
+      std::ostringstream text;
+      text << "the constant colour must be finite and >= 0, got " << this->ConstantColor[c];
+      why = text.str();
       return false;
     }
   }

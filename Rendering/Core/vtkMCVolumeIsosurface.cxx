@@ -3,6 +3,7 @@
 #include "vtkObjectFactory.h"
 
 #include <cmath>
+#include <sstream>
 #include <utility>
 
 vtkStandardNewMacro(vtkMCVolumeIsosurface);
@@ -42,7 +43,9 @@ bool vtkMCVolumeIsosurface::Validate(std::string& why) const
     {
       if (!(c[i] >= 0.0 && c[i] <= 1e3))
       {
-        why = std::string(name) + " must be in [0, 1000], got " + std::to_string(c[i]);
+        std::ostringstream text;
+        text << name << " must be in [0, 1000], got " << c[i];
+        why = text.str();
         return false;
       }
     }
