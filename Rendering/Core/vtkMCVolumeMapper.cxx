@@ -141,6 +141,7 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FilteredMarching: " << this->FilteredMarching << "\n";
   os << indent << "ExactCrossings: " << this->ExactCrossings << "\n";
   os << indent << "FetchCounting: " << this->FetchCounting << "\n";
+  os << indent << "SamePixelSamples: " << this->SamePixelSamples << "\n";
   os << indent << "Controller: " << this->Controller.GetPointer() << "\n";
   os << indent << "Statistics:\n";
   this->Statistics->PrintSelf(os, indent.GetNextIndent());

@@ -85,6 +85,16 @@ public:
   vtkBooleanMacro(FetchCounting, bool);
   ///@}
 
+  ///@{
+  /// Every pixel draws the same random numbers (default off; the GPU mapper only): neighbouring
+  /// pixels' secondary rays then leave in the same directions and march side by side. The image
+  /// is wrong (the noise is one pattern repeated); the benchmark times it as the bound on what
+  /// ordering rays into coherent bundles could gain (Documentation/Performance.md).
+  vtkSetMacro(SamePixelSamples, bool);
+  vtkGetMacro(SamePixelSamples, bool);
+  vtkBooleanMacro(SamePixelSamples, bool);
+  ///@}
+
   /// What Render() shows in the viewport.
   enum DisplayLayers
   {
@@ -157,6 +167,7 @@ protected:
   bool FilteredMarching = true;
   bool ExactCrossings = false;
   bool FetchCounting = false;
+  bool SamePixelSamples = false;
   int DisplayLayer = DISPLAY_COMPOSITE;
 
 private:

@@ -36,6 +36,7 @@ struct ShaderKey
   int Sequence = 1;              // MCV_SEQUENCE_*
   bool Adaptive = false;         // adaptive sampling reads a mask of the pixels to sample
   bool CountFetches = false;     // debug variant: the marching passes count their fetches
+  bool SamePixelSamples = false; // benchmark variant: every pixel draws the same numbers
 
   std::string Defines() const
   {
@@ -54,7 +55,8 @@ struct ShaderKey
         << "\n#define MCV_DIRECTION_TEXTURE " << this->DirectionTexture << "\n#define MCV_STRATEGY "
         << this->Strategy << "\n#define MCV_LOBE_SAMPLER " << this->LobeSampler
         << "\n#define MCV_SEQUENCE " << this->Sequence << "\n#define MCV_ADAPTIVE "
-        << this->Adaptive << "\n#define MCV_COUNT_FETCHES " << this->CountFetches << "\n";
+        << this->Adaptive << "\n#define MCV_COUNT_FETCHES " << this->CountFetches
+        << "\n#define MCV_SAME_PIXEL_SAMPLES " << this->SamePixelSamples << "\n";
     return key.str();
   }
 };

@@ -695,6 +695,7 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
   key.Sequence = I.Snap.Sequence;
   key.Adaptive = I.Snap.Adaptive;
   key.CountFetches = this->FetchCounting;
+  key.SamePixelSamples = this->SamePixelSamples;
   I.Key = key;
   I.ShaderKey = key.Defines();
   // Targets; those of passes the plan leaves out are not allocated (or released).

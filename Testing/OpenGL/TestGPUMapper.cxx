@@ -6,6 +6,7 @@
 #include "mcvEmptySpace.h"
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
+#include "mcvTestMaps.h"
 
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
@@ -715,6 +716,69 @@ TEST(GPUMapper, FetchCountsAreTheMarchsSamples)
     EXPECT_GE(steps, 64.0);
     EXPECT_LE(steps, 65.0);
     EXPECT_EQ(filtered ? texel : samples, filtered ? 8.0 : 0.0);
+  }
+}
+
+// The benchmark's variant draws pixel 0's random numbers in every pixel: on a flat plane seen in
+// parallel projection (the same normal and view everywhere) under a map with a bright window, each
+// pixel's diffuse estimate is then the same number; without it the estimates scatter with the
+// noise.
+TEST(GPUMapper, SamePixelSamplesRepeatOnePixelsNumbers)
+{
+  vtkNew<vtkImageData> volume;
+  volume->SetDimensions(33, 33, 33);
+  volume->AllocateScalars(VTK_FLOAT, 1);
+  auto* scalars = static_cast<float*>(volume->GetScalarPointer());
+  for (int z = 0; z < 33; ++z)
+  {
+    std::fill_n(scalars + z * 33 * 33, 33 * 33, 100.0f * static_cast<float>(32 - z));
+  }
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(volume);
+  auto ref = Renderer(
+    producer, Camera({ 16.0, 16.0, 80.0 }, { 16.0, 16.0, 16.0 }, { 0, 1, 0 }, 30.0, 8.0), 24);
+  ref->GetScene()->AddIsosurface(Surface(1600.0));
+  ref->GetScene()->GetSettings()->SetDiffuseSamples(4);
+  auto map = UniformMap(32, 16, 0.3f);
+  for (int y = 9; y < 13; ++y)
+  {
+    for (int x = 4; x < 10; ++x)
+    {
+      SetTexel(map, x, y, 20.0f);
+    }
+  }
+  ASSERT_TRUE(ref->GetScene()->GetEnvironment()->SetEquirectangularMap(map));
+  for (bool same : { true, false })
+  {
+    std::string error;
+    auto layers = RenderOnGPU(
+      ref, 1, 3, error, nullptr, [same](vtkMCVolumeMapper* m) { m->SetSamePixelSamples(same); });
+    ASSERT_TRUE(layers) << error;
+    double low = VTK_DOUBLE_MAX;
+    double high = -VTK_DOUBLE_MAX;
+    vtkIdType hits = 0;
+    for (vtkIdType p = 0; p < layers->GetNumberOfPoints(); ++p)
+    {
+      if (Layer(layers, "hit.surface")->GetTuple1(p) == 0.0)
+      {
+        const double diffuse = Layer(layers, "beauty.diffuse")->GetComponent(p, 0);
+        low = std::min(low, diffuse);
+        high = std::max(high, diffuse);
+        ++hits;
+      }
+    }
+    std::cout << (same ? "the same" : "each pixel's own") << " samples: beauty.diffuse in [" << low
+              << ", " << high << "] over " << hits << " pixels\n";
+    ASSERT_EQ(hits, layers->GetNumberOfPoints());
+    ASSERT_GT(low, 0.0);
+    if (same)
+    {
+      EXPECT_LE(high - low, 1e-5 * high);
+    }
+    else
+    {
+      EXPECT_GT(high - low, 0.05 * high);
+    }
   }
 }
 

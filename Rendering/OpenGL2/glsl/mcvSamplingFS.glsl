@@ -25,10 +25,15 @@ uint mcvSeed()
   return uint(uSeedValue);
 }
 
-// The key of a target's pixel, as the reference numbers the image's (rows bottom to top).
+// The key of a target's pixel, as the reference numbers the image's (rows bottom to top); the
+// benchmark's variant gives every pixel pixel 0's numbers (vtkMCVolumeMapper::SamePixelSamples).
 uint mcvPixelKey(ivec2 px)
 {
+#if MCV_SAME_PIXEL_SAMPLES
+  return 0u;
+#else
   return uint(px.x) + uint(uWidth) * uint(mcvTargetImageRow(px.y));
+#endif
 }
 
 // The two uniform numbers of a sampling decision (pixel, sample, dimension): the sequence's, or
