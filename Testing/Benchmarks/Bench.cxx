@@ -56,6 +56,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <array>
 #include <map>
 #include <cstring>
 #include <fstream>
@@ -283,27 +284,52 @@ mcvbench::FetchRates MedianRates(const std::vector<mcvbench::FetchRates>& limits
 // the fetch-rate limit of a shader that only fetches, measured on the same context. Each of
 // `repeat` rounds measures the limit and then times one iteration, so that both see the machine
 // at the same speed (a shared machine's drifts by tens of percent over a run); a pass's fraction
-// is the median of the rounds', printed with their range.
+// is the median of the rounds', printed with their range. Each round also times the iteration
+// with every pixel drawing the same random numbers (SamePixelSamples): neighbouring pixels'
+// secondary rays then run side by side, the best any ordering of rays into coherent bundles could
+// do, so its fraction bounds what such a renderer could reach with these shaders.
 void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
   vtkVolume* ourActor, vtkImageData* data, int repeat, Json& out)
 {
   vtkMCVolumeRenderStatistics* stats = ours->GetStatistics();
   std::vector<mcvbench::FetchRates> limits;
-  std::vector<PassTimes> rounds;
+  std::vector<PassTimes> rounds[2];
   limits.reserve(repeat);
-  rounds.reserve(repeat);
+  auto iteration = [&](bool same)
+  {
+    ours->SetSamePixelSamples(same);
+    PassTimes times = MedianPassTimes(
+      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats);
+    ours->SamePixelSamplesOff();
+    return times;
+  };
   for (int r = 0; r < repeat; ++r)
   {
     limits.push_back(mcvbench::MeasureFetchRates(window, data, repeat));
-    rounds.push_back(MedianPassTimes(
-      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats));
+    rounds[0].push_back(iteration(false));
+    rounds[1].push_back(iteration(true));
   }
-  ours->FetchCountingOn();
-  const bool ok = ours->RenderLayers(renderer, ourActor, 1);
-  ours->FetchCountingOff();
+  // The fetches per pass of one counted iteration, for each variant.
+  std::map<std::string, std::array<double, 4>> counts[2];
+  bool ok = true;
+  for (int same = 0; same < 2; ++same)
+  {
+    ours->FetchCountingOn();
+    ours->SetSamePixelSamples(same != 0);
+    ok = ours->RenderLayers(renderer, ourActor, 1) && ok;
+    ours->FetchCountingOff();
+    ours->SamePixelSamplesOff();
+    for (const char* pass : { "first-hit", "ao", "sss" })
+    {
+      counts[same][pass] = { stats->GetPassFetches(pass, "texel"),
+        stats->GetPassFetches(pass, "filtered"), stats->GetPassFetches(pass, "map"),
+        stats->GetPassFetches(pass, "environment") };
+    }
+  }
   const mcvbench::FetchRates limit = MedianRates(limits);
-  const bool timed =
-    std::none_of(rounds.begin(), rounds.end(), [](const PassTimes& t) { return t.empty(); });
+  const bool timed = std::none_of(rounds[0].begin(), rounds[0].end(),
+                       [](const PassTimes& t) { return t.empty(); }) &&
+    std::none_of(rounds[1].begin(), rounds[1].end(), [](const PassTimes& t) { return t.empty(); });
   if (!ok || !timed || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
   {
     std::printf("GPU fetch counts: not available on this context\n\n");
@@ -324,46 +350,69 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     { "incoherent_texel", limit.IncoherentTexel },
     { "incoherent_filtered", limit.IncoherentFiltered } };
   out["untaken_branch_cost"] = limit.UntakenBranchCost;
-  for (const char* pass : { "first-hit", "ao", "sss" })
+  // The time a pass's fetches take at the limit of round r, over the time it took there: against
+  // the coherent limit (the target's measure) or the incoherent one (what scattered rays reach).
+  auto fractions = [&](int same, const char* pass, bool coherent)
   {
-    const double texel = stats->GetPassFetches(pass, "texel");
-    const double filtered = stats->GetPassFetches(pass, "filtered");
-    const double map = stats->GetPassFetches(pass, "map");
-    const double environment = stats->GetPassFetches(pass, "environment");
-    // The time these fetches take at the limit, over the time the pass took: against the
-    // coherent limit (the target's measure) and the incoherent one (what scattered rays can reach).
-    std::vector<double> coherent;
-    std::vector<double> incoherent;
+    const std::array<double, 4>& n = counts[same].at(pass);
+    std::vector<double> rates;
     for (int r = 0; r < repeat; ++r)
     {
-      const double seconds = rounds[r].at(pass);
+      const double seconds = rounds[same][r].at(pass);
       const mcvbench::FetchRates& at = limits[r];
-      if (seconds <= 0.0 || at.Texel <= 0.0 || at.Filtered <= 0.0)
+      if (seconds > 0.0 && at.Texel > 0.0 && at.Filtered > 0.0)
       {
-        continue;
+        const double texelRate = coherent ? at.Texel : at.IncoherentTexel;
+        const double filteredRate = coherent ? at.Filtered : at.IncoherentFiltered;
+        rates.push_back(((n[0] + n[2] + n[3]) / texelRate + n[1] / filteredRate) / seconds);
       }
-      coherent.push_back(
-        ((texel + map + environment) / at.Texel + filtered / at.Filtered) / seconds);
-      incoherent.push_back(
-        ((texel + map + environment) / at.IncoherentTexel + filtered / at.IncoherentFiltered) /
-        seconds);
     }
+    return rates;
+  };
+  for (const char* pass : { "first-hit", "ao", "sss" })
+  {
+    const std::vector<double> coherent = fractions(0, pass, true);
     if (coherent.empty())
     {
       continue;
     }
+    const std::array<double, 4>& n = counts[0].at(pass);
     const auto [low, high] = std::minmax_element(coherent.begin(), coherent.end());
+    const double incoherent = Median(fractions(0, pass, false));
     std::printf("  %-10s per hit pixel: %5.0f texel + %5.0f filtered + %4.0f map + %4.0f "
                 "environment fetches; %5.1f %% of the limit (rounds %.1f-%.1f %%; %5.1f %% of the "
                 "incoherent one)\n",
-      pass, texel / hits, filtered / hits, map / hits, environment / hits, 100.0 * Median(coherent),
-      100.0 * *low, 100.0 * *high, 100.0 * Median(incoherent));
+      pass, n[0] / hits, n[1] / hits, n[2] / hits, n[3] / hits, 100.0 * Median(coherent),
+      100.0 * *low, 100.0 * *high, 100.0 * incoherent);
     out["fetch_limit_fraction"][pass] = Median(coherent);
     out["fetch_limit_fraction_rounds"][pass] = coherent;
-    out["fetch_limit_fraction_incoherent"][pass] = Median(incoherent);
-    out["fetches_per_hit_pixel"][pass] = { { "texel", texel / hits },
-      { "filtered", filtered / hits }, { "map", map / hits },
-      { "environment", environment / hits } };
+    out["fetch_limit_fraction_incoherent"][pass] = incoherent;
+    out["fetches_per_hit_pixel"][pass] = { { "texel", n[0] / hits }, { "filtered", n[1] / hits },
+      { "map", n[2] / hits }, { "environment", n[3] / hits } };
+  }
+  std::printf("  every pixel drawing the same random numbers (neighbouring rays side by side: the "
+              "bound on ordering rays into coherent bundles; a wrong image):\n");
+  for (const char* pass : { "ao", "sss" })
+  {
+    const std::vector<double> same = fractions(1, pass, true);
+    if (same.empty())
+    {
+      continue;
+    }
+    const auto [low, high] = std::minmax_element(same.begin(), same.end());
+    std::vector<double> speedups;
+    for (int r = 0; r < repeat; ++r)
+    {
+      if (rounds[1][r].at(pass) > 0.0)
+      {
+        speedups.push_back(rounds[0][r].at(pass) / rounds[1][r].at(pass));
+      }
+    }
+    std::printf("  %-10s %5.1f %% of the limit (rounds %.1f-%.1f %%), %.2fx as fast as its own "
+                "samples\n",
+      pass, 100.0 * Median(same), 100.0 * *low, 100.0 * *high, Median(speedups));
+    out["fetch_limit_fraction_same_samples"][pass] = Median(same);
+    out["same_samples_speedup"][pass] = Median(speedups);
   }
   std::printf("\n");
 }

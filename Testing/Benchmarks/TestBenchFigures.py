@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The benchmark runs and writes its figures: mcvolume-bench at 64 x 64 with one repetition on
 CThead writes every figure the README's table reads (Documentation/Performance.md), each finite
-and positive, the fractions of the coherent fetch-rate limit within (0, 2] and an untaken branch's
-cost at least 0.5 (1 where it costs nothing). It asserts no speed:
+and positive, the fractions of the coherent fetch-rate limit (also with every pixel drawing the same
+random numbers) within (0, 2] and an untaken branch's cost at least 0.5 (1 where it costs nothing). It asserts no speed:
 these machines are noisy (the figures are read, not judged).
 
 Usage: TestBenchFigures.py MCVOLUME_BENCH DATA_DIR
@@ -62,6 +62,12 @@ def main():
         positive(figures, "fetch_limit_fraction_incoherent", marching)
         positive(figures, "fetches_per_hit_pixel", marching, "filtered")
         positive(figures, "exact_crossings_vs_stepped", marching)
+    # The bound on ordering the secondary rays (every pixel the same random numbers).
+    for scattering in ("ao", "sss"):
+        if positive(figures, "fetch_limit_fraction_same_samples", scattering) > 2.0:
+            sys.exit("fetch_limit_fraction_same_samples.%s is %g: no pass fetches at twice the "
+                     "limit" % (scattering, figures["fetch_limit_fraction_same_samples"][scattering]))
+        positive(figures, "same_samples_speedup", scattering)
     return 0
 
 
