@@ -412,10 +412,10 @@ void ExpectExactCrossingsCloseTheBias(const std::string& what,
 // camera sees the plate, and the floor beside it, whose AO rays pass the plate. With exact
 // crossings the GPU finds every crossing the reference's exact roots find: the same hits to
 // 1e-3 voxel, and the floor's AO within its noise; the paper's march misses the plate on most
-// pixels and leaves the floor too open (the test can fail: it checks that too). Left out: the
-// plate's rim, where the shading normal turns horizontal and half the AO rays graze a 0.18-voxel
-// shell; the GPU's AO is 0.1-0.2 % darker there over the plate (t -2 to -4 over seeds,
-// Documentation/Performance.md).
+// pixels and leaves the floor too open (the test can fail: it checks that too). The plate's own
+// AO agrees within its noise too: its gradient is weak (11 a voxel), so the rays that leave
+// within a degree of its tangent plane start on the side the cell's cubic gives, not the one
+// two float samples' rounding gives (mcvStartMask: it was 0.22 % too dark, t -4.4).
 TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
 {
   vtkNew<vtkImageData> volume;
@@ -444,11 +444,11 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
   s->SetAmbientOcclusionRays(32);
   s->SetAmbientOcclusionSteps(48);
   s->SetAmbientOcclusionStepSize(0.5);
-  s->SetIterations(2);
+  s->SetIterations(16);
   ref->Update();
   vtkImageData* exactRoots = ref->GetOutput();
   std::string error;
-  const CrossingsRenders gpu = RenderBothCrossings(ref, 2, 5, error);
+  const CrossingsRenders gpu = RenderBothCrossings(ref, 16, 5, error);
   ASSERT_TRUE(gpu.Stepped) << error;
   vtkImageData* exact = gpu.Exact;
   vtkImageData* stepped = gpu.Stepped;
@@ -477,6 +477,12 @@ TEST(GPUMapper, ExactCrossingsFindAPlateThinnerThanAStep)
   ExpectExactCrossingsCloseTheBias("floor AO",
     RelativeBias(exact, exactRoots, "ao", FloorPixels(exactRoots)),
     RelativeBias(stepped, exactRoots, "ao", FloorPixels(exactRoots)));
+  const auto plateAO = RelativeBias(exact, exactRoots, "ao",
+    [&](vtkIdType p)
+    { return std::abs(Layer(exactRoots, "hit.position")->GetComponent(p, 2) - 4.0) < 0.1; });
+  std::cout << "plate AO bias: exact crossings " << 100 * plateAO.first << " % (s.e. "
+            << 100 * plateAO.second << " %)\n";
+  EXPECT_LT(std::abs(plateAO.first), 3.5 * plateAO.second);
 }
 
 // The noisy 4 mm MRI of ../shared/data at default AO settings (the preview preset): its noise

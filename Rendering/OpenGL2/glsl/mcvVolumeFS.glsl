@@ -180,12 +180,44 @@ int mcvInsideMask(float s)
   return mcvInsideMaskOf(s, mcvIsovalues());
 }
 
+#if MCV_EXACT_CROSSINGS
+// The cubic f(v) = ((A v + B) v + C) v + D (returned as A, B, C, D) that the trilinear
+// interpolant of a cell's corners takes along p0 + v d, p0 cell-local: each corner's weight is a
+// product of three linear factors (1 - x or x). The reference's twin is CellCubic.
+vec4 mcvCellCubic(vec4 c0, vec4 c1, vec3 p0, vec3 d)
+{
+  vec4 k = vec4(0.0f);
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    bvec3 upper = bvec3((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
+    vec3 a = mix(vec3(1.0f) - p0, p0, upper);
+    vec3 b = mix(-d, d, upper);
+    float c = corner < 4 ? c0[corner] : c1[corner - 4];
+    k += c * vec4(b.x * b.y * b.z, b.x * b.y * a.z + b.x * a.y * b.z + a.x * b.y * b.z,
+               b.x * a.y * a.z + a.x * b.y * a.z + a.x * a.y * b.z, a.x * a.y * a.z);
+  }
+  return k;
+}
+
+float mcvCubic(vec4 k, float v)
+{
+  return k.w + v * (k.z + v * (k.y + v * k.x));
+}
+
+#endif
+
 // Where a secondary ray starts: an index-space point on a crossing of `surface` (-1 for none),
 // and the isovalues its rays see.
 struct McvOrigin
 {
   vec3 p;
   vec4 iso;
+#if MCV_EXACT_CROSSINGS
+  int surface; // the surface the origin lies on (mcvOrigin), -1 if none
+  vec3 local;  // p in its cell, whose corners c0 (0-3) and c1 (4-7) hold
+  vec4 c0;
+  vec4 c1;
+#endif
 };
 
 // With exact crossings, where the origin lies on its surface to within the secondary rays'
@@ -217,19 +249,38 @@ McvOrigin mcvOrigin(vec3 p, int surface)
   float field = mix(y.x, y.y, f.x);
   float error = max(max(uRayOffset, uOriginRounding), uStep * exp2(-float(uBisection)));
   float onSurface = error * length(transpose(uWorldToIndex) * g);
-  if (surface >= 0 && abs(field - iso[surface]) < onSurface)
+  bool on = surface >= 0 && abs(field - iso[surface]) < onSurface;
+  if (on)
   {
     iso[surface] = field;
   }
-#endif
+  return McvOrigin(p, iso, on ? surface : -1, f, c0, c1);
+#else
   return McvOrigin(p, iso);
+#endif
 }
 
 // The inside mask a secondary ray from `origin` along index direction d starts in: the field
-// uRayOffset along d.
+// uRayOffset along d. With exact crossings, for the surface the origin lies on, the sign of the
+// field's rise f(offset) - f(0) = offset (C + offset (B + offset A)) on the cell's cubic, as the
+// reference's double-precision field decides it: the two float samples' difference is rounding
+// for rays within a degree of the tangent plane of a surface whose gradient is weak (a plate of
+// 11 units a voxel: its AO 0.22 % too dark, each ray judged inside leaving a crossing at once).
+// Not where the offset leaves the origin's cell (another cubic there).
 int mcvStartMask(McvOrigin origin, vec3 d)
 {
-  return mcvInsideMaskOf(mcvSampleField(origin.p + uRayOffset * d), origin.iso);
+  int mask = mcvInsideMaskOf(mcvSampleField(origin.p + uRayOffset * d), origin.iso);
+#if MCV_EXACT_CROSSINGS
+  vec3 q = origin.local + uRayOffset * d;
+  if (origin.surface >= 0 && all(greaterThanEqual(q, vec3(0.0f))) && all(lessThanEqual(q, vec3(1.0f))))
+  {
+    vec4 k = mcvCellCubic(origin.c0, origin.c1, origin.local, d);
+    float rise = uRayOffset * (k.z + uRayOffset * (k.y + uRayOffset * k.x));
+    int bit = 1 << origin.surface;
+    mask = rise >= 0.0f ? mask | bit : mask & ~bit;
+  }
+#endif
+  return mask;
 }
 
 float mcvExtinction(float s)
@@ -465,29 +516,6 @@ int mcvFirstSurface(int bits)
 }
 
 #if MCV_EXACT_CROSSINGS
-// The cubic f(v) = ((A v + B) v + C) v + D (returned as A, B, C, D) that the trilinear
-// interpolant of a cell's corners takes along p0 + v d, p0 cell-local: each corner's weight is a
-// product of three linear factors (1 - x or x). The reference's twin is CellCubic.
-vec4 mcvCellCubic(vec4 c0, vec4 c1, vec3 p0, vec3 d)
-{
-  vec4 k = vec4(0.0f);
-  for (int corner = 0; corner < 8; ++corner)
-  {
-    bvec3 upper = bvec3((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
-    vec3 a = mix(vec3(1.0f) - p0, p0, upper);
-    vec3 b = mix(-d, d, upper);
-    float c = corner < 4 ? c0[corner] : c1[corner - 4];
-    k += c * vec4(b.x * b.y * b.z, b.x * b.y * a.z + b.x * a.y * b.z + a.x * b.y * b.z,
-               b.x * a.y * a.z + a.x * b.y * a.z + a.x * a.y * b.z, a.x * a.y * a.z);
-  }
-  return k;
-}
-
-float mcvCubic(vec4 k, float v)
-{
-  return k.w + v * (k.z + v * (k.y + v * k.x));
-}
-
 // The first of a cell piece's breaks (the cubic's critical points inside it, its end) whose
 // inside mask differs from `mask`, or -1. Between breaks the cubic is monotone, so the piece
 // changes state once between that break and the one before it, and nowhere before: a bisection
