@@ -295,19 +295,20 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
   std::vector<mcvbench::FetchRates> limits;
   std::vector<PassTimes> rounds[2];
   limits.reserve(repeat);
-  auto iteration = [&](bool same)
+  // One iteration, after one that compiles its variant where `warmUp`.
+  auto iteration = [&](bool same, bool warmUp)
   {
     ours->SetSamePixelSamples(same);
     PassTimes times = MedianPassTimes(
-      1, false, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats);
+      1, warmUp, [&] { return ours->RenderLayers(renderer, ourActor, 1); }, stats);
     ours->SamePixelSamplesOff();
     return times;
   };
   for (int r = 0; r < repeat; ++r)
   {
     limits.push_back(mcvbench::MeasureFetchRates(window, data, repeat));
-    rounds[0].push_back(iteration(false));
-    rounds[1].push_back(iteration(true));
+    rounds[0].push_back(iteration(false, false));
+    rounds[1].push_back(iteration(true, r == 0));
   }
   // The fetches per pass of one counted iteration, for each variant.
   std::map<std::string, std::array<double, 4>> counts[2];
@@ -327,9 +328,10 @@ void BenchFetches(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMap
     }
   }
   const mcvbench::FetchRates limit = MedianRates(limits);
-  const bool timed = std::none_of(rounds[0].begin(), rounds[0].end(),
-                       [](const PassTimes& t) { return t.empty(); }) &&
-    std::none_of(rounds[1].begin(), rounds[1].end(), [](const PassTimes& t) { return t.empty(); });
+  auto allTimed = [](const std::vector<PassTimes>& times) {
+    return std::none_of(times.begin(), times.end(), [](const PassTimes& t) { return t.empty(); });
+  };
+  const bool timed = allTimed(rounds[0]) && allTimed(rounds[1]);
   if (!ok || !timed || limit.Texel <= 0.0 || limit.Filtered <= 0.0)
   {
     std::printf("GPU fetch counts: not available on this context\n\n");
