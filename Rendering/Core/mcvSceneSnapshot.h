@@ -12,7 +12,10 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <cmath>
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 class vtkCamera;
@@ -31,6 +34,23 @@ constexpr double kMinGradientRelative = 1e-9;
 // The brightest environment radiance (map peak times intensity) a render accepts: samples and
 // their squares (the running variances, float on the GPU and in the layers) stay finite below it.
 constexpr double kMaxRadiance = 1e15;
+
+// False with "<name> is not a number" in `why` where one of the named values is NaN: VTK's
+// clamping setters let it through (every comparison with it is false), so each class's Validate
+// lists the values it clamps.
+inline bool CheckNotNaN(
+  std::initializer_list<std::pair<const char*, double>> values, std::string& why)
+{
+  for (const auto& [name, value] : values)
+  {
+    if (std::isnan(value))
+    {
+      why = std::string(name) + " is not a number";
+      return false;
+    }
+  }
+  return true;
+}
 
 // False with the reason in `why`, naming the surface, setting or missing environment. `range` may
 // be null to skip the isovalue check (before the volume is known).

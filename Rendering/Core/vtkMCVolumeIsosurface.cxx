@@ -1,10 +1,11 @@
 #include "vtkMCVolumeIsosurface.h"
 
+#include "mcvSceneSnapshot.h"
+
 #include "vtkObjectFactory.h"
 
 #include <cmath>
 #include <sstream>
-#include <utility>
 
 vtkStandardNewMacro(vtkMCVolumeIsosurface);
 
@@ -56,20 +57,12 @@ bool vtkMCVolumeIsosurface::Validate(std::string& why) const
     why = "value must be finite";
     return false;
   }
-  // The clamping setters let NaN through: every comparison with it is false.
-  const std::pair<const char*, double> numbers[] = { { "s", this->SpecularExponent },
-    { "q", this->TransmissionExponent }, { "ior", this->IndexOfRefraction },
-    { "f0", this->FresnelF0 }, { "opacity", this->Opacity },
-    { "s_gradient_scale", this->SpecularExponentGradientScale } };
-  for (const auto& [name, value] : numbers)
-  {
-    if (std::isnan(value))
-    {
-      why = std::string(name) + " is not a number";
-      return false;
-    }
-  }
-  return colourOk("kd", this->Diffuse) && colourOk("ks", this->Specular) &&
+  return mcv::CheckNotNaN({ { "s", this->SpecularExponent }, { "q", this->TransmissionExponent },
+                            { "ior", this->IndexOfRefraction }, { "f0", this->FresnelF0 },
+                            { "opacity", this->Opacity },
+                            { "s_gradient_scale", this->SpecularExponentGradientScale } },
+           why) &&
+    colourOk("kd", this->Diffuse) && colourOk("ks", this->Specular) &&
     colourOk("kt", this->Transmission);
 }
 

@@ -1,12 +1,13 @@
 #include "vtkMCVolumeRenderSettings.h"
 
+#include "mcvSceneSnapshot.h"
+
 #include "vtkColorTransferFunction.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 vtkStandardNewMacro(vtkMCVolumeRenderSettings);
 
@@ -144,21 +145,17 @@ void vtkMCVolumeRenderSettings::DeepCopy(vtkMCVolumeRenderSettings* source)
 
 bool vtkMCVolumeRenderSettings::Validate(std::string& why)
 {
-  // The clamping setters let NaN through: every comparison with it is false.
-  const std::pair<const char*, double> numbers[] = { { "FireflyClamp", this->FireflyClamp },
-    { "LobeThreshold", this->LobeThreshold }, { "StepFactor", this->StepFactor },
-    { "AmbientOcclusionStepSize", this->AmbientOcclusionStepSize },
-    { "Transmittance", this->Transmittance },
-    { "AttenuationUnitDistance", this->AttenuationUnitDistance },
-    { "TimeBudget", this->TimeBudget }, { "TargetError", this->TargetError },
-    { "TargetRelativeError", this->TargetRelativeError } };
-  for (const auto& [name, value] : numbers)
+  if (!mcv::CheckNotNaN(
+        { { "FireflyClamp", this->FireflyClamp }, { "LobeThreshold", this->LobeThreshold },
+          { "StepFactor", this->StepFactor },
+          { "AmbientOcclusionStepSize", this->AmbientOcclusionStepSize },
+          { "Transmittance", this->Transmittance },
+          { "AttenuationUnitDistance", this->AttenuationUnitDistance },
+          { "TimeBudget", this->TimeBudget }, { "TargetError", this->TargetError },
+          { "TargetRelativeError", this->TargetRelativeError } },
+        why))
   {
-    if (std::isnan(value))
-    {
-      why = std::string(name) + " is not a number";
-      return false;
-    }
+    return false;
   }
   if (this->Estimator == PAPER && this->SamplingStrategy != STRATEGY_PAPER)
   {
