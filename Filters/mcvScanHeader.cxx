@@ -481,6 +481,11 @@ bool NrrdAxisField(const Field& f, const std::string& key, NrrdState& s, ScanHea
   handled = true;
   if (key == "dimension")
   {
+    // Once only: the per-axis fields were checked against the count in force when they came.
+    if (s.Dimension != 0)
+    {
+      return Fail(why, f.Name, f.Value, "'dimension' is given twice");
+    }
     if (!ToInteger(f.Value, 0, 100, n) || n < 3 || n > 4)
     {
       return Fail(

@@ -71,8 +71,15 @@ for target in Scene MetaImage Nrrd Environment; do
   # Bounded here; Documentation/Reliability.md reports the million-execution runs.
   runs=${MCV_FUZZ_RUNS:-200000}
   build-fuzz/Fuzz$target "$work/corpus-$corpus" -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
-    -artifact_prefix="$work/$corpus-" 2>&1 | grep -E "^Done|ERROR|SUMMARY" || true
+    -artifact_prefix="$work/$corpus-" > "$work/fuzz-$corpus.log" 2>&1 || true
+  grep -E "Seed:|^Done" "$work/fuzz-$corpus.log" || true
   if ls "$work/$corpus-"* >/dev/null 2>&1; then
+    # Enough to reproduce a finding from the log alone: the report's first frames and the input.
+    grep -A 14 -E "^==[0-9]+==ERROR|^SUMMARY" "$work/fuzz-$corpus.log" | head -40
+    for artifact in "$work/$corpus-"*; do
+      echo "input $(basename "$artifact") ($(stat -c %s "$artifact") bytes), base64:"
+      base64 -w 100 "$artifact" | head -60
+    done
     echo "FAIL: the $target fuzz target found an input that crashes, leaks or exhausts memory"
     exit 1
   fi

@@ -179,6 +179,10 @@ case("nrrd-directions-parallel", "singular", NRRD_ARGS,
 case("nrrd-origin-nan", "not a finite number", NRRD_ARGS, {"v.nrrd": nrrd([("space origin", "(nan,0,0)")], GOOD_RAW)})
 case("nrrd-sizes-before-dimension", "'dimension' must come first", NRRD_ARGS,
      {"v.nrrd": b"NRRD0004\nsizes: 4 4 4\ndimension: 3\ntype: uint8\nencoding: raw\n\n" + GOOD_RAW})
+# Kinds for three axes, then a fourth: once read past the kinds' end.
+case("nrrd-dimension-twice", "'dimension' is given twice", NRRD_ARGS,
+     {"v.nrrd": b"NRRD0004\ndimension: 3\nkinds: domain domain domain\ndimension: 4\ntype: uint8\n"
+                b"sizes: 1 4 4 4\nencoding: raw\n\n" + GOOD_RAW})
 case("nrrd-no-type", "has no 'type'", NRRD_ARGS, {"v.nrrd": nrrd([("type", None)], GOOD_RAW)})
 case("nrrd-no-sizes", "has no 'sizes'", NRRD_ARGS, {"v.nrrd": nrrd([("sizes", None)], GOOD_RAW)})
 case("nrrd-line-without-colon", "is not 'field: value'", NRRD_ARGS, {"v.nrrd": b"NRRD0004\ntype uint8\n\n" + GOOD_RAW})
