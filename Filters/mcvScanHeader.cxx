@@ -833,7 +833,9 @@ bool ReadScanVoxels(const ScanHeader& h, const std::string& headerPath, std::int
   }
   if (h.LineSkip > 0)
   {
-    offset = std::max<std::int64_t>(offset, 0) + static_cast<std::int64_t>(in.tellg());
+    // Skipped lines that reach the end leave no voxels (tellg would say -1: "from the end").
+    const std::int64_t afterLines = in.good() ? static_cast<std::int64_t>(in.tellg()) : size;
+    offset = std::max<std::int64_t>(offset, 0) + afterLines;
   }
   if (offset < 0)
   {

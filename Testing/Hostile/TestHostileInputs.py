@@ -200,6 +200,9 @@ case("nhdr-byteskip-past-end", "holds 0 bytes of voxels", NHDR_ARGS,
      {"v.nhdr": nrrd([("data file", "v.raw"), ("byte skip", "100")], detached=True), "v.raw": GOOD_RAW})
 case("nhdr-byteskip-garbage", "a number of bytes", NHDR_ARGS,
      {"v.nhdr": nrrd([("data file", "v.raw"), ("byte skip", "-7")], detached=True), "v.raw": GOOD_RAW})
+# The voxels hold one newline: the second skipped line runs to the end of the file.
+case("nhdr-lineskip-past-end", "holds 0 bytes of voxels", NHDR_ARGS,
+     {"v.nhdr": nrrd([("data file", "v.raw"), ("line skip", "2")], detached=True), "v.raw": GOOD_RAW})
 case("nhdr-lineskip-garbage", "a number of lines", NHDR_ARGS,
      {"v.nhdr": nrrd([("data file", "v.raw"), ("line skip", "x")], detached=True), "v.raw": GOOD_RAW})
 case("nrrd-gzip-corrupt", "inflate", NRRD_ARGS, {"v.nrrd": nrrd([("encoding", "gzip")], b"\x1f\x8b" + GOOD_RAW)})
