@@ -800,6 +800,33 @@ bool LittleEndianHost()
   const std::uint16_t one = 1;
   return *reinterpret_cast<const unsigned char*>(&one) == 1;
 }
+// Where the voxels start in the data file of `size` bytes: after the skipped lines, then the
+// skipped bytes; a skip of -1 bytes means that the voxels end the file.
+bool VoxelOffset(const ScanHeader& h, std::int64_t size, std::int64_t needed, std::ifstream& in,
+  std::int64_t& offset, std::string& why)
+{
+  offset = h.DataOffset;
+  for (std::int64_t line = 0; line < h.LineSkip && in; ++line)
+  {
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  if (h.LineSkip > 0)
+  {
+    // Skipped lines that reach the end leave no voxels (tellg would say -1: "from the end").
+    const std::int64_t afterLines = in.good() ? static_cast<std::int64_t>(in.tellg()) : size;
+    offset = std::max<std::int64_t>(offset, 0) + afterLines;
+  }
+  if (offset < 0)
+  {
+    if (h.DataEncoding != ScanHeader::Encoding::Raw)
+    {
+      why = "a compressed data file cannot be read from its end (byte skip / HeaderSize -1)";
+      return false;
+    }
+    offset = size - needed;
+  }
+  return true;
+}
 } // namespace
 
 bool ReadScanVoxels(const ScanHeader& h, const std::string& headerPath, std::int64_t memoryLimit,
@@ -826,25 +853,10 @@ bool ReadScanVoxels(const ScanHeader& h, const std::string& headerPath, std::int
     return false;
   }
   const std::int64_t size = info.st_size;
-  std::int64_t offset = h.DataOffset;
-  for (std::int64_t line = 0; line < h.LineSkip && in; ++line)
+  std::int64_t offset = 0;
+  if (!VoxelOffset(h, size, needed, in, offset, why))
   {
-    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-  }
-  if (h.LineSkip > 0)
-  {
-    // Skipped lines that reach the end leave no voxels (tellg would say -1: "from the end").
-    const std::int64_t afterLines = in.good() ? static_cast<std::int64_t>(in.tellg()) : size;
-    offset = std::max<std::int64_t>(offset, 0) + afterLines;
-  }
-  if (offset < 0)
-  {
-    if (h.DataEncoding != ScanHeader::Encoding::Raw)
-    {
-      why = "a compressed data file cannot be read from its end (byte skip / HeaderSize -1)";
-      return false;
-    }
-    offset = size - needed;
+    return false;
   }
   const std::int64_t available = size - offset;
   if (offset < 0 || available < (h.DataEncoding == ScanHeader::Encoding::Raw ? needed : 1))
