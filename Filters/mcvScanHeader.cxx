@@ -376,7 +376,8 @@ bool ParseMetaImageHeader(const std::string& text, const std::string& headerPath
       h.DataFile = local ? headerPath : Resolve(headerPath, f.Value);
       if (local)
       {
-        h.DataOffset = headerBytes;
+        h.DataStart = headerBytes;
+        h.DataOffset = 0;
       }
       else if (SameFile(h.DataFile, headerPath))
       {
@@ -706,7 +707,7 @@ bool ParseNrrdHeader(const std::string& text, const std::string& headerPath, Sca
       return false;
     }
     h.DataFile = headerPath;
-    h.DataOffset = h.DataOffset < 0 ? -1 : headerBytes + h.DataOffset;
+    h.DataStart = headerBytes;
     return true;
   }
   h.DataFile = Resolve(headerPath, h.DataFile);
@@ -800,23 +801,13 @@ bool LittleEndianHost()
   const std::uint16_t one = 1;
   return *reinterpret_cast<const unsigned char*>(&one) == 1;
 }
-// Where the voxels start in the data file of `size` bytes: after the skipped lines, then the
-// skipped bytes; a skip of -1 bytes means that the voxels end the file.
+// Where the voxels start in the data file of `size` bytes: from the data's start (an attached
+// header's end), past the skipped lines, then the skipped bytes (Teem's order); a skip of -1
+// bytes puts the voxels at the file's end, whatever the lines.
 bool VoxelOffset(const ScanHeader& h, std::int64_t size, std::int64_t needed, std::ifstream& in,
   std::int64_t& offset, std::string& why)
 {
-  offset = h.DataOffset;
-  for (std::int64_t line = 0; line < h.LineSkip && in; ++line)
-  {
-    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-  }
-  if (h.LineSkip > 0)
-  {
-    // Skipped lines that reach the end leave no voxels (tellg would say -1: "from the end").
-    const std::int64_t afterLines = in.good() ? static_cast<std::int64_t>(in.tellg()) : size;
-    offset = std::max<std::int64_t>(offset, 0) + afterLines;
-  }
-  if (offset < 0)
+  if (h.DataOffset < 0)
   {
     if (h.DataEncoding != ScanHeader::Encoding::Raw)
     {
@@ -824,7 +815,16 @@ bool VoxelOffset(const ScanHeader& h, std::int64_t size, std::int64_t needed, st
       return false;
     }
     offset = size - needed;
+    return true;
   }
+  in.seekg(h.DataStart);
+  for (std::int64_t line = 0; line < h.LineSkip && in; ++line)
+  {
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  // Skipped lines that reach the end leave no voxels (tellg would say -1).
+  const std::int64_t afterLines = in.good() ? static_cast<std::int64_t>(in.tellg()) : size;
+  offset = afterLines + h.DataOffset;
   return true;
 }
 } // namespace

@@ -34,8 +34,9 @@ struct ScanHeader
   bool BigEndian = false;
   Encoding DataEncoding = Encoding::Raw;
   std::string DataFile;            // the file holding the voxels (the header itself when attached)
-  std::int64_t DataOffset = 0;     // bytes into it where the voxels start; -1: at its end (raw)
-  std::int64_t LineSkip = 0;       // NRRD: lines to skip before DataOffset
+  std::int64_t DataStart = 0;      // where its data begins: after an attached header, else 0
+  std::int64_t LineSkip = 0;       // NRRD: lines to skip after DataStart
+  std::int64_t DataOffset = 0;     // bytes to skip after those lines; -1: the voxels end it (raw)
   std::int64_t CompressedSize = 0; // MetaImage CompressedDataSize, 0 when not given
 
   std::int64_t VoxelCount() const;

@@ -729,6 +729,19 @@ TEST(FiltersScanReader, ReadsMetaImageAndNrrdInEveryEncoding)
   check(
     WriteFile("scan.nhdr", nrrd + "encoding: raw\nline skip: 1\ndata file: scan-detached.raw\n"),
     spacing);
+  // Attached voxels: the skips count from the header's end, lines first, then bytes (Teem's
+  // order); a byte skip of -1 puts the voxels at the file's end, whatever the lines.
+  check(WriteFile("scan-skips.nrrd",
+          nrrd + "encoding: raw\nline skip: 2\nbyte skip: 3\n\nline one\nline two\nxyz" +
+            Bytes(values, false)),
+    spacing);
+  check(WriteFile("scan-end.nrrd",
+          nrrd + "encoding: raw\nline skip: 1\nbyte skip: -1\n\n\njunk" + Bytes(values, false)),
+    spacing);
+  WriteFile("scan-skips.raw", "one line\nab" + Bytes(values, false));
+  check(WriteFile("scan-skips.nhdr",
+          nrrd + "encoding: raw\nline skip: 1\nbyte skip: 2\ndata file: scan-skips.raw\n"),
+    spacing);
   check(
     WriteFile("scan-4d.nrrd",
       "NRRD0004\ntype: int16\ndimension: 4\nsizes: 1 4 3 2\nkinds: scalar domain domain domain\n"
