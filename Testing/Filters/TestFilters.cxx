@@ -324,6 +324,33 @@ TEST(FiltersEnvironment, ReaderDecodesTheProbesAsOpenImageIODoes)
   {
     ASSERT_EQ(y[i], rgb[i - i % 3]) << "value " << i << " of the luminance map";
   }
+  // Channels the map does not use (alpha, depth): half and float RGBA load as RGB, and a half
+  // luminance map among two other channels loads its Y (OpenEXR 3.1's decoder chose a
+  // three-channel routine for it that wrote through the unused channels' null pointers).
+  const std::string half = (work / "half.exr").string();
+  ASSERT_TRUE(oiiotool(grace + " -d half -o " + half));
+  std::vector<float> halfRgb;
+  texels(half, halfRgb);
+  const std::pair<const char*, const std::string*> extras[] = {
+    { "--ch R,G,B,A=1.0 -d half", &half },
+    { "--ch R,G,B,A=1.0 -d float", &graceExr },
+    { "--chnames Y,A,Z -d half", &half },
+  };
+  for (const auto& [channels, source] : extras)
+  {
+    const std::string exr = (work / "extra.exr").string();
+    ASSERT_TRUE(oiiotool(*source + " " + channels + " -o " + exr));
+    std::vector<float> ours, theirs;
+    EXPECT_EQ(texels(exr, ours), texels(*source, theirs)) << channels;
+    ASSERT_EQ(ours.size(), theirs.size()) << channels;
+    const bool luminance = std::string(channels).find('Y') != std::string::npos;
+    size_t differ = 0;
+    for (size_t i = 0; i < ours.size(); ++i)
+    {
+      differ += ours[i] != theirs[luminance ? i - i % 3 : i];
+    }
+    EXPECT_EQ(differ, 0u) << channels << ": of " << ours.size() << " values";
+  }
   std::filesystem::remove_all(work);
 }
 
