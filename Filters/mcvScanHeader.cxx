@@ -801,6 +801,7 @@ bool LittleEndianHost()
   const std::uint16_t one = 1;
   return *reinterpret_cast<const unsigned char*>(&one) == 1;
 }
+
 // Where the voxels start in the data file of `size` bytes: from the data's start (an attached
 // header's end), past the skipped lines, then the skipped bytes (Teem's order); a skip of -1
 // bytes puts the voxels at the file's end, whatever the lines.

@@ -154,8 +154,9 @@ bool ReadExrTexels(ExrFile& file, std::int64_t W, std::int64_t H, float* texels,
   }
   const std::int64_t columns = (W + blockW - 1) / blockW, rows = (H + blockH - 1) / blockH;
   exr_decode_pipeline_t decoder = EXR_DECODE_PIPELINE_INITIALIZER;
-  // Where the channels the map does not use go. OpenEXR 3.1's half-to-float routines for three
-  // and four channels write every channel, a null destination included, so none has one.
+  // Where the channels the map does not use go (allocated only when a file has one). OpenEXR
+  // 3.1's half-to-float routines for three and four channels write every channel, a null
+  // destination included, so none has one.
   std::vector<float> unused;
   bool ok = true;
   for (std::int64_t block = 0; ok && block < columns * rows; ++block)
@@ -177,10 +178,6 @@ bool ReadExrTexels(ExrFile& file, std::int64_t W, std::int64_t H, float* texels,
       why = "a block of pixels lies outside the data window";
       ok = false;
     }
-    if (ok)
-    {
-      unused.resize(std::max<size_t>(1, size_t(chunk.width) * size_t(chunk.height)));
-    }
     for (int c = 0; ok && c < decoder.channel_count; ++c)
     {
       exr_coding_channel_info_t& channel = decoder.channels[c];
@@ -190,6 +187,10 @@ bool ReadExrTexels(ExrFile& file, std::int64_t W, std::int64_t H, float* texels,
                                                        : -1;
       // Used channels interleave into the texels; the others share one plane (a different
       // stride, so that the decoder cannot take them for part of the interleaved pixels).
+      if (rgb < 0) // one size for every unused channel of the block: they share the plane
+      {
+        unused.resize(std::max<size_t>(1, size_t(chunk.width) * size_t(chunk.height)));
+      }
       channel.decode_to_ptr =
         reinterpret_cast<uint8_t*>(rgb < 0 ? unused.data() : texels + 3 * (y0 * W + x0) + rgb);
       channel.user_pixel_stride = rgb < 0 ? sizeof(float) : 3 * sizeof(float);

@@ -68,7 +68,7 @@ for target in Scene MetaImage Nrrd Environment; do
   fi
   mkdir -p "$work/corpus-$corpus"
   cp Testing/Fuzz/corpus/"$corpus"/* "$work/corpus-$corpus/"
-  # Bounded here; Documentation/Reliability.md reports the million-execution runs.
+  # Bounded here, from the corpora the long runs grew (Documentation/Reliability.md reports them).
   runs=${MCV_FUZZ_RUNS:-200000}
   build-fuzz/Fuzz$target "$work/corpus-$corpus" -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$work/$corpus-" > "$work/fuzz-$corpus.log" 2>&1 || true
