@@ -147,12 +147,17 @@ bool VolumeGrid::CopyValues(vtkImageData* image, bool keep, std::string& why)
   return true;
 }
 
-// Index to world: world = U (origin + D diag(spacing) i), U the optional user matrix.
+// Index to world: world = U (origin + D diag(spacing) (extent start + i)), U the optional user
+// matrix (the vtkVolume's). Voxel i of Values is structured point extent start + i: a piece of an
+// image (vtkExtractVOI, vtkImageClip, a parallel reader's piece, vtkRTAnalyticSource's -10..10)
+// keeps its origin and starts its extent elsewhere (Documentation/VTKMapper.md, "Geometry").
 bool VolumeGrid::MapToWorld(vtkImageData* image, vtkMatrix4x4* userMatrix, std::string& why)
 {
   double spacing[3], origin[3];
   image->GetSpacing(spacing);
   image->GetOrigin(origin);
+  const int* extent = image->GetExtent();
+  const dvec3 start(extent[0], extent[2], extent[4]);
   dmat3 direction(1.0);
   const vtkMatrix3x3* dm = image->GetDirectionMatrix();
   for (int r = 0; r < 3; ++r)
@@ -181,7 +186,8 @@ bool VolumeGrid::MapToWorld(vtkImageData* image, vtkMatrix4x4* userMatrix, std::
     }
   }
   this->Linear = user * direction * scale;
-  this->Offset = user * dvec3(origin[0], origin[1], origin[2]) + translation;
+  this->Offset =
+    user * (dvec3(origin[0], origin[1], origin[2]) + direction * scale * start) + translation;
   const double det = glm::determinant(this->Linear);
   if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
   {
