@@ -79,6 +79,9 @@ void BuildScene(
   double bounds[6];
   volume->GetBounds(bounds);
   mapper->GetScene()->FrameBounds(bounds);
+  // The viewer shows the scan in its light, as the command line does; a VTK application keeps
+  // its renderer's background by default.
+  mapper->GetScene()->GetSettings()->ShowBackgroundOn();
 }
 
 int RenderOffscreen(

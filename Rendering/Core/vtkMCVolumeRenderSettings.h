@@ -223,7 +223,11 @@ public:
 
   ///@{
   /// Whether pixels that hit no surface show the environment (alpha 1) or are transparent
-  /// black (alpha 0), for compositing over other plates. Default on.
+  /// black (alpha 0), for compositing over other plates. Default off, VTK's convention: in a
+  /// render window the misses keep the renderer's background (colour, gradient, texture,
+  /// skybox) and the props drawn before the volume, and the environment only lights the volume
+  /// (Documentation/VTKMapper.md). The command line and the scene file turn it on
+  /// ("passes.composite.background", default true).
   vtkSetMacro(ShowBackground, bool);
   vtkGetMacro(ShowBackground, bool);
   vtkBooleanMacro(ShowBackground, bool);
@@ -369,7 +373,7 @@ protected:
   int SubsurfaceSecondarySamples = 4;
   int SubsurfaceLayers = 0;
   int CompositeWeight = WEIGHT_FRESNEL;
-  bool ShowBackground = true;
+  bool ShowBackground = false;
   int AttenuationMode = ATTENUATION_CONSTANT;
   double Transmittance = 0.99;
   double AttenuationUnitDistance = 1.0;

@@ -706,4 +706,124 @@ void DirectionResource::Bind(vtkShaderProgram* program, TextureBindings& binding
 {
   bindings.Add(program, "uDirections", this->Table);
 }
+namespace
+{
+// The internal format of the depth attachment of the bound read framebuffer `source`.
+unsigned int DepthFormat(unsigned int source)
+{
+  const GLenum depth = source ? GL_DEPTH_ATTACHMENT : GL_DEPTH;
+  const GLenum stencilAttachment = source ? GL_STENCIL_ATTACHMENT : GL_STENCIL;
+  GLint bits = 0, type = 0, stencil = 0, stencilObject = GL_NONE;
+  glGetFramebufferAttachmentParameteriv(
+    GL_READ_FRAMEBUFFER, depth, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &bits);
+  glGetFramebufferAttachmentParameteriv(
+    GL_READ_FRAMEBUFFER, depth, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &type);
+  // Sizes of an attachment point holding nothing are an error to ask for.
+  glGetFramebufferAttachmentParameteriv(
+    GL_READ_FRAMEBUFFER, stencilAttachment, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &stencilObject);
+  if (stencilObject != GL_NONE)
+  {
+    glGetFramebufferAttachmentParameteriv(
+      GL_READ_FRAMEBUFFER, stencilAttachment, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencil);
+  }
+  if (type == GL_FLOAT)
+  {
+    return stencil > 0 ? GL_DEPTH32F_STENCIL8 : GL_DEPTH_COMPONENT32F;
+  }
+  if (bits <= 16)
+  {
+    return GL_DEPTH_COMPONENT16;
+  }
+  if (bits <= 24)
+  {
+    return stencil > 0 ? GL_DEPTH24_STENCIL8 : GL_DEPTH_COMPONENT24;
+  }
+  return GL_DEPTH_COMPONENT32;
+}
+} // namespace
+
+bool SceneDepthReader::Resolve(
+  vtkOpenGLState* state, unsigned int source, int x, int y, int width, int height)
+{
+  const unsigned int format = DepthFormat(source);
+  if (!this->Framebuffer)
+  {
+    glGenFramebuffers(1, &this->Framebuffer);
+    glGenRenderbuffers(1, &this->Renderbuffer);
+  }
+  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, this->Framebuffer);
+  if (format != this->Format || width != this->W || height != this->H)
+  {
+    glBindRenderbuffer(GL_RENDERBUFFER, this->Renderbuffer);
+    glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    const bool stencil = format == GL_DEPTH24_STENCIL8 || format == GL_DEPTH32F_STENCIL8;
+    glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER,
+      stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+      this->Renderbuffer);
+    // Depth only: no colour buffer to draw or read (complete below OpenGL 4.1 too).
+    state->vtkglDrawBuffer(GL_NONE);
+    state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, this->Framebuffer);
+    state->vtkglReadBuffer(GL_NONE);
+    state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+    this->Format = format;
+    this->W = width;
+    this->H = height;
+  }
+  if (glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+  {
+    return false;
+  }
+  state->vtkglBlitFramebuffer(
+    x, y, x + width, y + height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, this->Framebuffer);
+  return true;
+}
+
+bool SceneDepthReader::Read(vtkOpenGLState* state, int x, int y, int width, int height,
+  std::vector<float>& depth, std::string& why)
+{
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  unsigned int source = 0, drawBuffer = 0;
+  state->GetCurrentDrawFramebufferState(source, drawBuffer);
+  state->PushFramebufferBindings();
+  state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+  GLint samples = 0;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  bool ok = true;
+  if (samples > 0)
+  {
+    ok = this->Resolve(state, source, x, y, width, height);
+    x = y = 0;
+  }
+  depth.assign(static_cast<size_t>(width) * height, 1.0f);
+  if (ok)
+  {
+    state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(x, y, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+  }
+  state->PopFramebufferBindings();
+  const GLenum error = glGetError();
+  if (!ok || error != GL_NO_ERROR)
+  {
+    why = "could not read the depth of the props drawn before the volume (OpenGL error " +
+      std::to_string(error) + (samples > 0 ? ", resolving a multisampled framebuffer)" : ")");
+    depth.assign(static_cast<size_t>(width) * height, 1.0f);
+    return false;
+  }
+  return true;
+}
+
+void SceneDepthReader::Release()
+{
+  if (this->Framebuffer)
+  {
+    glDeleteFramebuffers(1, &this->Framebuffer);
+    glDeleteRenderbuffers(1, &this->Renderbuffer);
+  }
+  this->Framebuffer = this->Renderbuffer = this->Format = 0;
+  this->W = this->H = 0;
+}
 } // namespace mcv

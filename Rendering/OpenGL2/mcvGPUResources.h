@@ -274,6 +274,24 @@ private:
   std::size_t Count = 0;
 };
 
+// Reads the depth of a viewport of the framebuffer being drawn into (the props a renderer drew
+// before the volume). A multisampled framebuffer cannot be read directly: its depth is resolved
+// first, by a blit into a renderbuffer of the same depth format (a blit requires it).
+class SceneDepthReader
+{
+public:
+  // Window depths in [0, 1], x fastest; false with the reason on a GL error.
+  bool Read(vtkOpenGLState* state, int x, int y, int width, int height, std::vector<float>& depth,
+    std::string& why);
+  void Release();
+  ~SceneDepthReader() { this->Release(); }
+
+private:
+  bool Resolve(vtkOpenGLState* state, unsigned int source, int x, int y, int width, int height);
+  unsigned int Framebuffer = 0, Renderbuffer = 0, Format = 0;
+  int W = 0, H = 0;
+};
+
 // The paper's random-direction table as a 3D texture, uploaded once while it is chosen.
 class DirectionResource
 {

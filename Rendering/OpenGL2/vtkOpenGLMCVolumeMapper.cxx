@@ -49,6 +49,9 @@ vtkStandardNewMacro(vtkOpenGLMCVolumeMapper);
 namespace
 {
 using Clock = std::chrono::steady_clock;
+// Camera-space depth where the window's depth buffer holds nothing (its cleared 1), as
+// mcvCameraFS.glsl and mcvDisplayFS.glsl read it.
+constexpr float kNoProp = 3.4e38f;
 
 // The snapshot's materials as uniform arrays (mcvMaterialFS.glsl).
 struct MaterialUniforms
@@ -187,6 +190,14 @@ struct vtkOpenGLMCVolumeMapper::Internals
   glm::dvec3 Origin{ 0.0 };
   int MaxSteps = 1;
   int Iteration = 0;
+  // In a render window, the props the renderer drew before the volume: their camera-space depth
+  // per pixel (uSceneDepth), the values last uploaded (a change restarts the accumulation), and
+  // whether the accumulation in the targets was made with them (RenderLayers' is without).
+  vtkSmartPointer<vtkTextureObject> SceneDepth;
+  mcv::SceneDepthReader SceneDepthReader;
+  std::vector<float> SceneDepthValues;
+  bool SceneDepthOn = false;
+  bool AccumulatedInWindow = false;
 
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
   bool Runs(const MonteCarloPass& pass) const
@@ -347,6 +358,23 @@ struct vtkOpenGLMCVolumeMapper::Internals
     this->SetImageRowsShaderParameters(p);
   }
 
+  // mcvCameraFS.glsl's scene depth: the props drawn before the volume, in a render window.
+  // Offline it is a texel of 'no prop': a sampler must have a texture of its type, or the draw
+  // fails (it would share unit 0 with the volume's 3D texture).
+  void SetSceneDepthShaderParameters(vtkShaderProgram* p, Bindings& b)
+  {
+    p->SetUniformi("uSceneDepthOn", this->SceneDepthOn ? 1 : 0);
+    if (!this->SceneDepth)
+    {
+      float none = kNoProp;
+      this->SceneDepth = vtkSmartPointer<vtkTextureObject>::New();
+      this->SceneDepth->SetContext(this->Window);
+      this->SceneDepth->Create2DFromRaw(1, 1, 1, VTK_FLOAT, &none);
+      this->SceneDepthValues.clear();
+    }
+    b.Add(p, "uSceneDepth", this->SceneDepth);
+  }
+
   // mcvEnvironmentFS.glsl: the environment's kind (in the key), intensity, rotation and map.
   void SetEnvironmentShaderParameters(vtkShaderProgram* p, Bindings& b)
   {
@@ -453,6 +481,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     Bindings b;
     this->SetVolumeShaderParameters(p, b);
     this->SetCameraShaderParameters(p);
+    this->SetSceneDepthShaderParameters(p, b);
     this->Draw(this->FirstHit, mcv::PassName(mcv::Pass::FirstHit));
   }
 
@@ -472,6 +501,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
     Bindings b;
     this->SetVolumeShaderParameters(p, b);
     this->SetCameraShaderParameters(p);
+    this->SetSceneDepthShaderParameters(p, b);
     this->SetEnvironmentShaderParameters(p, b);
     this->SetMaterialShaderParameters(p);
     this->BindPassInputs(p, b, nullptr, 0);
@@ -564,6 +594,14 @@ void vtkOpenGLMCVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
     I.ActivePixels->ReleaseGraphicsResources(window);
     I.ActivePixels = nullptr;
   }
+  if (I.SceneDepth)
+  {
+    I.SceneDepth->ReleaseGraphicsResources(window);
+    I.SceneDepth = nullptr;
+  }
+  I.SceneDepthReader.Release();
+  I.SceneDepthValues.clear();
+  I.SceneDepthOn = false;
   I.SceneKey.clear();
   I.Window = nullptr;
 }
@@ -1080,6 +1118,9 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   {
     return false;
   }
+  // Offline layers are the volume's alone, whatever the window last drew.
+  I.SceneDepthOn = false;
+  I.AccumulatedInWindow = false;
   {
     PassState state(I.Window->GetState());
     // Offline, each pass is timed to its end (glFinish), which costs little next to the readback.
@@ -1336,6 +1377,11 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     return;
   }
+  if (this->CaptureSceneDepth(renderer) || !I.AccumulatedInWindow)
+  {
+    this->Statistics->SetIterations(0);
+    I.AccumulatedInWindow = true;
+  }
   {
     PassState state(I.Window->GetState());
     if (this->Statistics->GetIterations() == 0)
@@ -1348,7 +1394,62 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   this->Display(renderer);
 }
 
-// Shows the chosen layer in the renderer's viewport, over whatever the renderer drew before.
+namespace
+{
+// Relative change of a prop's camera-space depth that restarts the accumulation: above what a
+// 24-bit depth buffer's rounding gives the same prop when VTK moves the clipping range.
+constexpr double kSceneDepthChange = 1e-3;
+}
+
+// The depth the renderer's props left in the viewport, read from the framebuffer the volume is
+// drawn into: VTK draws volumes after its opaque and translucent props, so these hide it where
+// they are in front. Kept as camera-space depth, which VTK's per-frame moves of the clipping range
+// leave alone (window depth does not). True when it changed since the last frame.
+bool vtkOpenGLMCVolumeMapper::CaptureSceneDepth(vtkRenderer* renderer)
+{
+  Internals& I = *this->Impl;
+  const int* size = renderer->GetSize();
+  const int* origin = renderer->GetOrigin();
+  std::vector<float> depth;
+  std::string why;
+  if (!I.SceneDepthReader.Read(
+        I.Window->GetState(), origin[0], origin[1], size[0], size[1], depth, why))
+  {
+    // The volume is still drawn, over every prop: say so once per failing frame.
+    vtkWarningMacro(<< why << "; the volume is drawn as if no prop hid it.");
+  }
+  double range[2];
+  renderer->GetActiveCamera()->GetClippingRange(range);
+  const double n = range[0], f = range[1];
+  for (float& d : depth)
+  {
+    // Window depth back through the camera's projection (glFrustum's or glOrtho's).
+    d = d >= 1.0f
+      ? kNoProp
+      : static_cast<float>(I.Frame.Parallel ? n + d * (f - n) : f * n / (f - d * (f - n)));
+  }
+  bool changed = depth.size() != I.SceneDepthValues.size();
+  for (size_t i = 0; !changed && i < depth.size(); ++i)
+  {
+    const double a = depth[i], b = I.SceneDepthValues[i];
+    changed = std::abs(a - b) > kSceneDepthChange * std::max(std::abs(a), std::abs(b));
+  }
+  if (changed || !I.SceneDepth)
+  {
+    I.SceneDepthValues = depth;
+    if (!I.SceneDepth)
+    {
+      I.SceneDepth = vtkSmartPointer<vtkTextureObject>::New();
+      I.SceneDepth->SetContext(I.Window);
+    }
+    I.SceneDepth->Create2DFromRaw(size[0], size[1], 1, VTK_FLOAT, depth.data());
+  }
+  I.SceneDepthOn = true;
+  return changed;
+}
+
+// Shows the chosen layer in the renderer's viewport, over whatever the renderer drew before; hits
+// write their depth (mcvDisplayFS.glsl).
 void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
 {
   Internals& I = *this->Impl;
@@ -1361,9 +1462,14 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   }
   vtkOpenGLState* state = I.Window->GetState();
   vtkOpenGLState::ScopedglEnableDisable depth(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglDepthFunc depthFunc(state);
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
   vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
-  state->vtkglDisable(GL_DEPTH_TEST);
+  // Depth is written, not tested: the rays already ended at the props in front.
+  state->vtkglEnable(GL_DEPTH_TEST);
+  state->vtkglDepthFunc(GL_ALWAYS);
+  state->vtkglDepthMask(GL_TRUE);
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFuncSeparate(
     GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -1395,6 +1501,13 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   b.Add(p, "uLayer", layer);
   b.Add(p, "uSecondLayer", second ? second : layer);
   b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitDepth", I.FirstHit.Texture(2));
+  b.Add(p, "uSceneDepth", I.SceneDepth);
+  double range[2];
+  renderer->GetActiveCamera()->GetClippingRange(range);
+  const float clipping[2] = { static_cast<float>(range[0]), static_cast<float>(range[1]) };
+  p->SetUniform2f("uClippingRange", clipping);
+  p->SetUniformi("uParallel", I.Frame.Parallel ? 1 : 0);
   p->SetUniformi("uAddSecond", second != nullptr);
   p->SetUniformi("uGrey", !composite && shown == DISPLAY_AMBIENT_OCCLUSION);
   p->SetUniformi("uNormal", !composite && shown == DISPLAY_NORMAL);

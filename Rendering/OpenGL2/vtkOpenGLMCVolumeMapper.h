@@ -69,6 +69,7 @@ protected:
   void RestartAccumulation();
   void RenderIteration();
   void SelectPixels();
+  bool CaptureSceneDepth(vtkRenderer* renderer);
   void Display(vtkRenderer* renderer);
   void ReadLayers();
   void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);

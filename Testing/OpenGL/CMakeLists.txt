@@ -44,3 +44,13 @@ foreach(pass IN ITEMS first-hit beauty ao sss composite section-7)
     -V ${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/gpu-${pass}.png -T ${PROJECT_BINARY_DIR}/Testing/Temporary)
   set_tests_properties(OpenGL.Regression.${pass} PROPERTIES LABELS "opengl;regression" SKIP_RETURN_CODE 125)
 endforeach()
+
+# The GPU mapper in a VTK scene against vtkGPUVolumeRayCastMapper: geometry, props, background.
+add_executable(TestVTKScene TestVTKScene.cxx)
+target_include_directories(TestVTKScene PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(TestVTKScene PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::FiltersSources VTK::opengl GTest::gtest)
+vtk_module_autoinit(TARGETS TestVTKScene
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 MCVolume::RenderingOpenGL2)
+add_test(NAME OpenGL.VTKScene COMMAND TestVTKScene)
+set_tests_properties(OpenGL.VTKScene PROPERTIES LABELS opengl SKIP_RETURN_CODE 125)

@@ -1193,6 +1193,8 @@ TEST(GPUMapper, ProgressiveInARenderWindowAndRestartsOnChange)
   mapper->GetScene()->GetSettings()->SetSpecularSamples(2);
   mapper->GetScene()->GetSettings()->SetAmbientOcclusionRays(2);
   mapper->GetScene()->GetSettings()->SetSubsurfacePrimarySamples(1);
+  // The sky replaces the renderer's black background (by default it stays: TestVTKScene).
+  mapper->GetScene()->GetSettings()->ShowBackgroundOn();
   vtkNew<vtkVolume> actor;
   actor->SetMapper(mapper);
   renderer->AddVolume(actor);

@@ -69,6 +69,7 @@ int main(int argc, char* argv[])
     mcvtest::Surface(1500.0, 0.9, 0.25, section7 ? 0.3 : 0.0, 48.0, 3.0));
   vtkMCVolumeRenderSettings* s = mapper->GetScene()->GetSettings();
   s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  s->ShowBackgroundOn(); // the baselines show the sky behind the phantom
   s->SetSeed(7);
   if (section7)
   {

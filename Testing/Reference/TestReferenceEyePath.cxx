@@ -57,6 +57,7 @@ TEST(ReferenceEyePath, UniformEmitterFromTransparentToStiff)
   r->GetScene()->AddIsosurface(Surface(15.0));
   ConstantLight(r, 1.0);
   vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
+  s->ShowBackgroundOn(); // misses: the constant light behind plus the emission in front
   s->SetEmission(Emission({ { -16.0, 2.0, 1.0, 0.5 } }));
   for (double sigma : { 0.05, 1e-12, 0.0, 690.0 })
   {

@@ -30,6 +30,7 @@ vtkSmartPointer<vtkImageData> Render(unsigned seed, double skinKd)
   r->GetScene()->AddIsosurface(Surface(1500.0, 0.9, 0.25, 0.0, 48.0));
   vtkMCVolumeRenderSettings* s = r->GetScene()->GetSettings();
   s->ApplyPreset(vtkMCVolumeRenderSettings::PRESET_PREVIEW);
+  s->ShowBackgroundOn(); // the baseline shows the sky behind the phantom
   s->SetSeed(seed);
   s->SetIterations(2);
   r->Update();

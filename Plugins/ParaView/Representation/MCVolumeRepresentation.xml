@@ -85,6 +85,13 @@
         <DoubleRangeDomain name="range" min="0" max="10" />
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="MCShowEnvironment" label="Show Environment"
+                         command="SetShowEnvironment" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Show the environment behind the surfaces, in place of the view's
+        background (the environment lights them either way).</Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="MCPreset" label="Quality Preset"
                          command="SetPreset" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -182,6 +189,7 @@
             <Property name="MCEnvironmentColor" />
             <Property name="MCEnvironmentRotation" />
             <Property name="MCEnvironmentIntensity" />
+            <Property name="MCShowEnvironment" />
           </PropertyGroup>
           <PropertyGroup label="Monte-Carlo Sampling">
             <Property name="MCPreset" />

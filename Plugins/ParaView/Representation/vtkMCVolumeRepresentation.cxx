@@ -247,6 +247,11 @@ void vtkMCVolumeRepresentation::SetAdaptiveSampling(bool on)
   this->Scene->GetSettings()->SetAdaptiveSampling(on);
 }
 
+void vtkMCVolumeRepresentation::SetShowEnvironment(bool on)
+{
+  this->Scene->GetSettings()->SetShowBackground(on);
+}
+
 void vtkMCVolumeRepresentation::SetDisplayLayer(int layer)
 {
   this->Mapper->SetDisplayLayer(layer);

@@ -79,6 +79,10 @@ public:
   void SetAdaptiveSampling(bool on);
   ///@}
 
+  /// Whether the environment replaces the view's background where no surface or prop is drawn
+  /// (vtkMCVolumeRenderSettings::ShowBackground), default off: ParaView's background stays.
+  void SetShowEnvironment(bool on);
+
   /// The layer the view shows (vtkMCVolumeMapper::DISPLAY_*), default the composite.
   void SetDisplayLayer(int layer);
 

@@ -12,6 +12,11 @@ uniform float uHalfHeight;
 uniform float uAspect;
 uniform int uParallel;
 uniform vec2 uImageSize;
+// The renderer's props drawn before the volume (its opaque and translucent passes): their
+// camera-space depth per pixel, the largest float where none was drawn; read only in a render
+// window (uSceneDepthOn), where they hide the volume behind them (Documentation/VTKMapper.md).
+uniform sampler2D uSceneDepth;
+uniform int uSceneDepthOn;
 
 // The pixel-centre camera ray of a target's fragment, as the reference casts it.
 void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
@@ -28,6 +33,18 @@ void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
   {
     dir = normalize(uForward + plane.x * uRight + plane.y * uUp);
   }
+}
+
+// How far along the pixel's ray `dir` the props drawn before the volume lie: their camera-space
+// depth over the ray's cosine to the view direction (1 for a parallel camera's rays).
+float mcvSceneDepthLimit(vec2 fragCoord, vec3 dir)
+{
+  if (uSceneDepthOn == 0)
+  {
+    return 3.4e38f;
+  }
+  ivec2 px = ivec2(int(fragCoord.x), mcvTargetImageRow(int(fragCoord.y)));
+  return texelFetch(uSceneDepth, px, 0).r / dot(dir, uForward);
 }
 
 // v at a world point: towards the eye, or against the view direction of a parallel camera.

@@ -32,7 +32,9 @@ void main()
   float depth = 0.0f;
   if (mcvClipBox(o, d, b0, b1))
   {
-    mcvPathSegment(o, d, max(b0, 0.0f), k >= 0 ? dot(hitP.xyz - origin, dir) : b1, emission, depth);
+    // On a miss the emission reaches the eye from in front of the props drawn before the volume.
+    float end = k >= 0 ? dot(hitP.xyz - origin, dir) : min(b1, mcvSceneDepthLimit(gl_FragCoord.xy, dir));
+    mcvPathSegment(o, d, max(b0, 0.0f), end, emission, depth);
   }
 #endif
   vec3 translucency = vec3(0.0f);

@@ -23,10 +23,14 @@ void main()
   gl_FragData[0] = vec4(0.0f, 0.0f, 0.0f, -1.0f);
   gl_FragData[1] = vec4(0.0f);
   gl_FragData[2] = vec4(MCV_MISS_DEPTH, 0.0f, 0.0f, 0.0f);
-  if (!mcvClipBox(o, d, t0, t1) || t1 < 0.0f)
+  // The props drawn before the volume end the ray where they are (a box entered behind them is
+  // hidden).
+  float hidden = mcvSceneDepthLimit(gl_FragCoord.xy, dir);
+  if (!mcvClipBox(o, d, t0, t1) || t1 < 0.0f || t0 > hidden)
   {
     return;
   }
+  t1 = min(t1, hidden);
   float tHit = 0.0f;
   int surface = -1;
   float depth = 0.0f;
