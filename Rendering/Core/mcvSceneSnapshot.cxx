@@ -346,6 +346,39 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
   return true;
 }
 
+void ReduceToInteractivePlan(SceneSnapshot& snapshot)
+{
+  SceneSnapshot& s = snapshot;
+  const StepSet runs = s.Plan.Runs;
+  const bool beauty = runs[Step::BeautyDiffuse] || runs[Step::BeautySpecular];
+  for (PassPlan::Decision& d : s.Plan.Decisions)
+  {
+    bool keep = d.Which == Step::FirstHit || d.Which == Step::Composite ||
+      d.Which == Step::BeautyDiffuse || d.Which == Step::BeautySpecular ||
+      (!beauty && d.Which == Step::Subsurface);
+    keep = keep && d.Runs;
+    if (d.Runs != keep)
+    {
+      d.Runs = false;
+      d.Reason = "left out of the interactive frame";
+    }
+    else if (d.Runs && d.Which != Step::FirstHit && d.Which != Step::Composite)
+    {
+      d.Reason = "1 sample (interactive frame)";
+    }
+    s.Plan.Runs.Runs[static_cast<int>(d.Which)] = d.Runs;
+  }
+  s.DiffuseSamples = std::min(s.DiffuseSamples, 1);
+  s.SpecularSamples = std::min(s.SpecularSamples, 1);
+  s.SubsurfacePrimary = std::min(s.SubsurfacePrimary, 1);
+  s.SubsurfaceSecondary = std::min(s.SubsurfaceSecondary, 1);
+  s.Adaptive = false;
+  s.SamplesPerIteration.fill(0);
+  s.SamplesPerIteration[static_cast<int>(Layer::BeautyDiffuse)] = s.DiffuseSamples;
+  s.SamplesPerIteration[static_cast<int>(Layer::BeautySpecular)] = s.SpecularSamples;
+  s.SamplesPerIteration[static_cast<int>(Layer::Subsurface)] = s.SubsurfacePrimary;
+}
+
 Layer IterationsCountedBy(const SceneSnapshot& snapshot)
 {
   const StepSet& runs = snapshot.Plan.Runs;

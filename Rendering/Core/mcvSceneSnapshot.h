@@ -125,6 +125,12 @@ struct SceneSnapshot
   std::array<int, kLayerCount> SamplesPerIteration{};
 };
 
+// The plan of an interactive frame (Documentation/VTKMapper.md, "Interactive frames"): the
+// first hit and one diffuse and one specular sample of beauty, or where beauty does not run one
+// subsurface sample; ambient occlusion, the deeper subsurface layers, the eye path and adaptive
+// sampling are left out, each with that reason.
+MCVOLUMERENDERINGCORE_EXPORT void ReduceToInteractivePlan(SceneSnapshot& snapshot);
+
 // The layer whose per-pixel sample count, over its samples per iteration, is the `iterations`
 // layer: the first of beauty.diffuse, beauty.specular and ao that runs (each samples every hit
 // pixel), else sss; Layer::Count when no Monte-Carlo step runs.

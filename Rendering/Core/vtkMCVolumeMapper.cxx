@@ -142,6 +142,10 @@ void vtkMCVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ExactCrossings: " << this->ExactCrossings << "\n";
   os << indent << "FetchCounting: " << this->FetchCounting << "\n";
   os << indent << "SamePixelSamples: " << this->SamePixelSamples << "\n";
+  os << indent << "InteractiveFrames: " << this->InteractiveFrames << "\n";
+  os << indent << "LastFrameInteractive: " << this->LastFrameInteractive << "\n";
+  os << indent << "LastFrameScale: " << this->LastFrameScale << "\n";
+  os << indent << "LastFrameTime: " << this->LastFrameTime << "\n";
   os << indent << "Controller: " << this->Controller.GetPointer() << "\n";
   os << indent << "Statistics:\n";
   this->Statistics->PrintSelf(os, indent.GetNextIndent());

@@ -95,6 +95,31 @@ public:
   vtkBooleanMacro(SamePixelSamples, bool);
   ///@}
 
+  ///@{
+  /// Interactive frames in VTK's convention, default on (Documentation/VTKMapper.md). When the
+  /// volume's allocated render time (from vtkRenderWindow::GetDesiredUpdateRate, which
+  /// vtkRenderWindowInteractor raises to 15 frames/s while the user drags, shared among the
+  /// renderer's props) is shorter than the last full iteration took, Render() draws an
+  /// interactive frame within it: the first hit and one diffuse and one specular sample of beauty,
+  /// at a size reduced to fit the budget (between 1 and 8 viewport pixels per target pixel along
+  /// each axis), brought up to the viewport by a depth- and normal-aware filter. Back at the still
+  /// rate, the full plan accumulates again: from scratch if the view or the scene changed, else
+  /// where it was. Off: every Render() adds one full iteration.
+  vtkSetMacro(InteractiveFrames, bool);
+  vtkGetMacro(InteractiveFrames, bool);
+  vtkBooleanMacro(InteractiveFrames, bool);
+  ///@}
+
+  ///@{
+  /// The last Render() in a window: whether it drew an interactive frame (or showed the still
+  /// accumulation unchanged during an interaction, which counts as still), its viewport pixels per
+  /// target pixel along an axis (1 for a full iteration), and the seconds it took to its end
+  /// (glFinish).
+  vtkGetMacro(LastFrameInteractive, bool);
+  vtkGetMacro(LastFrameScale, double);
+  vtkGetMacro(LastFrameTime, double);
+  ///@}
+
   /// What Render() shows in the viewport.
   enum DisplayLayers
   {
@@ -169,6 +194,10 @@ protected:
   bool FetchCounting = false;
   bool SamePixelSamples = false;
   int DisplayLayer = DISPLAY_COMPOSITE;
+  bool InteractiveFrames = true;
+  bool LastFrameInteractive = false;
+  double LastFrameScale = 1.0;
+  double LastFrameTime = 0.0;
 
 private:
   vtkMCVolumeMapper(const vtkMCVolumeMapper&) = delete;

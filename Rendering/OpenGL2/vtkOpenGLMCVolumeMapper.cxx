@@ -23,6 +23,7 @@
 #include "vtkMCVolumeRenderStatistics.h"
 #include "vtkMCVolumeScene.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLQuadHelper.h"
@@ -52,6 +53,8 @@ using Clock = std::chrono::steady_clock;
 // Camera-space depth where the window's depth buffer holds nothing (its cleared 1), as
 // mcvCameraFS.glsl and mcvDisplayFS.glsl read it.
 constexpr float kNoProp = 3.4e38f;
+// The most viewport pixels per target pixel, along an axis, of an interactive frame.
+constexpr double kMaxInteractiveScale = 8.0;
 
 // The snapshot's materials as uniform arrays (mcvMaterialFS.glsl).
 struct MaterialUniforms
@@ -197,7 +200,16 @@ struct vtkOpenGLMCVolumeMapper::Internals
   mcv::SceneDepthReader SceneDepthReader;
   std::vector<float> SceneDepthValues;
   bool SceneDepthOn = false;
+  int SceneDepthSize[2] = { 1, 1 };
   bool AccumulatedInWindow = false;
+  // Interactive frames (Documentation/VTKMapper.md): whether the targets hold one, the viewport
+  // pixels per target pixel along each axis, and the seconds the last full iteration took in the
+  // window (0 before the first: that one is always full).
+  bool InteractiveTargets = false;
+  bool InteractiveFrame = false; // the frame being prepared is one
+  double InteractiveScale = 2.0;
+  double FullIterationSeconds = 0.0;
+  vtkMTimeType InputTime = 0;
 
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
   bool Runs(const MonteCarloPass& pass) const
@@ -364,6 +376,9 @@ struct vtkOpenGLMCVolumeMapper::Internals
   void SetSceneDepthShaderParameters(vtkShaderProgram* p, Bindings& b)
   {
     p->SetUniformi("uSceneDepthOn", this->SceneDepthOn ? 1 : 0);
+    const float scale[2] = { static_cast<float>(this->SceneDepthSize[0]) / this->Width,
+      static_cast<float>(this->SceneDepthSize[1]) / this->Rows.Total };
+    p->SetUniform2f("uSceneDepthScale", scale);
     if (!this->SceneDepth)
     {
       float none = kNoProp;
@@ -371,6 +386,7 @@ struct vtkOpenGLMCVolumeMapper::Internals
       this->SceneDepth->SetContext(this->Window);
       this->SceneDepth->Create2DFromRaw(1, 1, 1, VTK_FLOAT, &none);
       this->SceneDepthValues.clear();
+      this->SceneDepthSize[0] = this->SceneDepthSize[1] = 1;
     }
     b.Add(p, "uSceneDepth", this->SceneDepth);
   }
@@ -658,6 +674,10 @@ bool vtkOpenGLMCVolumeMapper::PrepareScene(vtkVolume* volume)
     vtkErrorMacro(<< why);
     return false;
   }
+  if (I.InteractiveFrame)
+  {
+    mcv::ReduceToInteractivePlan(I.Snap);
+  }
   I.Materials = MaterialUniforms(I.Snap);
   this->Statistics->SetPlanDescription(I.Snap.Plan.Text());
   this->Statistics->SetPlanJSON(I.Snap.Plan.JSON());
@@ -765,9 +785,10 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
 
 // Everything that restarts the accumulation. The camera by value, to 7 digits: VTK moves its
 // clipping range every frame, and restores a view angle it changed (vtkWindowToImageFilter) only
-// to the last bits; neither restarts. The volume by its matrix's values (I.Volume.Time()) and its
-// property, not its own time, which ParaView's representation bumps every render (SetMapper).
-void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volume)
+// to the last bits; neither restarts. The volume by its matrix's values and its property, not its
+// own time, which ParaView's representation bumps every render (SetMapper); its uploaded data by
+// I.Volume.Time(), and the input's time, which a pipeline bumps before the upload.
+std::string vtkOpenGLMCVolumeMapper::SceneKey(vtkCamera* camera, vtkVolume* volume)
 {
   Internals& I = *this->Impl;
   std::ostringstream scene;
@@ -775,15 +796,32 @@ void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volu
   const double* pos = camera->GetPosition();
   const double* focal = camera->GetFocalPoint();
   const double* up = camera->GetViewUp();
-  scene << this->GetMTime() << "|" << I.Volume.Time() << "|" << pos[0] << "," << pos[1] << ","
-        << pos[2] << "|" << focal[0] << "," << focal[1] << "," << focal[2] << "|" << up[0] << ","
-        << up[1] << "," << up[2] << "|" << camera->GetViewAngle() << "|"
-        << camera->GetParallelScale() << "|" << I.Frame.Parallel << "|" << I.Width << "x"
-        << I.Height << "+" << I.Rows.First << "/" << I.Rows.Stride << "/" << I.Rows.Total << "|"
+  vtkDataObject* input = this->GetInputDataObject(0, 0);
+  scene << this->GetMTime() << "|" << I.Volume.Time() << "|" << (input ? input->GetMTime() : 0)
+        << "|" << pos[0] << "," << pos[1] << "," << pos[2] << "|" << focal[0] << "," << focal[1]
+        << "," << focal[2] << "|" << up[0] << "," << up[1] << "," << up[2] << "|"
+        << camera->GetViewAngle() << "|" << camera->GetParallelScale() << "|"
+        << camera->GetParallelProjection() << "|" << I.Width << "x" << I.Height << "+"
+        << I.Rows.First << "/" << I.Rows.Stride << "/" << I.Rows.Total << "|"
         << (volume && volume->GetProperty() ? volume->GetProperty()->GetMTime() : 0);
-  if (scene.str() != I.SceneKey)
+  if (volume)
   {
-    I.SceneKey = scene.str();
+    const double* m = volume->GetMatrix()->GetData();
+    for (int i = 0; i < 12; ++i)
+    {
+      scene << "," << m[i];
+    }
+  }
+  return scene.str();
+}
+
+void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volume)
+{
+  Internals& I = *this->Impl;
+  const std::string key = this->SceneKey(camera, volume);
+  if (key != I.SceneKey)
+  {
+    I.SceneKey = key;
     this->Statistics->SetIterations(0);
   }
 }
@@ -1359,6 +1397,7 @@ void vtkOpenGLMCVolumeMapper::ReadBentNormal(
 
 void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
+  const auto start = Clock::now();
   int* size = renderer->GetSize();
   if (!size || size[0] < 1 || size[1] < 1)
   {
@@ -1372,15 +1411,31 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     I.Partition = mcv::RenderPartition();
     this->Statistics->SetIterations(0);
   }
-  I.Rows = I.Partition.RowsOf(size[1]);
-  if (!this->Prepare(renderer, volume, size[0], size[1]))
+  const bool interactive =
+    this->InteractiveFrames && volume && volume->GetAllocatedRenderTime() < I.FullIterationSeconds;
+  if (interactive && this->StillAccumulationStands(renderer, volume))
+  {
+    this->Display(renderer);
+    this->FinishFrame(start, FrameKind::Shown, volume);
+    return;
+  }
+  const double scale = interactive ? I.InteractiveScale : 1.0;
+  const int width = std::max(1, static_cast<int>(std::lround(size[0] / scale)));
+  const int height = std::max(1, static_cast<int>(std::lround(size[1] / scale)));
+  I.Rows = I.Partition.RowsOf(height);
+  I.InteractiveFrame = interactive;
+  const bool prepared = this->Prepare(renderer, volume, width, height);
+  I.InteractiveFrame = false;
+  if (!prepared)
   {
     return;
   }
-  if (this->CaptureSceneDepth(renderer) || !I.AccumulatedInWindow)
+  if (this->CaptureSceneDepth(renderer) || !I.AccumulatedInWindow ||
+    I.InteractiveTargets != interactive)
   {
     this->Statistics->SetIterations(0);
     I.AccumulatedInWindow = true;
+    I.InteractiveTargets = interactive;
   }
   {
     PassState state(I.Window->GetState());
@@ -1392,6 +1447,44 @@ void vtkOpenGLMCVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     I.RenderComposite();
   }
   this->Display(renderer);
+  this->FinishFrame(start, interactive ? FrameKind::Interactive : FrameKind::FullIteration, volume);
+}
+
+// Whether an interactive frame may show the still accumulation as it is: it is one (not an
+// interactive frame's) and nothing it depends on changed, the props included.
+bool vtkOpenGLMCVolumeMapper::StillAccumulationStands(vtkRenderer* renderer, vtkVolume* volume)
+{
+  Internals& I = *this->Impl;
+  const int* size = renderer->GetSize();
+  return I.Window && I.AccumulatedInWindow && !I.InteractiveTargets &&
+    this->Statistics->GetIterations() > 0 && I.Width == size[0] && I.Height == size[1] &&
+    this->SceneKey(renderer->GetActiveCamera(), volume) == I.SceneKey &&
+    !this->CaptureSceneDepth(renderer);
+}
+
+// Times the frame to its end. A full iteration's time is what the allocated render time is
+// weighed against; an interactive frame sizes the next to it: the frame's cost is mostly per
+// pixel, so the scale per axis follows the square root of the time over 80 % of the budget, by at
+// most a factor of 1.5 a frame.
+void vtkOpenGLMCVolumeMapper::FinishFrame(
+  std::chrono::steady_clock::time_point start, FrameKind kind, vtkVolume* volume)
+{
+  Internals& I = *this->Impl;
+  glFinish();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  this->LastFrameTime = seconds;
+  this->LastFrameInteractive = kind == FrameKind::Interactive;
+  this->LastFrameScale = kind == FrameKind::Interactive ? I.InteractiveScale : 1.0;
+  if (kind == FrameKind::FullIteration)
+  {
+    I.FullIterationSeconds = seconds;
+  }
+  else if (kind == FrameKind::Interactive)
+  {
+    const double budget = std::max(volume->GetAllocatedRenderTime(), 1e-3);
+    const double change = std::clamp(std::sqrt(seconds / (0.8 * budget)), 1.0 / 1.5, 1.5);
+    I.InteractiveScale = std::clamp(I.InteractiveScale * change, 1.0, kMaxInteractiveScale);
+  }
 }
 
 namespace
@@ -1443,6 +1536,8 @@ bool vtkOpenGLMCVolumeMapper::CaptureSceneDepth(vtkRenderer* renderer)
       I.SceneDepth->SetContext(I.Window);
     }
     I.SceneDepth->Create2DFromRaw(size[0], size[1], 1, VTK_FLOAT, depth.data());
+    I.SceneDepthSize[0] = size[0];
+    I.SceneDepthSize[1] = size[1];
   }
   I.SceneDepthOn = true;
   return changed;
@@ -1466,9 +1561,10 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   vtkOpenGLState::ScopedglDepthMask depthMask(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
   vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
-  // Depth is written, not tested: the rays already ended at the props in front.
+  // Depth is written, and tested: the rays already ended at the props in front, but the texel
+  // of a reduced interactive frame can reach past a prop's edge.
   state->vtkglEnable(GL_DEPTH_TEST);
-  state->vtkglDepthFunc(GL_ALWAYS);
+  state->vtkglDepthFunc(GL_LEQUAL);
   state->vtkglDepthMask(GL_TRUE);
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFuncSeparate(
@@ -1501,6 +1597,7 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   b.Add(p, "uLayer", layer);
   b.Add(p, "uSecondLayer", second ? second : layer);
   b.Add(p, "uHitPosition", I.FirstHit.Texture(0));
+  b.Add(p, "uHitNormal", I.FirstHit.Texture(1));
   b.Add(p, "uHitDepth", I.FirstHit.Texture(2));
   b.Add(p, "uSceneDepth", I.SceneDepth);
   double range[2];
@@ -1508,12 +1605,15 @@ void vtkOpenGLMCVolumeMapper::Display(vtkRenderer* renderer)
   const float clipping[2] = { static_cast<float>(range[0]), static_cast<float>(range[1]) };
   p->SetUniform2f("uClippingRange", clipping);
   p->SetUniformi("uParallel", I.Frame.Parallel ? 1 : 0);
+  int* size = renderer->GetSize();
+  int* origin = renderer->GetOrigin();
+  const float layerSize[2] = { static_cast<float>(I.Width), static_cast<float>(I.Height) };
+  p->SetUniform2f("uLayerSize", layerSize);
+  p->SetUniformi("uUpsample", I.Width != size[0] || I.Height != size[1]);
   p->SetUniformi("uAddSecond", second != nullptr);
   p->SetUniformi("uGrey", !composite && shown == DISPLAY_AMBIENT_OCCLUSION);
   p->SetUniformi("uNormal", !composite && shown == DISPLAY_NORMAL);
   p->SetUniformi("uComposite", composite);
-  int* size = renderer->GetSize();
-  int* origin = renderer->GetOrigin();
   state->vtkglViewport(origin[0], origin[1], size[0], size[1]);
   I.Quads["display|" + I.ShaderKey]->Render();
 }

@@ -27,7 +27,9 @@
 #include "MCVolumeRenderingOpenGL2Module.h"
 #include "vtkMCVolumeMapper.h"
 
+#include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace mcv
@@ -62,6 +64,7 @@ protected:
   bool PrepareContext(vtkRenderer* renderer);
   bool PrepareScene(vtkVolume* volume);
   bool PrepareView(vtkCamera* camera, int width, int height);
+  std::string SceneKey(vtkCamera* camera, vtkVolume* volume);
   void RestartOnChange(vtkCamera* camera, vtkVolume* volume);
 
   // The first hit again and empty moments; one iteration of every Monte-Carlo pass of the plan
@@ -70,6 +73,15 @@ protected:
   void RenderIteration();
   void SelectPixels();
   bool CaptureSceneDepth(vtkRenderer* renderer);
+  // Interactive frames (vtkMCVolumeMapper::InteractiveFrames): what a frame was, for its timing.
+  enum class FrameKind
+  {
+    FullIteration,
+    Interactive,
+    Shown // the still accumulation shown as it was
+  };
+  bool StillAccumulationStands(vtkRenderer* renderer, vtkVolume* volume);
+  void FinishFrame(std::chrono::steady_clock::time_point start, FrameKind kind, vtkVolume* volume);
   void Display(vtkRenderer* renderer);
   void ReadLayers();
   void ReadFirstHitLayers(const mcv::LayerImage& out, const std::vector<float>& hits);

@@ -390,3 +390,83 @@ TEST_P(VTKScene, ReferenceHitsWhereTheGPUHitsInsideTheWorldBounds)
 // A negative extent start (vtkRTAnalyticSource, vtkExtractVOI, ParaView's pieces), one at 0 and a
 // positive one.
 INSTANTIATE_TEST_SUITE_P(ExtentStarts, VTKScene, ::testing::Values(-32, 0, 17));
+
+namespace
+{
+// vtkRenderWindowInteractor's rates are 15 frames/s while dragging and 0.0001 when still; a
+// desired rate of a million frames/s makes every frame interactive whatever the machine's speed.
+constexpr double kStillRate = 1e-4, kDraggingRate = 1e6;
+
+std::vector<unsigned char> Pixels(vtkRenderWindow* window)
+{
+  vtkNew<vtkUnsignedCharArray> rgb;
+  window->GetPixelData(0, 0, kSize - 1, kSize - 1, 0, rgb);
+  return std::vector<unsigned char>(rgb->GetPointer(0), rgb->GetPointer(0) + 3 * kSize * kSize);
+}
+} // namespace
+
+// While the window asks for more frames than a full iteration allows, each frame is an
+// interactive one (a reduced plan at a reduced size) with the props where they were; a press
+// without a move shows the still accumulation as it is; back at the still rate the full plan
+// starts again and accumulates exactly as a mapper that never saw the interaction.
+TEST(VTKSceneInteraction, InteractiveFramesThenTheStillPlanAsBefore)
+{
+  Scene scene(-32);
+  auto mapper = OurMapper(scene);
+  vtkRenderWindow* window = WindowWith(scene.Renderer);
+  window->SetDesiredUpdateRate(kStillRate);
+  window->Render();
+  window->Render();
+  EXPECT_FALSE(mapper->GetLastFrameInteractive());
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 2);
+  const std::vector<int> still = Classify(window);
+
+  window->SetDesiredUpdateRate(kDraggingRate);
+  window->Render();
+  EXPECT_FALSE(mapper->GetLastFrameInteractive()) << "nothing moved: the still frame stands";
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 2);
+
+  vtkCamera* camera = scene.Renderer->GetActiveCamera();
+  for (int frame = 0; frame < 6; ++frame)
+  {
+    camera->Azimuth(frame % 2 ? 4.0 : -4.0); // ends where it began
+    window->Render();
+    EXPECT_TRUE(mapper->GetLastFrameInteractive()) << "frame " << frame;
+    EXPECT_GE(mapper->GetLastFrameScale(), 1.0);
+    EXPECT_LE(mapper->GetLastFrameScale(), 8.0);
+  }
+  EXPECT_NE(mapper->GetStatistics()->GetPlanDescription().find("ao: left out"), std::string::npos)
+    << mapper->GetStatistics()->GetPlanDescription();
+  const std::vector<int> interactive = Classify(window);
+  int theirs = 0, ours = 0;
+  const double sphere = IoU(still, interactive, SPHERE, theirs, ours);
+  const double volume = IoU(still, interactive, VOLUME, theirs, ours);
+  std::cout << "interactive frame at scale " << mapper->GetLastFrameScale() << ": sphere IoU "
+            << sphere << ", volume IoU " << volume << " against the still frame\n";
+  EXPECT_GE(sphere, 0.99) << "the prop in front is never drawn over";
+  EXPECT_GE(volume, 0.85) << "the volume's silhouette at the reduced size";
+
+  window->SetDesiredUpdateRate(kStillRate);
+  for (int i = 0; i < 3; ++i)
+  {
+    window->Render();
+    EXPECT_FALSE(mapper->GetLastFrameInteractive());
+  }
+  EXPECT_EQ(mapper->GetStatistics()->GetIterations(), 3) << "the full plan, from scratch";
+  EXPECT_NE(mapper->GetStatistics()->GetPlanDescription().find("ao: runs"), std::string::npos);
+  const std::vector<unsigned char> after = Pixels(window);
+
+  // A mapper that never saw the interaction, three still frames of the same view.
+  auto fresh = OurMapper(scene);
+  for (int i = 0; i < 3; ++i)
+  {
+    window->Render();
+  }
+  const std::vector<unsigned char> plain = Pixels(window);
+  int differ = 0;
+  for (size_t i = 0; i < plain.size(); ++i)
+  {
+    differ += std::abs(plain[i] - after[i]) > 1;
+  }
+  EXPECT_EQ(differ, 0) << "the still accumulation after the interaction is the plain one";
+}

@@ -17,6 +17,7 @@ uniform vec2 uImageSize;
 // window (uSceneDepthOn), where they hide the volume behind them (Documentation/VTKMapper.md).
 uniform sampler2D uSceneDepth;
 uniform int uSceneDepthOn;
+uniform vec2 uSceneDepthScale; // its pixels per target pixel (above 1 in an interactive frame)
 
 // The pixel-centre camera ray of a target's fragment, as the reference casts it.
 void mcvCameraRay(vec2 fragCoord, MCV_OUT(vec3) origin, MCV_OUT(vec3) dir)
@@ -43,7 +44,8 @@ float mcvSceneDepthLimit(vec2 fragCoord, vec3 dir)
   {
     return 3.4e38f;
   }
-  ivec2 px = ivec2(int(fragCoord.x), mcvTargetImageRow(int(fragCoord.y)));
+  vec2 pixel = vec2(fragCoord.x, float(mcvTargetImageRow(int(fragCoord.y))) + 0.5f);
+  ivec2 px = ivec2(pixel * uSceneDepthScale);
   return texelFetch(uSceneDepth, px, 0).r / dot(dir, uForward);
 }
 
