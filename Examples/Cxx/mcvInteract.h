@@ -1,6 +1,8 @@
 // mcvInteract.h -- the interactive loop of the viewers (mcvolume-view, mcvolume-render --view):
 // a trackball interactor that keeps refining while the window is idle, each render adding one
-// progressive iteration (moving the camera restarts the accumulation).
+// progressive iteration (moving the camera restarts the accumulation). While the user drags, the
+// interactor asks for 15 frames/s and the mapper draws interactive frames
+// (Documentation/VTKMapper.md); letting go returns to the still rate and the full plan.
 #ifndef mcvInteract_h
 #define mcvInteract_h
 

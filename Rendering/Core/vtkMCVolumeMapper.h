@@ -21,8 +21,13 @@
 #include "vtkSmartPointer.h"
 #include "vtkVolumeMapper.h"
 
+#include <memory>
 #include <string>
 
+namespace mcv
+{
+class RendererEnvironment;
+}
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkMCVolumeRenderStatistics;
@@ -113,11 +118,13 @@ public:
   ///@{
   /// The last Render() in a window: whether it drew an interactive frame (or showed the still
   /// accumulation unchanged during an interaction, which counts as still), its viewport pixels per
-  /// target pixel along an axis (1 for a full iteration), and the seconds it took to its end
-  /// (glFinish).
+  /// target pixel along an axis (1 for a full iteration), the seconds it took to its end
+  /// (glFinish), and when it ended (seconds of std::chrono::steady_clock, for a host that refines
+  /// while idle and must wait out a drag).
   vtkGetMacro(LastFrameInteractive, bool);
   vtkGetMacro(LastFrameScale, double);
   vtkGetMacro(LastFrameTime, double);
+  vtkGetMacro(LastFrameEnd, double);
   ///@}
 
   /// What Render() shows in the viewport.
@@ -180,10 +187,17 @@ protected:
   // How this backend finds the first hit in `scene`, for the plan's first line.
   std::string FirstHitDescription(vtkMCVolumeScene* scene);
   // The scene a render of `volume` uses: Scene, or when it has no isosurface the one the
-  // volume's vtkVolumeProperty describes (mcv::SceneForProperty), rebuilt when either changes.
-  vtkMCVolumeScene* RenderScene(vtkVolume* volume);
+  // volume's vtkVolumeProperty describes (mcv::SceneForProperty), rebuilt when either changes;
+  // lit by `renderer`'s image-based lighting where the scene's environment is its untouched
+  // default (vtkMCVolumeScene::HasDefaultEnvironment).
+  vtkMCVolumeScene* RenderScene(vtkVolume* volume, vtkRenderer* renderer);
   vtkSmartPointer<vtkMCVolumeScene> PropertyScene;
   vtkMTimeType PropertySceneTime = 0;
+  vtkMCVolumeScene* LitByRenderer(vtkMCVolumeScene* scene, vtkRenderer* renderer);
+  std::unique_ptr<mcv::RendererEnvironment> RendererLight;
+  vtkSmartPointer<vtkMCVolumeScene> LitScene; // the scene again, under the renderer's light
+  vtkMCVolumeScene* LitSceneSource = nullptr; // the scene it copies
+  std::string RendererLightFailure;           // the last one warned about
 
   vtkSmartPointer<vtkImageData> Layers;
   vtkSmartPointer<vtkMultiProcessController> Controller;
@@ -198,6 +212,7 @@ protected:
   bool LastFrameInteractive = false;
   double LastFrameScale = 1.0;
   double LastFrameTime = 0.0;
+  double LastFrameEnd = 0.0;
 
 private:
   vtkMCVolumeMapper(const vtkMCVolumeMapper&) = delete;

@@ -16,6 +16,14 @@ vtkMCVolumeScene::vtkMCVolumeScene()
   , Environment(vtkSmartPointer<vtkMCVolumeEnvironment>::New())
   , Camera(vtkSmartPointer<vtkCamera>::New())
 {
+  this->DefaultEnvironment = this->Environment;
+  this->DefaultEnvironmentTime = this->Environment->GetMTime();
+}
+
+bool vtkMCVolumeScene::HasDefaultEnvironment()
+{
+  return this->Environment == this->DefaultEnvironment &&
+    this->Environment->GetMTime() == this->DefaultEnvironmentTime;
 }
 
 vtkMCVolumeScene::~vtkMCVolumeScene() = default;

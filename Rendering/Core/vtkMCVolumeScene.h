@@ -51,6 +51,11 @@ public:
   vtkMCVolumeEnvironment* GetEnvironment();
   ///@}
 
+  /// Whether the environment is still the sky the scene was made with, untouched: no
+  /// SetEnvironment() and no setter of it called (SetModeToSky() counts as one). The GPU mapper
+  /// then lights the volume with its renderer's image-based lighting, where the renderer has it.
+  bool HasDefaultEnvironment();
+
   ///@{
   /// Camera of the reference renderer (position, focal point, view up, view angle or parallel
   /// scale); a default vtkCamera on construction. The mapper uses its renderer's camera.
@@ -79,6 +84,9 @@ protected:
   std::vector<vtkSmartPointer<vtkMCVolumeIsosurface>> Isosurfaces;
   vtkSmartPointer<vtkMCVolumeRenderSettings> Settings;
   vtkSmartPointer<vtkMCVolumeEnvironment> Environment;
+  // The environment made on construction and its time then (HasDefaultEnvironment).
+  vtkMCVolumeEnvironment* DefaultEnvironment = nullptr;
+  vtkMTimeType DefaultEnvironmentTime = 0;
   vtkSmartPointer<vtkCamera> Camera;
   int ImageSize[2] = { 512, 512 };
 

@@ -788,11 +788,15 @@ bool vtkOpenGLMCVolumeMapper::PrepareView(vtkCamera* camera, int width, int heig
 // to the last bits; neither restarts. The volume by its matrix's values and its property, not its
 // own time, which ParaView's representation bumps every render (SetMapper); its uploaded data by
 // I.Volume.Time(), and the input's time, which a pipeline bumps before the upload.
-std::string vtkOpenGLMCVolumeMapper::SceneKey(vtkCamera* camera, vtkVolume* volume)
+std::string vtkOpenGLMCVolumeMapper::SceneKey(vtkRenderer* renderer, vtkVolume* volume)
 {
   Internals& I = *this->Impl;
+  vtkCamera* camera = renderer->GetActiveCamera();
+  vtkMCVolumeScene* rendered = this->RenderScene(volume, renderer);
   std::ostringstream scene;
   scene.precision(7);
+  // The scene rendered: ours, the property's, or either under the renderer's light.
+  scene << rendered << ":" << (rendered ? rendered->GetMTime() : 0) << "|";
   const double* pos = camera->GetPosition();
   const double* focal = camera->GetFocalPoint();
   const double* up = camera->GetViewUp();
@@ -815,10 +819,10 @@ std::string vtkOpenGLMCVolumeMapper::SceneKey(vtkCamera* camera, vtkVolume* volu
   return scene.str();
 }
 
-void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkCamera* camera, vtkVolume* volume)
+void vtkOpenGLMCVolumeMapper::RestartOnChange(vtkRenderer* renderer, vtkVolume* volume)
 {
   Internals& I = *this->Impl;
-  const std::string key = this->SceneKey(camera, volume);
+  const std::string key = this->SceneKey(renderer, volume);
   if (key != I.SceneKey)
   {
     I.SceneKey = key;
@@ -840,7 +844,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
   {
     return false;
   }
-  I.Scene = this->RenderScene(volume);
+  I.Scene = this->RenderScene(volume, renderer);
   if (!I.Scene)
   {
     vtkErrorMacro("No scene.");
@@ -883,7 +887,7 @@ bool vtkOpenGLMCVolumeMapper::Prepare(
     "environment", I.Environment.Bytes() + I.EnvironmentSampling.Bytes());
   this->Statistics->SetGPUMemory("targets", targets);
   this->Statistics->SetGPUMemory("transfer functions", I.Extinction.Bytes() + I.Emission.Bytes());
-  this->RestartOnChange(renderer->GetActiveCamera(), volume);
+  this->RestartOnChange(renderer, volume);
   return true;
 }
 
@@ -1149,7 +1153,7 @@ bool vtkOpenGLMCVolumeMapper::RenderLayers(vtkRenderer* renderer, vtkVolume* vol
   this->Statistics->Reset();
   this->Statistics->SetRenderer("gpu");
   Internals& I = *this->Impl;
-  vtkMCVolumeScene* scene = this->RenderScene(volume);
+  vtkMCVolumeScene* scene = this->RenderScene(volume, renderer);
   I.Partition = mcv::RenderPartition::Of(this->Controller, scene ? scene->GetSettings() : nullptr);
   I.Rows = I.Partition.RowsOf(size[1]);
   if (!this->PrepareEveryRank(renderer, volume, size[0], I.Rows.Count))
@@ -1458,8 +1462,7 @@ bool vtkOpenGLMCVolumeMapper::StillAccumulationStands(vtkRenderer* renderer, vtk
   const int* size = renderer->GetSize();
   return I.Window && I.AccumulatedInWindow && !I.InteractiveTargets &&
     this->Statistics->GetIterations() > 0 && I.Width == size[0] && I.Height == size[1] &&
-    this->SceneKey(renderer->GetActiveCamera(), volume) == I.SceneKey &&
-    !this->CaptureSceneDepth(renderer);
+    this->SceneKey(renderer, volume) == I.SceneKey && !this->CaptureSceneDepth(renderer);
 }
 
 // Times the frame to its end. A full iteration's time is what the allocated render time is
@@ -1471,8 +1474,10 @@ void vtkOpenGLMCVolumeMapper::FinishFrame(
 {
   Internals& I = *this->Impl;
   glFinish();
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const auto end = Clock::now();
+  const double seconds = std::chrono::duration<double>(end - start).count();
   this->LastFrameTime = seconds;
+  this->LastFrameEnd = std::chrono::duration<double>(end.time_since_epoch()).count();
   this->LastFrameInteractive = kind == FrameKind::Interactive;
   this->LastFrameScale = kind == FrameKind::Interactive ? I.InteractiveScale : 1.0;
   if (kind == FrameKind::FullIteration)

@@ -64,8 +64,8 @@ protected:
   bool PrepareContext(vtkRenderer* renderer);
   bool PrepareScene(vtkVolume* volume);
   bool PrepareView(vtkCamera* camera, int width, int height);
-  std::string SceneKey(vtkCamera* camera, vtkVolume* volume);
-  void RestartOnChange(vtkCamera* camera, vtkVolume* volume);
+  std::string SceneKey(vtkRenderer* renderer, vtkVolume* volume);
+  void RestartOnChange(vtkRenderer* renderer, vtkVolume* volume);
 
   // The first hit again and empty moments; one iteration of every Monte-Carlo pass of the plan
   // (the passes are a table of the implementation: name, GLSL template, moments, parameters).

@@ -13,6 +13,10 @@
 //      marching pass's texture fetches per hit pixel (the counting variant) and its fraction of
 //      the fetch-rate limit measured in the same run (a shader that only fetches).
 //
+//      Interactive frames (Documentation/VTKMapper.md): a drag at vtkRenderWindowInteractor's
+//      15 frames/s, the camera turned a degree a frame, against a full preview iteration of the
+//      same view and window (the peer), and the time from letting go to 5 % of the object's mean.
+//
 //   4. --scaling FILE.csv instead: how each pass's time grows with the volume, the image, the
 //      iterations and the surfaces, on both renderers (mcvScaling.h; scripts/performance.sh
 //      plots it into Documentation/performance).
@@ -472,6 +476,62 @@ void BenchExactCrossings(vtkRenderer* renderer, vtkMCVolumeMapper* ours, vtkVolu
 
 // 3. The GPU mapper on the reference's scene: first hit against the peer, the presets pass by
 // pass (SSS against the reference's), and the fetch counts.
+// Interactive frames against full iterations, both in the window at the still rate's and the
+// dragging rate's allocated time, the camera turned a degree before each frame; the first frames
+// of each kind compile their programs (and the interactive ones settle their size), so the
+// medians are of those after.
+void BenchInteractive(vtkRenderWindow* window, vtkRenderer* renderer, vtkMCVolumeMapper* ours,
+  vtkVolume* actor, int repeat, Json& out)
+{
+  constexpr double kStill = 1e-4, kDragging = 15.0;
+  constexpr int kSettle = 6;
+  vtkCamera* camera = renderer->GetActiveCamera();
+  auto frames = [&](
+                  double rate, int count, std::vector<double>& seconds, std::vector<double>& scales)
+  {
+    window->SetDesiredUpdateRate(rate);
+    for (int i = 0; i < count; ++i)
+    {
+      camera->Azimuth(1.0);
+      const auto start = std::chrono::steady_clock::now();
+      window->Render();
+      glFinish();
+      if (i >= (rate == kStill ? 1 : kSettle))
+      {
+        seconds.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        scales.push_back(ours->GetLastFrameInteractive() ? ours->GetLastFrameScale() : 1.0);
+      }
+    }
+  };
+  std::vector<double> full, interactive, unused, scales;
+  frames(kStill, 1 + repeat, full, unused);
+  frames(kDragging, kSettle + 4 * repeat, interactive, scales);
+  const double frame = Median(interactive), iteration = Median(full);
+  // Letting go: the still plan to 5 % of the object's mean (RenderLayers, as the stopping rule
+  // measures it), bounded by two minutes.
+  vtkMCVolumeRenderSettings* s = ours->GetScene()->GetSettings();
+  const double target = s->GetTargetRelativeError(), budget = s->GetTimeBudget();
+  s->SetTargetRelativeError(0.05);
+  s->SetTimeBudget(120.0);
+  window->SetDesiredUpdateRate(kStill);
+  const auto start = std::chrono::steady_clock::now();
+  const bool rendered = ours->RenderLayers(renderer, actor, 0);
+  const double settle =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s->SetTargetRelativeError(target);
+  s->SetTimeBudget(budget);
+  std::printf("GPU interactive frame at %d frames/s: %.3f s (%.1f frames/s, scale %.2f) against "
+              "%.3f s per full preview iteration: %.1fx faster; let go, %.1f s to 5 %% of the "
+              "object's mean (%d iterations)\n\n",
+    static_cast<int>(kDragging), frame, 1.0 / frame, Median(scales), iteration, iteration / frame,
+    settle, rendered ? ours->GetStatistics()->GetIterations() : -1);
+  out["interactive_frame_vs_iteration"] = iteration / frame;
+  out["seconds"]["interactive"] = { { "frame", frame }, { "full_iteration", iteration },
+    { "to_5_percent", settle } };
+  out["interactive_scale"] = Median(scales);
+}
+
 void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& presets, int size,
   int repeat, double referenceSSS, Json& out)
 {
@@ -526,6 +586,7 @@ void BenchGPU(vtkMCVolumeReferenceRenderer* scene, const std::vector<int>& prese
       out["seconds"]["sss"] = { { "gpu", gpuSSS }, { "reference", referenceSSS } };
       BenchFetches(window, renderer, ours, ourActor, data, repeat, out);
       BenchExactCrossings(renderer, ours, ourActor, s, repeat, seconds, out);
+      BenchInteractive(window, renderer, ours, ourActor, repeat, out);
     }
   }
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The benchmark runs and writes its figures: mcvolume-bench at 64 x 64 with one repetition on
 CThead writes every figure the README's table reads (Documentation/Performance.md), each finite
-and positive, the fractions of the coherent fetch-rate limit (also with every pixel drawing the same
+and positive (interactive frames' scale within [1, 8]), the fractions of the coherent fetch-rate limit (also with every pixel drawing the same
 random numbers) within (0, 2] and an untaken branch's cost at least 0.5 (1 where it costs nothing). It asserts no speed:
 these machines are noisy (the figures are read, not judged).
 
@@ -46,7 +46,8 @@ def main():
     if not os.environ.get("DISPLAY"):
         print("no DISPLAY: the GPU's figures are not run")
         return 0
-    for key in ("first_hit_vs_peer", "first_hit_vs_peer_oblique", "sss_gpu_vs_reference"):
+    for key in ("first_hit_vs_peer", "first_hit_vs_peer_oblique", "sss_gpu_vs_reference",
+                "interactive_frame_vs_iteration"):
         positive(figures, key)
     # An untaken branch may cost nothing (a GPU jumps over it), never less than nothing (noise
     # aside).
@@ -68,6 +69,12 @@ def main():
             sys.exit("fetch_limit_fraction_same_samples.%s is %g: no pass fetches at twice the "
                      "limit" % (scattering, figures["fetch_limit_fraction_same_samples"][scattering]))
         positive(figures, "same_samples_speedup", scattering)
+    # Interactive frames: a scale of viewport pixels per target pixel within [1, 8], and the
+    # times of a frame, a full iteration and of letting go to 5 %.
+    if not 1.0 <= positive(figures, "interactive_scale") <= 8.0:
+        sys.exit("interactive_scale is %g, outside [1, 8]" % figures["interactive_scale"])
+    for key in ("frame", "full_iteration", "to_5_percent"):
+        positive(figures, "seconds", "interactive", key)
     return 0
 
 

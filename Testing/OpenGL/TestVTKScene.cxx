@@ -11,6 +11,8 @@
 #include "mcvGPUTestScene.h"
 
 #include "vtkActor.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkContourValues.h"
 #include "vtkCubeSource.h"
@@ -22,15 +24,20 @@
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
 #include "vtkSphereSource.h"
+#include "vtkTexture.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkVolumeProperty.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <utility>
 #include <vector>
+
+#include <glm/glm.hpp>
 
 using namespace mcvtest;
 
@@ -469,4 +476,401 @@ TEST(VTKSceneInteraction, InteractiveFramesThenTheStillPlanAsBefore)
     differ += std::abs(plain[i] - after[i]) > 1;
   }
   EXPECT_EQ(differ, 0) << "the still accumulation after the interaction is the plain one";
+}
+
+namespace
+{
+// A light from direction kLight (world, +Z up) over a dim uniform sky, as an equirectangular
+// image: `vtkConvention` lays it out as VTK's image-based lighting reads a texture with the
+// renderer's environment up +Z and right +X (mcv::RendererEnvironmentTexCoord), otherwise as
+// vtkMCVolumeEnvironment reads a map (mcvEquirectToDirection). The same light, two layouts.
+const glm::dvec3 kLight = glm::normalize(glm::dvec3(1.0, -0.6, 0.5));
+
+double LightRadiance(const glm::dvec3& d)
+{
+  return 0.02 + 3.0 * std::exp(25.0 * (glm::dot(d, kLight) - 1.0));
+}
+
+vtkSmartPointer<vtkImageData> LightMap(bool vtkConvention)
+{
+  const int width = 256, height = 128;
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(width, height, 1);
+  image->AllocateScalars(VTK_FLOAT, 3);
+  auto* texels = static_cast<float*>(image->GetScalarPointer());
+  const glm::dvec3 up(0, 0, 1), right(1, 0, 0), front = glm::cross(right, up);
+  for (int row = 0; row < height; ++row)
+  {
+    for (int x = 0; x < width; ++x)
+    {
+      const double s = (x + 0.5) / width, t = (row + 0.5) / height;
+      glm::dvec3 d;
+      if (vtkConvention)
+      {
+        // Row `row` from the bottom at t: the frame's c from (s, t), then world.
+        const double theta = (s - 0.5) * 2.0 * M_PI, phi = (t - 0.5) * M_PI;
+        const glm::dvec3 c(
+          std::cos(phi) * std::cos(theta), std::sin(phi), std::cos(phi) * std::sin(theta));
+        d = c.x * right + c.y * up + c.z * front;
+      }
+      else
+      {
+        // vtkMCVolumeEnvironment's rows run top to bottom in the parameterisation.
+        const double u = s, v = 1.0 - t;
+        const double p = (u - 0.5) * 2.0 * M_PI, q = v * M_PI;
+        d = glm::dvec3(std::sin(q) * std::cos(p), std::sin(q) * std::sin(p), std::cos(q));
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        texels[3 * (row * width + x) + c] = static_cast<float>(LightRadiance(d));
+      }
+    }
+  }
+  return image;
+}
+
+// The centroid, relative to the image centre, of the brightest 3 % of the pixels that are not the
+// background colour.
+std::array<double, 2> BrightCentroid(vtkRenderWindow* window)
+{
+  vtkNew<vtkUnsignedCharArray> rgb;
+  window->GetPixelData(0, 0, kSize - 1, kSize - 1, 0, rgb);
+  std::vector<std::pair<double, int>> lit;
+  for (int p = 0; p < kSize * kSize; ++p)
+  {
+    const double luma = rgb->GetValue(3 * p) + rgb->GetValue(3 * p + 1) + rgb->GetValue(3 * p + 2);
+    if (luma > 3.0)
+    {
+      lit.emplace_back(luma, p);
+    }
+  }
+  std::sort(lit.rbegin(), lit.rend());
+  const size_t n = std::max<size_t>(1, lit.size() * 3 / 100);
+  std::array<double, 2> c = { 0.0, 0.0 };
+  for (size_t i = 0; i < n; ++i)
+  {
+    c[0] += (lit[i].second % kSize - 0.5 * kSize) / n;
+    c[1] += (lit[i].second / kSize - 0.5 * kSize) / n;
+  }
+  return c;
+}
+} // namespace
+
+// The renderer's image-based lighting lights the volume where the scene keeps its default
+// environment: the layers equal, within their noise, those under the same light given as an
+// MCVolume environment; and the volume is lit from the side VTK's own PBR sphere is lit from
+// under that texture (so meshes and volume share one light, in VTK's convention).
+TEST(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
+{
+  vtkRenderWindow* window = SharedWindow(kSize, kSize);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  renderer->SetBackground(0, 0, 0);
+  vtkNew<vtkTexture> texture;
+  texture->SetInputData(LightMap(true));
+  texture->InterpolateOn();
+  texture->MipmapOn();
+  renderer->UseImageBasedLightingOn();
+  renderer->SetEnvironmentTexture(texture);
+  renderer->SetEnvironmentUp(0, 0, 1);
+  renderer->SetEnvironmentRight(1, 0, 0);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetPosition(0, -150, 0);
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetViewUp(0, 0, 1);
+  camera->SetViewAngle(30);
+
+  // VTK's PBR sphere under the texture: where is it brightest?
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(25.0);
+  sphere->SetThetaResolution(96);
+  sphere->SetPhiResolution(96);
+  vtkNew<vtkPolyDataMapper> sphereMapper;
+  sphereMapper->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> pbr;
+  pbr->SetMapper(sphereMapper);
+  pbr->GetProperty()->SetInterpolationToPBR();
+  pbr->GetProperty()->SetMetallic(0.0);
+  pbr->GetProperty()->SetRoughness(1.0);
+  renderer->AddActor(pbr);
+  renderer->ResetCameraClippingRange();
+  window->Render();
+  const std::array<double, 2> vtkLit = BrightCentroid(window);
+  renderer->RemoveActor(pbr);
+
+  // Ours, on a sphere phantom of the same size, the scene's environment untouched.
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 64, 1.0);
+  auto lit = vtkSmartPointer<vtkMCVolumeMapper>::New();
+  lit->SetInputConnection(phantom->GetOutputPort());
+  lit->GetScene()->AddIsosurface(Surface(500.0, 0.8));
+  vtkMCVolumeRenderSettings* s = lit->GetScene()->GetSettings();
+  s->SetDiffuseSamples(16);
+  s->SetSpecularSamples(0);
+  s->SetAmbientOcclusionRays(0);
+  s->SetSubsurfacePrimarySamples(0);
+  ASSERT_TRUE(lit->GetScene()->HasDefaultEnvironment());
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(lit);
+  renderer->AddVolume(volume);
+  renderer->ResetCameraClippingRange();
+  window->SetDesiredUpdateRate(1e-4);
+  for (int i = 0; i < 4; ++i)
+  {
+    window->Render();
+  }
+  const std::array<double, 2> oursLit = BrightCentroid(window);
+  std::cout << "brightest 3 % of the sphere, from the image centre: VTK's PBR actor (" << vtkLit[0]
+            << ", " << vtkLit[1] << ") px, our volume (" << oursLit[0] << ", " << oursLit[1]
+            << ") px; the light points right (+x) and up (+z)\n";
+  // The light's direction seen from the camera: right and up of the sphere's centre.
+  // A mirrored environment would put ours 125 degrees away. (How far out the highlight sits
+  // differs: VTK's PBR reads a prefiltered irradiance, ours integrates the map.)
+  const double angle = std::abs(std::remainder(
+    std::atan2(oursLit[1], oursLit[0]) - std::atan2(vtkLit[1], vtkLit[0]), 2.0 * M_PI));
+  std::cout << "their directions differ by " << angle * 180.0 / M_PI << " degrees\n";
+  EXPECT_GT(vtkLit[0], 5.0);
+  EXPECT_GT(vtkLit[1], 3.0);
+  EXPECT_GT(std::hypot(oursLit[0], oursLit[1]), 10.0);
+  EXPECT_LT(angle, 10.0 * M_PI / 180.0) << "lit from the side VTK lights its actors from";
+
+  // Offline: the same layers as under the same light given as an MCVolume environment.
+  ASSERT_TRUE(lit->RenderLayers(renderer, volume, 8));
+  vtkNew<vtkImageData> underIBL;
+  underIBL->DeepCopy(lit->GetLayers());
+  auto given = vtkSmartPointer<vtkMCVolumeMapper>::New();
+  given->SetInputConnection(phantom->GetOutputPort());
+  given->GetScene()->AddIsosurface(lit->GetScene()->GetIsosurface(0));
+  vtkNew<vtkMCVolumeRenderSettings> settings;
+  settings->DeepCopy(s);
+  settings->SetSeed(s->GetSeed() + 1);
+  given->GetScene()->SetSettings(settings);
+  given->GetScene()->GetEnvironment()->SetEquirectangularMap(LightMap(false));
+  volume->SetMapper(given);
+  ASSERT_TRUE(given->RenderLayers(renderer, volume, 8));
+  vtkNew<vtkMCVolumeLayerComparison> compare;
+  compare->SetTestData(underIBL);
+  compare->SetBaselineData(given->GetLayers());
+  const bool same = compare->Compare();
+  std::cout << "under the renderer's texture against the same light as an environment:\n"
+            << compare->GetReport();
+  EXPECT_TRUE(same) << compare->GetReport();
+
+  // A texture it cannot read (no image) is named in a warning, and the sky lights the volume.
+  volume->SetMapper(lit);
+  vtkNew<vtkTexture> empty;
+  renderer->SetEnvironmentTexture(empty);
+  std::string warning;
+  vtkNew<vtkCallbackCommand> catcher;
+  catcher->SetClientData(&warning);
+  catcher->SetCallback([](vtkObject*, unsigned long, void* data, void* text)
+    { *static_cast<std::string*>(data) = static_cast<const char*>(text); });
+  lit->AddObserver(vtkCommand::WarningEvent, catcher);
+  EXPECT_TRUE(lit->RenderLayers(renderer, volume, 1));
+  EXPECT_NE(warning.find("has no input image"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("lit by the sky"), std::string::npos) << warning;
+  renderer->RemoveVolume(volume);
+}
+
+namespace
+{
+// A sphere phantom's mapper of diffuse colour `kd` under a constant white light, in a vtkVolume
+// at `position`.
+struct ColouredSphere
+{
+  vtkSmartPointer<vtkMCVolumeMapper> Mapper = vtkSmartPointer<vtkMCVolumeMapper>::New();
+  vtkNew<vtkVolume> Volume;
+
+  ColouredSphere(vtkAlgorithm* phantom, double r, double g, double b, double x, double y)
+  {
+    this->Mapper->SetInputConnection(phantom->GetOutputPort());
+    auto surface = Surface(500.0, 0.8);
+    surface->SetDiffuse(r, g, b);
+    this->Mapper->GetScene()->AddIsosurface(surface);
+    this->Mapper->GetScene()->GetEnvironment()->SetConstantColor(1.0, 1.0, 1.0);
+    vtkMCVolumeRenderSettings* s = this->Mapper->GetScene()->GetSettings();
+    s->SetDiffuseSamples(2);
+    s->SetSpecularSamples(0);
+    s->SetAmbientOcclusionRays(0);
+    s->SetSubsurfacePrimarySamples(0);
+    this->Volume->SetMapper(this->Mapper);
+    this->Volume->SetPosition(x, y, 0.0);
+  }
+};
+
+// Pixels whose red (channel 0) or blue (channel 2) clearly dominates: which sphere they show.
+std::vector<int> Dominant(vtkRenderWindow* window, int x0, int width)
+{
+  vtkNew<vtkUnsignedCharArray> rgb;
+  window->GetPixelData(x0, 0, x0 + width - 1, kSize - 1, 0, rgb);
+  std::vector<int> classes(static_cast<size_t>(width) * kSize, BACKGROUND);
+  for (size_t p = 0; p < classes.size(); ++p)
+  {
+    const int r = rgb->GetValue(3 * p), b = rgb->GetValue(3 * p + 2);
+    classes[p] = r > b + 20 ? SPHERE : (b > r + 20 ? CUBE : BACKGROUND);
+  }
+  return classes;
+}
+
+void LookFromTheFront(vtkRenderer* renderer, double azimuth)
+{
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetFocalPoint(6, 10, 0);
+  camera->SetPosition(6, -110, 10);
+  camera->SetViewUp(0, 0, 1);
+  camera->SetViewAngle(35);
+  camera->Azimuth(azimuth);
+  renderer->ResetCameraClippingRange();
+}
+} // namespace
+
+// Two volumes in one renderer hide each other by depth, in either drawing order: the front
+// sphere (red) shows whole, the one behind (blue) only where the front one does not cover it.
+TEST(VTKSceneViews, TwoVolumesHideEachOtherByDepth)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 33);
+  auto render = [&](bool redFirst, bool withBlue, bool withRed)
+  {
+    ColouredSphere red(phantom, 0.9, 0.1, 0.1, 0.0, 0.0), blue(phantom, 0.1, 0.1, 0.9, 12.0, 25.0);
+    vtkRenderWindow* window = SharedWindow(kSize, kSize);
+    vtkNew<vtkRenderer> renderer;
+    window->AddRenderer(renderer);
+    renderer->SetBackground(0, 0, 0);
+    for (ColouredSphere* s : redFirst ? std::array<ColouredSphere*, 2>{ &red, &blue }
+                                      : std::array<ColouredSphere*, 2>{ &blue, &red })
+    {
+      if ((s == &red && withRed) || (s == &blue && withBlue))
+      {
+        renderer->AddVolume(s->Volume);
+      }
+    }
+    LookFromTheFront(renderer, 0.0);
+    window->SetDesiredUpdateRate(kStillRate);
+    window->Render();
+    window->Render();
+    return Dominant(window, 0, kSize);
+  };
+  const std::vector<int> redThenBlue = render(true, true, true);
+  const std::vector<int> blueThenRed = render(false, true, true);
+  const std::vector<int> redAlone = render(true, false, true);
+  const std::vector<int> blueAlone = render(true, true, false);
+  int a = 0, b = 0;
+  const double orderRed = IoU(redThenBlue, blueThenRed, SPHERE, a, b);
+  const double orderBlue = IoU(redThenBlue, blueThenRed, CUBE, a, b);
+  const double wholeRed = IoU(redThenBlue, redAlone, SPHERE, a, b);
+  int blueShown = 0, blueWhole = 0;
+  IoU(redThenBlue, blueAlone, CUBE, blueShown, blueWhole);
+  std::cout << "two volumes: red IoU between drawing orders " << orderRed << ", blue " << orderBlue
+            << "; red against red alone " << wholeRed << "; blue shows " << blueShown << " of its "
+            << blueWhole << " pixels\n";
+  EXPECT_GE(orderRed, 0.99);
+  EXPECT_GE(orderBlue, 0.99);
+  EXPECT_GE(wholeRed, 0.99) << "the front volume is never drawn over";
+  EXPECT_LT(blueShown, blueWhole * 9 / 10) << "the one behind is partly hidden";
+  EXPECT_GT(blueShown, blueWhole / 4);
+}
+
+// Two viewports of one window, each with its own mapper over one shared scene: both accumulate,
+// and each shows what a window of its own shows.
+TEST(VTKSceneViews, TwoViewportsAccumulateSideBySide)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 33);
+  ColouredSphere left(phantom, 0.9, 0.1, 0.1, 0.0, 0.0), right(phantom, 0.9, 0.1, 0.1, 0.0, 0.0);
+  right.Mapper->SetScene(left.Mapper->GetScene());
+  vtkRenderWindow* window = SharedWindow(2 * kSize, kSize);
+  vtkNew<vtkRenderer> leftView, rightView;
+  leftView->SetViewport(0.0, 0.0, 0.5, 1.0);
+  rightView->SetViewport(0.5, 0.0, 1.0, 1.0);
+  leftView->AddVolume(left.Volume);
+  rightView->AddVolume(right.Volume);
+  LookFromTheFront(leftView, 0.0);
+  LookFromTheFront(rightView, 40.0);
+  window->AddRenderer(leftView);
+  window->AddRenderer(rightView);
+  window->SetDesiredUpdateRate(kStillRate);
+  for (int i = 0; i < 3; ++i)
+  {
+    window->Render();
+  }
+  EXPECT_EQ(left.Mapper->GetStatistics()->GetIterations(), 3);
+  EXPECT_EQ(right.Mapper->GetStatistics()->GetIterations(), 3);
+  const std::vector<int> shared[2] = { Dominant(window, 0, kSize), Dominant(window, kSize, kSize) };
+  for (int side = 0; side < 2; ++side)
+  {
+    ColouredSphere alone(phantom, 0.9, 0.1, 0.1, 0.0, 0.0);
+    vtkRenderWindow* own = SharedWindow(kSize, kSize);
+    vtkNew<vtkRenderer> view;
+    view->AddVolume(alone.Volume);
+    LookFromTheFront(view, side ? 40.0 : 0.0);
+    own->AddRenderer(view);
+    for (int i = 0; i < 3; ++i)
+    {
+      own->Render();
+    }
+    int a = 0, b = 0;
+    const double iou = IoU(shared[side], Dominant(own, 0, kSize), SPHERE, a, b);
+    std::cout << (side ? "right" : "left") << " viewport against a window of its own: IoU " << iou
+              << " (" << a << " and " << b << " pixels)\n";
+    EXPECT_GE(iou, 0.99);
+    EXPECT_GT(a, 1000);
+  }
+}
+
+// A layered renderer (layer 1) over a renderer of meshes (layer 0): VTK clears only the upper
+// layer's depth, so the volume overlays the lower layer, whose pixels stay wherever the volume
+// misses.
+TEST(VTKSceneViews, ALayeredRendererOverlaysTheLayerBelow)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 33);
+  vtkRenderWindow* window = SharedWindow(kSize, kSize);
+  window->SetNumberOfLayers(2);
+  vtkNew<vtkRenderer> below;
+  below->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
+  vtkNew<vtkCubeSource> slab;
+  slab->SetCenter(6, 10, 0);
+  slab->SetXLength(30);
+  slab->SetYLength(2);
+  slab->SetZLength(8);
+  vtkNew<vtkPolyDataMapper> slabMapper;
+  slabMapper->SetInputConnection(slab->GetOutputPort());
+  vtkNew<vtkActor> bar;
+  bar->SetMapper(slabMapper);
+  bar->GetProperty()->SetColor(0, 0, 1);
+  bar->GetProperty()->LightingOff();
+  below->AddActor(bar);
+  LookFromTheFront(below, 0.0);
+  window->AddRenderer(below);
+  window->SetDesiredUpdateRate(kStillRate);
+  window->Render();
+  const std::vector<int> alone = Classify(window);
+
+  ColouredSphere sphere(phantom, 0.9, 0.9, 0.9, 6.0, 10.0);
+  vtkNew<vtkRenderer> above;
+  above->SetLayer(1);
+  above->SetActiveCamera(below->GetActiveCamera());
+  above->AddVolume(sphere.Volume);
+  window->AddRenderer(above);
+  window->Render();
+  window->Render();
+  EXPECT_EQ(sphere.Mapper->GetStatistics()->GetIterations(), 2);
+  const std::vector<int> layered = Classify(window);
+  int volume = 0, kept = 0, changed = 0, covered = 0;
+  for (size_t p = 0; p < layered.size(); ++p)
+  {
+    if (layered[p] == VOLUME)
+    {
+      ++volume;
+      covered += alone[p] == CUBE;
+    }
+    else
+    {
+      kept += layered[p] == alone[p];
+      changed += layered[p] != alone[p];
+    }
+  }
+  std::cout << "layered: " << volume << " volume pixels (" << covered << " over the bar), " << kept
+            << " of the layer below kept, " << changed << " changed\n";
+  EXPECT_GT(volume, 1000);
+  EXPECT_GT(covered, 50) << "the upper layer is drawn over the lower one's props";
+  EXPECT_EQ(changed, 0);
+  window->SetNumberOfLayers(1);
 }

@@ -19,4 +19,9 @@ if(MCV_PARAVIEW)
     COMMAND ${MCV_PARAVIEW} --dr --script=${CMAKE_CURRENT_SOURCE_DIR}/TestParaViewIdleRefinement.py)
   set_tests_properties(ParaView.IdleRefinement PROPERTIES LABELS "paraview;opengl" TIMEOUT 300
     ENVIRONMENT "MCV_PARAVIEW_PLUGIN=$<TARGET_FILE:pvMCVolume>;MCV_DATA_DIR=${MCV_DATA_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # Interactive frames while the camera turns with ParaView's interactive renders.
+  add_test(NAME ParaView.Interaction
+    COMMAND ${MCV_PARAVIEW} --dr --script=${CMAKE_CURRENT_SOURCE_DIR}/TestParaViewInteraction.py)
+  set_tests_properties(ParaView.Interaction PROPERTIES LABELS "paraview;opengl" TIMEOUT 300
+    ENVIRONMENT "MCV_PARAVIEW_PLUGIN=$<TARGET_FILE:pvMCVolume>;MCV_DATA_DIR=${MCV_DATA_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -4,7 +4,9 @@
 
 Loads the plugin, opens CThead from the shared data, picks the "Monte-Carlo Isosurfaces"
 representation with two isosurfaces under the Grace probe, refines it over renders of the view,
-checks that a change restarts the accumulation, saves a screenshot against a baseline image, and
+checks that a change restarts the accumulation, keeps the view's background behind the surfaces
+by default and shows the probe there with "Show Environment", saves a screenshot against a
+baseline image, and
 exports the layers, which must match a standalone vtkMCVolumeMapper's render of the same scene
 within the noise. Bad input (a missing or broken light probe, an export with no file or into a
 missing folder) must give a clear error and no file, and leave the view rendering. Exits non-zero
@@ -81,9 +83,26 @@ def refine_and_restart(view, display):
     check(representation_iterations(display) == 8, "the view refines again after a restart")
 
 
-def compare_screenshot(view):
+def corner_colour(shot):
+    png = vtkPNGReader()
+    png.SetFileName(shot)
+    png.Update()
+    return [png.GetOutput().GetScalarComponentAsDouble(1, 1, 0, c) for c in range(3)]
+
+
+def compare_screenshot(view, display):
+    # By default the view keeps ParaView's background; "Show Environment" puts the probe there
+    # (the baseline shows it).
     shot = os.path.join(TEMP, "paraview-screenshot.png")
+    pv.SaveScreenshot(shot, view, ImageResolution=[SIZE, SIZE], OverrideColorPalette="WhiteBackground")
+    check(corner_colour(shot) == [255.0, 255.0, 255.0],
+          "by default the view's background stays behind the surfaces (%s)" % corner_colour(shot))
+    display.MCShowEnvironment = 1
+    for _ in range(8):
+        pv.Render(view)
     pv.SaveScreenshot(shot, view, ImageResolution=[SIZE, SIZE])
+    display.MCShowEnvironment = 0
+    check(max(corner_colour(shot)) < 60, "Show Environment puts the probe behind the surfaces")
     png = vtkPNGReader()
     png.SetFileName(shot)
     testing = vtkTesting()
@@ -191,7 +210,7 @@ def main():
     view, display = show_in_paraview()
     refine_and_restart(view, display)
     check(view.CameraViewAngle == CAMERA["view_angle"], "the view's angle is the standalone's")
-    compare_screenshot(view)
+    compare_screenshot(view, display)
     exported = export_layers(display)
     comparison = mcvolume.vtkMCVolumeLayerComparison()
     comparison.SetTestData(exported)

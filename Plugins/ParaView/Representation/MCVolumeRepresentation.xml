@@ -18,6 +18,17 @@
         <Documentation>Iterations accumulated since the last change.</Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="MCLastFrameInteractive" command="GetLastFrameInteractive"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>Whether the last render was an interactive frame.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MCLastFrameTime" command="GetLastFrameTime"
+                            information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>Seconds the last render of the surfaces took.</Documentation>
+      </DoubleVectorProperty>
+
       <IntVectorProperty name="MCRefineIterations" label="Refine Iterations"
                          command="SetRefineIterations" number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="0" max="65536" />
@@ -181,6 +192,8 @@
             <Property name="MCColors" />
             <Property name="MCDisplayLayer" />
             <Property name="MCIterations" />
+            <Property name="MCLastFrameInteractive" />
+            <Property name="MCLastFrameTime" />
             <Property name="MCRefineIterations" />
           </PropertyGroup>
           <PropertyGroup label="Monte-Carlo Environment">

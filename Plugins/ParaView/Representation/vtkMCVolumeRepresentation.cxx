@@ -19,6 +19,7 @@
 #include "mcvSceneSnapshot.h"
 
 #include <algorithm>
+#include <chrono>
 
 vtkStandardNewMacro(vtkMCVolumeRepresentation);
 
@@ -27,6 +28,9 @@ namespace
 // The idle timer's period: the event loop runs between two renders, so the application stays
 // responsive while the view refines.
 constexpr unsigned long IdleIntervalMilliseconds = 20;
+// Seconds after an interactive frame before the idle timer refines: longer than the gap between
+// two frames of a drag.
+constexpr double kInteractionPause = 0.5;
 
 // Sets `field` to `value`; true when that changed it.
 template<typename T>
@@ -107,12 +111,22 @@ void vtkMCVolumeRepresentation::WatchInteractor(vtkRenderWindowInteractor* inter
   }
 }
 
+// A still render once the view is idle: not within kInteractionPause of an interactive frame
+// (the timer fires between the frames of a drag, and a still render there would draw a full
+// iteration in the middle of it). ParaView renders still itself when the drag ends.
 void vtkMCVolumeRepresentation::RefineWhenIdle(vtkObject*, unsigned long, void* timerId)
 {
   auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
   if (!timerId || *static_cast<int*>(timerId) != this->RefineTimer || !view ||
     !this->GetVisibility() || !this->Mapper->GetInput() ||
     this->GetIterations() >= this->RefineIterations)
+  {
+    return;
+  }
+  const double now =
+    std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (this->Mapper->GetLastFrameInteractive() &&
+    now - this->Mapper->GetLastFrameEnd() < kInteractionPause)
   {
     return;
   }
@@ -139,6 +153,16 @@ void vtkMCVolumeRepresentation::EnvironmentChanged()
 int vtkMCVolumeRepresentation::GetIterations()
 {
   return this->Mapper->GetStatistics()->GetIterations();
+}
+
+int vtkMCVolumeRepresentation::GetLastFrameInteractive()
+{
+  return this->Mapper->GetLastFrameInteractive() ? 1 : 0;
+}
+
+double vtkMCVolumeRepresentation::GetLastFrameTime()
+{
+  return this->Mapper->GetLastFrameTime();
 }
 
 void vtkMCVolumeRepresentation::SetNumberOfIsovalues(int count)

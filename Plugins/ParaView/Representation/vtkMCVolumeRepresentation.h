@@ -116,6 +116,11 @@ public:
   /// Iterations accumulated in the view since the last restart.
   int GetIterations();
 
+  /// Whether the view's last render drew an interactive frame (ParaView's interactive renders
+  /// ask for 5 frames/s: vtkMCVolumeMapper::InteractiveFrames), and the seconds it took.
+  int GetLastFrameInteractive();
+  double GetLastFrameTime();
+
 protected:
   vtkMCVolumeRepresentation();
   ~vtkMCVolumeRepresentation() override;
