@@ -3,6 +3,8 @@ skin-and-bone phantom, with a translucent skin over opaque bone."""
 import sys
 
 import mcvolume
+from vtkmodules.vtkRenderingCore import vtkRenderWindowInteractor
+import vtkmodules.vtkInteractionStyle  # noqa: F401 (the interactor's default style)
 
 
 def load_volume(path, isovalues):
@@ -42,3 +44,15 @@ def make_scene(volume, isovalues, size=256):
     scene.FrameBounds(volume.GetBounds())
     scene.SetImageSize(size, size)
     return scene
+
+
+def interact(window):
+    """An interactor on `window` that keeps refining while idle: each still render adds an
+    iteration; while the user drags, the interactor asks for 15 frames/s and the mapper draws
+    interactive frames (Documentation/VTKMapper.md). Needs a real display."""
+    interactor = vtkRenderWindowInteractor()
+    interactor.SetRenderWindow(window)
+    interactor.AddObserver("TimerEvent", lambda *a: window.Render())
+    interactor.Initialize()
+    interactor.CreateRepeatingTimer(30)
+    interactor.Start()

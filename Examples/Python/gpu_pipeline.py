@@ -14,8 +14,7 @@ import sys
 
 import example_scene
 import mcvolume
-from vtkmodules.vtkRenderingCore import (vtkRenderWindow, vtkRenderWindowInteractor,
-                                         vtkRenderer, vtkVolume)
+from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderer, vtkVolume
 
 
 def main(argv):
@@ -44,13 +43,7 @@ def main(argv):
     renderer.SetActiveCamera(mapper.GetScene().GetCamera())
 
     if args.interactive:
-        interactor = vtkRenderWindowInteractor()
-        interactor.SetRenderWindow(window)
-        # Keep refining while idle: each render adds an iteration; moving the camera restarts.
-        interactor.AddObserver("TimerEvent", lambda *a: window.Render())
-        interactor.Initialize()
-        interactor.CreateRepeatingTimer(30)
-        interactor.Start()
+        example_scene.interact(window)
         return
 
     window.SetOffScreenRendering(1)

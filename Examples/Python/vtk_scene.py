@@ -17,13 +17,13 @@ import argparse
 import os
 import sys
 
+import example_scene
 import mcvolume
 from vtkmodules.vtkFiltersSources import vtkCubeSource, vtkSphereSource
 from vtkmodules.vtkIOImage import vtkHDRReader, vtkPNGWriter
 from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderWindow,
-                                         vtkRenderWindowInteractor, vtkRenderer, vtkTexture,
-                                         vtkVolume, vtkWindowToImageFilter)
-import vtkmodules.vtkInteractionStyle  # noqa: F401 (the interactor's default style)
+                                         vtkRenderer, vtkTexture, vtkVolume,
+                                         vtkWindowToImageFilter)
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 
@@ -114,13 +114,7 @@ def main(argv):
     window.SetSize(args.size, args.size)
     window.AddRenderer(renderer)
     if args.interactive:
-        interactor = vtkRenderWindowInteractor()
-        interactor.SetRenderWindow(window)
-        # Refine while idle: each still render adds an iteration; a drag shows interactive frames.
-        interactor.AddObserver("TimerEvent", lambda *a: window.Render())
-        interactor.Initialize()
-        interactor.CreateRepeatingTimer(30)
-        interactor.Start()
+        example_scene.interact(window)
         return
 
     window.SetOffScreenRendering(1)

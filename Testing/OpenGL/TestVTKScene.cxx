@@ -34,6 +34,7 @@
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -147,7 +148,7 @@ struct Scene
   vtkNew<vtkActor> Sphere, Cube;
   vtkNew<vtkGPUVolumeRayCastMapper> VTKMapper;
 
-  explicit Scene(int start)
+  explicit Scene(int start, bool parallel = false)
     : Image(Field(start))
   {
     this->VTKMapper->SetInputData(this->Image);
@@ -204,6 +205,8 @@ struct Scene
     camera->SetPosition(c[0] + 10.0, c[1] - 110.0, c[2] + 15.0);
     camera->SetViewUp(0, 0, 1);
     camera->SetViewAngle(35.0);
+    camera->SetParallelProjection(parallel);
+    camera->SetParallelScale(38.0);
     this->Renderer->ResetCameraClippingRange();
   }
 };
@@ -239,13 +242,14 @@ vtkSmartPointer<vtkMCVolumeMapper> OurMapper(Scene& scene)
 }
 } // namespace
 
-class VTKScene : public ::testing::TestWithParam<int>
+// The image's extent start, and whether the camera projects in parallel.
+class VTKScene : public ::testing::TestWithParam<std::tuple<int, bool>>
 {
 };
 
 TEST_P(VTKScene, VolumeActorsAndBackgroundWhereVTKPutsThem)
 {
-  Scene scene(GetParam());
+  Scene scene(std::get<0>(GetParam()), std::get<1>(GetParam()));
   const std::vector<int> theirs = RenderWithVTK(scene);
   auto mapper = OurMapper(scene);
   vtkRenderWindow* window = WindowWith(scene.Renderer);
@@ -260,8 +264,10 @@ TEST_P(VTKScene, VolumeActorsAndBackgroundWhereVTKPutsThem)
   {
     int countTheirs = 0, countOurs = 0;
     const double iou = IoU(theirs, ours, c, countTheirs, countOurs);
-    std::cout << "extent start " << GetParam() << ", " << kClassNames[c] << ": VTK " << countTheirs
-              << " pixels, ours " << countOurs << ", IoU " << iou << "\n";
+    std::cout << "extent start " << std::get<0>(GetParam())
+              << (std::get<1>(GetParam()) ? " parallel" : " perspective") << ", " << kClassNames[c]
+              << ": VTK " << countTheirs << " pixels, ours " << countOurs << ", IoU " << iou
+              << "\n";
     EXPECT_GT(countTheirs, 150) << kClassNames[c] << " should show in VTK's render";
     EXPECT_GE(iou, 0.95) << kClassNames[c];
   }
@@ -343,7 +349,7 @@ TEST_P(VTKScene, VolumeActorsAndBackgroundWhereVTKPutsThem)
 // lie inside the volume's world bounds, where the GPU's lie.
 TEST_P(VTKScene, ReferenceHitsWhereTheGPUHitsInsideTheWorldBounds)
 {
-  Scene scene(GetParam());
+  Scene scene(std::get<0>(GetParam()), std::get<1>(GetParam()));
   auto mapper = OurMapper(scene);
   vtkRenderWindow* window = WindowWith(scene.Renderer);
   window->Render();
@@ -395,8 +401,9 @@ TEST_P(VTKScene, ReferenceHitsWhereTheGPUHitsInsideTheWorldBounds)
 }
 
 // A negative extent start (vtkRTAnalyticSource, vtkExtractVOI, ParaView's pieces), one at 0 and a
-// positive one.
-INSTANTIATE_TEST_SUITE_P(ExtentStarts, VTKScene, ::testing::Values(-32, 0, 17));
+// positive one; perspective and parallel cameras (window depth is linear in the latter).
+INSTANTIATE_TEST_SUITE_P(
+  ExtentStarts, VTKScene, ::testing::Combine(::testing::Values(-32, 0, 17), ::testing::Bool()));
 
 namespace
 {
@@ -668,6 +675,15 @@ TEST(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
   EXPECT_TRUE(lit->RenderLayers(renderer, volume, 1));
   EXPECT_NE(warning.find("has no input image"), std::string::npos) << warning;
   EXPECT_NE(warning.find("lit by the sky"), std::string::npos) << warning;
+  // ... and one holding a NaN, by name; the render's layers stay finite.
+  auto poisoned = LightMap(true);
+  static_cast<float*>(poisoned->GetScalarPointer())[7] = std::nanf("");
+  vtkNew<vtkTexture> nan;
+  nan->SetInputData(poisoned);
+  renderer->SetEnvironmentTexture(nan);
+  warning.clear();
+  EXPECT_TRUE(lit->RenderLayers(renderer, volume, 1));
+  EXPECT_NE(warning.find("non-finite texel"), std::string::npos) << warning;
   renderer->RemoveVolume(volume);
 }
 

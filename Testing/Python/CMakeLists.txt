@@ -10,6 +10,12 @@ if(MCV_WRAP_PYTHON)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Python.HostileSetters PROPERTIES LABELS "python;hostile"
     ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1")
+  # The mapper in a VTK scene, as the example builds it (Documentation/VTKMapper.md).
+  add_test(NAME Python.VTKScene
+    COMMAND ${Python3_EXECUTABLE} TestVTKScenePython.py
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Python.VTKScene PROPERTIES LABELS "python;opengl" SKIP_RETURN_CODE 125 TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${MCV_PYTHONPATH};MCV_VTK_SCENE_EXAMPLE=${PROJECT_SOURCE_DIR}/Examples/Python/vtk_scene.py;MCV_DATA_DIR=${MCV_DATA_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
 # The Python API over MPI (mpi4py starts MPI, VTK's vtkMPIController carries the render).
