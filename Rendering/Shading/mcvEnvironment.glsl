@@ -49,12 +49,10 @@ MCV_FN float mcvEquirectSolidAnglePdf(float pdfUV, float sinTheta)
 }
 
 // Cube-map face (0..5 = +X, -X, +Y, -Y, +Z, -Z) and face coordinates st in [0, 1]^2, t growing
-// downwards, as OpenGL selects them. The faces are taken in the cube map's own frame, whose +Y is
-// world +Z (cube maps such as the usual px/nx/py/ny/pz/nz sets are Y-up): (x, y, z)_cube =
-// (x, z, -y)_world.
-MCV_FN int mcvCubeFace(vec3 worldDir, MCV_OUT(vec2) st)
+// downwards (t = 0 the face's first row), as OpenGL selects them for direction d in the cube
+// map's own frame.
+MCV_FN int mcvCubeMapFace(vec3 d, MCV_OUT(vec2) st)
 {
-  vec3 d = vec3(worldDir.x, worldDir.z, -worldDir.y);
   vec3 a = abs(d);
   int face;
   float sc;
@@ -83,6 +81,14 @@ MCV_FN int mcvCubeFace(vec3 worldDir, MCV_OUT(vec2) st)
   }
   st = vec2(0.5f * (sc / ma + 1.0f), 0.5f * (tc / ma + 1.0f));
   return face;
+}
+
+// The face and st of world direction worldDir in a cube map whose +Y is world +Z (cube maps such
+// as the usual px/nx/py/ny/pz/nz sets are Y-up): (x, y, z)_cube = (x, z, -y)_world, the frame of
+// VTK's image-based lighting with EnvironmentUp +Z and EnvironmentRight +X too.
+MCV_FN int mcvCubeFace(vec3 worldDir, MCV_OUT(vec2) st)
+{
+  return mcvCubeMapFace(vec3(worldDir.x, worldDir.z, -worldDir.y), st);
 }
 
 // The built-in sky: a horizon-to-zenith gradient, a darker ground below the horizon, and a soft

@@ -45,11 +45,13 @@ foreach(pass IN ITEMS first-hit beauty ao sss composite section-7)
   set_tests_properties(OpenGL.Regression.${pass} PROPERTIES LABELS "opengl;regression" SKIP_RETURN_CODE 125)
 endforeach()
 
-# The GPU mapper in a VTK scene against vtkGPUVolumeRayCastMapper: geometry, props, background.
+# The GPU mapper in a VTK scene (Documentation/VTKMapper.md) against vtkGPUVolumeRayCastMapper
+# and VTK's PBR actors: geometry, props, background, light, interactive frames, several views.
 add_executable(TestVTKScene TestVTKScene.cxx)
 target_include_directories(TestVTKScene PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(TestVTKScene PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference MCVolume::Filters
-  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::FiltersSources VTK::opengl GTest::gtest)
+target_link_libraries(TestVTKScene PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference
+  MCVolume::Filters MCVolume::Shading VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
+  VTK::FiltersSources VTK::opengl GTest::gtest)
 vtk_module_autoinit(TARGETS TestVTKScene
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 MCVolume::RenderingOpenGL2)
 add_test(NAME OpenGL.VTKScene COMMAND TestVTKScene)

@@ -9,6 +9,7 @@
 // without a display.
 #include "mcvGPUTestMain.h"
 #include "mcvGPUTestScene.h"
+#include "mcvShading.h"
 
 #include "vtkActor.h"
 #include "vtkCallbackCommand.h"
@@ -20,6 +21,8 @@
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMatrix3x3.h"
+#include "vtkOpenGLRenderer.h"
+#include "vtkPBRIrradianceTexture.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
@@ -522,10 +525,11 @@ vtkSmartPointer<vtkImageData> LightMap(bool vtkConvention)
       }
       else
       {
-        // vtkMCVolumeEnvironment's rows run top to bottom in the parameterisation.
-        const double u = s, v = 1.0 - t;
-        const double p = (u - 0.5) * 2.0 * M_PI, q = v * M_PI;
-        d = glm::dvec3(std::sin(q) * std::cos(p), std::sin(q) * std::sin(p), std::cos(q));
+        // vtkMCVolumeEnvironment's rows run top to bottom in its parameterisation, whatever it
+        // is (the shared model's mcvEquirectToDirection).
+        const mcv::vec3 w = mcv::mcvEquirectToDirection(
+          mcv::vec2(static_cast<float>(s), static_cast<float>(1.0 - t)), 0.0f);
+        d = glm::dvec3(w.x, w.y, w.z);
       }
       for (int c = 0; c < 3; ++c)
       {
@@ -561,20 +565,70 @@ std::array<double, 2> BrightCentroid(vtkRenderWindow* window)
   }
   return c;
 }
+
+// The light as a cube map's six faces for VTK: face f's texel (i, j), j counted from the first
+// row as OpenGL receives it, looks along OpenGL's direction for that face and st (written out here,
+// independent of mcvCubeMapFace), in the renderer's frame (up +Z, right +X).
+vtkSmartPointer<vtkImageData> LightFace(int face, int size)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(size, size, 1);
+  image->AllocateScalars(VTK_FLOAT, 3);
+  auto* texels = static_cast<float*>(image->GetScalarPointer());
+  const glm::dvec3 up(0, 0, 1), right(1, 0, 0), front = glm::cross(right, up);
+  for (int j = 0; j < size; ++j)
+  {
+    for (int i = 0; i < size; ++i)
+    {
+      const double a = 2.0 * (i + 0.5) / size - 1.0, b = 2.0 * (j + 0.5) / size - 1.0;
+      const glm::dvec3 faces[6] = { { 1, -b, -a }, { -1, -b, a }, { a, 1, b }, { a, -1, -b },
+        { a, -b, 1 }, { -a, -b, -1 } };
+      const glm::dvec3 c = glm::normalize(faces[face]);
+      const glm::dvec3 d = c.x * right + c.y * up + c.z * front;
+      for (int k = 0; k < 3; ++k)
+      {
+        texels[3 * (j * size + i) + k] = static_cast<float>(LightRadiance(d));
+      }
+    }
+  }
+  return image;
+}
 } // namespace
 
-// The renderer's image-based lighting lights the volume where the scene keeps its default
-// environment: the layers equal, within their noise, those under the same light given as an
-// MCVolume environment; and the volume is lit from the side VTK's own PBR sphere is lit from
-// under that texture (so meshes and volume share one light, in VTK's convention).
-TEST(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
+// The renderer's image-based lighting, equirectangular (false) or a cube map (true), lights the
+// volume where the scene keeps its default environment: the layers equal, within their noise,
+// those under the same light given as an MCVolume environment; and the volume is lit from the side
+// VTK's own PBR sphere is lit from under that texture (so meshes and volume share one light, in
+// VTK's convention).
+class VTKSceneLight : public ::testing::TestWithParam<bool>
+{
+};
+
+TEST_P(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
 {
   vtkRenderWindow* window = SharedWindow(kSize, kSize);
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
   renderer->SetBackground(0, 0, 0);
   vtkNew<vtkTexture> texture;
-  texture->SetInputData(LightMap(true));
+  if (GetParam())
+  {
+    texture->CubeMapOn();
+    for (int face = 0; face < 6; ++face)
+    {
+      texture->SetInputData(face, LightFace(face, 64));
+    }
+    // VTK cannot take a cube map's spherical harmonics and integrates an irradiance texture
+    // instead: 55 s on llvmpipe at its default size and step, 2 s at these.
+    vtkPBRIrradianceTexture* irradiance =
+      vtkOpenGLRenderer::SafeDownCast(renderer)->GetEnvMapIrradiance();
+    irradiance->SetIrradianceSize(16);
+    irradiance->SetIrradianceStep(0.1);
+  }
+  else
+  {
+    texture->SetInputData(LightMap(true));
+  }
   texture->InterpolateOn();
   texture->MipmapOn();
   renderer->UseImageBasedLightingOn();
@@ -686,6 +740,8 @@ TEST(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
   EXPECT_NE(warning.find("non-finite texel"), std::string::npos) << warning;
   renderer->RemoveVolume(volume);
 }
+
+INSTANTIATE_TEST_SUITE_P(Textures, VTKSceneLight, ::testing::Bool());
 
 namespace
 {
