@@ -1,5 +1,7 @@
 #include "vtkMCVolumeStudioEnvironmentSource.h"
 
+#include "mcvShading.h"
+
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -85,14 +87,15 @@ int vtkMCVolumeStudioEnvironmentSource::RequestData(
   radiance->SetNumberOfTuples(static_cast<vtkIdType>(this->Width) * this->Height);
   for (int y = 0; y < this->Height; ++y)
   {
-    // Row 0 is the bottom of a VTK image: v = theta / pi runs from the zenith at the top row.
-    const double theta = vtkMath::Pi() * (this->Height - 1 - y + 0.5) / this->Height;
     for (int x = 0; x < this->Width; ++x)
     {
-      // u = 1/2 + phi / 2 pi, the environment's equirectangular convention at rotation 0.
-      const double phi = 2.0 * vtkMath::Pi() * ((x + 0.5) / this->Width - 0.5);
-      const double w[3] = { std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-        std::cos(theta) };
+      // The environment's own parameterisation at rotation 0; row 0 is the bottom of a VTK image,
+      // v = 0 the top row.
+      const mcv::vec3 d = mcv::mcvEquirectToDirection(
+        mcv::vec2(static_cast<float>((x + 0.5) / this->Width),
+          static_cast<float>((this->Height - 1 - y + 0.5) / this->Height)),
+        0.0f);
+      const double w[3] = { d.x, d.y, d.z };
       double rgb[3];
       Radiance(w, rgb);
       radiance->SetTuple(static_cast<vtkIdType>(y) * this->Width + x, rgb);

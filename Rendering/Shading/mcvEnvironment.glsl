@@ -3,13 +3,17 @@
 #ifndef MCV_ENVIRONMENT_GLSL
 #define MCV_ENVIRONMENT_GLSL
 
-// Equirectangular (latitude-longitude) coordinates of direction w: u = 1/2 + phi / 2pi with phi
-// measured from +X towards +Y and reduced by the map's rotation about +Z (radians); v = theta / pi
-// from the zenith, so v = 0 is the top row of the image.
+// Equirectangular (latitude-longitude) coordinates of direction w, the map as photographed from
+// inside (Documentation/Model.md, "Environment"): u = 1/2 - phi / 2pi with phi measured from +X
+// towards +Y and reduced by the map's rotation about +Z (radians), so +X is the map's middle
+// column and u grows as the view turns right (clockwise seen from above, +Z up), as a panorama
+// reads left to right; v = theta / pi from the zenith, so v = 0 is the top row of the image. (The
+// frame of VTK's image-based lighting with EnvironmentUp +Z and EnvironmentRight +X, and
+// Mitsuba's.)
 MCV_FN vec2 mcvDirectionToEquirect(vec3 w, float rotation)
 {
   float phi = atan(w.y, w.x) - rotation;
-  float u = fract(0.5f + phi * MCV_INV_TWO_PI);
+  float u = fract(0.5f - phi * MCV_INV_TWO_PI);
   float v = acos(clamp(w.z, -1.0f, 1.0f)) * MCV_INV_PI;
   return vec2(u, v);
 }
@@ -17,7 +21,7 @@ MCV_FN vec2 mcvDirectionToEquirect(vec3 w, float rotation)
 // Inverse of mcvDirectionToEquirect.
 MCV_FN vec3 mcvEquirectToDirection(vec2 uv, float rotation)
 {
-  float phi = (uv.x - 0.5f) * MCV_TWO_PI + rotation;
+  float phi = (0.5f - uv.x) * MCV_TWO_PI + rotation;
   float theta = uv.y * MCV_PI;
   float st = sin(theta);
   return vec3(st * cos(phi), st * sin(phi), cos(theta));

@@ -48,6 +48,7 @@ endforeach()
 # The GPU mapper in a VTK scene (Documentation/VTKMapper.md) against vtkGPUVolumeRayCastMapper
 # and VTK's PBR actors: geometry, props, background, light, interactive frames, several views.
 add_executable(TestVTKScene TestVTKScene.cxx)
+target_compile_definitions(TestVTKScene PRIVATE MCV_DATA_DIR="${MCV_DATA_DIR}")
 target_include_directories(TestVTKScene PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Common ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(TestVTKScene PRIVATE MCVolume::RenderingOpenGL2 MCVolume::Reference
   MCVolume::Filters MCVolume::Shading VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

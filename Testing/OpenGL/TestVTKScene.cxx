@@ -19,6 +19,7 @@
 #include "vtkCubeSource.h"
 #include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkMCVolumeEnvironmentReader.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLRenderer.h"
@@ -945,4 +946,122 @@ TEST(VTKSceneViews, ALayeredRendererOverlaysTheLayerBelow)
   EXPECT_GT(covered, 50) << "the upper layer is drawn over the lower one's props";
   EXPECT_EQ(changed, 0);
   window->SetNumberOfLayers(1);
+}
+
+namespace
+{
+// A camera at the origin looking along +X with +Z up: its right is -Y, the way a view turns
+// when it turns right (clockwise seen from above).
+vtkSmartPointer<vtkCamera> HorizonCamera()
+{
+  return Camera({ 0, 0, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, 60.0);
+}
+
+// Only the environment: a sphere phantom far behind the camera, the environment shown.
+vtkSmartPointer<vtkMCVolumeReferenceRenderer> BackgroundOnly(vtkMCVolumeEnvironment* light)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SPHERE, 9);
+  auto ref = Renderer(phantom, HorizonCamera(), 64);
+  ref->GetScene()->AddIsosurface(Surface(500.0));
+  ref->GetScene()->GetSettings()->ShowBackgroundOn();
+  ref->GetScene()->SetEnvironment(light);
+  vtkNew<vtkMatrix4x4> behind;
+  behind->SetElement(0, 3, -1000.0);
+  ref->SetVolumeMatrix(behind);
+  return ref;
+}
+
+// The image column (0 left) where the composite's channel `c` peaks along the middle row.
+int PeakColumn(vtkImageData* layers, int c)
+{
+  vtkDataArray* composite = layers->GetPointData()->GetArray("composite");
+  int best = -1;
+  double peak = 0.0;
+  for (int x = 0; x < 64; ++x)
+  {
+    const double v = composite->GetComponent(32 * 64 + x, c);
+    if (v > peak)
+    {
+      peak = v;
+      best = x;
+    }
+  }
+  return best;
+}
+} // namespace
+
+// Probes as photographed (Documentation/Model.md, "Environment"): seen from inside, a panorama
+// reads left to right as the view turns right. A map with a red mark right of its middle column
+// and a green one left of it, seen along +X (the middle column): both renderers show the red mark
+// right of the image's centre and the green one left of it. And a shared probe's horizon, as
+// rendered, follows the file's columns in that order, not their mirror.
+TEST(VTKSceneLight, ProbesAsPhotographed)
+{
+  const int width = 128, height = 64;
+  vtkNew<vtkImageData> map;
+  map->SetDimensions(width, height, 1);
+  map->AllocateScalars(VTK_FLOAT, 3);
+  auto* texels = static_cast<float*>(map->GetScalarPointer());
+  std::fill(texels, texels + 3 * width * height, 0.0f);
+  for (int row = height / 2 - 3; row < height / 2 + 3; ++row)
+  {
+    for (int dx = -2; dx <= 2; ++dx)
+    {
+      texels[3 * (row * width + width / 2 + 10 + dx)] = 50.0f;     // red, right of the middle
+      texels[3 * (row * width + width / 2 - 10 + dx) + 1] = 50.0f; // green, left of it
+    }
+  }
+  vtkNew<vtkMCVolumeEnvironment> marks;
+  ASSERT_TRUE(marks->SetEquirectangularMap(map));
+  auto ref = BackgroundOnly(marks);
+  ref->Update();
+  std::string error;
+  auto gpu = RenderOnGPU(ref, 1, 0, error);
+  ASSERT_TRUE(gpu) << error;
+  for (vtkImageData* layers : { ref->GetOutput(), gpu.Get() })
+  {
+    const int red = PeakColumn(layers, 0), green = PeakColumn(layers, 1);
+    std::cout << (layers == gpu.Get() ? "GPU" : "reference") << ": red mark at column " << red
+              << ", green at " << green << " of 64\n";
+    EXPECT_GT(red, 32) << "the mark right of the map's middle shows right of the view";
+    EXPECT_GE(green, 0);
+    EXPECT_LT(green, 32);
+  }
+
+  // Grace's horizon: the rendered middle row against the file's horizon row at each pixel's
+  // azimuth phi, read as photographed (u = 1/2 - phi / 2pi) and mirrored (u = 1/2 + phi / 2pi).
+  vtkNew<vtkMCVolumeEnvironment> grace;
+  vtkNew<vtkMCVolumeEnvironmentReader> reader;
+  reader->SetFileName((std::string(MCV_DATA_DIR) + "/envmaps/grace.hdr").c_str());
+  if (!reader->Load(grace))
+  {
+    GTEST_SKIP() << reader->GetErrorMessage();
+  }
+  int size[2];
+  std::vector<float> rgb;
+  ASSERT_TRUE(grace->GetEquirectangularTexels(size, rgb));
+  auto probe = BackgroundOnly(grace);
+  probe->Update();
+  vtkDataArray* composite = probe->GetOutput()->GetPointData()->GetArray("composite");
+  const double half = std::tan(30.0 * M_PI / 180.0);
+  double photographed = 0.0, mirrored = 0.0, total = 0.0;
+  for (int x = 0; x < 64; ++x)
+  {
+    // The pixel's ray: forward +X, right -Y.
+    const double across = ((x + 0.5) / 64.0 * 2.0 - 1.0) * half;
+    const double phi = std::atan2(-across, 1.0);
+    auto fileAt = [&](double u)
+    {
+      const int column = std::clamp(static_cast<int>(u * size[0]), 0, size[0] - 1);
+      return rgb[3 * (static_cast<size_t>(size[1] / 2) * size[0] + column) + 1];
+    };
+    const double shown = composite->GetComponent(32 * 64 + x, 1);
+    photographed += std::abs(shown - fileAt(0.5 - phi / (2.0 * M_PI)));
+    mirrored += std::abs(shown - fileAt(0.5 + phi / (2.0 * M_PI)));
+    total += shown;
+  }
+  std::cout << "grace's horizon: mean |rendered - file| " << photographed / 64
+            << " as photographed, " << mirrored / 64 << " mirrored (mean radiance " << total / 64
+            << ")\n";
+  EXPECT_LT(photographed, 0.5 * mirrored);
 }

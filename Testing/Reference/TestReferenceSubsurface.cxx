@@ -97,9 +97,10 @@ TEST(ReferenceSubsurface, AccurateAndFastAgreeOnConcentricShells)
 TEST(ReferenceSubsurface, StrategiesAgree)
 {
   auto map = UniformMap(32, 16, 0.3f);
+  // Columns 14 to 21: azimuths -67 to 22 degrees (from +X towards +Y), the camera's side.
   for (int y = 5; y < 11; ++y)
   {
-    for (int x = 10; x < 18; ++x)
+    for (int x = 14; x < 22; ++x)
     {
       SetTexel(map, x, y, 20.0f);
     }

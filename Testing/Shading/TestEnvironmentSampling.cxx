@@ -138,8 +138,11 @@ TEST_P(EnvironmentSampling, PdfIntegratesToOneAndIsTheSamplersDensity)
     mcv::EnvironmentDistribution dist;
     std::string why;
     ASSERT_TRUE(dist.Build(env, compensate, why)) << why;
-    // 5e-3: the quadrature grid aliases against a sun of a few cells (Venice, compensated).
-    EXPECT_NEAR(SphereIntegral([&](mcv::vec3 w) { return dist.Pdf(w, kRotation); }), 1.0, 5e-3)
+    // Two quadrature points per cell along each axis: exact for the piecewise-constant density
+    // (to rounding), wherever the map's bright cells lie against the grid.
+    EXPECT_NEAR(SphereIntegral([&](mcv::vec3 w) { return dist.Pdf(w, kRotation); },
+                  2 * dist.Height(), 2 * dist.Width()),
+      1.0, 1e-4)
       << (compensate ? "compensated" : "plain");
     int agree = 0;
     const int n = 20000;
@@ -154,8 +157,10 @@ TEST_P(EnvironmentSampling, PdfIntegratesToOneAndIsTheSamplersDensity)
   }
 }
 
-// A lobe's light, integral k f(w) L(w) dw, estimated by each strategy from 40000 samples, against
-// quadrature; MIS's variance is compared with the lobe's own sampler's.
+// A lobe's light, integral k f(w) L(w) dw, estimated by each strategy from 160000 samples, against
+// quadrature; MIS's variance is compared with the lobe's own sampler's. (The lobe's own sampler
+// is heavy-tailed under a small sun: at 40000 samples Venice's sun, found by few of them, put its
+// mean 5 standard errors low, the sample variance missing the tail.)
 TEST_P(EnvironmentSampling, EveryStrategyIsUnbiased)
 {
   auto env = Environment(GetParam());
@@ -177,7 +182,7 @@ TEST_P(EnvironmentSampling, EveryStrategyIsUnbiased)
       const mcv::EnvironmentDistribution& dist = strategy < 0 ? compensated : plain;
       const int s = strategy < 0 ? MCV_STRATEGY_MIS : strategy;
       mcvtest::RunningMean estimate;
-      for (mcv::uint i = 0; i < 40000u; ++i)
+      for (mcv::uint i = 0; i < 160000u; ++i)
       {
         mcv::vec3 dir;
         float pdf;
