@@ -131,6 +131,17 @@ void Text(const json& j, const std::string& path, const std::string& key,
   out = s;
 }
 
+// A file or folder path: a string, not empty (an empty one names nothing, and is not the key's
+// absence).
+void PathText(const json& j, const std::string& path, const std::string& key, std::string& out)
+{
+  Text(j, path, key, {}, out);
+  if (j.contains(key) && out.empty())
+  {
+    Fail(Join(path, key), "must not be empty");
+  }
+}
+
 void Vector(const json& j, const std::string& path, const std::string& key, double lo, double hi,
   Vec3& out, bool& given)
 {
@@ -191,7 +202,7 @@ void ParseVolume(const json& j, Scene& scene)
   {
     Fail("volume", "give either 'path' or 'phantom', not both");
   }
-  Text(j, "volume", "path", {}, scene.VolumePath);
+  PathText(j, "volume", "path", scene.VolumePath);
   Text(j, "volume", "phantom",
     { "sphere", "skin-and-bone", "trilinear", "plane", "corner", "trabecular" }, scene.Phantom);
   if (j.contains("dimensions"))
@@ -343,12 +354,12 @@ void ParseEnvironment(const json& j, Scene& scene)
   }
   if (j.contains("path"))
   {
-    Text(j, "environment", "path", {}, scene.EnvironmentPath);
+    PathText(j, "environment", "path", scene.EnvironmentPath);
     scene.EnvironmentKind = "file";
   }
   if (j.contains("cube"))
   {
-    Text(j, "environment", "cube", {}, scene.EnvironmentPath);
+    PathText(j, "environment", "cube", scene.EnvironmentPath);
     scene.EnvironmentKind = "file";
   }
   for (const char* kind : { "sky", "studio" })

@@ -180,6 +180,12 @@ const CLI::Validator Finite(
   },
   "FINITE");
 
+// A path flag given an empty string (a shell variable that was never set) names no file: it is
+// refused, not taken as the flag's absence.
+const CLI::Validator Path([](std::string& text)
+  { return text.empty() ? "needs a path, got an empty string" : ""; },
+  "PATH");
+
 // "16G", "512M", "2000000000": bytes, with an optional K, M, G or T suffix (powers of 1024).
 bool ParseBytes(const std::string& text, std::int64_t& bytes)
 {
@@ -335,12 +341,14 @@ void AddOutputOptions(CLI::App& app, Options& o)
       "Add composite.denoised and beauty.denoised (Open Image Denoise) and make the PNG from them: "
       "on or off (default: on for the built-in scene where OIDN is installed, else off)")
     ->check(CLI::IsMember({ "on", "off" }));
-  app.add_option("--output", o.Output, "OpenEXR file with every layer");
-  app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip");
+  app.add_option("--output", o.Output, "OpenEXR file with every layer")->check(Path);
+  app.add_option("--png", o.Png, "Tone-mapped composite (PNG); 'none' to skip")->check(Path);
   app.add_option("--exposure", o.Exposure, "Exposure of the PNG")
     ->check(Finite & CLI::Range(0.0, 1e9));
-  app.add_option(
-    "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates");
+  app
+    .add_option(
+      "--report", o.ReportPath, "JSON report: plan, samples and time per pass, error estimates")
+    ->check(Path);
 }
 
 // Which renderer, and how the GPU's march reads the field and finds crossings.
@@ -364,13 +372,17 @@ int ParseArguments(int argc, char** argv, Options& o)
 {
   CLI::App app{ "mcvolume-render: Monte-Carlo volume raycasting of isosurfaces (Rezk-Salama), "
                 "rendering the paper's layers to one OpenEXR file." };
-  app.add_option("--scene", o.ScenePath, "Scene description (JSON; keys in the README)");
-  app.add_option("--input", o.Input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME");
+  app.add_option("--scene", o.ScenePath, "Scene description (JSON; keys in the README)")
+    ->check(Path);
+  app.add_option("--input", o.Input, "Volume file (.mhd .mha .nrrd .nhdr .vti) or phantom:NAME")
+    ->check(Path);
   app.add_option("--iso", o.Isovalues, "Isovalue(s); replaces the scene's surface values")
     ->check(Finite)
     ->expected(1, 4);
-  app.add_option("--env", o.Env,
-    "Environment: an .hdr/.exr file, a cube-map folder, 'sky', 'studio' or 'color:R,G,B'");
+  app
+    .add_option("--env", o.Env,
+      "Environment: an .hdr/.exr file, a cube-map folder, 'sky', 'studio' or 'color:R,G,B'")
+    ->check(Path);
   AddRendererOptions(app, o);
   app.add_option("--preset", o.Preset, "preview or final (the paper's Table 1)")
     ->check(CLI::IsMember({ "preview", "final" }));

@@ -81,6 +81,7 @@ def main(argv):
     renderer.SetBackground2(0.32, 0.36, 0.42)
     texture = vtkTexture()
     texture.SetInputConnection(probe.GetOutputPort())
+    texture.SetColorModeToDirectScalars()  # the probe's HDR values, not mapped to 8 bits
     texture.InterpolateOn()
     texture.MipmapOn()
     renderer.UseImageBasedLightingOn()

@@ -337,7 +337,10 @@ for doc, expect in [
         ({"sampling": {"firefly_clamp": -1}}, "sampling.firefly_clamp"),
         ({"sampling": {"estimator": "paper", "strategy": "mis"}}, "sampling.estimator 'paper'.*sampling.strategy 'paper', not 'mis'"),
         ({"camera": {"fov": 30}}, "unknown key"),
-        ({"volume": {"path": "v.mhd", "phantom": "sphere"}}, "not both")]:
+        ({"volume": {"path": "v.mhd", "phantom": "sphere"}}, "not both"),
+        ({"volume": {"path": ""}}, "'volume.path': must not be empty"),
+        ({"environment": {"path": ""}}, "'environment.path': must not be empty"),
+        ({"environment": {"cube": ""}}, "'environment.cube': must not be empty")]:
     name = "json-" + hashlib.sha1(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:8]
     case(name + "-" + list(doc)[0], expect, SCENE, {"s.json": json.dumps(doc)})
 for text, label in [("{", "truncated"), ("", "empty"), ("[1,2,3]", "array"), ("{\"a\": 1e400}", "huge-number"),
@@ -365,7 +368,13 @@ for flag, values, expect in [
         ("--adaptive", ["yes", "1"], "--adaptive"),
         ("--lobe-sampler", ["ggx"], "--lobe-sampler"),
         ("--env-compensation", ["true"], "--env-compensation"),
-        ("--firefly-clamp", ["nan", "inf", "-1", "1e99", "x"], "--firefly-clamp")]:
+        ("--firefly-clamp", ["nan", "inf", "-1", "1e99", "x"], "--firefly-clamp"),
+        # An empty path (an unset shell variable) names no file, and is not the flag's absence.
+        ("--input", [""], "--input: needs a path"),
+        ("--env", [""], "--env: needs a path"),
+        ("--scene", [""], "--scene: needs a path"),
+        ("--png", [""], "--png: needs a path"),
+        ("--report", [""], "--report: needs a path")]:
     for v in values:
         args = [a for a in BASE if flag != "--iso" or a not in ("--iso", "500")] + [flag, v]
         case("flag%s-%s" % (flag, v or "empty"), expect, args)
@@ -403,7 +412,7 @@ case("out-png-read-only", "read-only", BASE + ["--png", "ro.png"], {"ro.png": "k
 case("out-in-proc", "no file can be created", BASE + ["--report", "/proc/mcv-report.json"])
 case("out-missing-folder", "does not exist or is not writable", BASE + ["--output", "no/such/out.exr"])
 case("out-trailing-slash", "not a file name", BASE + ["--output", "out/"])
-case("out-empty-name", "not a file name", BASE + ["--output", ""])
+case("out-empty-name", "--output: needs a path", BASE + ["--output", ""])
 case("out-png-failure-keeps-exr", "does not exist or is not writable", BASE + ["--output", "old.exr", "--png", "no/x.png"],
      {"old.exr": "old"})
 

@@ -630,6 +630,9 @@ TEST_P(VTKSceneLight, TheRenderersImageBasedLightingLightsTheVolume)
   {
     texture->SetInputData(LightMap(true));
   }
+  // HDR texels as they are (VTK's default maps non-8-bit scalars through a lookup table, and
+  // for a cube map its mapping reuses one buffer for the six faces: a use after free).
+  texture->SetColorModeToDirectScalars();
   texture->InterpolateOn();
   texture->MipmapOn();
   renderer->UseImageBasedLightingOn();
