@@ -55,6 +55,9 @@ using Clock = std::chrono::steady_clock;
 constexpr float kNoProp = 3.4e38f;
 // The most viewport pixels per target pixel, along an axis, of an interactive frame.
 constexpr double kMaxInteractiveScale = 8.0;
+// Relative change of a prop's camera-space depth that restarts the accumulation: above what a
+// 24-bit depth buffer's rounding gives the same prop when VTK moves the clipping range.
+constexpr double kSceneDepthChange = 1e-3;
 
 // The snapshot's materials as uniform arrays (mcvMaterialFS.glsl).
 struct MaterialUniforms
@@ -209,7 +212,6 @@ struct vtkOpenGLMCVolumeMapper::Internals
   bool InteractiveFrame = false; // the frame being prepared is one
   double InteractiveScale = 2.0;
   double FullIterationSeconds = 0.0;
-  vtkMTimeType InputTime = 0;
 
   bool Runs(mcv::Step step) const { return this->Snap.Plan.Runs[step]; }
   bool Runs(const MonteCarloPass& pass) const
@@ -1490,13 +1492,6 @@ void vtkOpenGLMCVolumeMapper::FinishFrame(
     const double change = std::clamp(std::sqrt(seconds / (0.8 * budget)), 1.0 / 1.5, 1.5);
     I.InteractiveScale = std::clamp(I.InteractiveScale * change, 1.0, kMaxInteractiveScale);
   }
-}
-
-namespace
-{
-// Relative change of a prop's camera-space depth that restarts the accumulation: above what a
-// 24-bit depth buffer's rounding gives the same prop when VTK moves the clipping range.
-constexpr double kSceneDepthChange = 1e-3;
 }
 
 // The depth the renderer's props left in the viewport, read from the framebuffer the volume is

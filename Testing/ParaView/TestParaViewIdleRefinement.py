@@ -8,6 +8,7 @@ Render() from the script, and then stop (give or take the application's own rend
 checks and ends the process: exit 0 when refined, 1 when it did not within the time limit.
 """
 import os
+import sys
 import time
 
 from paraview import simple as pv
@@ -17,15 +18,10 @@ TARGET = 5
 APPLICATION_RENDERS = 2
 LIMIT_SECONDS = 240
 
-pv.LoadPlugin(os.environ["MCV_PARAVIEW_PLUGIN"], remote=False, ns=globals())
-reader = pv.OpenDataFile(os.path.join(os.environ["MCV_DATA_DIR"], "volumes", "CThead.mhd"))
-view = pv.GetActiveViewOrCreate("RenderView")
-display = pv.Show(reader, view)
-pv.ColorBy(display, ("POINTS", "MetaImage"))
-display.SetRepresentationType("Monte-Carlo Isosurfaces")
-display.MCIsovalues = [700.0, 1700.0]
-display.MCSubsurfaceScattering = "Off"
-display.MCRefineIterations = TARGET
+sys.path.insert(0, os.environ["MCV_PARAVIEW_TESTS"])
+from cthead_in_paraview import show_cthead  # noqa: E402
+
+view, display = show_cthead(globals(), TARGET)
 pv.Render(view)
 start = time.time()
 history = []

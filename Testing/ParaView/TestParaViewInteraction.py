@@ -10,21 +10,18 @@ time are printed (not judged: these machines are noisy). Exits 0 when the frames
 should be, 1 otherwise.
 """
 import os
+import sys
 import time
 
 from paraview import simple as pv
 
 FRAMES = 24
 
-pv.LoadPlugin(os.environ["MCV_PARAVIEW_PLUGIN"], remote=False, ns=globals())
-reader = pv.OpenDataFile(os.path.join(os.environ["MCV_DATA_DIR"], "volumes", "CThead.mhd"))
-view = pv.GetActiveViewOrCreate("RenderView")
-display = pv.Show(reader, view)
-pv.ColorBy(display, ("POINTS", "MetaImage"))
-display.SetRepresentationType("Monte-Carlo Isosurfaces")
-display.MCIsovalues = [700.0, 1700.0]
-display.MCSubsurfaceScattering = "Off"
-display.MCRefineIterations = 0  # no refinement on the idle timer: the script renders
+sys.path.insert(0, os.environ["MCV_PARAVIEW_TESTS"])
+from cthead_in_paraview import show_cthead  # noqa: E402
+
+# No refinement on the idle timer: the script renders.
+view, display = show_cthead(globals(), 0)
 view.ResetCamera()
 
 
