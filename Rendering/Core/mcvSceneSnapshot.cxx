@@ -349,13 +349,13 @@ bool MakeSnapshot(vtkMCVolumeScene* scene, const double range[2], double minSpac
 void ReduceToInteractivePlan(SceneSnapshot& snapshot)
 {
   SceneSnapshot& s = snapshot;
-  const StepSet runs = s.Plan.Runs;
-  const bool beauty = runs[Step::BeautyDiffuse] || runs[Step::BeautySpecular];
   for (PassPlan::Decision& d : s.Plan.Decisions)
   {
+    // SSS stays where it runs: without the light beneath it a translucent surface shows only
+    // its Fresnel share of beauty, nearly black.
     bool keep = d.Which == Step::FirstHit || d.Which == Step::Composite ||
       d.Which == Step::BeautyDiffuse || d.Which == Step::BeautySpecular ||
-      (!beauty && d.Which == Step::Subsurface);
+      d.Which == Step::Subsurface;
     keep = keep && d.Runs;
     if (d.Runs != keep)
     {

@@ -126,8 +126,8 @@ struct SceneSnapshot
 };
 
 // The plan of an interactive frame (Documentation/VTKMapper.md, "Interactive frames"): the
-// first hit and one diffuse and one specular sample of beauty, or where beauty does not run one
-// subsurface sample; ambient occlusion, the deeper subsurface layers, the eye path and adaptive
+// first hit, one diffuse and one specular sample of beauty and, where SSS runs, one sample of its
+// first layer; ambient occlusion, the deeper subsurface layers, the eye path and adaptive
 // sampling are left out, each with that reason.
 MCVOLUMERENDERINGCORE_EXPORT void ReduceToInteractivePlan(SceneSnapshot& snapshot);
 

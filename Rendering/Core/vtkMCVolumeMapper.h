@@ -105,11 +105,11 @@ public:
   /// volume's allocated render time (from vtkRenderWindow::GetDesiredUpdateRate, which
   /// vtkRenderWindowInteractor raises to 15 frames/s while the user drags, shared among the
   /// renderer's props) is shorter than the last full iteration took, Render() draws an
-  /// interactive frame within it: the first hit and one diffuse and one specular sample of beauty,
-  /// at a size reduced to fit the budget (between 1 and 8 viewport pixels per target pixel along
-  /// each axis), brought up to the viewport by a depth- and normal-aware filter. Back at the still
-  /// rate, the full plan accumulates again: from scratch if the view or the scene changed, else
-  /// where it was. Off: every Render() adds one full iteration.
+  /// interactive frame within it: the first hit, one diffuse and one specular sample of beauty
+  /// and one of SSS where it runs, at a size reduced to fit the budget (between 1 and 8 viewport
+  /// pixels per target pixel along each axis), brought up to the viewport by a depth- and
+  /// normal-aware filter. Back at the still rate, the full plan accumulates again: from scratch if
+  /// the view or the scene changed, else where it was. Off: every Render() adds one full iteration.
   vtkSetMacro(InteractiveFrames, bool);
   vtkGetMacro(InteractiveFrames, bool);
   vtkBooleanMacro(InteractiveFrames, bool);

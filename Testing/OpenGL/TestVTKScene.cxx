@@ -20,6 +20,7 @@
 #include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMCVolumeEnvironmentReader.h"
+#include "vtkMCVolumeIsosurface.h"
 #include "vtkMCVolumeLayerComparison.h"
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLRenderer.h"
@@ -1067,4 +1068,59 @@ TEST(VTKSceneLight, ProbesAsPhotographed)
             << " as photographed, " << mirrored / 64 << " mirrored (mean radiance " << total / 64
             << ")\n";
   EXPECT_LT(photographed, 0.5 * mirrored);
+}
+
+// An interactive frame of a translucent skin over bone (the presets) is about as bright as the
+// still frames: its plan keeps one sample of the light beneath the skin, without which the skin
+// shows only its Fresnel share of beauty (nearly black).
+TEST(VTKSceneInteraction, ATranslucentSkinKeepsItsBrightnessWhileDragging)
+{
+  auto phantom = Phantom(vtkMCVolumePhantomSource::SKIN_AND_BONE, 48);
+  vtkNew<vtkMCVolumeMapper> mapper;
+  mapper->SetInputConnection(phantom->GetOutputPort());
+  for (int k = 0; k < 2; ++k)
+  {
+    vtkNew<vtkMCVolumeIsosurface> surface;
+    surface->ApplyPreset(vtkMCVolumeIsosurface::DefaultPreset(k, 2));
+    surface->SetValue(k ? 1500.0 : 500.0);
+    mapper->GetScene()->AddIsosurface(surface);
+  }
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  vtkRenderWindow* window = SharedWindow(kSize, kSize);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  window->AddRenderer(renderer);
+  LookFromTheFront(renderer, 0.0);
+  renderer->GetActiveCamera()->SetFocalPoint(0, 0, 0);
+  renderer->ResetCameraClippingRange();
+  auto brightness = [&]
+  {
+    vtkNew<vtkUnsignedCharArray> rgb;
+    window->GetPixelData(0, 0, kSize - 1, kSize - 1, 0, rgb);
+    double sum = 0.0;
+    int lit = 0;
+    for (vtkIdType p = 0; p < kSize * kSize; ++p)
+    {
+      const int v = rgb->GetValue(3 * p) + rgb->GetValue(3 * p + 1) + rgb->GetValue(3 * p + 2);
+      sum += v;
+      lit += v > 0;
+    }
+    return std::make_pair(sum / std::max(lit, 1), lit);
+  };
+  window->SetDesiredUpdateRate(kStillRate);
+  window->Render();
+  window->Render();
+  const auto still = brightness();
+  window->SetDesiredUpdateRate(kDraggingRate);
+  renderer->GetActiveCamera()->Azimuth(3.0);
+  window->Render();
+  ASSERT_TRUE(mapper->GetLastFrameInteractive());
+  const auto dragged = brightness();
+  std::cout << "translucent skin: mean of the volume's pixels " << still.first << " still, "
+            << dragged.first << " in an interactive frame at scale " << mapper->GetLastFrameScale()
+            << "\n";
+  ASSERT_GT(still.second, 500);
+  EXPECT_GT(dragged.first, 0.75 * still.first);
+  EXPECT_LT(dragged.first, 1.33 * still.first);
 }
